@@ -1,0 +1,31 @@
+# Command 1: `make`      -> create .venv from pinned requirements, regenerate every result.
+# Command 2: `make test` -> create .venv if needed, run the test suite.
+VENV ?= .venv
+CORES ?= 2
+export PATH := $(abspath $(VENV))/bin:$(PATH)
+
+.PHONY: all results test report lint clean
+
+all: results
+
+results: $(VENV)/.installed
+	snakemake --cores $(CORES)
+
+test: $(VENV)/.installed
+	pytest -q
+
+report: $(VENV)/.installed
+	snakemake --cores $(CORES) --report results/report.html
+
+lint: $(VENV)/.installed
+	snakemake --lint
+
+$(VENV)/.installed: requirements.txt pyproject.toml
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install -q --upgrade pip
+	$(VENV)/bin/pip install -q -r requirements.txt
+	$(VENV)/bin/pip install -q --no-deps -e .
+	touch $@
+
+clean:
+	rm -rf results logs .snakemake

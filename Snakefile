@@ -1,0 +1,23 @@
+# Zhang et al. (2018) dynamic-variance A-KF for MEMS gyros, reproduced.
+# Stages: simulate -> ingest -> variance (Table 1, Eq. 1, Fig. 1) -> timeseries (Eq. 2-4,
+# 9-10, Fig. 4) -> filtering (Eq. 5-8, Table 2, Figs. 5-8).
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/ingest.smk"
+include: "workflow/rules/variance.smk"
+include: "workflow/rules/timeseries.smk"
+include: "workflow/rules/filtering.smk"
+
+
+rule all:
+    input:
+        all_outputs(),
+    default_target: True

@@ -1,0 +1,22 @@
+# Datasets to process: name -> manifest. Each one's results go to results/<name>/.
+# Every other key is optional; defaults and descriptions: workflow/schemas/config.schema.yaml.
+datasets:
+  adis16488-sim: config/datasets/adis16488-sim.yaml
+
+variance_model:
+  order: 4            # Eq. 1 is 4th order
+  floor_dps2: 1.0e-4  # R = V(w) is never below this
+
+timeseries:
+  d: 1                # paper: first difference; "auto" uses the ADF/KPSS table
+  max_ar_order: 10
+  ar_order: bic       # "aic", "bic", or a fixed order such as the paper's 3
+
+filter:
+  model_sources: [fitted, paper]
+  r_static: model_at_zero
+  rate_source: estimate
+
+experiments:
+  constant_rate_dps: 40
+  burn_in_s: 1.0

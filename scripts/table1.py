@@ -1,0 +1,26 @@
+"""Table 1: variance of the raw output at each constant rate (files of one rate pooled)."""
+import pandas as pd
+
+from gyroakf import variance
+from gyroakf.io import read_npz, write_csv, write_text
+from gyroakf.rulekit import run
+
+
+def main(smk):
+    by_rate = {}
+    for path, rate in zip(smk.input, smk.params.rates):
+        by_rate.setdefault(rate, []).append(variance.log_stats(read_npz(path)["rate_dps"]))
+    rows = []
+    for rate in sorted(by_rate):
+        n, mean, var = variance.pooled_stats(by_rate[rate])
+        rows.append({"rate_dps": rate, "n": n, "n_files": len(by_rate[rate]),
+                     "mean_dps": mean, "var_dps2": var})
+    df = pd.DataFrame(rows)
+    write_csv(smk.output.csv, df)
+    md = ["| rate (deg/s) | n | mean (deg/s) | variance ((deg/s)^2) |", "|---:|---:|---:|---:|"]
+    md += [f"| {r.rate_dps:g} | {r.n} | {r.mean_dps:.4f} | {r.var_dps2:.4f} |"
+           for r in df.itertuples()]
+    write_text(smk.output.md, "\n".join(md) + "\n")
+
+
+run(main, snakemake)  # noqa: F821

@@ -1,0 +1,163 @@
+"""Kalman filter with the ARIMA state model: the paper's KF and A-KF (Eq. 5-8).
+
+State and measurement (Eq. 5, with the measurement read at time k, not k-1)::
+
+    X_k = Phi X_{k-1} + G w_k,     X_k = [x_k, x_{k-1}, ..., x_{k-m+1}]^T,  m = n + d
+    z_k = H X_k + v_k,             H = [1, 0, ..., 0]
+
+    Phi = [[Phi_1 Phi_2 ... Phi_m],       (companion form of the expanded ARIMA, Eq. 10)
+           [  1     0   ...   0  ],
+           [        ...          ],
+           [  0    ...    1   0  ]]
+
+    Q = G q G^T = q e_1 e_1^T,  E[v_k v_j] = R_k delta_kj                   (Eq. 6)
+
+Each step predicts and updates::
+
+    X-  = Phi X_{k-1}                 P- = Phi P_{k-1} Phi^T + Q
+    S   = H P- H^T + R_k              K  = P- H^T / S
+    X_k = X- + K (z_k - H X-)         P_k = P- - K H P-
+
+KF: R_k = R fixed (the static variance). A-KF: R_k = V(w_k), the dynamic variance model
+(Eq. 7-8), floored, with w_k from the previous estimate H X_{k-1} (causal), the raw z_k,
+or a reference rate.
+
+Initial condition (same for KF and A-KF): X_{-1} = z_0 [1, ..., 1]^T, P_{-1} = P0 I.
+
+:func:`kf_core` is the compiled loop that uses the structure (companion Phi, scalar
+measurement of state 0), O(m^2) per step; :func:`kf_reference` is the plain matrix form
+it is tested against.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+RPS_PER_DPS = np.pi / 180.0
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def kf_core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out):
+    """Compiled structured filter. Returns (estimate of state 0, R used) per sample.
+
+    ``r``: R_k per sample (used when ``poly_rps`` is empty). ``poly_rps``: ascending
+    coefficients of V(w), w in rad/s, evaluated at the previous estimate when non-empty.
+    ``p_out``: (n, m, m) array to store P_k in, or shape (0, m, m) to skip.
+    """
+    n, m = z.size, coeffs.size
+    x = x0.copy()
+    P = p0.copy()
+    u = np.empty(m)
+    c = np.empty(m)
+    est = np.empty(n)
+    r_used = np.empty(n)
+    npoly = poly_rps.size
+    store = p_out.shape[0] == n
+    for k in range(n):
+        # R_k from the rate estimated at k-1 (A-KF, causal) or given.
+        if npoly > 0:
+            w = x[0] * RPS_PER_DPS
+            rk = poly_rps[npoly - 1]
+            for i in range(npoly - 2, -1, -1):
+                rk = rk * w + poly_rps[i]
+            if rk < floor_dps2:
+                rk = floor_dps2
+        else:
+            rk = r[k]
+        # Predict: x- = Phi x; P- = Phi P Phi^T + Q using the companion structure.
+        xp = 0.0
+        for i in range(m):
+            xp += coeffs[i] * x[i]
+        for i in range(m - 1, 0, -1):
+            x[i] = x[i - 1]
+        x[0] = xp
+        for j in range(m):
+            s = 0.0
+            for i in range(m):
+                s += coeffs[i] * P[i, j]
+            u[j] = s
+        p00 = q
+        for j in range(m):
+            p00 += u[j] * coeffs[j]
+        for i in range(m - 1, 0, -1):
+            for j in range(m - 1, 0, -1):
+                P[i, j] = P[i - 1, j - 1]
+        for j in range(1, m):
+            P[0, j] = u[j - 1]
+            P[j, 0] = u[j - 1]
+        P[0, 0] = p00
+        # Update with the scalar measurement of state 0.
+        s_inv = 1.0 / (P[0, 0] + rk)
+        innov = z[k] - x[0]
+        for i in range(m):
+            c[i] = P[i, 0]
+        for i in range(m):
+            x[i] += c[i] * s_inv * innov
+            for j in range(m):
+                P[i, j] -= c[i] * c[j] * s_inv
+        est[k] = x[0]
+        r_used[k] = rk
+        if store:
+            P_k = p_out[k]
+            for i in range(m):
+                for j in range(m):
+                    P_k[i, j] = P[i, j]
+    return est, r_used
+
+
+def initial_state(z0: float, m: int, p0: float) -> tuple[np.ndarray, np.ndarray]:
+    """X_{-1} = z_0 [1..1], P_{-1} = p0 I (documented in the module docstring)."""
+    return np.full(m, float(z0)), np.eye(m) * float(p0)
+
+
+def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_cov=False):
+    """Run the compiled core. Give ``r`` (scalar or per-sample array) for a KF or an A-KF
+    with precomputed R_k, or ``poly_rps`` for the A-KF with R_k = V(previous estimate).
+
+    Returns (estimate, r_used[, P history]).
+    """
+    z = np.ascontiguousarray(z, dtype=float)
+    coeffs = np.ascontiguousarray(coeffs, dtype=float)
+    m = coeffs.size
+    x0, P0 = initial_state(z[0], m, p0)
+    if poly_rps is None:
+        if r is None:
+            raise ValueError("give r or poly_rps")
+        r_arr = np.broadcast_to(np.asarray(r, dtype=float), z.shape).copy()
+        poly = np.empty(0)
+    else:
+        r_arr = np.empty(0)
+        poly = np.ascontiguousarray(poly_rps, dtype=float)
+    p_out = np.empty((z.size if store_cov else 0, m, m))
+    est, r_used = kf_core(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out)
+    return (est, r_used, p_out) if store_cov else (est, r_used)
+
+
+def kf_reference(z, phi, q, p0, r=None, poly_rps=None, floor_dps2=0.0):
+    """Plain generic-matrix Kalman filter (the definition), for cross-checking the core.
+
+    Returns (estimate, r_used, P history).
+    """
+    z = np.asarray(z, dtype=float)
+    m = phi.shape[0]
+    H = np.zeros((1, m))
+    H[0, 0] = 1.0
+    Q = np.zeros((m, m))
+    Q[0, 0] = q
+    x, P = initial_state(z[0], m, p0)
+    r_arr = None if r is None else np.broadcast_to(np.asarray(r, float), z.shape)
+    est, r_used, hist = np.empty(z.size), np.empty(z.size), np.empty((z.size, m, m))
+    for k in range(z.size):
+        if poly_rps is not None:
+            rk = max(floor_dps2, np.polynomial.polynomial.polyval(x[0] * RPS_PER_DPS, poly_rps))
+        else:
+            rk = r_arr[k]
+        x = phi @ x
+        P = phi @ P @ phi.T + Q
+        S = (H @ P @ H.T)[0, 0] + rk
+        K = P @ H.T / S
+        x = x + (K * (z[k] - (H @ x)[0])).ravel()
+        P = P - K @ H @ P
+        est[k], r_used[k], hist[k] = x[0], rk, P
+    return est, r_used, hist

@@ -1,0 +1,59 @@
+"""Metrics shared by raw and filtered series, so both are measured the same way.
+
+Every metric drops the first ``burn_in`` samples (filter transient) from raw and filtered
+series alike; variances are unbiased (ddof = 1) about the series' own mean unless stated.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.ndimage import uniform_filter1d
+
+
+def variance_variants(y: np.ndarray, window: int) -> dict:
+    """Variance about the mean, about a least-squares line, and about a centred moving
+    mean of ``window`` samples (the last isolates noise from slow drift)."""
+    k = np.arange(y.size)
+    line = np.polyval(np.polyfit(k, y, 1), k)
+    mov = uniform_filter1d(y, size=max(1, window), mode="nearest")
+    return {"var": float(np.var(y, ddof=1)),
+            "var_detrended": float(np.var(y - line, ddof=1)),
+            "var_movmean": float(np.var(y - mov, ddof=1))}
+
+
+def estimate_lag(y: np.ndarray, ref: np.ndarray, max_lag: int) -> float:
+    """Delay of y behind ref in samples: peak of their cross-correlation (means removed),
+    refined by a parabola through the peak and its neighbours."""
+    a, b = y - y.mean(), ref - ref.mean()
+    lags = np.arange(-max_lag, max_lag + 1)
+    n = y.size
+    cc = np.array([np.dot(a[max(0, L):n + min(0, L)], b[max(0, -L):n - max(0, L)]) for L in lags])
+    i = int(np.argmax(cc))
+    if 0 < i < lags.size - 1:
+        den = cc[i - 1] - 2 * cc[i] + cc[i + 1]
+        frac = 0.5 * (cc[i - 1] - cc[i + 1]) / den if den != 0 else 0.0
+    else:
+        frac = 0.0
+    return float(lags[i] + frac)
+
+
+def shift(ref: np.ndarray, lag: float) -> np.ndarray:
+    """ref delayed by ``lag`` samples (linear interpolation, ends held)."""
+    k = np.arange(ref.size, dtype=float)
+    return np.interp(k - lag, k, ref)
+
+
+def error_decomposition(y: np.ndarray, ref: np.ndarray, fs_hz: float, max_lag: int) -> dict:
+    """Error against a reference rate, split into lag, bias and noise.
+
+    e = y - ref;  lag L from :func:`estimate_lag`;  e_lag = shift(ref, L) - ref (what a pure
+    delay costs);  e_rest = y - shift(ref, L) = bias + noise.
+    """
+    e = y - ref
+    lag = estimate_lag(y, ref, max_lag)
+    ref_lag = shift(ref, lag)
+    rest = y - ref_lag
+    return {"err_var": float(np.var(e, ddof=1)), "err_mse": float(np.mean(e**2)),
+            "lag_samples": lag, "lag_ms": 1000.0 * lag / fs_hz,
+            "lag_err_var": float(np.var(ref_lag - ref, ddof=1)),
+            "bias": float(rest.mean()), "noise_var": float(np.var(rest, ddof=1))}

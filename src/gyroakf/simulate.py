@@ -1,0 +1,197 @@
+"""Simulated single-axis MEMS gyro on a rate table (the default ``adis16488-sim`` dataset).
+
+The authors' raw logs are not public, so the pipeline generates the paper's three
+turntable experiments from a small, documented sensor model. Only *raw* statistics are
+calibrated to the paper (Table 1 variances, the 2-h raw variance, the changing-rate raw
+error variance); the filtered numbers are never used, they are what the reproduction tests.
+
+Sensor model (rates in deg/s, sample period dt = 1/fs)::
+
+    y_k = (1 + s) w_k + b0 + n_w,k + n_hf,k + b_bi,k + b_rrw,k + d_k      (then quantised)
+
+=============  ==========================================================================
+term           model and source
+=============  ==========================================================================
+s              scale-factor error; calibrated so the changing-rate raw error variance is
+               the paper's 0.2686 (white noise alone gives ~0.03).
+b0             constant bias (ADIS16488 datasheet: bias repeatability +-0.2 deg/s).
+n_w            white rate noise, var = (ARW/60)^2 fs; ARW 0.26 deg/sqrt(h) (datasheet)
+               gives 0.0019 (deg/s)^2 at 100 Hz.
+n_hf           high-frequency ("blue") noise ``sqrt(v/2) (e_k - e_{k-1})``: correlated
+               over one sample and with no power at DC, so it adds to the per-sample
+               variance without changing the ARW. v(w) = Table 1 variance at w (linear
+               interpolation) minus the white part. Why this shape: the datasheet's
+               0.16 deg/s rms output noise and its 0.26 deg/sqrt(h) ARW are consistent
+               only if most of the per-sample variance sits at high frequency.
+b_bi           bias instability: a sum of first-order Gauss-Markov terms with decade-spaced
+               correlation times, scaled so their Allan-deviation bump peaks at
+               0.664 B (IEEE 952 flicker floor), B = 5.1 deg/h (datasheet).
+b_rrw          rate random walk K (deg/h/sqrt(h)); not on the datasheet, 0 by default.
+d_k            slow thermal drift ``A (1 - exp(-t/T_w))`` on the long log only (the short
+               logs are recorded "after the data are smooth and steady", Sec. 2.2); A is
+               calibrated so the 2-h raw variance is the paper's 0.0985.
+=============  ==========================================================================
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.signal import lfilter
+
+DPH_PER_DPS = 3600.0
+
+
+def constant_profile(rate_dps: float, duration_s: float, fs_hz: float) -> np.ndarray:
+    """True rate of a constant-rate turntable log, deg/s."""
+    return np.full(int(round(duration_s * fs_hz)), float(rate_dps))
+
+
+def changing_profile(start_dps: float, peak_dps: float, ramp_s: float, hold_s: float,
+                     static_s: float, fs_hz: float) -> np.ndarray:
+    """Sec. 4.3.3 (2): start -> peak at constant acceleration, hold, decelerate to 0, rest.
+
+    The paper gives neither ramp time nor the deceleration; both ramps last ``ramp_s``.
+    """
+    n_up, n_hold = int(round(ramp_s * fs_hz)), int(round(hold_s * fs_hz))
+    n_down, n_rest = int(round(ramp_s * fs_hz)), int(round(static_s * fs_hz))
+    up = np.linspace(start_dps, peak_dps, n_up, endpoint=False)
+    down = np.linspace(peak_dps, 0.0, n_down, endpoint=False)
+    return np.concatenate([up, np.full(n_hold, peak_dps), down, np.zeros(n_rest)])
+
+
+def white_variance_dps2(arw_dpsh: float, fs_hz: float) -> float:
+    """Per-sample variance of white rate noise: sigma^2 = (N / 60)^2 fs, N in deg/sqrt(h)."""
+    return (arw_dpsh / 60.0) ** 2 * fs_hz
+
+
+def gm_allan_variance(tau_s: np.ndarray, sigma2: float, tc_s: float) -> np.ndarray:
+    """Allan variance of a first-order Gauss-Markov process (variance sigma2, time tc)::
+
+        AVAR(tau) = sigma2 (T/tau)^2 (2 tau/T - 3 + 4 e^{-tau/T} - e^{-2 tau/T})
+    """
+    x = np.asarray(tau_s, dtype=float) / tc_s
+    return sigma2 / x**2 * (2 * x - 3 + 4 * np.exp(-x) - np.exp(-2 * x))
+
+
+def bias_instability_sigma2(b_dph: float, tc_s: np.ndarray) -> float:
+    """Variance of each of the equal GM terms whose summed ADEV peaks at 0.664 B."""
+    taus = np.logspace(-2, 6, 801)
+    unit = sum(gm_allan_variance(taus, 1.0, tc) for tc in tc_s)
+    peak_dps = 0.664 * b_dph / DPH_PER_DPS
+    return peak_dps**2 / unit.max()
+
+
+def gauss_markov(n: int, sigma2: float, tc_s: float, fs_hz: float,
+                 rng: np.random.Generator) -> np.ndarray:
+    """Stationary discrete first-order Gauss-Markov sequence."""
+    phi = np.exp(-1.0 / (tc_s * fs_hz))
+    e = rng.standard_normal(n) * np.sqrt(sigma2 * (1 - phi**2))
+    x0 = rng.standard_normal() * np.sqrt(sigma2)
+    return lfilter([1.0], [1.0, -phi], e, zi=[phi * x0])[0]
+
+
+def table_variance(rate_dps: np.ndarray, table_rate_dps: np.ndarray,
+                   table_var_dps2: np.ndarray) -> np.ndarray:
+    """Per-sample variance target at each rate: linear interpolation of Table 1."""
+    order = np.argsort(table_rate_dps)
+    return np.interp(rate_dps, table_rate_dps[order], table_var_dps2[order])
+
+
+def drift_shape(n: int, fs_hz: float, warmup_s: float) -> np.ndarray:
+    """Unit-amplitude thermal warm-up curve 1 - exp(-t/T_w)."""
+    t = np.arange(n) / fs_hz
+    return 1.0 - np.exp(-t / warmup_s)
+
+
+def sensor_noise(rate_dps: np.ndarray, p: dict, rng: np.random.Generator,
+                 drift_dps: float = 0.0) -> np.ndarray:
+    """Every additive error term of the model above except scale factor and b0, deg/s."""
+    n, fs = rate_dps.size, p["sample_rate_hz"]
+    var_w = white_variance_dps2(p["arw_dpsh"], fs)
+    target = table_variance(rate_dps, np.asarray(p["table_rate_dps"]),
+                            np.asarray(p["table_var_dps2"]))
+    var_hf = np.clip(target - var_w - p["quantization_lsb_dps"] ** 2 / 12.0, 0.0, None)
+    e = rng.standard_normal(n + 1)
+    noise = rng.standard_normal(n) * np.sqrt(var_w) + np.sqrt(var_hf / 2.0) * np.diff(e)
+    tcs = np.asarray(p["bias_instability_tc_s"], dtype=float)
+    s2 = bias_instability_sigma2(p["bias_instability_dph"], tcs)
+    for tc in tcs:
+        noise += gauss_markov(n, s2, tc, fs, rng)
+    k_dps_per_sqrt_s = p["rrw_dphsh"] / DPH_PER_DPS / 60.0
+    if k_dps_per_sqrt_s > 0:
+        noise += np.cumsum(rng.standard_normal(n)) * k_dps_per_sqrt_s / np.sqrt(fs)
+    if drift_dps:
+        noise += drift_dps * drift_shape(n, fs, p["drift_warmup_s"])
+    return noise
+
+
+def gyro_output(rate_dps: np.ndarray, noise_dps: np.ndarray, scale_error: float,
+                bias_dps: float, lsb_dps: float) -> np.ndarray:
+    """y = (1 + s) w + b0 + noise, rounded to the LSB when one is given."""
+    y = (1.0 + scale_error) * rate_dps + bias_dps + noise_dps
+    return np.round(y / lsb_dps) * lsb_dps if lsb_dps > 0 else y
+
+
+def calibrate_scale_error(ref_dps: np.ndarray, target_err_var_dps2: float,
+                          noise_var_dps2: float) -> float:
+    """s such that var((1+s)w + noise - w) = s^2 var(w) + noise var hits the target."""
+    gap = target_err_var_dps2 - noise_var_dps2
+    if gap <= 0:
+        return 0.0
+    return float(np.sqrt(gap / np.var(ref_dps)))
+
+
+def calibrate_drift(n: int, fs_hz: float, warmup_s: float, target_var_dps2: float,
+                    other_var_dps2: float) -> float:
+    """Drift amplitude A such that var(A shape) + other expected variance hits the target."""
+    gap = target_var_dps2 - other_var_dps2
+    if gap <= 0:
+        return 0.0
+    return float(np.sqrt(gap / np.var(drift_shape(n, fs_hz, warmup_s))))
+
+
+def expected_slow_variance(p: dict, duration_s: float) -> float:
+    """Expected sample variance over a record of the bias-instability and RRW terms.
+
+    A GM term of variance s2 and time T contributes s2 (1 - g(L/T)) over a record of
+    length L (g: mean of its autocorrelation over the record); Brownian RRW contributes
+    K^2 L / 6.
+    """
+    tcs = np.asarray(p["bias_instability_tc_s"], dtype=float)
+    s2 = bias_instability_sigma2(p["bias_instability_dph"], tcs)
+    total = 0.0
+    for tc in tcs:
+        x = duration_s / tc
+        g = 2.0 / x**2 * (x - 1.0 + np.exp(-x))
+        total += s2 * (1.0 - g)
+    k = p["rrw_dphsh"] / DPH_PER_DPS / 60.0
+    return total + k**2 * duration_s / 6.0
+
+
+def simulate_log(rate_dps: np.ndarray, p: dict, scale_error: float, seed_key: int,
+                 drift_dps: float = 0.0) -> np.ndarray:
+    """Gyro output for one true-rate profile, seeded by (dataset seed, log key)."""
+    rng = np.random.default_rng([p["seed"], seed_key])
+    noise = sensor_noise(rate_dps, p, rng, drift_dps)
+    return gyro_output(rate_dps, noise, scale_error, p["bias_dps"], p["quantization_lsb_dps"])
+
+
+def calibration(p: dict) -> dict:
+    """The two calibrated parameters (scale error, drift amplitude) and the profiles used."""
+    fs = p["sample_rate_hz"]
+    c = p["changing_rate"]
+    ref = changing_profile(c["start_dps"], c["peak_dps"], c["ramp_s"], c["hold_s"],
+                           c["static_s"], fs)
+    table_r, table_v = np.asarray(p["table_rate_dps"]), np.asarray(p["table_var_dps2"])
+    ref_noise = table_variance(ref, table_r, table_v).mean()
+    ref_noise += expected_slow_variance(p, ref.size / fs)
+    scale_error = calibrate_scale_error(ref, p["target_changing_error_var_dps2"], ref_noise)
+    lg = p["long"]
+    n_long = int(round(lg["duration_s"] * fs))
+    long_other = float(table_variance(np.array([lg["rate_dps"]]), table_r, table_v)[0])
+    long_other += expected_slow_variance(p, lg["duration_s"])
+    drift = calibrate_drift(n_long, fs, p["drift_warmup_s"], p["target_long_var_dps2"],
+                            long_other)
+    return {"scale_error": scale_error, "drift_amplitude_dps": drift,
+            "changing_ref_dps": ref, "changing_noise_var_dps2": float(ref_noise),
+            "long_expected_other_var_dps2": long_other}

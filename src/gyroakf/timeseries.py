@@ -1,0 +1,110 @@
+"""Differencing, stationarity tests, AR order selection and the ARIMA state model.
+
+Paper Eq. 2-4 and 9-10. With B the backward shift (B x_k = x_{k-1})::
+
+    z_k = (1 - B)^d x_k                                         (Eq. 2)
+    z_k = phi_1 z_{k-1} + ... + phi_n z_{k-n} + a_k,  a_k ~ N(0, sigma_a^2)   (Eq. 3, m = 0)
+    (1 - phi_1 B - ... - phi_n B^n)(1 - B)^d x_k = a_k          (Eq. 4)
+
+so x_k = Phi_1 x_{k-1} + ... + Phi_{n+d} x_{k-n-d} + a_k with the Phi_i read off the
+product polynomial (Eq. 10). The Kalman filter's transition matrix is its companion form.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import statsmodels.api as sm
+from numpy.polynomial import polynomial as P
+from statsmodels.tools.sm_exceptions import InterpolationWarning
+from statsmodels.tsa.stattools import adfuller, kpss
+
+PAPER_AR = np.array([0.242, 0.220, -0.462])
+PAPER_Q_DPS2 = 0.0019
+
+
+def stationarity_tests(x: np.ndarray, max_d: int = 2) -> list[dict]:
+    """ADF (H0: unit root) and KPSS (H0: level-stationary) on x and its differences."""
+    rows = []
+    y = np.asarray(x, dtype=float) - np.mean(x)
+    for d in range(max_d + 1):
+        adf_stat, adf_p, *_ = adfuller(y, autolag="AIC")
+        with warnings.catch_warnings():
+            # KPSS p-values are table-interpolated and clipped to [0.01, 0.1].
+            warnings.simplefilter("ignore", InterpolationWarning)
+            kpss_stat, kpss_p, *_ = kpss(y, regression="c", nlags="auto")
+        rows.append({"d": d, "adf_stat": float(adf_stat), "adf_p": float(adf_p),
+                     "kpss_stat": float(kpss_stat), "kpss_p": float(kpss_p)})
+        y = np.diff(y)
+    return rows
+
+
+def choose_d(rows: list[dict], alpha: float = 0.05) -> int:
+    """Smallest d at which ADF rejects a unit root and KPSS does not reject stationarity."""
+    for r in rows:
+        if r["adf_p"] < alpha and r["kpss_p"] > alpha:
+            return r["d"]
+    return rows[-1]["d"]
+
+
+def lagged(z: np.ndarray, n: int, start: int) -> tuple[np.ndarray, np.ndarray]:
+    """Regression of z_k on z_{k-1..k-n} for k >= start (start >= n)."""
+    y = z[start:]
+    X = np.column_stack([z[start - i:z.size - i] for i in range(1, n + 1)])
+    return y, X
+
+
+def fit_ar(series: list[np.ndarray], n: int, start: int | None = None) -> dict:
+    """OLS AR(n) without intercept, pooled over several series (lags never cross series).
+
+    ``start`` is the first regressand index of each series; a common ``start`` across
+    orders makes AIC/BIC comparable. Returns ar, se, sigma2 (residual variance, ML),
+    aic, bic, nobs.
+    """
+    start = n if start is None else start
+    ys, Xs = zip(*(lagged(np.asarray(z, float), n, start) for z in series))
+    res = sm.OLS(np.concatenate(ys), np.vstack(Xs)).fit()
+    nobs = int(res.nobs)
+    return {"n": n, "ar": res.params, "se": res.bse, "sigma2": float(res.ssr / nobs),
+            "aic": float(res.aic), "bic": float(res.bic), "nobs": nobs}
+
+
+def select_order(series: list[np.ndarray], max_n: int) -> list[dict]:
+    """AIC and BIC of AR(1..max_n), all on the same sample (from index max_n of each series)."""
+    return [fit_ar(series, n, start=max_n) for n in range(1, max_n + 1)]
+
+
+def expand_arima(ar: np.ndarray, d: int) -> np.ndarray:
+    """Coefficients Phi_1..Phi_{n+d} of x_k on its past, from (1 - sum phi_i B^i)(1 - B)^d."""
+    poly = np.r_[1.0, -np.asarray(ar, float)]
+    for _ in range(d):
+        poly = P.polymul(poly, [1.0, -1.0])
+    return -poly[1:]
+
+
+def companion(coeffs: np.ndarray) -> np.ndarray:
+    """Companion matrix: first row the coefficients, identity below the diagonal."""
+    m = len(coeffs)
+    phi = np.zeros((m, m))
+    phi[0] = coeffs
+    phi[1:, :-1] = np.eye(m - 1)
+    return phi
+
+
+def ar_roots(ar: np.ndarray) -> np.ndarray:
+    """Roots z of 1 - phi_1 z - ... - phi_n z^n; the AR part is stationary iff all |z| > 1."""
+    return P.polyroots(np.r_[1.0, -np.asarray(ar, float)])
+
+
+def residuals(x: np.ndarray, coeffs: np.ndarray) -> np.ndarray:
+    """One-step prediction errors a_k = x_k - sum Phi_i x_{k-i} of the expanded model."""
+    m = len(coeffs)
+    _, X = lagged(np.asarray(x, float), m, m)
+    return x[m:] - X @ coeffs
+
+
+def lag1_autocorrelation(z: np.ndarray) -> float:
+    """r(1) of a series about its mean; -0.5 for differenced white noise (an MA unit root)."""
+    z = z - z.mean()
+    return float(np.dot(z[1:], z[:-1]) / np.dot(z, z))

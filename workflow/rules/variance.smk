@@ -1,0 +1,42 @@
+# Stage 2: per-rate variance (Table 1), the dynamic variance model (Eq. 1), Fig. 1.
+
+
+rule table1:
+    input:
+        lambda wc: ingested(wc.ds, "constant"),
+    output:
+        csv="results/{ds}/tables/table1_variance.csv",
+        md="results/{ds}/tables/table1_variance.md",
+    params:
+        rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in log_ids(wc.ds, "constant")],
+    log:
+        "logs/{ds}/table1.log",
+    script:
+        "../../scripts/table1.py"
+
+
+rule variance_model:
+    input:
+        "results/{ds}/tables/table1_variance.csv",
+    output:
+        model="results/{ds}/models/variance_model.json",
+        orders="results/{ds}/tables/variance_order_selection.csv",
+    params:
+        cfg=config["variance_model"],
+    log:
+        "logs/{ds}/variance_model.log",
+    localrule: True
+    script:
+        "../../scripts/variance_model.py"
+
+
+rule fig1:
+    input:
+        table="results/{ds}/tables/table1_variance.csv",
+        model="results/{ds}/models/variance_model.json",
+    output:
+        "results/{ds}/figures/fig1_variance_model.png",
+    log:
+        "logs/{ds}/fig1.log",
+    script:
+        "../../scripts/fig1.py"

@@ -1,0 +1,81 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: Pipeline configuration (config.yaml). Unknown keys are errors.
+type: object
+additionalProperties: false
+required: [datasets]
+properties:
+  datasets:
+    description: dataset name -> manifest path (relative to the working directory)
+    type: object
+    minProperties: 1
+    additionalProperties: {type: string}
+  data_roots:
+    description: named folders that manifests refer to as {name} in data_dir
+    type: object
+    additionalProperties: {type: string}
+    default: {real: ../shared/data/real}
+  variance_model:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      order: {type: integer, minimum: 0, maximum: 8, default: 4, description: "polynomial order of Eq. 1 (paper: 4)"}
+      max_order_checked: {type: integer, minimum: 1, maximum: 10, default: 6}
+      floor_dps2: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "V(w) is never below this"}
+  timeseries:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      d:
+        description: difference order; "auto" takes it from the ADF/KPSS tests (paper 1)
+        oneOf: [{type: integer, minimum: 0, maximum: 2}, {const: auto}]
+        default: 1
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+      max_ar_order: {type: integer, minimum: 1, maximum: 30, default: 10}
+      ar_order:
+        description: '"bic", "aic", or a fixed order (paper: 3)'
+        oneOf: [{type: integer, minimum: 1, maximum: 30}, {enum: [aic, bic]}]
+        default: bic
+  filter:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      model_sources:
+        type: array
+        items: {enum: [fitted, paper]}
+        minItems: 1
+        uniqueItems: true
+        default: [fitted, paper]
+      r_static:
+        description: KF measurement noise; "model_at_zero" = V(0) of the variance model
+        oneOf: [{const: model_at_zero}, {type: number, exclusiveMinimum: 0}]
+        default: model_at_zero
+      rate_source:
+        description: where the A-KF takes w_k for R_k = V(w_k)
+        enum: [estimate, measurement, reference]
+        default: estimate
+  experiments:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      constant_rate_dps: {type: number, default: 40}
+      burn_in_s: {type: number, minimum: 0, default: 1.0}
+      movmean_window_s: {type: number, exclusiveMinimum: 0, default: 10.0}
+      max_lag_s: {type: number, exclusiveMinimum: 0, default: 2.0}
+      changing_zoom_s:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [20.0, 40.0]
+      sensitivity:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          r_over_q_min: {type: number, exclusiveMinimum: 0, default: 0.01}
+          r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0}
+          points: {type: integer, minimum: 3, default: 49}

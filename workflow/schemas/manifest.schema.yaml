@@ -1,0 +1,97 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: A gyro dataset manifest. Paths in the log lists are relative to data_dir.
+type: object
+additionalProperties: false
+required: [name, sensor, sample_rate_hz, gyro_unit, reader, constant_rate_logs]
+definitions:
+  column: {oneOf: [{type: string}, {type: integer, minimum: 0}]}
+properties:
+  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
+  sensor: {type: string}
+  axis: {type: string}
+  sample_rate_hz: {type: number, exclusiveMinimum: 0}
+  gyro_unit: {enum: [dps, rps], description: "deg/s or rad/s in the files"}
+  data_dir: {type: string, description: "folder of the files (required unless simulated); {name} expands to a data_roots entry of the config"}
+  reader:
+    type: object
+    additionalProperties: false
+    required: [gyro_column]
+    properties:
+      delimiter: {type: string, default: ","}
+      header: {type: boolean, default: true}
+      comment: {type: string}
+      gyro_column: {$ref: "#/definitions/column"}
+      time_column: {$ref: "#/definitions/column"}
+      time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0}
+      time_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2}
+  min_samples: {type: integer, minimum: 2, default: 100}
+  constant_rate_logs:
+    type: array
+    minItems: 2
+    items:
+      type: object
+      additionalProperties: false
+      required: [rate_dps, files]
+      properties:
+        rate_dps: {type: number}
+        files: {type: array, minItems: 1, items: {type: string}}
+  changing_rate_logs:
+    type: array
+    default: []
+    items:
+      type: object
+      additionalProperties: false
+      required: [file, reference_column]
+      properties:
+        file: {type: string}
+        reference_column: {$ref: "#/definitions/column"}
+  long_logs:
+    type: array
+    default: []
+    items:
+      type: object
+      additionalProperties: false
+      required: [rate_dps, file]
+      properties:
+        rate_dps: {type: number}
+        file: {type: string}
+  simulate:
+    description: present only for a simulated dataset; every parameter is documented in gyroakf.simulate
+    type: object
+    additionalProperties: false
+    properties:
+      seed: {type: integer, default: 20181114}
+      constant_duration_s: {type: number, exclusiveMinimum: 0, default: 60}
+      arw_dpsh: {type: number, minimum: 0, default: 0.26}
+      bias_dps: {type: number, default: 0.1}
+      bias_instability_dph: {type: number, minimum: 0, default: 5.1}
+      bias_instability_tc_s: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [10, 100, 1000]}
+      rrw_dphsh: {type: number, minimum: 0, default: 0.0}
+      quantization_lsb_dps: {type: number, minimum: 0, default: 0.0}
+      drift_warmup_s: {type: number, exclusiveMinimum: 0, default: 1200}
+      changing_rate:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          start_dps: {type: number, default: 3}
+          peak_dps: {type: number, default: 150}
+          ramp_s: {type: number, exclusiveMinimum: 0, default: 30}
+          hold_s: {type: number, minimum: 0, default: 3}
+          static_s: {type: number, minimum: 0, default: 12}
+      long:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          rate_dps: {type: number, default: 40}
+          duration_s: {type: number, exclusiveMinimum: 0, default: 7200}
+      targets:
+        description: raw statistics the simulator is calibrated to (paper values by default)
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          table1: {enum: [paper], default: paper}
+          changing_error_var_dps2: {type: number, minimum: 0, default: 0.2686}
+          long_var_dps2: {type: number, minimum: 0, default: 0.0985}
