@@ -161,3 +161,45 @@ def kf_reference(z, phi, q, p0, r=None, poly_rps=None, floor_dps2=0.0):
         P = P - K @ H @ P
         est[k], r_used[k], hist[k] = x[0], rk, P
     return est, r_used, hist
+
+
+def kf_and_akf(z, coeffs, q, r_static, var_coef_rps, floor_dps2, rate_source="estimate",
+               ref_dps=None):
+    """The paper's two filters on one log, same initial state and P0 = R_static.
+
+    KF: R_k = ``r_static``. A-KF: R_k = max(floor, V(w_k)) with w_k the previous estimate
+    (``rate_source='estimate'``), the raw z_k ('measurement') or ``ref_dps`` ('reference').
+    Returns (kf estimate, A-KF estimate, R_k used by the A-KF).
+    """
+    kf, _ = run_filter(z, coeffs, q, r_static, r=r_static)
+    if rate_source == "estimate":
+        akf, r_akf = run_filter(z, coeffs, q, r_static, poly_rps=var_coef_rps,
+                                floor_dps2=floor_dps2)
+    else:
+        w = z if rate_source == "measurement" else ref_dps
+        if w is None:
+            raise ValueError("rate_source 'reference' needs a reference rate")
+        r = np.maximum(np.polynomial.polynomial.polyval(np.asarray(w) * RPS_PER_DPS,
+                                                         var_coef_rps), floor_dps2)
+        akf, r_akf = run_filter(z, coeffs, q, r_static, r=r)
+    return kf, akf, r_akf
+
+
+def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_zero") -> dict:
+    """The filter parameters of one model source, from the two model files' contents.
+
+    'fitted': this dataset's ARIMA, q and V(w). 'paper': Eq. 10, q = 0.0019 and Eq. 1
+    exactly as published. R_static (the KF's R) is V(0) of that source's variance model
+    unless a number is given.
+    """
+    from . import variance as V
+
+    if source == "paper":
+        p = arima["paper"]
+        coeffs, q, var_coef, floor = p["arima"], p["q"], V.PAPER_EQ1_RPS, variance["floor_dps2"]
+    else:
+        coeffs, q, var_coef, floor = arima["arima"], arima["q"], variance["coef_rps"], variance["floor_dps2"]
+    var_coef = np.asarray(var_coef, dtype=float)
+    r0 = float(V.evaluate(var_coef, 0.0, floor)) if r_static == "model_at_zero" else float(r_static)
+    return {"coeffs": np.asarray(coeffs, dtype=float), "q": float(q), "var_coef_rps": var_coef,
+            "floor_dps2": float(floor), "r_static": r0}

@@ -41,8 +41,103 @@ def fig1_variance_model(rate_dps, var_dps2, curve_rate_dps, fitted_dps2, paper_d
     return fig
 
 
-def close(fig) -> None:
-    plt.close(fig)
+def fig4_residual_variance(rate_dps, raw_var_dps2, resid_rate_dps, fitted_dps2, paper_dps2,
+                           n: int, d: int, q_dps2: float):
+    fig, ax = figure()
+    order = np.argsort(resid_rate_dps)
+    r = np.asarray(resid_rate_dps)[order]
+    ax.semilogy(rate_dps, raw_var_dps2, "o", color="k", ms=4, label="raw variance (Table 1)")
+    ax.semilogy(r, np.asarray(fitted_dps2)[order], "s-", color=COLORS["akf"], ms=3,
+                label=f"residual, fitted ARIMA({n},{d},0)")
+    ax.semilogy(r, np.asarray(paper_dps2)[order], "^--", color=COLORS["paper"], ms=3,
+                label="residual, paper ARIMA(3,1,0) (Eq. 10)")
+    ax.axhline(q_dps2, color=COLORS["akf"], lw=0.8, ls=":", label=f"q = mean = {q_dps2:.4g}")
+    ax.axhspan(0.0014, 0.0034, color=COLORS["paper"], alpha=0.12, label="paper Fig. 4 range")
+    ax.set_xlabel("turntable rate w (deg/s)")
+    ax.set_ylabel("variance ((deg/s)$^2$)")
+    ax.set_title("Fig. 4  Residual (innovation) variance of the ARIMA model")
+    ax.legend(ncol=2)
+    fig.tight_layout()
+    return fig
 
 
+def _stride(n: int, max_points: int = 20000) -> int:
+    return max(1, n // max_points)
 
+
+def filtered_series(runs: dict, title: str):
+    """Raw, KF and A-KF against time, one panel per model source (Figs. 5 and 8)."""
+    fig, axes = figure(len(runs), 1, sharex=True, squeeze=False,
+                       figsize=(7.0, 2.4 * len(runs) + 0.6))
+    for ax, (source, f) in zip(axes[:, 0], runs.items()):
+        k = _stride(f["raw"].size)
+        t = f["t_s"][::k]
+        for s in ("raw", "kf", "akf"):
+            ax.plot(t, f[s][::k], color=COLORS[s], label=LABELS[s], lw=0.6 if s == "raw" else 0.9)
+        ax.set_ylabel("rate (deg/s)")
+        ax.set_title(f"{source} model", loc="left", fontsize=8)
+        ax.legend(ncol=3, loc="upper right")
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def changing_rate(runs: dict, zoom_s):
+    """Fig. 6: (a) the whole changing-rate run, (b) a zoomed part; first model source."""
+    source, f = next(iter(runs.items()))
+    fig, (a, b) = figure(1, 2, figsize=(9.0, 3.8))
+    for ax in (a, b):
+        ax.plot(f["t_s"], f["raw"], color=COLORS["raw"], lw=0.5, label="raw")
+        for s in ("kf", "akf"):
+            ax.plot(f["t_s"], f[s], color=COLORS[s], label=LABELS[s])
+        ax.plot(f["t_s"], f["ref"], color=COLORS["ref"], lw=0.8, ls="--", label="turntable")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("rate (deg/s)")
+    sel = (f["t_s"] >= zoom_s[0]) & (f["t_s"] <= zoom_s[1])
+    if sel.any():
+        lo, hi = f["raw"][sel].min(), f["raw"][sel].max()
+        b.set_xlim(*zoom_s)
+        b.set_ylim(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+    a.set_title("(a) whole run", loc="left", fontsize=8)
+    b.set_title(f"(b) {zoom_s[0]:g}-{zoom_s[1]:g} s", loc="left", fontsize=8)
+    a.legend()
+    fig.suptitle(f"Fig. 6  Changing rate ({source} model)")
+    fig.tight_layout()
+    return fig
+
+
+def changing_rate_error(runs: dict):
+    """Fig. 7: rate error against the turntable reference, one panel per model source."""
+    fig, axes = figure(len(runs), 1, sharex=True, squeeze=False,
+                       figsize=(7.0, 2.4 * len(runs) + 0.6))
+    for ax, (source, f) in zip(axes[:, 0], runs.items()):
+        for s in ("raw", "kf", "akf"):
+            ax.plot(f["t_s"], f[s] - f["ref"], color=COLORS[s], label=LABELS[s],
+                    lw=0.5 if s == "raw" else 0.9)
+        ax.set_ylabel("error (deg/s)")
+        ax.set_title(f"{source} model", loc="left", fontsize=8)
+        ax.legend(ncol=3, loc="upper right")
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.suptitle("Fig. 7  Rate error on the changing-rate run")
+    fig.tight_layout()
+    return fig
+
+
+def sensitivity(r_over_q, curves: dict, paper: dict, needed):
+    """KF variance ratio against R/q, with the paper's Table 2 ratios marked."""
+    fig, ax = figure()
+    for (source, vr), color in zip(curves.items(), (COLORS["akf"], COLORS["paper"])):
+        ax.loglog(r_over_q, vr, color=color, label=f"{source} model")
+        for _, row in needed[needed.model_source == source].iterrows():
+            if np.isfinite(row.r_over_q_needed):
+                ax.plot(row.r_over_q_needed, row.paper_ratio, "o", color=color, ms=4)
+    for name, ratio in paper.items():
+        ax.axhline(ratio, color="k", lw=0.7, ls=":")
+        ax.text(r_over_q[0], ratio, f" paper {LABELS[name]} {ratio:.1%}", va="bottom", fontsize=7)
+    ax.set_xlabel("R / q")
+    ax.set_ylabel("var(filtered) / var(raw)")
+    ax.set_title("KF variance ratio at the constant rate against R/q")
+    ax.legend()
+    fig.tight_layout()
+    return fig

@@ -79,7 +79,8 @@ def available_experiments(ds):
 
 EXPERIMENT_OUTPUTS = {
     "constant": ["tables/table2_constant_rate.csv", "figures/fig5_constant_rate.png",
-                 "tables/sensitivity.csv", "figures/sensitivity.png"],
+                 "tables/sensitivity.csv", "tables/sensitivity_needed.csv",
+                 "figures/sensitivity.png"],
     "changing": ["tables/changing_rate.csv", "figures/fig6_changing_rate.png",
                  "figures/fig7_changing_rate_error.png"],
     "long": ["tables/long_term.csv", "figures/fig8_long_term.png"],
@@ -99,3 +100,4 @@ def all_outputs():
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
     return out
+

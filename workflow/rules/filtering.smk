@@ -1,0 +1,100 @@
+# Stage 4: KF and A-KF on the three experiments (Table 2, Figs. 5-8) and the R/q sweep.
+
+
+def filter_inputs(wc):
+    return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
+            "arima": f"results/{wc.ds}/models/arima_model.json",
+            "variance": f"results/{wc.ds}/models/variance_model.json"}
+
+
+def experiment_params(ds, experiment):
+    log = LOGS[ds][experiment_log(ds, experiment)]
+    return {"fs_hz": fs(ds), "rate_dps": log["rate_dps"], **config["experiments"]}
+
+
+def filtered(ds, experiment):
+    return {s: f"results/{ds}/filtered/{s}/{experiment}.npz"
+            for s in config["filter"]["model_sources"]}
+
+
+rule filter_run:
+    input:
+        unpack(filter_inputs),
+    output:
+        "results/{ds}/filtered/{source}/{experiment}.npz",
+    params:
+        filter=config["filter"],
+        exp=lambda wc: experiment_params(wc.ds, wc.experiment),
+    log:
+        "logs/{ds}/filter/{source}_{experiment}.log",
+    benchmark:
+        "benchmarks/results/{ds}/filter_{source}_{experiment}.tsv"
+    script:
+        "../../scripts/filter_run.py"
+
+
+rule table2_constant_rate:
+    input:
+        unpack(lambda wc: filtered(wc.ds, "constant")),
+    output:
+        table="results/{ds}/tables/table2_constant_rate.csv",
+        fig="results/{ds}/figures/fig5_constant_rate.png",
+    params:
+        exp=lambda wc: experiment_params(wc.ds, "constant"),
+        kind="constant",
+        sources=config["filter"]["model_sources"],
+    log:
+        "logs/{ds}/table2_constant_rate.log",
+    script:
+        "../../scripts/constant_rate.py"
+
+
+rule long_term:
+    input:
+        unpack(lambda wc: filtered(wc.ds, "long")),
+    output:
+        table="results/{ds}/tables/long_term.csv",
+        fig="results/{ds}/figures/fig8_long_term.png",
+    params:
+        exp=lambda wc: experiment_params(wc.ds, "long"),
+        kind="long",
+        sources=config["filter"]["model_sources"],
+    log:
+        "logs/{ds}/long_term.log",
+    script:
+        "../../scripts/constant_rate.py"
+
+
+rule changing_rate:
+    input:
+        unpack(lambda wc: filtered(wc.ds, "changing")),
+    output:
+        table="results/{ds}/tables/changing_rate.csv",
+        fig6="results/{ds}/figures/fig6_changing_rate.png",
+        fig7="results/{ds}/figures/fig7_changing_rate_error.png",
+    params:
+        exp=lambda wc: experiment_params(wc.ds, "changing"),
+        sources=config["filter"]["model_sources"],
+    log:
+        "logs/{ds}/changing_rate.log",
+    script:
+        "../../scripts/changing_rate.py"
+
+
+rule sensitivity:
+    input:
+        log=lambda wc: f"results/{wc.ds}/ingest/{constant_rate_log(wc.ds)}.npz",
+        arima="results/{ds}/models/arima_model.json",
+    output:
+        table="results/{ds}/tables/sensitivity.csv",
+        needed="results/{ds}/tables/sensitivity_needed.csv",
+        fig="results/{ds}/figures/sensitivity.png",
+    params:
+        exp=lambda wc: experiment_params(wc.ds, "constant"),
+        sources=config["filter"]["model_sources"],
+    log:
+        "logs/{ds}/sensitivity.log",
+    benchmark:
+        "benchmarks/results/{ds}/sensitivity.tsv"
+    script:
+        "../../scripts/sensitivity.py"

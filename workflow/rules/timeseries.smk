@@ -1,0 +1,66 @@
+# Stage 3: differencing, stationarity tests, AR order selection, ARIMA state model, Fig. 4.
+
+
+def constant_meta(ds):
+    ids = log_ids(ds, "constant")
+    return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] for i in ids]}
+
+
+rule stationarity:
+    input:
+        lambda wc: ingested(wc.ds, "constant"),
+    output:
+        "results/{ds}/tables/stationarity.csv",
+    params:
+        logs=lambda wc: constant_meta(wc.ds),
+        alpha=config["timeseries"]["alpha"],
+    log:
+        "logs/{ds}/stationarity.log",
+    benchmark:
+        "benchmarks/results/{ds}/stationarity.tsv"
+    script:
+        "../../scripts/stationarity.py"
+
+
+rule ar_order_selection:
+    input:
+        logs=lambda wc: ingested(wc.ds, "constant"),
+        stationarity="results/{ds}/tables/stationarity.csv",
+    output:
+        "results/{ds}/tables/ar_order_selection.csv",
+    params:
+        logs=lambda wc: constant_meta(wc.ds),
+        cfg=config["timeseries"],
+    log:
+        "logs/{ds}/ar_order_selection.log",
+    script:
+        "../../scripts/ar_order_selection.py"
+
+
+rule arima_model:
+    input:
+        logs=lambda wc: ingested(wc.ds, "constant"),
+        stationarity="results/{ds}/tables/stationarity.csv",
+        orders="results/{ds}/tables/ar_order_selection.csv",
+    output:
+        model="results/{ds}/models/arima_model.json",
+        coefficients="results/{ds}/tables/ar_coefficients.csv",
+    params:
+        logs=lambda wc: constant_meta(wc.ds),
+        cfg=config["timeseries"],
+    log:
+        "logs/{ds}/arima_model.log",
+    script:
+        "../../scripts/arima_model.py"
+
+
+rule fig4:
+    input:
+        model="results/{ds}/models/arima_model.json",
+        table1="results/{ds}/tables/table1_variance.csv",
+    output:
+        "results/{ds}/figures/fig4_residual_variance.png",
+    log:
+        "logs/{ds}/fig4.log",
+    script:
+        "../../scripts/fig4.py"

@@ -1,0 +1,29 @@
+"""ADF and KPSS on each constant-rate log (mean removed) and its 1st and 2nd differences."""
+from collections import Counter
+
+import pandas as pd
+
+from gyroakf import timeseries as ts
+from gyroakf.io import read_npz, write_csv
+from gyroakf.rulekit import run
+
+
+def main(smk):
+    alpha = smk.params.alpha
+    rows, chosen = [], []
+    for path, log_id, rate in zip(smk.input, smk.params.logs["ids"], smk.params.logs["rates"]):
+        tests = ts.stationarity_tests(read_npz(path)["rate_dps"])
+        d = ts.choose_d(tests, alpha)
+        chosen.append(d)
+        for r in tests:
+            rows.append({"log_id": log_id, "rate_dps": rate, **r,
+                         "adf_rejects_unit_root": r["adf_p"] < alpha,
+                         "kpss_rejects_stationarity": r["kpss_p"] < alpha, "chosen_d_log": d})
+    df = pd.DataFrame(rows)
+    # Overall d: the most common per-log choice, ties to the larger d.
+    counts = Counter(chosen)
+    df["chosen_d_overall"] = max(counts, key=lambda d: (counts[d], d))
+    write_csv(smk.output[0], df)
+
+
+run(main, snakemake)  # noqa: F821
