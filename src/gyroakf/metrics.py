@@ -22,18 +22,16 @@ def variance_variants(y: np.ndarray, window: int) -> dict:
 
 
 def estimate_lag(y: np.ndarray, ref: np.ndarray, max_lag: int) -> float:
-    """Delay of y behind ref in samples: peak of their cross-correlation (means removed),
-    refined by a parabola through the peak and its neighbours."""
-    a, b = y - y.mean(), ref - ref.mean()
+    """Delay of y behind ref in samples: the integer lag L in [-max_lag, max_lag] that
+    minimises var(y - ref delayed by L) (the peak of their cross-covariance, without the
+    shrinking-overlap bias of a raw correlation sum), refined by a parabola."""
     lags = np.arange(-max_lag, max_lag + 1)
-    n = y.size
-    cc = np.array([np.dot(a[max(0, L):n + min(0, L)], b[max(0, -L):n - max(0, L)]) for L in lags])
-    i = int(np.argmax(cc))
+    cost = np.array([np.var(y - shift(ref, L)) for L in lags])
+    i = int(np.argmin(cost))
+    frac = 0.0
     if 0 < i < lags.size - 1:
-        den = cc[i - 1] - 2 * cc[i] + cc[i + 1]
-        frac = 0.5 * (cc[i - 1] - cc[i + 1]) / den if den != 0 else 0.0
-    else:
-        frac = 0.0
+        den = cost[i - 1] - 2 * cost[i] + cost[i + 1]
+        frac = 0.5 * (cost[i - 1] - cost[i + 1]) / den if den > 0 else 0.0
     return float(lags[i] + frac)
 
 

@@ -22,7 +22,9 @@ n_hf           high-frequency ("blue") noise ``sqrt(v/2) (e_k - e_{k-1})``: corr
                variance without changing the ARW. v(w) = Table 1 variance at w (linear
                interpolation) minus the white part. Why this shape: the datasheet's
                0.16 deg/s rms output noise and its 0.26 deg/sqrt(h) ARW are consistent
-               only if most of the per-sample variance sits at high frequency.
+               only if most of the per-sample variance sits at high frequency. In an
+               Allan plot it is a slope -1 region (like quantisation), still ~10 % of
+               the Allan variance at tau = 1 s at 100 Hz.
 b_bi           bias instability: a sum of first-order Gauss-Markov terms with decade-spaced
                correlation times, scaled so their Allan-deviation bump peaks at
                0.664 B (IEEE 952 flicker floor), B = 5.1 deg/h (datasheet).

@@ -29,11 +29,11 @@ def stationarity_tests(x: np.ndarray, max_d: int = 2) -> list[dict]:
     rows = []
     y = np.asarray(x, dtype=float) - np.mean(x)
     for d in range(max_d + 1):
-        adf_stat, adf_p, *_ = adfuller(y, autolag="AIC")
+        adf_stat, adf_p, *_ = adfuller(y, autolag="AIC", result_object=False)
         with warnings.catch_warnings():
             # KPSS p-values are table-interpolated and clipped to [0.01, 0.1].
             warnings.simplefilter("ignore", InterpolationWarning)
-            kpss_stat, kpss_p, *_ = kpss(y, regression="c", nlags="auto")
+            kpss_stat, kpss_p, *_ = kpss(y, regression="c", nlags="auto", result_object=False)
         rows.append({"d": d, "adf_stat": float(adf_stat), "adf_p": float(adf_p),
                      "kpss_stat": float(kpss_stat), "kpss_p": float(kpss_p)})
         y = np.diff(y)

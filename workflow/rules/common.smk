@@ -101,3 +101,55 @@ def all_outputs():
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
     return out
 
+
+def sim_params(ds):
+    from gyroakf.io import paper_numbers
+
+    m = MANIFESTS[ds]
+    p = dict(m["simulate"])
+    t1 = paper_numbers()["table1_variance"]
+    p["sample_rate_hz"] = m["sample_rate_hz"]
+    p["table_rate_dps"] = [r["rate_dps"] for r in t1]
+    p["table_var_dps2"] = [r["variance"] for r in t1]
+    p["target_changing_error_var_dps2"] = p["targets"]["changing_error_var_dps2"]
+    p["target_long_var_dps2"] = p["targets"]["long_var_dps2"]
+    return p
+
+
+def sim_log(wc):
+    for i, log in LOGS[wc.ds].items():
+        if log["file"] == wc.file:
+            return {"id": i, "kind": log["kind"], "rate_dps": log["rate_dps"],
+                    "seed_key": list(LOGS[wc.ds]).index(i)}
+    raise DataError(f"{config['datasets'][wc.ds]}: no log file '{wc.file}' in the manifest")
+
+
+def ingest_params(wc):
+    m, log = MANIFESTS[wc.ds], LOGS[wc.ds][wc.log]
+    ref = None
+    if log["kind"] == "changing":
+        k = int(wc.log.split("_")[1])
+        ref = {"column": m["changing_rate_logs"][k]["reference_column"]}
+    return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
+            "min_samples": m["min_samples"], "reference": ref}
+
+
+def constant_meta(ds):
+    ids = log_ids(ds, "constant")
+    return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] for i in ids]}
+
+
+def filter_inputs(wc):
+    return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
+            "arima": f"results/{wc.ds}/models/arima_model.json",
+            "variance": f"results/{wc.ds}/models/variance_model.json"}
+
+
+def experiment_params(ds, experiment):
+    log = LOGS[ds][experiment_log(ds, experiment)]
+    return {"fs_hz": fs(ds), "rate_dps": log["rate_dps"], **config["experiments"]}
+
+
+def filtered(ds, experiment):
+    return {s: f"results/{ds}/filtered/{s}/{experiment}.npz"
+            for s in config["filter"]["model_sources"]}

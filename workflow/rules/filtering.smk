@@ -1,22 +1,6 @@
 # Stage 4: KF and A-KF on the three experiments (Table 2, Figs. 5-8) and the R/q sweep.
 
 
-def filter_inputs(wc):
-    return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
-            "arima": f"results/{wc.ds}/models/arima_model.json",
-            "variance": f"results/{wc.ds}/models/variance_model.json"}
-
-
-def experiment_params(ds, experiment):
-    log = LOGS[ds][experiment_log(ds, experiment)]
-    return {"fs_hz": fs(ds), "rate_dps": log["rate_dps"], **config["experiments"]}
-
-
-def filtered(ds, experiment):
-    return {s: f"results/{ds}/filtered/{s}/{experiment}.npz"
-            for s in config["filter"]["model_sources"]}
-
-
 rule filter_run:
     input:
         unpack(filter_inputs),
@@ -25,6 +9,8 @@ rule filter_run:
     params:
         filter=config["filter"],
         exp=lambda wc: experiment_params(wc.ds, wc.experiment),
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/filter/{source}_{experiment}.log",
     benchmark:
@@ -43,6 +29,8 @@ rule table2_constant_rate:
         exp=lambda wc: experiment_params(wc.ds, "constant"),
         kind="constant",
         sources=config["filter"]["model_sources"],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/table2_constant_rate.log",
     script:
@@ -59,6 +47,8 @@ rule long_term:
         exp=lambda wc: experiment_params(wc.ds, "long"),
         kind="long",
         sources=config["filter"]["model_sources"],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/long_term.log",
     script:
@@ -75,6 +65,8 @@ rule changing_rate:
     params:
         exp=lambda wc: experiment_params(wc.ds, "changing"),
         sources=config["filter"]["model_sources"],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/changing_rate.log",
     script:
@@ -92,6 +84,8 @@ rule sensitivity:
     params:
         exp=lambda wc: experiment_params(wc.ds, "constant"),
         sources=config["filter"]["model_sources"],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/sensitivity.log",
     benchmark:

@@ -1,11 +1,6 @@
 # Stage 3: differencing, stationarity tests, AR order selection, ARIMA state model, Fig. 4.
 
 
-def constant_meta(ds):
-    ids = log_ids(ds, "constant")
-    return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] for i in ids]}
-
-
 rule stationarity:
     input:
         lambda wc: ingested(wc.ds, "constant"),
@@ -14,6 +9,8 @@ rule stationarity:
     params:
         logs=lambda wc: constant_meta(wc.ds),
         alpha=config["timeseries"]["alpha"],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/stationarity.log",
     benchmark:
@@ -31,6 +28,8 @@ rule ar_order_selection:
     params:
         logs=lambda wc: constant_meta(wc.ds),
         cfg=config["timeseries"],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/ar_order_selection.log",
     script:
@@ -48,6 +47,8 @@ rule arima_model:
     params:
         logs=lambda wc: constant_meta(wc.ds),
         cfg=config["timeseries"],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/arima_model.log",
     script:
@@ -60,6 +61,8 @@ rule fig4:
         table1="results/{ds}/tables/table1_variance.csv",
     output:
         "results/{ds}/figures/fig4_residual_variance.png",
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/fig4.log",
     script:

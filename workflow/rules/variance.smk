@@ -9,6 +9,8 @@ rule table1:
         md="results/{ds}/tables/table1_variance.md",
     params:
         rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in log_ids(wc.ds, "constant")],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/table1.log",
     script:
@@ -23,6 +25,8 @@ rule variance_model:
         orders="results/{ds}/tables/variance_order_selection.csv",
     params:
         cfg=config["variance_model"],
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/variance_model.log",
     localrule: True
@@ -36,6 +40,8 @@ rule fig1:
         model="results/{ds}/models/variance_model.json",
     output:
         "results/{ds}/figures/fig1_variance_model.png",
+    conda:
+        "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/fig1.log",
     script:

@@ -1,0 +1,86 @@
+"""Compiled core against the plain matrix filter, covariance properties, steady state."""
+import numpy as np
+import pytest
+from scipy.linalg import solve_discrete_are
+
+from gyroakf import kalman, timeseries as ts
+
+
+def random_stable_model(rng, n, d):
+    """AR(n) with roots drawn inside the unit circle, expanded with d differences."""
+    roots = rng.uniform(0.2, 0.9, n) * np.exp(1j * rng.uniform(0, np.pi, n))
+    roots = np.r_[roots[: n // 2], np.conj(roots[: n // 2]), rng.uniform(-0.9, 0.9, n % 2)]
+    ar = -np.real(np.poly(roots))[1:]
+    return ts.expand_arima(ar, d)
+
+
+@pytest.mark.parametrize("seed,n,d", [(0, 3, 1), (1, 1, 0), (2, 5, 1), (3, 10, 1), (4, 2, 2)])
+def test_core_matches_reference_time_varying_r(seed, n, d):
+    rng = np.random.default_rng(seed)
+    coeffs = random_stable_model(rng, n, d)
+    z = 40 + np.cumsum(rng.normal(0, 0.05, 3000)) + rng.normal(0, 0.16, 3000)
+    r = 0.02 + 0.03 * rng.random(z.size)
+    q = 10 ** rng.uniform(-4, -1)
+    est, r_used, P = kalman.run_filter(z, coeffs, q, 0.03, r=r, store_cov=True)
+    ref, r_ref, P_ref = kalman.kf_reference(z, ts.companion(coeffs), q, 0.03, r=r)
+    np.testing.assert_allclose(est, ref, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(P, P_ref, atol=1e-9, rtol=0)
+    np.testing.assert_array_equal(r_used, r)
+
+
+def test_core_matches_reference_with_rate_dependent_r():
+    rng = np.random.default_rng(10)
+    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    t = np.arange(8000) / 100
+    z = 150 * np.sin(2 * np.pi * t / 40) + rng.normal(0, 0.2, t.size)
+    poly = np.array([0.0267, -0.0003, 0.0005, 0.0, 0.0003])
+    est, r_used = kalman.run_filter(z, coeffs, 0.0019, 0.0267, poly_rps=poly, floor_dps2=1e-4)
+    ref, r_ref, _ = kalman.kf_reference(z, ts.companion(coeffs), 0.0019, 0.0267,
+                                        poly_rps=poly, floor_dps2=1e-4)
+    np.testing.assert_allclose(est, ref, atol=1e-9, rtol=0)
+    np.testing.assert_allclose(r_used, r_ref, atol=1e-15)
+    assert r_used.max() > 0.04  # R really follows the rate
+
+
+def test_long_input_stays_finite_and_matches():
+    rng = np.random.default_rng(11)
+    coeffs = random_stable_model(rng, 3, 1)
+    z = rng.normal(0, 0.16, 200_000) + 40
+    r = np.full(z.size, 0.0267)
+    est, _ = kalman.run_filter(z, coeffs, 0.0019, 0.0267, r=r)
+    ref, _, _ = kalman.kf_reference(z[:20000], ts.companion(coeffs), 0.0019, 0.0267, r=r[:20000])
+    np.testing.assert_allclose(est[:20000], ref, atol=1e-9, rtol=0)
+    assert np.all(np.isfinite(est))
+
+
+def test_covariance_symmetric_psd():
+    rng = np.random.default_rng(12)
+    coeffs = random_stable_model(rng, 4, 1)
+    z = rng.normal(0, 0.16, 5000)
+    _, _, P = kalman.run_filter(z, coeffs, 1e-3, 0.03, r=0.02 + 0.02 * rng.random(z.size),
+                                store_cov=True)
+    np.testing.assert_allclose(P, np.swapaxes(P, 1, 2), atol=1e-15)
+    assert np.linalg.eigvalsh(P).min() > -1e-12
+
+
+def test_steady_state_covariance_solves_the_riccati_equation():
+    coeffs = ts.expand_arima([0.5, -0.2], 0)
+    phi = ts.companion(coeffs)
+    q, r = 0.01, 0.05
+    z = np.random.default_rng(13).normal(size=4000)
+    _, _, P = kalman.run_filter(z, coeffs, q, r, r=r, store_cov=True)
+    Q = np.zeros((2, 2))
+    Q[0, 0] = q
+    H = np.array([[1.0, 0.0]])
+    P_prior = solve_discrete_are(phi.T, H.T, Q, np.array([[r]]))
+    P_post = P_prior - P_prior @ H.T @ H @ P_prior / (P_prior[0, 0] + r)
+    np.testing.assert_allclose(P[-1], P_post, rtol=1e-8)
+
+
+def test_kf_and_akf_agree_when_variance_model_is_flat():
+    rng = np.random.default_rng(14)
+    z = 40 + rng.normal(0, 0.16, 3000)
+    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    kf, akf, r = kalman.kf_and_akf(z, coeffs, 0.0019, 0.0267, np.array([0.0267]), 1e-4)
+    np.testing.assert_allclose(kf, akf, atol=1e-12)
+    assert np.all(r == 0.0267)

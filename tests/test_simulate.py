@@ -1,0 +1,94 @@
+"""The simulator reproduces what it was calibrated to, and its parts are what they claim."""
+import allantools
+import numpy as np
+import pytest
+import yaml
+from pathlib import Path
+
+from gyroakf import simulate as sim
+from gyroakf.io import paper_numbers
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def params():
+    m = yaml.safe_load(open(ROOT / "config/datasets/adis16488-sim.yaml"))
+    t1 = paper_numbers()["table1_variance"]
+    p = {"seed": 1, "constant_duration_s": 60, "arw_dpsh": 0.26, "bias_dps": 0.1,
+         "bias_instability_dph": 5.1, "bias_instability_tc_s": [10, 100, 1000], "rrw_dphsh": 0.0,
+         "quantization_lsb_dps": 0.0, "drift_warmup_s": 1200, **m["simulate"]}
+    p.update(sample_rate_hz=m["sample_rate_hz"], table_rate_dps=[r["rate_dps"] for r in t1],
+             table_var_dps2=[r["variance"] for r in t1], target_changing_error_var_dps2=0.2686,
+             target_long_var_dps2=0.0985)
+    return p
+
+
+def test_datasheet_arw_gives_paper_q():
+    assert sim.white_variance_dps2(0.26, 100) == pytest.approx(0.0019, abs=3e-5)
+
+
+def test_per_rate_variance_matches_table1(params):
+    cal = sim.calibration(params)
+    z = []
+    for k, (rate, target) in enumerate(zip(params["table_rate_dps"], params["table_var_dps2"])):
+        y = sim.simulate_log(sim.constant_profile(rate, 60, 100), params, cal["scale_error"], k)
+        # sampling s.d. of a variance estimate from 6000 nearly independent samples
+        z.append((y.var(ddof=1) - target) / (target * np.sqrt(2 / y.size)))
+    z = np.array(z)
+    assert np.all(np.abs(z) < 4.5)
+    assert abs(z.mean()) < 4.5 / np.sqrt(z.size)
+
+
+def test_calibrated_raw_statistics(params):
+    cal = sim.calibration(params)
+    lg = params["long"]
+    y = sim.simulate_log(sim.constant_profile(lg["rate_dps"], lg["duration_s"], 100), params,
+                         cal["scale_error"], 99, cal["drift_amplitude_dps"])
+    assert y.var(ddof=1) == pytest.approx(0.0985, rel=0.05)
+    ref = cal["changing_ref_dps"]
+    errs = [np.var(sim.simulate_log(ref, params, cal["scale_error"], 100 + s) - ref, ddof=1)
+            for s in range(5)]
+    assert np.mean(errs) == pytest.approx(0.2686, rel=0.03)
+    assert 0.005 < cal["scale_error"] < 0.015  # a ~1 % scale-factor error closes the gap
+
+
+def test_changing_profile_shape():
+    p = sim.changing_profile(3, 150, 30, 3, 12, 100)
+    assert p.size == 7500 and p[0] == 3 and p.max() == 150 and np.all(p[-1200:] == 0)
+    assert np.allclose(np.diff(p[:2999]), 147 / 3000)
+
+
+def test_high_frequency_noise_leaves_arw_alone(params):
+    # Where the slope -1 part has died out (tau = 10 s, about 1 % of the Allan variance)
+    # ADEV follows the datasheet ARW, 0.26 deg/sqrt(h) -> 15.6/sqrt(10) deg/h, although
+    # the per-sample variance is 14x the white part.
+    p = dict(params, bias_instability_dph=0.0)
+    y = sim.simulate_log(sim.constant_profile(0.0, 2000, 100), p, 0.0, 5)
+    taus, adev, *_ = allantools.oadev(y, rate=100, data_type="freq", taus=np.array([10.0]))
+    assert adev[0] * 3600 == pytest.approx(0.26 * 60 / np.sqrt(10), rel=0.1)
+    assert y.var() > 10 * sim.white_variance_dps2(0.26, 100)
+
+
+def test_gauss_markov_allan_variance_formula():
+    rng = np.random.default_rng(3)
+    x = sim.gauss_markov(400_000, 1.0, 2.0, 100.0, rng)
+    taus = np.array([0.5, 2.0, 8.0])
+    t, adev, err, _ = allantools.oadev(x, rate=100, data_type="freq", taus=taus)
+    np.testing.assert_allclose(adev**2, sim.gm_allan_variance(t, 1.0, 2.0), rtol=0.1)
+
+
+def test_bias_instability_scaling():
+    tcs = np.array([10.0, 100.0, 1000.0])
+    s2 = sim.bias_instability_sigma2(5.1, tcs)
+    taus = np.logspace(-1, 5, 400)
+    peak = np.sqrt(sum(sim.gm_allan_variance(taus, s2, tc) for tc in tcs).max()) * 3600
+    assert peak == pytest.approx(0.664 * 5.1, rel=1e-2)
+
+
+def test_seeded_and_deterministic(params):
+    a = sim.simulate_log(np.full(500, 10.0), params, 0.01, 3)
+    b = sim.simulate_log(np.full(500, 10.0), params, 0.01, 3)
+    c = sim.simulate_log(np.full(500, 10.0), params, 0.01, 4)
+    np.testing.assert_array_equal(a, b)
+    assert not np.allclose(a, c)

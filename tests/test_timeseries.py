@@ -1,0 +1,87 @@
+"""Eq. 2-4, 9-10: expansion, companion form, AR recovery, differencing diagnostics."""
+import numpy as np
+import pytest
+from scipy.signal import lfilter
+from statsmodels.tsa.ar_model import AutoReg
+
+from gyroakf import timeseries as ts
+
+
+def test_paper_expansion_eq10():
+    arima = ts.expand_arima(ts.PAPER_AR, 1)
+    np.testing.assert_allclose(arima, [1.242, -0.022, -0.682, 0.462], atol=1e-12)
+    # The paper prints -0.023: that is rounding, not another model.
+    assert round(arima[1], 3) == -0.022
+
+
+def test_companion_is_4x4_for_the_paper():
+    phi = ts.companion(ts.expand_arima(ts.PAPER_AR, 1))
+    assert phi.shape == (4, 4)
+    np.testing.assert_array_equal(phi[1:, :3], np.eye(3))
+    np.testing.assert_array_equal(phi[1:, 3], 0)
+    # The companion matrix has the ARIMA's roots: one unit root from the difference.
+    eig = np.linalg.eigvals(phi)
+    assert np.min(np.abs(eig - 1.0)) < 1e-9
+
+
+def test_expansion_d2_and_d0():
+    np.testing.assert_allclose(ts.expand_arima([0.5], 0), [0.5])
+    # (1 - 0.5B)(1 - B)^2 = 1 - 2.5B + 2B^2 - 0.5B^3
+    np.testing.assert_allclose(ts.expand_arima([0.5], 2), [2.5, -2.0, 0.5])
+
+
+def simulate_ar(ar, n, seed, sigma=1.0):
+    e = np.random.default_rng(seed).normal(0, sigma, n + 500)
+    return lfilter([1.0], np.r_[1.0, -np.asarray(ar)], e)[500:]
+
+
+def test_fit_ar_recovers_known_coefficients_within_se():
+    ar = np.array([0.242, 0.220, -0.462])
+    fits = [ts.fit_ar([simulate_ar(ar, 20000, s)], 3) for s in range(5)]
+    for f in fits:
+        assert np.all(np.abs(f["ar"] - ar) < 4 * f["se"])
+        assert f["sigma2"] == pytest.approx(1.0, rel=0.05)
+    z = np.mean([np.abs(f["ar"] - ar) / f["se"] for f in fits])
+    assert z < 2.0  # standard errors are of the right size, not inflated
+
+
+def test_fit_ar_matches_statsmodels_autoreg():
+    z = simulate_ar([0.5, -0.3], 3000, 7)
+    ours = ts.fit_ar([z], 2)
+    ref = AutoReg(z, lags=2, trend="n").fit()
+    np.testing.assert_allclose(ours["ar"], ref.params, rtol=1e-10)
+    np.testing.assert_allclose(ours["se"], ref.bse, rtol=1e-2)
+
+
+def test_pooled_fit_does_not_cross_series():
+    a = simulate_ar([0.6], 4000, 1)
+    b = simulate_ar([0.6], 4000, 2) + 50.0  # a level jump between series must not matter
+    f = ts.fit_ar([np.diff(a), np.diff(b)], 1)
+    assert f["nobs"] == 2 * (4000 - 1 - 1)
+
+
+def test_select_order_finds_ar3():
+    z = simulate_ar([0.242, 0.220, -0.462], 20000, 3)
+    fits = ts.select_order([z], 8)
+    assert min(fits, key=lambda f: f["bic"])["n"] == 3
+    assert len({f["nobs"] for f in fits}) == 1  # same sample for every order
+
+
+def test_residuals_of_exact_arima_are_the_innovations():
+    ar = np.array([0.242, 0.220, -0.462])
+    z = simulate_ar(ar, 5000, 4)
+    x = np.cumsum(z)
+    a = ts.residuals(x, ts.expand_arima(ar, 1))
+    e = z[4:] - np.column_stack([z[4 - i:z.size - i] for i in (1, 2, 3)]) @ ar
+    np.testing.assert_allclose(a, e, atol=1e-9)
+
+
+def test_differencing_diagnostics():
+    rng = np.random.default_rng(5)
+    walk = np.cumsum(rng.normal(size=4000))
+    assert ts.choose_d(ts.stationarity_tests(walk)) == 1
+    white = rng.normal(size=4000)
+    assert ts.choose_d(ts.stationarity_tests(white)) == 0
+    # Differenced white noise: MA(1) with a unit root, lag-1 autocorrelation -1/2.
+    assert ts.lag1_autocorrelation(np.diff(white)) == pytest.approx(-0.5, abs=0.03)
+    assert np.all(np.abs(ts.ar_roots(ts.PAPER_AR)) > 1.0)

@@ -1,0 +1,62 @@
+"""Eq. 1 and Table 1: published numbers and the unit question."""
+import numpy as np
+import pytest
+
+from gyroakf import variance as V
+from gyroakf.io import paper_numbers
+
+
+def table1():
+    t = paper_numbers()["table1_variance"]
+    return np.array([r["rate_dps"] for r in t], float), np.array([r["variance"] for r in t])
+
+
+def test_paper_eq1_needs_rad_per_s():
+    # Published check values, w converted from deg/s to rad/s inside evaluate().
+    assert V.evaluate(V.PAPER_EQ1_RPS, 40.0) == pytest.approx(0.02681, abs=5e-6)
+    assert V.evaluate(V.PAPER_EQ1_RPS, 150.0) == pytest.approx(0.04343, abs=5e-6)
+    # Read in deg/s the same coefficients are absurd (1.5e5 at 150 deg/s).
+    assert np.polynomial.polynomial.polyval(150.0, V.PAPER_EQ1_RPS) > 1e5
+
+
+def test_fit_to_table1_recovers_eq1():
+    rate, var = table1()
+    assert rate.size == 18
+    coef = V.fit_variance_model(rate, var, 4)
+    np.testing.assert_allclose(coef, V.PAPER_EQ1_RPS, atol=1e-4)
+    # The fitted curve reproduces Table 1 to within its scatter.
+    assert np.sqrt(np.mean((V.evaluate(coef, rate) - var) ** 2)) < 1e-3
+
+
+def test_deg_per_s_coefficients_are_the_same_polynomial():
+    coef = np.array([0.02, -0.001, 0.003, 0.0002, 0.0004])
+    w_dps = np.linspace(-200, 200, 11)
+    np.testing.assert_allclose(np.polynomial.polynomial.polyval(w_dps, V.coefficients_per_dps(coef)),
+                               V.evaluate(coef, w_dps), rtol=1e-12)
+
+
+def test_floor_and_negative_ranges_warn():
+    coef = np.array([0.01, 0.0, -0.02])  # 0.01 - 0.02 w^2: negative beyond |w| = 0.707 rad/s
+    assert V.evaluate(coef, 60.0, floor_dps2=1e-4) == pytest.approx(1e-4)
+    with pytest.warns(UserWarning, match=r"below the floor .* for rates"):
+        ranges = V.warn_if_floored(coef, -90, 90, 1e-4, "model.json")
+    assert len(ranges) == 2 and ranges[0][0] == -90 and ranges[1][1] == 90
+    assert abs(ranges[1][0] - np.rad2deg(np.sqrt((0.01 - 1e-4) / 0.02))) < 0.2
+
+
+def test_pooled_stats_within_file_variance():
+    rng = np.random.default_rng(1)
+    a, b = rng.normal(0, 1, 5000), rng.normal(10, 1, 5000)  # bias jump between files
+    n, mean, var = V.pooled_stats([V.log_stats(a), V.log_stats(b)])
+    assert n == 10000 and mean == pytest.approx(np.r_[a, b].mean())
+    assert var == pytest.approx(1.0, abs=0.05)  # not inflated by the 10 deg/s jump
+
+
+def test_order_selection_prefers_true_order():
+    rng = np.random.default_rng(2)
+    rate = np.linspace(-150, 150, 31)
+    truth = np.array([0.02, 0.0, 0.004])
+    var = V.evaluate(truth, rate) + rng.normal(0, 2e-5, rate.size)
+    rows = V.order_selection(rate, var, 5)
+    assert min(rows, key=lambda r: r["aicc"])["order"] == 2
+    assert min(rows, key=lambda r: r["loo_rmse"])["order"] == 2
