@@ -9,12 +9,12 @@ from gyroakf.rulekit import run
 
 
 def main(smk):
-    cfg, exp = smk.params.filter, smk.params.exp
+    cfg, rate_dps = smk.params.filter, smk.params.rate_dps
     log = read_npz(smk.input.log)
     z = log["rate_dps"]
     ref = log.get("ref_dps")
-    if ref is None and exp["rate_dps"] is not None:
-        ref = np.full(z.size, exp["rate_dps"])  # commanded rate of a constant-rate log
+    if ref is None and rate_dps is not None:
+        ref = np.full(z.size, rate_dps)  # commanded rate of a constant-rate log
     model = kalman.filter_model(read_json(smk.input.arima), read_json(smk.input.variance),
                                 smk.wildcards.source, cfg["r_static"])
     if cfg["rate_source"] == "reference" and ref is None:

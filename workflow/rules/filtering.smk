@@ -8,7 +8,7 @@ rule filter_run:
         "results/{ds}/filtered/{source}/{experiment}.npz",
     params:
         filter=config["filter"],
-        exp=lambda wc: experiment_params(wc.ds, wc.experiment),
+        rate_dps=lambda wc: LOGS[wc.ds][experiment_log(wc.ds, wc.experiment)]["rate_dps"],
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -1,0 +1,108 @@
+"""End to end: the workflow on a small simulated dataset in a temporary directory."""
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]
+
+TINY = {
+    "name": "tiny-sim", "sensor": "simulated", "sample_rate_hz": 100, "gyro_unit": "dps",
+    "reader": {"delimiter": ",", "header": True, "gyro_column": "rate_dps", "time_column": "t_s"},
+    "constant_rate_logs": [{"rate_dps": r, "files": [f"c{i}.csv"]}
+                           for i, r in enumerate([-150, -40, -5, 5, 40, 150])],
+    "changing_rate_logs": [{"file": "changing.csv", "reference_column": "ref_dps"}],
+    "long_logs": [{"rate_dps": 40, "file": "long.csv"}],
+    "simulate": {"seed": 7, "constant_duration_s": 20,
+                 "changing_rate": {"ramp_s": 8, "hold_s": 2, "static_s": 3},
+                 "long": {"rate_dps": 40, "duration_s": 300}},
+}
+CONFIG = {"datasets": {"tiny-sim": "tiny-sim.yaml"},
+          "timeseries": {"max_ar_order": 4},
+          "experiments": {"changing_zoom_s": [5, 10], "sensitivity": {"points": 7}}}
+
+
+def workdir(tmp_path: Path, manifests: dict, config: dict) -> Path:
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    for item in ("Snakefile", "workflow", "scripts"):
+        src = ROOT / item
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / item)
+    for name, m in manifests.items():
+        (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(m))
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(config))
+    return tmp_path
+
+
+def smk(cwd, *args, check=True):
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
+    p = subprocess.run(SNAKEMAKE + list(args), cwd=cwd, capture_output=True, text=True, env=env)
+    if check and p.returncode != 0:
+        raise AssertionError(p.stdout[-3000:] + p.stderr[-3000:])
+    return p
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    d = workdir(tmp_path_factory.mktemp("wf"), {"tiny-sim": TINY}, CONFIG)
+    smk(d)
+    return d
+
+
+def test_outputs(tiny):
+    r = tiny / "results/tiny-sim"
+    for f in ("tables/table1_variance.csv", "models/variance_model.json",
+              "figures/fig1_variance_model.png", "models/arima_model.json",
+              "figures/fig4_residual_variance.png", "tables/table2_constant_rate.csv",
+              "figures/fig5_constant_rate.png", "tables/changing_rate.csv",
+              "figures/fig6_changing_rate.png", "figures/fig7_changing_rate_error.png",
+              "tables/long_term.csv", "figures/fig8_long_term.png", "tables/sensitivity.csv"):
+        assert (r / f).stat().st_size > 0, f
+    t1 = pd.read_csv(r / "tables/table1_variance.csv")
+    assert list(t1.rate_dps) == [-150, -40, -5, 5, 40, 150] and (t1.n == 2000).all()
+    t2 = pd.read_csv(r / "tables/table2_constant_rate.csv")
+    assert set(t2.model_source) == {"fitted", "paper"}
+    assert ((t2.kf_over_raw > 0) & (t2.kf_over_raw < 1.5)).all()
+
+
+def test_rerun_is_noop_and_config_change_reruns_only_dependents(tiny):
+    assert "Nothing to be done" in smk(tiny, "-n").stdout
+    (tiny / "changed.yaml").write_text(yaml.safe_dump({"variance_model": {"floor_dps2": 2e-4}}))
+    out = smk(tiny, "-n", "--configfile", "config.yaml", "changed.yaml", "--quiet", "rules").stdout
+    assert "variance_model" in out and "filter_run" in out
+    for upstream in ("simulate_log", "ingest", "stationarity", "arima_model"):
+        assert f"{upstream} " not in out.replace("\n", " "), out
+
+
+def test_bad_input_stops_with_one_line_and_no_output(tmp_path):
+    data = tmp_path / "data"
+    data.mkdir()
+    rows = "\n".join(f"{k / 100:.2f},{40 + 0.01 * (k % 7):.3f}" for k in range(300))
+    (data / "a.csv").write_text("t_s,rate_dps\n" + rows + "\n")
+    bad = rows.split("\n")
+    bad[150] = "1.50,oops"
+    (data / "b.csv").write_text("t_s,rate_dps\n" + "\n".join(bad) + "\n")
+    digest = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data.iterdir()}
+    m = {"name": "bad", "sensor": "x", "sample_rate_hz": 100, "gyro_unit": "dps",
+         "data_dir": str(data), "reader": {"gyro_column": "rate_dps", "time_column": "t_s"},
+         "constant_rate_logs": [{"rate_dps": 0, "files": ["a.csv"]},
+                                {"rate_dps": 40, "files": ["b.csv"]}]}
+    d = workdir(tmp_path / "wf", {"bad": m}, {"datasets": {"bad": "bad.yaml"}})
+    p = smk(d, "results/bad/tables/table1_variance.csv", check=False)
+    assert p.returncode != 0
+    assert f"ERROR {data / 'b.csv'}: line 152: non-numeric value 'oops' in gyro column" in p.stderr
+    assert not (d / "results/bad/ingest/const_p40_0.npz").exists()
+    assert not (d / "results/bad/tables").exists()
+    assert digest == {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data.iterdir()}
+
+
+def test_bad_config_key_is_named(tmp_path):
+    d = workdir(tmp_path, {"tiny-sim": TINY}, {**CONFIG, "filtr": {}})
+    p = smk(d, "-n", check=False)
+    assert p.returncode != 0 and "filtr" in p.stdout + p.stderr
