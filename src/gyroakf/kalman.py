@@ -31,79 +31,91 @@ it is tested against.
 
 from __future__ import annotations
 
+import functools
+
 import numba
 import numpy as np
 
 RPS_PER_DPS = np.pi / 180.0
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
-def kf_core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out):
-    """Compiled structured filter. Returns (estimate of state 0, R used) per sample.
+@functools.lru_cache(maxsize=None)
+def kf_core(m: int):
+    """The compiled structured filter for state dimension ``m`` (a compile-time constant,
+    so LLVM unrolls the O(m^2) loops).
 
-    ``r``: R_k per sample (used when ``poly_rps`` is empty). ``poly_rps``: ascending
+    ``core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out) -> (estimate, R used)``.
+    ``r``: R_k per sample, or one value for all (used when ``poly_rps`` is empty). ``poly_rps``: ascending
     coefficients of V(w), w in rad/s, evaluated at the previous estimate when non-empty.
     ``p_out``: (n, m, m) array to store P_k in, or shape (0, m, m) to skip.
+
+    With u = P_{k-1} Phi_1^T (P symmetric, so u_j = sum_i Phi_i P_ji) and
+    p = Phi_1 u + q = P-_00, the predict and update steps collapse to::
+
+        S = p + R_k,  g = (z_k - Phi_1 X_{k-1}) / S
+        X_k = [Phi_1 X_{k-1} + p g,  X_{k-1,0..m-2} + u_{0..m-2} g]
+        P_k[0, 0] = p R_k / S,   P_k[0, j] = u_{j-1} R_k / S,
+        P_k[i, j] = P_{k-1}[i-1, j-1] - u_{i-1} u_{j-1} / S      (i, j >= 1)
     """
-    n, m = z.size, coeffs.size
-    x = x0.copy()
-    P = p0.copy()
-    u = np.empty(m)
-    c = np.empty(m)
-    est = np.empty(n)
-    r_used = np.empty(n)
-    npoly = poly_rps.size
-    store = p_out.shape[0] == n
-    for k in range(n):
-        # R_k from the rate estimated at k-1 (A-KF, causal) or given.
-        if npoly > 0:
-            w = x[0] * RPS_PER_DPS
-            rk = poly_rps[npoly - 1]
-            for i in range(npoly - 2, -1, -1):
-                rk = rk * w + poly_rps[i]
-            if rk < floor_dps2:
-                rk = floor_dps2
-        else:
-            rk = r[k]
-        # Predict: x- = Phi x; P- = Phi P Phi^T + Q using the companion structure.
-        xp = 0.0
-        for i in range(m):
-            xp += coeffs[i] * x[i]
-        for i in range(m - 1, 0, -1):
-            x[i] = x[i - 1]
-        x[0] = xp
-        for j in range(m):
-            s = 0.0
+
+    @numba.njit(cache=True, nogil=True)
+    def core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out):
+        n = z.size
+        x = x0.copy()
+        P = p0.copy()
+        Pn = np.empty_like(P)
+        u = np.empty(m)
+        est = np.empty(n)
+        r_used = np.empty(n)
+        npoly = poly_rps.size
+        store = p_out.shape[0] == n
+        for k in range(n):
+            # R_k from the rate estimated at k-1 (A-KF, causal) or given.
+            if npoly > 0:
+                w = x[0] * RPS_PER_DPS
+                rk = poly_rps[npoly - 1]
+                for i in range(npoly - 2, -1, -1):
+                    rk = rk * w + poly_rps[i]
+                if rk < floor_dps2:
+                    rk = floor_dps2
+            elif r.size == n:
+                rk = r[k]
+            else:
+                rk = r[0]
+            xp = 0.0
             for i in range(m):
-                s += coeffs[i] * P[i, j]
-            u[j] = s
-        p00 = q
-        for j in range(m):
-            p00 += u[j] * coeffs[j]
-        for i in range(m - 1, 0, -1):
-            for j in range(m - 1, 0, -1):
-                P[i, j] = P[i - 1, j - 1]
-        for j in range(1, m):
-            P[0, j] = u[j - 1]
-            P[j, 0] = u[j - 1]
-        P[0, 0] = p00
-        # Update with the scalar measurement of state 0.
-        s_inv = 1.0 / (P[0, 0] + rk)
-        innov = z[k] - x[0]
-        for i in range(m):
-            c[i] = P[i, 0]
-        for i in range(m):
-            x[i] += c[i] * s_inv * innov
+                xp += coeffs[i] * x[i]
             for j in range(m):
-                P[i, j] -= c[i] * c[j] * s_inv
-        est[k] = x[0]
-        r_used[k] = rk
-        if store:
-            P_k = p_out[k]
-            for i in range(m):
-                for j in range(m):
-                    P_k[i, j] = P[i, j]
-    return est, r_used
+                s = 0.0
+                for i in range(m):
+                    s += coeffs[i] * P[j, i]
+                u[j] = s
+            p00 = q
+            for j in range(m):
+                p00 += u[j] * coeffs[j]
+            s_inv = 1.0 / (p00 + rk)
+            g = (z[k] - xp) * s_inv
+            for i in range(m - 1, 0, -1):
+                x[i] = x[i - 1] + u[i - 1] * g
+            x[0] = xp + p00 * g
+            f = rk * s_inv
+            Pn[0, 0] = p00 * f
+            for j in range(1, m):
+                v = u[j - 1] * f
+                Pn[0, j] = v
+                Pn[j, 0] = v
+            for i in range(1, m):
+                ci = u[i - 1] * s_inv
+                for j in range(1, m):
+                    Pn[i, j] = P[i - 1, j - 1] - ci * u[j - 1]
+            P, Pn = Pn, P
+            est[k] = x[0]
+            r_used[k] = rk
+            if store:
+                p_out[k] = P
+        return est, r_used
+
+    return core
 
 
 def initial_state(z0: float, m: int, p0: float) -> tuple[np.ndarray, np.ndarray]:
@@ -124,13 +136,15 @@ def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_co
     if poly_rps is None:
         if r is None:
             raise ValueError("give r or poly_rps")
-        r_arr = np.broadcast_to(np.asarray(r, dtype=float), z.shape).copy()
+        r_arr = np.ascontiguousarray(np.atleast_1d(r), dtype=float)
+        if r_arr.size not in (1, z.size):
+            raise ValueError(f"r has {r_arr.size} values for {z.size} samples")
         poly = np.empty(0)
     else:
         r_arr = np.empty(0)
         poly = np.ascontiguousarray(poly_rps, dtype=float)
     p_out = np.empty((z.size if store_cov else 0, m, m))
-    est, r_used = kf_core(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out)
+    est, r_used = kf_core(m)(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out)
     return (est, r_used, p_out) if store_cov else (est, r_used)
 
 

@@ -1,0 +1,79 @@
+"""KF throughput: the compiled structured core against filterpy and statsmodels.
+
+720,000 samples (2 h at 100 Hz), time-varying R, the paper's ARIMA(3,1,0) model. All three
+filters start from the same state, are checked to agree, and are timed in one run.
+Run: python benchmarks/kf_bench.py [n_samples]
+"""
+import sys
+import time
+
+import numpy as np
+from filterpy.kalman import KalmanFilter as FilterpyKF
+from statsmodels.tsa.statespace.kalman_filter import KalmanFilter as StatsmodelsKF
+
+from gyroakf import kalman, timeseries as ts
+
+
+def best_of(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return min(times), out
+
+
+def main(n=720_000):
+    rng = np.random.default_rng(0)
+    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    phi, m, q, p0 = ts.companion(coeffs), coeffs.size, 0.0019, 0.0267
+    z = 40.0 + rng.normal(0, 0.16, n)
+    r = 0.0267 + 0.02 * rng.random(n)  # time-varying R
+    x0, P0 = kalman.initial_state(z[0], m, p0)
+
+    kalman.run_filter(z[:100], coeffs, q, p0, r=r[:100])  # compile / load the cache
+    t_core, (est_core, _) = best_of(lambda: kalman.run_filter(z, coeffs, q, p0, r=r), 5)
+
+    def filterpy_run():
+        f = FilterpyKF(dim_x=m, dim_z=1)
+        f.x, f.P, f.F = x0.copy(), P0.copy(), phi
+        f.H = np.eye(1, m)
+        f.Q = np.zeros((m, m))
+        f.Q[0, 0] = q
+        out = np.empty(n)
+        for k in range(n):
+            f.predict()
+            f.update(z[k], R=r[k])
+            out[k] = f.x[0]
+        return out
+
+    t_fp, est_fp = best_of(filterpy_run, 1)
+
+    def statsmodels_run():
+        Q = np.zeros((m, m))
+        Q[0, 0] = q
+        f = StatsmodelsKF(k_endog=1, k_states=m)
+        f.bind(z)
+        f["design"], f["transition"], f["selection"], f["state_cov"] = np.eye(1, m), phi, np.eye(m), Q
+        f["obs_cov"] = r.reshape(1, 1, n)
+        # statsmodels starts from the predicted state at t = 0: Phi X_{-1}, Phi P Phi' + Q.
+        f.initialize_known(phi @ x0, phi @ P0 @ phi.T + Q)
+        return f.filter().filtered_state[0]
+
+    t_sm, est_sm = best_of(statsmodels_run, 3)
+
+    for name, est in (("filterpy", est_fp), ("statsmodels", est_sm)):
+        err = np.abs(est - est_core).max()
+        if err > 1e-8:
+            raise SystemExit(f"{name} disagrees with the compiled core by {err:.3g} deg/s")
+    rate = {k: n / t for k, t in (("core", t_core), ("fp", t_fp), ("sm", t_sm))}
+    print(f"{n:,} samples, ARIMA(3,1,0), time-varying R; max |difference| "
+          f"{max(np.abs(est_fp - est_core).max(), np.abs(est_sm - est_core).max()):.2e} deg/s")
+    print(f"compiled core: {rate['core'] / 1e6:.1f} M samples/s, "
+          f"{rate['core'] / rate['fp']:.0f}x filterpy, {rate['core'] / rate['sm']:.0f}x statsmodels")
+    print(f"filterpy KalmanFilter: {rate['fp'] / 1e3:.1f} k samples/s")
+    print(f"statsmodels KalmanFilter: {rate['sm'] / 1e6:.2f} M samples/s")
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 720_000)
