@@ -16,7 +16,7 @@ def params():
     m = yaml.safe_load(open(ROOT / "config/datasets/adis16488-sim.yaml"))
     t1 = paper_numbers()["table1_variance"]
     p = {"seed": 1, "constant_duration_s": 60, "arw_dpsh": 0.26, "bias_dps": 0.1,
-         "bias_instability_dph": 5.1, "bias_instability_tc_s": [10, 100, 1000], "rrw_dphsh": 0.0,
+         "bias_instability_dph": 5.1, "rrw_dphsh": 0.0,
          "quantization_lsb_dps": 0.0, "drift_warmup_s": 1200, **m["simulate"]}
     p.update(sample_rate_hz=m["sample_rate_hz"], table_rate_dps=[r["rate_dps"] for r in t1],
              table_var_dps2=[r["variance"] for r in t1], target_changing_error_var_dps2=0.2686,
@@ -70,20 +70,19 @@ def test_high_frequency_noise_leaves_arw_alone(params):
     assert y.var() > 10 * sim.white_variance_dps2(0.26, 100)
 
 
-def test_gauss_markov_allan_variance_formula():
+def test_flicker_floor_is_0664_b():
+    # Flicker alone: flat ADEV at 0.664 B over every tau (IEEE 952), B = 5.1 deg/h.
     rng = np.random.default_rng(3)
-    x = sim.gauss_markov(400_000, 1.0, 2.0, 100.0, rng)
-    taus = np.array([0.5, 2.0, 8.0])
-    t, adev, err, _ = allantools.oadev(x, rate=100, data_type="freq", taus=taus)
-    np.testing.assert_allclose(adev**2, sim.gm_allan_variance(t, 1.0, 2.0), rtol=0.1)
+    x = sim.flicker_noise(2**20, 5.1 / 3600, rng)
+    t, adev, *_ = allantools.oadev(x, rate=10, data_type="freq", taus=np.array([1.0, 10.0, 100.0]))
+    np.testing.assert_allclose(adev * 3600, 0.664 * 5.1, rtol=0.12)
 
 
-def test_bias_instability_scaling():
-    tcs = np.array([10.0, 100.0, 1000.0])
-    s2 = sim.bias_instability_sigma2(5.1, tcs)
-    taus = np.logspace(-1, 5, 400)
-    peak = np.sqrt(sum(sim.gm_allan_variance(taus, s2, tc) for tc in tcs).max()) * 3600
-    assert peak == pytest.approx(0.664 * 5.1, rel=1e-2)
+def test_expected_slow_variance_matches_simulation():
+    p = {"bias_instability_dph": 500.0, "rrw_dphsh": 0.0, "sample_rate_hz": 100}
+    rng = np.random.default_rng(4)
+    v = [sim.flicker_noise(4000, 500 / 3600, rng).var(ddof=1) for _ in range(300)]
+    assert np.mean(v) == pytest.approx(sim.expected_slow_variance(p, 4000), rel=0.06)
 
 
 def test_seeded_and_deterministic(params):

@@ -25,9 +25,8 @@ n_hf           high-frequency ("blue") noise ``sqrt(v/2) (e_k - e_{k-1})``: corr
                only if most of the per-sample variance sits at high frequency. In an
                Allan plot it is a slope -1 region (like quantisation), still ~10 % of
                the Allan variance at tau = 1 s at 100 Hz.
-b_bi           bias instability: a sum of first-order Gauss-Markov terms with decade-spaced
-               correlation times, scaled so their Allan-deviation bump peaks at
-               0.664 B (IEEE 952 flicker floor), B = 5.1 deg/h (datasheet).
+b_bi           bias instability: flicker (1/f) noise with an Allan floor of 0.664 B
+               (IEEE 952), B = 5.1 deg/h (datasheet), see :func:`flicker_noise`.
 b_rrw          rate random walk K (deg/h/sqrt(h)); not on the datasheet, 0 by default.
 d_k            slow thermal drift ``A (1 - exp(-t/T_w))`` on the long log only (the short
                logs are recorded "after the data are smooth and steady", Sec. 2.2); A is
@@ -38,7 +37,6 @@ d_k            slow thermal drift ``A (1 - exp(-t/T_w))`` on the long log only (
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import lfilter
 
 DPH_PER_DPS = 3600.0
 
@@ -66,30 +64,21 @@ def white_variance_dps2(arw_dpsh: float, fs_hz: float) -> float:
     return (arw_dpsh / 60.0) ** 2 * fs_hz
 
 
-def gm_allan_variance(tau_s: np.ndarray, sigma2: float, tc_s: float) -> np.ndarray:
-    """Allan variance of a first-order Gauss-Markov process (variance sigma2, time tc)::
+def flicker_noise(n: int, b_dps: float, rng: np.random.Generator) -> np.ndarray:
+    """Flicker (1/f) rate noise whose Allan deviation floor is 0.664 B (IEEE 952).
 
-        AVAR(tau) = sigma2 (T/tau)^2 (2 tau/T - 3 + 4 e^{-tau/T} - e^{-2 tau/T})
+    Kasdin & Walter (1992): white noise of variance q_d through (1 - z^-1)^(-1/2), whose
+    impulse response is h_0 = 1, h_k = h_{k-1} (k - 1/2) / k, has the one-sided PSD
+    S(f) ~ (q_d / pi) / f, and flicker noise has AVAR = 2 ln 2 h_-1. With q_d = B^2 that is
+    AVAR = (2 ln 2 / pi) B^2, i.e. sigma = 0.664 B. Convolution by FFT, so O(n log n).
     """
-    x = np.asarray(tau_s, dtype=float) / tc_s
-    return sigma2 / x**2 * (2 * x - 3 + 4 * np.exp(-x) - np.exp(-2 * x))
-
-
-def bias_instability_sigma2(b_dph: float, tc_s: np.ndarray) -> float:
-    """Variance of each of the equal GM terms whose summed ADEV peaks at 0.664 B."""
-    taus = np.logspace(-2, 6, 801)
-    unit = sum(gm_allan_variance(taus, 1.0, tc) for tc in tc_s)
-    peak_dps = 0.664 * b_dph / DPH_PER_DPS
-    return peak_dps**2 / unit.max()
-
-
-def gauss_markov(n: int, sigma2: float, tc_s: float, fs_hz: float,
-                 rng: np.random.Generator) -> np.ndarray:
-    """Stationary discrete first-order Gauss-Markov sequence."""
-    phi = np.exp(-1.0 / (tc_s * fs_hz))
-    e = rng.standard_normal(n) * np.sqrt(sigma2 * (1 - phi**2))
-    x0 = rng.standard_normal() * np.sqrt(sigma2)
-    return lfilter([1.0], [1.0, -phi], e, zi=[phi * x0])[0]
+    if b_dps == 0 or n == 0:
+        return np.zeros(n)
+    k = np.arange(1, n)
+    h = np.r_[1.0, np.cumprod((k - 0.5) / k)]
+    w = rng.standard_normal(n) * b_dps
+    size = 1 << int(np.ceil(np.log2(2 * n)))
+    return np.fft.irfft(np.fft.rfft(w, size) * np.fft.rfft(h, size), size)[:n]
 
 
 def table_variance(rate_dps: np.ndarray, table_rate_dps: np.ndarray,
@@ -115,10 +104,7 @@ def sensor_noise(rate_dps: np.ndarray, p: dict, rng: np.random.Generator,
     var_hf = np.clip(target - var_w - p["quantization_lsb_dps"] ** 2 / 12.0, 0.0, None)
     e = rng.standard_normal(n + 1)
     noise = rng.standard_normal(n) * np.sqrt(var_w) + np.sqrt(var_hf / 2.0) * np.diff(e)
-    tcs = np.asarray(p["bias_instability_tc_s"], dtype=float)
-    s2 = bias_instability_sigma2(p["bias_instability_dph"], tcs)
-    for tc in tcs:
-        noise += gauss_markov(n, s2, tc, fs, rng)
+    noise += flicker_noise(n, p["bias_instability_dph"] / DPH_PER_DPS, rng)
     k_dps_per_sqrt_s = p["rrw_dphsh"] / DPH_PER_DPS / 60.0
     if k_dps_per_sqrt_s > 0:
         noise += np.cumsum(rng.standard_normal(n)) * k_dps_per_sqrt_s / np.sqrt(fs)
@@ -152,22 +138,22 @@ def calibrate_drift(n: int, fs_hz: float, warmup_s: float, target_var_dps2: floa
     return float(np.sqrt(gap / np.var(drift_shape(n, fs_hz, warmup_s))))
 
 
-def expected_slow_variance(p: dict, duration_s: float) -> float:
-    """Expected sample variance over a record of the bias-instability and RRW terms.
+def expected_slow_variance(p: dict, n: int) -> float:
+    """Expected sample variance over n samples of the flicker and RRW terms.
 
-    A GM term of variance s2 and time T contributes s2 (1 - g(L/T)) over a record of
-    length L (g: mean of its autocorrelation over the record); Brownian RRW contributes
-    K^2 L / 6.
+    Flicker: E[sample variance] of the filtered sequence, sum over lags of the filter's
+    autocovariance weighted by the triangle (1 - |j|/n); RRW: K^2 L / 6 for a record of
+    length L.
     """
-    tcs = np.asarray(p["bias_instability_tc_s"], dtype=float)
-    s2 = bias_instability_sigma2(p["bias_instability_dph"], tcs)
-    total = 0.0
-    for tc in tcs:
-        x = duration_s / tc
-        g = 2.0 / x**2 * (x - 1.0 + np.exp(-x))
-        total += s2 * (1.0 - g)
-    k = p["rrw_dphsh"] / DPH_PER_DPS / 60.0
-    return total + k**2 * duration_s / 6.0
+    b = p["bias_instability_dph"] / DPH_PER_DPS
+    fs = p["sample_rate_hz"]
+    k = np.arange(1, n)
+    h = np.r_[1.0, np.cumprod((k - 0.5) / k)]
+    # x_i = sum_j h_j w_{i-j}, so E[x_i^2] = b^2 sum_{j<=i} h_j^2 and the record mean
+    # x-bar = (1/n) sum_l w_l C_{n-1-l} with C = cumsum(h): E[x-bar^2] = b^2 sum C^2 / n^2.
+    total = b**2 * (np.mean(np.cumsum(h**2)) - np.sum(np.cumsum(h) ** 2) / n**2)
+    kk = p["rrw_dphsh"] / DPH_PER_DPS / 60.0
+    return float(total * n / (n - 1) + kk**2 * (n / fs) / 6.0)
 
 
 def simulate_log(rate_dps: np.ndarray, p: dict, scale_error: float, seed_key: int,
@@ -186,12 +172,12 @@ def calibration(p: dict) -> dict:
                            c["static_s"], fs)
     table_r, table_v = np.asarray(p["table_rate_dps"]), np.asarray(p["table_var_dps2"])
     ref_noise = table_variance(ref, table_r, table_v).mean()
-    ref_noise += expected_slow_variance(p, ref.size / fs)
+    ref_noise += expected_slow_variance(p, ref.size)
     scale_error = calibrate_scale_error(ref, p["target_changing_error_var_dps2"], ref_noise)
     lg = p["long"]
     n_long = int(round(lg["duration_s"] * fs))
     long_other = float(table_variance(np.array([lg["rate_dps"]]), table_r, table_v)[0])
-    long_other += expected_slow_variance(p, lg["duration_s"])
+    long_other += expected_slow_variance(p, n_long)
     drift = calibrate_drift(n_long, fs, p["drift_warmup_s"], p["target_long_var_dps2"],
                             long_other)
     return {"scale_error": scale_error, "drift_amplitude_dps": drift,

@@ -65,7 +65,6 @@ properties:
       arw_dpsh: {type: number, minimum: 0, default: 0.26}
       bias_dps: {type: number, default: 0.1}
       bias_instability_dph: {type: number, minimum: 0, default: 5.1}
-      bias_instability_tc_s: {type: array, items: {type: number, exclusiveMinimum: 0}, default: [10, 100, 1000]}
       rrw_dphsh: {type: number, minimum: 0, default: 0.0}
       quantization_lsb_dps: {type: number, minimum: 0, default: 0.0}
       drift_warmup_s: {type: number, exclusiveMinimum: 0, default: 1200}

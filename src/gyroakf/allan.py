@@ -1,0 +1,191 @@
+"""Overlapping Allan deviation of rate data and the IEEE Std 952 noise terms.
+
+Gyro rate is frequency-type data (``data_type='freq'`` in allantools). With the Allan
+variance sigma^2(tau) of rate in deg/s and tau in s, IEEE Std 952-1997 Annex C reads::
+
+    quantisation     Q:  sigma = sqrt(3) Q / tau       (slope -1),   line read at tau = sqrt(3)
+    angle random walk N: sigma = N / sqrt(tau)         (slope -1/2), line read at tau = 1
+    bias instability B:  sigma_min ~ sqrt(2 ln 2 / pi) B = 0.664 B   (flat region)
+    rate random walk  K: sigma = K sqrt(tau / 3)       (slope +1/2), line read at tau = 3
+
+Each line is fitted with its slope fixed, on the points whose local log-log slope is within
+``tol`` of it (Q and N left of the minimum, K right of it; B on the flat region around the
+minimum).
+"""
+
+from __future__ import annotations
+
+import allantools
+import numpy as np
+
+DPH_PER_DPS = 3600.0
+TERMS = {  # name: (slope, tau read at, side of the minimum, factor to the reported unit, unit)
+    "Q": (-1.0, np.sqrt(3.0), "left", 3600.0, "arcsec"),            # deg -> arcsec
+    "N": (-0.5, 1.0, "left", 60.0, "deg/sqrt(h)"),                   # deg/sqrt(s) -> deg/sqrt(h)
+    "K": (0.5, 3.0, "right", 3600.0 * 60.0, "deg/h/sqrt(h)"),       # deg/s/sqrt(s) -> deg/h/sqrt(h)
+}
+
+
+def log_taus(n: int, fs_hz: float, per_decade: int = 15, max_fraction: float = 0.1) -> np.ndarray:
+    """Log-spaced averaging times, as unique whole numbers of samples, from 1/fs to
+    ``max_fraction`` of the record."""
+    m_max = max(1, int(n * max_fraction))
+    decades = np.log10(m_max)
+    m = np.unique(np.round(np.logspace(0, decades, max(2, int(np.ceil(decades * per_decade)) + 1))))
+    return m / fs_hz
+
+
+def local_slope(taus: np.ndarray, dev: np.ndarray, half_width_decades: float = 0.0) -> np.ndarray:
+    """d log(dev) / d log(tau); with a half width, the least-squares slope over the points
+    within that many decades (smooths the noisy long-tau end)."""
+    lt, ld = np.log10(taus), np.log10(dev)
+    if half_width_decades <= 0 or taus.size < 3:
+        return np.gradient(ld, lt)
+    out = np.empty(taus.size)
+    for i in range(taus.size):
+        sel = np.abs(lt - lt[i]) <= half_width_decades
+        x = lt[sel] - lt[sel].mean()
+        out[i] = np.dot(x, ld[sel] - ld[sel].mean()) / np.dot(x, x) if sel.sum() > 1 else 0.0
+    return out
+
+
+def alpha_from_slope(slope: np.ndarray) -> np.ndarray:
+    """Power-law noise exponent alpha (S_y ~ f^alpha) from the ADEV slope mu/2:
+    AVAR ~ tau^mu with mu = -alpha - 1 for -2 <= alpha <= 0 (mu = -2 above)."""
+    return np.clip(np.round(-2.0 * slope - 1.0), -2, 2).astype(int)
+
+
+def adev(y: np.ndarray, fs_hz: float, taus: np.ndarray, ci: float = 0.683) -> dict:
+    """Overlapping ADEV (deg/s) with a confidence interval from Greenhall's EDF, the noise
+    type at each tau taken from the local slope."""
+    t, dev, _, _ = allantools.oadev(np.asarray(y, float), rate=fs_hz, data_type="freq", taus=taus)
+    alpha = alpha_from_slope(local_slope(t, dev)) if t.size > 1 else np.zeros(t.size, int)
+    n = y.size
+    edf = np.array([allantools.edf_greenhall(alpha=int(a), d=2, m=int(round(tau * fs_hz)), N=n,
+                                             overlapping=True) for a, tau in zip(alpha, t)])
+    lo, hi = np.array([allantools.confidence_interval(d, e, ci=ci) for d, e in zip(dev, edf)]).T
+    return {"tau_s": t, "adev_dps": dev, "lo_dps": lo, "hi_dps": hi, "edf": edf, "alpha": alpha}
+
+
+def _readings(taus, dev, slope, tau0):
+    """Each point's reading of a fixed-slope line at tau0: dev (tau0/tau)^slope."""
+    return dev * (tau0 / taus) ** slope
+
+
+def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
+                half_width_decades: float = 0.25) -> dict:
+    """IEEE 952 terms from :func:`adev` output, in the units of :data:`TERMS` (B and the
+    ADEV minimum in deg/h): value, lo, hi, the points used and their tau range.
+
+    Value: the fixed-slope line through the region's points (geometric mean of their
+    readings); B = minimum / 0.664. Interval: from the lowest lower-bound reading to the
+    highest upper-bound reading in the region, so it covers both the ADEV confidence
+    interval and the spread that neighbouring noise terms cause. NaN where the record
+    shows no region of that slope. Only taus with at least ``min_edf`` degrees of freedom
+    are read; slopes are smoothed over +-``half_width_decades``.
+    """
+    ok = a["edf"] >= min_edf
+    t, d, lo, hi = (a[k][ok] for k in ("tau_s", "adev_dps", "lo_dps", "hi_dps"))
+    slope = local_slope(t, d, half_width_decades)
+    i_min = int(np.argmin(d))
+    idx = np.arange(t.size)
+    out = {}
+    regions = {name: ((idx <= i_min) if side == "left" else (idx >= i_min)) & (np.abs(slope - s) < tol)
+               for name, (s, _, side, _, _) in TERMS.items()}
+    flat = np.zeros(t.size, bool)
+    lo_i = hi_i = i_min  # the contiguous run of |slope| < tol that holds the minimum
+    while lo_i > 0 and abs(slope[lo_i - 1]) < tol:
+        lo_i -= 1
+    while hi_i < t.size - 1 and abs(slope[hi_i + 1]) < tol:
+        hi_i += 1
+    flat[lo_i:hi_i + 1] = True
+    specs = dict(TERMS, B=(0.0, 1.0, "", DPH_PER_DPS / 0.664, "deg/h"))
+    regions["B"] = flat
+    for name, (s, tau0, _, factor, unit) in specs.items():
+        sel = regions[name]
+        if name != "B" and sel.sum() < 2:
+            out[name] = {"value": np.nan, "lo": np.nan, "hi": np.nan, "points": int(sel.sum()),
+                         "unit": unit, "tau_lo_s": np.nan, "tau_hi_s": np.nan}
+            continue
+        r_lo = _readings(t[sel], lo[sel], s, tau0) * factor
+        r_hi = _readings(t[sel], hi[sel], s, tau0) * factor
+        value = (d[i_min] * factor if name == "B"
+                 else float(np.exp(np.mean(np.log(_readings(t[sel], d[sel], s, tau0) * factor)))))
+        out[name] = {"value": float(value), "lo": float(min(r_lo.min(), value)),
+                     "hi": float(max(r_hi.max(), value)), "points": int(sel.sum()), "unit": unit,
+                     "tau_lo_s": float(t[sel].min()), "tau_hi_s": float(t[sel].max())}
+    out["ADEV_min"] = {"value": float(d[i_min] * DPH_PER_DPS), "lo": float(lo[i_min] * DPH_PER_DPS),
+                       "hi": float(hi[i_min] * DPH_PER_DPS), "points": 1, "unit": "deg/h",
+                       "tau_lo_s": float(t[i_min]), "tau_hi_s": float(t[i_min])}
+    return out
+
+
+def mean_ratio(taus: np.ndarray, num: np.ndarray, den: np.ndarray, lo_s: float, hi_s: float):
+    """Mean of num/den over the taus inside [lo_s, hi_s], and the range actually covered."""
+    sel = (taus >= lo_s * (1 - 1e-9)) & (taus <= hi_s * (1 + 1e-9))
+    if not sel.any():
+        return np.nan, (np.nan, np.nan)
+    return float(np.mean(num[sel] / den[sel])), (float(taus[sel].min()), float(taus[sel].max()))
+
+
+FLICKER_AVAR = 2.0 * np.log(2.0) / np.pi  # AVAR = (2 ln 2 / pi) B^2
+UNITS = {"Q": "arcsec", "N": "deg/sqrt(h)", "B": "deg/h", "K": "deg/h/sqrt(h)"}
+TO_SI = {"Q": 1 / 3600.0, "N": 1 / 60.0, "B": 1 / DPH_PER_DPS, "K": 1 / (3600.0 * 60.0)}
+
+
+def _fit(tau_s: np.ndarray, dev_dps: np.ndarray) -> dict:
+    from scipy.optimize import nnls
+
+    basis = np.column_stack([3.0 / tau_s**2, 1.0 / tau_s, np.full(tau_s.size, FLICKER_AVAR),
+                             tau_s / 3.0])
+    avar = dev_dps**2
+    theta, _ = nnls(basis / avar[:, None], np.ones(tau_s.size))
+    return {k: float(np.sqrt(v) / TO_SI[k]) for k, v in zip("QNBK", theta)}
+
+
+def synthesize(n: int, fs_hz: float, terms: dict, rng: np.random.Generator) -> np.ndarray:
+    """Rate samples (deg/s) with exactly the four IEEE 952 terms (units of :data:`UNITS`):
+    Q as white angle noise differenced, N white rate, B flicker, K a random walk."""
+    from .simulate import flicker_noise
+
+    si = {k: terms[k] * TO_SI[k] for k in "QNBK"}
+    x = rng.standard_normal(n + 1) * si["Q"]
+    y = np.diff(x) * fs_hz
+    y += rng.standard_normal(n) * si["N"] * np.sqrt(fs_hz)
+    y += flicker_noise(n, si["B"], rng)
+    y += np.cumsum(rng.standard_normal(n)) * si["K"] / np.sqrt(fs_hz)
+    return y
+
+
+def fit_noise_terms(a: dict, n: int, fs_hz: float, replicas: int = 20, seed: int = 0,
+                    min_edf: float = 10.0, ci: float = 0.95) -> dict:
+    """Joint fit of the IEEE 952 Allan-variance model to the whole curve::
+
+        AVAR(tau) = 3 Q^2 / tau^2 + N^2 / tau + (2 ln 2 / pi) B^2 + K^2 tau / 3
+
+    Non-negative least squares on relative residuals (every tau weighs alike) over the taus
+    with at least ``min_edf`` degrees of freedom. Unlike reading each slope line alone, the
+    fit does not charge one term with its neighbours' share.
+
+    Interval (``ci``, central): parametric bootstrap. ``replicas`` records of the same
+    length are synthesised from the fitted terms (:func:`synthesize`) and fitted the same
+    way; the spread of their estimates is the estimator's own scatter, overlapping-tau
+    correlations included (which a least-squares covariance would ignore).
+    """
+    ok = a["edf"] >= min_edf
+    t = a["tau_s"][ok]
+    mid = _fit(t, a["adev_dps"][ok])
+    rng = np.random.default_rng(seed)
+    boot = []
+    for _ in range(replicas):
+        y = synthesize(n, fs_hz, mid, rng)
+        _, dev, _, _ = allantools.oadev(y, rate=fs_hz, data_type="freq", taus=t)
+        boot.append(_fit(t, dev))
+    pct = [(1 - ci) / 2 * 100, (1 + ci) / 2 * 100]
+    out = {}
+    for k in "QNBK":
+        # Basic bootstrap interval: [2 est - P_hi, 2 est - P_lo], floored at zero.
+        p_lo, p_hi = np.percentile([r[k] for r in boot], pct) if boot else (np.nan, np.nan)
+        out[k] = {"value": mid[k], "lo": float(max(0.0, 2 * mid[k] - p_hi)),
+                  "hi": float(2 * mid[k] - p_lo), "unit": UNITS[k]}
+    return out
