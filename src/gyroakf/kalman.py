@@ -58,7 +58,6 @@ def kf_core(m: int):
         P_k[i, j] = P_{k-1}[i-1, j-1] - u_{i-1} u_{j-1} / S      (i, j >= 1)
     """
 
-    @numba.njit(cache=True, nogil=True)
     def core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out):
         n = z.size
         x = x0.copy()
@@ -115,7 +114,9 @@ def kf_core(m: int):
                 p_out[k] = P
         return est, r_used
 
-    return core
+    # One disk-cache entry per m: numba keys its cache by qualified name, not closure value.
+    core.__qualname__ = core.__name__ = f"kf_core_m{m}"
+    return numba.njit(cache=True, nogil=True)(core)
 
 
 def initial_state(z0: float, m: int, p0: float) -> tuple[np.ndarray, np.ndarray]:
