@@ -15,7 +15,7 @@ def runs():
     for seed in SEEDS:
         y = allan.synthesize(int(SECONDS * FS), FS, TRUTH, np.random.default_rng(seed))
         a = allan.adev(y, FS, allan.log_taus(y.size, FS))
-        out.append((a, allan.fit_noise_terms(a, y.size, FS, replicas=10, seed=seed),
+        out.append((a, allan.fit_noise_terms(a, y.size, FS, "NBK", replicas=30, seed=seed),
                     allan.noise_terms(a)))
     return out
 

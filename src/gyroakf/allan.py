@@ -7,6 +7,7 @@ variance sigma^2(tau) of rate in deg/s and tau in s, IEEE Std 952-1997 Annex C r
     angle random walk N: sigma = N / sqrt(tau)         (slope -1/2), line read at tau = 1
     bias instability B:  sigma_min ~ sqrt(2 ln 2 / pi) B = 0.664 B   (flat region)
     rate random walk  K: sigma = K sqrt(tau / 3)       (slope +1/2), line read at tau = 3
+    rate ramp         R: sigma = R tau / sqrt(2)       (slope +1),   line read at tau = sqrt(2)
 
 Each line is fitted with its slope fixed, on the points whose local log-log slope is within
 ``tol`` of it (Q and N left of the minimum, K right of it; B on the flat region around the
@@ -23,6 +24,7 @@ TERMS = {  # name: (slope, tau read at, side of the minimum, factor to the repor
     "Q": (-1.0, np.sqrt(3.0), "left", 3600.0, "arcsec"),            # deg -> arcsec
     "N": (-0.5, 1.0, "left", 60.0, "deg/sqrt(h)"),                   # deg/sqrt(s) -> deg/sqrt(h)
     "K": (0.5, 3.0, "right", 3600.0 * 60.0, "deg/h/sqrt(h)"),       # deg/s/sqrt(s) -> deg/h/sqrt(h)
+    "R": (1.0, np.sqrt(2.0), "right", 3600.0**2, "deg/h/h"),        # deg/s^2 -> deg/h^2
 }
 
 
@@ -129,43 +131,51 @@ def mean_ratio(taus: np.ndarray, num: np.ndarray, den: np.ndarray, lo_s: float, 
 
 
 FLICKER_AVAR = 2.0 * np.log(2.0) / np.pi  # AVAR = (2 ln 2 / pi) B^2
-UNITS = {"Q": "arcsec", "N": "deg/sqrt(h)", "B": "deg/h", "K": "deg/h/sqrt(h)"}
-TO_SI = {"Q": 1 / 3600.0, "N": 1 / 60.0, "B": 1 / DPH_PER_DPS, "K": 1 / (3600.0 * 60.0)}
+UNITS = {"Q": "arcsec", "N": "deg/sqrt(h)", "B": "deg/h", "K": "deg/h/sqrt(h)", "R": "deg/h/h"}
+TO_SI = {"Q": 1 / 3600.0, "N": 1 / 60.0, "B": 1 / DPH_PER_DPS, "K": 1 / (3600.0 * 60.0),
+         "R": 1 / 3600.0**2}
 
 
-def _fit(tau_s: np.ndarray, dev_dps: np.ndarray) -> dict:
+BASIS = {"Q": lambda t: 3.0 / t**2, "N": lambda t: 1.0 / t, "B": lambda t: np.full(t.size, FLICKER_AVAR),
+         "K": lambda t: t / 3.0, "R": lambda t: t**2 / 2.0}
+
+
+def _fit(tau_s: np.ndarray, dev_dps: np.ndarray, terms: str) -> dict:
     from scipy.optimize import nnls
 
-    basis = np.column_stack([3.0 / tau_s**2, 1.0 / tau_s, np.full(tau_s.size, FLICKER_AVAR),
-                             tau_s / 3.0])
-    avar = dev_dps**2
-    theta, _ = nnls(basis / avar[:, None], np.ones(tau_s.size))
-    return {k: float(np.sqrt(v) / TO_SI[k]) for k, v in zip("QNBK", theta)}
+    basis = np.column_stack([BASIS[k](tau_s) for k in terms])
+    theta, _ = nnls(basis / (dev_dps**2)[:, None], np.ones(tau_s.size))
+    out = dict.fromkeys("QNBKR", 0.0)
+    out.update({k: float(np.sqrt(v) / TO_SI[k]) for k, v in zip(terms, theta)})
+    return out
 
 
 def synthesize(n: int, fs_hz: float, terms: dict, rng: np.random.Generator) -> np.ndarray:
-    """Rate samples (deg/s) with exactly the four IEEE 952 terms (units of :data:`UNITS`):
-    Q as white angle noise differenced, N white rate, B flicker, K a random walk."""
+    """Rate samples (deg/s) with exactly the IEEE 952 terms (units of :data:`UNITS`):
+    Q as white angle noise differenced, N white rate, B flicker, K a random walk, R a ramp."""
     from .simulate import flicker_noise
 
-    si = {k: terms[k] * TO_SI[k] for k in "QNBK"}
+    si = {k: terms.get(k, 0.0) * TO_SI[k] for k in "QNBKR"}
     x = rng.standard_normal(n + 1) * si["Q"]
     y = np.diff(x) * fs_hz
     y += rng.standard_normal(n) * si["N"] * np.sqrt(fs_hz)
     y += flicker_noise(n, si["B"], rng)
     y += np.cumsum(rng.standard_normal(n)) * si["K"] / np.sqrt(fs_hz)
+    y += si["R"] * np.arange(n) / fs_hz
     return y
 
 
-def fit_noise_terms(a: dict, n: int, fs_hz: float, replicas: int = 20, seed: int = 0,
-                    min_edf: float = 10.0, ci: float = 0.95) -> dict:
+def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas: int = 20,
+                    seed: int = 0, min_edf: float = 10.0, ci: float = 0.95) -> dict:
     """Joint fit of the IEEE 952 Allan-variance model to the whole curve::
 
-        AVAR(tau) = 3 Q^2 / tau^2 + N^2 / tau + (2 ln 2 / pi) B^2 + K^2 tau / 3
+        AVAR(tau) = 3 Q^2 / tau^2 + N^2 / tau + (2 ln 2 / pi) B^2 + K^2 tau / 3 + R^2 tau^2 / 2
 
     Non-negative least squares on relative residuals (every tau weighs alike) over the taus
-    with at least ``min_edf`` degrees of freedom. Unlike reading each slope line alone, the
-    fit does not charge one term with its neighbours' share.
+    with at least ``min_edf`` degrees of freedom, with the ``terms`` named (the others are
+    0; Q and R only where their slope region is seen, see :func:`fit_terms_for`). Unlike
+    reading each slope line alone, the fit does not charge one term with its neighbours'
+    share.
 
     Interval (``ci``, central): parametric bootstrap. ``replicas`` records of the same
     length are synthesised from the fitted terms (:func:`synthesize`) and fitted the same
@@ -174,18 +184,25 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, replicas: int = 20, seed: int
     """
     ok = a["edf"] >= min_edf
     t = a["tau_s"][ok]
-    mid = _fit(t, a["adev_dps"][ok])
+    mid = _fit(t, a["adev_dps"][ok], terms)
     rng = np.random.default_rng(seed)
     boot = []
     for _ in range(replicas):
         y = synthesize(n, fs_hz, mid, rng)
         _, dev, _, _ = allantools.oadev(y, rate=fs_hz, data_type="freq", taus=t)
-        boot.append(_fit(t, dev))
+        boot.append(_fit(t, dev, terms))
     pct = [(1 - ci) / 2 * 100, (1 + ci) / 2 * 100]
     out = {}
-    for k in "QNBK":
-        # Basic bootstrap interval: [2 est - P_hi, 2 est - P_lo], floored at zero.
+    for k in terms:
+        # Basic bootstrap interval [2 est - P_hi, 2 est - P_lo], floored at zero and widened
+        # to hold the estimate (a fit that is biased for this model shows as a wide side).
         p_lo, p_hi = np.percentile([r[k] for r in boot], pct) if boot else (np.nan, np.nan)
-        out[k] = {"value": mid[k], "lo": float(max(0.0, 2 * mid[k] - p_hi)),
-                  "hi": float(2 * mid[k] - p_lo), "unit": UNITS[k]}
+        out[k] = {"value": mid[k], "lo": float(max(0.0, min(2 * mid[k] - p_hi, mid[k]))),
+                  "hi": float(max(2 * mid[k] - p_lo, mid[k])), "unit": UNITS[k]}
     return out
+
+
+def fit_terms_for(reading: dict) -> str:
+    """Terms for the joint fit: N, B, K always; Q and R where the graphical reading found
+    their slope region (a term with no visible region is not identifiable)."""
+    return "".join(k for k in "QNBKR" if k in "NBK" or np.isfinite(reading[k]["value"]))

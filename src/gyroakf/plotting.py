@@ -141,3 +141,29 @@ def sensitivity(r_over_q, curves: dict, paper: dict, needed):
     ax.legend()
     fig.tight_layout()
     return fig
+
+
+def fig9_allan(runs: dict, zoom_s):
+    """Fig. 9: overlapping ADEV with confidence bands, (a) whole curve, (b) zoom."""
+    fig, axes = figure(1, 2, figsize=(9.5, 4.0))
+    styles = {"kf": "-", "akf": "-"}
+    palette = {"raw": COLORS["raw"], "fitted_kf": COLORS["kf"], "fitted_akf": COLORS["akf"],
+               "paper_kf": "tab:cyan", "paper_akf": "tab:orange"}
+    for ax in axes:
+        for s, a in runs.items():
+            t = np.asarray(a["tau_s"])
+            c = palette.get(s, "k")
+            label = "raw" if s == "raw" else f"{LABELS[s.split('_')[1]]} ({s.split('_')[0]} model)"
+            ax.loglog(t, np.asarray(a["adev_dps"]) * 3600, color=c, label=label,
+                      ls=styles.get(s.split("_")[-1], "-"))
+            ax.fill_between(t, np.asarray(a["lo_dps"]) * 3600, np.asarray(a["hi_dps"]) * 3600,
+                            color=c, alpha=0.2, lw=0)
+        ax.set_xlabel("averaging time tau (s)")
+        ax.set_ylabel("Allan deviation (deg/h)")
+    axes[1].set_xlim(*zoom_s)
+    axes[0].set_title("(a) whole curve", loc="left", fontsize=8)
+    axes[1].set_title(f"(b) tau {zoom_s[0]:g}-{zoom_s[1]:g} s", loc="left", fontsize=8)
+    axes[0].legend()
+    fig.suptitle("Fig. 9  Allan deviation, long-term run")
+    fig.tight_layout()
+    return fig

@@ -37,6 +37,7 @@ wildcard_constraints:
     log="[A-Za-z0-9._+-]+",
     source="fitted|paper",
     experiment="constant|changing|long",
+    series="raw|(fitted|paper)_(kf|akf)",
 
 
 def fs(ds):
@@ -83,7 +84,9 @@ EXPERIMENT_OUTPUTS = {
                  "figures/sensitivity.png"],
     "changing": ["tables/changing_rate.csv", "figures/fig6_changing_rate.png",
                  "figures/fig7_changing_rate_error.png"],
-    "long": ["tables/long_term.csv", "figures/fig8_long_term.png"],
+    "long": ["tables/long_term.csv", "figures/fig8_long_term.png",
+             "tables/allan_deviation.csv", "tables/allan_noise_terms.csv",
+             "tables/allan_ratios.csv", "figures/fig9_allan_deviation.png"],
 }
 
 
@@ -153,3 +156,13 @@ def experiment_params(ds, experiment):
 def filtered(ds, experiment):
     return {s: f"results/{ds}/filtered/{s}/{experiment}.npz"
             for s in config["filter"]["model_sources"]}
+
+
+def allan_series_names():
+    """raw once, then <source>_kf and <source>_akf for each model source."""
+    return ["raw"] + [f"{s}_{f}" for s in config["filter"]["model_sources"] for f in ("kf", "akf")]
+
+
+def allan_input(ds, series):
+    source = config["filter"]["model_sources"][0] if series == "raw" else series.split("_", 1)[0]
+    return f"results/{ds}/filtered/{source}/long.npz"

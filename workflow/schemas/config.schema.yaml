@@ -79,3 +79,20 @@ properties:
           r_over_q_min: {type: number, exclusiveMinimum: 0, default: 0.01}
           r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0}
           points: {type: integer, minimum: 3, default: 49}
+  allan:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      taus_per_decade: {type: integer, minimum: 3, maximum: 50, default: 15}
+      max_tau_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.1}
+      min_edf: {type: number, minimum: 1, default: 10, description: "taus read for noise terms need this many degrees of freedom"}
+      slope_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1}
+      bootstrap_replicas: {type: integer, minimum: 0, default: 30}
+      seed: {type: integer, default: 1}
+      ratio_ranges_s:
+        description: tau ranges of the paper's mean A-KF/KF ADEV ratios
+        type: array
+        items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+        default: [[0.01, 1.0], [100.0, 1000.0]]
+      zoom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.01, 1.0]}

@@ -1,0 +1,40 @@
+# Stage 5: Allan deviation of raw, KF and A-KF on the long log, IEEE 952 terms, Fig. 9.
+
+
+rule allan_series:
+    input:
+        lambda wc: allan_input(wc.ds, wc.series),
+    output:
+        "results/{ds}/allan/{series}.json",
+    params:
+        allan=config["allan"],
+        fs_hz=lambda wc: fs(wc.ds),
+        burn_in_s=config["experiments"]["burn_in_s"],
+        column=lambda wc: "raw" if wc.series == "raw" else wc.series.split("_", 1)[1],
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/allan/{series}.log",
+    benchmark:
+        "benchmarks/results/{ds}/allan_{series}.tsv"
+    script:
+        "../../scripts/allan_series.py"
+
+
+rule allan_report:
+    input:
+        unpack(lambda wc: {s: f"results/{wc.ds}/allan/{s}.json" for s in allan_series_names()}),
+    output:
+        adev="results/{ds}/tables/allan_deviation.csv",
+        terms="results/{ds}/tables/allan_noise_terms.csv",
+        ratios="results/{ds}/tables/allan_ratios.csv",
+        fig="results/{ds}/figures/fig9_allan_deviation.png",
+    params:
+        allan=config["allan"],
+        series=allan_series_names(),
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/allan_report.log",
+    script:
+        "../../scripts/allan_report.py"
