@@ -19,6 +19,7 @@ report: $(VENV)/.installed
 
 lint: $(VENV)/.installed
 	snakemake --lint
+	ruff check .
 
 $(VENV)/.installed: requirements.txt pyproject.toml
 	python3 -m venv $(VENV)

@@ -16,6 +16,7 @@ include: "workflow/rules/variance.smk"
 include: "workflow/rules/timeseries.smk"
 include: "workflow/rules/filtering.smk"
 include: "workflow/rules/allan.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:

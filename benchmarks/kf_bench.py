@@ -11,7 +11,8 @@ import numpy as np
 from filterpy.kalman import KalmanFilter as FilterpyKF
 from statsmodels.tsa.statespace.kalman_filter import KalmanFilter as StatsmodelsKF
 
-from gyroakf import kalman, timeseries as ts
+from gyroakf import kalman
+from gyroakf import timeseries as ts
 
 
 def best_of(fn, repeat):

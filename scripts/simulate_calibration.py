@@ -11,6 +11,7 @@ def main(smk):
     cal = simulate.calibration(p)
     out = {"scale_error": cal["scale_error"], "drift_amplitude_dps": cal["drift_amplitude_dps"],
            "changing_noise_var_dps2": cal["changing_noise_var_dps2"],
+           "changing_ref_var_dps2": float(cal["changing_ref_dps"].var()),
            "long_expected_other_var_dps2": cal["long_expected_other_var_dps2"],
            "white_var_dps2": simulate.white_variance_dps2(p["arw_dpsh"], p["sample_rate_hz"]),
            "parameters": p}

@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_are
 
-from gyroakf import kalman, timeseries as ts
+from gyroakf import kalman
+from gyroakf import timeseries as ts
 
 
 def random_stable_model(rng, n, d):

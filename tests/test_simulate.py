@@ -1,9 +1,10 @@
 """The simulator reproduces what it was calibrated to, and its parts are what they claim."""
+from pathlib import Path
+
 import allantools
 import numpy as np
 import pytest
 import yaml
-from pathlib import Path
 
 from gyroakf import simulate as sim
 from gyroakf.io import paper_numbers

@@ -62,7 +62,8 @@ def test_outputs(tiny):
               "figures/fig4_residual_variance.png", "tables/table2_constant_rate.csv",
               "figures/fig5_constant_rate.png", "tables/changing_rate.csv",
               "figures/fig6_changing_rate.png", "figures/fig7_changing_rate_error.png",
-              "tables/long_term.csv", "figures/fig8_long_term.png", "tables/sensitivity.csv"):
+              "tables/long_term.csv", "figures/fig8_long_term.png", "tables/sensitivity.csv",
+              "figures/fig9_allan_deviation.png", "tables/allan_noise_terms.csv", "reproduction.md"):
         assert (r / f).stat().st_size > 0, f
     t1 = pd.read_csv(r / "tables/table1_variance.csv")
     assert list(t1.rate_dps) == [-150, -40, -5, 5, 40, 150] and (t1.n == 2000).all()

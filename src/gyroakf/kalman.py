@@ -39,7 +39,7 @@ import numpy as np
 RPS_PER_DPS = np.pi / 180.0
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def kf_core(m: int):
     """The compiled structured filter for state dimension ``m`` (a compile-time constant,
     so LLVM unrolls the O(m^2) loops).

@@ -99,7 +99,8 @@ def all_outputs():
             "figures/fig1_variance_model.png",
             "tables/stationarity.csv", "tables/ar_order_selection.csv",
             "tables/ar_coefficients.csv", "models/arima_model.json",
-            "figures/fig4_residual_variance.png")]
+            "figures/fig4_residual_variance.png", "reproduction.md",
+            "tables/reproduction.csv")]
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
     return out
@@ -166,3 +167,21 @@ def allan_series_names():
 def allan_input(ds, series):
     source = config["filter"]["model_sources"][0] if series == "raw" else series.split("_", 1)[0]
     return f"results/{ds}/filtered/{source}/long.npz"
+
+
+def reproduction_inputs(wc):
+    ds, r = wc.ds, f"results/{wc.ds}"
+    inp = {"table1": f"{r}/tables/table1_variance.csv", "variance": f"{r}/models/variance_model.json",
+           "arima": f"{r}/models/arima_model.json"}
+    exps = available_experiments(ds)
+    if "constant" in exps:
+        inp |= {"table2": f"{r}/tables/table2_constant_rate.csv",
+                "needed": f"{r}/tables/sensitivity_needed.csv"}
+    if "changing" in exps:
+        inp["changing"] = f"{r}/tables/changing_rate.csv"
+    if "long" in exps:
+        inp |= {"long": f"{r}/tables/long_term.csv", "allan_ratios": f"{r}/tables/allan_ratios.csv",
+                "allan_terms": f"{r}/tables/allan_noise_terms.csv"}
+    if ds in SIMULATED:
+        inp["simulation"] = f"{r}/raw/simulation.json"
+    return inp

@@ -1,0 +1,73 @@
+"""reproduction.md: every number of the paper next to this dataset's, with the reasons."""
+import numpy as np
+import pandas as pd
+
+from gyroakf import reproduction, variance
+from gyroakf.io import paper_numbers, read_json, write_csv, write_text
+from gyroakf.rulekit import run
+
+
+def three(path, metric_col, value_col=None, metric="var"):
+    """{source: {raw, kf, akf}} from a Table 2 / long-term / changing-rate table."""
+    df = pd.read_csv(path)
+    if "series" in df:  # changing-rate table: one row per series
+        return {s: dict(zip(g.series, g.err_var)) for s, g in df.groupby("model_source")}
+    df = df[df[metric_col] == metric]
+    return {r.model_source: {"raw": r.raw, "kf": r.kf, "akf": r.akf} for r in df.itertuples()}
+
+
+def main(smk):
+    inp = smk.input
+    has = lambda k: hasattr(inp, k)  # noqa: E731
+    paper = paper_numbers()
+    r = {}
+    t1 = pd.read_csv(inp.table1)
+    r["table1"] = dict(zip(t1.rate_dps.astype(float), t1.var_dps2))
+    vm = read_json(inp.variance)
+    coef = np.asarray(vm["coef_rps"])
+    r["variance"] = {"coef_rps": list(coef), "v0": float(variance.evaluate(coef, 0.0, vm["floor_dps2"])),
+                     "v40": float(variance.evaluate(coef, 40.0, vm["floor_dps2"]))}
+    r["paper_variance"] = {"v0": float(variance.evaluate(variance.PAPER_EQ1_RPS, 0.0)),
+                           "v40": float(variance.evaluate(variance.PAPER_EQ1_RPS, 40.0))}
+    am = read_json(inp.arima)
+    rv = am["residual_var_by_rate"]["fitted"]
+    r["arima"] = {"n": am["n"], "d": am["d"], "ar": am["ar"], "arima": am["arima"], "q": am["q"],
+                  "resid_min": min(rv), "resid_max": max(rv), "criterion": am["criterion"],
+                  "lag1": am["implied"]["diff_lag1_autocorr"], "max_n": smk.params.max_ar_order}
+    r["q"] = {"fitted": am["q"], "paper": am["paper"]["q"]}
+    r["r_static"] = {"fitted": r["variance"]["v0"], "paper": r["paper_variance"]["v0"]}
+    near40 = t1.iloc[(t1.rate_dps - 40).abs().argmin()]
+    r["raw40"] = float(near40.var_dps2)
+    if has("table2"):
+        r["table2"] = three(inp.table2, "metric")
+        nd = pd.read_csv(inp.needed)
+        r["needed"] = {s: dict(zip(g.paper_filter, g.r_over_q_needed)) for s, g in nd.groupby("model_source")}
+    if has("changing"):
+        r["changing"] = three(inp.changing, None)
+    if has("long"):
+        r["long"] = three(inp.long, "metric")
+        r["long_movmean"] = three(inp.long, "metric", metric="var_movmean")
+        ar = pd.read_csv(inp.allan_ratios)
+        r["adev_ratio"] = {s: list(g.akf_over_kf_adev) for s, g in ar.groupby("model_source")}
+        first = ar[ar.model_source == ar.model_source.iloc[0]]
+        r["adev_cover"] = [[a, b] for a, b in zip(first.covered_lo_s, first.covered_hi_s)]
+        nt = pd.read_csv(inp.allan_terms)
+        fit = nt[(nt.series == "raw") & (nt.method == "fit")].set_index("term")
+        v = fit["value"]
+        r["noise"] = {"B": float(v["B"]), "N": float(v["N"]),
+                      "note": (f"joint Allan fit on the raw long log (N = {v['N']:.3f} deg/sqrt(h), "
+                               f"K = {v['K']:.3g}, R = {v['R']:.3g} deg/h/h): where drift dominates, "
+                               "B is not separable")}
+    if has("simulation"):
+        sim = read_json(inp.simulation)
+        r["sim"] = {"scale_error": sim["scale_error"],
+                    "changing_ref_var": sim["changing_ref_var_dps2"]}
+    rows = reproduction.comparison(paper, r)
+    write_csv(smk.output.csv, pd.DataFrame(rows))
+    title = f"Reproduction of Zhang et al. (2018) on `{smk.wildcards.ds}`"
+    md = reproduction.render_markdown(rows, title, reproduction.inconsistencies(
+        r["paper_variance"]["v40"] / r["paper_variance"]["v0"]))
+    write_text(smk.output.md, md)
+
+
+run(main, snakemake)  # noqa: F821

@@ -1,0 +1,267 @@
+"""Paper-versus-pipeline comparison: every number of the paper, ours, and why they differ.
+
+:func:`comparison` takes the paper's numbers (``reported_numbers.yaml``) and a dict of this
+dataset's results (plain numbers and small tables, gathered by the report script) and
+returns one row per reported number. Explanations are formatted from the results, never
+written by hand; where an experiment is missing the row says so.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+NA = "not available for this dataset"
+
+
+def printed(x) -> str:
+    """A paper number as the paper prints it (shortest round-trip decimal)."""
+    return repr(float(x)) if not float(x).is_integer() else f"{x:g}"
+
+
+def pct(x) -> str:
+    return "" if x is None or not np.isfinite(x) else f"{100 * x:.1f}%"
+
+
+def _row(section, quantity, paper, ours=None, ours_paper_model=None, note="", paper_text=None,
+         percent=False):
+    def ratio(v):
+        ok = v is not None and np.isfinite(v) and paper not in (None, 0)
+        return v / paper if ok else None
+    return {"section": section, "quantity": quantity,
+            "paper": paper_text if paper_text is not None else printed(paper),
+            "paper_value": paper, "ours": ours, "ratio": ratio(ours),
+            "ours_paper_model": ours_paper_model, "ratio_paper_model": ratio(ours_paper_model),
+            "explanation": note, "percent": percent}
+
+
+def comparison(paper: dict, r: dict) -> list[dict]:
+    """Rows for every reported number. ``r`` keys (any may be missing):
+
+    table1 {rate: var}; variance {coef_rps, v0, v40}; paper_variance {v0, v40};
+    arima {n, d, ar, arima, q, resid_min, resid_max, lag1, criterion, min_root};
+    table2 / changing / long {source: {raw, kf, akf}} (variance or error variance);
+    long_movmean {source: {raw, kf, akf}}; needed {source: {kf, akf}} (R/q each paper
+    ratio needs); q {source}; r_static {source}; sim {scale_error, changing_ref_var, ...};
+    adev_ratio {source: [r(0.01-1 s), r(100-1000 s)]}; adev_cover [[lo, hi], ...];
+    noise {B, N} (fit on the raw long log).
+    """
+    rows = []
+    rows += _table1(paper, r)
+    rows += _eq1(paper, r)
+    rows += _arima(paper, r)
+    rows += _table2(paper, r)
+    rows += _changing(paper, r)
+    rows += _long(paper, r)
+    rows += _sensor(paper, r)
+    return rows
+
+
+def _table1(paper, r):
+    t = r.get("table1")
+    sim = r.get("sim")
+    out = []
+    for e in paper["table1_variance"]:
+        ours = None if t is None else t.get(float(e["rate_dps"]))
+        if ours is None:
+            note = NA if t is None else "rate not measured in this dataset"
+        elif sim:
+            note = "simulator calibrated to this raw variance; ratio is sampling scatter"
+        else:
+            note = ""
+        out.append(_row("Table 1", f"variance at {e['rate_dps']:g} deg/s", e["variance"], ours,
+                        note=note))
+    return out
+
+
+def _eq1(paper, r):
+    c = paper["variance_model"]["coefficients"]
+    v = r.get("variance")
+    out = []
+    for i in (4, 3, 2, 1, 0):
+        ours = None if v is None or len(v["coef_rps"]) <= i else v["coef_rps"][i]
+        note = "w in rad/s (the only unit in which Eq. 1 fits Table 1)" if i == 4 else ""
+        out.append(_row("Eq. 1", f"c{i} (w in rad/s)", c[f"c{i}"], ours, note=note))
+    pv = r.get("paper_variance")
+    if v and pv:
+        out.append(_row("Eq. 1", "V(40 deg/s) / V(0)", None, v["v40"] / v["v0"],
+                        pv["v40"] / pv["v0"], paper_text="(implied, not printed)",
+                        note=f"the A-KF's R at 40 deg/s is only {100 * (pv['v40'] / pv['v0'] - 1):.1f} % "
+                             f"(paper model) / {100 * (v['v40'] / v['v0'] - 1):.1f} % (fitted) above the "
+                             "KF's, so the two filters can barely differ at a constant 40 deg/s"))
+    return out
+
+
+def _arima(paper, r):
+    ts = paper["time_series_model"]
+    a = r.get("arima")
+    out = []
+    if a is None:
+        return [_row("Eq. 2-4, 9-10, Fig. 4", "AR / ARIMA model", None, None,
+                     paper_text="AR(3), d = 1", note=NA)]
+    order_note = (f"{a['criterion'].upper()} over AR(1..{a['max_n']}) chose n = {a['n']}; differenced "
+                  f"data have lag-1 autocorrelation {a['lag1']:.2f} (-0.5 = over-differenced white "
+                  "noise, an MA(1) unit root that no finite AR represents)") if a["n"] != 3 else ""
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "AR order n", 3, a["n"], note=order_note))
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "difference order d", ts["d"], a["d"]))
+    for i, p in enumerate(ts["ar"]):
+        ours = a["ar"][i] if i < len(a["ar"]) else None
+        out.append(_row("Eq. 2-4, 9-10, Fig. 4", f"phi_{i + 1} (Eq. 9)", p, ours,
+                        note=order_note and "different model order: coefficients not comparable"))
+    exact = np.polynomial.polynomial.polymul(np.r_[1.0, -np.asarray(ts["ar"])], [1.0, -1.0])
+    for i, p in enumerate(ts["arima_expanded"]):
+        note = (f"exact expansion of Eq. 9 gives {-exact[i + 1]:.3f}; the paper's {p} is rounding"
+                if not math.isclose(-exact[i + 1], p, abs_tol=5e-4) else "")
+        ours = a["arima"][i] if i < len(a["arima"]) else None
+        out.append(_row("Eq. 2-4, 9-10, Fig. 4", f"Phi_{i + 1} (Eq. 10)", p, ours, note=note))
+    lo, hi = ts["residual_variance_range"]
+    q_note = (f"our residual variance is {a['q'] / r['raw40']:.0%} of the raw variance: the data are "
+              "nearly unpredictable from their past, so q is close to R (the paper's 0.0019 is 7 % "
+              "of its raw variance)") if r.get("raw40") else ""
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "residual variance, smallest", lo, a["resid_min"]))
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "residual variance, largest", hi, a["resid_max"]))
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "process noise q", ts["process_noise_q"], a["q"], note=q_note))
+    return out
+
+
+def _three(section, paper, ours: dict | None, needed=None, extra=None, kind="variance"):
+    """raw / KF / A-KF rows and their ratios, fitted and paper model side by side."""
+    keys = {"raw": "raw_" + kind, "kf": "kf_" + kind, "akf": "akf_" + kind}
+    if ours is None:
+        return [_row(section, f"{k} {kind}", paper[v], None, None, note=NA) for k, v in keys.items()]
+    f, p = ours.get("fitted"), ours.get("paper")
+
+    def get(src, k):
+        return None if src is None else src[k]
+
+    rows = [_row(section, f"{k} {kind}", paper[v], get(f, k), get(p, k),
+                 note=(extra or {}).get(k, "")) for k, v in keys.items()]
+    ratios = [("KF / raw", "kf", "raw"), ("A-KF / raw", "akf", "raw"), ("A-KF / KF", "akf", "kf")]
+    printed_pct = paper.get("printed_percent", {})
+    for name, a, b in ratios:
+        pv = paper[keys[a]] / paper[keys[b]]
+        text = printed_pct.get(f"{a}_over_{b}", pct(pv))
+        rows.append(_row(section, name, pv, f and f[a] / f[b], p and p[a] / p[b],
+                         paper_text=text, note=(extra or {}).get(name, ""), percent=True))
+    return rows
+
+
+def _table2(paper, r):
+    t2 = r.get("table2")
+    extra = {}
+    if t2 and r.get("needed") and r.get("q"):
+        n = r["needed"].get("paper", {})
+        q, r0 = r["q"].get("paper"), r["r_static"].get("paper")
+        if q and r0 and n:
+            extra["KF / raw"] = (f"paper model: R/q = {r0 / q:.1f} gives this; the paper's 31.5 % needs "
+                                 f"R/q = {n['kf']:.2f} (R = {n['kf'] * q:.4f}), see the R/q sweep")
+            extra["A-KF / KF"] = (f"the paper's A-KF ratio 15 % needs R/q = {n['akf']:.2f}, i.e. "
+                                  f"R_A-KF/R_KF = {n['akf'] / n['kf']:.1f}; Eq. 1 gives "
+                                  f"{r['paper_variance']['v40'] / r['paper_variance']['v0']:.4f} at 40 deg/s")
+    return _three("Table 2 (40 deg/s)", paper["constant_rate_40dps"], t2, extra=extra)
+
+
+def _changing(paper, r):
+    extra = {}
+    sim = r.get("sim")
+    ch = r.get("changing")
+    if ch and sim:
+        floor = sim["scale_error"] ** 2 * sim["changing_ref_var"]
+        extra["raw"] = (f"calibrated: a {100 * sim['scale_error']:.2f} % scale-factor error adds "
+                        f"s^2 var(w) = {floor:.4f} to white noise")
+        extra["KF / raw"] = (f"no filter removes the scale-factor error: error variance cannot fall "
+                             f"below {floor:.4f} = {floor / ch['fitted']['raw']:.0%} of raw, whereas the "
+                             "paper's KF reaches 31.6 %, so its raw error must have been mostly noise")
+    return _three("Changing rate", paper["continuous_changing_rate"], ch, extra=extra,
+                  kind="error_variance")
+
+
+def _long(paper, r):
+    lg = r.get("long")
+    p = paper["long_term_40dps_2h"]
+    extra = {}
+    mm = r.get("long_movmean")
+    if lg and mm:
+        extra["raw"] = (f"slow drift dominates: about a 10-s moving mean the raw variance is "
+                        f"{mm['fitted']['raw']:.4f}")
+        extra["KF / raw"] = (f"a random-walk state model passes drift through; about the moving mean "
+                             f"KF/raw is {mm['fitted']['kf'] / mm['fitted']['raw']:.1%} (fitted), "
+                             f"{mm['paper']['kf'] / mm['paper']['raw']:.1%} (paper model)"
+                             if "paper" in mm else "")
+    rows = _three("Long term (2 h)", p, lg, extra=extra)
+    ar = r.get("adev_ratio")
+    for i, (key, label) in enumerate((("tau_0.01_to_1_s", "0.01-1 s"), ("tau_100_to_1000_s", "100-1000 s"))):
+        pv = p["adev_ratio_akf_over_kf"][key]
+        if ar is None:
+            rows.append(_row("Fig. 9", f"mean A-KF/KF ADEV, tau {label}", pv, None,
+                             paper_text=f"{100 * pv:.2f}%", note=NA, percent=True))
+            continue
+        cov = r["adev_cover"][i]
+        note = (f"tau covered: {cov[0]:g}-{cov[1]:g} s" if np.all(np.isfinite(cov))
+                else "the record is too short for this tau range")
+        rows.append(_row("Fig. 9", f"mean A-KF/KF ADEV, tau {label}", pv,
+                         ar.get("fitted", [None, None])[i], ar.get("paper", [None, None])[i],
+                         paper_text=f"{100 * pv:.2f}%", note=note, percent=True))
+    return rows
+
+
+def _sensor(paper, r):
+    s = paper["sensor"]
+    nz = r.get("noise")
+    if nz is None:
+        return [_row("Sec. 4.1", "bias stability (deg/h)", s["bias_stability_dph"], None, note=NA)]
+    return [_row("Sec. 4.1", "bias stability (deg/h)", s["bias_stability_dph"], nz["B"],
+                 note=nz.get("note", ""))]
+
+
+def render_markdown(rows: list[dict], title: str, inconsistencies: list[str]) -> str:
+    """The comparison as a Markdown document."""
+
+    def f(x):
+        return "" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:.4g}"
+
+    def cell(x, percent):
+        return pct(x) if percent and x is not None else f(x)
+
+    out = [f"# {title}", "",
+           "Paper value as printed; ours with the fitted model (this dataset's AR order, "
+           "coefficients, q and V(w)) and with the paper's model (Eq. 10, q = 0.0019, Eq. 1); "
+           "ratio = ours / paper.", ""]
+    section = None
+    for r in rows:
+        if r["section"] != section:
+            section = r["section"]
+            out += ["", f"## {section}", "",
+                    "| quantity | paper | ours (fitted) | ratio | ours (paper model) | ratio "
+                    "| why they differ |",
+                    "|---|---:|---:|---:|---:|---:|---|"]
+        out.append(f"| {r['quantity']} | {r['paper']} | {cell(r['ours'], r['percent'])} | "
+                   f"{f(r['ratio'])} | {cell(r['ours_paper_model'], r['percent'])} | "
+                   f"{f(r['ratio_paper_model'])} | {r['explanation']} |")
+    out += ["", "## Typos and inconsistencies in the paper, and what the pipeline does", ""]
+    out += [f"- {x}" for x in inconsistencies]
+    return "\n".join(out) + "\n"
+
+
+def inconsistencies(paper_v40_over_v0: float) -> list[str]:
+    """The paper's typos and contradictions, each with its resolution here."""
+    return [
+        "Eq. 1 / Eq. 8 give no unit for w. The coefficients reproduce Table 1 only with w in rad/s "
+        "(V(150 deg/s) = 0.0434 vs 0.0458 measured; in deg/s it would be 1.5e5). Rates are kept in "
+        "deg/s and converted to rad/s inside the variance model.",
+        "Eq. 10 prints -0.023 for the second coefficient; expanding Eq. 9 gives -0.022 exactly. The "
+        "pipeline expands by polynomial multiplication.",
+        "The printed transition matrix Phi has five rows; for ARIMA(3,1,0) it is the 4x4 companion "
+        "matrix (the stray row is dropped).",
+        "Eq. 5 writes the measurement as Z_k = H X_{k-1} + V_k; the filter (and Sec. 4.3.2, 'the "
+        "current moment output') measures the current state: z_k = H X_k + v_k.",
+        f"Table 2: at 40 deg/s Eq. 1 gives R/R(0) = {paper_v40_over_v0:.4f}, so KF and A-KF use almost "
+        "the same R and should give almost the same variance, yet the paper reports 31.5 % vs 15 %. "
+        "The pipeline runs the method as written and reports what comes out; the R/q sweep shows "
+        "which R each printed ratio would have needed.",
+        "Sec. 2.2 lists the rates without +-120 deg/s, Table 1 includes them; the simulated dataset "
+        "has all 18 rates of Table 1.",
+        "Fig. 2 (a photograph of the equipment) cannot be reproduced; Fig. 3 (the experimental "
+        "scheme) is the pipeline's own rule graph (`snakemake --rulegraph`).",
+    ]

@@ -1,0 +1,18 @@
+# Stage 6: the reproduction report (paper versus this dataset, with computed reasons).
+
+
+rule reproduction:
+    input:
+        unpack(reproduction_inputs),
+    output:
+        md="results/{ds}/reproduction.md",
+        csv="results/{ds}/tables/reproduction.csv",
+    params:
+        max_ar_order=config["timeseries"]["max_ar_order"],
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/reproduction.log",
+    localrule: True
+    script:
+        "../../scripts/reproduction.py"
