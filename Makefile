@@ -1,4 +1,5 @@
-# Command 1: `make`      -> create .venv from pinned requirements, regenerate every result.
+# Command 1: `make`      -> create .venv from pinned requirements, regenerate every result
+#                           and the HTML report (results/report.html).
 # Command 2: `make test` -> create .venv if needed, run the test suite.
 VENV ?= .venv
 CORES ?= 2
@@ -10,6 +11,7 @@ all: results
 
 results: $(VENV)/.installed
 	snakemake --cores $(CORES)
+	snakemake --cores $(CORES) --report results/report.html
 
 test: $(VENV)/.installed
 	pytest -q

@@ -26,9 +26,9 @@ rule allan_report:
         unpack(lambda wc: {s: f"results/{wc.ds}/allan/{s}.json" for s in allan_series_names()}),
     output:
         adev="results/{ds}/tables/allan_deviation.csv",
-        terms="results/{ds}/tables/allan_noise_terms.csv",
-        ratios="results/{ds}/tables/allan_ratios.csv",
-        fig="results/{ds}/figures/fig9_allan_deviation.png",
+        terms=report("results/{ds}/tables/allan_noise_terms.csv", caption="../report/allan_terms.rst", category="4. Allan deviation", subcategory="{ds}", labels={"dataset": "{ds}", "item": "noise terms"}),
+        ratios=report("results/{ds}/tables/allan_ratios.csv", caption="../report/allan_ratios.rst", category="4. Allan deviation", subcategory="{ds}", labels={"dataset": "{ds}", "item": "ADEV ratios"}),
+        fig=report("results/{ds}/figures/fig9_allan_deviation.png", caption="../report/fig9.rst", category="4. Allan deviation", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 9"}),
     params:
         allan=config["allan"],
         series=allan_series_names(),

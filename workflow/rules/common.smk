@@ -103,6 +103,7 @@ def all_outputs():
             "tables/reproduction.csv")]
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
+        out += notebook_outputs(ds)
     return out
 
 
@@ -185,3 +186,25 @@ def reproduction_inputs(wc):
     if ds in SIMULATED:
         inp["simulation"] = f"{r}/raw/simulation.json"
     return inp
+
+
+def filtering_notebook_inputs(wc):
+    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
+    inp = {}
+    if "constant" in exps:
+        inp |= {"table2": f"{r}/tables/table2_constant_rate.csv", "fig5": f"{r}/figures/fig5_constant_rate.png",
+                "needed": f"{r}/tables/sensitivity_needed.csv", "sensitivity": f"{r}/figures/sensitivity.png"}
+    if "changing" in exps:
+        inp |= {"changing": f"{r}/tables/changing_rate.csv", "fig6": f"{r}/figures/fig6_changing_rate.png",
+                "fig7": f"{r}/figures/fig7_changing_rate_error.png"}
+    if "long" in exps:
+        inp |= {"long": f"{r}/tables/long_term.csv", "fig8": f"{r}/figures/fig8_long_term.png"}
+    return inp
+
+
+def notebook_outputs(ds):
+    names = ["01_variance_model", "02_time_series_model"]
+    exps = available_experiments(ds)
+    names += ["03_filtering_experiments"] if exps else []
+    names += ["04_allan_deviation"] if "long" in exps else []
+    return [f"results/{ds}/notebooks/{n}.done" for n in names]

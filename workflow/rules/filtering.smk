@@ -23,8 +23,8 @@ rule table2_constant_rate:
     input:
         unpack(lambda wc: filtered(wc.ds, "constant")),
     output:
-        table="results/{ds}/tables/table2_constant_rate.csv",
-        fig="results/{ds}/figures/fig5_constant_rate.png",
+        table=report("results/{ds}/tables/table2_constant_rate.csv", caption="../report/table2.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 2"}),
+        fig=report("results/{ds}/figures/fig5_constant_rate.png", caption="../report/fig5.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 5"}),
     params:
         exp=lambda wc: experiment_params(wc.ds, "constant"),
         kind="constant",
@@ -41,8 +41,8 @@ rule long_term:
     input:
         unpack(lambda wc: filtered(wc.ds, "long")),
     output:
-        table="results/{ds}/tables/long_term.csv",
-        fig="results/{ds}/figures/fig8_long_term.png",
+        table=report("results/{ds}/tables/long_term.csv", caption="../report/long_term.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "long-term table"}),
+        fig=report("results/{ds}/figures/fig8_long_term.png", caption="../report/fig8.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 8"}),
     params:
         exp=lambda wc: experiment_params(wc.ds, "long"),
         kind="long",
@@ -59,9 +59,9 @@ rule changing_rate:
     input:
         unpack(lambda wc: filtered(wc.ds, "changing")),
     output:
-        table="results/{ds}/tables/changing_rate.csv",
-        fig6="results/{ds}/figures/fig6_changing_rate.png",
-        fig7="results/{ds}/figures/fig7_changing_rate_error.png",
+        table=report("results/{ds}/tables/changing_rate.csv", caption="../report/changing_rate.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "changing-rate table"}),
+        fig6=report("results/{ds}/figures/fig6_changing_rate.png", caption="../report/fig6.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 6"}),
+        fig7=report("results/{ds}/figures/fig7_changing_rate_error.png", caption="../report/fig7.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 7"}),
     params:
         exp=lambda wc: experiment_params(wc.ds, "changing"),
         sources=config["filter"]["model_sources"],
@@ -78,9 +78,9 @@ rule sensitivity:
         log=lambda wc: f"results/{wc.ds}/ingest/{constant_rate_log(wc.ds)}.npz",
         arima="results/{ds}/models/arima_model.json",
     output:
-        table="results/{ds}/tables/sensitivity.csv",
-        needed="results/{ds}/tables/sensitivity_needed.csv",
-        fig="results/{ds}/figures/sensitivity.png",
+        table=report("results/{ds}/tables/sensitivity.csv", caption="../report/sensitivity_table.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep"}),
+        needed=report("results/{ds}/tables/sensitivity_needed.csv", caption="../report/sensitivity_needed.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q needed"}),
+        fig=report("results/{ds}/figures/sensitivity.png", caption="../report/sensitivity.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep figure"}),
     params:
         exp=lambda wc: experiment_params(wc.ds, "constant"),
         sources=config["filter"]["model_sources"],

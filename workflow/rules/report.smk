@@ -6,7 +6,7 @@ rule reproduction:
         unpack(reproduction_inputs),
     output:
         md="results/{ds}/reproduction.md",
-        csv="results/{ds}/tables/reproduction.csv",
+        csv=report("results/{ds}/tables/reproduction.csv", caption="../report/reproduction.rst", category="0. Reproduction", subcategory="{ds}", labels={"dataset": "{ds}", "item": "paper vs ours"}),
     params:
         max_ar_order=config["timeseries"]["max_ar_order"],
     conda:

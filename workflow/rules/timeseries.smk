@@ -5,7 +5,7 @@ rule stationarity:
     input:
         lambda wc: ingested(wc.ds, "constant"),
     output:
-        "results/{ds}/tables/stationarity.csv",
+        report("results/{ds}/tables/stationarity.csv", caption="../report/stationarity.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "stationarity"}),
     params:
         logs=lambda wc: constant_meta(wc.ds),
         alpha=config["timeseries"]["alpha"],
@@ -24,7 +24,7 @@ rule ar_order_selection:
         logs=lambda wc: ingested(wc.ds, "constant"),
         stationarity="results/{ds}/tables/stationarity.csv",
     output:
-        "results/{ds}/tables/ar_order_selection.csv",
+        report("results/{ds}/tables/ar_order_selection.csv", caption="../report/ar_orders.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR order selection"}),
     params:
         logs=lambda wc: constant_meta(wc.ds),
         cfg=config["timeseries"],
@@ -43,7 +43,7 @@ rule arima_model:
         orders="results/{ds}/tables/ar_order_selection.csv",
     output:
         model="results/{ds}/models/arima_model.json",
-        coefficients="results/{ds}/tables/ar_coefficients.csv",
+        coefficients=report("results/{ds}/tables/ar_coefficients.csv", caption="../report/ar_coefficients.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR coefficients"}),
     params:
         logs=lambda wc: constant_meta(wc.ds),
         cfg=config["timeseries"],
@@ -60,7 +60,7 @@ rule fig4:
         model="results/{ds}/models/arima_model.json",
         table1="results/{ds}/tables/table1_variance.csv",
     output:
-        "results/{ds}/figures/fig4_residual_variance.png",
+        report("results/{ds}/figures/fig4_residual_variance.png", caption="../report/fig4.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 4"}),
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -5,7 +5,7 @@ rule table1:
     input:
         lambda wc: ingested(wc.ds, "constant"),
     output:
-        csv="results/{ds}/tables/table1_variance.csv",
+        csv=report("results/{ds}/tables/table1_variance.csv", caption="../report/table1.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 1"}),
         md="results/{ds}/tables/table1_variance.md",
     params:
         rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in log_ids(wc.ds, "constant")],
@@ -22,7 +22,7 @@ rule variance_model:
         "results/{ds}/tables/table1_variance.csv",
     output:
         model="results/{ds}/models/variance_model.json",
-        orders="results/{ds}/tables/variance_order_selection.csv",
+        orders=report("results/{ds}/tables/variance_order_selection.csv", caption="../report/variance_orders.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "order check"}),
     params:
         cfg=config["variance_model"],
     conda:
@@ -39,7 +39,7 @@ rule fig1:
         table="results/{ds}/tables/table1_variance.csv",
         model="results/{ds}/models/variance_model.json",
     output:
-        "results/{ds}/figures/fig1_variance_model.png",
+        report("results/{ds}/figures/fig1_variance_model.png", caption="../report/fig1.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 1"}),
     conda:
         "../envs/gyroakf.yaml"
     log:
