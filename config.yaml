@@ -1,7 +1,7 @@
-# Datasets to process: name -> manifest. Each one's results go to results/<name>/.
+# Datasets to process: one manifest each; results go to results/<manifest name>/.
 # Every other key is optional; defaults and descriptions: workflow/schemas/config.schema.yaml.
 datasets:
-  adis16488-sim: config/datasets/adis16488-sim.yaml
+  - config/datasets/adis16488-sim.yaml
 
 variance_model:
   order: 4            # Eq. 1 is 4th order

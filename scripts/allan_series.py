@@ -8,10 +8,10 @@ from gyroakf.rulekit import run
 
 def main(smk):
     cfg, fs = smk.params.allan, smk.params.fs_hz
-    y = read_npz(smk.input[0])[smk.params.column][int(round(smk.params.burn_in_s * fs)):]
+    y = read_npz(smk.input.log)[smk.params.column][int(round(smk.params.burn_in_s * fs)):]
     taus = allan.log_taus(y.size, fs, cfg["taus_per_decade"], cfg["max_tau_fraction"])
     if taus.size < 3:
-        raise DataError(f"{smk.input[0]}: {y.size} samples give {taus.size} Allan taus, "
+        raise DataError(f"{smk.input.log}: {y.size} samples give {taus.size} Allan taus, "
                         "at least 3 needed")
     a = allan.adev(y, fs, taus)
     ieee = allan.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"])

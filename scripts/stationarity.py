@@ -11,8 +11,8 @@ from gyroakf.rulekit import run
 def main(smk):
     alpha = smk.params.alpha
     rows, chosen = [], []
-    for path, log_id, rate in zip(smk.input, smk.params.logs["ids"], smk.params.logs["rates"]):
-        tests = ts.stationarity_tests(read_npz(path)["rate_dps"])
+    for path, log_id, rate in zip(smk.input.logs, smk.params.logs["ids"], smk.params.logs["rates"]):
+        tests = ts.stationarity_tests(read_npz(path)["rate_dps"][: smk.params.max_samples])
         d = ts.choose_d(tests, alpha)
         chosen.append(d)
         for r in tests:

@@ -8,7 +8,7 @@ from gyroakf.rulekit import run
 
 def main(smk):
     by_rate = {}
-    for path, rate in zip(smk.input, smk.params.rates):
+    for path, rate in zip(smk.input.logs, smk.params.rates, strict=True):
         by_rate.setdefault(rate, []).append(variance.log_stats(read_npz(path)["rate_dps"]))
     rows = []
     for rate in sorted(by_rate):

@@ -141,3 +141,58 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     with pytest.raises(RuntimeError):
         write_csv(tmp_path / "t.csv", Boom())
     assert list(tmp_path.iterdir()) == []
+
+
+def write_imu_bag(path, ros1: bool, n=300, fs=100.0, wz=0.5):
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_HUMBLE)
+    Imu = store.types["sensor_msgs/msg/Imu"]
+    Header = store.types["std_msgs/msg/Header"]
+    Time = store.types["builtin_interfaces/msg/Time"]
+    Quat = store.types["geometry_msgs/msg/Quaternion"]
+    Vec = store.types["geometry_msgs/msg/Vector3"]
+    cov = np.zeros(9)
+    if ros1:
+        from rosbags.rosbag1 import Writer
+
+        writer, serialize = Writer(path), store.serialize_ros1
+    else:
+        from rosbags.rosbag2 import Writer
+
+        writer, serialize = Writer(path, version=8), store.serialize_cdr
+    t0 = 1_700_000_000 * 10**9
+    with writer:
+        conn = writer.add_connection("/imu/data", Imu.__msgtype__, typestore=store)
+        for k in range(n):
+            ns = t0 + int(k * 1e9 / fs)
+            header = (Header(seq=k, stamp=Time(sec=ns // 10**9, nanosec=ns % 10**9), frame_id="imu")
+                      if ros1 else Header(stamp=Time(sec=ns // 10**9, nanosec=ns % 10**9), frame_id="imu"))
+            msg = Imu(header=header, orientation=Quat(x=0.0, y=0.0, z=0.0, w=1.0),
+                      orientation_covariance=cov, angular_velocity=Vec(x=0.01, y=-0.02, z=wz + 1e-4 * k),
+                      angular_velocity_covariance=cov, linear_acceleration=Vec(x=0.0, y=0.0, z=9.81),
+                      linear_acceleration_covariance=cov)
+            writer.write(conn, ns, serialize(msg, Imu.__msgtype__))
+
+
+@pytest.mark.parametrize("ros1", [True, False])
+def test_rosbag_imu_topic(tmp_path, ros1):
+    bag = tmp_path / ("imu.bag" if ros1 else "imu_ros2")
+    write_imu_bag(bag, ros1)
+    out = read(bag, reader={"format": "rosbag", "topic": "/imu/data"}, axis="z")
+    np.testing.assert_allclose(out["rate_dps"], np.rad2deg(0.5 + 1e-4 * np.arange(300)), rtol=1e-12)
+    assert out["t_s"][-1] == pytest.approx(2.99)
+    with pytest.raises(DataError, match=r"no topic '/imu' \(topics: /imu/data\)"):
+        read(bag, reader={"format": "rosbag", "topic": "/imu"})
+
+
+def test_euroc_layout(tmp_path):
+    p = tmp_path / "data.csv"
+    head = ("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+            "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]")
+    t0 = 1403636579758555392
+    rows = [f"{t0 + k * 5_000_000},0.1,0.2,{0.3 + 0.001 * (k % 3)},0,0,9.8" for k in range(400)]
+    p.write_text(head + "\n" + "\n".join(rows) + "\n")
+    out = read(p, reader={"format": "euroc"}, fs_hz=200.0, axis="y")
+    np.testing.assert_allclose(out["rate_dps"], np.rad2deg(0.2))
+    assert out["t_s"][1] == pytest.approx(0.005, abs=1e-12)

@@ -24,7 +24,7 @@ TINY = {
                  "changing_rate": {"ramp_s": 8, "hold_s": 2, "static_s": 3},
                  "long": {"rate_dps": 40, "duration_s": 300}},
 }
-CONFIG = {"datasets": {"tiny-sim": "tiny-sim.yaml"},
+CONFIG = {"datasets": ["tiny-sim.yaml"],
           "timeseries": {"max_ar_order": 4},
           "experiments": {"changing_zoom_s": [5, 10], "sensitivity": {"points": 7}}}
 
@@ -94,7 +94,7 @@ def test_bad_input_stops_with_one_line_and_no_output(tmp_path):
          "data_dir": str(data), "reader": {"gyro_column": "rate_dps", "time_column": "t_s"},
          "constant_rate_logs": [{"rate_dps": 0, "files": ["a.csv"]},
                                 {"rate_dps": 40, "files": ["b.csv"]}]}
-    d = workdir(tmp_path / "wf", {"bad": m}, {"datasets": {"bad": "bad.yaml"}})
+    d = workdir(tmp_path / "wf", {"bad": m}, {"datasets": ["bad.yaml"]})
     p = smk(d, "results/bad/tables/table1_variance.csv", check=False)
     assert p.returncode != 0
     assert f"ERROR {data / 'b.csv'}: line 152: non-numeric value 'oops' in gyro column" in p.stderr

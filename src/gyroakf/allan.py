@@ -193,12 +193,15 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas:
         boot.append(_fit(t, dev, terms))
     pct = [(1 - ci) / 2 * 100, (1 + ci) / 2 * 100]
     out = {}
-    for k in terms:
+    for k in "QNBKR":
+        if k not in terms:  # held at zero: no slope region of its own in this record
+            out[k] = {"value": 0.0, "lo": np.nan, "hi": np.nan, "unit": UNITS[k], "fitted": False}
+            continue
         # Basic bootstrap interval [2 est - P_hi, 2 est - P_lo], floored at zero and widened
         # to hold the estimate (a fit that is biased for this model shows as a wide side).
         p_lo, p_hi = np.percentile([r[k] for r in boot], pct) if boot else (np.nan, np.nan)
         out[k] = {"value": mid[k], "lo": float(max(0.0, min(2 * mid[k] - p_hi, mid[k]))),
-                  "hi": float(max(2 * mid[k] - p_lo, mid[k])), "unit": UNITS[k]}
+                  "hi": float(max(2 * mid[k] - p_lo, mid[k])), "unit": UNITS[k], "fitted": True}
     return out
 
 

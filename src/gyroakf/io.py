@@ -99,9 +99,13 @@ def check_manifest(m: dict, source: str) -> None:
             raise DataError(f"{source}: rate {r:g} deg/s is listed twice in constant_rate_logs;"
                             " put several files of one rate under one entry's 'files'")
         seen[r] = True
-    if len(seen) < 2:
-        raise DataError(f"{source}: constant_rate_logs needs at least 2 distinct rates "
-                        f"to fit a variance model, found {len(seen)}")
+    if not seen:
+        raise DataError(f"{source}: constant_rate_logs is empty")
+    reader = m.get("reader", {})
+    if reader.get("format", "delimited") == "delimited" and "gyro_column" not in reader:
+        raise DataError(f"{source}: reader.gyro_column is required for delimited files")
+    if reader.get("format") == "rosbag" and "topic" not in reader:
+        raise DataError(f"{source}: reader.topic is required for ROS bags")
 
 
 def log_table(m: dict) -> list[dict]:
@@ -126,16 +130,68 @@ def _rate_tag(rate_dps: float) -> str:
 
 
 # ---------------------------------------------------------------- log readers
+EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns]",
+                "time_tick_s": 1e-9}
+
+
 def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
-             reference: dict | None = None) -> dict:
+             reference: dict | None = None, axis: str = "z") -> dict:
     """Read one log into {'t_s', 'rate_dps'[, 'ref_dps']}; raise DataError on bad input.
 
-    ``reader``: delimiter (',', '\\t' or 'whitespace'), header (bool), gyro_column (name or
-    0-based index), optional time_column and time_tick_s (seconds per tick),
-    time_tolerance (allowed relative deviation of a time step from 1/fs).
+    ``reader['format']``:
+
+    - ``delimited`` (default): delimiter (',', '\t' or 'whitespace'), header (bool),
+      gyro_column (name or 0-based index), optional time_column and time_tick_s (seconds
+      per tick); ``.gz`` files are decompressed on the fly;
+    - ``euroc``: the EuRoC / ASL ``imu0/data.csv`` layout (timestamp in ns, rates in rad/s),
+      gyro column chosen by ``axis``;
+    - ``rosbag``: ``sensor_msgs/Imu`` messages on ``reader['topic']`` of a ROS 1 bag or a
+      ROS 2 bag folder, header stamps as time, angular_velocity.<axis> in rad/s.
+
+    time_tolerance: allowed relative deviation of a time step from 1/fs.
     ``reference``: {'column': ...} for a reference-rate column in deg/s.
     """
     path = Path(path)
+    fmt = reader.get("format", "delimited")
+    if fmt == "rosbag":
+        t, gyro = _read_rosbag(path, reader.get("topic"), axis)
+        gyro_unit, first_line, ref = "rps", 1, None
+    else:
+        if fmt == "euroc":
+            reader = {**reader, **EUROC_READER, "gyro_column": f"w_RS_S_{axis} [rad s^-1]"}
+            gyro_unit = "rps"
+        df, first_line = _read_table(path, reader)
+
+        def column(spec, role):
+            return _numeric(_pick(df, spec, role, path, reader.get("header", True)), path, role,
+                            first_line)
+
+        gyro = column(reader["gyro_column"], "gyro")
+        t = None
+        if reader.get("time_column") is not None:
+            raw_t = _pick(df, reader["time_column"], "time", path, reader.get("header", True))
+            if pd.api.types.is_integer_dtype(raw_t):  # ns counters: subtract before float
+                t = (raw_t - raw_t.iloc[0]).to_numpy(dtype=float)
+            else:
+                t = column(reader["time_column"], "time")
+                t = t - t[0]
+            t = t * float(reader.get("time_tick_s", 1.0))
+        ref = column(reference["column"], "reference") if reference is not None else None
+    if gyro_unit == "rps":
+        gyro = gyro / RPS_PER_DPS
+    if gyro.size < min_samples:
+        raise DataError(f"{path}: {gyro.size} samples, at least {min_samples} needed")
+    if t is None:
+        t = np.arange(gyro.size) / fs_hz
+    else:
+        _check_time(t, path, fs_hz, float(reader.get("time_tolerance", 0.2)), first_line)
+    out = {"t_s": t, "rate_dps": gyro}
+    if ref is not None:
+        out["ref_dps"] = ref
+    return out
+
+
+def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
     if not path.is_file():
         raise DataError(f"{path}: file not found")
     if path.stat().st_size == 0:
@@ -148,42 +204,55 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
                          skip_blank_lines=True, comment=reader.get("comment"))
     except pd.errors.EmptyDataError:
         raise DataError(f"{path}: file is empty") from None
-    except (pd.errors.ParserError, UnicodeDecodeError) as e:
+    except (pd.errors.ParserError, UnicodeDecodeError, EOFError, OSError) as e:
         raise DataError(f"{path}: cannot parse as delimited text ({str(e).splitlines()[0]})") from None
     if len(df) == 0:
         raise DataError(f"{path}: no data rows (header only)")
-    first_line = 2 if header else 1
+    return df, (2 if header else 1)
 
-    def column(spec, role):
-        if isinstance(spec, int) or (isinstance(spec, str) and spec.isdigit() and not header):
-            idx = int(spec)
-            if not 0 <= idx < df.shape[1]:
-                raise DataError(f"{path}: {role} column index {idx} out of range "
-                                f"(file has {df.shape[1]} columns)")
-            s = df.iloc[:, idx]
-        else:
-            if spec not in df.columns:
-                raise DataError(f"{path}: no {role} column '{spec}' "
-                                f"(columns: {', '.join(map(str, df.columns))})")
-            s = df[spec]
-        return _numeric(s, path, role, first_line)
 
-    gyro = column(reader["gyro_column"], "gyro")
-    if gyro_unit == "rps":
-        gyro = gyro / RPS_PER_DPS
-    out = {"rate_dps": gyro}
-    if gyro.size < min_samples:
-        raise DataError(f"{path}: {gyro.size} samples, at least {min_samples} needed")
-    if reader.get("time_column") is not None:
-        t = column(reader["time_column"], "time") * float(reader.get("time_tick_s", 1.0))
-        t = t - t[0]
-        _check_time(t, path, fs_hz, float(reader.get("time_tolerance", 0.2)), first_line)
-    else:
-        t = np.arange(gyro.size) / fs_hz
-    out["t_s"] = t
-    if reference is not None:
-        out["ref_dps"] = column(reference["column"], "reference")
-    return out
+def _pick(df: pd.DataFrame, spec, role: str, path, header: bool) -> pd.Series:
+    if isinstance(spec, int) or (isinstance(spec, str) and spec.isdigit() and not header):
+        idx = int(spec)
+        if not 0 <= idx < df.shape[1]:
+            raise DataError(f"{path}: {role} column index {idx} out of range "
+                            f"(file has {df.shape[1]} columns)")
+        return df.iloc[:, idx]
+    if spec not in df.columns:
+        raise DataError(f"{path}: no {role} column '{spec}' "
+                        f"(columns: {', '.join(map(str, df.columns))})")
+    return df[spec]
+
+
+def _read_rosbag(path: Path, topic: str | None, axis: str) -> tuple[np.ndarray, np.ndarray]:
+    """Header stamps (s, from the first) and angular_velocity.<axis> (rad/s) of Imu messages."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    if not path.exists():
+        raise DataError(f"{path}: file not found")
+    try:
+        with AnyReader([path], default_typestore=get_typestore(Stores.LATEST)) as bag:
+            conns = [c for c in bag.connections if c.topic == topic]
+            if not conns:
+                topics = ", ".join(sorted({c.topic for c in bag.connections})) or "none"
+                raise DataError(f"{path}: no topic '{topic}' (topics: {topics})")
+            if not conns[0].msgtype.endswith("Imu"):
+                raise DataError(f"{path}: topic '{topic}' has type {conns[0].msgtype}, "
+                                "not sensor_msgs/Imu")
+            stamps, rates = [], []
+            for conn, _, raw in bag.messages(connections=conns):
+                msg = bag.deserialize(raw, conn.msgtype)
+                stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
+                rates.append(getattr(msg.angular_velocity, axis))
+    except DataError:
+        raise
+    except Exception as e:  # rosbags raises several types for unreadable bags
+        raise DataError(f"{path}: cannot read as a ROS bag ({type(e).__name__}: {e})") from None
+    if not stamps:
+        raise DataError(f"{path}: topic '{topic}' has no messages")
+    ns = np.asarray(stamps, dtype=np.int64)
+    return (ns - ns[0]).astype(float) * 1e-9, np.asarray(rates, dtype=float)
 
 
 def _numeric(s: pd.Series, path, role: str, first_line: int) -> np.ndarray:

@@ -5,15 +5,18 @@ from pathlib import Path
 import yaml
 from snakemake.utils import validate
 
+import gyroakf
 from gyroakf.io import DataError, check_manifest, log_table
+
+PKG_DIR = Path(gyroakf.__file__).parent
 
 
 validate(config, "../schemas/config.schema.yaml", set_default=True)
 
 
-def _load_manifest(name, path):
+def _load_manifest(path):
     if not Path(path).is_file():
-        raise DataError(f"{path}: manifest of dataset '{name}' not found")
+        raise DataError(f"{path}: manifest not found (config datasets)")
     with open(path) as f:
         m = yaml.safe_load(f)
     if not isinstance(m, dict):
@@ -24,10 +27,22 @@ def _load_manifest(name, path):
         if "data_dir" not in m:
             raise DataError(f"{path}: 'data_dir' is required for a measured dataset")
         m["data_dir"] = m["data_dir"].format(**config["data_roots"])
+    m["manifest_path"] = path
     return m
 
 
-MANIFESTS = {ds: _load_manifest(ds, p) for ds, p in config["datasets"].items()}
+def _by_name(paths):
+    out = {}
+    for path in paths:
+        m = _load_manifest(path)
+        if m["name"] in out:
+            raise DataError(f"{path}: dataset name '{m['name']}' is also used by "
+                            f"{out[m['name']]['manifest_path']}")
+        out[m["name"]] = m
+    return out
+
+
+MANIFESTS = _by_name(config["datasets"])
 LOGS = {ds: {log["id"]: log for log in log_table(m)} for ds, m in MANIFESTS.items()}
 SIMULATED = [ds for ds, m in MANIFESTS.items() if "simulate" in m]
 
@@ -38,6 +53,11 @@ wildcard_constraints:
     source="fitted|paper",
     experiment="constant|changing|long",
     series="raw|(fitted|paper)_(kf|akf)",
+
+
+def pkg(*modules):
+    """Package modules used by a job, as inputs: editing the science reruns what it feeds."""
+    return [str(PKG_DIR / f"{m}.py") for m in modules]
 
 
 def fs(ds):
@@ -59,8 +79,10 @@ def ingested(ds, kind):
 
 
 def constant_rate_log(ds):
-    """The constant-rate log of the Table 2 experiment (first file at the configured rate)."""
-    want = config["experiments"]["constant_rate_dps"]
+    """The constant-rate log of the Table 2 experiment (first file at the configured rate;
+    a manifest may name its own rate under experiments.constant_rate_dps)."""
+    want = MANIFESTS[ds].get("experiments", {}).get("constant_rate_dps",
+                                                     config["experiments"]["constant_rate_dps"])
     for i in log_ids(ds, "constant"):
         if math.isclose(LOGS[ds][i]["rate_dps"], want):
             return i
@@ -126,17 +148,23 @@ def sim_log(wc):
         if log["file"] == wc.file:
             return {"id": i, "kind": log["kind"], "rate_dps": log["rate_dps"],
                     "seed_key": list(LOGS[wc.ds]).index(i)}
-    raise DataError(f"{config['datasets'][wc.ds]}: no log file '{wc.file}' in the manifest")
+    raise DataError(f"{MANIFESTS[wc.ds]['manifest_path']}: no log file '{wc.file}' in the manifest")
 
 
 def ingest_params(wc):
     m, log = MANIFESTS[wc.ds], LOGS[wc.ds][wc.log]
-    ref = None
+    ref = profile = None
     if log["kind"] == "changing":
-        k = int(wc.log.split("_")[1])
-        ref = {"column": m["changing_rate_logs"][k]["reference_column"]}
+        entry = m["changing_rate_logs"][int(wc.log.split("_")[1])]
+        if "reference_column" in entry:
+            ref = {"column": entry["reference_column"]}
+        else:
+            profile = entry["reference_profile"]
     return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
-            "min_samples": m["min_samples"], "reference": ref}
+            "min_samples": m["min_samples"], "reference": ref, "profile": profile,
+            "axis": m["axis"], "despike_sigma": m.get("despike_sigma"),
+            "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
+            "rate_tolerance_dps": m["constant_rate_tolerance_dps"]}
 
 
 def constant_meta(ds):
@@ -147,7 +175,8 @@ def constant_meta(ds):
 def filter_inputs(wc):
     return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
             "arima": f"results/{wc.ds}/models/arima_model.json",
-            "variance": f"results/{wc.ds}/models/variance_model.json"}
+            "variance": f"results/{wc.ds}/models/variance_model.json",
+            "code": pkg("kalman", "variance")}
 
 
 def experiment_params(ds, experiment):
@@ -157,7 +186,7 @@ def experiment_params(ds, experiment):
 
 def filtered(ds, experiment):
     return {s: f"results/{ds}/filtered/{s}/{experiment}.npz"
-            for s in config["filter"]["model_sources"]}
+            for s in config["filter"]["model_sources"]} | {"code": pkg("metrics", "plotting")}
 
 
 def allan_series_names():
@@ -167,7 +196,7 @@ def allan_series_names():
 
 def allan_input(ds, series):
     source = config["filter"]["model_sources"][0] if series == "raw" else series.split("_", 1)[0]
-    return f"results/{ds}/filtered/{source}/long.npz"
+    return {"log": f"results/{ds}/filtered/{source}/long.npz", "code": pkg("allan", "simulate")}
 
 
 def reproduction_inputs(wc):
@@ -185,7 +214,7 @@ def reproduction_inputs(wc):
                 "allan_terms": f"{r}/tables/allan_noise_terms.csv"}
     if ds in SIMULATED:
         inp["simulation"] = f"{r}/raw/simulation.json"
-    return inp
+    return inp | {"code": pkg("reproduction", "variance")}
 
 
 def filtering_notebook_inputs(wc):

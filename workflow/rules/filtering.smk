@@ -77,6 +77,7 @@ rule sensitivity:
     input:
         log=lambda wc: f"results/{wc.ds}/ingest/{constant_rate_log(wc.ds)}.npz",
         arima="results/{ds}/models/arima_model.json",
+        code=pkg("kalman", "plotting"),
     output:
         table=report("results/{ds}/tables/sensitivity.csv", caption="../report/sensitivity_table.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep"}),
         needed=report("results/{ds}/tables/sensitivity_needed.csv", caption="../report/sensitivity_needed.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q needed"}),

@@ -3,7 +3,8 @@
 
 rule ingest:
     input:
-        lambda wc: raw_path(wc.ds, wc.log),
+        raw=lambda wc: raw_path(wc.ds, wc.log),
+        code=pkg("io", "metrics"),
     output:
         "results/{ds}/ingest/{log}.npz",
     params:

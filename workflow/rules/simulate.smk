@@ -2,6 +2,8 @@
 
 
 rule simulate_calibration:
+    input:
+        code=pkg("simulate"),
     output:
         "results/{ds}/raw/simulation.json",
     params:
@@ -18,6 +20,7 @@ rule simulate_calibration:
 rule simulate_log:
     input:
         calibration="results/{ds}/raw/simulation.json",
+        code=pkg("simulate"),
     output:
         "results/{ds}/raw/{file}",
     wildcard_constraints:

@@ -3,12 +3,14 @@
 
 rule stationarity:
     input:
-        lambda wc: ingested(wc.ds, "constant"),
+        logs=lambda wc: ingested(wc.ds, "constant"),
+        code=pkg("timeseries"),
     output:
         report("results/{ds}/tables/stationarity.csv", caption="../report/stationarity.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "stationarity"}),
     params:
         logs=lambda wc: constant_meta(wc.ds),
         alpha=config["timeseries"]["alpha"],
+        max_samples=config["timeseries"]["max_test_samples"],
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -23,6 +25,7 @@ rule ar_order_selection:
     input:
         logs=lambda wc: ingested(wc.ds, "constant"),
         stationarity="results/{ds}/tables/stationarity.csv",
+        code=pkg("timeseries"),
     output:
         report("results/{ds}/tables/ar_order_selection.csv", caption="../report/ar_orders.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR order selection"}),
     params:
@@ -41,6 +44,7 @@ rule arima_model:
         logs=lambda wc: ingested(wc.ds, "constant"),
         stationarity="results/{ds}/tables/stationarity.csv",
         orders="results/{ds}/tables/ar_order_selection.csv",
+        code=pkg("timeseries"),
     output:
         model="results/{ds}/models/arima_model.json",
         coefficients=report("results/{ds}/tables/ar_coefficients.csv", caption="../report/ar_coefficients.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR coefficients"}),
@@ -59,6 +63,7 @@ rule fig4:
     input:
         model="results/{ds}/models/arima_model.json",
         table1="results/{ds}/tables/table1_variance.csv",
+        code=pkg("plotting"),
     output:
         report("results/{ds}/figures/fig4_residual_variance.png", caption="../report/fig4.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 4"}),
     conda:

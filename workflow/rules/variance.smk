@@ -3,7 +3,8 @@
 
 rule table1:
     input:
-        lambda wc: ingested(wc.ds, "constant"),
+        logs=lambda wc: ingested(wc.ds, "constant"),
+        code=pkg("variance"),
     output:
         csv=report("results/{ds}/tables/table1_variance.csv", caption="../report/table1.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 1"}),
         md="results/{ds}/tables/table1_variance.md",
@@ -19,7 +20,8 @@ rule table1:
 
 rule variance_model:
     input:
-        "results/{ds}/tables/table1_variance.csv",
+        table="results/{ds}/tables/table1_variance.csv",
+        code=pkg("variance"),
     output:
         model="results/{ds}/models/variance_model.json",
         orders=report("results/{ds}/tables/variance_order_selection.csv", caption="../report/variance_orders.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "order check"}),
@@ -38,6 +40,7 @@ rule fig1:
     input:
         table="results/{ds}/tables/table1_variance.csv",
         model="results/{ds}/models/variance_model.json",
+        code=pkg("variance", "plotting"),
     output:
         report("results/{ds}/figures/fig1_variance_model.png", caption="../report/fig1.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 1"}),
     conda:

@@ -5,10 +5,11 @@ additionalProperties: false
 required: [datasets]
 properties:
   datasets:
-    description: dataset name -> manifest path (relative to the working directory)
-    type: object
-    minProperties: 1
-    additionalProperties: {type: string}
+    description: manifest paths (relative to the working directory); results go to results/<manifest name>/
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: string}
   data_roots:
     description: named folders that manifests refer to as {name} in data_dir
     type: object
@@ -32,6 +33,7 @@ properties:
         oneOf: [{type: integer, minimum: 0, maximum: 2}, {const: auto}]
         default: 1
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+      max_test_samples: {type: integer, minimum: 100, default: 20000, description: "ADF/KPSS use the first this many samples of each log"}
       max_ar_order: {type: integer, minimum: 1, maximum: 30, default: 10}
       ar_order:
         description: '"bic", "aic", or a fixed order (paper: 3)'

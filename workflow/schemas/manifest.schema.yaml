@@ -8,15 +8,16 @@ definitions:
 properties:
   name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
   sensor: {type: string}
-  axis: {type: string}
+  axis: {enum: [x, y, z], default: z, description: "gyro axis for the euroc and rosbag readers"}
   sample_rate_hz: {type: number, exclusiveMinimum: 0}
   gyro_unit: {enum: [dps, rps], description: "deg/s or rad/s in the files"}
   data_dir: {type: string, description: "folder of the files (required unless simulated); {name} expands to a data_roots entry of the config"}
   reader:
     type: object
     additionalProperties: false
-    required: [gyro_column]
     properties:
+      format: {enum: [delimited, euroc, rosbag], default: delimited}
+      topic: {type: string, description: "rosbag: the sensor_msgs/Imu topic"}
       delimiter: {type: string, default: ","}
       header: {type: boolean, default: true}
       comment: {type: string}
@@ -25,9 +26,24 @@ properties:
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0}
       time_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2}
   min_samples: {type: integer, minimum: 2, default: 100}
+  despike_sigma:
+    type: number
+    exclusiveMinimum: 0
+    description: "replace samples further than this many robust sigmas (1.4826 MAD) from the median by interpolation; off when absent"
+  constant_rate_tolerance_dps:
+    type: number
+    exclusiveMinimum: 0
+    default: 1.0
+    description: "a constant-rate log's mean may differ from its commanded rate by this + 5 % of the rate"
+  experiments:
+    type: object
+    additionalProperties: false
+    description: per-dataset overrides of the config's experiments block
+    properties:
+      constant_rate_dps: {type: number}
   constant_rate_logs:
     type: array
-    minItems: 2
+    minItems: 1
     items:
       type: object
       additionalProperties: false
@@ -41,10 +57,19 @@ properties:
     items:
       type: object
       additionalProperties: false
-      required: [file, reference_column]
+      required: [file]
+      oneOf: [{required: [reference_column]}, {required: [reference_profile]}]
       properties:
         file: {type: string}
         reference_column: {$ref: "#/definitions/column"}
+        reference_profile:
+          description: rest - ramp - constant rate - ramp - rest, known only as commanded rate and total angle; timing is taken from the data
+          type: object
+          additionalProperties: false
+          required: [rate_dps, angle_deg]
+          properties:
+            rate_dps: {type: number}
+            angle_deg: {type: number}
   long_logs:
     type: array
     default: []
