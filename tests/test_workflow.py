@@ -31,7 +31,7 @@ CONFIG = {"datasets": ["tiny-sim.yaml"],
 
 def workdir(tmp_path: Path, manifests: dict, config: dict) -> Path:
     tmp_path.mkdir(parents=True, exist_ok=True)
-    for item in ("Snakefile", "workflow", "scripts"):
+    for item in ("Snakefile", "workflow", "scripts", "notebooks"):
         src = ROOT / item
         (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / item)
     for name, m in manifests.items():
