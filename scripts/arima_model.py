@@ -53,7 +53,7 @@ def main(smk):
     logging.info("AR(%d) on d=%d differences (%s): %s; q = %.5g", n, d, criterion,
                  np.round(pooled["ar"], 4), q)
     write_json(smk.output.model, {
-        "d": d, "n": n, "criterion": criterion,
+        "sample_rate_hz": smk.params.fs_hz, "d": d, "n": n, "criterion": criterion,
         "ar": pooled["ar"], "ar_se": pooled["se"], "arima": arima,
         "phi": ts.companion(arima), "q": q,
         "residual_var_by_rate": {"rate_dps": rates, "fitted": resid, "paper_model": resid_paper},

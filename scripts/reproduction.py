@@ -40,6 +40,7 @@ def main(smk):
     r["raw40"] = float(near40.var_dps2)
     if has("table2"):
         r["table2"] = three(inp.table2, "metric")
+        r["table2_rate_dps"] = float(pd.read_csv(inp.table2).rate_dps.iloc[0])
         nd = pd.read_csv(inp.needed)
         r["needed"] = {s: dict(zip(g.paper_filter, g.r_over_q_needed)) for s, g in nd.groupby("model_source")}
     if has("changing"):

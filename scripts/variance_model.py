@@ -31,6 +31,7 @@ def main(smk):
     resid = var - variance.evaluate(coef, rate)
     model = {
         "form": "V(w) = sum_i c_i w^i, coefficients ascending (c0 first)",
+        "sample_rate_hz": smk.params.fs_hz,
         "order": order, "order_configured": cfg["order"],
         "coef_rps": coef, "coef_dps": variance.coefficients_per_dps(coef),
         "floor_dps2": cfg["floor_dps2"], "rate_range_dps": [lo, hi],

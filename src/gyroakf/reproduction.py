@@ -40,6 +40,7 @@ def comparison(paper: dict, r: dict) -> list[dict]:
     """Rows for every reported number. ``r`` keys (any may be missing):
 
     table1 {rate: var}; variance {coef_rps, v0, v40}; paper_variance {v0, v40};
+    table2_rate_dps (the constant rate of this dataset's Table 2, default 40);
     arima {n, d, ar, arima, q, resid_min, resid_max, lag1, criterion, min_root};
     table2 / changing / long {source: {raw, kf, akf}} (variance or error variance);
     long_movmean {source: {raw, kf, akf}}; needed {source: {kf, akf}} (R/q each paper
@@ -159,7 +160,9 @@ def _table2(paper, r):
             extra["A-KF / KF"] = (f"the paper's A-KF ratio 15 % needs R/q = {n['akf']:.2f}, i.e. "
                                   f"R_A-KF/R_KF = {n['akf'] / n['kf']:.1f}; Eq. 1 gives "
                                   f"{r['paper_variance']['v40'] / r['paper_variance']['v0']:.4f} at 40 deg/s")
-    return _three("Table 2 (40 deg/s)", paper["constant_rate_40dps"], t2, extra=extra)
+    rate = r.get("table2_rate_dps", 40)
+    label = "Table 2 (40 deg/s)" if rate == 40 else f"Table 2 (paper 40 deg/s, here {rate:g} deg/s)"
+    return _three(label, paper["constant_rate_40dps"], t2, extra=extra)
 
 
 def _changing(paper, r):

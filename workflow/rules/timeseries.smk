@@ -51,6 +51,7 @@ rule arima_model:
     params:
         logs=lambda wc: constant_meta(wc.ds),
         cfg=config["timeseries"],
+        fs_hz=lambda wc: fs(wc.ds),
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -27,6 +27,7 @@ rule variance_model:
         orders=report("results/{ds}/tables/variance_order_selection.csv", caption="../report/variance_orders.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "order check"}),
     params:
         cfg=config["variance_model"],
+        fs_hz=lambda wc: fs(wc.ds),
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -1,0 +1,62 @@
+"""python -m gyroakf filter: a calibrated model applied to a new log."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from gyroakf import timeseries as ts
+from gyroakf import variance as V
+from gyroakf.__main__ import main
+from gyroakf.io import write_json
+
+
+@pytest.fixture()
+def models(tmp_path):
+    d = tmp_path / "models"
+    arima = ts.expand_arima(ts.PAPER_AR, 1)
+    write_json(d / "arima_model.json", {"sample_rate_hz": 100.0, "arima": arima, "q": 0.0019,
+                                        "paper": {"arima": arima, "q": 0.0019}})
+    write_json(d / "variance_model.json", {"sample_rate_hz": 100.0, "coef_rps": V.PAPER_EQ1_RPS,
+                                           "floor_dps2": 1e-4})
+    return d
+
+
+def log(tmp_path, scale=1.0):
+    rng = np.random.default_rng(0)
+    t = np.arange(3000) / 100.0
+    rate = (40 + rng.normal(0, 0.16, t.size)) * scale
+    p = tmp_path / "my.csv"
+    pd.DataFrame({"t": t, "gz": rate}).to_csv(p, index=False)
+    return p
+
+
+def test_filter_writes_kf_and_akf(tmp_path, models, capsys):
+    out = tmp_path / "filtered.csv"
+    assert main(["filter", "--models", str(models), "--input", str(log(tmp_path)), "--output",
+                 str(out), "--gyro-column", "gz", "--time-column", "t"]) == 0
+    f = pd.read_csv(out)
+    assert list(f.columns) == ["t_s", "raw_dps", "kf_dps", "akf_dps", "akf_r_dps2"]
+    assert len(f) == 3000 and f.kf_dps[100:].var() < 0.2 * f.raw_dps.var()
+    assert f.akf_r_dps2.iloc[-1] == pytest.approx(V.evaluate(V.PAPER_EQ1_RPS, 40.0), rel=0.01)
+    assert "3000 samples filtered" in capsys.readouterr().out
+
+
+def test_sample_rate_mismatch(tmp_path, models, capsys):
+    out = tmp_path / "filtered.csv"
+    assert main(["filter", "--models", str(models), "--input", str(log(tmp_path)), "--output",
+                 str(out), "--gyro-column", "gz", "--fs", "200"]) == 1
+    assert "sample rate 200 Hz does not match the model's 100 Hz" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_unit_mismatch(tmp_path, models, capsys):
+    out = tmp_path / "filtered.csv"
+    assert main(["filter", "--models", str(models), "--input", str(log(tmp_path)), "--output",
+                 str(out), "--gyro-column", "gz", "--unit", "rps"]) == 1
+    err = capsys.readouterr().err
+    assert "units or sensor do not match the model" in err and "rad/s and deg/s" in err
+    assert not out.exists()
+
+
+def test_missing_models(tmp_path, capsys):
+    assert main(["filter", "--models", str(tmp_path / "none"), "--input", "x", "--output", "y"]) == 1
+    assert "model file not found" in capsys.readouterr().err
