@@ -5,7 +5,6 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-
 from test_workflow import smk
 
 ROOT = Path(__file__).resolve().parents[1]
