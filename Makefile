@@ -10,7 +10,7 @@ export PATH := $(abspath $(VENV))/bin:$(PATH)
 all: results
 
 results: $(VENV)/.installed
-	snakemake --cores $(CORES)
+	snakemake --cores $(CORES) --rerun-incomplete
 	snakemake --cores $(CORES) --report results/report.html
 
 test: $(VENV)/.installed

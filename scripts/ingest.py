@@ -2,24 +2,8 @@
 import logging
 
 from gyroakf import metrics
-from gyroakf.io import DataError, read_log, write_npz
+from gyroakf.io import DataError, check_commanded_rate, read_log, write_npz
 from gyroakf.rulekit import run
-
-RAD = 57.29577951308232
-
-
-def check_mean(path, mean, rate, tol_dps, unit):
-    """A constant-rate log must sit near its commanded rate; say which unit would fit."""
-    if abs(mean - rate) <= tol_dps + 0.05 * abs(rate):
-        return
-    hint = ""
-    if rate and abs(mean / RAD - rate) <= tol_dps + 0.05 * abs(rate):
-        hint = "; the values look like rad/s read as deg/s" if unit == "dps" else ""
-    elif rate and abs(mean * RAD - rate) <= tol_dps + 0.05 * abs(rate):
-        hint = "; the values look like deg/s (gyro_unit says rad/s)" if unit == "rps" else ""
-    raise DataError(f"{path}: mean rate {mean:.4g} deg/s is far from the commanded "
-                    f"{rate:g} deg/s{hint}")
-
 
 def main(smk):
     p = smk.params.ingest
@@ -34,8 +18,8 @@ def main(smk):
                             "(first at t = %.2f s)", path, spikes.size, p["despike_sigma"],
                             log["t_s"][spikes[0]])
     if p["rate_dps"] is not None:
-        check_mean(path, float(log["rate_dps"].mean()), p["rate_dps"], p["rate_tolerance_dps"],
-                   p["gyro_unit"])
+        check_commanded_rate(path, float(log["rate_dps"].mean()), p["rate_dps"],
+                             p["rate_tolerance_dps"], p["gyro_unit"])
     if p["profile"] is not None:
         try:
             log["ref_dps"] = metrics.trapezoid_reference(log["t_s"], log["rate_dps"],

@@ -196,3 +196,17 @@ def test_euroc_layout(tmp_path):
     out = read(p, reader={"format": "euroc"}, fs_hz=200.0, axis="y")
     np.testing.assert_allclose(out["rate_dps"], np.rad2deg(0.2))
     assert out["t_s"][1] == pytest.approx(0.005, abs=1e-12)
+
+
+def test_commanded_rate_and_unit_disagreement():
+    from gyroakf.io import check_commanded_rate
+
+    check_commanded_rate("a.csv", 40.3, 40.0, 1.0, "dps")  # within tolerance
+    with pytest.raises(DataError, match=r"a.csv: mean rate 35 deg/s is far from the commanded 40"):
+        check_commanded_rate("a.csv", 35.0, 40.0, 1.0, "dps")
+    # 0.698 rad/s = 40 deg/s written in rad/s but declared deg/s
+    with pytest.raises(DataError, match="look like rad/s"):
+        check_commanded_rate("a.csv", 0.698, 40.0, 1.0, "dps")
+    # 40 deg/s declared rad/s: read as 2292 deg/s
+    with pytest.raises(DataError, match="look like deg/s"):
+        check_commanded_rate("a.csv", 40.0 / np.deg2rad(1.0), 40.0, 1.0, "rps")

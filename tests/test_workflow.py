@@ -107,3 +107,44 @@ def test_bad_config_key_is_named(tmp_path):
     d = workdir(tmp_path, {"tiny-sim": TINY}, {**CONFIG, "filtr": {}})
     p = smk(d, "-n", check=False)
     assert p.returncode != 0 and "filtr" in p.stdout + p.stderr
+
+
+def measured(tmp_path, rows_a=None, **manifest):
+    data = tmp_path / "data"
+    data.mkdir(exist_ok=True)
+    ok = [f"{k / 100:.2f},{40 + 0.01 * (k % 7):.3f}" for k in range(300)]
+    (data / "a.csv").write_text("t_s,rate_dps\n" + "\n".join(rows_a or ok) + "\n")
+    (data / "b.csv").write_text("t_s,rate_dps\n" + "\n".join(
+        f"{k / 100:.2f},{0.01 * (k % 5):.3f}" for k in range(300)) + "\n")
+    m = {"name": "m", "sensor": "x", "sample_rate_hz": 100, "gyro_unit": "dps", "data_dir": str(data),
+         "reader": {"gyro_column": "rate_dps", "time_column": "t_s"},
+         "constant_rate_logs": [{"rate_dps": 40, "files": ["a.csv"]}, {"rate_dps": 0, "files": ["b.csv"]}]}
+    m.update(manifest)
+    return data, {k: v for k, v in m.items() if v is not None}
+
+
+def gapped():
+    return [f"{k / 100:.2f},40.0" for k in range(300) if not 100 <= k < 110]
+
+
+@pytest.mark.parametrize("case,manifest,rows,message", [
+    ("missing file", {"constant_rate_logs": [{"rate_dps": 40, "files": ["nope.csv"]},
+                                             {"rate_dps": 0, "files": ["b.csv"]}]}, None,
+     "nope.csv: file not found"),
+    ("unknown key", {"colour": "red"}, None, "m.yaml: Additional properties are not allowed ('colour'"),
+    ("missing key", {"sample_rate_hz": None}, None, "m.yaml: 'sample_rate_hz' is a required property"),
+    ("duplicated rate", {"constant_rate_logs": [{"rate_dps": 40, "files": ["a.csv"]},
+                                                {"rate_dps": 40, "files": ["b.csv"]}]}, None,
+     "m.yaml: rate 40 deg/s is listed twice"),
+    ("unit disagrees", {"gyro_unit": "rps"}, None, "a.csv: mean rate 2294 deg/s is far from the commanded 40 deg/s; the values look like deg/s"),
+    ("gap in time", {}, gapped(), "a.csv: line 102: gap in time of 0.11 s"),
+])
+def test_bad_input_cases(tmp_path, case, manifest, rows, message):
+    data, m = measured(tmp_path, rows, **manifest)
+    digest = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data.iterdir()}
+    d = workdir(tmp_path / "wf", {"m": m}, {"datasets": ["m.yaml"]})
+    p = smk(d, check=False)
+    assert p.returncode != 0, case
+    assert message in p.stdout + p.stderr, (p.stdout + p.stderr)[-2000:]
+    assert not list((d / "results").rglob("*.csv")) if (d / "results").exists() else True
+    assert digest == {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data.iterdir()}

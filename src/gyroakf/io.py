@@ -129,6 +129,25 @@ def _rate_tag(rate_dps: float) -> str:
     return ("p" if rate_dps >= 0 else "m") + f"{abs(rate_dps):g}"
 
 
+def check_commanded_rate(path, mean_dps: float, rate_dps: float, tol_dps: float,
+                         unit: str) -> None:
+    """A constant-rate log must sit within tol + 5 % of its commanded rate; when it does not,
+    say whether the other unit would fit (a declared unit that disagrees with the data)."""
+
+    def near(x):
+        return abs(x - rate_dps) <= tol_dps + 0.05 * abs(rate_dps)
+
+    if near(mean_dps):
+        return
+    hint = ""
+    if rate_dps and unit == "dps" and near(mean_dps / RPS_PER_DPS):
+        hint = "; the values look like rad/s (gyro_unit says deg/s)"
+    elif rate_dps and unit == "rps" and near(mean_dps * RPS_PER_DPS):
+        hint = "; the values look like deg/s (gyro_unit says rad/s)"
+    raise DataError(f"{path}: mean rate {mean_dps:.4g} deg/s is far from the commanded "
+                    f"{rate_dps:g} deg/s{hint}")
+
+
 # ---------------------------------------------------------------- log readers
 EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns]",
                 "time_tick_s": 1e-9}

@@ -11,6 +11,10 @@ rule allan_series:
         fs_hz=lambda wc: fs(wc.ds),
         burn_in_s=config["experiments"]["burn_in_s"],
         column=lambda wc: "raw" if wc.series == "raw" else wc.series.split("_", 1)[1],
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=60,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -33,6 +37,11 @@ rule allan_report:
     params:
         allan=config["allan"],
         series=allan_series_names(),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    localrule: True
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -3,6 +3,7 @@ import re
 from pathlib import Path
 
 import yaml
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 import gyroakf
@@ -11,7 +12,17 @@ from gyroakf.io import DataError, check_manifest, log_table
 PKG_DIR = Path(gyroakf.__file__).parent
 
 
-validate(config, "../schemas/config.schema.yaml", set_default=True)
+def schema_message(e):
+    """The one informative line of a schema validation error."""
+    lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]
+    line = next((ln for ln in lines if "Error validating" not in ln), lines[0] if lines else str(e))
+    return line.removeprefix("ValidationError: ")
+
+
+try:
+    validate(config, "../schemas/config.schema.yaml", set_default=True)
+except WorkflowError as e:
+    raise DataError(f"config: {schema_message(e)}") from None
 
 
 def _load_manifest(path):
@@ -21,12 +32,19 @@ def _load_manifest(path):
         m = yaml.safe_load(f)
     if not isinstance(m, dict):
         raise DataError(f"{path}: manifest is not a YAML mapping")
-    validate(m, "../schemas/manifest.schema.yaml", set_default=True)
+    try:
+        validate(m, "../schemas/manifest.schema.yaml", set_default=True)
+    except WorkflowError as e:
+        raise DataError(f"{path}: {schema_message(e)}") from None
     check_manifest(m, path)
     if "simulate" not in m:
         if "data_dir" not in m:
             raise DataError(f"{path}: 'data_dir' is required for a measured dataset")
         m["data_dir"] = m["data_dir"].format(**config["data_roots"])
+        for log in log_table(m):
+            f = Path(m["data_dir"]) / log["file"]
+            if not f.exists():
+                raise DataError(f"{f}: file not found (listed in {path})")
     m["manifest_path"] = path
     return m
 

@@ -9,6 +9,10 @@ rule filter_run:
     params:
         filter=config["filter"],
         rate_dps=lambda wc: LOGS[wc.ds][experiment_log(wc.ds, wc.experiment)]["rate_dps"],
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -29,6 +33,10 @@ rule table2_constant_rate:
         exp=lambda wc: experiment_params(wc.ds, "constant"),
         kind="constant",
         sources=config["filter"]["model_sources"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -47,6 +55,10 @@ rule long_term:
         exp=lambda wc: experiment_params(wc.ds, "long"),
         kind="long",
         sources=config["filter"]["model_sources"],
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=10,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -65,6 +77,10 @@ rule changing_rate:
     params:
         exp=lambda wc: experiment_params(wc.ds, "changing"),
         sources=config["filter"]["model_sources"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -85,6 +101,10 @@ rule sensitivity:
     params:
         exp=lambda wc: experiment_params(wc.ds, "constant"),
         sources=config["filter"]["model_sources"],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -9,6 +9,10 @@ rule ingest:
         "results/{ds}/ingest/{log}.npz",
     params:
         ingest=ingest_params,
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=20,
     conda:
         "../envs/gyroakf.yaml"
     log:

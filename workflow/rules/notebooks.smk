@@ -10,6 +10,11 @@ rule notebook_variance_model:
         fig1="results/{ds}/figures/fig1_variance_model.png",
     output:
         touch("results/{ds}/notebooks/01_variance_model.done"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    localrule: True
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -26,6 +31,11 @@ rule notebook_time_series_model:
         fig4="results/{ds}/figures/fig4_residual_variance.png",
     output:
         touch("results/{ds}/notebooks/02_time_series_model.done"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    localrule: True
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -39,6 +49,11 @@ rule notebook_filtering:
         unpack(filtering_notebook_inputs),
     output:
         touch("results/{ds}/notebooks/03_filtering_experiments.done"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    localrule: True
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -54,6 +69,11 @@ rule notebook_allan:
         fig9="results/{ds}/figures/fig9_allan_deviation.png",
     output:
         touch("results/{ds}/notebooks/04_allan_deviation.done"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    localrule: True
     conda:
         "../envs/gyroakf.yaml"
     log:

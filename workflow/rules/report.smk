@@ -9,6 +9,10 @@ rule reproduction:
         csv=report("results/{ds}/tables/reproduction.csv", caption="../report/reproduction.rst", category="0. Reproduction", subcategory="{ds}", labels={"dataset": "{ds}", "item": "paper vs ours"}),
     params:
         max_ar_order=config["timeseries"]["max_ar_order"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -8,6 +8,10 @@ rule simulate_calibration:
         "results/{ds}/raw/simulation.json",
     params:
         sim=lambda wc: sim_params(wc.ds),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -28,6 +32,10 @@ rule simulate_log:
     params:
         sim=lambda wc: sim_params(wc.ds),
         log=sim_log,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -11,6 +11,10 @@ rule stationarity:
         logs=lambda wc: constant_meta(wc.ds),
         alpha=config["timeseries"]["alpha"],
         max_samples=config["timeseries"]["max_test_samples"],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -31,6 +35,10 @@ rule ar_order_selection:
     params:
         logs=lambda wc: constant_meta(wc.ds),
         cfg=config["timeseries"],
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -52,6 +60,10 @@ rule arima_model:
         logs=lambda wc: constant_meta(wc.ds),
         cfg=config["timeseries"],
         fs_hz=lambda wc: fs(wc.ds),
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -67,6 +79,11 @@ rule fig4:
         code=pkg("plotting"),
     output:
         report("results/{ds}/figures/fig4_residual_variance.png", caption="../report/fig4.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 4"}),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    localrule: True
     conda:
         "../envs/gyroakf.yaml"
     log:

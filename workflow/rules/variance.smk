@@ -10,6 +10,10 @@ rule table1:
         md="results/{ds}/tables/table1_variance.md",
     params:
         rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in log_ids(wc.ds, "constant")],
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=10,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -28,6 +32,10 @@ rule variance_model:
     params:
         cfg=config["variance_model"],
         fs_hz=lambda wc: fs(wc.ds),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
     conda:
         "../envs/gyroakf.yaml"
     log:
@@ -44,6 +52,11 @@ rule fig1:
         code=pkg("variance", "plotting"),
     output:
         report("results/{ds}/figures/fig1_variance_model.png", caption="../report/fig1.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 1"}),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    localrule: True
     conda:
         "../envs/gyroakf.yaml"
     log:

@@ -1,0 +1,62 @@
+"""Interrupted runs resume to the same bytes; fresh runs are byte-identical; SLURM dry-run."""
+import hashlib
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from test_workflow import CONFIG, ROOT, SNAKEMAKE, TINY, smk, workdir
+
+COMPARED = (".csv", ".json", ".md", ".png")
+
+
+def digests(results: Path) -> dict:
+    return {str(p.relative_to(results)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(results.rglob("*")) if p.suffix in COMPARED}
+
+
+def interrupted_run(d: Path) -> None:
+    """Start the workflow, SIGINT it once filtering has begun, then run it again."""
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
+    p = subprocess.Popen(SNAKEMAKE, cwd=d, env=env, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 120
+    while not (d / "results/tiny-sim/filtered").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGINT)
+    p.wait(timeout=120)
+    assert not (d / "results/tiny-sim/reproduction.md").exists(), "run finished before the signal"
+    smk(d, "--rerun-incomplete")
+
+
+@pytest.fixture(scope="module")
+def two_runs(tmp_path_factory):
+    a = workdir(tmp_path_factory.mktemp("fresh"), {"tiny-sim": TINY}, CONFIG)
+    smk(a)
+    b = workdir(tmp_path_factory.mktemp("interrupted"), {"tiny-sim": TINY}, CONFIG)
+    interrupted_run(b)
+    return digests(a / "results"), digests(b / "results")
+
+
+def test_interrupted_run_resumes_to_identical_outputs(two_runs):
+    a, b = two_runs
+    assert len(a) > 30 and set(a) == set(b)
+    differ = [k for k in a if a[k] != b[k]]
+    assert not differ, differ
+
+
+def test_no_temporary_files_left(two_runs):
+    a, _ = two_runs
+    assert not [k for k in a if Path(k).name.startswith(".")]
+
+
+def test_slurm_profile_dry_run_two_datasets(tmp_path):
+    second = dict(TINY, name="tiny-sim-2")
+    cfg = dict(CONFIG, datasets=["tiny-sim.yaml", "tiny-sim-2.yaml"])
+    d = workdir(tmp_path, {"tiny-sim": TINY, "tiny-sim-2": second}, cfg)
+    out = smk(d, "-n", "--profile", str(ROOT / "profiles/slurm")).stdout
+    assert "results/tiny-sim/reproduction.md" in out and "results/tiny-sim-2/reproduction.md" in out
