@@ -5,6 +5,7 @@ from gyroakf import metrics
 from gyroakf.io import DataError, check_commanded_rate, read_log, write_npz
 from gyroakf.rulekit import run
 
+
 def main(smk):
     p = smk.params.ingest
     path = smk.input.raw

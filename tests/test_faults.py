@@ -8,7 +8,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from test_workflow import CONFIG, ROOT, SNAKEMAKE, TINY, smk, workdir
 
 COMPARED = (".csv", ".json", ".md", ".png")

@@ -136,7 +136,8 @@ def gapped():
     ("duplicated rate", {"constant_rate_logs": [{"rate_dps": 40, "files": ["a.csv"]},
                                                 {"rate_dps": 40, "files": ["b.csv"]}]}, None,
      "m.yaml: rate 40 deg/s is listed twice"),
-    ("unit disagrees", {"gyro_unit": "rps"}, None, "a.csv: mean rate 2294 deg/s is far from the commanded 40 deg/s; the values look like deg/s"),
+    ("unit disagrees", {"gyro_unit": "rps"}, None,
+     "a.csv: mean rate 2294 deg/s is far from the commanded 40 deg/s; the values look like deg/s"),
     ("gap in time", {}, gapped(), "a.csv: line 102: gap in time of 0.11 s"),
 ])
 def test_bad_input_cases(tmp_path, case, manifest, rows, message):
