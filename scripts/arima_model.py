@@ -17,13 +17,6 @@ def chosen_order(cfg, orders: pd.DataFrame) -> tuple[int, str]:
     return int(pooled.n[pooled[f"best_{crit}"]].iloc[0]), crit
 
 
-def implied(ar, z_list):
-    roots = ts.ar_roots(ar)
-    return {"min_root_modulus": float(np.abs(roots).min()),
-            "ar_stationary": bool(np.all(np.abs(roots) > 1.0)),
-            "diff_lag1_autocorr": float(np.mean([ts.lag1_autocorrelation(z) for z in z_list]))}
-
-
 def main(smk):
     cfg = smk.params.cfg
     orders = pd.read_csv(smk.input.orders)
@@ -33,34 +26,35 @@ def main(smk):
     z = [np.diff(xi, n=d) for xi in x]
     ids, rates = smk.params.logs["ids"], smk.params.logs["rates"]
 
+    model = ts.arima_model(x, d, n)
     rows = []
-    for scope, rate, series in [("pooled", np.nan, z)] + list(zip(ids, rates, [[zi] for zi in z])):
-        f = ts.fit_ar(series, n)
-        info = implied(f["ar"], series)
-        for i, (c, se) in enumerate(zip(f["ar"], f["se"]), start=1):
-            rows.append({"scope": scope, "rate_dps": rate, "d": d, "n": n, "lag": i,
-                         "phi": c, "se": se, "sigma2": f["sigma2"], **info})
-        if scope == "pooled":
-            pooled = f
-            pooled_info = info
+    for log_id, rate, zi in zip(ids, rates, z):
+        f = ts.fit_ar([zi], n)
+        rows += coefficient_rows(log_id, rate, d, n, f, ts.implied(f["ar"], [zi]))
+    pooled = {"ar": model["ar"], "se": model["ar_se"], "sigma2": model["sigma2"]}
+    rows = coefficient_rows("pooled", np.nan, d, n, pooled, model["implied"]) + rows
     write_csv(smk.output.coefficients, pd.DataFrame(rows))
 
-    arima = ts.expand_arima(pooled["ar"], d)
     paper_arima = ts.expand_arima(ts.PAPER_AR, 1)
-    resid = [float(np.var(ts.residuals(xi, arima))) for xi in x]
     resid_paper = [float(np.var(ts.residuals(xi, paper_arima))) for xi in x]
-    q = float(np.mean(resid))
     logging.info("AR(%d) on d=%d differences (%s): %s; q = %.5g", n, d, criterion,
-                 np.round(pooled["ar"], 4), q)
+                 np.round(model["ar"], 4), model["q"])
     write_json(smk.output.model, {
         "sample_rate_hz": smk.params.fs_hz, "d": d, "n": n, "criterion": criterion,
-        "ar": pooled["ar"], "ar_se": pooled["se"], "arima": arima,
-        "phi": ts.companion(arima), "q": q,
-        "residual_var_by_rate": {"rate_dps": rates, "fitted": resid, "paper_model": resid_paper},
-        "implied": pooled_info,
+        "ar": model["ar"], "ar_se": model["ar_se"], "arima": model["arima"],
+        "phi": ts.companion(model["arima"]), "q": model["q"],
+        "residual_var_by_rate": {"rate_dps": rates, "fitted": model["residual_var"],
+                                 "paper_model": resid_paper},
+        "implied": model["implied"],
         "paper": {"d": 1, "n": 3, "ar": ts.PAPER_AR, "arima": paper_arima,
                   "phi": ts.companion(paper_arima), "q": ts.PAPER_Q_DPS2},
     })
+
+
+def coefficient_rows(scope, rate, d, n, fit, info):
+    return [{"scope": scope, "rate_dps": rate, "d": d, "n": n, "lag": i, "phi": c, "se": se,
+             "sigma2": fit["sigma2"], **info}
+            for i, (c, se) in enumerate(zip(fit["ar"], fit["se"]), start=1)]
 
 
 run(main, snakemake)  # noqa: F821

@@ -22,7 +22,7 @@ def main(smk):
     for source in smk.params.sources:
         m = arima["paper"] if source == "paper" else arima
         coeffs, q = np.asarray(m["arima"]), float(m["q"])
-        vr = np.array([np.var(kalman.run_filter(z, coeffs, q, rq * q, r=rq * q)[0][b:], ddof=1)
+        vr = np.array([np.var(kalman.run_filter(z, coeffs, q, rq * q, r=rq * q, store_r=False)[0][b:], ddof=1)
                        for rq in ratios]) / raw_var
         curves[source] = vr
         rows += [{"model_source": source, "r_over_q": rq, "r_dps2": rq * q, "q_dps2": q,

@@ -27,6 +27,17 @@ def test_log_taus():
     assert 10 <= per_decade <= 16 and np.all(np.diff(t) > 0)
 
 
+@pytest.mark.parametrize("n,fs", [(10_000, 100.0), (54_321, 10.0)])
+def test_compiled_oadev_matches_allantools(n, fs):
+    rng = np.random.default_rng(n)
+    y = 40 + rng.normal(0, 0.16, n) + np.cumsum(rng.normal(0, 1e-3, n))
+    taus = allan.log_taus(n, fs, 20, 0.45)
+    t, d = allan.oadev(y, fs, taus)
+    t_ref, d_ref, _, _ = allantools.oadev(y, rate=fs, data_type="freq", taus=taus)
+    np.testing.assert_allclose(t, t_ref)
+    np.testing.assert_allclose(d, d_ref, rtol=1e-9)
+
+
 def test_adev_matches_allantools_and_white_noise_theory():
     y = np.random.default_rng(0).normal(0, 0.05, 200_000)
     a = allan.adev(y, 100.0, np.array([0.01, 0.1, 1.0]))
@@ -69,3 +80,13 @@ def test_mean_ratio_over_covered_range():
     assert r == pytest.approx(2.0) and (lo, hi) == (0.01, 1.0)
     r, _ = allan.mean_ratio(t, np.ones(4), np.ones(4), 100, 1000)
     assert np.isnan(r)
+
+
+def test_thinned_oadev_agrees_with_exact():
+    rng = np.random.default_rng(9)
+    y = rng.normal(0, 0.1, 400_000) + allan.synthesize(400_000, 100.0, {"B": 5.1}, rng)
+    taus = allan.log_taus(y.size, 100.0)
+    t, exact = allan.oadev(y, 100.0, taus)
+    _, thin = allan.oadev(y, 100.0, taus, max_terms=20_000)
+    np.testing.assert_allclose(thin[t < 0.08], exact[t < 0.08])  # m < 8: never thinned
+    np.testing.assert_allclose(thin, exact, rtol=0.03)

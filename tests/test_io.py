@@ -210,3 +210,16 @@ def test_commanded_rate_and_unit_disagreement():
     # 40 deg/s declared rad/s: read as 2292 deg/s
     with pytest.raises(DataError, match="look like deg/s"):
         check_commanded_rate("a.csv", 40.0 / np.deg2rad(1.0), 40.0, 1.0, "rps")
+
+
+def test_npy_memory_mapped(tmp_path):
+    p = tmp_path / "long.npy"
+    np.save(p, np.column_stack([np.zeros(500), np.full(500, 40.0)]))
+    out = read(p, reader={"format": "npy", "gyro_column": 1})
+    assert isinstance(out["rate_dps"], np.memmap) and out["rate_dps"][0] == 40.0
+    assert out["t_s"][-1] == pytest.approx(4.99)
+    bad = np.full(500, 40.0)
+    bad[7] = np.nan
+    np.save(p, bad)
+    with pytest.raises(DataError, match="sample 7: non-finite"):
+        read(p, reader={"format": "npy"})

@@ -26,6 +26,8 @@ TINY = {
 }
 CONFIG = {"datasets": ["tiny-sim.yaml"],
           "timeseries": {"max_ar_order": 4},
+          "monte_carlo": {"replicates": 3, "first_seed": 7},  # 7: the manifest's own seed
+          "allan": {"bootstrap_replicas": 5},
           "experiments": {"changing_zoom_s": [5, 10], "sensitivity": {"points": 7}}}
 
 
@@ -63,13 +65,24 @@ def test_outputs(tiny):
               "figures/fig5_constant_rate.png", "tables/changing_rate.csv",
               "figures/fig6_changing_rate.png", "figures/fig7_changing_rate_error.png",
               "tables/long_term.csv", "figures/fig8_long_term.png", "tables/sensitivity.csv",
-              "figures/fig9_allan_deviation.png", "tables/allan_noise_terms.csv", "reproduction.md"):
+              "figures/fig9_allan_deviation.png", "tables/allan_noise_terms.csv", "reproduction.md",
+              "tables/baselines.csv", "tables/mle_noise.csv", "tables/monte_carlo_summary.csv"):
         assert (r / f).stat().st_size > 0, f
     t1 = pd.read_csv(r / "tables/table1_variance.csv")
     assert list(t1.rate_dps) == [-150, -40, -5, 5, 40, 150] and (t1.n == 2000).all()
     t2 = pd.read_csv(r / "tables/table2_constant_rate.csv")
     assert set(t2.model_source) == {"fitted", "paper"}
     assert ((t2.kf_over_raw > 0) & (t2.kf_over_raw < 1.5)).all()
+
+
+def test_monte_carlo_replicate_of_the_dataset_seed_is_the_pipeline(tiny):
+    # Replicate seed 7 is the dataset itself: the same numbers by the same method.
+    r = tiny / "results/tiny-sim/tables"
+    mc = pd.read_csv(r / "monte_carlo.csv").set_index("seed").loc[7]
+    t2 = pd.read_csv(r / "table2_constant_rate.csv").query("metric == 'var'").set_index("model_source")
+    for source in ("fitted", "paper"):
+        for ratio in ("kf_over_raw", "akf_over_raw", "akf_over_kf"):
+            assert mc[f"constant_{source}_{ratio}"] == pytest.approx(t2.loc[source, ratio], rel=1e-5)
 
 
 def test_rerun_is_noop_and_config_change_reruns_only_dependents(tiny):

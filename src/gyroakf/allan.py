@@ -17,6 +17,7 @@ minimum).
 from __future__ import annotations
 
 import allantools
+import numba
 import numpy as np
 
 DPH_PER_DPS = 3600.0
@@ -57,10 +58,52 @@ def alpha_from_slope(slope: np.ndarray) -> np.ndarray:
     return np.clip(np.round(-2.0 * slope - 1.0), -2, 2).astype(int)
 
 
+@numba.njit(cache=True, parallel=True, nogil=True)
+def _oavar_sums(x, ms, strides):
+    out = np.empty(ms.size)
+    for j in numba.prange(ms.size):
+        m, st = ms[j], strides[j]
+        s = 0.0
+        for i in range(0, x.size - 2 * m, st):
+            d = x[i + 2 * m] - 2.0 * x[i + m] + x[i]
+            s += d * d
+        out[j] = s
+    return out
+
+
+def oadev(y: np.ndarray, fs_hz: float, taus: np.ndarray,
+          max_terms: int = 10_000_000) -> tuple[np.ndarray, np.ndarray]:
+    """Overlapping Allan deviation of rate samples, compiled, one pass per tau::
+
+        x_i = tau_0 sum_{k<i} (y_k - ybar)            (angle, x_0 = 0)
+        AVAR(m tau_0) = sum_{i=0}^{N-2m-1} (x_{i+2m} - 2 x_{i+m} + x_i)^2 / (2 (m tau_0)^2 (N - 2m))
+
+    with N = n + 1 angle samples; the same estimator as ``allantools.oadev(data_type='freq')``
+    (tested against it), without its temporaries. Above ``max_terms`` terms a tau's sum runs
+    over every s-th start only, s <= m/8, so neighbouring terms, which share 7/8 of their
+    data, are thinned without changing what is averaged; records under ``max_terms``
+    samples are exact. Taus are rounded to whole samples and kept where N - 2m >= 1.
+    Returns (taus, adev).
+    """
+    y = np.asarray(y, dtype=float)
+    x = np.empty(y.size + 1)
+    x[0] = 0.0
+    np.cumsum(y - y.mean(), out=x[1:])
+    x /= fs_hz
+    ms = np.unique(np.round(np.asarray(taus) * fs_hz).astype(np.int64))
+    ms = ms[(ms >= 1) & (x.size - 2 * ms >= 1)]
+    terms = x.size - 2 * ms
+    strides = np.maximum(1, np.minimum(ms // 8, -(-terms // max_terms)))
+    used = -(-terms // strides)  # ceil(terms / stride)
+    tau = ms / fs_hz
+    avar = _oavar_sums(x, ms, strides) / (2.0 * tau**2 * used)
+    return tau, np.sqrt(avar)
+
+
 def adev(y: np.ndarray, fs_hz: float, taus: np.ndarray, ci: float = 0.683) -> dict:
     """Overlapping ADEV (deg/s) with a confidence interval from Greenhall's EDF, the noise
     type at each tau taken from the local slope."""
-    t, dev, _, _ = allantools.oadev(np.asarray(y, float), rate=fs_hz, data_type="freq", taus=taus)
+    t, dev = oadev(y, fs_hz, taus)
     alpha = alpha_from_slope(local_slope(t, dev)) if t.size > 1 else np.zeros(t.size, int)
     n = y.size
     edf = np.array([allantools.edf_greenhall(alpha=int(a), d=2, m=int(round(tau * fs_hz)), N=n,
@@ -189,8 +232,7 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas:
     boot = []
     for _ in range(replicas):
         y = synthesize(n, fs_hz, mid, rng)
-        _, dev, _, _ = allantools.oadev(y, rate=fs_hz, data_type="freq", taus=t)
-        boot.append(_fit(t, dev, terms))
+        boot.append(_fit(t, oadev(y, fs_hz, t)[1], terms))
     pct = [(1 - ci) / 2 * 100, (1 + ci) / 2 * 100]
     out = {}
     for k in "QNBKR":

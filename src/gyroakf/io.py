@@ -164,6 +164,8 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
       per tick); ``.gz`` files are decompressed on the fly;
     - ``euroc``: the EuRoC / ASL ``imu0/data.csv`` layout (timestamp in ns, rates in rad/s),
       gyro column chosen by ``axis``;
+    - ``npy``: a NumPy ``.npy`` array, memory-mapped (1-D rates, or 2-D with ``gyro_column``
+      an index); time implied by the sample rate. For very long logs.
     - ``rosbag``: ``sensor_msgs/Imu`` messages on ``reader['topic']`` of a ROS 1 bag or a
       ROS 2 bag folder, header stamps as time, angular_velocity.<axis> in rad/s.
 
@@ -175,6 +177,8 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     if fmt == "rosbag":
         t, gyro = _read_rosbag(path, reader.get("topic"), axis)
         gyro_unit, first_line, ref = "rps", 1, None
+    elif fmt == "npy":
+        gyro, t, first_line, ref = _read_npy(path, reader), None, 1, None
     else:
         if fmt == "euroc":
             reader = {**reader, **EUROC_READER, "gyro_column": f"w_RS_S_{axis} [rad s^-1]"}
@@ -208,6 +212,26 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     if ref is not None:
         out["ref_dps"] = ref
     return out
+
+
+def _read_npy(path: Path, reader: dict) -> np.ndarray:
+    if not path.is_file():
+        raise DataError(f"{path}: file not found")
+    try:
+        a = np.load(path, mmap_mode="r")
+    except ValueError as e:
+        raise DataError(f"{path}: not a .npy array ({e})") from None
+    if a.ndim == 2:
+        col = reader.get("gyro_column", 0)
+        if not isinstance(col, int) or not 0 <= col < a.shape[1]:
+            raise DataError(f"{path}: gyro_column must be an index below {a.shape[1]} for a 2-D array")
+        a = a[:, col]
+    if a.size == 0:
+        raise DataError(f"{path}: file is empty")
+    finite = np.isfinite(a)
+    if not finite.all():
+        raise DataError(f"{path}: sample {int(np.argmin(finite))}: non-finite value in gyro column")
+    return a
 
 
 def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:

@@ -44,10 +44,11 @@ def kf_core(m: int):
     """The compiled structured filter for state dimension ``m`` (a compile-time constant,
     so LLVM unrolls the O(m^2) loops).
 
-    ``core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out) -> (estimate, R used)``.
+    ``core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out, r_out) -> estimate``.
     ``r``: R_k per sample, or one value for all (used when ``poly_rps`` is empty). ``poly_rps``: ascending
     coefficients of V(w), w in rad/s, evaluated at the previous estimate when non-empty.
-    ``p_out``: (n, m, m) array to store P_k in, or shape (0, m, m) to skip.
+    ``p_out``: (n, m, m) array to store P_k in, or shape (0, m, m) to skip; ``r_out``: (n,)
+    array to store R_k in, or empty.
 
     With u = P_{k-1} Phi_1^T (P symmetric, so u_j = sum_i Phi_i P_ji) and
     p = Phi_1 u + q = P-_00, the predict and update steps collapse to::
@@ -58,16 +59,16 @@ def kf_core(m: int):
         P_k[i, j] = P_{k-1}[i-1, j-1] - u_{i-1} u_{j-1} / S      (i, j >= 1)
     """
 
-    def core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out):
+    def core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out, r_out):
         n = z.size
         x = x0.copy()
         P = p0.copy()
         Pn = np.empty_like(P)
         u = np.empty(m)
         est = np.empty(n)
-        r_used = np.empty(n)
         npoly = poly_rps.size
         store = p_out.shape[0] == n
+        store_r = r_out.size == n
         for k in range(n):
             # R_k from the rate estimated at k-1 (A-KF, causal) or given.
             if npoly > 0:
@@ -109,10 +110,11 @@ def kf_core(m: int):
                     Pn[i, j] = P[i - 1, j - 1] - ci * u[j - 1]
             P, Pn = Pn, P
             est[k] = x[0]
-            r_used[k] = rk
+            if store_r:
+                r_out[k] = rk
             if store:
                 p_out[k] = P
-        return est, r_used
+        return est
 
     # One disk-cache entry per m: numba keys its cache by qualified name, not closure value.
     core.__qualname__ = core.__name__ = f"kf_core_m{m}"
@@ -124,11 +126,12 @@ def initial_state(z0: float, m: int, p0: float) -> tuple[np.ndarray, np.ndarray]
     return np.full(m, float(z0)), np.eye(m) * float(p0)
 
 
-def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_cov=False):
+def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_cov=False,
+               store_r=True):
     """Run the compiled core. Give ``r`` (scalar or per-sample array) for a KF or an A-KF
     with precomputed R_k, or ``poly_rps`` for the A-KF with R_k = V(previous estimate).
 
-    Returns (estimate, r_used[, P history]).
+    Returns (estimate, R_k used or None if not ``store_r``[, P history]).
     """
     z = np.ascontiguousarray(z, dtype=float)
     coeffs = np.ascontiguousarray(coeffs, dtype=float)
@@ -145,7 +148,9 @@ def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_co
         r_arr = np.empty(0)
         poly = np.ascontiguousarray(poly_rps, dtype=float)
     p_out = np.empty((z.size if store_cov else 0, m, m))
-    est, r_used = kf_core(m)(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out)
+    r_out = np.empty(z.size if store_r else 0)
+    est = kf_core(m)(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out, r_out)
+    r_used = r_out if store_r else None
     return (est, r_used, p_out) if store_cov else (est, r_used)
 
 
@@ -186,7 +191,7 @@ def kf_and_akf(z, coeffs, q, r_static, var_coef_rps, floor_dps2, rate_source="es
     (``rate_source='estimate'``), the raw z_k ('measurement') or ``ref_dps`` ('reference').
     Returns (kf estimate, A-KF estimate, R_k used by the A-KF).
     """
-    kf, _ = run_filter(z, coeffs, q, r_static, r=r_static)
+    kf, _ = run_filter(z, coeffs, q, r_static, r=r_static, store_r=False)
     if rate_source == "estimate":
         akf, r_akf = run_filter(z, coeffs, q, r_static, poly_rps=var_coef_rps,
                                 floor_dps2=floor_dps2)

@@ -167,3 +167,57 @@ def fig9_allan(runs: dict, zoom_s):
     fig.suptitle("Fig. 9  Allan deviation, long-term run")
     fig.tight_layout()
     return fig
+
+
+BASELINE_LABELS = {"kf": "KF", "akf": "A-KF", "akf_mle": "A-KF (MLE)", "sage_husa": "Sage-Husa",
+                   "iae": "IAE", "vb": "VB-AKF", "rts": "RTS smoother", "lowpass_iir": "IIR low-pass",
+                   "moving_average": "moving average"}
+
+
+def baselines(df):
+    """Variance ratio at the constant rate (or the long run) against lag on the changing run;
+    bars when the dataset has no changing-rate run."""
+    fig, ax = figure()
+    ycol = "constant_var_ratio" if "constant_var_ratio" in df else "long_var_ratio"
+    markers = {"fitted": "o", "paper": "s"}
+    if "changing_lag_ms" in df:
+        for (source, f), g in df.groupby(["model_source", "filter"], sort=False):
+            ax.plot(g.changing_lag_ms, g[ycol], markers.get(source, "^"), ms=6,
+                    label=f"{BASELINE_LABELS.get(f, f)} ({source})")
+        ax.set_xlabel("lag on the changing-rate run (ms)")
+        ax.set_yscale("log")
+        ax.legend(ncol=2, fontsize=6)
+    else:
+        labels = [f"{BASELINE_LABELS.get(f, f)}\n({s})" for s, f in zip(df.model_source, df["filter"])]
+        ax.bar(np.arange(len(df)), df[ycol], color=COLORS["kf"])
+        ax.set_xticks(np.arange(len(df)), labels, rotation=60, fontsize=6)
+    ax.set_ylabel(f"var(filtered) / var(raw), {ycol.split('_')[0]} run")
+    ax.set_title("Filters compared: variance reduction against tracking lag")
+    fig.tight_layout()
+    return fig
+
+
+def monte_carlo(df, paper: dict):
+    """Spread of the KF/raw and A-KF/raw ratios over replicates, paper values marked."""
+    fig, ax = figure(figsize=(8.0, 4.2))
+    printed = {"constant": paper["constant_rate_40dps"], "changing": paper["continuous_changing_rate"],
+               "long": paper["long_term_40dps_2h"]}
+    cols, labels, marks = [], [], []
+    for exp, pv in printed.items():
+        kind = "error_variance" if exp == "changing" else "variance"
+        for source in ("fitted", "paper"):
+            for f in ("kf", "akf"):
+                key = f"{exp}_{source}_{f}_over_raw"
+                if key in df:
+                    cols.append(df[key].to_numpy())
+                    labels.append(f"{exp}\n{source}\n{LABELS[f]}")
+                    marks.append(pv[f"{f}_{kind}"] / pv[f"raw_{kind}"])
+    ax.boxplot(cols, widths=0.6)
+    ax.plot(np.arange(1, len(marks) + 1), marks, "*", color=COLORS["paper"], ms=9, label="paper")
+    ax.set_xticks(np.arange(1, len(labels) + 1), labels, fontsize=6)
+    ax.set_yscale("log")
+    ax.set_ylabel("var(filtered) / var(raw)")
+    ax.set_title(f"Monte Carlo: {len(df)} replicates of the simulated dataset")
+    ax.legend()
+    fig.tight_layout()
+    return fig

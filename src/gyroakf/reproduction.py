@@ -218,7 +218,31 @@ def _sensor(paper, r):
                  note=nz.get("note", ""))]
 
 
-def render_markdown(rows: list[dict], title: str, inconsistencies: list[str]) -> str:
+def replication_section(summary: list[dict]) -> list[str]:
+    """Markdown lines: does A-KF differ from KF beyond replication noise, per experiment?"""
+    names = {"constant": "constant rate (Table 2)", "changing": "changing rate", "long": "long term"}
+    out = ["", "## Replication noise (Monte Carlo over simulator seeds)", "",
+           "| experiment | model | A-KF / KF mean | 95 % interval | differ beyond noise? |",
+           "|---|---|---:|---|---|"]
+    for r in summary:
+        q = r["quantity"]
+        if not q.endswith("_akf_over_kf"):
+            continue
+        exp, source = q.split("_")[:2]
+        out.append(f"| {names.get(exp, exp)} | {source} | {r['mean']:.4f} | "
+                   f"{r['lo']:.4f} - {r['hi']:.4f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
+    for r in summary:
+        if r["quantity"].startswith("adev_"):
+            _, source, lo, hi, _ = r["quantity"].split("_")
+            out.append(f"| ADEV A-KF/KF, tau {lo}-{hi} s | {source} | {r['mean']:.4f} | "
+                       f"{r['lo']:.4f} - {r['hi']:.4f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
+    n = summary[0]["replicates"] if summary else 0
+    out += ["", f"{n} replicates; every ratio with its interval is in tables/monte_carlo_summary.csv."]
+    return out
+
+
+def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
+                    extra: list[str] | None = None) -> str:
     """The comparison as a Markdown document."""
 
     def f(x):
@@ -242,6 +266,7 @@ def render_markdown(rows: list[dict], title: str, inconsistencies: list[str]) ->
         out.append(f"| {r['quantity']} | {r['paper']} | {cell(r['ours'], r['percent'])} | "
                    f"{f(r['ratio'])} | {cell(r['ours_paper_model'], r['percent'])} | "
                    f"{f(r['ratio_paper_model'])} | {r['explanation']} |")
+    out += extra or []
     out += ["", "## Typos and inconsistencies in the paper, and what the pipeline does", ""]
     out += [f"- {x}" for x in inconsistencies]
     return "\n".join(out) + "\n"

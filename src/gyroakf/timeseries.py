@@ -108,3 +108,28 @@ def lag1_autocorrelation(z: np.ndarray) -> float:
     """r(1) of a series about its mean; -0.5 for differenced white noise (an MA unit root)."""
     z = z - z.mean()
     return float(np.dot(z[1:], z[:-1]) / np.dot(z, z))
+
+
+def best_order(fits: list[dict], criterion: str) -> int:
+    """The AR order with the smallest 'aic' or 'bic' among :func:`select_order` fits."""
+    return int(min(fits, key=lambda f: f[criterion])["n"])
+
+
+def implied(ar: np.ndarray, z_list: list[np.ndarray]) -> dict:
+    """What a fitted AR model implies: smallest root modulus, stationarity, and the mean
+    lag-1 autocorrelation of the differenced data it was fitted to."""
+    roots = np.abs(ar_roots(ar))
+    return {"min_root_modulus": float(roots.min()), "ar_stationary": bool(np.all(roots > 1.0)),
+            "diff_lag1_autocorr": float(np.mean([lag1_autocorrelation(z) for z in z_list]))}
+
+
+def arima_model(x_list: list[np.ndarray], d: int, n: int) -> dict:
+    """Sec. 4.3.1 as the paper does it: AR(n) pooled over the d-th differences of the
+    constant-rate logs, expanded to ARIMA(n,d,0); each log's residual variance, and the
+    process noise q = their mean (the paper's 0.0019)."""
+    z = [np.diff(x, n=d) for x in x_list]
+    f = fit_ar(z, n)
+    arima = expand_arima(f["ar"], d)
+    resid = [float(np.var(residuals(x, arima))) for x in x_list]
+    return {"d": d, "n": n, "ar": f["ar"], "ar_se": f["se"], "sigma2": f["sigma2"], "arima": arima,
+            "residual_var": resid, "q": float(np.mean(resid)), "implied": implied(f["ar"], z)}

@@ -143,6 +143,11 @@ def all_outputs():
             "tables/reproduction.csv")]
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
+        out += [f"results/{ds}/tables/mle_noise.csv"]
+        if ds in SIMULATED and config["monte_carlo"]["replicates"] > 1:
+            out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
+        if available_experiments(ds):
+            out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
         out += notebook_outputs(ds)
     return out
 
@@ -194,7 +199,8 @@ def filter_inputs(wc):
     return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
             "arima": f"results/{wc.ds}/models/arima_model.json",
             "variance": f"results/{wc.ds}/models/variance_model.json",
-            "code": pkg("kalman", "variance")}
+            "code": pkg("kalman", "variance", "adaptive")} | (
+        {"mle": f"results/{wc.ds}/models/mle_noise.json"} if wc.source == "fitted" else {})
 
 
 def experiment_params(ds, experiment):
@@ -232,6 +238,8 @@ def reproduction_inputs(wc):
                 "allan_terms": f"{r}/tables/allan_noise_terms.csv"}
     if ds in SIMULATED:
         inp["simulation"] = f"{r}/raw/simulation.json"
+        if config["monte_carlo"]["replicates"] > 1:
+            inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
     return inp | {"code": pkg("reproduction", "variance")}
 
 
@@ -255,3 +263,23 @@ def notebook_outputs(ds):
     names += ["03_filtering_experiments"] if exps else []
     names += ["04_allan_deviation"] if "long" in exps else []
     return [f"results/{ds}/notebooks/{n}.done" for n in names]
+
+
+def baseline_inputs(wc):
+    exps = available_experiments(wc.ds)
+    inp = {f"{s}_{e}": f"results/{wc.ds}/filtered/{s}/{e}.npz"
+           for s in config["filter"]["model_sources"] for e in exps}
+    return inp | {"code": pkg("adaptive", "metrics", "plotting")}
+
+
+def monte_carlo_cfg(ds):
+    """What one replicate needs from the config and the manifest."""
+    ts_cfg = config["timeseries"]
+    return {"rates_dps": [LOGS[ds][i]["rate_dps"] for i in log_ids(ds, "constant")],
+            "constant_rate_dps": LOGS[ds][constant_rate_log(ds)]["rate_dps"],
+            "variance_order": config["variance_model"]["order"],
+            "floor_dps2": config["variance_model"]["floor_dps2"],
+            "d": 1 if ts_cfg["d"] == "auto" else ts_cfg["d"], "ar_order": ts_cfg["ar_order"],
+            "max_ar_order": ts_cfg["max_ar_order"], "burn_in_s": config["experiments"]["burn_in_s"],
+            "max_lag_s": config["experiments"]["max_lag_s"],
+            "adev_ranges_s": config["allan"]["ratio_ranges_s"]}

@@ -8,6 +8,7 @@ rule filter_run:
         "results/{ds}/filtered/{source}/{experiment}.npz",
     params:
         filter=config["filter"],
+        baselines=config["baselines"],
         rate_dps=lambda wc: LOGS[wc.ds][experiment_log(wc.ds, wc.experiment)]["rate_dps"],
     threads: 1
     resources:

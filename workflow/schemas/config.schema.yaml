@@ -58,6 +58,26 @@ properties:
         description: where the A-KF takes w_k for R_k = V(w_k)
         enum: [estimate, measurement, reference]
         default: estimate
+  baselines:
+    description: the adaptive filters a reviewer would compare A-KF with (issue 8)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      sage_husa_b: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.97}
+      iae_window: {type: integer, minimum: 2, default: 100}
+      vb_rho: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.999}
+      vb_iterations: {type: integer, minimum: 1, default: 3}
+      mle_order: {type: integer, minimum: 0, maximum: 6, default: 2, description: "order of R(w) in the likelihood fit (capped at rates - 1)"}
+      mle_burn_in: {type: integer, minimum: 0, default: 100}
+  monte_carlo:
+    description: replicates of a simulated dataset with new seeds (simulated datasets only)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      replicates: {type: integer, minimum: 0, default: 50}
+      first_seed: {type: integer, default: 1}
   experiments:
     type: object
     additionalProperties: false

@@ -16,7 +16,7 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      format: {enum: [delimited, euroc, rosbag], default: delimited}
+      format: {enum: [delimited, euroc, rosbag, npy], default: delimited}
       topic: {type: string, description: "rosbag: the sensor_msgs/Imu topic"}
       delimiter: {type: string, default: ","}
       header: {type: boolean, default: true}

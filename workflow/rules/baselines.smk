@@ -1,0 +1,75 @@
+# Stage 4b: what a reviewer would compare A-KF with: adaptive-R filters, the RTS smoother,
+# low-pass filters at equal lag, and the noise parameters by maximum likelihood.
+
+
+rule mle_noise:
+    input:
+        logs=lambda wc: ingested(wc.ds, "constant"),
+        arima="results/{ds}/models/arima_model.json",
+        variance="results/{ds}/models/variance_model.json",
+        code=pkg("adaptive"),
+    output:
+        model="results/{ds}/models/mle_noise.json",
+        table=report("results/{ds}/tables/mle_noise.csv", caption="../report/mle_noise.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "MLE noise parameters"}),
+    params:
+        rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in log_ids(wc.ds, "constant")],
+        baselines=config["baselines"],
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/mle_noise.log",
+    benchmark:
+        "benchmarks/results/{ds}/mle_noise.tsv"
+    script:
+        "../../scripts/mle_noise.py"
+
+
+rule baselines:
+    input:
+        unpack(baseline_inputs),
+    output:
+        table=report("results/{ds}/tables/baselines.csv", caption="../report/baselines.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "baselines"}),
+        fig=report("results/{ds}/figures/baselines_lag.png", caption="../report/baselines_fig.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "variance against lag"}),
+    params:
+        exp=lambda wc: {"fs_hz": fs(wc.ds), **config["experiments"]},
+        sources=config["filter"]["model_sources"],
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=10,
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/baselines.log",
+    script:
+        "../../scripts/baselines.py"
+
+
+rule monte_carlo:
+    input:
+        calibration="results/{ds}/raw/simulation.json",
+        code=pkg("montecarlo", "simulate", "kalman", "timeseries", "variance", "allan"),
+    output:
+        replicates="results/{ds}/tables/monte_carlo.csv",
+        summary=report("results/{ds}/tables/monte_carlo_summary.csv", caption="../report/monte_carlo.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo"}),
+        fig=report("results/{ds}/figures/monte_carlo.png", caption="../report/monte_carlo_fig.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo spread"}),
+    params:
+        sim=lambda wc: sim_params(wc.ds),
+        mc=config["monte_carlo"],
+        cfg=lambda wc: monte_carlo_cfg(wc.ds),
+    threads: 2
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/monte_carlo.log",
+    benchmark:
+        "benchmarks/results/{ds}/monte_carlo.tsv"
+    script:
+        "../../scripts/monte_carlo.py"
