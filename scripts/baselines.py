@@ -25,7 +25,7 @@ def main(smk):
             lag = metrics.error_decomposition(c["akf"][b:], c["ref"][b:], fs, max_lag)["lag_samples"]
             alpha = adaptive.lowpass_alpha_for_lag(max(lag, 0.0))
             n_ma = adaptive.moving_average_for_lag(max(lag, 0.0))
-            for e, s in series.items():
+            for s in series.values():
                 s["lowpass_iir"] = adaptive.first_order_lowpass(s["raw"], alpha)
                 s["moving_average"] = adaptive.moving_average(s["raw"], n_ma)
         for f in series[next(iter(series))]:
