@@ -66,9 +66,11 @@ def main(smk):
     rows = reproduction.comparison(paper, r)
     write_csv(smk.output.csv, pd.DataFrame(rows))
     title = f"Reproduction of Zhang et al. (2018) on `{smk.wildcards.ds}`"
-    extra = None
+    extra = []
+    if has("baselines"):
+        extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"))
     if has("monte_carlo"):
-        extra = reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
+        extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     md = reproduction.render_markdown(rows, title, reproduction.inconsistencies(
         r["paper_variance"]["v40"] / r["paper_variance"]["v0"]), extra)
     write_text(smk.output.md, md)

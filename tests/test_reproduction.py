@@ -59,3 +59,23 @@ def test_markdown_lists_the_inconsistencies(paper):
     assert "| variance at 40 deg/s | 0.0267 |" in md
     for needle in ("rad/s", "-0.022", "4x4 companion", "H X_k", "1.0040", "rule graph"):
         assert needle in md
+
+
+def test_baselines_section_compares_with_lowpass_at_equal_lag():
+    rows = [{"model_source": "paper", "filter": f, "constant_var_ratio": v, "changing_lag_ms": lag,
+             "changing_err_var_ratio": 0.9}
+            for f, v, lag in (("kf", 0.05, 28.0), ("akf", 0.05, 31.0), ("lowpass_iir", 0.04, 30.0))]
+    text = "\n".join(rep.baselines_section(rows))
+    assert "| paper | IIR low-pass at the A-KF's lag | 0.04 | 0.9 | 30 |" in text
+    assert "a first-order low-pass leaves 0.04" in text and "the A-KF is worse" in text
+
+
+def test_replication_section_says_whether_akf_differs():
+    summary = [{"quantity": "constant_paper_akf_over_kf", "replicates": 50, "mean": 0.996,
+                "lo": 0.995, "hi": 0.997, "akf_differs_from_kf": True},
+               {"quantity": "constant_fitted_akf_over_kf", "replicates": 50, "mean": 0.997,
+                "lo": 0.98, "hi": 1.01, "akf_differs_from_kf": False}]
+    text = "\n".join(rep.replication_section(summary))
+    assert "| constant rate (Table 2) | paper | 0.9960 | 0.9950 - 0.9970 | yes |" in text
+    assert "| constant rate (Table 2) | fitted | 0.9970 | 0.9800 - 1.0100 | no |" in text
+    assert "50 replicates" in text

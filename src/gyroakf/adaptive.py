@@ -33,57 +33,20 @@ from scipy.optimize import minimize
 
 from . import kalman
 from . import timeseries as ts
-from .kalman import RPS_PER_DPS
+from .kalman import RPS_PER_DPS, predict_step, update_step
 
 _LOG_2PI = float(np.log(2.0 * np.pi))
+
+# How tables, figures and the report name every filter the pipeline compares.
+FILTER_NAMES = {"kf": "KF", "akf": "A-KF", "akf_mle": "A-KF (MLE q, R)", "sage_husa": "Sage-Husa",
+                "iae": "IAE", "vb": "VB-AKF", "rts": "RTS smoother (offline)",
+                "lowpass_iir": "IIR low-pass at the A-KF's lag",
+                "moving_average": "moving average at the A-KF's lag"}
 
 
 # --------------------------------------------------------------------------------------
 # Compiled building blocks (structured predict / update, see kalman.kf_core)
 # --------------------------------------------------------------------------------------
-
-@numba.njit(cache=True, nogil=True)
-def _predict(coeffs, q, x, P, u):
-    """Return (H X-, H P- H^T) from X_{k-1}, P_{k-1}; fill u = P_{k-1} Phi_1^T.
-
-    Only these scalars and u are needed: the rest of X-, P- is a shift of X_{k-1}, P_{k-1}.
-    """
-    m = x.size
-    xp = 0.0
-    for i in range(m):
-        xp += coeffs[i] * x[i]
-    for j in range(m):
-        s = 0.0
-        for i in range(m):
-            s += coeffs[i] * P[j, i]
-        u[j] = s
-    p00 = q
-    for j in range(m):
-        p00 += u[j] * coeffs[j]
-    return xp, p00
-
-
-@numba.njit(cache=True, nogil=True)
-def _update(x, P, Pn, u, xp, p00, zk, rk):
-    """Posterior for R = rk: X_k overwrites x, P_k is written to Pn (P is read only)."""
-    m = x.size
-    s_inv = 1.0 / (p00 + rk)
-    g = (zk - xp) * s_inv
-    # Downwards so x[i-1] is still X_{k-1} when x[i] is written.
-    for i in range(m - 1, 0, -1):
-        x[i] = x[i - 1] + u[i - 1] * g
-    x[0] = xp + p00 * g
-    f = rk * s_inv
-    Pn[0, 0] = p00 * f
-    for j in range(1, m):
-        v = u[j - 1] * f
-        Pn[0, j] = v
-        Pn[j, 0] = v
-    for i in range(1, m):
-        ci = u[i - 1] * s_inv
-        for j in range(1, m):
-            Pn[i, j] = P[i - 1, j - 1] - ci * u[j - 1]
-
 
 @numba.njit(cache=True, nogil=True)
 def _sage_husa_core(z, coeffs, q, r0, x0, P0, b, r_min, p_out):
@@ -94,14 +57,14 @@ def _sage_husa_core(z, coeffs, q, r0, x0, P0, b, r_min, p_out):
     store = p_out.shape[0] == n
     rk, bpow = r0, 1.0
     for k in range(n):
-        xp, p00 = _predict(coeffs, q, x, P, u)
+        xp, p00 = predict_step(coeffs, q, x, P, u, m)
         e = z[k] - xp
         bpow *= b  # b^(k+1), so d_0 = 1
         d = (1.0 - b) / (1.0 - bpow)
         rk = (1.0 - d) * rk + d * (e * e - p00)
         if rk < r_min:  # e^2 < H P- H^T makes the raw estimate negative
             rk = r_min
-        _update(x, P, Pn, u, xp, p00, z[k], rk)
+        update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
         P, Pn = Pn, P
         est[k], r_out[k] = x[0], rk
         if store:
@@ -119,7 +82,7 @@ def _innovation_adaptive_core(z, coeffs, q, r0, x0, P0, window, r_min, p_out):
     buf = np.empty(window)  # circular buffer of past squared innovations
     count, pos, ssum = 0, 0, 0.0
     for k in range(n):
-        xp, p00 = _predict(coeffs, q, x, P, u)
+        xp, p00 = predict_step(coeffs, q, x, P, u, m)
         if count == 0:
             rk = r0
         else:
@@ -127,7 +90,7 @@ def _innovation_adaptive_core(z, coeffs, q, r0, x0, P0, window, r_min, p_out):
             if rk < r_min:
                 rk = r_min
         e = z[k] - xp
-        _update(x, P, Pn, u, xp, p00, z[k], rk)
+        update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
         P, Pn = Pn, P
         est[k], r_out[k] = x[0], rk
         if store:
@@ -160,7 +123,7 @@ def _vb_core(z, coeffs, q, r0, x0, P0, rho, iterations, alpha0, p_out):
     store = p_out.shape[0] == n
     alpha, beta = alpha0, alpha0 * r0
     for k in range(n):
-        xp, p00 = _predict(coeffs, q, x, P, u)
+        xp, p00 = predict_step(coeffs, q, x, P, u, m)
         beta_m = rho * beta
         alpha = rho * alpha + 0.5
         beta = beta_m
@@ -172,7 +135,7 @@ def _vb_core(z, coeffs, q, r0, x0, P0, rho, iterations, alpha0, p_out):
             # Only H X_k and H P_k H^T enter beta: z - H X_k = e R/S, H P_k H^T = p R/S.
             res = e * rk / s
             beta = beta_m + 0.5 * (res * res + p00 * rk / s)
-        _update(x, P, Pn, u, xp, p00, z[k], rk)
+        update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
         P, Pn = Pn, P
         est[k], r_out[k] = x[0], rk
         if store:
@@ -189,12 +152,12 @@ def _loglik_core(z, coeffs, q, r, x0, P0, burn_in):
     ll = 0.0
     for k in range(n):
         rk = r[k] if per_sample else r[0]
-        xp, p00 = _predict(coeffs, q, x, P, u)
+        xp, p00 = predict_step(coeffs, q, x, P, u, m)
         s = p00 + rk
         e = z[k] - xp
         if k >= burn_in:
             ll -= 0.5 * (_LOG_2PI + np.log(s) + e * e / s)
-        _update(x, P, Pn, u, xp, p00, z[k], rk)
+        update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
         P, Pn = Pn, P
     return ll
 
@@ -235,8 +198,8 @@ def _rts_core(z, coeffs, q, r, x0, P0):
     per_sample = r.size == n
     for k in range(n):
         rk = r[k] if per_sample else r[0]
-        xp, p00 = _predict(coeffs, q, x, P, u)
-        _update(x, P, Pn, u, xp, p00, z[k], rk)
+        xp, p00 = predict_step(coeffs, q, x, P, u, m)
+        update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
         P, Pn = Pn, P
         xs[k] = x
         Ps[k] = P

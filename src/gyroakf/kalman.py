@@ -39,6 +39,45 @@ import numpy as np
 RPS_PER_DPS = np.pi / 180.0
 
 
+@numba.njit(inline="always", nogil=True)
+def predict_step(coeffs, q, x, P, u, m):
+    """Return (H X-, H P- H^T) from X_{k-1}, P_{k-1} and fill u = P_{k-1} Phi_1^T: the rest of
+    X-, P- is a shift of X_{k-1}, P_{k-1}, so nothing else is formed. ``m`` is the state
+    size, passed in so that a caller compiled for a fixed m unrolls the loops."""
+    xp = 0.0
+    for i in range(m):
+        xp += coeffs[i] * x[i]
+    for j in range(m):
+        s = 0.0
+        for i in range(m):
+            s += coeffs[i] * P[j, i]
+        u[j] = s
+    p00 = q
+    for j in range(m):
+        p00 += u[j] * coeffs[j]
+    return xp, p00
+
+
+@numba.njit(inline="always", nogil=True)
+def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
+    """Posterior for R = rk: X_k overwrites x, P_k is written to Pn (P is only read)."""
+    s_inv = 1.0 / (p00 + rk)
+    g = (zk - xp) * s_inv
+    for i in range(m - 1, 0, -1):  # downwards: x[i-1] is still X_{k-1} when x[i] is written
+        x[i] = x[i - 1] + u[i - 1] * g
+    x[0] = xp + p00 * g
+    f = rk * s_inv
+    Pn[0, 0] = p00 * f
+    for j in range(1, m):
+        v = u[j - 1] * f
+        Pn[0, j] = v
+        Pn[j, 0] = v
+    for i in range(1, m):
+        ci = u[i - 1] * s_inv
+        for j in range(1, m):
+            Pn[i, j] = P[i - 1, j - 1] - ci * u[j - 1]
+
+
 @functools.cache
 def kf_core(m: int):
     """The compiled structured filter for state dimension ``m`` (a compile-time constant,
@@ -82,32 +121,8 @@ def kf_core(m: int):
                 rk = r[k]
             else:
                 rk = r[0]
-            xp = 0.0
-            for i in range(m):
-                xp += coeffs[i] * x[i]
-            for j in range(m):
-                s = 0.0
-                for i in range(m):
-                    s += coeffs[i] * P[j, i]
-                u[j] = s
-            p00 = q
-            for j in range(m):
-                p00 += u[j] * coeffs[j]
-            s_inv = 1.0 / (p00 + rk)
-            g = (z[k] - xp) * s_inv
-            for i in range(m - 1, 0, -1):
-                x[i] = x[i - 1] + u[i - 1] * g
-            x[0] = xp + p00 * g
-            f = rk * s_inv
-            Pn[0, 0] = p00 * f
-            for j in range(1, m):
-                v = u[j - 1] * f
-                Pn[0, j] = v
-                Pn[j, 0] = v
-            for i in range(1, m):
-                ci = u[i - 1] * s_inv
-                for j in range(1, m):
-                    Pn[i, j] = P[i - 1, j - 1] - ci * u[j - 1]
+            xp, p00 = predict_step(coeffs, q, x, P, u, m)
+            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
             P, Pn = Pn, P
             est[k] = x[0]
             if store_r:

@@ -12,6 +12,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .adaptive import FILTER_NAMES  # noqa: E402
+
 STYLE = {
     "figure.figsize": (7.0, 4.2), "figure.dpi": 110, "savefig.dpi": 110,
     "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False,
@@ -169,11 +171,6 @@ def fig9_allan(runs: dict, zoom_s):
     return fig
 
 
-BASELINE_LABELS = {"kf": "KF", "akf": "A-KF", "akf_mle": "A-KF (MLE)", "sage_husa": "Sage-Husa",
-                   "iae": "IAE", "vb": "VB-AKF", "rts": "RTS smoother", "lowpass_iir": "IIR low-pass",
-                   "moving_average": "moving average"}
-
-
 def baselines(df):
     """Variance ratio at the constant rate (or the long run) against lag on the changing run;
     bars when the dataset has no changing-rate run."""
@@ -183,12 +180,12 @@ def baselines(df):
     if "changing_lag_ms" in df:
         for (source, f), g in df.groupby(["model_source", "filter"], sort=False):
             ax.plot(g.changing_lag_ms, g[ycol], markers.get(source, "^"), ms=6,
-                    label=f"{BASELINE_LABELS.get(f, f)} ({source})")
+                    label=f"{FILTER_NAMES.get(f, f)} ({source})")
         ax.set_xlabel("lag on the changing-rate run (ms)")
         ax.set_yscale("log")
         ax.legend(ncol=2, fontsize=6)
     else:
-        labels = [f"{BASELINE_LABELS.get(f, f)}\n({s})" for s, f in zip(df.model_source, df["filter"])]
+        labels = [f"{FILTER_NAMES.get(f, f)}\n({s})" for s, f in zip(df.model_source, df["filter"])]
         ax.bar(np.arange(len(df)), df[ycol], color=COLORS["kf"])
         ax.set_xticks(np.arange(len(df)), labels, rotation=60, fontsize=6)
     ax.set_ylabel(f"var(filtered) / var(raw), {ycol.split('_')[0]} run")

@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from .adaptive import FILTER_NAMES
+
 NA = "not available for this dataset"
 
 
@@ -238,6 +240,32 @@ def replication_section(summary: list[dict]) -> list[str]:
                        f"{r['lo']:.4f} - {r['hi']:.4f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
     n = summary[0]["replicates"] if summary else 0
     out += ["", f"{n} replicates; every ratio with its interval is in tables/monte_carlo_summary.csv."]
+    return out
+
+
+def baselines_section(rows: list[dict]) -> list[str]:
+    """Markdown lines: is the A-KF better than other adaptive filters and than a low-pass
+    filter with the same lag? From the baselines table."""
+    names = FILTER_NAMES
+    cols = [c for c in ("constant_var_ratio", "long_var_ratio", "changing_err_var_ratio", "changing_lag_ms")
+            if c in rows[0]]
+    head = {"constant_var_ratio": "constant: var / raw", "long_var_ratio": "long: var / raw",
+            "changing_err_var_ratio": "changing: error var / raw", "changing_lag_ms": "changing: lag (ms)"}
+    out = ["", "## Beyond the paper: other filters on the same experiments", "",
+           "| model | filter | " + " | ".join(head[c] for c in cols) + " |",
+           "|---|---|" + "---:|" * len(cols)]
+    for r in rows:
+        out.append(f"| {r['model_source']} | {names.get(r['filter'], r['filter'])} | "
+                   + " | ".join("" if not np.isfinite(r[c]) else f"{r[c]:.4g}" for c in cols) + " |")
+    if "constant_var_ratio" in cols and any(r["filter"] == "lowpass_iir" for r in rows):
+        for source in dict.fromkeys(r["model_source"] for r in rows):
+            by = {r["filter"]: r for r in rows if r["model_source"] == source}
+            a, lp = by["akf"]["constant_var_ratio"], by["lowpass_iir"]["constant_var_ratio"]
+            verdict = "better" if a < lp else "worse"
+            out.append(f"\n{source} model: at the A-KF's own lag ({by['akf']['changing_lag_ms']:.0f} ms on "
+                       f"the changing run) a first-order low-pass leaves {lp:.3g} of the raw variance at the "
+                       f"constant rate, the A-KF {a:.3g}: the A-KF is {verdict} than a plain low-pass at "
+                       "equal lag.")
     return out
 
 

@@ -236,6 +236,8 @@ def reproduction_inputs(wc):
     if "long" in exps:
         inp |= {"long": f"{r}/tables/long_term.csv", "allan_ratios": f"{r}/tables/allan_ratios.csv",
                 "allan_terms": f"{r}/tables/allan_noise_terms.csv"}
+    if exps:
+        inp["baselines"] = f"{r}/tables/baselines.csv"
     if ds in SIMULATED:
         inp["simulation"] = f"{r}/raw/simulation.json"
         if config["monte_carlo"]["replicates"] > 1:
