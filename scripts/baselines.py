@@ -45,7 +45,7 @@ def main(smk):
             rows.append(row)
     df = pd.DataFrame(rows)
     write_csv(smk.output.table, df)
-    save_figure(plotting.baselines(df), smk.output.fig)
+    save_figure(plotting.baselines(df, 1000.0 * max_lag / fs), smk.output.fig)
 
 
 run(main, snakemake)  # noqa: F821

@@ -171,25 +171,32 @@ def fig9_allan(runs: dict, zoom_s):
     return fig
 
 
-def baselines(df):
+def baselines(df, max_lag_ms: float | None = None):
     """Variance ratio at the constant rate (or the long run) against lag on the changing run;
-    bars when the dataset has no changing-rate run."""
+    colour per filter, marker per model source. Lags at ``max_lag_ms`` are where the search
+    ended: the filter stopped tracking. Bars when the dataset has no changing-rate run."""
     fig, ax = figure()
     ycol = "constant_var_ratio" if "constant_var_ratio" in df else "long_var_ratio"
     markers = {"fitted": "o", "paper": "s"}
+    palette = dict(zip(FILTER_NAMES, plt.get_cmap("tab10").colors))
     if "changing_lag_ms" in df:
         for (source, f), g in df.groupby(["model_source", "filter"], sort=False):
-            ax.plot(g.changing_lag_ms, g[ycol], markers.get(source, "^"), ms=6,
+            ax.plot(g.changing_lag_ms, g[ycol], markers.get(source, "^"), ms=6, color=palette.get(f, "k"),
+                    mfc="none" if source == "paper" else palette.get(f, "k"),
                     label=f"{FILTER_NAMES.get(f, f)} ({source})")
+        if max_lag_ms is not None and (df.changing_lag_ms >= max_lag_ms - 1e-6).any():
+            ax.axvline(max_lag_ms, color="0.5", ls=":", lw=0.8)
+            ax.text(max_lag_ms, ax.get_ylim()[1], " lag search limit:\n filter lost the ramp",
+                    va="top", ha="right", fontsize=6)
         ax.set_xlabel("lag on the changing-rate run (ms)")
         ax.set_yscale("log")
-        ax.legend(ncol=2, fontsize=6)
+        ax.legend(ncol=2, fontsize=6, loc="lower center")
     else:
         labels = [f"{FILTER_NAMES.get(f, f)}\n({s})" for s, f in zip(df.model_source, df["filter"])]
-        ax.bar(np.arange(len(df)), df[ycol], color=COLORS["kf"])
+        ax.bar(np.arange(len(df)), df[ycol], color=[palette.get(f, "k") for f in df["filter"]])
         ax.set_xticks(np.arange(len(df)), labels, rotation=60, fontsize=6)
     ax.set_ylabel(f"var(filtered) / var(raw), {ycol.split('_')[0]} run")
-    ax.set_title("Filters compared: variance reduction against tracking lag")
+    ax.set_title("Filters compared: variance reduction against tracking lag (filled: fitted, open: paper)")
     fig.tight_layout()
     return fig
 
