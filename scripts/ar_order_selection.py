@@ -3,7 +3,7 @@ import numpy as np
 import pandas as pd
 
 from gyroakf import timeseries as ts
-from gyroakf.io import read_npz, write_csv
+from gyroakf.io import DataError, read_npz, write_csv
 from gyroakf.rulekit import run
 
 
@@ -17,6 +17,11 @@ def main(smk):
     cfg = smk.params.cfg
     d = resolve_d(cfg, smk.input.stationarity)
     z = [np.diff(read_npz(p)["rate_dps"], n=d) for p in smk.input.logs]
+    need = 10 * cfg["max_ar_order"]
+    for path, zi in zip(smk.input.logs, z):
+        if zi.size < need:
+            raise DataError(f"{path}: {zi.size} differenced samples, at least {need} needed for AR "
+                            f"orders up to {cfg['max_ar_order']} (timeseries.max_ar_order)")
     scopes = [(i, r, [zi]) for i, r, zi in zip(smk.params.logs["ids"], smk.params.logs["rates"], z)]
     scopes.append(("pooled", np.nan, z))
     rows = []

@@ -223,3 +223,11 @@ def test_npy_memory_mapped(tmp_path):
     np.save(p, bad)
     with pytest.raises(DataError, match="sample 7: non-finite"):
         read(p, reader={"format": "npy"})
+
+
+def test_manifest_experiment_rate_must_exist():
+    m = {"constant_rate_logs": [{"rate_dps": 0, "files": ["a"]}, {"rate_dps": 30, "files": ["b"]}],
+         "experiments": {"constant_rate_dps": 40}, "reader": {"gyro_column": "g"}}
+    with pytest.raises(DataError, match=r"m.yaml: experiments.constant_rate_dps = 40 deg/s, but no "
+                                        r"constant-rate log has that rate \(rates: 0, 30\)"):
+        check_manifest(m, "m.yaml")

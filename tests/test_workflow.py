@@ -162,3 +162,12 @@ def test_bad_input_cases(tmp_path, case, manifest, rows, message):
     assert message in p.stdout + p.stderr, (p.stdout + p.stderr)[-2000:]
     assert not list((d / "results").rglob("*.csv")) if (d / "results").exists() else True
     assert digest == {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data.iterdir()}
+
+
+def test_too_few_samples_for_the_ar_orders(tmp_path):
+    data, m = measured(tmp_path)
+    d = workdir(tmp_path / "wf", {"m": m}, {"datasets": ["m.yaml"], "timeseries": {"max_ar_order": 30}})
+    p = smk(d, "results/m/models/arima_model.json", check=False)
+    assert p.returncode != 0
+    assert "299 differenced samples, at least 300 needed for AR orders up to 30" in p.stderr
+    assert not (d / "results/m/tables/ar_order_selection.csv").exists()

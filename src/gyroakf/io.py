@@ -101,6 +101,10 @@ def check_manifest(m: dict, source: str) -> None:
         seen[r] = True
     if not seen:
         raise DataError(f"{source}: constant_rate_logs is empty")
+    want = m.get("experiments", {}).get("constant_rate_dps")
+    if want is not None and float(want) not in seen:
+        raise DataError(f"{source}: experiments.constant_rate_dps = {want:g} deg/s, but no "
+                        f"constant-rate log has that rate (rates: {', '.join(f'{r:g}' for r in seen)})")
     reader = m.get("reader", {})
     if reader.get("format", "delimited") == "delimited" and "gyro_column" not in reader:
         raise DataError(f"{source}: reader.gyro_column is required for delimited files")
