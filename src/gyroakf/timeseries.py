@@ -29,11 +29,16 @@ def stationarity_tests(x: np.ndarray, max_d: int = 2) -> list[dict]:
     rows = []
     y = np.asarray(x, dtype=float) - np.mean(x)
     for d in range(max_d + 1):
-        adf_stat, adf_p, *_ = adfuller(y, autolag="AIC", result_object=False)
-        with warnings.catch_warnings():
-            # KPSS p-values are table-interpolated and clipped to [0.01, 0.1].
-            warnings.simplefilter("ignore", InterpolationWarning)
-            kpss_stat, kpss_p, *_ = kpss(y, regression="c", nlags="auto", result_object=False)
+        try:
+            adf_stat, adf_p, *_ = adfuller(y, autolag="AIC", result_object=False)
+            with warnings.catch_warnings():
+                # KPSS p-values are table-interpolated and clipped to [0.01, 0.1].
+                warnings.simplefilter("ignore", InterpolationWarning)
+                kpss_stat, kpss_p, *_ = kpss(y, regression="c", nlags="auto", result_object=False)
+        except (ValueError, OverflowError, ZeroDivisionError, np.linalg.LinAlgError) as e:
+            # Degenerate series (constant, exactly periodic): no test, recorded as NaN.
+            warnings.warn(f"stationarity tests failed for d = {d}: {e}", stacklevel=2)
+            adf_stat = adf_p = kpss_stat = kpss_p = np.nan
         rows.append({"d": d, "adf_stat": float(adf_stat), "adf_p": float(adf_p),
                      "kpss_stat": float(kpss_stat), "kpss_p": float(kpss_p)})
         y = np.diff(y)
