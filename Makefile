@@ -5,13 +5,18 @@ VENV ?= .venv
 CORES ?= 2
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all results test report lint clean
+.PHONY: all results real test report lint clean
 
 all: results
 
 results: $(VENV)/.installed
 	snakemake --cores $(CORES) --rerun-incomplete
 	snakemake --cores $(CORES) --report results/report.html
+
+# The measured datasets in ../shared/data/real (see README).
+real: $(VENV)/.installed
+	snakemake --cores $(CORES) --rerun-incomplete --configfile config/real.yaml
+	snakemake --cores $(CORES) --configfile config/real.yaml --report results/report_real.html
 
 test: $(VENV)/.installed
 	pytest -q

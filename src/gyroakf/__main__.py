@@ -77,7 +77,7 @@ def main(argv=None) -> int:
     f.add_argument("--format", choices=["delimited", "euroc", "rosbag"], default="delimited")
     f.add_argument("--delimiter", default=",")
     f.add_argument("--no-header", action="store_true")
-    f.add_argument("--gyro-column", default="rate_dps", help="name, or 0-based index")
+    f.add_argument("--gyro-column", default="rate_dps", help="name, or 0-based index (default: rate_dps)")
     f.add_argument("--time-column", default=None)
     f.add_argument("--time-tick", type=float, default=1.0, help="seconds per time tick")
     f.add_argument("--fs", type=float, default=None, help="sample rate (default: the model's)")
