@@ -27,13 +27,21 @@ def main(smk):
     coef = np.asarray(vm["coef_rps"])
     r["variance"] = {"coef_rps": list(coef), "v0": float(variance.evaluate(coef, 0.0, vm["floor_dps2"])),
                      "v40": float(variance.evaluate(coef, 40.0, vm["floor_dps2"]))}
+    rate_lo, rate_hi = vm["rate_range_dps"]
+    w = np.linspace(rate_lo, rate_hi, 301)
+    r["variance"]["max_curve_diff"] = float(np.max(np.abs(
+        variance.evaluate(coef, w) - variance.evaluate(variance.PAPER_EQ1_RPS, w))))
+    r["variance"]["fit_rmse"] = vm["fit_rmse_dps2"]
+    r["paper_eq1_rps"] = list(variance.PAPER_EQ1_RPS)
     r["paper_variance"] = {"v0": float(variance.evaluate(variance.PAPER_EQ1_RPS, 0.0)),
                            "v40": float(variance.evaluate(variance.PAPER_EQ1_RPS, 40.0))}
     am = read_json(inp.arima)
     rv = am["residual_var_by_rate"]["fitted"]
+    pr = am["residual_var_by_rate"]["paper_model"]
     r["arima"] = {"n": am["n"], "d": am["d"], "ar": am["ar"], "arima": am["arima"], "q": am["q"],
                   "resid_min": min(rv), "resid_max": max(rv), "criterion": am["criterion"],
-                  "lag1": am["implied"]["diff_lag1_autocorr"], "max_n": smk.params.max_ar_order}
+                  "lag1": am["implied"]["diff_lag1_autocorr"], "max_n": smk.params.max_ar_order,
+                  "paper_resid": {"min": min(pr), "max": max(pr), "mean": float(np.mean(pr))}}
     r["q"] = {"fitted": am["q"], "paper": am["paper"]["q"]}
     r["r_static"] = {"fitted": r["variance"]["v0"], "paper": r["paper_variance"]["v0"]}
     near40 = t1.iloc[(t1.rate_dps - 40).abs().argmin()]
@@ -55,10 +63,12 @@ def main(smk):
         nt = pd.read_csv(inp.allan_terms)
         fit = nt[(nt.series == "raw") & (nt.method == "fit")].set_index("term")
         v = fit["value"]
-        r["noise"] = {"B": float(v["B"]), "N": float(v["N"]),
-                      "note": (f"joint Allan fit on the raw long log (N = {v['N']:.3f} deg/sqrt(h), "
-                               f"K = {v['K']:.3g}, R = {v['R']:.3g} deg/h/h): where drift dominates, "
-                               "B is not separable")}
+        ieee = nt[(nt.series == "raw") & (nt.method == "ieee952")].set_index("term")["value"]
+        r["noise"] = {"B_ieee": float(ieee["B"]),
+                      "note": (f"IEEE 952 reading (minimum {ieee['ADEV_min']:.3g} deg/h / 0.664) of the raw "
+                               f"long log; the joint fit gives B = {v['B']:.3g} deg/h with N = {v['N']:.3f} "
+                               f"deg/sqrt(h), K = {v['K']:.3g} deg/h/sqrt(h), R = {v['R']:.3g} deg/h/h: "
+                               "where slow drift dominates the minimum, B is not separable from it")}
     if has("simulation"):
         sim = read_json(inp.simulation)
         r["sim"] = {"scale_error": sim["scale_error"],

@@ -76,6 +76,6 @@ def test_replication_section_says_whether_akf_differs():
                {"quantity": "constant_fitted_akf_over_kf", "replicates": 50, "mean": 0.997,
                 "lo": 0.98, "hi": 1.01, "akf_differs_from_kf": False}]
     text = "\n".join(rep.replication_section(summary))
-    assert "| constant rate (Table 2) | paper | 0.9960 | 0.9950 - 0.9970 | yes |" in text
-    assert "| constant rate (Table 2) | fitted | 0.9970 | 0.9800 - 1.0100 | no |" in text
+    assert "| constant rate (Table 2) | paper | 0.996000 | 0.995000 - 0.997000 | yes |" in text
+    assert "| constant rate (Table 2) | fitted | 0.997000 | 0.980000 - 1.010000 | no |" in text
     assert "50 replicates" in text

@@ -22,6 +22,8 @@ STYLE = {
 }
 COLORS = {"raw": "0.6", "kf": "tab:blue", "akf": "tab:red", "ref": "k", "paper": "tab:green"}
 LABELS = {"raw": "raw", "kf": "KF", "akf": "A-KF", "ref": "reference"}
+# KF wide and pale under a thin A-KF: the two are often nearly identical and must both show.
+LINE = {"raw": {"lw": 0.6}, "kf": {"lw": 2.4, "alpha": 0.55}, "akf": {"lw": 0.8}}
 
 
 def figure(nrows: int = 1, ncols: int = 1, **kw):
@@ -58,7 +60,7 @@ def fig4_residual_variance(rate_dps, raw_var_dps2, resid_rate_dps, fitted_dps2, 
     ax.set_xlabel("turntable rate w (deg/s)")
     ax.set_ylabel("variance ((deg/s)$^2$)")
     ax.set_title("Fig. 4  Residual (innovation) variance of the ARIMA model")
-    ax.legend(ncol=2)
+    ax.legend(ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.15), fontsize=7)
     fig.tight_layout()
     return fig
 
@@ -75,7 +77,7 @@ def filtered_series(runs: dict, title: str):
         k = _stride(f["raw"].size)
         t = f["t_s"][::k]
         for s in ("raw", "kf", "akf"):
-            ax.plot(t, f[s][::k], color=COLORS[s], label=LABELS[s], lw=0.6 if s == "raw" else 0.9)
+            ax.plot(t, f[s][::k], color=COLORS[s], label=LABELS[s], **LINE[s])
         ax.set_ylabel("rate (deg/s)")
         ax.set_title(f"{source} model", loc="left", fontsize=8)
         ax.legend(ncol=3, loc="upper right")
@@ -92,7 +94,7 @@ def changing_rate(runs: dict, zoom_s):
     for ax in (a, b):
         ax.plot(f["t_s"], f["raw"], color=COLORS["raw"], lw=0.5, label="raw")
         for s in ("kf", "akf"):
-            ax.plot(f["t_s"], f[s], color=COLORS[s], label=LABELS[s])
+            ax.plot(f["t_s"], f[s], color=COLORS[s], label=LABELS[s], **LINE[s])
         ax.plot(f["t_s"], f["ref"], color=COLORS["ref"], lw=0.8, ls="--", label="turntable")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("rate (deg/s)")
@@ -115,8 +117,7 @@ def changing_rate_error(runs: dict):
                        figsize=(7.0, 2.4 * len(runs) + 0.6))
     for ax, (source, f) in zip(axes[:, 0], runs.items()):
         for s in ("raw", "kf", "akf"):
-            ax.plot(f["t_s"], f[s] - f["ref"], color=COLORS[s], label=LABELS[s],
-                    lw=0.5 if s == "raw" else 0.9)
+            ax.plot(f["t_s"], f[s] - f["ref"], color=COLORS[s], label=LABELS[s], **LINE[s])
         ax.set_ylabel("error (deg/s)")
         ax.set_title(f"{source} model", loc="left", fontsize=8)
         ax.legend(ncol=3, loc="upper right")
@@ -148,7 +149,6 @@ def sensitivity(r_over_q, curves: dict, paper: dict, needed):
 def fig9_allan(runs: dict, zoom_s):
     """Fig. 9: overlapping ADEV with confidence bands, (a) whole curve, (b) zoom."""
     fig, axes = figure(1, 2, figsize=(9.5, 4.0))
-    styles = {"kf": "-", "akf": "-"}
     palette = {"raw": COLORS["raw"], "fitted_kf": COLORS["kf"], "fitted_akf": COLORS["akf"],
                "paper_kf": "tab:cyan", "paper_akf": "tab:orange"}
     for ax in axes:
@@ -157,7 +157,7 @@ def fig9_allan(runs: dict, zoom_s):
             c = palette.get(s, "k")
             label = "raw" if s == "raw" else f"{LABELS[s.split('_')[1]]} ({s.split('_')[0]} model)"
             ax.loglog(t, np.asarray(a["adev_dps"]) * 3600, color=c, label=label,
-                      ls=styles.get(s.split("_")[-1], "-"))
+                      **LINE.get(s.split("_")[-1], LINE["raw"]))
             ax.fill_between(t, np.asarray(a["lo_dps"]) * 3600, np.asarray(a["hi_dps"]) * 3600,
                             color=c, alpha=0.2, lw=0)
         ax.set_xlabel("averaging time tau (s)")
@@ -217,8 +217,9 @@ def monte_carlo(df, paper: dict):
                     labels.append(f"{exp}\n{source}\n{LABELS[f]}")
                     marks.append(pv[f"{f}_{kind}"] / pv[f"raw_{kind}"])
     ax.boxplot(cols, widths=0.6)
+    ax.plot([], [], color="tab:orange", label="replicates: median, quartiles, range")
     ax.plot(np.arange(1, len(marks) + 1), marks, "*", color=COLORS["paper"], ms=9, label="paper")
-    ax.set_xticks(np.arange(1, len(labels) + 1), labels, fontsize=6)
+    ax.set_xticks(np.arange(1, len(labels) + 1), labels, fontsize=7)
     ax.set_yscale("log")
     ax.set_ylabel("var(filtered) / var(raw)")
     ax.set_title(f"Monte Carlo: {len(df)} replicates of the simulated dataset")

@@ -73,7 +73,9 @@ def _table1(paper, r):
             note = "simulator calibrated to this raw variance; ratio is sampling scatter"
         else:
             note = ""
-        out.append(_row("Table 1", f"variance at {e['rate_dps']:g} deg/s", e["variance"], ours,
+        eq1 = float(np.polynomial.polynomial.polyval(np.deg2rad(e["rate_dps"]), r["paper_eq1_rps"])) \
+            if "paper_eq1_rps" in r else None
+        out.append(_row("Table 1", f"variance at {e['rate_dps']:g} deg/s", e["variance"], ours, eq1,
                         note=note))
     return out
 
@@ -84,7 +86,14 @@ def _eq1(paper, r):
     out = []
     for i in (4, 3, 2, 1, 0):
         ours = None if v is None or len(v["coef_rps"]) <= i else v["coef_rps"][i]
-        note = "w in rad/s (the only unit in which Eq. 1 fits Table 1)" if i == 4 else ""
+        if i == 4:
+            note = "w in rad/s (the only unit in which Eq. 1 fits Table 1)"
+        elif i == 1 and v and "max_curve_diff" in v:
+            note = (f"the odd and small terms are poorly determined by 18 noisy variances; as curves the "
+                    f"two models differ by at most {v['max_curve_diff']:.4f} (deg/s)^2 over the measured "
+                    f"rates (fit RMSE {v['fit_rmse']:.4f}), see Fig. 1")
+        else:
+            note = ""
         out.append(_row("Eq. 1", f"c{i} (w in rad/s)", c[f"c{i}"], ours, note=note))
     pv = r.get("paper_variance")
     if v and pv:
@@ -103,9 +112,11 @@ def _arima(paper, r):
     if a is None:
         return [_row("Eq. 2-4, 9-10, Fig. 4", "AR / ARIMA model", None, None,
                      paper_text="AR(3), d = 1", note=NA)]
-    order_note = (f"{a['criterion'].upper()} over AR(1..{a['max_n']}) chose n = {a['n']}; differenced "
-                  f"data have lag-1 autocorrelation {a['lag1']:.2f} (-0.5 = over-differenced white "
-                  "noise, an MA(1) unit root that no finite AR represents)") if a["n"] != 3 else ""
+    boundary = (" - the largest order searched: the criterion keeps improving, as it does for a "
+                "process no finite AR represents") if a["n"] == a["max_n"] else ""
+    order_note = (f"{a['criterion'].upper()} over AR(1..{a['max_n']}) chose n = {a['n']}{boundary}; "
+                  f"differenced data have lag-1 autocorrelation {a['lag1']:.2f} (-0.5 = over-differenced "
+                  "white noise, an MA(1) unit root)") if a["n"] != 3 else ""
     out.append(_row("Eq. 2-4, 9-10, Fig. 4", "AR order n", 3, a["n"], note=order_note))
     out.append(_row("Eq. 2-4, 9-10, Fig. 4", "difference order d", ts["d"], a["d"]))
     for i, p in enumerate(ts["ar"]):
@@ -114,17 +125,28 @@ def _arima(paper, r):
                         note=order_note and "different model order: coefficients not comparable"))
     exact = np.polynomial.polynomial.polymul(np.r_[1.0, -np.asarray(ts["ar"])], [1.0, -1.0])
     for i, p in enumerate(ts["arima_expanded"]):
-        note = (f"exact expansion of Eq. 9 gives {-exact[i + 1]:.3f}; the paper's {p} is rounding"
-                if not math.isclose(-exact[i + 1], p, abs_tol=5e-4) else "")
+        notes = []
+        if not math.isclose(-exact[i + 1], p, abs_tol=5e-4):
+            notes.append(f"exact expansion of Eq. 9 gives {-exact[i + 1]:.3f}; the paper's {p} is rounding")
+        if a["n"] != 3:
+            notes.append(f"ours is ARIMA({a['n']},{a['d']},0): not comparable term by term")
+        note = "; ".join(notes)
         ours = a["arima"][i] if i < len(a["arima"]) else None
         out.append(_row("Eq. 2-4, 9-10, Fig. 4", f"Phi_{i + 1} (Eq. 10)", p, ours, note=note))
     lo, hi = ts["residual_variance_range"]
     q_note = (f"our residual variance is {a['q'] / r['raw40']:.0%} of the raw variance: the data are "
               "nearly unpredictable from their past, so q is close to R (the paper's 0.0019 is 7 % "
               "of its raw variance)") if r.get("raw40") else ""
-    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "residual variance, smallest", lo, a["resid_min"]))
-    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "residual variance, largest", hi, a["resid_max"]))
-    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "process noise q", ts["process_noise_q"], a["q"], note=q_note))
+    pm = a.get("paper_resid")
+    pm_note = (f"the paper's ARIMA(3,1,0) applied to these data leaves {pm['mean']:.4f}, "
+               f"{pm['mean'] / r['raw40']:.1f}x the raw variance: Eq. 10 does not describe them"
+               if pm and r.get("raw40") else "")
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "residual variance, smallest", lo, a["resid_min"],
+                    pm and pm["min"]))
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "residual variance, largest", hi, a["resid_max"],
+                    pm and pm["max"], note=pm_note))
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "process noise q", ts["process_noise_q"], a["q"],
+                    pm and pm["mean"], note=q_note))
     return out
 
 
@@ -178,6 +200,12 @@ def _changing(paper, r):
         extra["KF / raw"] = (f"no filter removes the scale-factor error: error variance cannot fall "
                              f"below {floor:.4f} = {floor / ch['fitted']['raw']:.0%} of raw, whereas the "
                              "paper's KF reaches 31.6 %, so its raw error must have been mostly noise")
+    a = r.get("arima")
+    if ch and a and ch.get("fitted") and ch["fitted"]["kf"] > ch["fitted"]["raw"]:
+        extra["A-KF / raw"] = (f"above 100 % with the fitted model: its AR coefficients sum to "
+                               f"{sum(a['ar']):.2f}, so on a ramp it predicts the next difference as "
+                               f"{sum(a['ar']):.1f}x the last one and the filter adds error; lag in "
+                               "tables/changing_rate.csv")
     return _three("Changing rate", paper["continuous_changing_rate"], ch, extra=extra,
                   kind="error_variance")
 
@@ -188,9 +216,9 @@ def _long(paper, r):
     extra = {}
     mm = r.get("long_movmean")
     if lg and mm:
-        extra["raw"] = (f"slow drift dominates: about a 10-s moving mean the raw variance is "
-                        f"{mm['fitted']['raw']:.4f}")
-        extra["KF / raw"] = (f"a random-walk state model passes drift through; about the moving mean "
+        extra["raw"] = (f"slow drift dominates: around a centred 10-s moving mean the raw variance "
+                        f"is {mm['fitted']['raw']:.4f}")
+        extra["KF / raw"] = (f"a random-walk state model passes drift through; around the moving mean "
                              f"KF/raw is {mm['fitted']['kf'] / mm['fitted']['raw']:.1%} (fitted), "
                              f"{mm['paper']['kf'] / mm['paper']['raw']:.1%} (paper model)"
                              if "paper" in mm else "")
@@ -216,7 +244,7 @@ def _sensor(paper, r):
     nz = r.get("noise")
     if nz is None:
         return [_row("Sec. 4.1", "bias stability (deg/h)", s["bias_stability_dph"], None, note=NA)]
-    return [_row("Sec. 4.1", "bias stability (deg/h)", s["bias_stability_dph"], nz["B"],
+    return [_row("Sec. 4.1", "bias stability (deg/h)", s["bias_stability_dph"], nz["B_ieee"],
                  note=nz.get("note", ""))]
 
 
@@ -224,20 +252,22 @@ def replication_section(summary: list[dict]) -> list[str]:
     """Markdown lines: does A-KF differ from KF beyond replication noise, per experiment?"""
     names = {"constant": "constant rate (Table 2)", "changing": "changing rate", "long": "long term"}
     out = ["", "## Replication noise (Monte Carlo over simulator seeds)", "",
-           "| experiment | model | A-KF / KF mean | 95 % interval | differ beyond noise? |",
+           "A-KF and KF differ beyond replication noise where the 95 % interval of A-KF / KF "
+           "excludes 1.", "",
+           "| experiment | model | A-KF / KF mean | 95 % interval | excludes 1? |",
            "|---|---|---:|---|---|"]
     for r in summary:
         q = r["quantity"]
         if not q.endswith("_akf_over_kf"):
             continue
         exp, source = q.split("_")[:2]
-        out.append(f"| {names.get(exp, exp)} | {source} | {r['mean']:.4f} | "
-                   f"{r['lo']:.4f} - {r['hi']:.4f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
+        out.append(f"| {names.get(exp, exp)} | {source} | {r['mean']:.6f} | "
+                   f"{r['lo']:.6f} - {r['hi']:.6f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
     for r in summary:
         if r["quantity"].startswith("adev_"):
             _, source, lo, hi, _ = r["quantity"].split("_")
-            out.append(f"| ADEV A-KF/KF, tau {lo}-{hi} s | {source} | {r['mean']:.4f} | "
-                       f"{r['lo']:.4f} - {r['hi']:.4f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
+            out.append(f"| ADEV A-KF/KF, tau {lo}-{hi} s | {source} | {r['mean']:.6f} | "
+                       f"{r['lo']:.6f} - {r['hi']:.6f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
     n = summary[0]["replicates"] if summary else 0
     out += ["", f"{n} replicates; every ratio with its interval is in tables/monte_carlo_summary.csv."]
     return out
