@@ -18,8 +18,9 @@ import pandas as pd
 
 from . import kalman
 from .io import DataError, read_json, read_log, write_csv
+from .units import RPS_PER_DPS
 
-UNIT_RATIO = (180.0 / np.pi) ** 2
+UNIT_RATIO = RPS_PER_DPS**-2
 
 
 def check_noise_level(path, z: np.ndarray, r0_dps2: float, limit: float = 300.0) -> None:

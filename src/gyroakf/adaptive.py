@@ -33,7 +33,8 @@ from scipy.optimize import minimize
 
 from . import kalman
 from . import timeseries as ts
-from .kalman import RPS_PER_DPS, predict_step, update_step
+from .kalman import predict_step, update_step
+from .units import RPS_PER_DPS
 
 _LOG_2PI = float(np.log(2.0 * np.pi))
 

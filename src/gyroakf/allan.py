@@ -20,7 +20,8 @@ import allantools
 import numba
 import numpy as np
 
-DPH_PER_DPS = 3600.0
+from .units import DPH_PER_DPS
+
 TERMS = {  # name: (slope, tau read at, side of the minimum, factor to the reported unit, unit)
     "Q": (-1.0, np.sqrt(3.0), "left", 3600.0, "arcsec"),            # deg -> arcsec
     "N": (-0.5, 1.0, "left", 60.0, "deg/sqrt(h)"),                   # deg/sqrt(s) -> deg/sqrt(h)

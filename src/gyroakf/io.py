@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-RPS_PER_DPS = np.pi / 180.0
+from .units import RPS_PER_DPS
 
 
 class DataError(ValueError):

@@ -36,7 +36,7 @@ import functools
 import numba
 import numpy as np
 
-RPS_PER_DPS = np.pi / 180.0
+from .units import RPS_PER_DPS
 
 
 @numba.njit(inline="always", nogil=True)

@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import numpy as np
 
-DPH_PER_DPS = 3600.0
+from .units import DPH_PER_DPS
 
 
 def constant_profile(rate_dps: float, duration_s: float, fs_hz: float) -> np.ndarray:

@@ -16,7 +16,8 @@ import warnings
 import numpy as np
 from numpy.polynomial import polynomial as P
 
-RPS_PER_DPS = np.pi / 180.0
+from .units import RPS_PER_DPS
+
 PAPER_EQ1_RPS = np.array([0.0267, -0.0003, 0.0005, 0.0, 0.0003])  # c0..c4, w in rad/s
 
 
