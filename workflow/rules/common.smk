@@ -75,7 +75,7 @@ wildcard_constraints:
 
 def pkg(*modules):
     """Package modules used by a job, as inputs: editing the science reruns what it feeds."""
-    return [str(PKG_DIR / f"{m}.py") for m in modules]
+    return [str(PKG_DIR / f"{m}.py") for m in (*modules, "units")]
 
 
 def fs(ds):
