@@ -94,3 +94,31 @@ def warn_if_floored(coef_rps: np.ndarray, lo_dps: float, hi_dps: float, floor_dp
         warnings.warn(f"{source}: variance model is below the floor {floor_dps2:g} (deg/s)^2 "
                       f"for rates {a:g} .. {b:g} deg/s; R is floored there", stacklevel=2)
     return ranges
+
+
+def choose_order(rows: list[dict]) -> int:
+    """The order with the smallest leave-one-out error among :func:`order_selection` rows
+    (AICc is reported beside it; LOO decides because AICc is undefined for few rates)."""
+    if not rows:
+        raise ValueError("no polynomial order can be fitted")
+    return int(min(rows, key=lambda r: r["loo_rmse"])["order"])
+
+
+def binned_residual_variance(residual_dps: np.ndarray, ref_dps: np.ndarray, bin_width_dps: float,
+                             min_samples: int = 100) -> list[dict]:
+    """Table 1 without a rate table: variance of the calibrated residual (gyro - reference)
+    in bins of the reference rate, centred on multiples of ``bin_width_dps``.
+
+    Bin j holds |w - j b| < b / 2; var_j is unbiased about the bin's own mean. Bins with fewer
+    than ``min_samples`` samples are left out. Returns [{rate_dps, ref_mean_dps, n, var_dps2}].
+    """
+    e = np.asarray(residual_dps, dtype=float)
+    w = np.asarray(ref_dps, dtype=float)
+    j = np.round(w / bin_width_dps).astype(np.int64)
+    rows = []
+    for b in np.unique(j):
+        sel = j == b
+        if sel.sum() >= max(min_samples, 2):
+            rows.append({"rate_dps": float(b * bin_width_dps), "ref_mean_dps": float(w[sel].mean()),
+                         "n": int(sel.sum()), "var_dps2": float(np.var(e[sel], ddof=1))})
+    return rows

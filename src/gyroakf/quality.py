@@ -1,0 +1,89 @@
+"""Sensor and logger quirks that change what a log can tell: sample-and-hold (the sensor
+updates slower than it is logged), quantisation, gaps in time.
+
+Sample-and-hold: a sensor that updates every h-th logged sample repeats each value h times,
+so value changes happen only on a grid of period h. Coarse quantisation also repeats values,
+but its changes fall anywhere; requiring (almost) every change on one grid separates the two.
+An AR model fitted to held data sees lags only at multiples of h (the issue's 3, 6, 9).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def change_indices(y: np.ndarray) -> np.ndarray:
+    """Indices k at which y_k differs from y_{k-1}."""
+    return np.flatnonzero(np.diff(np.asarray(y)) != 0) + 1
+
+
+def hold_period(y: np.ndarray, max_hold: int = 20, min_changes: int = 20,
+                on_grid: float = 0.99) -> int:
+    """Samples per sensor update h: the largest h <= max_hold such that at least ``on_grid`` of
+    the value changes fall on one residue class k = c (mod h). 1 when there is no hold, or too
+    few changes (< min_changes) to tell."""
+    c = change_indices(y)
+    if c.size < min_changes:
+        return 1
+    for h in range(max_hold, 1, -1):
+        counts = np.bincount(c % h, minlength=h)
+        if counts.max() >= on_grid * c.size:
+            return h
+    return 1
+
+
+def quantisation_step(y: np.ndarray, rel_tol: float = 1e-6, on_grid: float = 0.99) -> float:
+    """Step q of the value grid: the smallest spacing of distinct values when (almost, share
+    ``on_grid``) all spacings are integer multiples of it; NaN for continuous values.
+
+    Spacings below rel_tol * max|y| are float noise and merged."""
+    u = np.unique(np.asarray(y, dtype=float))
+    if u.size < 2:
+        return np.nan
+    tol = rel_tol * max(float(np.max(np.abs(u))), np.finfo(float).tiny)
+    d = np.diff(u)
+    d = d[d > tol]
+    if d.size == 0:
+        return np.nan
+    q = float(d.min())
+    r = d / q
+    ok = np.abs(r - np.round(r)) <= 0.01
+    return q if ok.mean() >= on_grid else np.nan
+
+
+def time_gaps(t_s: np.ndarray, fs_hz: float, factor: float = 1.5) -> tuple[int, int]:
+    """(number of time steps longer than ``factor`` sample periods, samples they miss)."""
+    dt = np.diff(np.asarray(t_s, dtype=float)) * fs_hz
+    long = dt[dt > factor]
+    return int(long.size), int(np.round(long - 1).sum())
+
+
+def quality_row(t_s: np.ndarray, rate_dps: np.ndarray, fs_hz: float) -> dict:
+    """Data-quality summary of one log (after reading, before any window or despiking)."""
+    h = hold_period(rate_dps)
+    q = quantisation_step(rate_dps)
+    gaps, missing = time_gaps(t_s, fs_hz)
+    sd = float(np.std(rate_dps, ddof=1)) if rate_dps.size > 1 else np.nan
+    return {"n": int(rate_dps.size), "duration_s": float(rate_dps.size / fs_hz),
+            "logged_rate_hz": float(fs_hz), "hold_samples": h,
+            "effective_rate_hz": float(fs_hz / h), "quantisation_step_dps": q,
+            "quantisation_over_sd": q / sd if sd > 0 else np.nan,
+            "gaps": gaps, "samples_missing_in_gaps": missing}
+
+
+def quality_warnings(row: dict, source: str) -> list[str]:
+    """Messages for quirks that change the models: sample-and-hold, coarse quantisation."""
+    out = []
+    if row["hold_samples"] > 1:
+        h = row["hold_samples"]
+        out.append(f"{source}: the sensor updates every {h} logged samples (effective rate "
+                   f"{row['effective_rate_hz']:.4g} Hz < logged {row['logged_rate_hz']:.4g} Hz); "
+                   f"an AR model of this log has its lags at multiples of {h}")
+    if np.isfinite(row["quantisation_over_sd"]) and row["quantisation_over_sd"] > 0.5:
+        out.append(f"{source}: values are quantised in steps of {row['quantisation_step_dps']:.4g}"
+                   f" deg/s, {row['quantisation_over_sd']:.2g} times the output's standard "
+                   "deviation; the variance includes q^2/12 of rounding")
+    if row["gaps"]:
+        out.append(f"{source}: {row['gaps']} gap(s) in time, {row['samples_missing_in_gaps']} "
+                   "samples missing")
+    return out
