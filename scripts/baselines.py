@@ -2,7 +2,7 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import adaptive, metrics, plotting
+from gyroakf import adaptive, metrics, plotting, reproduction
 from gyroakf.io import read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
 
@@ -42,6 +42,11 @@ def main(smk):
                 raw = np.var(series["changing"]["raw"][b:] - ref, ddof=1)
                 row |= {"changing_err_var_ratio": d["err_var"] / raw, "changing_lag_ms": d["lag_ms"],
                         "changing_noise_var": d["noise_var"]}
+            row["status"] = "; ".join(dict.fromkeys(
+                st for st in (reproduction.filter_status(row[k], row.get("changing_lag_ms") if
+                                                         k.startswith("changing") else None,
+                                                         1000.0 * max_lag / fs)
+                              for k in row if k.endswith("_ratio")) if st != "ok")) or "ok"
             rows.append(row)
     df = pd.DataFrame(rows)
     write_csv(smk.output.table, df)

@@ -32,6 +32,7 @@ def main(smk):
     r["variance"]["max_curve_diff"] = float(np.max(np.abs(
         variance.evaluate(coef, w) - variance.evaluate(variance.PAPER_EQ1_RPS, w))))
     r["variance"]["fit_rmse"] = vm["fit_rmse_dps2"]
+    r["variance"]["n_rates"] = len(t1)
     r["paper_eq1_rps"] = list(variance.PAPER_EQ1_RPS)
     r["paper_variance"] = {"v0": float(variance.evaluate(variance.PAPER_EQ1_RPS, 0.0)),
                            "v40": float(variance.evaluate(variance.PAPER_EQ1_RPS, 40.0))}
@@ -56,6 +57,9 @@ def main(smk):
     if has("long"):
         r["long"] = three(inp.long, "metric")
         r["long_movmean"] = three(inp.long, "metric", metric="var_movmean")
+        lt = pd.read_csv(inp.long).iloc[0]
+        r["long_duration_s"] = float(lt.n / vm["sample_rate_hz"] + lt.burn_in_s)
+        r["movmean_window_s"] = smk.params.movmean_window_s
         ar = pd.read_csv(inp.allan_ratios)
         r["adev_ratio"] = {s: list(g.akf_over_kf_adev) for s, g in ar.groupby("model_source")}
         first = ar[ar.model_source == ar.model_source.iloc[0]]
@@ -78,11 +82,12 @@ def main(smk):
     title = f"Reproduction of Zhang et al. (2018) on `{smk.wildcards.ds}`"
     extra = []
     if has("baselines"):
-        extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"))
+        extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"),
+                                              1000.0 * smk.params.max_lag_s)
     if has("monte_carlo"):
         extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     md = reproduction.render_markdown(rows, title, reproduction.inconsistencies(
-        r["paper_variance"]["v40"] / r["paper_variance"]["v0"]), extra)
+        r["paper_variance"]["v40"] / r["paper_variance"]["v0"], len(t1)), extra)
     write_text(smk.output.md, md)
 
 

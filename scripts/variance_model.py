@@ -8,23 +8,19 @@ from gyroakf.io import write_csv, write_json
 from gyroakf.rulekit import run
 
 
-def best(orders, col):
-    ok = orders[col].notna()
-    return int(orders.order[orders[col][ok].idxmin()]) if ok.any() else None
-
-
 def main(smk):
     cfg = smk.params.cfg
     t = pd.read_csv(smk.input.table)
     rate, var = t.rate_dps.to_numpy(), t.var_dps2.to_numpy()
-    order = min(cfg["order"], rate.size - 1)
-    if order < cfg["order"]:
+    choice = variance.resolve_order(rate, var, cfg["order"], cfg["max_order_checked"])
+    order = choice["order"]
+    if cfg["order"] != "auto" and order < cfg["order"]:
         logging.warning("%s: %d rate(s) cannot fit a variance model of order %d "
                         "(variance_model.order); using order %d%s", smk.input.table, rate.size,
                         cfg["order"], order, " (a constant: A-KF = KF)" if order == 0 else "")
+    logging.info("variance model order %d: %s", order, choice["reason"])
     coef = variance.fit_variance_model(rate, var, order)
-    orders = pd.DataFrame(variance.order_selection(rate, var, cfg["max_order_checked"]),
-                          columns=["order", "rss", "loo_rmse", "aicc"])
+    orders = pd.DataFrame(choice["rows"], columns=["order", "rss", "loo_rmse", "aicc"])
     write_csv(smk.output.orders, orders)
     lo, hi = float(rate.min()), float(rate.max())
     floored = variance.warn_if_floored(coef, lo, hi, cfg["floor_dps2"], smk.input.table)
@@ -38,7 +34,8 @@ def main(smk):
         "floored_ranges_dps": floored,
         "v0_dps2": float(variance.evaluate(coef, 0.0, cfg["floor_dps2"])),
         "fit_rmse_dps2": float((resid**2).mean() ** 0.5),
-        "best_order_loo": best(orders, "loo_rmse"), "best_order_aicc": best(orders, "aicc"),
+        "order_reason": choice["reason"],
+        "best_order_loo": choice["best_order_loo"], "best_order_aicc": choice["best_order_aicc"],
         "paper_coef_rps": variance.PAPER_EQ1_RPS,
     }
     logging.info("V(w) coefficients (rad/s, c0..): %s", coef)

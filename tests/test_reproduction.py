@@ -28,7 +28,7 @@ def test_missing_experiments_say_not_available(paper):
     by = {(r["section"], r["quantity"]): r for r in rows}
     assert by[("Table 1", "variance at 40 deg/s")]["ratio"] == pytest.approx(1.1)
     for key in [("Table 2 (40 deg/s)", "kf variance"), ("Changing rate", "raw error_variance"),
-                ("Long term (2 h)", "akf variance"), ("Fig. 9", "mean A-KF/KF ADEV, tau 0.01-1 s")]:
+                ("Long term (paper 2 h)", "akf variance"), ("Fig. 9", "mean A-KF/KF ADEV, tau 0.01-1 s")]:
         assert by[key]["explanation"] == rep.NA and by[key]["ours"] is None
     # every reported number has a row
     assert sum(r["section"] == "Table 1" for r in rows) == 18
@@ -79,3 +79,45 @@ def test_replication_section_says_whether_akf_differs():
     assert "| constant rate (Table 2) | paper | 0.996000 | 0.995000 - 0.997000 | yes |" in text
     assert "| constant rate (Table 2) | fitted | 0.997000 | 0.980000 - 1.010000 | no |" in text
     assert "50 replicates" in text
+
+
+def test_table1_lists_every_rate_of_the_dataset(paper):
+    """A dataset's own rates (here 200 and a single 0) appear, with the paper's value where
+    it has one."""
+    r = minimal_results(paper)
+    r["table1"] = {0.0: 0.03, 200.0: 0.05, 40.0: 0.03}
+    rows = [x for x in rep.comparison(paper, r) if x["section"] == "Table 1"]
+    by = {x["quantity"]: x for x in rows}
+    assert len(rows) == 18 + 2  # the paper's 18 rates (40 among them) + 0 and 200
+    assert by["variance at 200 deg/s"]["paper"] == "(not in the paper)"
+    assert by["variance at 200 deg/s"]["ours"] == 0.05
+    assert by["variance at 40 deg/s"]["ratio"] == pytest.approx(0.03 / 0.0267)
+
+
+def test_counts_durations_and_drift_are_computed(paper):
+    r = minimal_results(paper)
+    r["variance"] |= {"max_curve_diff": 0.001, "fit_rmse": 0.001, "n_rates": 8}
+    r["long"] = {"fitted": {"raw": 0.1, "kf": 0.05, "akf": 0.05}}
+    r["long_movmean"] = {"fitted": {"raw": 0.1, "kf": 0.05, "akf": 0.05}}
+    r["long_duration_s"] = 1800.0
+    rows = rep.comparison(paper, r)
+    c1 = next(x for x in rows if x["quantity"] == "c1 (w in rad/s)")
+    assert "8 noisy variances" in c1["explanation"]
+    raw = next(x for x in rows if x["section"].startswith("Long term") and x["quantity"] == "raw variance")
+    assert raw["section"] == "Long term (paper 2 h, here 30 min)"
+    assert raw["explanation"].startswith("slow drift is negligible")
+    assert rep.drift_statement(0.1, 0.01, 10).startswith("slow drift dominates: ")
+    assert "this dataset has 1 rate." in " ".join(rep.inconsistencies(1.0, 1))
+
+
+def test_diverged_and_lag_limited_filters_are_flagged():
+    assert rep.filter_status(1e4) == "diverged"
+    assert rep.filter_status(0.9, 2000.0, 2000.0) == "lag at search limit"
+    assert rep.filter_status(0.9, 30.0, 2000.0) == "ok"
+    rows = [{"model_source": "fitted", "filter": f, "constant_var_ratio": v, "changing_lag_ms": lag,
+             "changing_err_var_ratio": e}
+            for f, v, lag, e in (("akf", 0.05, 31.0, 0.9), ("sage_husa", 0.5, 2000.0, 9.7e3))]
+    text = "\n".join(rep.baselines_section(rows, 2000.0))
+    assert "9.7e+03" not in text and "9700" not in text
+    assert "| **diverged** |" in text
+    assert "Sage-Husa" in text.split("Not given as ratios:")[1]

@@ -62,21 +62,27 @@ def comparison(paper: dict, r: dict) -> list[dict]:
 
 
 def _table1(paper, r):
+    """One row per rate of the dataset and of the paper (union, in rate order)."""
     t = r.get("table1")
     sim = r.get("sim")
+    by_paper = {float(e["rate_dps"]): e["variance"] for e in paper["table1_variance"]}
+    rates = sorted(set(by_paper) | set(t or {}))
     out = []
-    for e in paper["table1_variance"]:
-        ours = None if t is None else t.get(float(e["rate_dps"]))
+    for rate in rates:
+        ours = None if t is None else t.get(rate)
+        pv = by_paper.get(rate)
         if ours is None:
             note = NA if t is None else "rate not measured in this dataset"
+        elif pv is None:
+            note = "rate not in the paper's Table 1"
         elif sim:
             note = "simulator calibrated to this raw variance; ratio is sampling scatter"
         else:
             note = ""
-        eq1 = float(np.polynomial.polynomial.polyval(np.deg2rad(e["rate_dps"]), r["paper_eq1_rps"])) \
+        eq1 = float(np.polynomial.polynomial.polyval(np.deg2rad(rate), r["paper_eq1_rps"])) \
             if "paper_eq1_rps" in r else None
-        out.append(_row("Table 1", f"variance at {e['rate_dps']:g} deg/s", e["variance"], ours, eq1,
-                        note=note))
+        out.append(_row("Table 1", f"variance at {rate:g} deg/s", pv, ours, eq1, note=note,
+                        paper_text=None if pv is not None else "(not in the paper)"))
     return out
 
 
@@ -88,8 +94,9 @@ def _eq1(paper, r):
         ours = None if v is None or len(v["coef_rps"]) <= i else v["coef_rps"][i]
         if i == 4:
             note = "w in rad/s (the only unit in which Eq. 1 fits Table 1)"
-        elif i == 1 and v and "max_curve_diff" in v:
-            note = (f"the odd and small terms are poorly determined by 18 noisy variances; as curves the "
+        elif i == 1 and v and "max_curve_diff" in v and "n_rates" in v:
+            note = (f"the odd and small terms are poorly determined by {v['n_rates']} noisy "
+                    f"variance{'s' if v['n_rates'] != 1 else ''}; as curves the "
                     f"two models differ by at most {v['max_curve_diff']:.4f} (deg/s)^2 over the measured "
                     f"rates (fit RMSE {v['fit_rmse']:.4f}), see Fig. 1")
         else:
@@ -216,13 +223,14 @@ def _long(paper, r):
     extra = {}
     mm = r.get("long_movmean")
     if lg and mm:
-        extra["raw"] = (f"slow drift dominates: around a centred 10-s moving mean the raw variance "
-                        f"is {mm['fitted']['raw']:.4f}")
+        extra["raw"] = drift_statement(lg["fitted"]["raw"], mm["fitted"]["raw"], r.get("movmean_window_s", 10))
         extra["KF / raw"] = (f"a random-walk state model passes drift through; around the moving mean "
                              f"KF/raw is {mm['fitted']['kf'] / mm['fitted']['raw']:.1%} (fitted), "
                              f"{mm['paper']['kf'] / mm['paper']['raw']:.1%} (paper model)"
                              if "paper" in mm else "")
-    rows = _three("Long term (2 h)", p, lg, extra=extra)
+    dur = r.get("long_duration_s")
+    label = "Long term (paper 2 h" + (f", here {duration_text(dur)})" if dur else ")")
+    rows = _three(label, p, lg, extra=extra)
     ar = r.get("adev_ratio")
     for i, (key, label) in enumerate((("tau_0.01_to_1_s", "0.01-1 s"), ("tau_100_to_1000_s", "100-1000 s"))):
         pv = p["adev_ratio_akf_over_kf"][key]
@@ -237,6 +245,37 @@ def _long(paper, r):
                          ar.get("fitted", [None, None])[i], ar.get("paper", [None, None])[i],
                          paper_text=f"{100 * pv:.2f}%", note=note, percent=True))
     return rows
+
+
+def duration_text(seconds: float) -> str:
+    """A duration as a person writes it: 45 s, 30 min, 2 h, 2.8 h."""
+    if seconds < 120:
+        return f"{seconds:.3g} s"
+    if seconds < 7200 - 60:
+        return f"{seconds / 60:.3g} min"
+    return f"{seconds / 3600:.3g} h"
+
+
+def drift_statement(raw_var: float, movmean_var: float, window_s: float) -> str:
+    """What the moving-mean variance says about slow drift, from the two numbers: its share
+    of the raw variance is 1 - var(y - moving mean) / var(y)."""
+    share = 1.0 - movmean_var / raw_var
+    what = ("slow drift dominates" if share > 0.5 else
+            "slow drift is a minor part" if share > 0.05 else "slow drift is negligible")
+    return (f"{what}: around a centred {window_s:g}-s moving mean the raw variance is "
+            f"{movmean_var:.4f}, {max(share, 0.0):.0%} below its variance about the mean")
+
+
+def filter_status(var_ratio: float, lag_ms: float | None = None, max_lag_ms: float | None = None,
+                  diverged_above: float = 10.0) -> str:
+    """'ok', 'diverged' (output variance or error variance more than ``diverged_above`` times
+    the raw one, or not finite) or 'lag at search limit' (the lag estimate sits at the end of
+    the search window, so neither the lag nor the ratio is a measurement)."""
+    if var_ratio is None or not np.isfinite(var_ratio) or var_ratio > diverged_above:
+        return "diverged"
+    if lag_ms is not None and max_lag_ms is not None and abs(lag_ms) >= 0.999 * max_lag_ms:
+        return "lag at search limit"
+    return "ok"
 
 
 def _sensor(paper, r):
@@ -273,9 +312,10 @@ def replication_section(summary: list[dict]) -> list[str]:
     return out
 
 
-def baselines_section(rows: list[dict]) -> list[str]:
+def baselines_section(rows: list[dict], max_lag_ms: float | None = None) -> list[str]:
     """Markdown lines: is the A-KF better than other adaptive filters and than a low-pass
-    filter with the same lag? From the baselines table."""
+    filter with the same lag? From the baselines table. A filter whose ratio diverged or whose
+    lag sits at the search limit is flagged (:func:`filter_status`), not given as a ratio."""
     names = FILTER_NAMES
     cols = [c for c in ("constant_var_ratio", "long_var_ratio", "changing_err_var_ratio", "changing_lag_ms")
             if c in rows[0]]
@@ -284,9 +324,24 @@ def baselines_section(rows: list[dict]) -> list[str]:
     out = ["", "## Beyond the paper: other filters on the same experiments", "",
            "| model | filter | " + " | ".join(head[c] for c in cols) + " |",
            "|---|---|" + "---:|" * len(cols)]
+    flagged = []
     for r in rows:
+        lag = r.get("changing_lag_ms")
+        cells = []
+        for c in cols:
+            if not np.isfinite(r[c]):
+                cells.append("")
+                continue
+            status = "ok" if c == "changing_lag_ms" else filter_status(
+                r[c], lag if c.startswith("changing") else None, max_lag_ms)
+            if status != "ok":
+                flagged.append(f"{names.get(r['filter'], r['filter'])} ({r['model_source']}, "
+                               f"{head[c].split(':')[0]}): {status}")
+            cells.append(f"{r[c]:.4g}" if status == "ok" else f"**{status}**")
         out.append(f"| {r['model_source']} | {names.get(r['filter'], r['filter'])} | "
-                   + " | ".join("" if not np.isfinite(r[c]) else f"{r[c]:.4g}" for c in cols) + " |")
+                   + " | ".join(cells) + " |")
+    if flagged:
+        out += ["", "Not given as ratios: " + "; ".join(dict.fromkeys(flagged)) + "."]
     if "constant_var_ratio" in cols and any(r["filter"] == "lowpass_iir" for r in rows):
         for source in dict.fromkeys(r["model_source"] for r in rows):
             by = {r["filter"]: r for r in rows if r["model_source"] == source}
@@ -330,8 +385,9 @@ def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
     return "\n".join(out) + "\n"
 
 
-def inconsistencies(paper_v40_over_v0: float) -> list[str]:
-    """The paper's typos and contradictions, each with its resolution here."""
+def inconsistencies(paper_v40_over_v0: float, n_rates: int = 18) -> list[str]:
+    """The paper's typos and contradictions, each with its resolution here (``n_rates``: the
+    number of rates of this dataset's Table 1)."""
     return [
         "Eq. 1 / Eq. 8 give no unit for w. The coefficients reproduce Table 1 only with w in rad/s "
         "(V(150 deg/s) = 0.0434 vs 0.0458 measured; in deg/s it would be 1.5e5). Rates are kept in "
@@ -346,8 +402,8 @@ def inconsistencies(paper_v40_over_v0: float) -> list[str]:
         "the same R and should give almost the same variance, yet the paper reports 31.5 % vs 15 %. "
         "The pipeline runs the method as written and reports what comes out; the R/q sweep shows "
         "which R each printed ratio would have needed.",
-        "Sec. 2.2 lists the rates without +-120 deg/s, Table 1 includes them; the simulated dataset "
-        "has all 18 rates of Table 1.",
+        "Sec. 2.2 lists the rates without +-120 deg/s, Table 1 includes them (18 rates); this "
+        f"dataset has {n_rates} rate{'s' if n_rates != 1 else ''}.",
         "Fig. 2 (a photograph of the equipment) cannot be reproduced; Fig. 3 (the experimental "
         "scheme) is the pipeline's own rule graph (`snakemake --rulegraph`).",
     ]

@@ -122,3 +122,25 @@ def binned_residual_variance(residual_dps: np.ndarray, ref_dps: np.ndarray, bin_
             rows.append({"rate_dps": float(b * bin_width_dps), "ref_mean_dps": float(w[sel].mean()),
                          "n": int(sel.sum()), "var_dps2": float(np.var(e[sel], ddof=1))})
     return rows
+
+
+def resolve_order(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int | str,
+                  max_checked: int) -> dict:
+    """The order of Eq. 1 to fit: the configured one (capped at rates - 1), or for "auto" the
+    leave-one-out choice among 0..max_checked. Returns order, rows (:func:`order_selection`),
+    best_order_loo, best_order_aicc and a one-line reason."""
+    n_rates = np.unique(rate_dps).size
+    rows = order_selection(rate_dps, var_dps2, max_checked)
+    loo = choose_order(rows) if rows else 0  # one rate: only a constant
+    aicc = [r for r in rows if np.isfinite(r["aicc"])]
+    best_aicc = int(min(aicc, key=lambda r: r["aicc"])["order"]) if aicc else None
+    if order == "auto":
+        chosen = loo
+        reason = (f"auto: least leave-one-out error among orders 0..{rows[-1]['order'] if rows else 0} "
+                  f"(AICc prefers {best_aicc if best_aicc is not None else 'none: too few rates'})")
+    else:
+        chosen = min(int(order), n_rates - 1)
+        reason = f"configured order {order}" + (
+            f", capped at {chosen} by {n_rates} rate(s)" if chosen < int(order) else "")
+    return {"order": chosen, "rows": rows, "best_order_loo": loo, "best_order_aicc": best_aicc,
+            "reason": reason}

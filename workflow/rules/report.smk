@@ -9,6 +9,8 @@ rule reproduction:
         csv=report("results/{ds}/tables/reproduction.csv", caption="../report/reproduction.rst", category="0. Reproduction", subcategory="{ds}", labels={"dataset": "{ds}", "item": "paper vs ours"}),
     params:
         max_ar_order=config["timeseries"]["max_ar_order"],
+        max_lag_s=config["experiments"]["max_lag_s"],
+        movmean_window_s=config["experiments"]["movmean_window_s"],
     threads: 1
     resources:
         mem_mb=1000,

@@ -20,7 +20,10 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      order: {type: integer, minimum: 0, maximum: 8, default: 4, description: "polynomial order of Eq. 1 (paper: 4)"}
+      order:
+        description: 'polynomial order of Eq. 1 (paper: 4), or "auto": the order with the least leave-one-out error (AICc shown beside it)'
+        oneOf: [{type: integer, minimum: 0, maximum: 8}, {const: auto}]
+        default: 4
       max_order_checked: {type: integer, minimum: 1, maximum: 10, default: 6}
       floor_dps2: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "V(w) is never below this"}
   timeseries:

@@ -5,6 +5,13 @@ additionalProperties: false
 required: [name, sensor, sample_rate_hz, gyro_unit, reader, constant_rate_logs]
 definitions:
   column: {oneOf: [{type: string}, {type: integer, minimum: 0}]}
+  t_start_s: {type: number, minimum: 0, description: "keep samples from this time (s from the log's first sample)"}
+  t_end_s: {type: number, exclusiveMinimum: 0, description: "keep samples before this time (s from the log's first sample)"}
+  reference_unit:
+    description: "unit of the reference column: dps, rps (rad/s), rpm, or a number (deg/s per unit)"
+    oneOf: [{enum: [dps, rps, rpm]}, {type: number, exclusiveMinimum: 0}]
+    default: dps
+  reference_sign: {enum: [1, -1], default: 1, description: "-1 when the reference turns opposite to the gyro axis"}
 properties:
   name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
   sensor: {type: string}
@@ -21,6 +28,7 @@ properties:
       delimiter: {type: string, default: ","}
       header: {type: boolean, default: true}
       comment: {type: string}
+      skip_rows: {type: integer, minimum: 0, default: 0, description: "lines to drop at the top of each file, before the header"}
       gyro_column: {$ref: "#/definitions/column"}
       time_column: {$ref: "#/definitions/column"}
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0}
@@ -30,6 +38,22 @@ properties:
     type: number
     exclusiveMinimum: 0
     description: "replace samples further than this many robust sigmas (1.4826 MAD) from the median by interpolation; off when absent"
+  calibration:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: gyro against the reference of each changing-rate log (bias, scale, sign by least squares)
+    properties:
+      apply: {type: boolean, default: false, description: "filter the calibrated output (y - b) / (sign scale) instead of the raw one"}
+      scale_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1, description: "warn when the fitted scale differs from 1 by more"}
+  residual_variance:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: V(w) from the calibrated residual of the changing-rate logs, binned by reference rate
+    properties:
+      bin_width_dps: {type: number, exclusiveMinimum: 0, default: 10}
+      min_samples: {type: integer, minimum: 2, default: 200}
   constant_rate_tolerance_dps:
     type: number
     exclusiveMinimum: 0
@@ -50,7 +74,20 @@ properties:
       required: [rate_dps, files]
       properties:
         rate_dps: {type: number}
-        files: {type: array, minItems: 1, items: {type: string}}
+        files:
+          type: array
+          minItems: 1
+          description: "file names, or {file, t_start_s, t_end_s}: a constant-rate segment cut from a longer log"
+          items:
+            oneOf:
+              - {type: string}
+              - type: object
+                additionalProperties: false
+                required: [file]
+                properties:
+                  file: {type: string}
+                  t_start_s: {$ref: "#/definitions/t_start_s"}
+                  t_end_s: {$ref: "#/definitions/t_end_s"}
   changing_rate_logs:
     type: array
     default: []
@@ -61,7 +98,11 @@ properties:
       oneOf: [{required: [reference_column]}, {required: [reference_profile]}]
       properties:
         file: {type: string}
+        t_start_s: {$ref: "#/definitions/t_start_s"}
+        t_end_s: {$ref: "#/definitions/t_end_s"}
         reference_column: {$ref: "#/definitions/column"}
+        reference_unit: {$ref: "#/definitions/reference_unit"}
+        reference_sign: {$ref: "#/definitions/reference_sign"}
         reference_profile:
           description: rest - ramp - constant rate - ramp - rest, known only as commanded rate and total angle; timing is taken from the data
           type: object
@@ -80,6 +121,8 @@ properties:
       properties:
         rate_dps: {type: number}
         file: {type: string}
+        t_start_s: {$ref: "#/definitions/t_start_s"}
+        t_end_s: {$ref: "#/definitions/t_end_s"}
   simulate:
     description: present only for a simulated dataset; every parameter is documented in gyroakf.simulate
     type: object
