@@ -1,4 +1,5 @@
-"""Fig. 9, the ADEV table, the IEEE 952 noise terms and the paper's A-KF/KF ADEV ratios."""
+"""Fig. 9 (first long log), and for every long log the ADEV table, the IEEE 952 noise terms
+and the paper's A-KF/KF ADEV ratios."""
 import numpy as np
 import pandas as pd
 
@@ -11,29 +12,30 @@ DPH = 3600.0
 
 def main(smk):
     cfg = smk.params.allan
-    runs = {s: read_json(getattr(smk.input, s)) for s in smk.params.series}
-    adev_rows, term_rows = [], []
-    for s, a in runs.items():
-        for t, d, lo, hi, e in zip(a["tau_s"], a["adev_dps"], a["lo_dps"], a["hi_dps"], a["edf"]):
-            adev_rows.append({"series": s, "tau_s": t, "adev_dph": d * DPH, "lo_dph": lo * DPH,
-                              "hi_dph": hi * DPH, "edf": e})
-        for method in ("ieee952", "fit"):
-            for term, v in a[method].items():
-                term_rows.append({"series": s, "method": method, "term": term, **v})
+    adev_rows, term_rows, ratio_rows, first = [], [], [], None
+    for log in smk.params.logs:
+        runs = {s: read_json(getattr(smk.input, f"{log}__{s}")) for s in smk.params.series}
+        first = first or runs
+        for s, a in runs.items():
+            for t, d, lo, hi, e in zip(a["tau_s"], a["adev_dps"], a["lo_dps"], a["hi_dps"], a["edf"]):
+                adev_rows.append({"log": log, "series": s, "tau_s": t, "adev_dph": d * DPH,
+                                  "lo_dph": lo * DPH, "hi_dph": hi * DPH, "edf": e})
+            for method in ("ieee952", "fit"):
+                for term, v in a[method].items():
+                    term_rows.append({"log": log, "series": s, "method": method, "term": term, **v})
+        for source in sorted({s.split("_")[0] for s in runs if s != "raw"}):
+            kf, akf = runs[f"{source}_kf"], runs[f"{source}_akf"]
+            t = np.asarray(kf["tau_s"])
+            for lo_s, hi_s in cfg["ratio_ranges_s"]:
+                r, (c_lo, c_hi) = allan.mean_ratio(t, np.asarray(akf["adev_dps"]),
+                                                   np.asarray(kf["adev_dps"]), lo_s, hi_s)
+                ratio_rows.append({"log": log, "model_source": source, "tau_lo_s": lo_s,
+                                   "tau_hi_s": hi_s, "covered_lo_s": c_lo, "covered_hi_s": c_hi,
+                                   "akf_over_kf_adev": r})
     write_csv(smk.output.adev, pd.DataFrame(adev_rows))
     write_csv(smk.output.terms, pd.DataFrame(term_rows))
-    ratio_rows = []
-    for source in sorted({s.split("_")[0] for s in runs if s != "raw"}):
-        kf, akf = runs[f"{source}_kf"], runs[f"{source}_akf"]
-        t = np.asarray(kf["tau_s"])
-        for lo_s, hi_s in cfg["ratio_ranges_s"]:
-            r, (c_lo, c_hi) = allan.mean_ratio(t, np.asarray(akf["adev_dps"]),
-                                               np.asarray(kf["adev_dps"]), lo_s, hi_s)
-            ratio_rows.append({"model_source": source, "tau_lo_s": lo_s, "tau_hi_s": hi_s,
-                               "covered_lo_s": c_lo, "covered_hi_s": c_hi,
-                               "akf_over_kf_adev": r})
     write_csv(smk.output.ratios, pd.DataFrame(ratio_rows))
-    save_figure(plotting.fig9_allan(runs, cfg["zoom_s"]), smk.output.fig)
+    save_figure(plotting.fig9_allan(first, cfg["zoom_s"]), smk.output.fig)
 
 
 run(main, snakemake)  # noqa: F821

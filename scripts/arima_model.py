@@ -21,6 +21,11 @@ def main(smk):
     cfg = smk.params.cfg
     orders = pd.read_csv(smk.input.orders)
     d = int(orders.d.iloc[0])
+    st = pd.read_csv(smk.input.stationarity).drop_duplicates("log_id")
+    tests_d = int(st.chosen_d_overall.iloc[0])
+    agree = int((st.chosen_d_log == tests_d).sum())
+    d_reason = (f"ADF/KPSS choose d = {tests_d} for {agree} of {len(st)} constant-rate logs"
+                + (" (timeseries.d: auto)" if cfg["d"] == "auto" else f"; configured d = {d}"))
     n, criterion = chosen_order(cfg, orders)
     x = [read_npz(p)["rate_dps"] for p in smk.input.logs]
     z = [np.diff(xi, n=d) for xi in x]
@@ -40,7 +45,8 @@ def main(smk):
     logging.info("AR(%d) on d=%d differences (%s): %s; q = %.5g", n, d, criterion,
                  np.round(model["ar"], 4), model["q"])
     write_json(smk.output.model, {
-        "sample_rate_hz": smk.params.fs_hz, "d": d, "n": n, "criterion": criterion,
+        "sample_rate_hz": smk.params.fs_hz, "d": d, "d_reason": d_reason, "n": n,
+        "criterion": criterion,
         "ar": model["ar"], "ar_se": model["ar_se"], "arima": model["arima"],
         "phi": ts.companion(model["arima"]), "q": model["q"],
         "residual_var_by_rate": {"rate_dps": rates, "fitted": model["residual_var"],

@@ -31,7 +31,8 @@ def main(smk):
         for f in series[next(iter(series))]:
             if f == "raw":
                 continue
-            row = {"model_source": source, "filter": f, "akf_lag_samples": lag}
+            row = {"model_source": source, "filter": f, "akf_lag_samples": lag,
+                   "logs": "; ".join(f"{e}: {i}" for e, i in smk.params.logs.items())}
             for e in ("constant", "long"):
                 if e in series:
                     row[f"{e}_var_ratio"] = (np.var(series[e][f][b:], ddof=1)

@@ -1,4 +1,5 @@
-"""Table 2 (constant rate, Fig. 5) and the long-term run (Fig. 8): raw, KF, A-KF variance.
+"""Table 2 (constant rate, Fig. 5) and the long-term runs (Fig. 8): raw, KF, A-KF variance,
+for every log of the experiment (the figure shows the first), and their summary.
 
 Same definition for all three series: samples after the burn-in, unbiased variance about
 the series' own mean; also about a fitted line and about a centred moving mean.
@@ -10,29 +11,40 @@ from gyroakf.io import read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
 
 SERIES = ("raw", "kf", "akf")
+RATIOS = ["kf_over_raw", "akf_over_raw", "akf_over_kf"]
 
 
 def main(smk):
     exp = smk.params.exp
     b = int(round(exp["burn_in_s"] * exp["fs_hz"]))
     window = int(round(exp["movmean_window_s"] * exp["fs_hz"]))
-    rows, runs = [], {}
+    rows, first, by_log = [], {}, {}
     for source in smk.params.sources:
-        f = read_npz(getattr(smk.input, source))
-        runs[source] = f
-        v = {s: metrics.variance_variants(f[s][b:], window) for s in SERIES}
-        for metric in v["raw"]:
-            raw, kf, akf = (v[s][metric] for s in SERIES)
-            rows.append({"model_source": source, "metric": metric, "rate_dps": exp["rate_dps"],
-                         "n": f["raw"].size - b, "burn_in_s": exp["burn_in_s"],
-                         "raw": raw, "kf": kf, "akf": akf, "kf_over_raw": kf / raw,
-                         "akf_over_raw": akf / raw, "akf_over_kf": akf / kf,
-                         "r_static": float(f["r_static"]), "r_akf_mean": float(f["r_akf"].mean()),
-                         "rate_source": str(f["rate_source"])})
+        for log, rate, path in zip(exp["logs"], exp["rates_dps"], getattr(smk.input, source),
+                                   strict=True):
+            f = read_npz(path)
+            first.setdefault(source, f)
+            if source == smk.params.sources[0]:
+                by_log[log] = f
+            v = {s: metrics.variance_variants(f[s][b:], window) for s in SERIES}
+            for metric in v["raw"]:
+                raw, kf, akf = (v[s][metric] for s in SERIES)
+                rows.append({"log": log, "model_source": source, "metric": metric,
+                             "rate_dps": rate, "n": f["raw"].size - b,
+                             "burn_in_s": exp["burn_in_s"], "raw": raw, "kf": kf, "akf": akf,
+                             "kf_over_raw": kf / raw, "akf_over_raw": akf / raw,
+                             "akf_over_kf": akf / kf, "r_static": float(f["r_static"]),
+                             "r_akf_mean": float(f["r_akf"].mean()),
+                             "rate_source": str(f["rate_source"])})
     write_csv(smk.output.table, pd.DataFrame(rows))
     title = ("Fig. 5  Constant rate" if smk.params.kind == "constant" else "Fig. 8  Long term")
-    fig = plotting.filtered_series(runs, f"{title}, {exp['rate_dps']:g} deg/s")
+    fig = plotting.filtered_series(first, f"{title}, {exp['rate_dps']:g} deg/s ({exp['logs'][0]})")
     save_figure(fig, smk.output.fig)
+    if smk.params.kind == "long":
+        write_csv(smk.output.summary, pd.DataFrame(
+            metrics.across_logs(rows, ["model_source", "metric"], RATIOS)))
+        save_figure(plotting.per_log(by_log, f"Every long log ({smk.params.sources[0]} model)",
+                                     error=False), smk.output.per_log)
 
 
 run(main, snakemake)  # noqa: F821

@@ -7,9 +7,14 @@ from gyroakf.io import paper_numbers, read_json, write_csv, write_text
 from gyroakf.rulekit import run
 
 
+def first_log(df):
+    """The rows of the experiment's first log: the paper has one run of each experiment."""
+    return df[df.log == df.log.iloc[0]] if "log" in df else df
+
+
 def three(path, metric_col, value_col=None, metric="var"):
     """{source: {raw, kf, akf}} from a Table 2 / long-term / changing-rate table."""
-    df = pd.read_csv(path)
+    df = first_log(pd.read_csv(path))
     if "series" in df:  # changing-rate table: one row per series
         return {s: dict(zip(g.series, g.err_var)) for s, g in df.groupby("model_source")}
     df = df[df[metric_col] == metric]
@@ -32,7 +37,7 @@ def main(smk):
     r["variance"]["max_curve_diff"] = float(np.max(np.abs(
         variance.evaluate(coef, w) - variance.evaluate(variance.PAPER_EQ1_RPS, w))))
     r["variance"]["fit_rmse"] = vm["fit_rmse_dps2"]
-    r["variance"]["n_rates"] = len(t1)
+    r["variance"] |= {"n_rates": len(t1), "order": vm["order"], "order_reason": vm["order_reason"]}
     r["paper_eq1_rps"] = list(variance.PAPER_EQ1_RPS)
     r["paper_variance"] = {"v0": float(variance.evaluate(variance.PAPER_EQ1_RPS, 0.0)),
                            "v40": float(variance.evaluate(variance.PAPER_EQ1_RPS, 40.0))}
@@ -42,6 +47,7 @@ def main(smk):
     r["arima"] = {"n": am["n"], "d": am["d"], "ar": am["ar"], "arima": am["arima"], "q": am["q"],
                   "resid_min": min(rv), "resid_max": max(rv), "criterion": am["criterion"],
                   "lag1": am["implied"]["diff_lag1_autocorr"], "max_n": smk.params.max_ar_order,
+                  "d_reason": am.get("d_reason", ""),
                   "paper_resid": {"min": min(pr), "max": max(pr), "mean": float(np.mean(pr))}}
     r["q"] = {"fitted": am["q"], "paper": am["paper"]["q"]}
     r["r_static"] = {"fitted": r["variance"]["v0"], "paper": r["paper_variance"]["v0"]}
@@ -57,14 +63,14 @@ def main(smk):
     if has("long"):
         r["long"] = three(inp.long, "metric")
         r["long_movmean"] = three(inp.long, "metric", metric="var_movmean")
-        lt = pd.read_csv(inp.long).iloc[0]
+        lt = first_log(pd.read_csv(inp.long)).iloc[0]
         r["long_duration_s"] = float(lt.n / vm["sample_rate_hz"] + lt.burn_in_s)
         r["movmean_window_s"] = smk.params.movmean_window_s
-        ar = pd.read_csv(inp.allan_ratios)
+        ar = first_log(pd.read_csv(inp.allan_ratios))
         r["adev_ratio"] = {s: list(g.akf_over_kf_adev) for s, g in ar.groupby("model_source")}
         first = ar[ar.model_source == ar.model_source.iloc[0]]
         r["adev_cover"] = [[a, b] for a, b in zip(first.covered_lo_s, first.covered_hi_s)]
-        nt = pd.read_csv(inp.allan_terms)
+        nt = first_log(pd.read_csv(inp.allan_terms))
         fit = nt[(nt.series == "raw") & (nt.method == "fit")].set_index("term")
         v = fit["value"]
         ieee = nt[(nt.series == "raw") & (nt.method == "ieee952")].set_index("term")["value"]
@@ -81,6 +87,9 @@ def main(smk):
     write_csv(smk.output.csv, pd.DataFrame(rows))
     title = f"Reproduction of Zhang et al. (2018) on `{smk.wildcards.ds}`"
     extra = []
+    extra += reproduction.logs_section({
+        k: pd.read_csv(getattr(inp, f"{k}_summary")).to_dict("records")
+        for k in ("changing", "long") if has(f"{k}_summary")}, smk.params.logs)
     if has("baselines"):
         extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"),
                                               1000.0 * smk.params.max_lag_s)

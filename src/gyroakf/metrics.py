@@ -110,3 +110,18 @@ def trapezoid_reference(t_s: np.ndarray, y: np.ndarray, rate_dps: float, angle_d
     t2 = t1 + max(hold, 0.0)
     t3 = t2 + ramp_dn
     return np.interp(t_s, [t0, t1, t2, t3], [0.0, rate_dps, rate_dps, 0.0], left=0.0, right=0.0)
+
+
+def across_logs(rows: list[dict], by: list[str], ratios: list[str]) -> list[dict]:
+    """Mean, min and max of each ratio over the logs of an experiment, for each combination of
+    the ``by`` columns; the logs' count beside them (the summary of a per-log table)."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        groups.setdefault(tuple(r[k] for k in by), []).append(r)
+    out = []
+    for key, g in groups.items():
+        for ratio in ratios:
+            v = np.array([r[ratio] for r in g], dtype=float)
+            out.append({**dict(zip(by, key)), "ratio": ratio, "logs": len(g),
+                        "mean": float(np.mean(v)), "min": float(np.min(v)), "max": float(np.max(v))})
+    return out

@@ -127,6 +127,25 @@ def changing_rate_error(runs: dict):
     return fig
 
 
+def per_log(runs: dict, title: str, error: bool):
+    """Small multiples: raw, KF and A-KF of every log of an experiment ({log id: run}), as
+    rate or as error against the reference, one panel per log."""
+    n = len(runs)
+    fig, axes = figure(n, 1, squeeze=False, figsize=(7.0, 1.8 * n + 0.8))
+    for ax, (log, f) in zip(axes[:, 0], runs.items()):
+        k = _stride(f["raw"].size)
+        ref = f["ref"] if error else 0.0
+        for s in ("raw", "kf", "akf"):
+            ax.plot(f["t_s"][::k], (f[s] - ref)[::k], color=COLORS[s], label=LABELS[s], **LINE[s])
+        ax.set_ylabel("error (deg/s)" if error else "rate (deg/s)")
+        ax.set_title(log, loc="left", fontsize=8)
+    axes[0, 0].legend(ncol=3, loc="upper right")
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
 def sensitivity(r_over_q, curves: dict, paper: dict, needed):
     """KF variance ratio against R/q, with the paper's Table 2 ratios marked."""
     fig, ax = figure()

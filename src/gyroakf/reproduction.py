@@ -102,6 +102,8 @@ def _eq1(paper, r):
         else:
             note = ""
         out.append(_row("Eq. 1", f"c{i} (w in rad/s)", c[f"c{i}"], ours, note=note))
+    if v and "order" in v:
+        out.append(_row("Eq. 1", "order of V(w)", 4, v["order"], note=v.get("order_reason", "")))
     pv = r.get("paper_variance")
     if v and pv:
         out.append(_row("Eq. 1", "V(40 deg/s) / V(0)", None, v["v40"] / v["v0"],
@@ -125,7 +127,8 @@ def _arima(paper, r):
                   f"differenced data have lag-1 autocorrelation {a['lag1']:.2f} (-0.5 = over-differenced "
                   "white noise, an MA(1) unit root)") if a["n"] != 3 else ""
     out.append(_row("Eq. 2-4, 9-10, Fig. 4", "AR order n", 3, a["n"], note=order_note))
-    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "difference order d", ts["d"], a["d"]))
+    out.append(_row("Eq. 2-4, 9-10, Fig. 4", "difference order d", ts["d"], a["d"],
+                    note=a.get("d_reason", "")))
     for i, p in enumerate(ts["ar"]):
         ours = a["ar"][i] if i < len(a["ar"]) else None
         out.append(_row("Eq. 2-4, 9-10, Fig. 4", f"phi_{i + 1} (Eq. 9)", p, ours,
@@ -223,7 +226,8 @@ def _long(paper, r):
     extra = {}
     mm = r.get("long_movmean")
     if lg and mm:
-        extra["raw"] = drift_statement(lg["fitted"]["raw"], mm["fitted"]["raw"], r.get("movmean_window_s", 10))
+        extra["raw"] = drift_statement(lg["fitted"]["raw"], mm["fitted"]["raw"],
+                                       r.get("movmean_window_s", 10))
         extra["KF / raw"] = (f"a random-walk state model passes drift through; around the moving mean "
                              f"KF/raw is {mm['fitted']['kf'] / mm['fitted']['raw']:.1%} (fitted), "
                              f"{mm['paper']['kf'] / mm['paper']['raw']:.1%} (paper model)"
@@ -285,6 +289,25 @@ def _sensor(paper, r):
         return [_row("Sec. 4.1", "bias stability (deg/h)", s["bias_stability_dph"], None, note=NA)]
     return [_row("Sec. 4.1", "bias stability (deg/h)", s["bias_stability_dph"], nz["B_ieee"],
                  note=nz.get("note", ""))]
+
+
+def logs_section(summaries: dict, logs: dict) -> list[str]:
+    """Markdown lines: how many logs of each kind were analysed, and for the changing-rate and
+    long experiments the mean, min and max of each ratio over their logs (the comparison
+    above uses the first log, as the paper has one run of each)."""
+    names = {"constant": "constant-rate", "changing": "changing-rate", "long": "long"}
+    counts = ", ".join(f"{len(v)} {names[k]} log{'s' if len(v) != 1 else ''}" for k, v in logs.items())
+    out = ["", "## Every log", "", f"Analysed: {counts}."]
+    for kind, rows in summaries.items():
+        ids = logs.get(kind, [])
+        out += ["", f"{names[kind].capitalize()} logs ({', '.join(ids)}): the tables above use "
+                f"{ids[0] if ids else 'none'}; over all {len(ids)}:", "",
+                "| model | series / metric | ratio | mean | min | max |", "|---|---|---|---:|---:|---:|"]
+        for r in rows:
+            what = r.get("series", r.get("metric"))
+            out.append(f"| {r['model_source']} | {what} | {r['ratio']} | {r['mean']:.4g} | "
+                       f"{r['min']:.4g} | {r['max']:.4g} |")
+    return out
 
 
 def replication_section(summary: list[dict]) -> list[str]:

@@ -3,9 +3,9 @@
 
 rule allan_series:
     input:
-        unpack(lambda wc: allan_input(wc.ds, wc.series)),
+        unpack(lambda wc: allan_input(wc.ds, wc.log, wc.series)),
     output:
-        "results/{ds}/allan/{series}.json",
+        "results/{ds}/allan/{log}/{series}.json",
     params:
         allan=config["allan"],
         fs_hz=lambda wc: fs(wc.ds),
@@ -18,16 +18,16 @@ rule allan_series:
     conda:
         "../envs/gyroakf.yaml"
     log:
-        "logs/{ds}/allan/{series}.log",
+        "logs/{ds}/allan/{log}/{series}.log",
     benchmark:
-        "benchmarks/results/{ds}/allan_{series}.tsv"
+        "benchmarks/results/{ds}/allan_{log}_{series}.tsv"
     script:
         "../../scripts/allan_series.py"
 
 
 rule allan_report:
     input:
-        unpack(lambda wc: {s: f"results/{wc.ds}/allan/{s}.json" for s in allan_series_names()}),
+        unpack(allan_report_inputs),
         code=pkg("allan", "plotting"),
     output:
         adev="results/{ds}/tables/allan_deviation.csv",
@@ -37,6 +37,7 @@ rule allan_report:
     params:
         allan=config["allan"],
         series=allan_series_names(),
+        logs=lambda wc: log_ids(wc.ds, "long"),
     threads: 1
     resources:
         mem_mb=1000,

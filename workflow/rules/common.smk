@@ -69,7 +69,7 @@ wildcard_constraints:
     ds="|".join(map(re.escape, MANIFESTS)),
     log="[A-Za-z0-9._+-]+",
     source="fitted|paper",
-    experiment="constant|changing|long",
+    run="constant|(changing|long)_[0-9]+",
     series="raw|(fitted|paper)_(kf|akf)",
 
 
@@ -107,11 +107,21 @@ def constant_rate_log(ds):
     return None
 
 
-def experiment_log(ds, experiment):
+def experiment_runs(ds, experiment):
+    """Filter runs of an experiment: 'constant' (the Table 2 log), or every changing-rate or
+    long log by its id (all of them are analysed, the first also in the paper's figures)."""
     if experiment == "constant":
-        return constant_rate_log(ds)
-    ids = log_ids(ds, experiment)
-    return ids[0] if ids else None
+        return ["constant"] if constant_rate_log(ds) else []
+    return log_ids(ds, experiment)
+
+
+def run_log(ds, run):
+    return constant_rate_log(ds) if run == "constant" else run
+
+
+def experiment_log(ds, experiment):
+    runs = experiment_runs(ds, experiment)
+    return run_log(ds, runs[0]) if runs else None
 
 
 def available_experiments(ds):
@@ -123,8 +133,10 @@ EXPERIMENT_OUTPUTS = {
                  "tables/sensitivity.csv", "tables/sensitivity_needed.csv",
                  "figures/sensitivity.png"],
     "changing": ["tables/changing_rate.csv", "figures/fig6_changing_rate.png",
-                 "figures/fig7_changing_rate_error.png"],
-    "long": ["tables/long_term.csv", "figures/fig8_long_term.png",
+                 "figures/fig7_changing_rate_error.png", "tables/changing_rate_summary.csv",
+                 "figures/changing_rate_logs.png"],
+    "long": ["tables/long_term.csv", "figures/fig8_long_term.png", "tables/long_term_summary.csv",
+             "figures/long_term_logs.png",
              "tables/allan_deviation.csv", "tables/allan_noise_terms.csv",
              "tables/allan_ratios.csv", "figures/fig9_allan_deviation.png"],
 }
@@ -196,7 +208,7 @@ def constant_meta(ds):
 
 
 def filter_inputs(wc):
-    return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
+    return {"log": f"results/{wc.ds}/ingest/{run_log(wc.ds, wc.run)}.npz",
             "arima": f"results/{wc.ds}/models/arima_model.json",
             "variance": f"results/{wc.ds}/models/variance_model.json",
             "code": pkg("kalman", "variance", "adaptive")} | (
@@ -204,12 +216,15 @@ def filter_inputs(wc):
 
 
 def experiment_params(ds, experiment):
-    log = LOGS[ds][experiment_log(ds, experiment)]
-    return {"fs_hz": fs(ds), "rate_dps": log["rate_dps"], **config["experiments"]}
+    runs = experiment_runs(ds, experiment)
+    logs = [run_log(ds, r) for r in runs]
+    return {"fs_hz": fs(ds), "rate_dps": LOGS[ds][logs[0]]["rate_dps"], "logs": logs,
+            "rates_dps": [LOGS[ds][i]["rate_dps"] for i in logs], **config["experiments"]}
 
 
 def filtered(ds, experiment):
-    return {s: f"results/{ds}/filtered/{s}/{experiment}.npz"
+    """Every run of the experiment, per model source (lists in log order)."""
+    return {s: [f"results/{ds}/filtered/{s}/{r}.npz" for r in experiment_runs(ds, experiment)]
             for s in config["filter"]["model_sources"]} | {"code": pkg("metrics", "plotting")}
 
 
@@ -218,9 +233,15 @@ def allan_series_names():
     return ["raw"] + [f"{s}_{f}" for s in config["filter"]["model_sources"] for f in ("kf", "akf")]
 
 
-def allan_input(ds, series):
+def allan_input(ds, log, series):
     source = config["filter"]["model_sources"][0] if series == "raw" else series.split("_", 1)[0]
-    return {"log": f"results/{ds}/filtered/{source}/long.npz", "code": pkg("allan", "simulate")}
+    return {"log": f"results/{ds}/filtered/{source}/{log}.npz", "code": pkg("allan", "simulate")}
+
+
+def allan_report_inputs(wc):
+    """Every series of every long log, named <log>__<series>."""
+    return {f"{log}__{s}": f"results/{wc.ds}/allan/{log}/{s}.json"
+            for log in log_ids(wc.ds, "long") for s in allan_series_names()}
 
 
 def reproduction_inputs(wc):
@@ -232,9 +253,11 @@ def reproduction_inputs(wc):
         inp |= {"table2": f"{r}/tables/table2_constant_rate.csv",
                 "needed": f"{r}/tables/sensitivity_needed.csv"}
     if "changing" in exps:
-        inp["changing"] = f"{r}/tables/changing_rate.csv"
+        inp |= {"changing": f"{r}/tables/changing_rate.csv",
+                "changing_summary": f"{r}/tables/changing_rate_summary.csv"}
     if "long" in exps:
-        inp |= {"long": f"{r}/tables/long_term.csv", "allan_ratios": f"{r}/tables/allan_ratios.csv",
+        inp |= {"long": f"{r}/tables/long_term.csv", "long_summary": f"{r}/tables/long_term_summary.csv",
+                "allan_ratios": f"{r}/tables/allan_ratios.csv",
                 "allan_terms": f"{r}/tables/allan_noise_terms.csv"}
     if exps:
         inp["baselines"] = f"{r}/tables/baselines.csv"
@@ -268,9 +291,9 @@ def notebook_outputs(ds):
 
 
 def baseline_inputs(wc):
-    exps = available_experiments(wc.ds)
-    inp = {f"{s}_{e}": f"results/{wc.ds}/filtered/{s}/{e}.npz"
-           for s in config["filter"]["model_sources"] for e in exps}
+    """The first run of each experiment (the paper's runs); the table names the logs."""
+    inp = {f"{s}_{e}": f"results/{wc.ds}/filtered/{s}/{experiment_runs(wc.ds, e)[0]}.npz"
+           for s in config["filter"]["model_sources"] for e in available_experiments(wc.ds)}
     return inp | {"code": pkg("adaptive", "metrics", "plotting")}
 
 

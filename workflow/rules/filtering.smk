@@ -5,11 +5,11 @@ rule filter_run:
     input:
         unpack(filter_inputs),
     output:
-        "results/{ds}/filtered/{source}/{experiment}.npz",
+        "results/{ds}/filtered/{source}/{run}.npz",
     params:
         filter=config["filter"],
         baselines=config["baselines"],
-        rate_dps=lambda wc: LOGS[wc.ds][experiment_log(wc.ds, wc.experiment)]["rate_dps"],
+        rate_dps=lambda wc: LOGS[wc.ds][run_log(wc.ds, wc.run)]["rate_dps"],
     threads: 1
     resources:
         mem_mb=4000,
@@ -17,9 +17,9 @@ rule filter_run:
     conda:
         "../envs/gyroakf.yaml"
     log:
-        "logs/{ds}/filter/{source}_{experiment}.log",
+        "logs/{ds}/filter/{source}_{run}.log",
     benchmark:
-        "benchmarks/results/{ds}/filter_{source}_{experiment}.tsv"
+        "benchmarks/results/{ds}/filter_{source}_{run}.tsv"
     script:
         "../../scripts/filter_run.py"
 
@@ -52,6 +52,8 @@ rule long_term:
     output:
         table=report("results/{ds}/tables/long_term.csv", caption="../report/long_term.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "long-term table"}),
         fig=report("results/{ds}/figures/fig8_long_term.png", caption="../report/fig8.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 8"}),
+        summary=report("results/{ds}/tables/long_term_summary.csv", caption="../report/across_logs.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "long-term logs summary"}),
+        per_log=report("results/{ds}/figures/long_term_logs.png", caption="../report/per_log.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "every long log"}),
     params:
         exp=lambda wc: experiment_params(wc.ds, "long"),
         kind="long",
@@ -75,6 +77,8 @@ rule changing_rate:
         table=report("results/{ds}/tables/changing_rate.csv", caption="../report/changing_rate.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "changing-rate table"}),
         fig6=report("results/{ds}/figures/fig6_changing_rate.png", caption="../report/fig6.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 6"}),
         fig7=report("results/{ds}/figures/fig7_changing_rate_error.png", caption="../report/fig7.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 7"}),
+        summary=report("results/{ds}/tables/changing_rate_summary.csv", caption="../report/across_logs.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "changing-rate logs summary"}),
+        per_log=report("results/{ds}/figures/changing_rate_logs.png", caption="../report/per_log.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "every changing-rate log"}),
     params:
         exp=lambda wc: experiment_params(wc.ds, "changing"),
         sources=config["filter"]["model_sources"],

@@ -10,6 +10,7 @@ rule reproduction:
     params:
         max_ar_order=config["timeseries"]["max_ar_order"],
         max_lag_s=config["experiments"]["max_lag_s"],
+        logs=lambda wc: {k: log_ids(wc.ds, k) for k in ("constant", "changing", "long")},
         movmean_window_s=config["experiments"]["movmean_window_s"],
     threads: 1
     resources:
