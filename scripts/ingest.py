@@ -1,7 +1,10 @@
-"""Read and validate one raw log; store it as a binary intermediate."""
+"""Read and validate one raw log; note its quirks, cut its time window, despike, put the
+reference in deg/s on the gyro's sign, calibrate against it; store a binary intermediate."""
 import logging
 
-from gyroakf import metrics
+import numpy as np
+
+from gyroakf import calibration, metrics, quality, segments
 from gyroakf.io import DataError, check_commanded_rate, read_log, write_npz
 from gyroakf.rulekit import run
 
@@ -11,9 +14,23 @@ def main(smk):
     path = smk.input.raw
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
                    p["reference"], p["axis"])
+    q = quality.quality_row(log["t_s"], log["rate_dps"], p["fs_hz"])
+    for msg in quality.quality_warnings(q, path):
+        logging.warning("%s", msg)
+    keep = segments.window_mask(log["t_s"], *p["window"])
+    q["dropped_by_window"] = int(keep.size - keep.sum())
+    if q["dropped_by_window"]:
+        if keep.sum() < p["min_samples"]:
+            raise DataError(f"{path}: {int(keep.sum())} samples in t_start_s..t_end_s = "
+                            f"{p['window'][0]}..{p['window'][1]} s, at least {p['min_samples']} needed")
+        log = {k: v[keep] for k, v in log.items()}
+        logging.info("%s: window %s..%s s keeps %d of %d samples", path, *p["window"],
+                     keep.sum(), keep.size)
     y = log["rate_dps"]
+    q["spikes_removed"] = 0
     if p["despike_sigma"]:
         log["rate_dps"], spikes = metrics.despike(y, p["despike_sigma"])
+        q["spikes_removed"] = int(spikes.size)
         if spikes.size:
             logging.warning("%s: %d samples beyond %g robust sigmas replaced by interpolation "
                             "(first at t = %.2f s)", path, spikes.size, p["despike_sigma"],
@@ -21,6 +38,9 @@ def main(smk):
     if p["rate_dps"] is not None:
         check_commanded_rate(path, float(log["rate_dps"].mean()), p["rate_dps"],
                              p["rate_tolerance_dps"], p["gyro_unit"])
+    if p["reference"] is not None:
+        log["ref_dps"] = calibration.reference_to_dps(log["ref_dps"], p["reference"]["unit"],
+                                                      p["reference"]["sign"])
     if p["profile"] is not None:
         try:
             log["ref_dps"] = metrics.trapezoid_reference(log["t_s"], log["rate_dps"],
@@ -28,8 +48,20 @@ def main(smk):
                                                          p["profile"]["angle_deg"])
         except ValueError as e:
             raise DataError(f"{path}: reference profile: {e}") from None
-    logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1])
-    write_npz(smk.output[0], **log)
+    cal = {}
+    if "ref_dps" in log:
+        try:
+            cal = calibration.fit_calibration(log["rate_dps"], log["ref_dps"])
+        except ValueError as e:
+            raise DataError(f"{path}: calibration against the reference: {e}") from None
+        for msg in calibration.calibration_warnings(cal, path, p["calibration"].get("scale_tolerance", 0.1)):
+            logging.warning("%s", msg)
+        cal["applied"] = bool(p["calibration"].get("apply", False))
+        if cal["applied"]:
+            log["rate_dps"] = calibration.apply_calibration(log["rate_dps"], cal)
+    logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1] - log["t_s"][0])
+    write_npz(smk.output[0], **log, **{f"quality_{k}": np.asarray(v) for k, v in q.items()},
+              **{f"calibration_{k}": np.asarray(v) for k, v in cal.items()})
 
 
 run(main, snakemake)  # noqa: F821

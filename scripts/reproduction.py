@@ -87,6 +87,10 @@ def main(smk):
     write_csv(smk.output.csv, pd.DataFrame(rows))
     title = f"Reproduction of Zhang et al. (2018) on `{smk.wildcards.ds}`"
     extra = []
+    extra += reproduction.data_section(
+        pd.read_csv(inp.data_quality).to_dict("records"), pd.read_csv(inp.calibration).to_dict("records"),
+        pd.read_csv(inp.residual).to_dict("records") if has("residual") else [],
+        smk.params.scale_tolerance)
     extra += reproduction.logs_section({
         k: pd.read_csv(getattr(inp, f"{k}_summary")).to_dict("records")
         for k in ("changing", "long") if has(f"{k}_summary")}, smk.params.logs)

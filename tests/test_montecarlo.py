@@ -19,8 +19,9 @@ def setup():
          "table_rate_dps": [r["rate_dps"] for r in t1], "table_var_dps2": [r["variance"] for r in t1],
          "target_changing_error_var_dps2": 0.2686, "target_long_var_dps2": 0.0985}
     cal = simulate.calibration(p)
-    cfg = {"rates_dps": RATES, "constant_rate_dps": 40, "variance_order": 4, "floor_dps2": 1e-4,
-           "d": 1, "ar_order": "bic", "max_ar_order": 4, "burn_in_s": 1.0, "max_lag_s": 2.0,
+    cfg = {"rates_dps": RATES, "constant_rate_dps": 40, "variance_order": 4, "max_order_checked": 6,
+           "floor_dps2": 1e-4, "d": 1, "alpha": 0.05, "max_test_samples": 20000, "ar_order": "bic",
+           "max_ar_order": 4, "burn_in_s": 1.0, "max_lag_s": 2.0,
            "adev_ranges_s": [[0.01, 1.0], [100.0, 1000.0]]}
     return p, cal, cfg
 
@@ -31,6 +32,16 @@ def test_replicate_is_deterministic_and_seed_dependent(setup):
     assert a == b and a != c
     assert 0 < a["constant_paper_kf_over_raw"] < 1
     assert 0.5 < a["adev_fitted_0.01_1_s"] < 1.5
+
+
+def test_replicate_honours_auto_orders(setup):
+    """variance_model.order: auto and timeseries.d: auto choose from the replicate's own data,
+    as the pipeline's stages do."""
+    p, cal, cfg = setup
+    a = montecarlo.replicate(p, cal, {**cfg, "variance_order": "auto", "d": "auto"}, 1)
+    assert a["d"] in (0, 1, 2) and 0 <= a["variance_order"] <= 6
+    fixed = montecarlo.replicate(p, cal, cfg, 1)
+    assert fixed["d"] == 1 and fixed["variance_order"] == 4
 
 
 def test_summary_flags_only_intervals_that_exclude_one():

@@ -187,3 +187,78 @@ def test_order_auto_picks_the_true_form():
 def test_order_auto_one_rate_is_a_constant():
     rows = V.order_selection(np.array([0.0, 0.0]), np.array([0.1, 0.12]), 4)
     assert V.choose_order(rows) == 0
+
+
+# ---------------------------------------------------------------- reading and selecting
+READER = {"delimiter": ",", "header": True, "gyro_column": "gyro_dps", "time_column": "t_s",
+          "skip_rows": 1}
+
+
+def platform_file(path, n=300, bad_cell_at=None):
+    """The issue's platform layout: a row of zeros before the header and the real stamps."""
+    rows = [f"{1000 + k / FS:.2f},{40 + 0.01 * (k % 7):.3f},{-40 / 6:.4f}" for k in range(n)]
+    if bad_cell_at is not None:
+        rows[bad_cell_at] = rows[bad_cell_at].split(",")[0] + ",oops,0"
+    path.write_text("0,0,0\nt_s,gyro_dps,enc_rpm\n" + "\n".join(rows) + "\n")
+    return path
+
+
+def test_skip_rows_reads_a_file_with_a_bad_first_row(tmp_path):
+    from gyroakf.io import DataError, read_log
+    f = platform_file(tmp_path / "p.csv")
+    log = read_log(f, READER, FS, "dps", 100, {"column": "enc_rpm"})
+    assert log["rate_dps"].size == 300 and log["t_s"][0] == 0.0
+    assert C.reference_to_dps(log["ref_dps"], "rpm", -1)[0] == pytest.approx(40.0, abs=1e-3)
+    with pytest.raises(DataError, match="no gyro column 'gyro_dps'"):
+        read_log(f, {**READER, "skip_rows": 0}, FS, "dps", 100)
+    # Line numbers still count from the top of the file.
+    g = platform_file(tmp_path / "q.csv", bad_cell_at=10)
+    with pytest.raises(DataError, match=r"q.csv: line 13: non-numeric value 'oops'"):
+        read_log(g, READER, FS, "dps", 100)
+
+
+def test_segments_of_one_file_are_separate_logs():
+    from gyroakf.io import DataError, check_manifest, log_table
+    m = {"reader": {"gyro_column": "g"}, "constant_rate_logs": [
+        {"rate_dps": 20, "files": [{"file": "steps.csv", "t_start_s": 11, "t_end_s": 19}]},
+        {"rate_dps": -50, "files": [{"file": "steps.csv", "t_start_s": 21, "t_end_s": 29}, "x.csv"]}],
+        "changing_rate_logs": [{"file": "c.csv", "reference_column": "r", "t_end_s": 30}]}
+    check_manifest(m, "m.yaml")
+    logs = {x["id"]: x for x in log_table(m)}
+    assert logs["const_p20_0"] == {"id": "const_p20_0", "kind": "constant", "file": "steps.csv",
+                                   "rate_dps": 20.0, "t_start_s": 11, "t_end_s": 19}
+    assert logs["const_m50_0"]["t_start_s"] == 21 and logs["const_m50_1"]["t_start_s"] is None
+    assert logs["changing_0"]["t_end_s"] == 30
+    m["constant_rate_logs"][0]["files"][0]["t_end_s"] = 5
+    with pytest.raises(DataError, match="m.yaml: steps.csv: t_end_s = 5 is not after t_start_s = 11"):
+        check_manifest(m, "m.yaml")
+
+
+# ---------------------------------------------------------------- report text from the data
+def test_data_section_states_the_quirks_and_the_calibration():
+    from gyroakf import reproduction as rep
+    q = Q.quality_row(np.arange(3000) / FS, np.repeat(np.random.default_rng(1).normal(0, 1, 1000), 3), FS)
+    quality = [{"log": "long_0", "kind": "long", **q, "spikes_removed": 2, "dropped_by_window": 100}]
+    cal = [{"log": "changing_0", "bias_dps": 0.4, "bias_se_dps": 0.01, "scale": 6.09, "scale_se": 0.002,
+            "sign": -1, "applied": False}]
+    text = "\n".join(rep.data_section(quality, cal, []))
+    assert "| long_0 | long | 3000 | 30 s | 100 | 33.33 | continuous | 2 | 0 | 100 |" in text
+    assert "Sample-and-hold in 1 log(s) (long_0): the sensor updates every 3 logged samples" in text
+    assert "lags 3, 6, 9" in text
+    assert "| changing_0 | 0.4 +- 0.01 | 6.09 +- 0.002 | -1 | no |" in text
+    assert "Check the reference unit and sign of changing_0" in text
+
+
+def test_one_rate_dataset_report():
+    """A one-rate dataset (a single 0 deg/s): Table 1 shows it, the order is a constant."""
+    from gyroakf import reproduction as rep
+    from gyroakf.io import paper_numbers
+    paper = paper_numbers()
+    r = {"table1": {0.0: 0.03}, "variance": {"coef_rps": [0.03], "v0": 0.03, "v40": 0.03,
+                                             "order": 0, "order_reason": "x"}}
+    rows = [x for x in rep.comparison(paper, r) if x["section"] == "Table 1"]
+    zero = next(x for x in rows if x["quantity"] == "variance at 0 deg/s")
+    assert zero["ours"] == 0.03 and zero["paper"] == "(not in the paper)"
+    assert sum(x["ours"] is not None for x in rows) == 1
+    assert V.resolve_order(np.array([0.0]), np.array([0.03]), 4, 6)["order"] == 0
+    assert V.resolve_order(np.array([0.0]), np.array([0.03]), "auto", 6)["order"] == 0

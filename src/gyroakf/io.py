@@ -101,6 +101,11 @@ def check_manifest(m: dict, source: str) -> None:
         seen[r] = True
     if not seen:
         raise DataError(f"{source}: constant_rate_logs is empty")
+    for log in log_table(m):
+        a, b = log["t_start_s"], log["t_end_s"]
+        if a is not None and b is not None and b <= a:
+            raise DataError(f"{source}: {log['file']}: t_end_s = {b:g} is not after "
+                            f"t_start_s = {a:g}")
     want = m.get("experiments", {}).get("constant_rate_dps")
     if want is not None and float(want) not in seen:
         raise DataError(f"{source}: experiments.constant_rate_dps = {want:g} deg/s, but no "
@@ -113,20 +118,27 @@ def check_manifest(m: dict, source: str) -> None:
 
 
 def log_table(m: dict) -> list[dict]:
-    """Every log of a manifest as {id, kind, file, rate_dps} with a stable, readable id."""
+    """Every log of a manifest as {id, kind, file, rate_dps, t_start_s, t_end_s} with a stable,
+    readable id. A constant-rate file given as {file, t_start_s, t_end_s} is a segment of a
+    longer log; several segments may come from one file."""
     logs = []
     for entry in m.get("constant_rate_logs", []):
         r = float(entry["rate_dps"])
         for k, f in enumerate(entry["files"]):
-            logs.append({"id": f"const_{_rate_tag(r)}_{k}", "kind": "constant",
-                         "file": f, "rate_dps": r})
+            f = f if isinstance(f, dict) else {"file": f}
+            logs.append({"id": f"const_{_rate_tag(r)}_{k}", "kind": "constant", "file": f["file"],
+                         "rate_dps": r, **_window(f)})
     for k, entry in enumerate(m.get("changing_rate_logs", [])):
         logs.append({"id": f"changing_{k}", "kind": "changing", "file": entry["file"],
-                     "rate_dps": None})
+                     "rate_dps": None, **_window(entry)})
     for k, entry in enumerate(m.get("long_logs", [])):
         logs.append({"id": f"long_{k}", "kind": "long", "file": entry["file"],
-                     "rate_dps": float(entry["rate_dps"])})
+                     "rate_dps": float(entry["rate_dps"]), **_window(entry)})
     return logs
+
+
+def _window(entry: dict) -> dict:
+    return {"t_start_s": entry.get("t_start_s"), "t_end_s": entry.get("t_end_s")}
 
 
 def _rate_tag(rate_dps: float) -> str:
@@ -248,14 +260,15 @@ def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
     try:
         df = pd.read_csv(path, sep=r"\s+" if delim == "whitespace" else delim,
                          header=0 if header else None, compression="infer",
-                         skip_blank_lines=True, comment=reader.get("comment"))
+                         skip_blank_lines=True, comment=reader.get("comment"),
+                         skiprows=int(reader.get("skip_rows", 0)))
     except pd.errors.EmptyDataError:
         raise DataError(f"{path}: file is empty") from None
     except (pd.errors.ParserError, UnicodeDecodeError, EOFError, OSError) as e:
         raise DataError(f"{path}: cannot parse as delimited text ({str(e).splitlines()[0]})") from None
     if len(df) == 0:
         raise DataError(f"{path}: no data rows (header only)")
-    return df, (2 if header else 1)
+    return df, (2 if header else 1) + int(reader.get("skip_rows", 0))
 
 
 def _pick(df: pd.DataFrame, spec, role: str, path, header: bool) -> pd.Series:

@@ -22,7 +22,8 @@ EXPERIMENTS = ("constant", "changing", "long")
 def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
     """Every ratio of one replicate. ``p``: simulator parameters (as the pipeline's
     sim_params); ``cal``: {scale_error, drift_amplitude_dps}; ``cfg``: {rates_dps,
-    constant_rate_dps, variance_order, floor_dps2, d, ar_order ('aic', 'bic' or n),
+    constant_rate_dps, variance_order (n or 'auto'), max_order_checked, floor_dps2, d (n or
+    'auto'), alpha, max_test_samples, ar_order ('aic', 'bic' or n),
     max_ar_order, burn_in_s, max_lag_s, adev_ranges_s}."""
     p = dict(p, seed=int(seed))
     fs = p["sample_rate_hz"]
@@ -32,9 +33,11 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
             for k, r in enumerate(cfg["rates_dps"])}
     rates = np.array(list(logs), dtype=float)
     var = np.array([np.var(x, ddof=1) for x in logs.values()])
-    coef = V.fit_variance_model(rates, var, min(cfg["variance_order"], rates.size - 1))
-    d = cfg["d"]
+    order = V.resolve_order(rates, var, cfg["variance_order"], cfg["max_order_checked"])["order"]
+    coef = V.fit_variance_model(rates, var, order)
     x_list = list(logs.values())
+    d = (ts.choose_d_for_logs(x_list, cfg["alpha"], cfg["max_test_samples"]) if cfg["d"] == "auto"
+         else cfg["d"])
     if isinstance(cfg["ar_order"], int):
         n = cfg["ar_order"]
     else:
@@ -57,7 +60,7 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
             simulate.constant_profile(lg["rate_dps"], lg["duration_s"], fs), p, cal["scale_error"],
             n_keys + 1, cal["drift_amplitude_dps"]), None),
     }
-    out = {"seed": int(seed), "ar_order": n, "q": arima["q"]}
+    out = {"seed": int(seed), "ar_order": n, "d": d, "variance_order": order, "q": arima["q"]}
     for source, (coeffs, q, vcoef) in models.items():
         r0 = float(V.evaluate(vcoef, 0.0, cfg["floor_dps2"]))
         for exp, (z, ref) in runs.items():
@@ -81,7 +84,7 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
 def summarise(rows: list[dict], ci: float = 0.95) -> list[dict]:
     """Mean and central ``ci`` interval of every ratio over the replicates, and whether
     A-KF and KF differ beyond replication noise (the A-KF/KF interval excludes 1)."""
-    keys = [k for k in rows[0] if k not in ("seed", "ar_order")]
+    keys = [k for k in rows[0] if k not in ("seed", "ar_order", "d", "variance_order")]
     lo_p, hi_p = (1 - ci) / 2 * 100, (1 + ci) / 2 * 100
     out = []
     for k in keys:

@@ -291,6 +291,60 @@ def _sensor(paper, r):
                  note=nz.get("note", ""))]
 
 
+def data_section(quality: list[dict], cal: list[dict], residual: list[dict],
+                 scale_tolerance: float = 0.1) -> list[str]:
+    """Markdown lines: the data-quality table with what each quirk does to the models, the
+    calibration against each reference, and Table 1 from the binned residual."""
+    out = ["", "## Data", "",
+           "| log | kind | samples | duration | logged (Hz) | effective (Hz) | quantisation step "
+           "(deg/s) | spikes removed | gaps | dropped by window |",
+           "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for q in quality:
+        step = q["quantisation_step_dps"]
+        out.append(f"| {q['log']} | {q['kind']} | {q['n']} | {duration_text(q['duration_s'])} | "
+                   f"{q['logged_rate_hz']:.4g} | {q['effective_rate_hz']:.4g} | "
+                   f"{'continuous' if not np.isfinite(step) else f'{step:.3g}'} | "
+                   f"{q['spikes_removed']} | {q['gaps']} | {q['dropped_by_window']} |")
+    held = [q for q in quality if q["hold_samples"] > 1]
+    for h in sorted({q["hold_samples"] for q in held}):
+        ids = [q["log"] for q in held if q["hold_samples"] == h]
+        out += ["", f"Sample-and-hold in {len(ids)} log(s) ({', '.join(ids)}): the sensor updates "
+                f"every {h} logged samples, so the effective rate is {held[0]['logged_rate_hz'] / h:.4g} Hz, "
+                f"below the logged {held[0]['logged_rate_hz']:.4g} Hz. The differenced series is zero "
+                f"except at every {h}th sample, so an AR model of it carries its weight at lags "
+                f"{h}, {2 * h}, {3 * h}, ...: the AR order, coefficients and q describe the logger's hold, "
+                "not the sensor's noise. Log at the sensor's rate, or decimate to it, before modelling."]
+    coarse = [q for q in quality if np.isfinite(q.get("quantisation_over_sd", np.nan))
+              and q["quantisation_over_sd"] > 0.5]
+    if coarse:
+        out += ["", f"Coarse quantisation in {len(coarse)} log(s) ({', '.join(q['log'] for q in coarse)}): "
+                f"steps of up to {max(q['quantisation_step_dps'] for q in coarse):.3g} deg/s against an "
+                "output standard deviation below twice that; the variances include the rounding "
+                "(q^2/12 for a uniform error)."]
+    if cal:
+        out += ["", "Gyro against the reference, y = b + sign scale w (least squares, Newey-West "
+                "standard errors):", "",
+                "| log | bias (deg/s) | scale | sign | applied before filtering |",
+                "|---|---:|---:|---:|---|"]
+        for c in cal:
+            out.append(f"| {c['log']} | {c['bias_dps']:.4g} +- {c['bias_se_dps']:.2g} | "
+                       f"{c['scale']:.5g} +- {c['scale_se']:.2g} | {c['sign']:+d} | "
+                       f"{'yes' if c['applied'] else 'no'} |")
+        bad = [c["log"] for c in cal if c["sign"] < 0 or abs(c["scale"] - 1) > scale_tolerance]
+        if bad:
+            out += ["", f"Check the reference unit and sign of {', '.join(bad)}: a negative sign or a "
+                    f"scale further than {scale_tolerance:g} from 1 is how a unit or sign mix-up shows."]
+    if residual:
+        out += ["", f"Table 1 from the residual ({residual[0]['source']}), against the rate table:", "",
+                "| rate (deg/s) | n | residual variance | rate table | ratio |", "|---:|---:|---:|---:|---:|"]
+        for r in residual:
+            rt, ratio = r["rate_table_var_dps2"], r["over_rate_table"]
+            out.append(f"| {r['rate_dps']:g} | {r['n']} | {r['var_dps2']:.4g} | "
+                       + ("" if not np.isfinite(rt) else f"{rt:.4g} ({r['rate_table']})") + " | "
+                       + ("" if not np.isfinite(ratio) else f"{ratio:.3f}") + " |")
+    return out
+
+
 def logs_section(summaries: dict, logs: dict) -> list[str]:
     """Markdown lines: how many logs of each kind were analysed, and for the changing-rate and
     long experiments the mean, min and max of each ratio over their logs (the comparison

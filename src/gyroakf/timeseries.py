@@ -53,6 +53,19 @@ def choose_d(rows: list[dict], alpha: float = 0.05) -> int:
     return rows[-1]["d"]
 
 
+def overall_d(per_log: list[int]) -> int:
+    """One d for all logs: the most common per-log :func:`choose_d`, ties to the larger d."""
+    counts = {d: per_log.count(d) for d in set(per_log)}
+    return max(counts, key=lambda d: (counts[d], d))
+
+
+def choose_d_for_logs(x_list: list[np.ndarray], alpha: float = 0.05,
+                      max_samples: int | None = None) -> int:
+    """``timeseries.d: auto`` for a set of logs: ADF/KPSS on each, then :func:`overall_d`."""
+    return overall_d([choose_d(stationarity_tests(np.asarray(x)[:max_samples]), alpha)
+                      for x in x_list])
+
+
 def lagged(z: np.ndarray, n: int, start: int) -> tuple[np.ndarray, np.ndarray]:
     """Regression of z_k on z_{k-1..k-n} for k >= start (start >= n)."""
     y = z[start:]

@@ -151,10 +151,13 @@ def all_outputs():
             "figures/fig1_variance_model.png",
             "tables/stationarity.csv", "tables/ar_order_selection.csv",
             "tables/ar_coefficients.csv", "models/arima_model.json",
+            "tables/data_quality.csv", "tables/calibration.csv",
             "figures/fig4_residual_variance.png", "reproduction.md",
             "tables/reproduction.csv")]
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
+        if "changing" in available_experiments(ds):
+            out += [f"results/{ds}/tables/table1_residual.csv"]
         out += [f"results/{ds}/tables/mle_noise.csv"]
         if ds in SIMULATED and config["monte_carlo"]["replicates"] > 1:
             out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
@@ -192,10 +195,12 @@ def ingest_params(wc):
     if log["kind"] == "changing":
         entry = m["changing_rate_logs"][int(wc.log.split("_")[1])]
         if "reference_column" in entry:
-            ref = {"column": entry["reference_column"]}
+            ref = {"column": entry["reference_column"], "unit": entry.get("reference_unit", "dps"),
+                   "sign": entry.get("reference_sign", 1)}
         else:
             profile = entry["reference_profile"]
     return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
+            "window": [log["t_start_s"], log["t_end_s"]], "calibration": m.get("calibration", {}),
             "min_samples": m["min_samples"], "reference": ref, "profile": profile,
             "axis": m["axis"], "despike_sigma": m.get("despike_sigma"),
             "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
@@ -247,13 +252,14 @@ def allan_report_inputs(wc):
 def reproduction_inputs(wc):
     ds, r = wc.ds, f"results/{wc.ds}"
     inp = {"table1": f"{r}/tables/table1_variance.csv", "variance": f"{r}/models/variance_model.json",
-           "arima": f"{r}/models/arima_model.json"}
+           "arima": f"{r}/models/arima_model.json", "data_quality": f"{r}/tables/data_quality.csv",
+           "calibration": f"{r}/tables/calibration.csv"}
     exps = available_experiments(ds)
     if "constant" in exps:
         inp |= {"table2": f"{r}/tables/table2_constant_rate.csv",
                 "needed": f"{r}/tables/sensitivity_needed.csv"}
     if "changing" in exps:
-        inp |= {"changing": f"{r}/tables/changing_rate.csv",
+        inp |= {"changing": f"{r}/tables/changing_rate.csv", "residual": f"{r}/tables/table1_residual.csv",
                 "changing_summary": f"{r}/tables/changing_rate_summary.csv"}
     if "long" in exps:
         inp |= {"long": f"{r}/tables/long_term.csv", "long_summary": f"{r}/tables/long_term_summary.csv",
@@ -275,7 +281,7 @@ def filtering_notebook_inputs(wc):
         inp |= {"table2": f"{r}/tables/table2_constant_rate.csv", "fig5": f"{r}/figures/fig5_constant_rate.png",
                 "needed": f"{r}/tables/sensitivity_needed.csv", "sensitivity": f"{r}/figures/sensitivity.png"}
     if "changing" in exps:
-        inp |= {"changing": f"{r}/tables/changing_rate.csv", "fig6": f"{r}/figures/fig6_changing_rate.png",
+        inp |= {"changing": f"{r}/tables/changing_rate.csv", "residual": f"{r}/tables/table1_residual.csv", "fig6": f"{r}/figures/fig6_changing_rate.png",
                 "fig7": f"{r}/figures/fig7_changing_rate_error.png"}
     if "long" in exps:
         inp |= {"long": f"{r}/tables/long_term.csv", "fig8": f"{r}/figures/fig8_long_term.png"}
@@ -303,8 +309,10 @@ def monte_carlo_cfg(ds):
     return {"rates_dps": [LOGS[ds][i]["rate_dps"] for i in log_ids(ds, "constant")],
             "constant_rate_dps": LOGS[ds][constant_rate_log(ds)]["rate_dps"],
             "variance_order": config["variance_model"]["order"],
+            "max_order_checked": config["variance_model"]["max_order_checked"],
             "floor_dps2": config["variance_model"]["floor_dps2"],
-            "d": 1 if ts_cfg["d"] == "auto" else ts_cfg["d"], "ar_order": ts_cfg["ar_order"],
+            "d": ts_cfg["d"], "alpha": ts_cfg["alpha"], "max_test_samples": ts_cfg["max_test_samples"],
+            "ar_order": ts_cfg["ar_order"],
             "max_ar_order": ts_cfg["max_ar_order"], "burn_in_s": config["experiments"]["burn_in_s"],
             "max_lag_s": config["experiments"]["max_lag_s"],
             "adev_ranges_s": config["allan"]["ratio_ranges_s"]}

@@ -19,3 +19,25 @@ rule ingest:
         "logs/{ds}/ingest/{log}.log",
     script:
         "../../scripts/ingest.py"
+
+
+rule data_quality:
+    input:
+        logs=lambda wc: [f"results/{wc.ds}/ingest/{i}.npz" for i in LOGS[wc.ds]],
+        code=pkg("quality", "calibration"),
+    output:
+        quality=report("results/{ds}/tables/data_quality.csv", caption="../report/data_quality.rst", category="0. Data", subcategory="{ds}", labels={"dataset": "{ds}", "item": "data quality"}),
+        calibration=report("results/{ds}/tables/calibration.csv", caption="../report/calibration.rst", category="0. Data", subcategory="{ds}", labels={"dataset": "{ds}", "item": "calibration against the reference"}),
+    params:
+        logs=lambda wc: list(LOGS[wc.ds].values()),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    localrule: True
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/data_quality.log",
+    script:
+        "../../scripts/data_quality.py"

@@ -63,3 +63,26 @@ rule fig1:
         "logs/{ds}/fig1.log",
     script:
         "../../scripts/fig1.py"
+
+
+rule residual_variance:
+    input:
+        logs=lambda wc: ingested(wc.ds, "changing"),
+        table1="results/{ds}/tables/table1_variance.csv",
+        code=pkg("variance", "calibration"),
+    output:
+        csv=report("results/{ds}/tables/table1_residual.csv", caption="../report/table1_residual.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 1 from residuals"}),
+    params:
+        cfg=lambda wc: MANIFESTS[wc.ds].get("residual_variance", {}),
+        logs=lambda wc: log_ids(wc.ds, "changing"),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    localrule: True
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/residual_variance.log",
+    script:
+        "../../scripts/residual_variance.py"
