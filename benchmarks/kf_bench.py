@@ -11,7 +11,7 @@ import numpy as np
 from filterpy.kalman import KalmanFilter as FilterpyKF
 from statsmodels.tsa.statespace.kalman_filter import KalmanFilter as StatsmodelsKF
 
-from gyroakf import kalman
+from gyroakf import kalman, paper
 from gyroakf import timeseries as ts
 
 
@@ -26,7 +26,7 @@ def best_of(fn, repeat):
 
 def main(n=720_000):
     rng = np.random.default_rng(0)
-    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    coeffs = ts.expand_arima(paper.AR, 1)
     phi, m, q, p0 = ts.companion(coeffs), coeffs.size, 0.0019, 0.0267
     z = 40.0 + rng.normal(0, 0.16, n)
     r = 0.0267 + 0.02 * rng.random(n)  # time-varying R

@@ -19,16 +19,16 @@ from pathlib import Path
 
 import numpy as np
 
-from gyroakf import allan, kalman, simulate
+from gyroakf import allan, kalman, paper, simulate
 from gyroakf import timeseries as ts
 from gyroakf import variance as V
-from gyroakf.io import paper_numbers, read_log
+from gyroakf.readers import read_log
 
 FS = 1000.0
 
 
 def generate(path: Path, hours: float, seed: int = 1) -> None:
-    t1 = paper_numbers()["table1_variance"]
+    t1 = paper.numbers()["table1_variance"]
     p = {"sample_rate_hz": FS, "arw_dpsh": 0.26, "quantization_lsb_dps": 0.0,
          "table_rate_dps": [r["rate_dps"] for r in t1], "table_var_dps2": [r["variance"] for r in t1],
          "bias_instability_dph": 5.1, "rrw_dphsh": 0.0, "drift_warmup_s": 1200.0}
@@ -50,21 +50,21 @@ def run(path: str) -> None:
     z = log.pop("rate_dps")
     del log  # the time vector is implied by the sample rate
     stages["ingest"] = time.perf_counter() - t0
-    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
-    r0 = float(V.evaluate(V.PAPER_EQ1_RPS, 0.0))
+    coeffs = ts.expand_arima(paper.AR, 1)
+    r0 = float(V.evaluate(paper.EQ1_RPS, 0.0))
     taus = allan.log_taus(z.size, FS, 15, 0.1)
     t = time.perf_counter()
     adev_raw = allan.oadev(z, FS, taus)[1]
     stages["adev raw"] = time.perf_counter() - t
     t = time.perf_counter()
-    kf, _ = kalman.run_filter(z, coeffs, ts.PAPER_Q_DPS2, r0, r=r0, store_r=False)
+    kf, _ = kalman.run_filter(z, coeffs, paper.Q_DPS2, r0, r=r0, store_r=False)
     stages["KF"] = time.perf_counter() - t
     t = time.perf_counter()
     adev_kf = allan.oadev(kf, FS, taus)[1]
     stages["adev KF"] = time.perf_counter() - t
     del kf
     t = time.perf_counter()
-    akf, _ = kalman.run_filter(z, coeffs, ts.PAPER_Q_DPS2, r0, poly_rps=V.PAPER_EQ1_RPS,
+    akf, _ = kalman.run_filter(z, coeffs, paper.Q_DPS2, r0, poly_rps=paper.EQ1_RPS,
                                floor_dps2=1e-4, store_r=False)
     stages["A-KF"] = time.perf_counter() - t
     t = time.perf_counter()

@@ -4,6 +4,7 @@ import logging
 import numpy as np
 import pandas as pd
 
+from gyroakf import paper
 from gyroakf import timeseries as ts
 from gyroakf.io import read_npz, write_csv, write_json
 from gyroakf.rulekit import run
@@ -35,7 +36,7 @@ def main(smk):
     rows = coefficient_rows("pooled", np.nan, d, n, pooled, model["implied"]) + rows
     write_csv(smk.output.coefficients, pd.DataFrame(rows))
 
-    paper_arima = ts.expand_arima(ts.PAPER_AR, 1)
+    paper_arima = ts.expand_arima(paper.AR, 1)
     resid_paper = [float(np.var(ts.residuals(xi, paper_arima))) for xi in x]
     logging.info("AR(%d) on d=%d differences (%s): %s; q = %.5g", n, d, criterion,
                  np.round(model["ar"], 4), model["q"])
@@ -46,8 +47,8 @@ def main(smk):
         "residual_var_by_rate": {"rate_dps": rates, "fitted": model["residual_var"],
                                  "paper_model": resid_paper},
         "implied": model["implied"],
-        "paper": {"d": 1, "n": 3, "ar": ts.PAPER_AR, "arima": paper_arima,
-                  "phi": ts.companion(paper_arima), "q": ts.PAPER_Q_DPS2},
+        "paper": {"d": 1, "n": 3, "ar": paper.AR, "arima": paper_arima,
+                  "phi": ts.companion(paper_arima), "q": paper.Q_DPS2},
     })
 
 

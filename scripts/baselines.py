@@ -2,7 +2,7 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import adaptive, metrics, plotting
+from gyroakf import lowpass, metrics, plotting
 from gyroakf.io import read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
 
@@ -23,11 +23,11 @@ def main(smk):
         if "changing" in runs:
             c = runs["changing"]
             lag = metrics.error_decomposition(c["akf"][b:], c["ref"][b:], fs, max_lag)["lag_samples"]
-            alpha = adaptive.lowpass_alpha_for_lag(max(lag, 0.0))
-            n_ma = adaptive.moving_average_for_lag(max(lag, 0.0))
+            alpha = lowpass.lowpass_alpha_for_lag(max(lag, 0.0))
+            n_ma = lowpass.moving_average_for_lag(max(lag, 0.0))
             for s in series.values():
-                s["lowpass_iir"] = adaptive.first_order_lowpass(s["raw"], alpha)
-                s["moving_average"] = adaptive.moving_average(s["raw"], n_ma)
+                s["lowpass_iir"] = lowpass.first_order_lowpass(s["raw"], alpha)
+                s["moving_average"] = lowpass.moving_average(s["raw"], n_ma)
         for f in series[next(iter(series))]:
             if f == "raw":
                 continue

@@ -2,7 +2,7 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import plotting, variance
+from gyroakf import paper, plotting, variance
 from gyroakf.io import read_json, save_figure
 from gyroakf.rulekit import run
 
@@ -14,7 +14,7 @@ def main(smk):
     w = np.linspace(lo, hi, 301)
     fig = plotting.fig1_variance_model(
         t.rate_dps, t.var_dps2, w, variance.evaluate(np.array(m["coef_rps"]), w, m["floor_dps2"]),
-        variance.evaluate(variance.PAPER_EQ1_RPS, w), m["order"])
+        variance.evaluate(paper.EQ1_RPS, w), m["order"])
     save_figure(fig, smk.output[0])
 
 

@@ -3,7 +3,7 @@ import logging
 
 import numpy as np
 
-from gyroakf import adaptive, kalman
+from gyroakf import iae, kalman, rts, sage_husa, vb
 from gyroakf.io import DataError, read_json, read_npz, write_npz
 from gyroakf.rulekit import run
 
@@ -25,10 +25,10 @@ def main(smk):
     logging.info("%s model: R_static %.5g, A-KF R mean %.5g (range %.5g..%.5g), q %.5g",
                  smk.wildcards.source, r0, r_akf.mean(), r_akf.min(), r_akf.max(), q)
     series = {
-        "sage_husa": adaptive.sage_husa(z, c, q, r0, r0, b=bl["sage_husa_b"])[0],
-        "iae": adaptive.innovation_adaptive(z, c, q, r0, r0, window=bl["iae_window"])[0],
-        "vb": adaptive.vb_adaptive(z, c, q, r0, r0, rho=bl["vb_rho"], iterations=bl["vb_iterations"])[0],
-        "rts": adaptive.rts_smoother(z, c, q, r0, r0),
+        "sage_husa": sage_husa.sage_husa(z, c, q, r0, r0, b=bl["sage_husa_b"])[0],
+        "iae": iae.innovation_adaptive(z, c, q, r0, r0, window=bl["iae_window"])[0],
+        "vb": vb.vb_adaptive(z, c, q, r0, r0, rho=bl["vb_rho"], iterations=bl["vb_iterations"])[0],
+        "rts": rts.rts_smoother(z, c, q, r0, r0),
     }
     if hasattr(smk.input, "mle"):  # the A-KF with q and R(w) from the likelihood fit
         mle = read_json(smk.input.mle)

@@ -1,8 +1,10 @@
 """Read and validate one raw log; store it as a binary intermediate."""
 import logging
 
-from gyroakf import metrics
-from gyroakf.io import DataError, check_commanded_rate, read_log, write_npz
+from gyroakf import ingest
+from gyroakf.io import DataError, write_npz
+from gyroakf.manifest import check_commanded_rate
+from gyroakf.readers import read_log
 from gyroakf.rulekit import run
 
 
@@ -13,7 +15,7 @@ def main(smk):
                    p["reference"], p["axis"])
     y = log["rate_dps"]
     if p["despike_sigma"]:
-        log["rate_dps"], spikes = metrics.despike(y, p["despike_sigma"])
+        log["rate_dps"], spikes = ingest.despike(y, p["despike_sigma"])
         if spikes.size:
             logging.warning("%s: %d samples beyond %g robust sigmas replaced by interpolation "
                             "(first at t = %.2f s)", path, spikes.size, p["despike_sigma"],
@@ -23,7 +25,7 @@ def main(smk):
                              p["rate_tolerance_dps"], p["gyro_unit"])
     if p["profile"] is not None:
         try:
-            log["ref_dps"] = metrics.trapezoid_reference(log["t_s"], log["rate_dps"],
+            log["ref_dps"] = ingest.trapezoid_reference(log["t_s"], log["rate_dps"],
                                                          p["profile"]["rate_dps"],
                                                          p["profile"]["angle_deg"])
         except ValueError as e:

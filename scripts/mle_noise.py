@@ -4,7 +4,7 @@ import logging
 import numpy as np
 import pandas as pd
 
-from gyroakf import adaptive
+from gyroakf import mle
 from gyroakf.io import read_json, read_npz, write_csv, write_json
 from gyroakf.rulekit import run
 
@@ -15,7 +15,7 @@ def main(smk):
     arima, var = read_json(smk.input.arima), read_json(smk.input.variance)
     order = min(cfg["mle_order"], len(set(rates)) - 1)
     z = [read_npz(p)["rate_dps"] for p in smk.input.logs]
-    res = adaptive.mle_noise(z, rates, np.asarray(arima["arima"]), order=order,
+    res = mle.mle_noise(z, rates, np.asarray(arima["arima"]), order=order,
                              burn_in=cfg["mle_burn_in"])
     if not res["converged"]:
         logging.warning("likelihood fit did not converge: %s", res["message"])

@@ -6,8 +6,8 @@ from functools import partial
 
 import pandas as pd
 
-from gyroakf import montecarlo, plotting
-from gyroakf.io import paper_numbers, read_json, save_figure, write_csv
+from gyroakf import montecarlo, paper, plotting
+from gyroakf.io import read_json, save_figure, write_csv
 from gyroakf.rulekit import run
 
 
@@ -24,7 +24,7 @@ def main(smk):
     write_csv(smk.output.replicates, pd.DataFrame(rows))
     summary = pd.DataFrame(montecarlo.summarise(rows))
     write_csv(smk.output.summary, summary)
-    save_figure(plotting.monte_carlo(pd.DataFrame(rows), paper_numbers()), smk.output.fig)
+    save_figure(plotting.monte_carlo(pd.DataFrame(rows), paper.numbers()), smk.output.fig)
 
 
 run(main, snakemake)  # noqa: F821

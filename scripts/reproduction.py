@@ -2,8 +2,8 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import reproduction, variance
-from gyroakf.io import paper_numbers, read_json, write_csv, write_text
+from gyroakf import paper, reproduction, variance
+from gyroakf.io import read_json, write_csv, write_text
 from gyroakf.rulekit import run
 
 
@@ -19,7 +19,7 @@ def three(path, metric_col, value_col=None, metric="var"):
 def main(smk):
     inp = smk.input
     has = lambda k: hasattr(inp, k)  # noqa: E731
-    paper = paper_numbers()
+    reported = paper.numbers()
     r = {}
     t1 = pd.read_csv(inp.table1)
     r["table1"] = dict(zip(t1.rate_dps.astype(float), t1.var_dps2))
@@ -30,11 +30,11 @@ def main(smk):
     rate_lo, rate_hi = vm["rate_range_dps"]
     w = np.linspace(rate_lo, rate_hi, 301)
     r["variance"]["max_curve_diff"] = float(np.max(np.abs(
-        variance.evaluate(coef, w) - variance.evaluate(variance.PAPER_EQ1_RPS, w))))
+        variance.evaluate(coef, w) - variance.evaluate(paper.EQ1_RPS, w))))
     r["variance"]["fit_rmse"] = vm["fit_rmse_dps2"]
-    r["paper_eq1_rps"] = list(variance.PAPER_EQ1_RPS)
-    r["paper_variance"] = {"v0": float(variance.evaluate(variance.PAPER_EQ1_RPS, 0.0)),
-                           "v40": float(variance.evaluate(variance.PAPER_EQ1_RPS, 40.0))}
+    r["paper_eq1_rps"] = list(paper.EQ1_RPS)
+    r["paper_variance"] = {"v0": float(variance.evaluate(paper.EQ1_RPS, 0.0)),
+                           "v40": float(variance.evaluate(paper.EQ1_RPS, 40.0))}
     am = read_json(inp.arima)
     rv = am["residual_var_by_rate"]["fitted"]
     pr = am["residual_var_by_rate"]["paper_model"]
@@ -73,7 +73,7 @@ def main(smk):
         sim = read_json(inp.simulation)
         r["sim"] = {"scale_error": sim["scale_error"],
                     "changing_ref_var": sim["changing_ref_var_dps2"]}
-    rows = reproduction.comparison(paper, r)
+    rows = reproduction.comparison(reported, r)
     write_csv(smk.output.csv, pd.DataFrame(rows))
     title = f"Reproduction of Zhang et al. (2018) on `{smk.wildcards.ds}`"
     extra = []

@@ -3,8 +3,8 @@ Table 2 ratios would need."""
 import numpy as np
 import pandas as pd
 
-from gyroakf import kalman, plotting
-from gyroakf.io import paper_numbers, read_json, read_npz, save_figure, write_csv
+from gyroakf import kalman, paper, plotting
+from gyroakf.io import read_json, read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
 
 
@@ -14,9 +14,9 @@ def main(smk):
     z = read_npz(smk.input.log)["rate_dps"]
     arima = read_json(smk.input.arima)
     ratios = np.logspace(np.log10(sw["r_over_q_min"]), np.log10(sw["r_over_q_max"]), sw["points"])
-    t2 = paper_numbers()["constant_rate_40dps"]
-    paper = {"kf": t2["kf_variance"] / t2["raw_variance"],
-             "akf": t2["akf_variance"] / t2["raw_variance"]}
+    t2 = paper.numbers()["constant_rate_40dps"]
+    targets = {"kf": t2["kf_variance"] / t2["raw_variance"],
+               "akf": t2["akf_variance"] / t2["raw_variance"]}
     rows, needed, curves = [], [], {}
     raw_var = np.var(z[b:], ddof=1)
     for source in smk.params.sources:
@@ -27,14 +27,14 @@ def main(smk):
         curves[source] = vr
         rows += [{"model_source": source, "r_over_q": rq, "r_dps2": rq * q, "q_dps2": q,
                   "var_ratio": v} for rq, v in zip(ratios, vr)]
-        for name, target in paper.items():
+        for name, target in targets.items():
             needed.append({"model_source": source, "paper_filter": name, "paper_ratio": target,
                            "r_over_q_needed": crossing(ratios, vr, target), "q_dps2": q})
     write_csv(smk.output.table, pd.DataFrame(rows))
     nd = pd.DataFrame(needed)
     nd["r_needed_dps2"] = nd.r_over_q_needed * nd.q_dps2
     write_csv(smk.output.needed, nd)
-    save_figure(plotting.sensitivity(ratios, curves, paper, nd), smk.output.fig)
+    save_figure(plotting.sensitivity(ratios, curves, targets, nd), smk.output.fig)
 
 
 def crossing(x, y, target):

@@ -3,7 +3,7 @@ import logging
 
 import pandas as pd
 
-from gyroakf import variance
+from gyroakf import paper, variance
 from gyroakf.io import write_csv, write_json
 from gyroakf.rulekit import run
 
@@ -39,7 +39,7 @@ def main(smk):
         "v0_dps2": float(variance.evaluate(coef, 0.0, cfg["floor_dps2"])),
         "fit_rmse_dps2": float((resid**2).mean() ** 0.5),
         "best_order_loo": best(orders, "loo_rmse"), "best_order_aicc": best(orders, "aicc"),
-        "paper_coef_rps": variance.PAPER_EQ1_RPS,
+        "paper_coef_rps": paper.EQ1_RPS,
     }
     logging.info("V(w) coefficients (rad/s, c0..): %s", coef)
     write_json(smk.output.model, model)

@@ -1,20 +1,21 @@
-"""Adaptive filters, RTS smoother, low-pass baselines and the noise MLE (gyroakf.adaptive)."""
+"""Adaptive filters, RTS smoother, low-pass baselines and the noise MLE (gyroakf.sage_husa,
+iae, vb, rts, lowpass, mle), against the plain references in tests/reference.py."""
 import numpy as np
 import pytest
+import reference as ref_impl
 from numpy.polynomial import polynomial as Pn
 from scipy.signal import lfilter
 from statsmodels.tsa.statespace.kalman_filter import KalmanFilter
 
-from gyroakf import adaptive as ad
-from gyroakf import kalman
+from gyroakf import iae, kalman, lowpass, mle, paper, rts, sage_husa, vb
 from gyroakf import timeseries as ts
 
 ADAPTIVE = [
-    (ad.sage_husa, ad.sage_husa_reference, {"b": 0.97}),
-    (ad.innovation_adaptive, ad.innovation_adaptive_reference, {"window": 7}),
-    (ad.innovation_adaptive, ad.innovation_adaptive_reference, {"window": 100}),
-    (ad.vb_adaptive, ad.vb_adaptive_reference, {"rho": 0.99, "iterations": 3}),
-    (ad.vb_adaptive, ad.vb_adaptive_reference, {"rho": 1 - 1e-3, "iterations": 1, "alpha0": 5.0}),
+    (sage_husa.sage_husa, ref_impl.sage_husa_reference, {"b": 0.97}),
+    (iae.innovation_adaptive, ref_impl.innovation_adaptive_reference, {"window": 7}),
+    (iae.innovation_adaptive, ref_impl.innovation_adaptive_reference, {"window": 100}),
+    (vb.vb_adaptive, ref_impl.vb_adaptive_reference, {"rho": 0.99, "iterations": 3}),
+    (vb.vb_adaptive, ref_impl.vb_adaptive_reference, {"rho": 1 - 1e-3, "iterations": 1, "alpha0": 5.0}),
 ]
 
 
@@ -65,20 +66,20 @@ def test_loglik_and_rts_match_reference(seed, n, d):
     r = 0.01 + 0.05 * rng.random(z.size)
     q = 10 ** rng.uniform(-4, -2)
     for rr in (r, 0.03):
-        ll = ad.kf_loglik(z, coeffs, q, rr, p0=0.04, burn_in=20)
-        ll_ref = ad.kf_loglik_reference(z, coeffs, q, rr, 0.04, burn_in=20)
+        ll = mle.kf_loglik(z, coeffs, q, rr, p0=0.04, burn_in=20)
+        ll_ref = ref_impl.kf_loglik_reference(z, coeffs, q, rr, 0.04, burn_in=20)
         assert ll == pytest.approx(ll_ref, rel=1e-10)
-        est, var = ad.rts_smoother(z, coeffs, q, rr, 0.04, return_var=True)
-        est_ref, var_ref = ad.rts_reference(z, coeffs, q, rr, 0.04)
+        est, var = rts.rts_smoother(z, coeffs, q, rr, 0.04, return_var=True)
+        est_ref, var_ref = ref_impl.rts_reference(z, coeffs, q, rr, 0.04)
         np.testing.assert_allclose(est, est_ref, atol=1e-9, rtol=0)
         np.testing.assert_allclose(var, var_ref, atol=1e-12, rtol=0)
     # The last smoothed sample is the filtered one.
     kf, _ = kalman.run_filter(z, coeffs, q, 0.04, r=r)
-    assert ad.rts_smoother(z, coeffs, q, r, 0.04)[-1] == pytest.approx(kf[-1], abs=1e-12)
+    assert rts.rts_smoother(z, coeffs, q, r, 0.04)[-1] == pytest.approx(kf[-1], abs=1e-12)
 
 
-@pytest.mark.parametrize("fast,kw", [(ad.sage_husa, {}), (ad.innovation_adaptive, {}),
-                                     (ad.vb_adaptive, {})])
+@pytest.mark.parametrize("fast,kw", [(sage_husa.sage_husa, {}), (iae.innovation_adaptive, {}),
+                                     (vb.vb_adaptive, {})])
 def test_adaptive_r_settles_near_truth(fast, kw):
     rng = np.random.default_rng(20)
     coeffs = ts.expand_arima([0.6, -0.2], 0)
@@ -93,28 +94,28 @@ def test_adaptive_r_settles_near_truth(fast, kw):
 
 def test_sage_husa_ignores_r0_and_iae_uses_past_innovations():
     rng = np.random.default_rng(21)
-    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    coeffs = ts.expand_arima(paper.AR, 1)
     z = time_varying_data(rng, 3000)
     # d_0 = 1: R_{-1} = r0 has no weight.
-    np.testing.assert_array_equal(ad.sage_husa(z, coeffs, 0.002, 0.01, 0.03)[1],
-                                  ad.sage_husa(z, coeffs, 0.002, 5.0, 0.03)[1])
+    np.testing.assert_array_equal(sage_husa.sage_husa(z, coeffs, 0.002, 0.01, 0.03)[1],
+                                  sage_husa.sage_husa(z, coeffs, 0.002, 5.0, 0.03)[1])
     # IAE: R_k does not depend on z_k (only on innovations up to k-1).
     k = 1234
     z2 = z.copy()
     z2[k] += 10.0
-    r1 = ad.innovation_adaptive(z, coeffs, 0.002, 0.02, 0.03)[1]
-    r2 = ad.innovation_adaptive(z2, coeffs, 0.002, 0.02, 0.03)[1]
+    r1 = iae.innovation_adaptive(z, coeffs, 0.002, 0.02, 0.03)[1]
+    r2 = iae.innovation_adaptive(z2, coeffs, 0.002, 0.02, 0.03)[1]
     assert r1[k] == r2[k] and r1[k + 1] != r2[k + 1]
-    assert ad.innovation_adaptive(z, coeffs, 0.002, 0.0123, 0.03)[1][0] == 0.0123
+    assert iae.innovation_adaptive(z, coeffs, 0.002, 0.0123, 0.03)[1][0] == 0.0123
 
 
 def test_rts_smoother_beats_the_filter():
     rng = np.random.default_rng(22)
-    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    coeffs = ts.expand_arima(paper.AR, 1)
     q, r = 0.0019, 0.0267
     x, z = simulate(rng, coeffs, q, r, 20000, level=40.0)
     kf, _ = kalman.run_filter(z, coeffs, q, r, r=r)
-    sm, var = ad.rts_smoother(z, coeffs, q, r, r, return_var=True)
+    sm, var = rts.rts_smoother(z, coeffs, q, r, r, return_var=True)
     err_kf, err_sm = np.var((kf - x)[100:]), np.var((sm - x)[100:])
     assert err_sm < 0.8 * err_kf
     # The smoother's own variance predicts its error.
@@ -124,23 +125,23 @@ def test_rts_smoother_beats_the_filter():
 def test_lowpass_and_moving_average_definitions():
     rng = np.random.default_rng(23)
     z = rng.normal(5, 1, 3000)
-    y = ad.first_order_lowpass(z, 0.1)
+    y = lowpass.first_order_lowpass(z, 0.1)
     ref = lfilter([0.1], [1, -0.9], z, zi=[0.9 * z[0]])[0]
     np.testing.assert_allclose(y, ref, rtol=0, atol=1e-12)
     assert y[0] == z[0]
-    ma = ad.moving_average(z, 37)
+    ma = lowpass.moving_average(z, 37)
     ref = np.array([z[max(0, k - 36):k + 1].mean() for k in range(z.size)])
     np.testing.assert_allclose(ma, ref, rtol=0, atol=1e-12)
-    np.testing.assert_array_equal(ad.moving_average(z, 1), z)
+    np.testing.assert_array_equal(lowpass.moving_average(z, 1), z)
 
 
 @pytest.mark.parametrize("lag", [0.0, 3.0, 7.5, 40.0])
 def test_lowpass_delays_a_ramp_by_the_stated_lag(lag):
     slope = 0.37
     z = 12.0 + slope * np.arange(100_000)
-    alpha = ad.lowpass_alpha_for_lag(lag)
+    alpha = lowpass.lowpass_alpha_for_lag(lag)
     assert (1 - alpha) / alpha == pytest.approx(lag)
-    measured = (z[-1] - ad.first_order_lowpass(z, alpha)[-1]) / slope
+    measured = (z[-1] - lowpass.first_order_lowpass(z, alpha)[-1]) / slope
     assert measured == pytest.approx(lag, abs=1e-6)
 
 
@@ -148,8 +149,8 @@ def test_lowpass_delays_a_ramp_by_the_stated_lag(lag):
 def test_moving_average_delays_a_ramp_by_the_stated_lag(lag, n):
     slope = 0.37
     z = 12.0 + slope * np.arange(100_000)
-    assert ad.moving_average_for_lag(lag) == n
-    y = ad.moving_average(z, n)
+    assert lowpass.moving_average_for_lag(lag) == n
+    y = lowpass.moving_average(z, n)
     measured = (z[n:] - y[n:]) / slope
     np.testing.assert_allclose(measured, (n - 1) / 2, atol=1e-6)
 
@@ -157,7 +158,7 @@ def test_moving_average_delays_a_ramp_by_the_stated_lag(lag, n):
 @pytest.mark.parametrize("burn_in", [0, 30])
 def test_loglik_matches_statsmodels(burn_in):
     rng = np.random.default_rng(24)
-    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    coeffs = ts.expand_arima(paper.AR, 1)
     m = coeffs.size
     z = time_varying_data(rng, 3000)
     q, r, p0 = 0.0019, 0.0267, 0.05
@@ -171,16 +172,8 @@ def test_loglik_matches_statsmodels(burn_in):
     x0, P0 = kalman.initial_state(z[0], m, p0)
     kf.initialize_known(phi @ x0, phi @ P0 @ phi.T + q * H.T @ H)
     kf.loglikelihood_burn = burn_in
-    assert ad.kf_loglik(z, coeffs, q, r, p0=p0, burn_in=burn_in) == pytest.approx(kf.loglike(),
+    assert mle.kf_loglik(z, coeffs, q, r, p0=p0, burn_in=burn_in) == pytest.approx(kf.loglike(),
                                                                                 rel=1e-6)
-
-
-def test_hessian_helper():
-    def f(x):
-        return 3 * x[0] ** 2 - 2 * x[0] * x[1] + 0.5 * x[1] ** 2 + x[0] ** 3
-
-    x = np.array([0.4, -1.3])
-    np.testing.assert_allclose(ad.hessian(f, x), [[6 + 6 * x[0], -2], [-2, 1]], rtol=1e-6)
 
 
 def _rate_logs(seed, coeffs, q, c_true, rates_dps, n):
@@ -193,10 +186,10 @@ def _rate_logs(seed, coeffs, q, c_true, rates_dps, n):
 
 
 def test_mle_noise_recovers_q_and_rate_dependent_r():
-    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    coeffs = ts.expand_arima(paper.AR, 1)
     q, c_true, rates = 0.0019, np.array([0.02, 0.002, 0.003]), [0.0, 100.0, 200.0]
     zs = _rate_logs(25, coeffs, q, c_true, rates, 20000)
-    fit = ad.mle_noise(zs, rates, coeffs, order=2)
+    fit = mle.mle_noise(zs, rates, coeffs, order=2)
     assert fit["converged"], fit["message"]
     assert fit["nobs"] == 3 * (20000 - 100)
     assert abs(fit["q"] - q) < 3 * fit["q_se"]
@@ -206,7 +199,7 @@ def test_mle_noise_recovers_q_and_rate_dependent_r():
     r_true = Pn.polyval(np.array(rates) * kalman.RPS_PER_DPS, c_true)
     np.testing.assert_allclose(fit["anchor_r_dps2"], r_true, rtol=0.05)
     # The optimum beats the truth in likelihood.
-    ll_true = sum(ad.kf_loglik(z, coeffs, q, r, p0=r, burn_in=100) for z, r in zip(zs, r_true))
+    ll_true = sum(mle.kf_loglik(z, coeffs, q, r, p0=r, burn_in=100) for z, r in zip(zs, r_true))
     assert fit["loglik"] >= ll_true
 
 
@@ -214,9 +207,9 @@ def test_mle_noise_with_more_rates_than_coefficients():
     coeffs = ts.expand_arima([0.5, -0.2], 1)
     q, c_true, rates = 0.002, np.array([0.02, 0.004]), [0.0, 60.0, 120.0, 180.0]
     zs = _rate_logs(26, coeffs, q, c_true, rates, 8000)
-    fit = ad.mle_noise(zs, rates, coeffs, order=1)
+    fit = mle.mle_noise(zs, rates, coeffs, order=1)
     assert fit["converged"], fit["message"]
     assert abs(fit["q"] - q) < 3 * fit["q_se"]
     assert np.all(np.abs(fit["coef_rps"] - c_true) < 3 * fit["coef_se"])
     with pytest.raises(ValueError, match="distinct rates"):
-        ad.mle_noise(zs[:2], rates[:2], coeffs, order=2)
+        mle.mle_noise(zs[:2], rates[:2], coeffs, order=2)

@@ -3,6 +3,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from gyroakf import paper
 from gyroakf import timeseries as ts
 from gyroakf import variance as V
 from gyroakf.__main__ import main
@@ -12,10 +13,10 @@ from gyroakf.io import write_json
 @pytest.fixture()
 def models(tmp_path):
     d = tmp_path / "models"
-    arima = ts.expand_arima(ts.PAPER_AR, 1)
+    arima = ts.expand_arima(paper.AR, 1)
     write_json(d / "arima_model.json", {"sample_rate_hz": 100.0, "arima": arima, "q": 0.0019,
                                         "paper": {"arima": arima, "q": 0.0019}})
-    write_json(d / "variance_model.json", {"sample_rate_hz": 100.0, "coef_rps": V.PAPER_EQ1_RPS,
+    write_json(d / "variance_model.json", {"sample_rate_hz": 100.0, "coef_rps": paper.EQ1_RPS,
                                            "floor_dps2": 1e-4})
     return d
 
@@ -36,7 +37,7 @@ def test_filter_writes_kf_and_akf(tmp_path, models, capsys):
     f = pd.read_csv(out)
     assert list(f.columns) == ["t_s", "raw_dps", "kf_dps", "akf_dps", "akf_r_dps2"]
     assert len(f) == 3000 and f.kf_dps[100:].var() < 0.2 * f.raw_dps.var()
-    assert f.akf_r_dps2.iloc[-1] == pytest.approx(V.evaluate(V.PAPER_EQ1_RPS, 40.0), rel=0.01)
+    assert f.akf_r_dps2.iloc[-1] == pytest.approx(V.evaluate(paper.EQ1_RPS, 40.0), rel=0.01)
     assert "3000 samples filtered" in capsys.readouterr().out
 
 

@@ -4,7 +4,9 @@ import gzip
 import numpy as np
 import pytest
 
-from gyroakf.io import DataError, check_manifest, log_table, read_log, write_csv
+from gyroakf.io import DataError, write_csv
+from gyroakf.manifest import check_manifest, log_table
+from gyroakf.readers import read_log
 
 READER = {"delimiter": ",", "header": True, "gyro_column": "rate_dps", "time_column": "t_s",
           "time_tick_s": 1.0, "time_tolerance": 0.2}
@@ -199,7 +201,7 @@ def test_euroc_layout(tmp_path):
 
 
 def test_commanded_rate_and_unit_disagreement():
-    from gyroakf.io import check_commanded_rate
+    from gyroakf.manifest import check_commanded_rate
 
     check_commanded_rate("a.csv", 40.3, 40.0, 1.0, "dps")  # within tolerance
     with pytest.raises(DataError, match=r"a.csv: mean rate 35 deg/s is far from the commanded 40"):

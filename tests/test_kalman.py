@@ -1,9 +1,10 @@
 """Compiled core against the plain matrix filter, covariance properties, steady state."""
 import numpy as np
 import pytest
+from reference import kf_reference
 from scipy.linalg import solve_discrete_are
 
-from gyroakf import kalman
+from gyroakf import kalman, paper
 from gyroakf import timeseries as ts
 
 
@@ -23,7 +24,7 @@ def test_core_matches_reference_time_varying_r(seed, n, d):
     r = 0.02 + 0.03 * rng.random(z.size)
     q = 10 ** rng.uniform(-4, -1)
     est, r_used, P = kalman.run_filter(z, coeffs, q, 0.03, r=r, store_cov=True)
-    ref, r_ref, P_ref = kalman.kf_reference(z, ts.companion(coeffs), q, 0.03, r=r)
+    ref, r_ref, P_ref = kf_reference(z, ts.companion(coeffs), q, 0.03, r=r)
     np.testing.assert_allclose(est, ref, atol=1e-9, rtol=0)
     np.testing.assert_allclose(P, P_ref, atol=1e-9, rtol=0)
     np.testing.assert_array_equal(r_used, r)
@@ -31,12 +32,12 @@ def test_core_matches_reference_time_varying_r(seed, n, d):
 
 def test_core_matches_reference_with_rate_dependent_r():
     rng = np.random.default_rng(10)
-    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    coeffs = ts.expand_arima(paper.AR, 1)
     t = np.arange(8000) / 100
     z = 150 * np.sin(2 * np.pi * t / 40) + rng.normal(0, 0.2, t.size)
     poly = np.array([0.0267, -0.0003, 0.0005, 0.0, 0.0003])
     est, r_used = kalman.run_filter(z, coeffs, 0.0019, 0.0267, poly_rps=poly, floor_dps2=1e-4)
-    ref, r_ref, _ = kalman.kf_reference(z, ts.companion(coeffs), 0.0019, 0.0267,
+    ref, r_ref, _ = kf_reference(z, ts.companion(coeffs), 0.0019, 0.0267,
                                         poly_rps=poly, floor_dps2=1e-4)
     np.testing.assert_allclose(est, ref, atol=1e-9, rtol=0)
     np.testing.assert_allclose(r_used, r_ref, atol=1e-15)
@@ -49,7 +50,7 @@ def test_long_input_stays_finite_and_matches():
     z = rng.normal(0, 0.16, 200_000) + 40
     r = np.full(z.size, 0.0267)
     est, _ = kalman.run_filter(z, coeffs, 0.0019, 0.0267, r=r)
-    ref, _, _ = kalman.kf_reference(z[:20000], ts.companion(coeffs), 0.0019, 0.0267, r=r[:20000])
+    ref, _, _ = kf_reference(z[:20000], ts.companion(coeffs), 0.0019, 0.0267, r=r[:20000])
     np.testing.assert_allclose(est[:20000], ref, atol=1e-9, rtol=0)
     assert np.all(np.isfinite(est))
 
@@ -81,7 +82,7 @@ def test_steady_state_covariance_solves_the_riccati_equation():
 def test_kf_and_akf_agree_when_variance_model_is_flat():
     rng = np.random.default_rng(14)
     z = 40 + rng.normal(0, 0.16, 3000)
-    coeffs = ts.expand_arima(ts.PAPER_AR, 1)
+    coeffs = ts.expand_arima(paper.AR, 1)
     kf, akf, r = kalman.kf_and_akf(z, coeffs, 0.0019, 0.0267, np.array([0.0267]), 1e-4)
     np.testing.assert_allclose(kf, akf, atol=1e-12)
     assert np.all(r == 0.0267)

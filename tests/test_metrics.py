@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from gyroakf import metrics
+from gyroakf import ingest, metrics
 
 
 def test_lag_of_a_delayed_ramp_profile():
@@ -32,7 +32,7 @@ def test_trapezoid_reference_from_rate_and_angle():
     truth = np.interp(t, [8, 11, 8 + 3 + 36, 8 + 3 + 36 + 3], [0, 30, 30, 0], left=0, right=0)
     y = truth + 0.08 + np.random.default_rng(2).normal(0, 0.02, t.size)  # bias + noise
     angle = np.trapezoid(truth, t)
-    ref = metrics.trapezoid_reference(t, y, 30.0, angle)
+    ref = ingest.trapezoid_reference(t, y, 30.0, angle)
     assert np.trapezoid(ref, t) == pytest.approx(angle, rel=1e-3)
     assert np.max(np.abs(ref - truth)) < 1.5  # within one sample of ramp timing at 10 deg/s^2
 
@@ -41,6 +41,6 @@ def test_despike_replaces_only_outliers():
     rng = np.random.default_rng(3)
     y = rng.normal(0, 0.4, 5000)
     y[[100, 2000]] = [17.0, -9.0]
-    clean, bad = metrics.despike(y, 8.0)
+    clean, bad = ingest.despike(y, 8.0)
     assert list(bad) == [100, 2000]
     assert abs(clean[100]) < 2 and np.array_equal(np.delete(clean, bad), np.delete(y, bad))

@@ -2,15 +2,14 @@
 import numpy as np
 import pytest
 
-from gyroakf import montecarlo, simulate
-from gyroakf.io import paper_numbers
+from gyroakf import montecarlo, paper, simulate
 
 RATES = [-150, -40, -5, 5, 40, 150]
 
 
 @pytest.fixture(scope="module")
 def setup():
-    t1 = paper_numbers()["table1_variance"]
+    t1 = paper.numbers()["table1_variance"]
     p = {"seed": 7, "constant_duration_s": 20, "arw_dpsh": 0.26, "bias_dps": 0.1,
          "bias_instability_dph": 5.1, "rrw_dphsh": 0.0, "quantization_lsb_dps": 0.0,
          "drift_warmup_s": 1200, "sample_rate_hz": 100,

@@ -1,20 +1,19 @@
 """The paper-versus-ours table: printed values, ratios, computed reasons, missing parts."""
 import pytest
 
+from gyroakf import paper, variance
 from gyroakf import reproduction as rep
-from gyroakf import variance
-from gyroakf.io import paper_numbers
 
 
 @pytest.fixture()
-def paper():
-    return paper_numbers()
+def reported():
+    return paper.numbers()
 
 
-def minimal_results(paper):
-    t1 = {float(e["rate_dps"]): e["variance"] * 1.1 for e in paper["table1_variance"]}
-    v = {"coef_rps": list(variance.PAPER_EQ1_RPS), "v0": 0.0267,
-         "v40": float(variance.evaluate(variance.PAPER_EQ1_RPS, 40.0))}
+def minimal_results(reported):
+    t1 = {float(e["rate_dps"]): e["variance"] * 1.1 for e in reported["table1_variance"]}
+    v = {"coef_rps": list(paper.EQ1_RPS), "v0": 0.0267,
+         "v40": float(variance.evaluate(paper.EQ1_RPS, 40.0))}
     return {"table1": t1, "variance": v, "paper_variance": dict(v)}
 
 
@@ -23,8 +22,8 @@ def test_printed_as_in_the_paper():
     assert rep.printed(3) == "3"
 
 
-def test_missing_experiments_say_not_available(paper):
-    rows = rep.comparison(paper, minimal_results(paper))
+def test_missing_experiments_say_not_available(reported):
+    rows = rep.comparison(reported, minimal_results(reported))
     by = {(r["section"], r["quantity"]): r for r in rows}
     assert by[("Table 1", "variance at 40 deg/s")]["ratio"] == pytest.approx(1.1)
     for key in [("Table 2 (40 deg/s)", "kf variance"), ("Changing rate", "raw error_variance"),
@@ -34,14 +33,14 @@ def test_missing_experiments_say_not_available(paper):
     assert sum(r["section"] == "Table 1" for r in rows) == 18
 
 
-def test_reasons_are_computed_from_the_results(paper):
-    r = minimal_results(paper)
+def test_reasons_are_computed_from_the_results(reported):
+    r = minimal_results(reported)
     r["table2"] = {"paper": {"raw": 0.0267, "kf": 0.00134, "akf": 0.00134},
                    "fitted": {"raw": 0.0267, "kf": 0.009, "akf": 0.009}}
     r["needed"] = {"paper": {"kf": 1.2, "akf": 3.77}}
     r["q"] = {"paper": 0.0019}
     r["r_static"] = {"paper": 0.0267}
-    rows = {(x["section"], x["quantity"]): x for x in rep.comparison(paper, r)}
+    rows = {(x["section"], x["quantity"]): x for x in rep.comparison(reported, r)}
     kf = rows[("Table 2 (40 deg/s)", "KF / raw")]
     assert kf["paper"] == "31.5%" and kf["percent"]
     assert kf["ours_paper_model"] == pytest.approx(0.00134 / 0.0267)
@@ -53,8 +52,8 @@ def test_reasons_are_computed_from_the_results(paper):
     assert "R_A-KF/R_KF = 3.1" in akf["explanation"] and "1.0040" in akf["explanation"]
 
 
-def test_markdown_lists_the_inconsistencies(paper):
-    md = rep.render_markdown(rep.comparison(paper, minimal_results(paper)), "t",
+def test_markdown_lists_the_inconsistencies(reported):
+    md = rep.render_markdown(rep.comparison(reported, minimal_results(reported)), "t",
                              rep.inconsistencies(1.004))
     assert "| variance at 40 deg/s | 0.0267 |" in md
     for needle in ("rad/s", "-0.022", "4x4 companion", "H X_k", "1.0040", "rule graph"):

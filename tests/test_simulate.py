@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import yaml
 
+from gyroakf import paper
 from gyroakf import simulate as sim
-from gyroakf.io import paper_numbers
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def params():
     m = yaml.safe_load(open(ROOT / "config/datasets/adis16488-sim.yaml"))
-    t1 = paper_numbers()["table1_variance"]
+    t1 = paper.numbers()["table1_variance"]
     p = {"seed": 1, "constant_duration_s": 60, "arw_dpsh": 0.26, "bias_dps": 0.1,
          "bias_instability_dph": 5.1, "rrw_dphsh": 0.0,
          "quantization_lsb_dps": 0.0, "drift_warmup_s": 1200, **m["simulate"]}

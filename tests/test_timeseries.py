@@ -4,18 +4,19 @@ import pytest
 from scipy.signal import lfilter
 from statsmodels.tsa.ar_model import AutoReg
 
+from gyroakf import paper
 from gyroakf import timeseries as ts
 
 
 def test_paper_expansion_eq10():
-    arima = ts.expand_arima(ts.PAPER_AR, 1)
+    arima = ts.expand_arima(paper.AR, 1)
     np.testing.assert_allclose(arima, [1.242, -0.022, -0.682, 0.462], atol=1e-12)
     # The paper prints -0.023: that is rounding, not another model.
     assert round(arima[1], 3) == -0.022
 
 
 def test_companion_is_4x4_for_the_paper():
-    phi = ts.companion(ts.expand_arima(ts.PAPER_AR, 1))
+    phi = ts.companion(ts.expand_arima(paper.AR, 1))
     assert phi.shape == (4, 4)
     np.testing.assert_array_equal(phi[1:, :3], np.eye(3))
     np.testing.assert_array_equal(phi[1:, 3], 0)
@@ -84,4 +85,4 @@ def test_differencing_diagnostics():
     assert ts.choose_d(ts.stationarity_tests(white)) == 0
     # Differenced white noise: MA(1) with a unit root, lag-1 autocorrelation -1/2.
     assert ts.lag1_autocorrelation(np.diff(white)) == pytest.approx(-0.5, abs=0.03)
-    assert np.all(np.abs(ts.ar_roots(ts.PAPER_AR)) > 1.0)
+    assert np.all(np.abs(ts.ar_roots(paper.AR)) > 1.0)

@@ -2,28 +2,28 @@
 import numpy as np
 import pytest
 
+from gyroakf import paper
 from gyroakf import variance as V
-from gyroakf.io import paper_numbers
 
 
 def table1():
-    t = paper_numbers()["table1_variance"]
+    t = paper.numbers()["table1_variance"]
     return np.array([r["rate_dps"] for r in t], float), np.array([r["variance"] for r in t])
 
 
 def test_paper_eq1_needs_rad_per_s():
     # Published check values, w converted from deg/s to rad/s inside evaluate().
-    assert V.evaluate(V.PAPER_EQ1_RPS, 40.0) == pytest.approx(0.02681, abs=5e-6)
-    assert V.evaluate(V.PAPER_EQ1_RPS, 150.0) == pytest.approx(0.04343, abs=5e-6)
+    assert V.evaluate(paper.EQ1_RPS, 40.0) == pytest.approx(0.02681, abs=5e-6)
+    assert V.evaluate(paper.EQ1_RPS, 150.0) == pytest.approx(0.04343, abs=5e-6)
     # Read in deg/s the same coefficients are absurd (1.5e5 at 150 deg/s).
-    assert np.polynomial.polynomial.polyval(150.0, V.PAPER_EQ1_RPS) > 1e5
+    assert np.polynomial.polynomial.polyval(150.0, paper.EQ1_RPS) > 1e5
 
 
 def test_fit_to_table1_recovers_eq1():
     rate, var = table1()
     assert rate.size == 18
     coef = V.fit_variance_model(rate, var, 4)
-    np.testing.assert_allclose(coef, V.PAPER_EQ1_RPS, atol=1e-4)
+    np.testing.assert_allclose(coef, paper.EQ1_RPS, atol=1e-4)
     # The fitted curve reproduces Table 1 to within its scatter.
     assert np.sqrt(np.mean((V.evaluate(coef, rate) - var) ** 2)) < 1e-3
 

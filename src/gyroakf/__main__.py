@@ -17,7 +17,8 @@ import numpy as np
 import pandas as pd
 
 from . import kalman
-from .io import DataError, read_json, read_log, write_csv
+from .io import DataError, read_json, write_csv
+from .readers import read_log
 from .units import RPS_PER_DPS
 
 UNIT_RATIO = RPS_PER_DPS**-2

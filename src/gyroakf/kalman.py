@@ -25,8 +25,12 @@ or a reference rate.
 Initial condition (same for KF and A-KF): X_{-1} = z_0 [1, ..., 1]^T, P_{-1} = P0 I.
 
 :func:`kf_core` is the compiled loop that uses the structure (companion Phi, scalar
-measurement of state 0), O(m^2) per step; :func:`kf_reference` is the plain matrix form
-it is tested against.
+measurement of state 0), O(m^2) per step; tests compare it with the plain matrix form
+(tests/reference.py). The adaptive-R filters (:mod:`gyroakf.sage_husa`, :mod:`gyroakf.iae`,
+:mod:`gyroakf.vb`), the smoother (:mod:`gyroakf.rts`) and the likelihood (:mod:`gyroakf.mle`)
+are the same loop with another choice of R_k: ordinary ``numba.njit(cache=True, nogil=True)``
+functions over arrays of runtime size m that call :func:`predict_step` and :func:`update_step`,
+each tested against a plain generic-matrix form.
 """
 
 from __future__ import annotations
@@ -76,6 +80,23 @@ def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
         ci = u[i - 1] * s_inv
         for j in range(1, m):
             Pn[i, j] = P[i - 1, j - 1] - ci * u[j - 1]
+
+
+@numba.njit(inline="always", nogil=True)
+def loop_state(x0, P0, n):
+    """Working X, P, spare P, u of a filter loop over n samples, and its outputs (estimate, R_k)."""
+    return x0.copy(), P0.copy(), np.empty_like(P0), np.empty(x0.size), np.empty(n), np.empty(n)
+
+
+@numba.njit(inline="always", nogil=True)
+def update_and_record(k, x, P, Pn, u, xp, p00, zk, rk, m, est, r_out, p_out):
+    """:func:`update_step` with R = rk, then record X_k[0] and R_k, and P_k when ``p_out`` has a
+    row per sample. Returns (P_k, spare matrix) for the next step."""
+    update_step(x, P, Pn, u, xp, p00, zk, rk, m)
+    est[k], r_out[k] = x[0], rk
+    if p_out.shape[0] == est.size:
+        p_out[k] = Pn
+    return Pn, P
 
 
 @functools.cache
@@ -141,6 +162,29 @@ def initial_state(z0: float, m: int, p0: float) -> tuple[np.ndarray, np.ndarray]
     return np.full(m, float(z0)), np.eye(m) * float(p0)
 
 
+def prepare(z, coeffs, p0):
+    """Contiguous float z (non-empty, 1-d) and coeffs, and X_{-1}, P_{-1} = p0 I."""
+    z = np.ascontiguousarray(z, dtype=float)
+    if z.ndim != 1 or z.size == 0:
+        raise ValueError("z must be a non-empty 1-d array")
+    coeffs = np.ascontiguousarray(coeffs, dtype=float)
+    x0, P0 = initial_state(z[0], coeffs.size, p0)
+    return z, coeffs, x0, P0
+
+
+def r_array(r, n):
+    """R_k as a contiguous array: one value for all samples, or one per sample."""
+    r_arr = np.ascontiguousarray(np.atleast_1d(r), dtype=float)
+    if r_arr.ndim != 1 or r_arr.size not in (1, n):
+        raise ValueError(f"r has {r_arr.size} values for {n} samples")
+    return r_arr
+
+
+def p_history(n, m, store_cov):
+    """Where a compiled core stores P_k: (n, m, m), or (0, m, m) to skip storing."""
+    return np.empty((n if store_cov else 0, m, m))
+
+
 def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_cov=False,
                store_r=True):
     """Run the compiled core. Give ``r`` (scalar or per-sample array) for a KF or an A-KF
@@ -155,47 +199,16 @@ def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_co
     if poly_rps is None:
         if r is None:
             raise ValueError("give r or poly_rps")
-        r_arr = np.ascontiguousarray(np.atleast_1d(r), dtype=float)
-        if r_arr.size not in (1, z.size):
-            raise ValueError(f"r has {r_arr.size} values for {z.size} samples")
+        r_arr = r_array(r, z.size)
         poly = np.empty(0)
     else:
         r_arr = np.empty(0)
         poly = np.ascontiguousarray(poly_rps, dtype=float)
-    p_out = np.empty((z.size if store_cov else 0, m, m))
+    p_out = p_history(z.size, m, store_cov)
     r_out = np.empty(z.size if store_r else 0)
     est = kf_core(m)(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out, r_out)
     r_used = r_out if store_r else None
     return (est, r_used, p_out) if store_cov else (est, r_used)
-
-
-def kf_reference(z, phi, q, p0, r=None, poly_rps=None, floor_dps2=0.0):
-    """Plain generic-matrix Kalman filter (the definition), for cross-checking the core.
-
-    Returns (estimate, r_used, P history).
-    """
-    z = np.asarray(z, dtype=float)
-    m = phi.shape[0]
-    H = np.zeros((1, m))
-    H[0, 0] = 1.0
-    Q = np.zeros((m, m))
-    Q[0, 0] = q
-    x, P = initial_state(z[0], m, p0)
-    r_arr = None if r is None else np.broadcast_to(np.asarray(r, float), z.shape)
-    est, r_used, hist = np.empty(z.size), np.empty(z.size), np.empty((z.size, m, m))
-    for k in range(z.size):
-        if poly_rps is not None:
-            rk = max(floor_dps2, np.polynomial.polynomial.polyval(x[0] * RPS_PER_DPS, poly_rps))
-        else:
-            rk = r_arr[k]
-        x = phi @ x
-        P = phi @ P @ phi.T + Q
-        S = (H @ P @ H.T)[0, 0] + rk
-        K = P @ H.T / S
-        x = x + (K * (z[k] - (H @ x)[0])).ravel()
-        P = P - K @ H @ P
-        est[k], r_used[k], hist[k] = x[0], rk, P
-    return est, r_used, hist
 
 
 def kf_and_akf(z, coeffs, q, r_static, var_coef_rps, floor_dps2, rate_source="estimate",
@@ -227,11 +240,12 @@ def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_ze
     exactly as published. R_static (the KF's R) is V(0) of that source's variance model
     unless a number is given.
     """
+    from . import paper
     from . import variance as V
 
     if source == "paper":
         p = arima["paper"]
-        coeffs, q, var_coef, floor = p["arima"], p["q"], V.PAPER_EQ1_RPS, variance["floor_dps2"]
+        coeffs, q, var_coef, floor = p["arima"], p["q"], paper.EQ1_RPS, variance["floor_dps2"]
     else:
         coeffs, q, var_coef, floor = arima["arima"], arima["q"], variance["coef_rps"], variance["floor_dps2"]
     var_coef = np.asarray(var_coef, dtype=float)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import allan, kalman, simulate
+from . import allan, kalman, paper, simulate
 from . import timeseries as ts
 from . import variance as V
 
@@ -42,7 +42,7 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
         n = ts.best_order(fits, cfg["ar_order"])
     arima = ts.arima_model(x_list, d, n)
     models = {"fitted": (arima["arima"], arima["q"], coef),
-              "paper": (ts.expand_arima(ts.PAPER_AR, 1), ts.PAPER_Q_DPS2, V.PAPER_EQ1_RPS)}
+              "paper": (ts.expand_arima(paper.AR, 1), paper.Q_DPS2, paper.EQ1_RPS)}
 
     c = p["changing_rate"]
     ref_changing = simulate.changing_profile(c["start_dps"], c["peak_dps"], c["ramp_s"],

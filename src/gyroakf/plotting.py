@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .adaptive import FILTER_NAMES  # noqa: E402
+from .names import FILTER_NAMES  # noqa: E402
 
 STYLE = {
     "figure.figsize": (7.0, 4.2), "figure.dpi": 110, "savefig.dpi": 110,

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .adaptive import FILTER_NAMES
+from .names import FILTER_NAMES
 
 NA = "not available for this dataset"
 

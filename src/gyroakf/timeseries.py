@@ -20,9 +20,6 @@ from numpy.polynomial import polynomial as P
 from statsmodels.tools.sm_exceptions import InterpolationWarning
 from statsmodels.tsa.stattools import adfuller, kpss
 
-PAPER_AR = np.array([0.242, 0.220, -0.462])
-PAPER_Q_DPS2 = 0.0019
-
 
 def stationarity_tests(x: np.ndarray, max_d: int = 2) -> list[dict]:
     """ADF (H0: unit root) and KPSS (H0: level-stationary) on x and its differences."""

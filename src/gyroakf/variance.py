@@ -18,8 +18,6 @@ from numpy.polynomial import polynomial as P
 
 from .units import RPS_PER_DPS
 
-PAPER_EQ1_RPS = np.array([0.0267, -0.0003, 0.0005, 0.0, 0.0003])  # c0..c4, w in rad/s
-
 
 def log_stats(rate_dps: np.ndarray) -> tuple[int, float, float]:
     """(n, mean, unbiased variance) of one log."""

@@ -7,7 +7,7 @@ rule mle_noise:
         logs=lambda wc: ingested(wc.ds, "constant"),
         arima="results/{ds}/models/arima_model.json",
         variance="results/{ds}/models/variance_model.json",
-        code=pkg("adaptive"),
+        code=pkg("mle", "kalman", "timeseries"),
     output:
         model="results/{ds}/models/mle_noise.json",
         table=report("results/{ds}/tables/mle_noise.csv", caption="../report/mle_noise.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "MLE noise parameters"}),

@@ -7,7 +7,9 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 import gyroakf
-from gyroakf.io import DataError, check_manifest, log_table
+from gyroakf import paper
+from gyroakf.io import DataError
+from gyroakf.manifest import check_manifest, log_table
 
 PKG_DIR = Path(gyroakf.__file__).parent
 
@@ -153,11 +155,9 @@ def all_outputs():
 
 
 def sim_params(ds):
-    from gyroakf.io import paper_numbers
-
     m = MANIFESTS[ds]
     p = dict(m["simulate"])
-    t1 = paper_numbers()["table1_variance"]
+    t1 = paper.numbers()["table1_variance"]
     p["sample_rate_hz"] = m["sample_rate_hz"]
     p["table_rate_dps"] = [r["rate_dps"] for r in t1]
     p["table_var_dps2"] = [r["variance"] for r in t1]
@@ -199,7 +199,7 @@ def filter_inputs(wc):
     return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
             "arima": f"results/{wc.ds}/models/arima_model.json",
             "variance": f"results/{wc.ds}/models/variance_model.json",
-            "code": pkg("kalman", "variance", "adaptive")} | (
+            "code": pkg("kalman", "variance", "paper", "sage_husa", "iae", "vb", "rts")} | (
         {"mle": f"results/{wc.ds}/models/mle_noise.json"} if wc.source == "fitted" else {})
 
 
@@ -271,7 +271,7 @@ def baseline_inputs(wc):
     exps = available_experiments(wc.ds)
     inp = {f"{s}_{e}": f"results/{wc.ds}/filtered/{s}/{e}.npz"
            for s in config["filter"]["model_sources"] for e in exps}
-    return inp | {"code": pkg("adaptive", "metrics", "plotting")}
+    return inp | {"code": pkg("lowpass", "metrics", "plotting", "names")}
 
 
 def monte_carlo_cfg(ds):

@@ -1,0 +1,73 @@
+"""Causal low-pass baselines (first-order IIR, moving average) and their ramp lags, so that
+the A-KF can be compared with a plain low-pass filter of the same lag."""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+
+@numba.njit(cache=True, nogil=True)
+def _lowpass_core(z, alpha):
+    y = np.empty(z.size)
+    acc = z[0]
+    for k in range(z.size):
+        acc += alpha * (z[k] - acc)
+        y[k] = acc
+    return y
+
+
+@numba.njit(cache=True, nogil=True)
+def _moving_average_core(z, n):
+    y = np.empty(z.size)
+    s = 0.0
+    for k in range(z.size):
+        s += z[k]
+        if k >= n:
+            s -= z[k - n]
+            if (k + 1) % n == 0:  # re-sum once per window against drift
+                s = 0.0
+                for i in range(k - n + 1, k + 1):
+                    s += z[i]
+        y[k] = s / min(k + 1, n)
+    return y
+
+
+def first_order_lowpass(z, alpha):
+    """First-order IIR (exponential smoothing), causal::
+
+        y_0 = z_0,    y_k = y_{k-1} + alpha (z_k - y_{k-1}),   0 < alpha <= 1
+
+    On a ramp it lags by (1 - alpha) / alpha samples in steady state.
+    """
+    if not 0.0 < alpha <= 1.0:
+        raise ValueError("alpha must be in (0, 1]")
+    z = np.ascontiguousarray(z, dtype=float)
+    return _lowpass_core(z, float(alpha)) if z.size else z.copy()
+
+
+def moving_average(z, n):
+    """Causal moving average y_k = mean(z_{k-n+1..k}), over the k+1 samples available when
+    k < n - 1. On a ramp it lags by (n - 1) / 2 samples once the window is full.
+    """
+    n = int(n)
+    if n < 1:
+        raise ValueError("n must be >= 1")
+    z = np.ascontiguousarray(z, dtype=float)
+    return _moving_average_core(z, n) if z.size else z.copy()
+
+
+def lowpass_alpha_for_lag(lag_samples):
+    """alpha of :func:`first_order_lowpass` whose ramp lag (1 - alpha)/alpha is ``lag_samples``:
+    alpha = 1 / (1 + lag)."""
+    if lag_samples < 0:
+        raise ValueError("lag must be >= 0")
+    return 1.0 / (1.0 + float(lag_samples))
+
+
+def moving_average_for_lag(lag_samples):
+    """Window n of :func:`moving_average` whose ramp lag (n - 1)/2 is nearest ``lag_samples``:
+    n = round(2 lag + 1) (halves rounded up), at least 1."""
+    if lag_samples < 0:
+        raise ValueError("lag must be >= 0")
+    return max(1, int(np.floor(2.0 * float(lag_samples) + 1.5)))
