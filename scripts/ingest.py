@@ -4,8 +4,10 @@ import logging
 
 import numpy as np
 
-from gyroakf import calibration, metrics, quality, segments
-from gyroakf.io import DataError, check_commanded_rate, read_log, write_npz
+from gyroakf import calibration, ingest, quality, segments
+from gyroakf.io import DataError, write_npz
+from gyroakf.manifest import check_commanded_rate
+from gyroakf.readers import read_log
 from gyroakf.rulekit import run
 
 
@@ -29,7 +31,7 @@ def main(smk):
     y = log["rate_dps"]
     q["spikes_removed"] = 0
     if p["despike_sigma"]:
-        log["rate_dps"], spikes = metrics.despike(y, p["despike_sigma"])
+        log["rate_dps"], spikes = ingest.despike(y, p["despike_sigma"])
         q["spikes_removed"] = int(spikes.size)
         if spikes.size:
             logging.warning("%s: %d samples beyond %g robust sigmas replaced by interpolation "
@@ -43,7 +45,7 @@ def main(smk):
                                                       p["reference"]["sign"])
     if p["profile"] is not None:
         try:
-            log["ref_dps"] = metrics.trapezoid_reference(log["t_s"], log["rate_dps"],
+            log["ref_dps"] = ingest.trapezoid_reference(log["t_s"], log["rate_dps"],
                                                          p["profile"]["rate_dps"],
                                                          p["profile"]["angle_deg"])
         except ValueError as e:

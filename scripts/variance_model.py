@@ -3,7 +3,7 @@ import logging
 
 import pandas as pd
 
-from gyroakf import variance
+from gyroakf import paper, variance
 from gyroakf.io import write_csv, write_json
 from gyroakf.rulekit import run
 
@@ -36,7 +36,7 @@ def main(smk):
         "fit_rmse_dps2": float((resid**2).mean() ** 0.5),
         "order_reason": choice["reason"],
         "best_order_loo": choice["best_order_loo"], "best_order_aicc": choice["best_order_aicc"],
-        "paper_coef_rps": variance.PAPER_EQ1_RPS,
+        "paper_coef_rps": paper.EQ1_RPS,
     }
     logging.info("V(w) coefficients (rad/s, c0..): %s", coef)
     write_json(smk.output.model, model)

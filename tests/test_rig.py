@@ -204,7 +204,8 @@ def platform_file(path, n=300, bad_cell_at=None):
 
 
 def test_skip_rows_reads_a_file_with_a_bad_first_row(tmp_path):
-    from gyroakf.io import DataError, read_log
+    from gyroakf.io import DataError
+    from gyroakf.readers import read_log
     f = platform_file(tmp_path / "p.csv")
     log = read_log(f, READER, FS, "dps", 100, {"column": "enc_rpm"})
     assert log["rate_dps"].size == 300 and log["t_s"][0] == 0.0
@@ -218,7 +219,8 @@ def test_skip_rows_reads_a_file_with_a_bad_first_row(tmp_path):
 
 
 def test_segments_of_one_file_are_separate_logs():
-    from gyroakf.io import DataError, check_manifest, log_table
+    from gyroakf.io import DataError
+    from gyroakf.manifest import check_manifest, log_table
     m = {"reader": {"gyro_column": "g"}, "constant_rate_logs": [
         {"rate_dps": 20, "files": [{"file": "steps.csv", "t_start_s": 11, "t_end_s": 19}]},
         {"rate_dps": -50, "files": [{"file": "steps.csv", "t_start_s": 21, "t_end_s": 29}, "x.csv"]}],
@@ -251,9 +253,9 @@ def test_data_section_states_the_quirks_and_the_calibration():
 
 def test_one_rate_dataset_report():
     """A one-rate dataset (a single 0 deg/s): Table 1 shows it, the order is a constant."""
+    from gyroakf import paper as P
     from gyroakf import reproduction as rep
-    from gyroakf.io import paper_numbers
-    paper = paper_numbers()
+    paper = P.numbers()
     r = {"table1": {0.0: 0.03}, "variance": {"coef_rps": [0.03], "v0": 0.03, "v40": 0.03,
                                              "order": 0, "order_reason": "x"}}
     rows = [x for x in rep.comparison(paper, r) if x["section"] == "Table 1"]
