@@ -419,6 +419,8 @@ def baselines_section(rows: list[dict], max_lag_ms: float | None = None) -> list
                    + " | ".join(cells) + " |")
     if flagged:
         out += ["", "Not given as ratios: " + "; ".join(dict.fromkeys(flagged)) + "."]
+    if rows[0].get("logs"):
+        out += ["", f"Runs compared (the first log of each experiment): {rows[0]['logs']}."]
     if "constant_var_ratio" in cols and any(r["filter"] == "lowpass_iir" for r in rows):
         for source in dict.fromkeys(r["model_source"] for r in rows):
             by = {r["filter"]: r for r in rows if r["model_source"] == source}
