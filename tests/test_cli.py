@@ -51,7 +51,7 @@ def test_sample_rate_mismatch(tmp_path, models, capsys):
 def test_unit_mismatch(tmp_path, models, capsys):
     out = tmp_path / "filtered.csv"
     assert main(["filter", "--models", str(models), "--input", str(log(tmp_path)), "--output",
-                 str(out), "--gyro-column", "gz", "--unit", "rps"]) == 1
+                 str(out), "--gyro-column", "gz", "--time-column", "t", "--unit", "rps"]) == 1
     err = capsys.readouterr().err
     assert "units or sensor do not match the model" in err and "rad/s and deg/s" in err
     assert not out.exists()
@@ -59,4 +59,4 @@ def test_unit_mismatch(tmp_path, models, capsys):
 
 def test_missing_models(tmp_path, capsys):
     assert main(["filter", "--models", str(tmp_path / "none"), "--input", "x", "--output", "y"]) == 1
-    assert "model file not found" in capsys.readouterr().err
+    assert "model folder not found" in capsys.readouterr().err

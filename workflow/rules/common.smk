@@ -2,57 +2,22 @@ import math
 import re
 from pathlib import Path
 
-import yaml
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
-
 import gyroakf
-from gyroakf.io import DataError, check_manifest, log_table
+from gyroakf.io import DataError, log_table
+from gyroakf.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
 PKG_DIR = Path(gyroakf.__file__).parent
+SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
+CONFIG_SOURCE = ", ".join(map(str, workflow.configfiles)) or "config"
 
-
-def schema_message(e):
-    """The one informative line of a schema validation error."""
-    lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]
-    line = next((ln for ln in lines if "Error validating" not in ln), lines[0] if lines else str(e))
-    return line.removeprefix("ValidationError: ")
-
-
-try:
-    validate(config, "../schemas/config.schema.yaml", set_default=True)
-except WorkflowError as e:
-    raise DataError(f"config: {schema_message(e)}") from None
-
-
-def _load_manifest(path):
-    if not Path(path).is_file():
-        raise DataError(f"{path}: manifest not found (config datasets)")
-    with open(path) as f:
-        m = yaml.safe_load(f)
-    if not isinstance(m, dict):
-        raise DataError(f"{path}: manifest is not a YAML mapping")
-    try:
-        validate(m, "../schemas/manifest.schema.yaml", set_default=True)
-    except WorkflowError as e:
-        raise DataError(f"{path}: {schema_message(e)}") from None
-    check_manifest(m, path)
-    if "simulate" not in m:
-        if "data_dir" not in m:
-            raise DataError(f"{path}: 'data_dir' is required for a measured dataset")
-        m["data_dir"] = m["data_dir"].format(**config["data_roots"])
-        for log in log_table(m):
-            f = Path(m["data_dir"]) / log["file"]
-            if not f.exists():
-                raise DataError(f"{f}: file not found (listed in {path})")
-    m["manifest_path"] = path
-    return m
+check_no_shared_values(config, CONFIG_SOURCE)
+check_schema(config, SCHEMAS / "config.schema.yaml", CONFIG_SOURCE)
 
 
 def _by_name(paths):
     out = {}
     for path in paths:
-        m = _load_manifest(path)
+        m = load_dataset_manifest(path, config["data_roots"], SCHEMAS / "manifest.schema.yaml")
         if m["name"] in out:
             raise DataError(f"{path}: dataset name '{m['name']}' is also used by "
                             f"{out[m['name']]['manifest_path']}")

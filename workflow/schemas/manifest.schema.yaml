@@ -6,7 +6,7 @@ required: [name, sensor, sample_rate_hz, gyro_unit, reader, constant_rate_logs]
 definitions:
   column: {oneOf: [{type: string}, {type: integer, minimum: 0}]}
 properties:
-  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
+  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", maxLength: 100}
   sensor: {type: string}
   axis: {enum: [x, y, z], default: z, description: "gyro axis for the euroc and rosbag readers"}
   sample_rate_hz: {type: number, exclusiveMinimum: 0}
