@@ -5,7 +5,7 @@ VENV ?= .venv
 CORES ?= 2
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all results real test report lint clean
+.PHONY: all results real test report lint unlock clean
 
 all: results
 
@@ -23,6 +23,12 @@ test: $(VENV)/.installed
 
 report: $(VENV)/.installed
 	snakemake --cores $(CORES) --report results/report.html
+
+# After a run was killed (kill -9, power loss, a closed terminal) Snakemake's lock stays
+# behind and the next run stops with "Directory cannot be locked". Run `make unlock` only
+# when no other run in this folder is still going, then `make` again (it resumes).
+unlock: $(VENV)/.installed
+	snakemake --unlock
 
 lint: $(VENV)/.installed
 	snakemake --lint

@@ -1,0 +1,87 @@
+"""Issue 15's config and manifest cases through Snakemake: batched dry runs (two at a time).
+
+The messages themselves are tested at unit level in test_badinput.py; here each case shows
+that the pipeline stops before any job with that one line, creates no results/ and leaves
+every input as it was.
+"""
+import copy
+import hashlib
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+import yaml
+from test_badinput import _bomb
+from test_workflow import CONFIG, TINY, smk, workdir
+
+
+def _measured(d: Path) -> dict:
+    data = d / "data"
+    data.mkdir(parents=True)
+    (data / "a.csv").write_text("t_s,rate_dps\n" + "".join(f"{k / 100:.2f},40.0\n" for k in range(200)))
+    return {"name": "m", "sensor": "x", "sample_rate_hz": 100, "gyro_unit": "dps",
+            "data_dir": "{real}/a", "reader": {"gyro_column": "rate_dps", "time_column": "t_s"},
+            "constant_rate_logs": [{"rate_dps": 40, "files": ["a.csv"]}]}
+
+
+def _manifest_bomb(d):
+    (d / "tiny-sim.yaml").write_text(yaml.safe_dump(TINY) + "x:\n" + "".join(
+        f"  {ln}\n" for ln in _bomb().splitlines()))
+
+
+def _config_bomb(d):
+    (d / "config.yaml").write_text(yaml.safe_dump(CONFIG) + _bomb(12) + "\n")
+
+
+def _config_key(d):
+    (d / "config.yaml").write_text(yaml.safe_dump(
+        {**CONFIG, "timeseries": {"max_ar_order": "ten"}}))
+
+
+def _unknown_root(d):
+    m = _measured(d)
+    m["data_dir"] = "{realdata}/gyro"
+    (d / "tiny-sim.yaml").write_text(yaml.safe_dump(m))
+
+
+def _enum(d):
+    (d / "tiny-sim.yaml").write_text(yaml.safe_dump({**copy.deepcopy(TINY), "gyro_unit": "rpm"}))
+
+
+CASES = {
+    "manifest alias bomb": (_manifest_bomb, "YAML alias *a0: aliases are not allowed in a manifest"),
+    "config alias bomb": (_config_bomb, "config.yaml: a"),
+    "config key": (_config_key, "config.yaml: timeseries.max_ar_order: 'ten' is not an integer "
+                   "(allowed: an integer >= 1 and <= 30)"),
+    "unknown root": (_unknown_root, "tiny-sim.yaml: data_dir '{realdata}/gyro': unknown root {realdata} "
+                     "(defined in the config's data_roots: {real}"),
+    "enum": (_enum, "tiny-sim.yaml: gyro_unit: 'rpm' is not one of 'dps', 'rps'"),
+}
+
+
+def _digests(d: Path) -> dict:
+    return {str(p.relative_to(d)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(d.rglob("*")) if p.is_file() and ".snakemake" not in p.parts}
+
+
+@pytest.fixture(scope="module")
+def dry_runs(tmp_path_factory):
+    dirs = {}
+    for case, (make, _) in CASES.items():
+        d = workdir(tmp_path_factory.mktemp(case.replace(" ", "_")), {"tiny-sim": TINY}, CONFIG)
+        make(d)
+        dirs[case] = (d, _digests(d))
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        runs = dict(zip(dirs, pool.map(lambda d: smk(d[0], "-n", check=False), dirs.values())))
+    return {c: (dirs[c][0], dirs[c][1], runs[c]) for c in CASES}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_dry_run_stops_with_the_message(dry_runs, case):
+    d, before, p = dry_runs[case]
+    out = p.stdout + p.stderr
+    assert p.returncode != 0
+    assert CASES[case][1] in out, out[-1500:]
+    assert len(out) < 5000  # no expanded value in the error text
+    assert not (d / "results").exists()
+    assert _digests(d) == before
