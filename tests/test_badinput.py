@@ -341,3 +341,43 @@ def test_fs_and_time_tick_must_be_positive_numbers(tmp_path, models, capsys, bad
     with pytest.raises(SystemExit):
         main(["filter", "--models", str(models), "--input", "x", "--output", "y", "--fs", bad])
     assert "--fs" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ kill -9 during a write
+def test_temporary_of_a_killed_writer_is_removed(tmp_path):
+    """kill -9 mid-write leaves the hidden temporary; the next write of that file, or the
+    pipeline's start-up sweep, removes it; a live writer's temporary is left alone."""
+    import signal
+    import subprocess
+    import sys
+
+    from gyroakf.io import atomic_path, remove_orphaned_temporaries, write_text
+
+    out = tmp_path / "tables" / "t.csv"
+    code = ("import sys, time\nfrom gyroakf.io import atomic_path\n"
+            f"with atomic_path({str(out)!r}, '.csv') as tmp:\n"
+            "    open(tmp, 'w').write('partial')\n    print('ready', flush=True)\n    time.sleep(60)\n")
+    for sweep in (False, True):
+        p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+        assert p.stdout.readline().strip() == "ready"
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait()
+        stale = list(out.parent.glob(".t.csv.tmp~*"))
+        assert len(stale) == 1
+        assert out.read_text() == "done\n" if sweep else not out.exists()  # never half-written
+        with atomic_path(tmp_path / "tables" / "other.csv", ".csv") as live:
+            if sweep:
+                assert remove_orphaned_temporaries(tmp_path) == stale
+                assert Path(live).exists()
+            else:
+                write_text(out, "done\n")
+                assert out.read_text() == "done\n"
+        assert not stale[0].exists()
+    assert sorted(p.name for p in out.parent.iterdir()) == ["other.csv", "t.csv"]
+
+
+def test_makefile_and_readme_say_what_to_do_after_a_kill():
+    make = (ROOT / "Makefile").read_text()
+    assert "\nunlock: " in make and "\tsnakemake --unlock" in make
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    assert "make unlock" in readme and "LockException" in readme

@@ -7,8 +7,10 @@ the file and what is wrong.
 
 from __future__ import annotations
 
+import glob
 import json
 import os
+import socket
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
@@ -25,12 +27,21 @@ class DataError(ValueError):
 
 
 # ---------------------------------------------------------------- atomic writes
+# A temporary is named .<name>.tmp~<host>~<pid>~<random><suffix>: a killed writer (kill -9,
+# power loss) leaves it behind, and the next write of <name>, or the pipeline's start-up
+# sweep, removes it once no process of that id runs on this host.
+_TMP = ".tmp~"
+
+
 @contextmanager
 def atomic_path(path: str | os.PathLike, suffix: str = ""):
     """Yield a temporary path beside ``path``; rename it into place only on success."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    for stale in path.parent.glob(f".{glob.escape(path.name)}{_TMP}*"):
+        _remove_if_orphaned(stale)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=suffix,
+                               prefix=f".{path.name}{_TMP}{socket.gethostname()}~{os.getpid()}~")
     os.close(fd)
     try:
         yield tmp
@@ -38,6 +49,33 @@ def atomic_path(path: str | os.PathLike, suffix: str = ""):
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def remove_orphaned_temporaries(root) -> list[Path]:
+    """Delete the temporaries under ``root`` whose writer no longer runs; return them."""
+    return [p for p in Path(root).rglob(f".*{_TMP}*") if _remove_if_orphaned(p)]
+
+
+def _remove_if_orphaned(tmp: Path) -> bool:
+    try:
+        host, pid = tmp.name.rsplit(_TMP, 1)[1].split("~")[:2]
+        pid = int(pid)
+    except ValueError:
+        return False
+    if host != socket.gethostname() or _running(pid):
+        return False  # another host's writer, or one still at work
+    tmp.unlink(missing_ok=True)
+    return True
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def write_text(path, text: str) -> None:

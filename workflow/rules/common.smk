@@ -1,9 +1,10 @@
 import math
 import re
+import sys
 from pathlib import Path
 
 import gyroakf
-from gyroakf.io import DataError, log_table
+from gyroakf.io import DataError, log_table, remove_orphaned_temporaries
 from gyroakf.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
 PKG_DIR = Path(gyroakf.__file__).parent
@@ -26,6 +27,13 @@ def _by_name(paths):
 
 
 MANIFESTS = _by_name(config["datasets"])
+
+
+onstart:
+    for tmp in remove_orphaned_temporaries("results"):
+        print(f"removed {tmp}: temporary of a killed run", file=sys.stderr)
+
+
 LOGS = {ds: {log["id"]: log for log in log_table(m)} for ds, m in MANIFESTS.items()}
 SIMULATED = [ds for ds, m in MANIFESTS.items() if "simulate" in m]
 
