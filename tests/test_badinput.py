@@ -17,8 +17,6 @@ import pandas as pd
 import pytest
 import yaml
 
-from gyroakf import timeseries as ts
-from gyroakf import variance as V
 from gyroakf.__main__ import main
 from gyroakf.io import DataError, write_json
 from gyroakf.messages import short_repr, shorten
@@ -215,17 +213,6 @@ def test_messages_shorten_values():
 
 
 # ------------------------------------------------------------------ the filter CLI
-@pytest.fixture()
-def models(tmp_path):
-    d = tmp_path / "models"
-    arima = ts.expand_arima(ts.PAPER_AR, 1)
-    write_json(d / "arima_model.json", {"sample_rate_hz": 100.0, "arima": arima, "q": 0.0019,
-                                        "paper": {"arima": arima, "q": 0.0019}})
-    write_json(d / "variance_model.json", {"sample_rate_hz": 100.0, "coef_rps": V.PAPER_EQ1_RPS,
-                                           "floor_dps2": 1e-4})
-    return d
-
-
 def gyro_log(path, fs=100.0, time_column=True, n=1500):
     rng = np.random.default_rng(1)
     cols = {"t": np.arange(n) / fs} if time_column else {}

@@ -15,7 +15,8 @@ import yaml
 from jsonschema import validators
 from jsonschema.exceptions import relevance
 
-from .io import DataError, check_manifest, log_table
+from .io import DataError
+from .manifest import check_manifest, log_table
 from .messages import short_repr, shorten
 
 MAX_MANIFEST_BYTES = 1_000_000
