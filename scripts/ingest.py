@@ -3,7 +3,7 @@ import logging
 
 from gyroakf import ingest
 from gyroakf.io import DataError, write_npz
-from gyroakf.manifest import check_commanded_rate
+from gyroakf.manifest import check_commanded_rate, noise_level_warning
 from gyroakf.readers import read_log
 from gyroakf.rulekit import run
 
@@ -14,6 +14,8 @@ def main(smk):
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
                    p["reference"], p["axis"])
     y = log["rate_dps"]
+    if warning := noise_level_warning(path, y, p["fs_hz"], p["gyro_unit"]):
+        logging.warning("%s", warning)
     if p["despike_sigma"]:
         log["rate_dps"], spikes = ingest.despike(y, p["despike_sigma"])
         if spikes.size:

@@ -275,7 +275,7 @@ def test_time_column_at_another_rate_than_the_model(tmp_path, models, capsys):
     src = gyro_log(tmp_path / "imu10.csv", fs=10.0)
     msg = cli_error(capsys, tmp_path, "--models", models, "--input", src, "--output",
                     tmp_path / "f.csv", "--gyro-column", "gz", "--time-column", "t")
-    assert f"{src}: line 3: " in msg and "0.1 s" in msg
+    assert f"{src}: time steps are 0.1 s (10 Hz) but the sample rate is 100 Hz" in msg
 
 
 def test_models_is_a_file(tmp_path, models, capsys):

@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
+import os
+import re
+
+import numpy as np
+
 from .io import DataError
+from .messages import short_repr, shorten
 from .units import RPS_PER_DPS
 
 
@@ -21,11 +27,44 @@ def check_manifest(m: dict, source: str) -> None:
     if want is not None and float(want) not in seen:
         raise DataError(f"{source}: experiments.constant_rate_dps = {want:g} deg/s, but no "
                         f"constant-rate log has that rate (rates: {', '.join(f'{r:g}' for r in seen)})")
+    for kind in ("constant_rate_logs", "changing_rate_logs", "long_logs"):
+        check_one_place(list_files(m, kind), source, os.path.normpath)
+    if "simulate" in m:
+        for where, f in list_files(m):
+            if not re.fullmatch(r"[^/]+\.csv", f):
+                raise DataError(f"{source}: {where}: {short_repr(f)}: a simulated dataset's logs are "
+                                "written as CSV files in results/<dataset>/raw: name them <name>.csv")
     reader = m.get("reader", {})
     if reader.get("format", "delimited") == "delimited" and "gyro_column" not in reader:
         raise DataError(f"{source}: reader.gyro_column is required for delimited files")
     if reader.get("format") == "rosbag" and "topic" not in reader:
         raise DataError(f"{source}: reader.topic is required for ROS bags")
+
+
+def list_files(m: dict, kind: str | None = None) -> list[tuple[str, str]]:
+    """(key path with its rate, file) of every log listed under ``kind`` (default: all)."""
+    out = []
+    constant = m.get("constant_rate_logs", []) if kind in (None, "constant_rate_logs") else []
+    for k, entry in enumerate(constant):
+        out += [(f"constant_rate_logs[{k}].files[{j}] ({entry['rate_dps']:g} deg/s)", f)
+                for j, f in enumerate(entry["files"])]
+    for key in ("changing_rate_logs", "long_logs"):
+        if kind in (None, key):
+            out += [(f"{key}[{k}].file", e["file"]) for k, e in enumerate(m.get(key, []))]
+    return out
+
+
+def check_one_place(entries, source: str, identity) -> None:
+    """One file, one place in a list: the same log twice would count its samples twice
+    (Table 1's n, the variance model's weights). ``identity(file)`` says when two are one."""
+    seen = {}
+    for where, f in entries:
+        key = identity(f)
+        if key in seen:
+            first, name = seen[key]
+            raise DataError(f"{source}: {shorten(f, 60)} at {where} is the file "
+                            f"{shorten(name, 60)} already listed at {first}: one file, one place")
+        seen[key] = (where, f)
 
 
 def log_table(m: dict) -> list[dict]:
@@ -66,3 +105,35 @@ def check_commanded_rate(path, mean_dps: float, rate_dps: float, tol_dps: float,
         hint = "; the values look like deg/s (gyro_unit says rad/s)"
     raise DataError(f"{path}: mean rate {mean_dps:.4g} deg/s is far from the commanded "
                     f"{rate_dps:g} deg/s{hint}")
+
+
+# Angle random walk of MEMS gyros, deg/sqrt(h): about 0.02 (best tactical-grade parts) to
+# 15 (the noisiest consumer parts). rad/s data read as deg/s are 57x below, deg/s data read
+# as rad/s 57x above, so a unit mix-up leaves the range even when the mean rate cannot tell.
+MEMS_ARW_DPSH = (0.02, 15.0)
+
+
+def noise_level_warning(path, rate_dps: np.ndarray, fs_hz: float, unit: str) -> str | None:
+    """A warning when the log's white-noise level is outside what MEMS gyros show.
+
+    sigma = 1.4826 MAD(diff y) / sqrt(2) per sample (robust to spikes, blind to slow motion
+    and ramps); ARW = sigma / sqrt(fs) * 60 deg/sqrt(h).
+    """
+    d = np.diff(np.asarray(rate_dps, dtype=float))
+    if d.size < 2:
+        return None
+    dev = np.abs(d - np.median(d))
+    sigma = (1.4826 * np.median(dev) or np.std(d)) / np.sqrt(2)
+    if not sigma > 0:
+        return None
+    arw = sigma / np.sqrt(fs_hz) * 60.0
+    lo, hi = MEMS_ARW_DPSH
+    if lo <= arw <= hi:
+        return None
+    other = arw * RPS_PER_DPS if unit == "rps" else arw / RPS_PER_DPS
+    hint = (f"read as {'deg/s' if unit == 'rps' else 'rad/s'} it would be {other:.3g}: is "
+            f"gyro_unit '{unit}' right?" if lo <= other <= hi else
+            "check gyro_unit, sample_rate_hz and the gyro column")
+    return (f"{path}: white noise {sigma:.3g} deg/s per sample at {fs_hz:g} Hz (angle random walk "
+            f"{arw:.3g} deg/sqrt(h)) is {'above' if arw > hi else 'below'} the range of MEMS gyros "
+            f"({lo:g} to {hi:g} deg/sqrt(h)); {hint}")

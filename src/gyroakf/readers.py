@@ -8,12 +8,17 @@ checks length and timing the same way for every format. A new format is one more
 
 from __future__ import annotations
 
+import gzip
+import logging
+import re
+import zlib
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from .io import DataError
+from .messages import shorten
 from .units import RPS_PER_DPS
 
 EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns]",
@@ -59,15 +64,20 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
 def read_delimited(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axis: str):
     """Delimited text (CSV, TSV, whitespace; optionally gzipped)."""
     df, first_line = _read_table(path, reader)
+    header = reader.get("header", True)
+    used = [(reader["gyro_column"], "gyro")] + (
+        [(reader["time_column"], "time")] if reader.get("time_column") is not None else []) + (
+        [(reference["column"], "reference")] if reference is not None else [])
+    df = _drop_cut_last_row(df, [(_pick(df, c, r, path, header), r) for c, r in used], path,
+                            first_line)
 
     def column(spec, role):
-        return _numeric(_pick(df, spec, role, path, reader.get("header", True)), path, role,
-                        first_line)
+        return _numeric(_pick(df, spec, role, path, header), path, role, first_line)
 
     gyro = column(reader["gyro_column"], "gyro")
     t = None
     if reader.get("time_column") is not None:
-        raw_t = _pick(df, reader["time_column"], "time", path, reader.get("header", True))
+        raw_t = _pick(df, reader["time_column"], "time", path, header)
         if pd.api.types.is_integer_dtype(raw_t):  # ns counters: subtract before float
             t = (raw_t - raw_t.iloc[0]).to_numpy(dtype=float)
         else:
@@ -100,12 +110,13 @@ READERS = {"delimited": read_delimited, "euroc": read_euroc, "npy": read_npy,
 
 
 def _read_npy(path: Path, reader: dict) -> np.ndarray:
-    if not path.is_file():
-        raise DataError(f"{path}: file not found")
+    _check_file(path)
     try:
         a = np.load(path, mmap_mode="r")
-    except ValueError as e:
-        raise DataError(f"{path}: not a .npy array ({e})") from None
+    except Exception as e:  # numpy raises several types for a damaged header
+        raise DataError(f"{path}: not a .npy array ({type(e).__name__}: {shorten(e, 100)})") from None
+    if a.dtype.kind not in "biuf" or a.ndim not in (1, 2):
+        raise DataError(f"{path}: a 1-D or 2-D numeric array is needed, not {a.ndim}-D {a.dtype}")
     if a.ndim == 2:
         col = reader.get("gyro_column", 0)
         if not isinstance(col, int) or not 0 <= col < a.shape[1]:
@@ -119,24 +130,92 @@ def _read_npy(path: Path, reader: dict) -> np.ndarray:
     return a
 
 
-def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
+def _check_file(path: Path) -> None:
+    if path.is_dir():
+        raise DataError(f"{path}: is a directory, not a log file")
     if not path.is_file():
         raise DataError(f"{path}: file not found")
     if path.stat().st_size == 0:
         raise DataError(f"{path}: file is empty")
+
+
+def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
+    _check_file(path)
     delim = reader.get("delimiter", ",")
     header = reader.get("header", True)
     try:
         df = pd.read_csv(path, sep=r"\s+" if delim == "whitespace" else delim,
                          header=0 if header else None, compression="infer",
-                         skip_blank_lines=True, comment=reader.get("comment"))
+                         skip_blank_lines=True, comment=reader.get("comment"),
+                         decimal=reader.get("decimal", "."))
     except pd.errors.EmptyDataError:
         raise DataError(f"{path}: file is empty") from None
-    except (pd.errors.ParserError, UnicodeDecodeError, EOFError, OSError) as e:
-        raise DataError(f"{path}: cannot parse as delimited text ({str(e).splitlines()[0]})") from None
+    except (zlib.error, EOFError, gzip.BadGzipFile) as e:
+        raise DataError(f"{path}: damaged or truncated compressed file ({shorten(e, 100)})") from None
+    except UnicodeDecodeError as e:
+        raise DataError(f"{path}: not text in UTF-8 (byte {e.start}): a binary file?") from None
+    except (ValueError, OSError) as e:  # pandas' ParserError is a ValueError
+        first = str(e).strip().splitlines()[-1] if str(e).strip() else type(e).__name__
+        raise DataError(f"{path}: cannot parse as delimited text ({shorten(first, 100)})") from None
     if len(df) == 0:
         raise DataError(f"{path}: no data rows (header only)")
+    if header and not isinstance(df.index, pd.RangeIndex):
+        # pandas turns the extra leading fields of rows longer than the header into an index
+        raise DataError(f"{path}: line 2: {_extra_fields(path, delim, df.shape[1])}")
     return df, (2 if header else 1)
+
+
+def _extra_fields(path: Path, delim: str, n_header: int) -> str:
+    """Why the data rows have more fields than the header, from the first data row."""
+    with (gzip.open if path.suffix == ".gz" else open)(path, "rt", errors="replace") as f:
+        f.readline()
+        row = f.readline(10_000).rstrip("\r\n")
+    fields = row.split() if delim == "whitespace" else row.split(delim)
+    what = f"{len(fields)} fields where the header has {n_header}"
+    if delim != "whitespace" and row.endswith(delim):
+        return f"{what}: a trailing '{delim}' ends each row (an extra empty column); remove it"
+    if delim == "," and re.search(r"\d,\d", row):
+        return (f"{what} ({shorten(row, 40)!r}): decimal commas? Write decimal points, or use "
+                "another delimiter (e.g. ';') with reader decimal: ','")
+    return f"{what} ({shorten(row, 40)!r}): name every column in the header"
+
+
+def _drop_cut_last_row(df: pd.DataFrame, columns, path, first_line: int) -> pd.DataFrame:
+    """Drop a last row that a logger killed mid-write (or an interrupted copy) left cut short.
+
+    The last row is cut when one of its used cells is missing or not a number, its time
+    step is far from the preceding ones, or a value lies far outside the preceding
+    samples (40.123 cut to 4). Only the last row: damage elsewhere stays an error.
+    """
+    if len(df) < 10:
+        return df
+    for series, role in columns:
+        tail = pd.to_numeric(series.iloc[-101:], errors="coerce").to_numpy(dtype=float)
+        x, prev = tail[-1], tail[:-1]
+        if not np.isfinite(prev).all():
+            continue  # damage before the last row: reported by _numeric
+        why = None
+        if not np.isfinite(x):
+            why = f"its {role} cell is {shorten(series.iloc[-1], 20)!r}"
+        elif role == "time":
+            step, usual = x - prev[-1], np.median(np.diff(prev))
+            if usual > 0 and not 0.5 * usual < step < 1.5 * usual:
+                why = f"time step {step:.4g} where the others are {usual:.4g}"
+        elif _far_outside(x, prev):
+            why = f"{role} {x:.6g} far outside the preceding samples ({prev.min():.6g} to {prev.max():.6g})"
+        if why:
+            line = first_line + len(df) - 1
+            logging.getLogger(__name__).warning("%s: line %d: last row looks cut mid-write (%s); "
+                                                "dropped", path, line, why)
+            return df.iloc[:-1]
+    return df
+
+
+def _far_outside(x: float, prev: np.ndarray) -> bool:
+    d = np.diff(prev)
+    noise = 1.4826 * np.median(np.abs(d - np.median(d))) or np.mean(np.abs(d - np.median(d)))
+    band = max(prev.max() - prev.min(), 0.05 * abs(np.median(prev)))
+    return abs(x - prev[-1]) > 20 * noise and not prev.min() - band <= x <= prev.max() + band
 
 
 def _pick(df: pd.DataFrame, spec, role: str, path, header: bool) -> pd.Series:
@@ -147,8 +226,11 @@ def _pick(df: pd.DataFrame, spec, role: str, path, header: bool) -> pd.Series:
                             f"(file has {df.shape[1]} columns)")
         return df.iloc[:, idx]
     if spec not in df.columns:
-        raise DataError(f"{path}: no {role} column '{spec}' "
-                        f"(columns: {', '.join(map(str, df.columns))})")
+        names = ", ".join(shorten(c, 30) for c in map(str, df.columns[:12]))
+        more = f" and {df.shape[1] - 12} more" if df.shape[1] > 12 else ""
+        sep = next((d for d in (";", "\t", ",", "|") if df.shape[1] == 1 and d in str(df.columns[0])), None)
+        hint = f"; the header looks delimited by {sep!r}: set the delimiter" if sep else ""
+        raise DataError(f"{path}: no {role} column {shorten(spec, 40)!r} (columns: {names}{more}){hint}")
     return df[spec]
 
 
@@ -176,7 +258,7 @@ def _read_rosbag(path: Path, topic: str | None, axis: str) -> tuple[np.ndarray, 
     except DataError:
         raise
     except Exception as e:  # rosbags raises several types for unreadable bags
-        raise DataError(f"{path}: cannot read as a ROS bag ({type(e).__name__}: {e})") from None
+        raise DataError(f"{path}: cannot read as a ROS bag ({type(e).__name__}: {shorten(e, 100)})") from None
     if not stamps:
         raise DataError(f"{path}: topic '{topic}' has no messages")
     ns = np.asarray(stamps, dtype=np.int64)
@@ -189,8 +271,15 @@ def _numeric(s: pd.Series, path, role: str, first_line: int) -> np.ndarray:
     if bad.size:
         i = bad[0]
         raw = s.iloc[i]
-        what = "missing value" if pd.isna(raw) else (
-            f"non-finite value '{raw}'" if _is_float(raw) else f"non-numeric value '{raw}'")
+        cell = shorten(raw, 40)
+        if pd.isna(raw):
+            what = "missing value"
+        elif _is_float(raw):
+            what = f"non-finite value '{cell}'"
+        elif re.fullmatch(r"\s*[-+]?\d*,\d+\s*", str(raw)):
+            what = f"decimal comma in '{cell}' (write decimal points, or set reader decimal: ',')"
+        else:
+            what = f"non-numeric value '{cell}'"
         raise DataError(f"{path}: line {i + first_line}: {what} in {role} column "
                         f"({bad.size} bad cell{'s' if bad.size > 1 else ''} in all)")
     return v
@@ -211,7 +300,17 @@ def _check_time(t: np.ndarray, path, fs_hz: float, tol: float, first_line: int) 
     if bad.size:
         i = bad[0] + 1
         kind = "duplicate" if dt[bad[0]] == 0 else "decreasing"
+        zeros = int(np.count_nonzero(dt == 0))
+        if zeros > 0.25 * dt.size:  # e.g. ns stamps written as %.6e: 7 digits of 19
+            raise DataError(f"{path}: line {i + first_line}: duplicate timestamp, and {zeros} of "
+                            f"{dt.size} time steps are 0: the timestamps lost precision (written "
+                            "with too few digits, e.g. as %.6e?); write them as integers")
         raise DataError(f"{path}: line {i + first_line}: {kind} timestamp")
+    usual = float(np.median(dt)) if dt.size else nominal
+    if abs(usual - nominal) > tol * nominal:
+        raise DataError(f"{path}: time steps are {usual:.6g} s ({1 / usual:.6g} Hz) but the sample "
+                        f"rate is {fs_hz:g} Hz: check the sample rate and the time tick "
+                        "(time_tick_s / --time-tick)")
     gap = np.flatnonzero(dt > nominal * (1.5 + tol))
     if gap.size:
         i = gap[0] + 1

@@ -16,7 +16,7 @@ from jsonschema import validators
 from jsonschema.exceptions import relevance
 
 from .io import DataError
-from .manifest import check_manifest, log_table
+from .manifest import check_manifest, check_one_place, list_files, log_table
 from .messages import short_repr, shorten
 
 MAX_MANIFEST_BYTES = 1_000_000
@@ -147,6 +147,8 @@ def load_dataset_manifest(path, data_roots: dict, schema_path) -> dict:
                 raise DataError(f"{f}: is a directory, not a log file (listed in {path})")
             if not f.exists():
                 raise DataError(f"{f}: file not found (listed in {path})")
+        for kind in ("constant_rate_logs", "changing_rate_logs", "long_logs"):  # links included
+            check_one_place(list_files(m, kind), path, lambda f: _inode(Path(m["data_dir"]) / f))
     m["manifest_path"] = path
     return m
 
@@ -232,6 +234,11 @@ def allowed(schema: dict) -> str:
 
 def _len(x) -> int:
     return len(x) if hasattr(x, "__len__") else 0
+
+
+def _inode(path: Path) -> tuple[int, int]:
+    st = path.stat()
+    return st.st_dev, st.st_ino
 
 
 def expand_roots(template: str, roots: dict, source: str, key: str = "data_dir") -> str:

@@ -21,6 +21,7 @@ properties:
       delimiter: {type: string, default: ","}
       header: {type: boolean, default: true}
       comment: {type: string}
+      decimal: {enum: [".", ","], default: ".", description: "decimal mark of the numbers ('.' or ',')"}
       gyro_column: {$ref: "#/definitions/column"}
       time_column: {$ref: "#/definitions/column"}
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0}
