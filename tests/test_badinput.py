@@ -50,6 +50,7 @@ def one_line(msg: str, *names) -> str:
 
 # ------------------------------------------------------------------ config and manifests
 def measured(tmp_path):
+    tmp_path.mkdir(parents=True, exist_ok=True)
     """A small measured dataset: two logs and a manifest dict that loads."""
     data = tmp_path / "data"
     data.mkdir()
@@ -368,3 +369,184 @@ def test_makefile_and_readme_say_what_to_do_after_a_kill():
     assert "\nunlock: " in make and "\tsnakemake --unlock" in make
     readme = " ".join((ROOT / "README.md").read_text().split())
     assert "make unlock" in readme and "LockException" in readme
+
+
+# ------------------------------------------------------------------ logs (the readers)
+READER = {"delimiter": ",", "header": True, "gyro_column": "rate_dps", "time_column": "t_s",
+          "time_tick_s": 1.0, "time_tolerance": 0.2}
+
+
+def rows(n=1500, rate=40.0, fs=100.0, seed=2):
+    rng = np.random.default_rng(seed)
+    return [f"{k / fs:.2f},{rate + rng.normal(0, 0.14):.4f}" for k in range(n)]
+
+
+def read(path, reader=READER, **kw):
+    from gyroakf.readers import read_log
+
+    return read_log(path, reader, kw.pop("fs_hz", 100.0), kw.pop("gyro_unit", "dps"), 100, **kw)
+
+
+def log_error(tmp_path, name, content, reader=READER, **kw):
+    p = tmp_path / name
+    (p.write_bytes if isinstance(content, bytes) else p.write_text)(content)
+    with untouched(tmp_path), pytest.raises(DataError) as e:
+        read(p, reader, **kw)
+    return one_line(str(e.value), p)
+
+
+@pytest.mark.parametrize("newline", ["", "\n"])
+def test_last_row_cut_mid_write_is_dropped_with_a_warning(tmp_path, caplog, newline):
+    good = rows()
+    p = tmp_path / "p40.csv"
+    p.write_text("t_s,rate_dps\n" + "\n".join(good[:-1] + ["14.99,4"]) + newline)
+    with untouched(tmp_path):
+        out = read(p)
+    assert out["rate_dps"].size == 1499
+    assert np.var(out["rate_dps"]) == pytest.approx(np.var([float(r.split(",")[1]) for r in good[:-1]]))
+    warning = one_line(caplog.records[-1].getMessage(), p, "line 1501: last row looks cut mid-write",
+                       "gyro 4 far outside the preceding samples", "dropped")
+    assert caplog.records[-1].levelname == "WARNING", warning
+
+
+@pytest.mark.parametrize("last", ["14.99,", "14.9", "1", "14.99,-"])
+def test_last_row_cut_in_other_places(tmp_path, caplog, last):
+    p = tmp_path / "p40.csv"
+    p.write_text("t_s,rate_dps\n" + "\n".join(rows()[:-1] + [last]))
+    assert read(p)["rate_dps"].size == 1499
+    one_line(caplog.records[-1].getMessage(), p, "line 1501: last row looks cut mid-write")
+
+
+def test_a_damaged_row_before_the_last_is_still_an_error(tmp_path):
+    r = rows()
+    r[700] = "7.00,4"  # a plausible number: read as data (despiking is the manifest's choice)
+    r[701] = "7.01,"
+    msg = log_error(tmp_path, "p40.csv", "t_s,rate_dps\n" + "\n".join(r) + "\n")
+    assert "line 703: missing value in gyro column" in msg
+
+
+def test_gzip_header_then_garbage(tmp_path):
+    import gzip
+
+    data = gzip.compress(("t_s,rate_dps\n" + "\n".join(rows())).encode())[:20] + b"\x13garbage" * 50
+    msg = log_error(tmp_path, "p40.csv.gz", data)
+    assert "damaged or truncated compressed file" in msg
+
+
+def test_truncated_gzip(tmp_path):
+    import gzip
+
+    data = gzip.compress(("t_s,rate_dps\n" + "\n".join(rows()) + "\n").encode())
+    msg = log_error(tmp_path, "p40.csv.gz", data[: len(data) // 2])
+    assert "damaged or truncated compressed file" in msg
+
+
+def test_decimal_commas(tmp_path):
+    text = "t_s,rate_dps\n" + "\n".join(r.replace(",", ";").replace(".", ",") for r in rows()) + "\n"
+    comma = "t_s,rate_dps\n" + "\n".join(r.replace(",", ";").replace(".", ",").replace(";", ",")
+                                         for r in rows()) + "\n"
+    msg = log_error(tmp_path, "a.csv", comma)
+    assert "line 2: 4 fields where the header has 2" in msg and "decimal commas?" in msg
+    msg = log_error(tmp_path, "b.csv", text.replace("t_s,rate_dps", "t_s;rate_dps"),
+                    {**READER, "delimiter": ";"})
+    assert "line 2: decimal comma in '40," in msg and "set reader decimal: ','" in msg
+    p = tmp_path / "c.csv"
+    p.write_text(text.replace("t_s,rate_dps", "t_s;rate_dps"))
+    out = read(p, {**READER, "delimiter": ";", "decimal": ","})
+    assert out["rate_dps"].size == 1500 and abs(out["rate_dps"].mean() - 40) < 0.05
+
+
+def test_trailing_comma_on_data_rows(tmp_path):
+    msg = log_error(tmp_path, "a.csv", "t_s,rate_dps\n" + "\n".join(r + "," for r in rows()) + "\n")
+    assert "line 2: 3 fields where the header has 2: a trailing ',' ends each row" in msg
+
+
+def test_semicolon_file_read_with_commas(tmp_path):
+    msg = log_error(tmp_path, "a.csv", "t_s;rate_dps\n" + "\n".join(r.replace(",", ";") for r in rows()))
+    assert "no gyro column 'rate_dps' (columns: t_s;rate_dps); the header looks delimited by ';'" in msg
+
+
+def test_log_path_is_a_directory(tmp_path):
+    (tmp_path / "p40.csv").mkdir()
+    for fmt in ("delimited", "npy"):
+        with pytest.raises(DataError) as e:
+            read(tmp_path / "p40.csv", {**READER, "format": fmt})
+        one_line(str(e.value), tmp_path / "p40.csv", "is a directory, not a log file")
+
+
+def test_euroc_timestamps_written_as_6e(tmp_path):
+    head = "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1]\n"
+    body = "".join(f"{1403636579758555392 + k * 5_000_000:.6e},0.01,0.02,{0.7 + 0.001 * (k % 5)}\n"
+                   for k in range(400))
+    msg = log_error(tmp_path, "data.csv", head + body, {"format": "euroc"}, fs_hz=200.0)
+    assert "duplicate timestamp" in msg and "the timestamps lost precision" in msg and "%.6e" in msg
+
+
+def test_a_2_mb_cell_is_shortened(tmp_path):
+    r = rows()
+    r[10] = "0.10," + "x" * 2_000_000
+    msg = log_error(tmp_path, "a.csv", "t_s,rate_dps\n" + "\n".join(r) + "\n")
+    assert "line 12: non-numeric value 'xxxxxxxx" in msg and "(2000000 characters)" in msg
+
+
+def test_bom_and_crlf_are_read(tmp_path):
+    text = "t_s,rate_dps\n" + "\n".join(rows()) + "\n"
+    for name, data in (("bom.csv", "\ufeff" + text), ("crlf.csv", text.replace("\n", "\r\n"))):
+        p = tmp_path / name
+        p.write_bytes(data.encode())
+        assert read(p)["rate_dps"].size == 1500
+
+
+def test_pickled_npy_and_text_named_bag(tmp_path):
+    p = tmp_path / "a.npy"
+    np.save(p, np.array([{"a": 1}] * 200, dtype=object), allow_pickle=True)
+    with untouched(tmp_path), pytest.raises(DataError) as e:
+        read(p, {"format": "npy"})
+    one_line(str(e.value), p, "not a .npy array")
+    msg = log_error(tmp_path, "imu.bag", "t_s,rate_dps\n" + "\n".join(rows()),
+                    {"format": "rosbag", "topic": "/imu"})
+    assert "cannot read as a ROS bag" in msg
+
+
+def test_noise_level_tells_a_unit_mix_up_at_zero_rate():
+    from gyroakf.manifest import noise_level_warning
+
+    rng = np.random.default_rng(3)
+    dps = rng.normal(0.0, 0.14, 6000)  # a static log, deg/s: ARW 0.84 deg/sqrt(h) at 100 Hz
+    assert noise_level_warning("s.csv", dps, 100.0, "dps") is None
+    as_rps = dps * 180 / np.pi  # the same numbers declared rad/s, converted by the reader
+    msg = one_line(noise_level_warning("s.csv", as_rps, 100.0, "rps"), "s.csv: white noise 8.0")
+    assert "above the range of MEMS gyros" in msg and "read as deg/s it would be 0.84" in msg
+    assert "is gyro_unit 'rps' right?" in msg
+    msg = noise_level_warning("s.csv", dps * np.pi / 180, 100.0, "dps")
+    assert "below the range" in msg and "read as rad/s it would be 0.84" in msg
+
+
+def test_same_file_in_two_places(tmp_path):
+    def twice(m):
+        m["constant_rate_logs"] = [{"rate_dps": 40, "files": ["a.csv"]}, {"rate_dps": 42, "files": ["a.csv"]}]
+
+    def twice_in_one(m):
+        m["constant_rate_logs"] = [{"rate_dps": 40, "files": ["a.csv", "./a.csv"]}]
+
+    def linked(m):
+        os.link(Path(m["data_dir"]) / "a.csv", Path(m["data_dir"]) / "copy.csv")
+        m["constant_rate_logs"][1]["files"] = ["copy.csv"]
+
+    one_line(manifest_error(tmp_path / "1", twice), "m.yaml: a.csv at constant_rate_logs[1].files[0] "
+             "(42 deg/s) is the file a.csv already listed at constant_rate_logs[0].files[0] (40 deg/s): "
+             "one file, one place")
+    one_line(manifest_error(tmp_path / "2", twice_in_one), "./a.csv at constant_rate_logs[0].files[1]",
+             "one file, one place")
+    one_line(manifest_error(tmp_path / "3", linked), "copy.csv at constant_rate_logs[1].files[0] (0 deg/s) "
+             "is the file a.csv already listed at constant_rate_logs[0].files[0] (40 deg/s)")
+
+
+def test_simulated_log_must_be_csv(tmp_path):
+    m = yaml.safe_load((ROOT / "config/datasets/adis16488-sim.yaml").read_text())
+    m["constant_rate_logs"][0]["files"] = ["c0.dat"]
+    p = write(tmp_path, m)
+    with untouched(tmp_path), pytest.raises(DataError) as e:
+        load_dataset_manifest(p, ROOTS, SCHEMAS / "manifest.schema.yaml")
+    one_line(str(e.value), "m.yaml: constant_rate_logs[0].files[0] (-150 deg/s): 'c0.dat': a simulated "
+             "dataset's logs are written as CSV files")
