@@ -33,9 +33,10 @@ def _config_bomb(d):
     (d / "config.yaml").write_text(yaml.safe_dump(CONFIG) + _bomb(12) + "\n")
 
 
-def _config_key(d):
-    (d / "config.yaml").write_text(yaml.safe_dump(
-        {**CONFIG, "timeseries": {"max_ar_order": "ten"}}))
+def _simulated_dat(d):
+    m = copy.deepcopy(TINY)
+    m["constant_rate_logs"][0]["files"] = ["c0.dat"]
+    (d / "tiny-sim.yaml").write_text(yaml.safe_dump(m))
 
 
 def _unknown_root(d):
@@ -51,8 +52,8 @@ def _enum(d):
 CASES = {
     "manifest alias bomb": (_manifest_bomb, "YAML alias *a0: aliases are not allowed in a manifest"),
     "config alias bomb": (_config_bomb, "config.yaml: a"),
-    "config key": (_config_key, "config.yaml: timeseries.max_ar_order: 'ten' is not an integer "
-                   "(allowed: an integer >= 1 and <= 30)"),
+    "simulated c0.dat": (_simulated_dat, "tiny-sim.yaml: constant_rate_logs[0].files[0] (-150 deg/s): "
+                         "'c0.dat': a simulated dataset's logs are written as CSV files"),
     "unknown root": (_unknown_root, "tiny-sim.yaml: data_dir '{realdata}/gyro': unknown root {realdata} "
                      "(defined in the config's data_roots: {real}"),
     "enum": (_enum, "tiny-sim.yaml: gyro_unit: 'rpm' is not one of 'dps', 'rps'"),
