@@ -6,7 +6,7 @@ import numpy as np
 
 from gyroakf import calibration, ingest, quality, segments
 from gyroakf.io import DataError, write_npz
-from gyroakf.manifest import check_commanded_rate
+from gyroakf.manifest import check_commanded_rate, noise_level_warning
 from gyroakf.readers import read_log
 from gyroakf.rulekit import run
 
@@ -29,6 +29,8 @@ def main(smk):
         logging.info("%s: window %s..%s s keeps %d of %d samples", path, *p["window"],
                      keep.sum(), keep.size)
     y = log["rate_dps"]
+    if warning := noise_level_warning(path, y, p["fs_hz"], p["gyro_unit"]):
+        logging.warning("%s", warning)
     q["spikes_removed"] = 0
     if p["despike_sigma"]:
         log["rate_dps"], spikes = ingest.despike(y, p["despike_sigma"])

@@ -1,3 +1,22 @@
 import matplotlib
 
 matplotlib.use("Agg")
+
+
+import pytest  # noqa: E402
+
+from gyroakf import paper  # noqa: E402
+from gyroakf import timeseries as ts  # noqa: E402
+from gyroakf.io import write_json  # noqa: E402
+
+
+@pytest.fixture()
+def models(tmp_path):
+    """A calibrated model folder: the paper's Eq. 10 (100 Hz) and Eq. 1, as the filter CLI reads it."""
+    d = tmp_path / "models"
+    arima = ts.expand_arima(paper.AR, 1)
+    write_json(d / "arima_model.json", {"sample_rate_hz": 100.0, "arima": arima, "q": 0.0019,
+                                        "paper": {"arima": arima, "q": 0.0019}})
+    write_json(d / "variance_model.json", {"sample_rate_hz": 100.0, "coef_rps": paper.EQ1_RPS,
+                                           "floor_dps2": 1e-4})
+    return d

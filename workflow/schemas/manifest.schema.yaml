@@ -13,7 +13,7 @@ definitions:
     default: dps
   reference_sign: {enum: [1, -1], default: 1, description: "-1 when the reference turns opposite to the gyro axis"}
 properties:
-  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
+  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", maxLength: 100}
   sensor: {type: string}
   axis: {enum: [x, y, z], default: z, description: "gyro axis for the euroc and rosbag readers"}
   sample_rate_hz: {type: number, exclusiveMinimum: 0}
@@ -29,6 +29,7 @@ properties:
       header: {type: boolean, default: true}
       comment: {type: string}
       skip_rows: {type: integer, minimum: 0, default: 0, description: "lines to drop at the top of each file, before the header"}
+      decimal: {enum: [".", ","], default: ".", description: "decimal mark of the numbers ('.' or ',')"}
       gyro_column: {$ref: "#/definitions/column"}
       time_column: {$ref: "#/definitions/column"}
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0}
