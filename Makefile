@@ -5,11 +5,7 @@ VENV ?= .venv
 CORES ?= 2
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-<<<<<<< HEAD
-.PHONY: all results real test test-slow report lint clean
-=======
-.PHONY: all results real test report lint unlock clean
->>>>>>> main
+.PHONY: all results real test test-slow report lint unlock clean
 
 all: results
 
