@@ -89,7 +89,7 @@ def main(smk):
     extra = []
     extra += reproduction.data_section(
         pd.read_csv(inp.data_quality).to_dict("records"), pd.read_csv(inp.calibration).to_dict("records"),
-        pd.read_csv(inp.residual).to_dict("records") if has("residual") else [],
+        pd.read_csv(inp.residual).to_dict("records") if has("residual") else None,
         smk.params.scale_tolerance)
     extra += reproduction.logs_section({
         k: pd.read_csv(getattr(inp, f"{k}_summary")).to_dict("records")

@@ -244,6 +244,8 @@ def test_data_section_states_the_quirks_and_the_calibration():
     cal = [{"log": "changing_0", "bias_dps": 0.4, "bias_se_dps": 0.01, "scale": 6.09, "scale_se": 0.002,
             "sign": -1, "applied": False}]
     text = "\n".join(rep.data_section(quality, cal, []))
+    assert "no reference-rate bin holds enough samples" in text
+    assert "from the residual" not in "\n".join(rep.data_section(quality, cal, None))
     assert "| long_0 | long | 3000 | 30 s | 100 | 33.33 | continuous | 2 | 0 | 100 |" in text
     assert "Sample-and-hold in 1 log(s) (long_0): the sensor updates every 3 logged samples" in text
     assert "lags 3, 6, 9" in text

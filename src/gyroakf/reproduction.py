@@ -291,10 +291,11 @@ def _sensor(paper, r):
                  note=nz.get("note", ""))]
 
 
-def data_section(quality: list[dict], cal: list[dict], residual: list[dict],
+def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | None,
                  scale_tolerance: float = 0.1) -> list[str]:
     """Markdown lines: the data-quality table with what each quirk does to the models, the
-    calibration against each reference, and Table 1 from the binned residual."""
+    calibration against each reference, and Table 1 from the binned residual (None: no
+    changing-rate log)."""
     out = ["", "## Data", "",
            "| log | kind | samples | duration | logged (Hz) | effective (Hz) | quantisation step "
            "(deg/s) | spikes removed | gaps | dropped by window |",
@@ -334,6 +335,9 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict],
         if bad:
             out += ["", f"Check the reference unit and sign of {', '.join(bad)}: a negative sign or a "
                     f"scale further than {scale_tolerance:g} from 1 is how a unit or sign mix-up shows."]
+    if residual is not None and not residual:
+        out += ["", "Table 1 from the residual of the changing-rate logs: no reference-rate bin holds "
+                "enough samples (manifest residual_variance: bin_width_dps, min_samples)."]
     if residual:
         out += ["", f"Table 1 from the residual ({residual[0]['source']}), against the rate table:", "",
                 "| rate (deg/s) | n | residual variance | rate table | ratio |", "|---:|---:|---:|---:|---:|"]
