@@ -271,9 +271,9 @@ def drift_statement(raw_var: float, movmean_var: float, window_s: float) -> str:
 
 
 def filter_status(var_ratio: float, lag_ms: float | None = None, max_lag_ms: float | None = None,
-                  diverged_above: float = 10.0) -> str:
+                  diverged_above: float = 100.0) -> str:
     """'ok', 'diverged' (output variance or error variance more than ``diverged_above`` times
-    the raw one, or not finite) or 'lag at search limit' (the lag estimate sits at the end of
+    the raw one, or not finite: lag alone at a low sample rate costs tens, not hundreds) or 'lag at search limit' (the lag estimate sits at the end of
     the search window, so neither the lag nor the ratio is a measurement)."""
     if var_ratio is None or not np.isfinite(var_ratio) or var_ratio > diverged_above:
         return "diverged"
