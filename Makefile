@@ -5,7 +5,7 @@ VENV ?= .venv
 CORES ?= 2
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all results real test report lint clean
+.PHONY: all results real test test-slow report lint clean
 
 all: results
 
@@ -20,6 +20,10 @@ real: $(VENV)/.installed
 
 test: $(VENV)/.installed
 	pytest -q
+
+# Checks too slow for every run (code dependencies in a copy of the tree, compiled-code cache).
+test-slow: $(VENV)/.installed
+	pytest -q -m slow
 
 report: $(VENV)/.installed
 	snakemake --cores $(CORES) --report results/report.html

@@ -4,25 +4,18 @@ import logging
 import numpy as np
 import pandas as pd
 
-from gyroakf import paper
 from gyroakf import timeseries as ts
 from gyroakf.io import read_npz, write_csv, write_json
 from gyroakf.rulekit import run
-
-
-def chosen_order(cfg, orders: pd.DataFrame) -> tuple[int, str]:
-    pooled = orders[orders.scope == "pooled"]
-    if isinstance(cfg["ar_order"], int):
-        return cfg["ar_order"], "fixed"
-    crit = cfg["ar_order"]
-    return int(pooled.n[pooled[f"best_{crit}"]].iloc[0]), crit
 
 
 def main(smk):
     cfg = smk.params.cfg
     orders = pd.read_csv(smk.input.orders)
     d = int(orders.d.iloc[0])
-    n, criterion = chosen_order(cfg, orders)
+    pooled = orders[orders.scope == "pooled"]
+    fits = [{"n": r.n, "aic": r.aic, "bic": r.bic} for r in pooled.itertuples()]
+    n, criterion = ts.resolve_order(cfg["ar_order"], fits)
     x = [read_npz(p)["rate_dps"] for p in smk.input.logs]
     z = [np.diff(xi, n=d) for xi in x]
     ids, rates = smk.params.logs["ids"], smk.params.logs["rates"]
@@ -36,8 +29,8 @@ def main(smk):
     rows = coefficient_rows("pooled", np.nan, d, n, pooled, model["implied"]) + rows
     write_csv(smk.output.coefficients, pd.DataFrame(rows))
 
-    paper_arima = ts.expand_arima(paper.AR, 1)
-    resid_paper = [float(np.var(ts.residuals(xi, paper_arima))) for xi in x]
+    pm = ts.paper_model()
+    resid_paper = [float(np.var(ts.residuals(xi, pm["arima"]))) for xi in x]
     logging.info("AR(%d) on d=%d differences (%s): %s; q = %.5g", n, d, criterion,
                  np.round(model["ar"], 4), model["q"])
     write_json(smk.output.model, {
@@ -47,8 +40,7 @@ def main(smk):
         "residual_var_by_rate": {"rate_dps": rates, "fitted": model["residual_var"],
                                  "paper_model": resid_paper},
         "implied": model["implied"],
-        "paper": {"d": 1, "n": 3, "ar": paper.AR, "arima": paper_arima,
-                  "phi": ts.companion(paper_arima), "q": paper.Q_DPS2},
+        "paper": pm,
     })
 
 

@@ -1,6 +1,4 @@
 """ADF and KPSS on each constant-rate log (mean removed) and its 1st and 2nd differences."""
-from collections import Counter
-
 import pandas as pd
 
 from gyroakf import timeseries as ts
@@ -20,9 +18,7 @@ def main(smk):
                          "adf_rejects_unit_root": r["adf_p"] < alpha,
                          "kpss_rejects_stationarity": r["kpss_p"] < alpha, "chosen_d_log": d})
     df = pd.DataFrame(rows)
-    # Overall d: the most common per-log choice, ties to the larger d.
-    counts = Counter(chosen)
-    df["chosen_d_overall"] = max(counts, key=lambda d: (counts[d], d))
+    df["chosen_d_overall"] = ts.overall_d(chosen)
     write_csv(smk.output[0], df)
 
 

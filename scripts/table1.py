@@ -10,12 +10,7 @@ def main(smk):
     by_rate = {}
     for path, rate in zip(smk.input.logs, smk.params.rates, strict=True):
         by_rate.setdefault(rate, []).append(variance.log_stats(read_npz(path)["rate_dps"]))
-    rows = []
-    for rate in sorted(by_rate):
-        n, mean, var = variance.pooled_stats(by_rate[rate])
-        rows.append({"rate_dps": rate, "n": n, "n_files": len(by_rate[rate]),
-                     "mean_dps": mean, "var_dps2": var})
-    df = pd.DataFrame(rows)
+    df = pd.DataFrame(variance.table1(by_rate))
     write_csv(smk.output.csv, df)
     md = ["| rate (deg/s) | n | mean (deg/s) | variance ((deg/s)^2) |", "|---:|---:|---:|---:|"]
     md += [f"| {r.rate_dps:g} | {r.n} | {r.mean_dps:.4f} | {r.var_dps2:.4f} |"

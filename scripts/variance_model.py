@@ -17,27 +17,19 @@ def main(smk):
     cfg = smk.params.cfg
     t = pd.read_csv(smk.input.table)
     rate, var = t.rate_dps.to_numpy(), t.var_dps2.to_numpy()
-    order = min(cfg["order"], rate.size - 1)
-    if order < cfg["order"]:
-        logging.warning("%s: %d rate(s) cannot fit a variance model of order %d "
-                        "(variance_model.order); using order %d%s", smk.input.table, rate.size,
-                        cfg["order"], order, " (a constant: A-KF = KF)" if order == 0 else "")
-    coef = variance.fit_variance_model(rate, var, order)
+    vm = variance.variance_model(rate, var, cfg["order"], cfg["floor_dps2"], smk.input.table)
+    coef = vm["coef_rps"]
     orders = pd.DataFrame(variance.order_selection(rate, var, cfg["max_order_checked"]),
                           columns=["order", "rss", "loo_rmse", "aicc"])
     write_csv(smk.output.orders, orders)
-    lo, hi = float(rate.min()), float(rate.max())
-    floored = variance.warn_if_floored(coef, lo, hi, cfg["floor_dps2"], smk.input.table)
-    resid = var - variance.evaluate(coef, rate)
     model = {
         "form": "V(w) = sum_i c_i w^i, coefficients ascending (c0 first)",
         "sample_rate_hz": smk.params.fs_hz,
-        "order": order, "order_configured": cfg["order"],
+        "order": vm["order"], "order_configured": cfg["order"],
         "coef_rps": coef, "coef_dps": variance.coefficients_per_dps(coef),
-        "floor_dps2": cfg["floor_dps2"], "rate_range_dps": [lo, hi],
-        "floored_ranges_dps": floored,
-        "v0_dps2": float(variance.evaluate(coef, 0.0, cfg["floor_dps2"])),
-        "fit_rmse_dps2": float((resid**2).mean() ** 0.5),
+        "floor_dps2": cfg["floor_dps2"], "rate_range_dps": vm["rate_range_dps"],
+        "floored_ranges_dps": vm["floored_ranges_dps"],
+        "v0_dps2": vm["v0_dps2"], "fit_rmse_dps2": vm["fit_rmse_dps2"],
         "best_order_loo": best(orders, "loo_rmse"), "best_order_aicc": best(orders, "aicc"),
         "paper_coef_rps": paper.EQ1_RPS,
     }

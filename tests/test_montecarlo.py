@@ -19,7 +19,9 @@ def setup():
          "target_changing_error_var_dps2": 0.2686, "target_long_var_dps2": 0.0985}
     cal = simulate.calibration(p)
     cfg = {"rates_dps": RATES, "constant_rate_dps": 40, "variance_order": 4, "floor_dps2": 1e-4,
-           "d": 1, "ar_order": "bic", "max_ar_order": 4, "burn_in_s": 1.0, "max_lag_s": 2.0,
+           "d": 1, "ar_order": "bic", "max_ar_order": 4, "alpha": 0.05, "max_test_samples": 20000,
+           "r_static": "model_at_zero", "rate_source": "estimate", "model_sources": ["fitted", "paper"],
+           "burn_in_s": 1.0, "taus_per_decade": 15, "max_tau_fraction": 0.1,
            "adev_ranges_s": [[0.01, 1.0], [100.0, 1000.0]]}
     return p, cal, cfg
 
@@ -41,3 +43,17 @@ def test_summary_flags_only_intervals_that_exclude_one():
     assert "akf_differs_from_kf" not in out["z_kf_over_raw"]
     assert out["x_akf_over_kf"]["mean"] == pytest.approx(1.0) and out["x_akf_over_kf"]["replicates"] == 11
     assert np.isclose(out["z_kf_over_raw"]["lo"], 0.3)
+
+
+def test_replicate_honours_d_auto_and_the_variance_order(setup):
+    """d: auto runs the stationarity tests on the replicate's own logs; the variance order is
+    capped at rates - 1 as in the pipeline."""
+    p, cal, cfg = setup
+    auto = montecarlo.replicate(p, cal, dict(cfg, d="auto"), 1)
+    fixed = montecarlo.replicate(p, cal, dict(cfg, d=auto["d"]), 1)
+    assert auto == fixed
+    # Simulated white noise on a drifting bias: the tests settle on d = 0 or 1, never 2.
+    assert auto["d"] in (0, 1)
+    with pytest.warns(UserWarning, match="order 5"):
+        capped = montecarlo.replicate(p, cal, dict(cfg, variance_order=8), 1)
+    assert capped == montecarlo.replicate(p, cal, dict(cfg, variance_order=5), 1)

@@ -5,6 +5,32 @@ Modules, in the order of the paper: :mod:`simulate` (the default dataset),
 (Eq. 5-8), :mod:`metrics` (Table 2 and the experiments); baselines in :mod:`sage_husa`,
 :mod:`iae`, :mod:`vb`, :mod:`rts`, :mod:`lowpass` and :mod:`mle`; the paper's numbers in
 :mod:`paper`. File I/O: :mod:`io` (results), :mod:`readers` (logs), :mod:`manifest`.
+
+Compiled code is cached per version of the package's source: numba's own cache key (one
+function's file and its timestamp) misses edits to the functions it inlines from other
+modules, so the cache directory is named after a hash of every module.
 """
 
+import hashlib
+import os
+import sys
+from pathlib import Path
+
 __version__ = "0.1.0"
+
+
+def _numba_cache_dir() -> str:
+    pkg = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for f in sorted(pkg.glob("*.py")):
+        h.update(f.name.encode() + b"\0" + f.read_bytes())
+    # A user's NUMBA_CACHE_DIR stays the base; remembered so that worker processes, which
+    # inherit the environment, do not nest one hash directory inside another.
+    base = os.environ.setdefault("GYROAKF_NUMBA_CACHE_BASE",
+                                 os.environ.get("NUMBA_CACHE_DIR") or str(pkg / "__pycache__"))
+    return os.path.join(base, f"numba-{h.hexdigest()[:16]}")
+
+
+os.environ["NUMBA_CACHE_DIR"] = _numba_cache_dir()
+if "numba" in sys.modules:  # numba read its configuration already
+    sys.modules["numba"].config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]

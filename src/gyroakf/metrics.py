@@ -10,13 +10,18 @@ import numpy as np
 from scipy.ndimage import uniform_filter1d
 
 
+def error_variance(y: np.ndarray, ref: np.ndarray | None = None) -> float:
+    """Unbiased variance of y about its own mean, or of its error y - ref against a reference."""
+    return float(np.var(y if ref is None else y - ref, ddof=1))
+
+
 def variance_variants(y: np.ndarray, window: int) -> dict:
     """Variance about the mean, about a least-squares line, and about a centred moving
     mean of ``window`` samples (the last isolates noise from slow drift)."""
     k = np.arange(y.size)
     line = np.polyval(np.polyfit(k, y, 1), k)
     mov = uniform_filter1d(y, size=max(1, window), mode="nearest")
-    return {"var": float(np.var(y, ddof=1)),
+    return {"var": error_variance(y),
             "var_detrended": float(np.var(y - line, ddof=1)),
             "var_movmean": float(np.var(y - mov, ddof=1))}
 
@@ -51,7 +56,7 @@ def error_decomposition(y: np.ndarray, ref: np.ndarray, fs_hz: float, max_lag: i
     lag = estimate_lag(y, ref, max_lag)
     ref_lag = shift(ref, lag)
     rest = y - ref_lag
-    return {"err_var": float(np.var(e, ddof=1)), "err_mse": float(np.mean(e**2)),
+    return {"err_var": error_variance(y, ref), "err_mse": float(np.mean(e**2)),
             "lag_samples": lag, "lag_ms": 1000.0 * lag / fs_hz,
             "lag_err_var": float(np.var(ref_lag - ref, ddof=1)),
             "bias": float(rest.mean()), "noise_var": float(np.var(rest, ddof=1))}

@@ -13,12 +13,15 @@ product polynomial (Eq. 10). The Kalman filter's transition matrix is its compan
 from __future__ import annotations
 
 import warnings
+from collections import Counter
 
 import numpy as np
 import statsmodels.api as sm
 from numpy.polynomial import polynomial as P
 from statsmodels.tools.sm_exceptions import InterpolationWarning
 from statsmodels.tsa.stattools import adfuller, kpss
+
+from . import paper
 
 
 def stationarity_tests(x: np.ndarray, max_d: int = 2) -> list[dict]:
@@ -48,6 +51,48 @@ def choose_d(rows: list[dict], alpha: float = 0.05) -> int:
         if r["adf_p"] < alpha and r["kpss_p"] > alpha:
             return r["d"]
     return rows[-1]["d"]
+
+
+def overall_d(chosen: list[int]) -> int:
+    """One d for all logs: the most common per-log :func:`choose_d`, ties to the larger d."""
+    counts = Counter(chosen)
+    return max(counts, key=lambda d: (counts[d], d))
+
+
+def resolve_d(d, x_list: list[np.ndarray], alpha: float = 0.05,
+              max_samples: int | None = None) -> int:
+    """The difference order: ``d`` itself, or for 'auto' :func:`overall_d` of the ADF/KPSS
+    choice on each log (first ``max_samples`` samples)."""
+    if d != "auto":
+        return int(d)
+    return overall_d([choose_d(stationarity_tests(x[:max_samples]), alpha) for x in x_list])
+
+
+def resolve_order(ar_order, fits: list[dict]) -> tuple[int, str]:
+    """(n, how): a fixed ``ar_order``, or the best of :func:`select_order` ``fits`` by 'aic'
+    or 'bic'."""
+    if isinstance(ar_order, int):
+        return ar_order, "fixed"
+    return best_order(fits, ar_order), ar_order
+
+
+def time_series_model(x_list: list[np.ndarray], d, ar_order, max_ar_order: int,
+                      alpha: float = 0.05, max_test_samples: int | None = None) -> dict:
+    """Stage Sec. 4.3.1 on the constant-rate logs: d (given, or 'auto' from the stationarity
+    tests), the AR order (given, or by AIC / BIC over AR(1..max_ar_order) pooled), then
+    :func:`arima_model`; adds 'criterion'."""
+    d = resolve_d(d, x_list, alpha, max_test_samples)
+    fits = [] if isinstance(ar_order, int) else select_order([np.diff(x, n=d) for x in x_list],
+                                                            max_ar_order)
+    n, criterion = resolve_order(ar_order, fits)
+    return arima_model(x_list, d, n) | {"criterion": criterion}
+
+
+def paper_model() -> dict:
+    """The paper's ARIMA(3,1,0) and q (Eq. 9-10) in the form of :func:`arima_model`."""
+    arima = expand_arima(paper.AR, paper.D)
+    return {"d": paper.D, "n": paper.AR.size, "ar": paper.AR, "arima": arima,
+            "phi": companion(arima), "q": paper.Q_DPS2}
 
 
 def lagged(z: np.ndarray, n: int, start: int) -> tuple[np.ndarray, np.ndarray]:

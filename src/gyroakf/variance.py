@@ -35,6 +35,42 @@ def pooled_stats(stats: list[tuple[int, float, float]]) -> tuple[int, float, flo
     return int(n.sum()), float((n * mean).sum() / n.sum()), float(((n - 1) * var).sum() / (n - 1).sum())
 
 
+def table1(stats_by_rate: dict) -> list[dict]:
+    """Stage Table 1: per rate (ascending), the pooled n, mean and variance of its logs.
+
+    ``stats_by_rate``: {rate_dps: [:func:`log_stats` of each log at that rate]} (statistics,
+    not samples, so that long logs need not be held in memory together).
+    """
+    rows = []
+    for rate in sorted(stats_by_rate):
+        n, mean, var = pooled_stats(stats_by_rate[rate])
+        rows.append({"rate_dps": rate, "n": n, "n_files": len(stats_by_rate[rate]),
+                     "mean_dps": mean, "var_dps2": var})
+    return rows
+
+
+def variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int, floor_dps2: float,
+                   source: str = "Table 1") -> dict:
+    """Stage Eq. 1: V(w) fitted to Table 1, the order capped at rates - 1 (with a warning).
+
+    Returns order, coef_rps (ascending, w in rad/s), rate_range_dps, floored_ranges_dps,
+    v0_dps2 = V(0) and fit_rmse_dps2.
+    """
+    rate_dps, var_dps2 = np.asarray(rate_dps, dtype=float), np.asarray(var_dps2, dtype=float)
+    used = min(int(order), rate_dps.size - 1)
+    if used < order:
+        warnings.warn(f"{source}: {rate_dps.size} rate(s) cannot fit a variance model of order "
+                      f"{order} (variance_model.order); using order {used}"
+                      f"{' (a constant: A-KF = KF)' if used == 0 else ''}", stacklevel=2)
+    coef = fit_variance_model(rate_dps, var_dps2, used)
+    lo, hi = float(rate_dps.min()), float(rate_dps.max())
+    resid = var_dps2 - evaluate(coef, rate_dps)
+    return {"order": used, "coef_rps": coef, "rate_range_dps": [lo, hi],
+            "floored_ranges_dps": warn_if_floored(coef, lo, hi, floor_dps2, source),
+            "v0_dps2": float(evaluate(coef, 0.0, floor_dps2)),
+            "fit_rmse_dps2": float((resid**2).mean() ** 0.5)}
+
+
 def fit_variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int) -> np.ndarray:
     """Least-squares polynomial of variance against rate in rad/s, ascending coefficients."""
     if rate_dps.size <= order:

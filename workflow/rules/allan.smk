@@ -4,6 +4,7 @@
 rule allan_series:
     input:
         unpack(lambda wc: allan_input(wc.ds, wc.series)),
+        code=code("scripts/allan_series.py"),
     output:
         "results/{ds}/allan/{series}.json",
     params:
@@ -28,7 +29,7 @@ rule allan_series:
 rule allan_report:
     input:
         unpack(lambda wc: {s: f"results/{wc.ds}/allan/{s}.json" for s in allan_series_names()}),
-        code=pkg("allan", "plotting"),
+        code=code("scripts/allan_report.py"),
     output:
         adev="results/{ds}/tables/allan_deviation.csv",
         terms=report("results/{ds}/tables/allan_noise_terms.csv", caption="../report/allan_terms.rst", category="4. Allan deviation", subcategory="{ds}", labels={"dataset": "{ds}", "item": "noise terms"}),

@@ -7,7 +7,7 @@ rule mle_noise:
         logs=lambda wc: ingested(wc.ds, "constant"),
         arima="results/{ds}/models/arima_model.json",
         variance="results/{ds}/models/variance_model.json",
-        code=pkg("mle", "kalman", "timeseries"),
+        code=code("scripts/mle_noise.py"),
     output:
         model="results/{ds}/models/mle_noise.json",
         table=report("results/{ds}/tables/mle_noise.csv", caption="../report/mle_noise.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "MLE noise parameters"}),
@@ -31,6 +31,7 @@ rule mle_noise:
 rule baselines:
     input:
         unpack(baseline_inputs),
+        code=code("scripts/baselines.py"),
     output:
         table=report("results/{ds}/tables/baselines.csv", caption="../report/baselines.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "baselines"}),
         fig=report("results/{ds}/figures/baselines_lag.png", caption="../report/baselines_fig.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "variance against lag"}),
@@ -52,7 +53,7 @@ rule baselines:
 rule monte_carlo:
     input:
         calibration="results/{ds}/raw/simulation.json",
-        code=pkg("montecarlo", "simulate", "kalman", "timeseries", "variance", "allan"),
+        code=code("scripts/monte_carlo.py"),
     output:
         replicates="results/{ds}/tables/monte_carlo.csv",
         summary=report("results/{ds}/tables/monte_carlo_summary.csv", caption="../report/monte_carlo.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo"}),

@@ -6,13 +6,10 @@ import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-import gyroakf
 from gyroakf import paper
+from gyroakf.codedeps import code_inputs
 from gyroakf.io import DataError
 from gyroakf.manifest import check_manifest, log_table
-
-PKG_DIR = Path(gyroakf.__file__).parent
-
 
 def schema_message(e):
     """The one informative line of a schema validation error."""
@@ -75,9 +72,11 @@ wildcard_constraints:
     series="raw|(fitted|paper)_(kf|akf)",
 
 
-def pkg(*modules):
-    """Package modules used by a job, as inputs: editing the science reruns what it feeds."""
-    return [str(PKG_DIR / f"{m}.py") for m in (*modules, "units")]
+def code(path):
+    """The package files that the rule's script or notebook (``path`` under the workflow's base
+    directory) imports, followed through the package: editing one reruns exactly the jobs that
+    run it. Relative paths, so moving the project reruns nothing."""
+    return code_inputs(Path(workflow.basedir) / path)
 
 
 def fs(ds):
@@ -198,8 +197,7 @@ def constant_meta(ds):
 def filter_inputs(wc):
     return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
             "arima": f"results/{wc.ds}/models/arima_model.json",
-            "variance": f"results/{wc.ds}/models/variance_model.json",
-            "code": pkg("kalman", "variance", "paper", "sage_husa", "iae", "vb", "rts")} | (
+            "variance": f"results/{wc.ds}/models/variance_model.json"} | (
         {"mle": f"results/{wc.ds}/models/mle_noise.json"} if wc.source == "fitted" else {})
 
 
@@ -210,7 +208,7 @@ def experiment_params(ds, experiment):
 
 def filtered(ds, experiment):
     return {s: f"results/{ds}/filtered/{s}/{experiment}.npz"
-            for s in config["filter"]["model_sources"]} | {"code": pkg("metrics", "plotting")}
+            for s in config["filter"]["model_sources"]}
 
 
 def allan_series_names():
@@ -220,7 +218,7 @@ def allan_series_names():
 
 def allan_input(ds, series):
     source = config["filter"]["model_sources"][0] if series == "raw" else series.split("_", 1)[0]
-    return {"log": f"results/{ds}/filtered/{source}/long.npz", "code": pkg("allan", "simulate")}
+    return {"log": f"results/{ds}/filtered/{source}/long.npz"}
 
 
 def reproduction_inputs(wc):
@@ -242,7 +240,7 @@ def reproduction_inputs(wc):
         inp["simulation"] = f"{r}/raw/simulation.json"
         if config["monte_carlo"]["replicates"] > 1:
             inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
-    return inp | {"code": pkg("reproduction", "variance")}
+    return inp
 
 
 def filtering_notebook_inputs(wc):
@@ -271,17 +269,21 @@ def baseline_inputs(wc):
     exps = available_experiments(wc.ds)
     inp = {f"{s}_{e}": f"results/{wc.ds}/filtered/{s}/{e}.npz"
            for s in config["filter"]["model_sources"] for e in exps}
-    return inp | {"code": pkg("lowpass", "metrics", "plotting", "names")}
+    return inp
 
 
 def monte_carlo_cfg(ds):
-    """What one replicate needs from the config and the manifest."""
-    ts_cfg = config["timeseries"]
+    """What one replicate needs from the config and the manifest: the same choices the
+    pipeline's rules make (d and AR order, possibly 'auto' / a criterion, included)."""
+    ts_cfg, al = config["timeseries"], config["allan"]
     return {"rates_dps": [LOGS[ds][i]["rate_dps"] for i in log_ids(ds, "constant")],
             "constant_rate_dps": LOGS[ds][constant_rate_log(ds)]["rate_dps"],
             "variance_order": config["variance_model"]["order"],
             "floor_dps2": config["variance_model"]["floor_dps2"],
-            "d": 1 if ts_cfg["d"] == "auto" else ts_cfg["d"], "ar_order": ts_cfg["ar_order"],
-            "max_ar_order": ts_cfg["max_ar_order"], "burn_in_s": config["experiments"]["burn_in_s"],
-            "max_lag_s": config["experiments"]["max_lag_s"],
-            "adev_ranges_s": config["allan"]["ratio_ranges_s"]}
+            "d": ts_cfg["d"], "ar_order": ts_cfg["ar_order"], "max_ar_order": ts_cfg["max_ar_order"],
+            "alpha": ts_cfg["alpha"], "max_test_samples": ts_cfg["max_test_samples"],
+            "r_static": config["filter"]["r_static"], "rate_source": config["filter"]["rate_source"],
+            "model_sources": config["filter"]["model_sources"],
+            "burn_in_s": config["experiments"]["burn_in_s"],
+            "taus_per_decade": al["taus_per_decade"], "max_tau_fraction": al["max_tau_fraction"],
+            "adev_ranges_s": al["ratio_ranges_s"]}

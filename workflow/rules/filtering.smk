@@ -4,6 +4,7 @@
 rule filter_run:
     input:
         unpack(filter_inputs),
+        code=code("scripts/filter_run.py"),
     output:
         "results/{ds}/filtered/{source}/{experiment}.npz",
     params:
@@ -27,6 +28,7 @@ rule filter_run:
 rule table2_constant_rate:
     input:
         unpack(lambda wc: filtered(wc.ds, "constant")),
+        code=code("scripts/constant_rate.py"),
     output:
         table=report("results/{ds}/tables/table2_constant_rate.csv", caption="../report/table2.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 2"}),
         fig=report("results/{ds}/figures/fig5_constant_rate.png", caption="../report/fig5.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 5"}),
@@ -49,6 +51,7 @@ rule table2_constant_rate:
 rule long_term:
     input:
         unpack(lambda wc: filtered(wc.ds, "long")),
+        code=code("scripts/constant_rate.py"),
     output:
         table=report("results/{ds}/tables/long_term.csv", caption="../report/long_term.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "long-term table"}),
         fig=report("results/{ds}/figures/fig8_long_term.png", caption="../report/fig8.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 8"}),
@@ -71,6 +74,7 @@ rule long_term:
 rule changing_rate:
     input:
         unpack(lambda wc: filtered(wc.ds, "changing")),
+        code=code("scripts/changing_rate.py"),
     output:
         table=report("results/{ds}/tables/changing_rate.csv", caption="../report/changing_rate.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "changing-rate table"}),
         fig6=report("results/{ds}/figures/fig6_changing_rate.png", caption="../report/fig6.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 6"}),
@@ -94,7 +98,7 @@ rule sensitivity:
     input:
         log=lambda wc: f"results/{wc.ds}/ingest/{constant_rate_log(wc.ds)}.npz",
         arima="results/{ds}/models/arima_model.json",
-        code=pkg("kalman", "plotting"),
+        code=code("scripts/sensitivity.py"),
     output:
         table=report("results/{ds}/tables/sensitivity.csv", caption="../report/sensitivity_table.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep"}),
         needed=report("results/{ds}/tables/sensitivity_needed.csv", caption="../report/sensitivity_needed.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q needed"}),

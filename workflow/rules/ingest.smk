@@ -4,7 +4,7 @@
 rule ingest:
     input:
         raw=lambda wc: raw_path(wc.ds, wc.log),
-        code=pkg("io", "readers", "manifest", "ingest"),
+        code=code("scripts/ingest.py"),
     output:
         "results/{ds}/ingest/{log}.npz",
     params:

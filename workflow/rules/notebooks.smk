@@ -8,6 +8,7 @@ rule notebook_variance_model:
         model="results/{ds}/models/variance_model.json",
         orders="results/{ds}/tables/variance_order_selection.csv",
         fig1="results/{ds}/figures/fig1_variance_model.png",
+        code=code("notebooks/01_variance_model.ipynb"),
     output:
         touch("results/{ds}/notebooks/01_variance_model.done"),
     threads: 1
@@ -29,6 +30,7 @@ rule notebook_time_series_model:
         orders="results/{ds}/tables/ar_order_selection.csv",
         arima="results/{ds}/models/arima_model.json",
         fig4="results/{ds}/figures/fig4_residual_variance.png",
+        code=code("notebooks/02_time_series_model.ipynb"),
     output:
         touch("results/{ds}/notebooks/02_time_series_model.done"),
     threads: 1
@@ -47,6 +49,7 @@ rule notebook_time_series_model:
 rule notebook_filtering:
     input:
         unpack(filtering_notebook_inputs),
+        code=code("notebooks/03_filtering_experiments.ipynb"),
     output:
         touch("results/{ds}/notebooks/03_filtering_experiments.done"),
     threads: 1
@@ -67,6 +70,7 @@ rule notebook_allan:
         terms="results/{ds}/tables/allan_noise_terms.csv",
         ratios="results/{ds}/tables/allan_ratios.csv",
         fig9="results/{ds}/figures/fig9_allan_deviation.png",
+        code=code("notebooks/04_allan_deviation.ipynb"),
     output:
         touch("results/{ds}/notebooks/04_allan_deviation.done"),
     threads: 1

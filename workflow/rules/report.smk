@@ -4,6 +4,7 @@
 rule reproduction:
     input:
         unpack(reproduction_inputs),
+        code=code("scripts/reproduction.py"),
     output:
         md="results/{ds}/reproduction.md",
         csv=report("results/{ds}/tables/reproduction.csv", caption="../report/reproduction.rst", category="0. Reproduction", subcategory="{ds}", labels={"dataset": "{ds}", "item": "paper vs ours"}),

@@ -3,7 +3,7 @@
 
 rule simulate_calibration:
     input:
-        code=pkg("simulate"),
+        code=code("scripts/simulate_calibration.py"),
     output:
         "results/{ds}/raw/simulation.json",
     params:
@@ -24,7 +24,7 @@ rule simulate_calibration:
 rule simulate_log:
     input:
         calibration="results/{ds}/raw/simulation.json",
-        code=pkg("simulate"),
+        code=code("scripts/simulate_log.py"),
     output:
         "results/{ds}/raw/{file}",
     wildcard_constraints:

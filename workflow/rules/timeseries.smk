@@ -4,7 +4,7 @@
 rule stationarity:
     input:
         logs=lambda wc: ingested(wc.ds, "constant"),
-        code=pkg("timeseries"),
+        code=code("scripts/stationarity.py"),
     output:
         report("results/{ds}/tables/stationarity.csv", caption="../report/stationarity.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "stationarity"}),
     params:
@@ -29,7 +29,7 @@ rule ar_order_selection:
     input:
         logs=lambda wc: ingested(wc.ds, "constant"),
         stationarity="results/{ds}/tables/stationarity.csv",
-        code=pkg("timeseries"),
+        code=code("scripts/ar_order_selection.py"),
     output:
         report("results/{ds}/tables/ar_order_selection.csv", caption="../report/ar_orders.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR order selection"}),
     params:
@@ -52,7 +52,7 @@ rule arima_model:
         logs=lambda wc: ingested(wc.ds, "constant"),
         stationarity="results/{ds}/tables/stationarity.csv",
         orders="results/{ds}/tables/ar_order_selection.csv",
-        code=pkg("timeseries"),
+        code=code("scripts/arima_model.py"),
     output:
         model="results/{ds}/models/arima_model.json",
         coefficients=report("results/{ds}/tables/ar_coefficients.csv", caption="../report/ar_coefficients.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR coefficients"}),
@@ -76,7 +76,7 @@ rule fig4:
     input:
         model="results/{ds}/models/arima_model.json",
         table1="results/{ds}/tables/table1_variance.csv",
-        code=pkg("plotting"),
+        code=code("scripts/fig4.py"),
     output:
         report("results/{ds}/figures/fig4_residual_variance.png", caption="../report/fig4.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 4"}),
     threads: 1

@@ -4,7 +4,7 @@
 rule table1:
     input:
         logs=lambda wc: ingested(wc.ds, "constant"),
-        code=pkg("variance"),
+        code=code("scripts/table1.py"),
     output:
         csv=report("results/{ds}/tables/table1_variance.csv", caption="../report/table1.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 1"}),
         md="results/{ds}/tables/table1_variance.md",
@@ -25,7 +25,7 @@ rule table1:
 rule variance_model:
     input:
         table="results/{ds}/tables/table1_variance.csv",
-        code=pkg("variance"),
+        code=code("scripts/variance_model.py"),
     output:
         model="results/{ds}/models/variance_model.json",
         orders=report("results/{ds}/tables/variance_order_selection.csv", caption="../report/variance_orders.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "order check"}),
@@ -49,7 +49,7 @@ rule fig1:
     input:
         table="results/{ds}/tables/table1_variance.csv",
         model="results/{ds}/models/variance_model.json",
-        code=pkg("variance", "plotting"),
+        code=code("scripts/fig1.py"),
     output:
         report("results/{ds}/figures/fig1_variance_model.png", caption="../report/fig1.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 1"}),
     threads: 1

@@ -1,0 +1,169 @@
+"""Code inputs are computed: each rule depends on exactly the package files its script imports,
+editing a module reruns exactly the jobs that import it, moving the project reruns nothing,
+and compiled code follows an edit of a function inlined from another module."""
+import os
+import re
+import shutil
+import subprocess
+import sys
+from modulefinder import ModuleFinder
+from pathlib import Path
+
+import pytest
+import yaml
+from test_workflow import CONFIG, TINY
+
+from gyroakf import codedeps
+
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "src"
+PKG = SRC / "gyroakf"
+SCRIPTS = sorted((ROOT / "scripts").glob("*.py"))
+
+
+def imported_by(script: Path, src: Path = SRC) -> set[str]:
+    """Package files a script (or notebook) imports, by an independent method: modulefinder
+    scans the bytecode (function-local imports included); only the package is on its path."""
+    finder = ModuleFinder(path=[str(src)])
+    if script.suffix == ".ipynb":
+        code = compile(codedeps.script_source(script), str(script), "exec")
+        finder.scan_code(code, finder.add_module("__main__"))
+    else:
+        finder.run_script(str(script))
+    files = {Path(m.__file__) for name, m in finder.modules.items()
+             if name.split(".")[0] == "gyroakf" and m.__file__}
+    # Data files are read, not imported: the module that names one depends on it.
+    data = {f for f in (src / "gyroakf").rglob("*.yaml")}
+    files |= {d for d in data for f in list(files) if d.name in f.read_text()}
+    return {str(f.relative_to(src.parent)) for f in files}
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.stem)
+def test_code_inputs_are_the_import_closure(script):
+    assert set(codedeps.code_inputs(script, start=ROOT)) == imported_by(script)
+
+
+def test_every_module_is_in_the_graph_and_paths_are_relative():
+    assert set(codedeps.graph()) == {f.stem for f in PKG.glob("*.py")}
+    files = codedeps.code_inputs(ROOT / "scripts/filter_run.py", start=ROOT)
+    assert all(not os.path.isabs(f) for f in files)
+    # What the hand-written lists missed: kalman imports variance and paper, mle timeseries.
+    assert "src/gyroakf/variance.py" in files and "src/gyroakf/paper.py" in files
+    assert "src/gyroakf/timeseries.py" in codedeps.code_inputs(ROOT / "scripts/mle_noise.py", start=ROOT)
+
+
+def copy_project(dst: Path) -> Path:
+    dst.mkdir()
+    for item in ("Snakefile", "workflow", "scripts", "notebooks", "src"):
+        s = ROOT / item
+        (shutil.copytree if s.is_dir() else shutil.copy)(
+            s, dst / item, **({"ignore": shutil.ignore_patterns("__pycache__")} if s.is_dir() else {}))
+    (dst / "tiny-sim.yaml").write_text(yaml.safe_dump(TINY))
+    (dst / "config.yaml").write_text(yaml.safe_dump(CONFIG))
+    return dst
+
+
+def snakemake(cwd: Path, *args) -> str:
+    env = dict(os.environ, PYTHONPATH=str(cwd / "src"),
+               PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
+    p = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", *args], cwd=cwd,
+                       capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    return p.stdout + p.stderr
+
+
+def summary(project: Path, *args) -> dict[str, dict]:
+    """Every output of the DAG with its rule, recorded input files and plan
+    (snakemake --detailed-summary)."""
+    lines = snakemake(project, "--detailed-summary", *args).splitlines()
+    head = next(ln for ln in lines if ln.startswith("output_file\t")).split("\t")
+    rows = [dict(zip(head, ln.split("\t"))) for ln in lines if ln.startswith("results/")]
+    return {r["output_file"]: {"rule": r["rule"], "plan": r["plan"],
+                               "input": set(r["input-file(s)"].split(","))} for r in rows}
+
+
+def rule_scripts(project: Path) -> dict[str, Path]:
+    """Rule name -> its script or notebook, read from the rule files."""
+    out = {}
+    for smk in (project / "workflow/rules").glob("*.smk"):
+        for name, body in re.findall(r"(?ms)^rule (\w+):\n(.*?)(?=^rule |\Z)", smk.read_text()):
+            m = re.search(r'(?:script|notebook):\n\s+"\.\./\.\./([^"]+)"', body)
+            out[name] = project / m.group(1)
+    return out
+
+
+@pytest.fixture(scope="module")
+def faked(tmp_path_factory):
+    """A copy of the project whose every output exists and is up to date (snakemake --touch)."""
+    proj = copy_project(tmp_path_factory.mktemp("deps") / "a")
+    for out in summary(proj):
+        (proj / out).parent.mkdir(parents=True, exist_ok=True)
+        (proj / out).touch()
+        os.utime(proj / out, (1e9, 1e9))  # older than the code: --touch records every job
+    snakemake(proj, "--touch")
+    return proj
+
+
+def test_each_rule_lists_its_scripts_imports(faked):
+    scripts = rule_scripts(faked)
+    for out, job in summary(faked).items():
+        code = {f for f in job["input"] if f.startswith("src/")}
+        assert code == imported_by(scripts[job["rule"]], faked / "src"), job["rule"]
+        assert job["plan"] == "no update", out
+
+
+@pytest.mark.slow
+def test_editing_each_module_reruns_exactly_its_importers(faked, tmp_path):
+    """Edit each package file in turn and read the plan: exactly the outputs of the jobs whose
+    scripts import it, and everything downstream of them, are to be updated. Moving the
+    project reruns nothing."""
+    before = summary(faked)
+    moved = faked.rename(tmp_path / "moved")
+    jobs = summary(moved)  # every rerun trigger, the input set included
+    # Same input names after the move (what snakemake's input trigger compares), nothing to do.
+    assert {o: j["input"] for o, j in jobs.items()} == {o: j["input"] for o, j in before.items()}
+    assert {j["plan"] for j in jobs.values()} == {"no update"}
+    scripts = rule_scripts(moved)
+    imports = {rule: imported_by(s, moved / "src") for rule, s in scripts.items()}
+    pkg = moved / "src/gyroakf"
+    for f in sorted(pkg.glob("*.py")) + [pkg / "data/reported_numbers.yaml"]:
+        name = str(f.relative_to(moved))
+        expected = {o for o, j in jobs.items() if name in imports[j["rule"]]}
+        while True:  # and everything downstream
+            more = {o for o, j in jobs.items() if j["input"] & expected} - expected
+            if not more:
+                break
+            expected |= more
+        text, st = f.read_text(), f.stat()
+        f.write_text(text + "\n# edited\n")
+        try:
+            plan = {o for o, j in summary(moved, "--rerun-triggers", "mtime").items()
+                    if j["plan"] == "update pending"}
+        finally:
+            f.write_text(text)
+            os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns))
+        assert plan == expected, name
+
+
+def run_loglik(src: Path) -> float:
+    code = ("import numpy as np; from gyroakf import mle; "
+            "z = np.sin(np.arange(500) / 7.0) + np.cos(np.arange(500) / 3.0); "
+            "print(repr(mle.kf_loglik(z, [1.2, -0.3], 0.01, 0.02, p0=0.05)), "
+            "repr(mle.kf_loglik(z, [1.2, -0.3], 0.02, 0.02, p0=0.05)))")
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "GYROAKF_"))}
+    p = subprocess.run([sys.executable, "-c", code], env=dict(env, PYTHONPATH=str(src)),
+                       capture_output=True, text=True, check=True)
+    return [float(x) for x in p.stdout.split()]
+
+
+@pytest.mark.slow
+def test_compiled_code_follows_an_edit_of_an_inlined_function(tmp_path):
+    """mle's compiled likelihood inlines kalman.predict_step. Doubling q inside predict_step
+    must give, from the on-disk cache, the likelihood of the original code at 2 q."""
+    shutil.copytree(SRC, tmp_path / "src", ignore=shutil.ignore_patterns("__pycache__"))
+    ll_q, ll_2q = run_loglik(tmp_path / "src")
+    kalman = tmp_path / "src/gyroakf/kalman.py"
+    text = kalman.read_text()
+    assert text.count("    p00 = q\n") == 1
+    kalman.write_text(text.replace("    p00 = q\n", "    p00 = 2.0 * q\n"))
+    assert run_loglik(tmp_path / "src")[0] == ll_2q != ll_q
