@@ -1,6 +1,7 @@
 # Zhang et al. (2018) dynamic-variance A-KF for MEMS gyros, reproduced.
 # Stages: simulate -> ingest -> variance (Table 1, Eq. 1, Fig. 1) -> timeseries (Eq. 2-4,
-# 9-10, Fig. 4) -> filtering (Eq. 5-8, Table 2, Figs. 5-8) -> allan (Fig. 9, IEEE 952).
+# 9-10, Fig. 4) -> filtering (Eq. 5-8, Table 2, Figs. 5-8) -> allan (Fig. 9, IEEE 952);
+# hypotheses: the paper's filtered numbers under each simulated sensor hypothesis.
 from snakemake.utils import min_version
 
 min_version("9.0")
@@ -22,9 +23,11 @@ include: "workflow/rules/baselines.smk"
 include: "workflow/rules/allan.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/notebooks.smk"
+include: "workflow/rules/hypotheses.smk"
 
 
 rule all:
     input:
         all_outputs(),
+        hypotheses_outputs(),
     default_target: True

@@ -1,7 +1,8 @@
 # Datasets to process: one manifest each; results go to results/<manifest name>/.
 # Every other key is optional; defaults and descriptions: workflow/schemas/config.schema.yaml.
 datasets:
-  - config/datasets/adis16488-sim.yaml
+  - config/datasets/adis16488-sim.yaml        # hypothesis 1: datasheet ARW + blue noise
+  - config/datasets/adis16488-sim-white.yaml  # hypothesis 2: Table 1 variance as white noise
 
 variance_model:
   order: 4            # Eq. 1 is 4th order

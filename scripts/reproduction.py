@@ -81,8 +81,17 @@ def main(smk):
         extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"))
     if has("monte_carlo"):
         extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
+    elif has("simulation"):
+        extra += ["", "## Replication noise", "", "No Monte Carlo replicates for this dataset "
+                  f"({smk.params.monte_carlo_off}); the numbers above are one simulated record."]
+    lead = []
+    if has("hypotheses"):
+        with open(inp.hypotheses, encoding="utf-8") as f:
+            lead = [p for p in f.read().split("\n\n") if p.strip()]
+        lead += ["Every printed filtered number under each hypothesis, with the parameter that "
+                 "reproduces it: [hypotheses.md](../hypotheses.md) (table: ../hypotheses.csv)."]
     md = reproduction.render_markdown(rows, title, reproduction.inconsistencies(
-        r["paper_variance"]["v40"] / r["paper_variance"]["v0"]), extra)
+        r["paper_variance"]["v40"] / r["paper_variance"]["v0"]), extra, lead)
     write_text(smk.output.md, md)
 
 

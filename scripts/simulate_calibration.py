@@ -14,9 +14,10 @@ def main(smk):
            "changing_ref_var_dps2": float(cal["changing_ref_dps"].var()),
            "long_expected_other_var_dps2": cal["long_expected_other_var_dps2"],
            "white_var_dps2": simulate.white_variance_dps2(p["arw_dpsh"], p["sample_rate_hz"]),
+           "arw_dpsh_long_rate": simulate.sensor_arw_dpsh(p["long"]["rate_dps"], p),
            "parameters": p}
-    logging.info("scale error %.5f, drift amplitude %.4f deg/s", out["scale_error"],
-                 out["drift_amplitude_dps"])
+    logging.info("scale error %.5f, drift amplitude %.4f deg/s, ARW %.3f deg/sqrt(h)",
+                 out["scale_error"], out["drift_amplitude_dps"], out["arw_dpsh_long_rate"])
     write_json(smk.output[0], out)
 
 

@@ -92,3 +92,44 @@ def test_seeded_and_deterministic(params):
     c = sim.simulate_log(np.full(500, 10.0), params, 0.01, 4)
     np.testing.assert_array_equal(a, b)
     assert not np.allclose(a, c)
+
+
+@pytest.fixture(scope="module")
+def white(params):
+    return dict(params, excess_colour="white")
+
+
+def test_white_hypothesis_per_rate_variance_matches_table1(white):
+    # Calibrated exactly like the default: the same raw per-rate variance, now all white.
+    cal = sim.calibration(white)
+    z = []
+    for k, (rate, target) in enumerate(zip(white["table_rate_dps"], white["table_var_dps2"])):
+        y = sim.simulate_log(sim.constant_profile(rate, 60, 100), white, cal["scale_error"], k)
+        z.append((y.var(ddof=1) - target) / (target * np.sqrt(2 / y.size)))
+        # white: neighbouring samples uncorrelated (blue noise has lag-1 correlation -1/2 v)
+        d = y - y.mean()
+        assert abs(np.dot(d[1:], d[:-1]) / np.dot(d, d)) < 4.5 / np.sqrt(y.size)
+    z = np.array(z)
+    assert np.all(np.abs(z) < 4.5)
+    assert abs(z.mean()) < 4.5 / np.sqrt(z.size)
+
+
+def test_white_hypothesis_arw_is_implied_by_table1(white):
+    # ARW = 60 sqrt(V_table / fs) (about 0.98 deg/sqrt(h) at the paper's 40 deg/s), read from
+    # the ADEV at tau = 1 s and 10 s within 4 sampling s.d. (Greenhall EDF, white FM).
+    t1 = {e["rate_dps"]: e["variance"] for e in paper_numbers()["table1_variance"]}
+    target = 60 * np.sqrt(t1[40] / 100)
+    assert sim.sensor_arw_dpsh(40, white) == pytest.approx(target, rel=1e-12)
+    assert sim.sensor_arw_dpsh(40, dict(white, excess_colour="blue")) == white["arw_dpsh"]
+    p = dict(white, bias_instability_dph=0.0)
+    y = sim.simulate_log(sim.constant_profile(40.0, 2000, 100), p, 0.0, 5)
+    taus = np.array([1.0, 10.0])
+    _, adev, *_ = allantools.oadev(y, rate=100, data_type="freq", taus=taus)
+    for tau, a in zip(taus, adev):
+        edf = allantools.edf_greenhall(alpha=0, d=2, m=int(tau * 100), N=y.size, overlapping=True)
+        assert abs(a * 60 * np.sqrt(tau) / target - 1) < 4 * np.sqrt(0.5 / edf)
+
+
+def test_excess_colour_is_checked(params):
+    with pytest.raises(ValueError, match="excess_colour"):
+        sim.simulate_log(np.full(10, 1.0), dict(params, excess_colour="pink"), 0.0, 1)

@@ -85,6 +85,19 @@ def test_monte_carlo_replicate_of_the_dataset_seed_is_the_pipeline(tiny):
             assert mc[f"constant_{source}_{ratio}"] == pytest.approx(t2.loc[source, ratio], rel=1e-5)
 
 
+def test_hypotheses_table_covers_every_printed_filtered_number(tiny):
+    from gyroakf import forensic
+    from gyroakf.io import paper_numbers
+
+    h = pd.read_csv(tiny / "results/hypotheses.csv")
+    numbers = {t["number"] for t in forensic.printed_targets(paper_numbers())}
+    assert set(h.number) == numbers and set(h.dataset) == {"tiny-sim"}
+    assert (h.query("kind == 'as written'").groupby("number").size() == 1).all()
+    summary = (tiny / "results/hypotheses_summary.txt").read_text()
+    assert "`tiny-sim`" in summary
+    md = (tiny / "results/tiny-sim/reproduction.md").read_text()
+    assert md.split("\n")[2] == summary.split("\n")[0]  # the first screen of the report
+
 def test_rerun_is_noop_and_config_change_reruns_only_dependents(tiny):
     assert "Nothing to be done" in smk(tiny, "-n").stdout
     (tiny / "changed.yaml").write_text(yaml.safe_dump({"variance_model": {"floor_dps2": 2e-4}}))

@@ -300,8 +300,9 @@ def baselines_section(rows: list[dict]) -> list[str]:
 
 
 def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
-                    extra: list[str] | None = None) -> str:
-    """The comparison as a Markdown document."""
+                    extra: list[str] | None = None, lead: list[str] | None = None) -> str:
+    """The comparison as a Markdown document; ``lead`` paragraphs come first (the summary of
+    the sensor hypotheses)."""
 
     def f(x):
         return "" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:.4g}"
@@ -309,8 +310,10 @@ def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
     def cell(x, percent):
         return pct(x) if percent and x is not None else f(x)
 
-    out = [f"# {title}", "",
-           "Paper value as printed; ours with the fitted model (this dataset's AR order, "
+    out = [f"# {title}", ""]
+    for paragraph in lead or []:
+        out += [paragraph, ""]
+    out += ["Paper value as printed; ours with the fitted model (this dataset's AR order, "
            "coefficients, q and V(w)) and with the paper's model (Eq. 10, q = 0.0019, Eq. 1); "
            "ratio = ours / paper.", ""]
     section = None

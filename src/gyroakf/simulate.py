@@ -17,14 +17,20 @@ s              scale-factor error; calibrated so the changing-rate raw error var
 b0             constant bias (ADIS16488 datasheet: bias repeatability +-0.2 deg/s).
 n_w            white rate noise, var = (ARW/60)^2 fs; ARW 0.26 deg/sqrt(h) (datasheet)
                gives 0.0019 (deg/s)^2 at 100 Hz.
-n_hf           high-frequency ("blue") noise ``sqrt(v/2) (e_k - e_{k-1})``: correlated
-               over one sample and with no power at DC, so it adds to the per-sample
-               variance without changing the ARW. v(w) = Table 1 variance at w (linear
-               interpolation) minus the white part. Why this shape: the datasheet's
-               0.16 deg/s rms output noise and its 0.26 deg/sqrt(h) ARW are consistent
-               only if most of the per-sample variance sits at high frequency. In an
-               Allan plot it is a slope -1 region (like quantisation), still ~10 % of
-               the Allan variance at tau = 1 s at 100 Hz.
+n_hf           the rest of the per-sample variance, v(w) = Table 1 variance at w (linear
+               interpolation) minus the white part, with the colour ``excess_colour``:
+               ``blue`` (default): ``sqrt(v/2) (e_k - e_{k-1})``, correlated over one
+               sample and with no power at DC, so it adds to the per-sample variance
+               without changing the ARW. Why this shape: the datasheet's 0.16 deg/s rms
+               output noise and its 0.26 deg/sqrt(h) ARW are consistent only if most of
+               the per-sample variance sits at high frequency. In an Allan plot it is a
+               slope -1 region (like quantisation), still ~10 % of the Allan variance at
+               tau = 1 s at 100 Hz.
+               ``white``: ``sqrt(v) e_k``, independent samples: the whole per-sample
+               variance is then white and the ARW is rate-dependent,
+               N(w) = 60 sqrt(V_table(w) / fs) deg/sqrt(h) (:func:`implied_arw_dpsh`;
+               0.98 at the paper's 0.0267 (deg/s)^2 and 100 Hz), the sensor that
+               point-sampling a wide-band output without an anti-alias filter gives.
 b_bi           bias instability: flicker (1/f) noise with an Allan floor of 0.664 B
                (IEEE 952), B = 5.1 deg/h (datasheet), see :func:`flicker_noise`.
 b_rrw          rate random walk K (deg/h/sqrt(h)); not on the datasheet, 0 by default.
@@ -64,6 +70,22 @@ def white_variance_dps2(arw_dpsh: float, fs_hz: float) -> float:
     return (arw_dpsh / 60.0) ** 2 * fs_hz
 
 
+def implied_arw_dpsh(var_dps2: float, fs_hz: float) -> float:
+    """ARW of white noise with per-sample variance sigma^2: N = 60 sqrt(sigma^2 / fs), the
+    inverse of :func:`white_variance_dps2`."""
+    return 60.0 * float(np.sqrt(var_dps2 / fs_hz))
+
+
+def excess_noise(var_dps2: np.ndarray, colour: str, rng: np.random.Generator) -> np.ndarray:
+    """The n_hf term for per-sample variances ``var_dps2`` (one per sample): blue
+    sqrt(v/2) (e_k - e_{k-1}) or white sqrt(v) e_k (see the module docstring)."""
+    if colour == "blue":
+        return np.sqrt(var_dps2 / 2.0) * np.diff(rng.standard_normal(var_dps2.size + 1))
+    if colour == "white":
+        return np.sqrt(var_dps2) * rng.standard_normal(var_dps2.size)
+    raise ValueError(f"excess_colour must be 'blue' or 'white', not {colour!r}")
+
+
 def flicker_noise(n: int, b_dps: float, rng: np.random.Generator) -> np.ndarray:
     """Flicker (1/f) rate noise whose Allan deviation floor is 0.664 B (IEEE 952).
 
@@ -94,16 +116,31 @@ def drift_shape(n: int, fs_hz: float, warmup_s: float) -> np.ndarray:
     return 1.0 - np.exp(-t / warmup_s)
 
 
+def excess_variance(rate_dps: np.ndarray, p: dict) -> np.ndarray:
+    """v(w): the Table 1 variance at w less the white part and quantisation, never negative."""
+    target = table_variance(rate_dps, np.asarray(p["table_rate_dps"]),
+                            np.asarray(p["table_var_dps2"]))
+    var_w = white_variance_dps2(p["arw_dpsh"], p["sample_rate_hz"])
+    return np.clip(target - var_w - p["quantization_lsb_dps"] ** 2 / 12.0, 0.0, None)
+
+
+def sensor_arw_dpsh(rate_dps: float, p: dict) -> float:
+    """ARW of the simulated sensor at a constant rate: the white part, plus the excess when
+    ``excess_colour`` is white (blue noise has no power at DC, so it adds nothing)."""
+    var = white_variance_dps2(p["arw_dpsh"], p["sample_rate_hz"])
+    if p.get("excess_colour", "blue") == "white":
+        var += float(excess_variance(np.array([float(rate_dps)]), p)[0])
+    return implied_arw_dpsh(var, p["sample_rate_hz"])
+
+
 def sensor_noise(rate_dps: np.ndarray, p: dict, rng: np.random.Generator,
                  drift_dps: float = 0.0) -> np.ndarray:
     """Every additive error term of the model above except scale factor and b0, deg/s."""
     n, fs = rate_dps.size, p["sample_rate_hz"]
     var_w = white_variance_dps2(p["arw_dpsh"], fs)
-    target = table_variance(rate_dps, np.asarray(p["table_rate_dps"]),
-                            np.asarray(p["table_var_dps2"]))
-    var_hf = np.clip(target - var_w - p["quantization_lsb_dps"] ** 2 / 12.0, 0.0, None)
-    e = rng.standard_normal(n + 1)
-    noise = rng.standard_normal(n) * np.sqrt(var_w) + np.sqrt(var_hf / 2.0) * np.diff(e)
+    # Drawn before the white part, so a seed gives the same blue-noise log as before the option.
+    noise = excess_noise(excess_variance(rate_dps, p), p.get("excess_colour", "blue"), rng)
+    noise += rng.standard_normal(n) * np.sqrt(var_w)
     noise += flicker_noise(n, p["bias_instability_dph"] / DPH_PER_DPS, rng)
     k_dps_per_sqrt_s = p["rrw_dphsh"] / DPH_PER_DPS / 60.0
     if k_dps_per_sqrt_s > 0:

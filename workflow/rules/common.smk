@@ -144,7 +144,7 @@ def all_outputs():
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
         out += [f"results/{ds}/tables/mle_noise.csv"]
-        if ds in SIMULATED and config["monte_carlo"]["replicates"] > 1:
+        if monte_carlo_on(ds):
             out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
         if available_experiments(ds):
             out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
@@ -152,11 +152,17 @@ def all_outputs():
     return out
 
 
+def monte_carlo_on(ds):
+    """Monte Carlo replicates run on a simulated dataset unless its manifest turns them off."""
+    return (ds in SIMULATED and config["monte_carlo"]["replicates"] > 1
+            and MANIFESTS[ds]["simulate"]["monte_carlo"])
+
+
 def sim_params(ds):
     from gyroakf.io import paper_numbers
 
     m = MANIFESTS[ds]
-    p = dict(m["simulate"])
+    p = {k: v for k, v in m["simulate"].items() if k != "monte_carlo"}  # not a sensor term
     t1 = paper_numbers()["table1_variance"]
     p["sample_rate_hz"] = m["sample_rate_hz"]
     p["table_rate_dps"] = [r["rate_dps"] for r in t1]
@@ -240,8 +246,10 @@ def reproduction_inputs(wc):
         inp["baselines"] = f"{r}/tables/baselines.csv"
     if ds in SIMULATED:
         inp["simulation"] = f"{r}/raw/simulation.json"
-        if config["monte_carlo"]["replicates"] > 1:
+        if monte_carlo_on(ds):
             inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
+    if ds in hypothesis_datasets():  # defined in hypotheses.smk
+        inp["hypotheses"] = "results/hypotheses_summary.txt"
     return inp | {"code": pkg("reproduction", "variance")}
 
 

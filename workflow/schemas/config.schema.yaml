@@ -101,6 +101,14 @@ properties:
           r_over_q_min: {type: number, exclusiveMinimum: 0, default: 0.01}
           r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0}
           points: {type: integer, minimum: 3, default: 49}
+  hypotheses:
+    description: the forensic table of the paper's filtered numbers under each simulated sensor hypothesis (gyroakf.forensic)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      tolerance: {type: number, exclusiveMinimum: 0, default: 0.1, description: "a value matches a printed number within this relative difference"}
+      points: {type: integer, minimum: 3, default: 13, description: "log grid of the parameter search (range: experiments.sensitivity r_over_q_min..max times q), refined by Brent's method"}
   allan:
     type: object
     additionalProperties: false

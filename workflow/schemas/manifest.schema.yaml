@@ -88,6 +88,14 @@ properties:
       seed: {type: integer, default: 20181114}
       constant_duration_s: {type: number, exclusiveMinimum: 0, default: 60}
       arw_dpsh: {type: number, minimum: 0, default: 0.26}
+      excess_colour:
+        enum: [blue, white]
+        default: blue
+        description: "colour of the per-sample variance above the ARW white part (gyroakf.simulate): blue = no power at DC, white = independent samples (the ARW then follows Table 1)"
+      monte_carlo:
+        type: boolean
+        default: true
+        description: "run the config's monte_carlo replicates on this dataset"
       bias_dps: {type: number, default: 0.1}
       bias_instability_dph: {type: number, minimum: 0, default: 5.1}
       rrw_dphsh: {type: number, minimum: 0, default: 0.0}

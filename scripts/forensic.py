@@ -1,0 +1,23 @@
+"""One dataset's forensic rows: for each filtered number the paper prints, the method as
+written, the parameter that reproduces it and the metric definitions that do."""
+import numpy as np
+import pandas as pd
+
+from gyroakf import forensic, kalman
+from gyroakf.io import paper_numbers, read_json, read_npz, write_csv
+from gyroakf.rulekit import run
+
+
+def main(smk):
+    data = {}
+    for exp, rate_dps in smk.params.rates_dps.items():
+        log = read_npz(getattr(smk.input, exp))
+        z = log["rate_dps"]
+        ref = log["ref_dps"] if "ref_dps" in log else np.full(z.size, float(rate_dps))
+        data[exp] = {"z": z, "ref": ref}
+    model = kalman.filter_model(read_json(smk.input.arima), read_json(smk.input.variance), "paper")
+    rows = forensic.forensics(data, model, paper_numbers(), smk.params.cfg)
+    write_csv(smk.output[0], pd.DataFrame(rows))
+
+
+run(main, snakemake)  # noqa: F821

@@ -1,0 +1,24 @@
+"""The cross-dataset forensic table: every printed filtered number under each sensor
+hypothesis (results/hypotheses.{csv,md}) and the summary sentences of the report."""
+import pandas as pd
+
+from gyroakf import forensic
+from gyroakf.io import paper_numbers, read_json, write_csv, write_text
+from gyroakf.rulekit import run
+
+
+def main(smk):
+    rows, labels = {}, {}
+    for ds in smk.params.datasets:
+        rows[ds] = pd.read_csv(smk.input[f"{ds}_forensic"]).to_dict("records")
+        sim = read_json(smk.input[f"{ds}_simulation"])
+        labels[ds] = forensic.hypothesis_label(sim["parameters"].get("excess_colour", "blue"),
+                                               sim["arw_dpsh_long_rate"])
+    table, sentences, md = forensic.hypotheses(rows, labels, paper_numbers(),
+                                               smk.params.tolerance, smk.params.monte_carlo)
+    write_csv(smk.output.csv, pd.DataFrame(table))
+    write_text(smk.output.md, md)
+    write_text(smk.output.summary, "\n\n".join(sentences) + "\n")
+
+
+run(main, snakemake)  # noqa: F821
