@@ -3,8 +3,8 @@ written, the parameter that reproduces it and the metric definitions that do."""
 import numpy as np
 import pandas as pd
 
-from gyroakf import forensic, kalman
-from gyroakf.io import paper_numbers, read_json, read_npz, write_csv
+from gyroakf import forensic, kalman, paper
+from gyroakf.io import read_json, read_npz, write_csv
 from gyroakf.rulekit import run
 
 
@@ -16,7 +16,7 @@ def main(smk):
         ref = log["ref_dps"] if "ref_dps" in log else np.full(z.size, float(rate_dps))
         data[exp] = {"z": z, "ref": ref}
     model = kalman.filter_model(read_json(smk.input.arima), read_json(smk.input.variance), "paper")
-    rows = forensic.forensics(data, model, paper_numbers(), smk.params.cfg)
+    rows = forensic.forensics(data, model, paper.numbers(), smk.params.cfg)
     write_csv(smk.output[0], pd.DataFrame(rows))
 
 

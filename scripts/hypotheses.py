@@ -2,8 +2,8 @@
 hypothesis (results/hypotheses.{csv,md}) and the summary sentences of the report."""
 import pandas as pd
 
-from gyroakf import forensic
-from gyroakf.io import paper_numbers, read_json, write_csv, write_text
+from gyroakf import forensic, paper
+from gyroakf.io import read_json, write_csv, write_text
 from gyroakf.rulekit import run
 
 
@@ -14,7 +14,7 @@ def main(smk):
         sim = read_json(smk.input[f"{ds}_simulation"])
         labels[ds] = forensic.hypothesis_label(sim["parameters"].get("excess_colour", "blue"),
                                                sim["arw_dpsh_long_rate"])
-    table, sentences, md = forensic.hypotheses(rows, labels, paper_numbers(),
+    table, sentences, md = forensic.hypotheses(rows, labels, paper.numbers(),
                                                smk.params.tolerance, smk.params.monte_carlo)
     write_csv(smk.output.csv, pd.DataFrame(table))
     write_text(smk.output.md, md)

@@ -4,20 +4,16 @@ import copy
 import numpy as np
 import pytest
 
-from gyroakf import forensic, kalman, variance
-from gyroakf.io import paper_numbers
+from gyroakf import forensic, kalman, paper, timeseries, variance
 
-PAPER = paper_numbers()
+PAPER = paper.numbers()
 FS = 100
 
 
 @pytest.fixture(scope="module")
 def model():
-    ts = PAPER["time_series_model"]
-    c = np.polynomial.polynomial.polymul(np.r_[1.0, -np.asarray(ts["ar"])], [1.0, -1.0])
-    floor = 1e-4
-    return {"coeffs": -c[1:], "q": ts["process_noise_q"], "var_coef_rps": variance.PAPER_EQ1_RPS,
-            "floor_dps2": floor, "r_static": float(variance.evaluate(variance.PAPER_EQ1_RPS, 0.0, floor))}
+    arima = {"paper": {"arima": timeseries.expand_arima(paper.AR, paper.D), "q": paper.Q_DPS2}}
+    return kalman.filter_model(arima, {"floor_dps2": 1e-4}, "paper")
 
 
 @pytest.fixture(scope="module")

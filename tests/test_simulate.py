@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import yaml
 
+from gyroakf import paper
 from gyroakf import simulate as sim
-from gyroakf.io import paper_numbers
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def params():
     m = yaml.safe_load(open(ROOT / "config/datasets/adis16488-sim.yaml"))
-    t1 = paper_numbers()["table1_variance"]
+    t1 = paper.numbers()["table1_variance"]
     p = {"seed": 1, "constant_duration_s": 60, "arw_dpsh": 0.26, "bias_dps": 0.1,
          "bias_instability_dph": 5.1, "rrw_dphsh": 0.0,
          "quantization_lsb_dps": 0.0, "drift_warmup_s": 1200, **m["simulate"]}
@@ -117,7 +117,7 @@ def test_white_hypothesis_per_rate_variance_matches_table1(white):
 def test_white_hypothesis_arw_is_implied_by_table1(white):
     # ARW = 60 sqrt(V_table / fs) (about 0.98 deg/sqrt(h) at the paper's 40 deg/s), read from
     # the ADEV at tau = 1 s and 10 s within 4 sampling s.d. (Greenhall EDF, white FM).
-    t1 = {e["rate_dps"]: e["variance"] for e in paper_numbers()["table1_variance"]}
+    t1 = {e["rate_dps"]: e["variance"] for e in paper.numbers()["table1_variance"]}
     target = 60 * np.sqrt(t1[40] / 100)
     assert sim.sensor_arw_dpsh(40, white) == pytest.approx(target, rel=1e-12)
     assert sim.sensor_arw_dpsh(40, dict(white, excess_colour="blue")) == white["arw_dpsh"]

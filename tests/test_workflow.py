@@ -86,11 +86,10 @@ def test_monte_carlo_replicate_of_the_dataset_seed_is_the_pipeline(tiny):
 
 
 def test_hypotheses_table_covers_every_printed_filtered_number(tiny):
-    from gyroakf import forensic
-    from gyroakf.io import paper_numbers
+    from gyroakf import forensic, paper
 
     h = pd.read_csv(tiny / "results/hypotheses.csv")
-    numbers = {t["number"] for t in forensic.printed_targets(paper_numbers())}
+    numbers = {t["number"] for t in forensic.printed_targets(paper.numbers())}
     assert set(h.number) == numbers and set(h.dataset) == {"tiny-sim"}
     assert (h.query("kind == 'as written'").groupby("number").size() == 1).all()
     summary = (tiny / "results/hypotheses_summary.txt").read_text()

@@ -14,7 +14,7 @@ output as the paper's table does::
     KF    R_k = R                  theta = R,  as written R = V(0)           (Eq. 1, 5-6)
     A-KF  R_k = a V(w_{k-1})       theta = a,  as written a = 1              (Eq. 7-8)
 
-with the paper's state model (Eq. 10), q = 0.0019, w_{k-1} the previous estimate and
+with the paper's state model (Eq. 10) and q (Sec. 4.3.1), w_{k-1} the previous estimate and
 X_{-1} = z_0 1, P_{-1} = R_method I (:mod:`gyroakf.kalman`). An A-KF parameter is reported
 as the mean R_k it gives. The KF's gains depend on R/q only (scaling R and q together scales
 P and leaves K unchanged), so R needed at q = q0 is the same statement as::
@@ -293,7 +293,7 @@ def verdict(rows: list[dict]) -> dict:
 
 
 def _param_text(r: dict) -> str:
-    """'R = 0.0061 (0.23x the method's 0.0267; q = 0.0083 at the method's R)'."""
+    """'R = ... (...x the method's ...; q = ... at the method's R)' for a parameter row."""
     return (f"R = {r['r_mean_dps2']:.3g} ({r['r_factor']:.3g}x the method's "
             f"{r['r_method_dps2']:.3g}; q = {r['q_equiv_dps2']:.2g} at the method's R)")
 
@@ -391,7 +391,7 @@ def render_markdown(verdicts: dict, labels: dict, sentences: list[str], cfg: dic
         out += [sentence, ""]
     out += [
            "For every filtered number the paper prints: our value with the method as written "
-           "(paper's Eq. 10, q = 0.0019, R = V(0) for the KF, R_k = V(w_k) of Eq. 1 for the "
+           f"(paper's Eq. 10, q = {cfg['q']:g}, R = V(0) for the KF, R_k = V(w_k) of Eq. 1 for the "
            "A-KF, as a ratio to raw or as the A-KF/KF ADEV ratio), the parameter that "
            "reproduces the printed ratio (root finding on the filter run: R for the KF, a in "
            "R_k = a V(w_k) for the A-KF, shown as the mean R_k), whether the paper's method "
@@ -433,6 +433,7 @@ def hypotheses(rows_by_dataset: dict, labels: dict, paper: dict, tolerance: floa
     sentences = summary(vs, labels, tolerance, mc_datasets)
     t1 = [e["variance"] for e in paper["table1_variance"]]
     cfg = {"tolerance": tolerance, "r_band": (min(t1), max(t1)),
+           "q": paper["time_series_model"]["process_noise_q"],
            "q_band": tuple(paper["time_series_model"]["residual_variance_range"])}
     table = [{"dataset": ds, "hypothesis": labels[ds], **r}
              for ds, rows in rows_by_dataset.items() for r in rows]

@@ -29,7 +29,7 @@ n_hf           the rest of the per-sample variance, v(w) = Table 1 variance at w
                ``white``: ``sqrt(v) e_k``, independent samples: the whole per-sample
                variance is then white and the ARW is rate-dependent,
                N(w) = 60 sqrt(V_table(w) / fs) deg/sqrt(h) (:func:`implied_arw_dpsh`;
-               0.98 at the paper's 0.0267 (deg/s)^2 and 100 Hz), the sensor that
+               about 0.98 at Table 1's 40 deg/s and 100 Hz), the sensor that
                point-sampling a wide-band output without an anti-alias filter gives.
 b_bi           bias instability: flicker (1/f) noise with an Allan floor of 0.664 B
                (IEEE 952), B = 5.1 deg/h (datasheet), see :func:`flicker_noise`.
