@@ -29,16 +29,25 @@ def test_datasheet_arw_gives_paper_q():
     assert sim.white_variance_dps2(0.26, 100) == pytest.approx(0.0019, abs=3e-5)
 
 
-def test_per_rate_variance_matches_table1(params):
-    cal = sim.calibration(params)
-    z = []
-    for k, (rate, target) in enumerate(zip(params["table_rate_dps"], params["table_var_dps2"])):
-        y = sim.simulate_log(sim.constant_profile(rate, 60, 100), params, cal["scale_error"], k)
+@pytest.mark.parametrize("colour", ["blue", "white"])
+def test_per_rate_variance_matches_table1(params, colour):
+    # Both hypotheses are calibrated alike: the same raw per-rate variance, blue or white.
+    p = dict(params, excess_colour=colour)
+    cal = sim.calibration(p)
+    z, lag1 = [], []
+    for k, (rate, target) in enumerate(zip(p["table_rate_dps"], p["table_var_dps2"])):
+        y = sim.simulate_log(sim.constant_profile(rate, 60, 100), p, cal["scale_error"], k)
         # sampling s.d. of a variance estimate from 6000 nearly independent samples
         z.append((y.var(ddof=1) - target) / (target * np.sqrt(2 / y.size)))
+        d = y - y.mean()
+        lag1.append(np.dot(d[1:], d[:-1]) / np.dot(d, d))
     z = np.array(z)
     assert np.all(np.abs(z) < 4.5)
     assert abs(z.mean()) < 4.5 / np.sqrt(z.size)
+    if colour == "white":  # neighbouring samples uncorrelated, within sampling error
+        assert np.all(np.abs(lag1) < 4.5 / np.sqrt(6000))
+    else:  # blue: lag-1 autocorrelation -v/2 / V_table, below -0.4 for most of Table 1
+        assert np.median(lag1) < -0.4
 
 
 def test_calibrated_raw_statistics(params):
@@ -97,21 +106,6 @@ def test_seeded_and_deterministic(params):
 @pytest.fixture(scope="module")
 def white(params):
     return dict(params, excess_colour="white")
-
-
-def test_white_hypothesis_per_rate_variance_matches_table1(white):
-    # Calibrated exactly like the default: the same raw per-rate variance, now all white.
-    cal = sim.calibration(white)
-    z = []
-    for k, (rate, target) in enumerate(zip(white["table_rate_dps"], white["table_var_dps2"])):
-        y = sim.simulate_log(sim.constant_profile(rate, 60, 100), white, cal["scale_error"], k)
-        z.append((y.var(ddof=1) - target) / (target * np.sqrt(2 / y.size)))
-        # white: neighbouring samples uncorrelated (blue noise has lag-1 correlation -1/2 v)
-        d = y - y.mean()
-        assert abs(np.dot(d[1:], d[:-1]) / np.dot(d, d)) < 4.5 / np.sqrt(y.size)
-    z = np.array(z)
-    assert np.all(np.abs(z) < 4.5)
-    assert abs(z.mean()) < 4.5 / np.sqrt(z.size)
 
 
 def test_white_hypothesis_arw_is_implied_by_table1(white):

@@ -248,7 +248,7 @@ def reproduction_inputs(wc):
         inp["simulation"] = f"{r}/raw/simulation.json"
         if monte_carlo_on(ds):
             inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
-    if ds in hypothesis_datasets():  # defined in hypotheses.smk
+    if ds in hypothesis_datasets():
         inp["hypotheses"] = "results/hypotheses_summary.txt"
     return inp | {"code": pkg("reproduction", "variance")}
 
@@ -293,3 +293,21 @@ def monte_carlo_cfg(ds):
             "max_ar_order": ts_cfg["max_ar_order"], "burn_in_s": config["experiments"]["burn_in_s"],
             "max_lag_s": config["experiments"]["max_lag_s"],
             "adev_ranges_s": config["allan"]["ratio_ranges_s"]}
+
+
+def hypothesis_datasets():
+    """Simulated datasets that have all three experiments: one sensor hypothesis each."""
+    return [ds for ds in SIMULATED if len(available_experiments(ds)) == 3]
+
+
+def forensic_inputs(wc):
+    logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
+            for e in ("constant", "changing", "long")}
+    return logs | {"arima": f"results/{wc.ds}/models/arima_model.json",
+                   "variance": f"results/{wc.ds}/models/variance_model.json",
+                   "code": pkg("forensic", "kalman", "allan", "metrics")}
+
+
+def hypotheses_outputs():
+    """The cross-dataset table, when this run has a simulated hypothesis."""
+    return list(rules.hypotheses.output) if hypothesis_datasets() else []

@@ -2,19 +2,6 @@
 # per dataset the forensic rows, then one cross-dataset table and the report's summary.
 
 
-def hypothesis_datasets():
-    """Simulated datasets that have all three experiments: one sensor hypothesis each."""
-    return [ds for ds in SIMULATED if len(available_experiments(ds)) == 3]
-
-
-def forensic_inputs(wc):
-    logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
-            for e in ("constant", "changing", "long")}
-    return logs | {"arima": f"results/{wc.ds}/models/arima_model.json",
-                   "variance": f"results/{wc.ds}/models/variance_model.json",
-                   "code": pkg("forensic", "kalman", "allan", "metrics")}
-
-
 rule forensic:
     input:
         unpack(forensic_inputs),
@@ -73,8 +60,3 @@ rule hypotheses:
         "logs/hypotheses.log",
     script:
         "../../scripts/hypotheses.py"
-
-
-def hypotheses_outputs():
-    """The cross-dataset table, when this run has a simulated hypothesis."""
-    return list(rules.hypotheses.output) if hypothesis_datasets() else []
