@@ -8,14 +8,16 @@ from gyroakf.rulekit import run
 
 
 def main(smk):
-    rows, labels = {}, {}
+    rows, labels, sweeps = {}, {}, {}
     for ds in smk.params.datasets:
         rows[ds] = pd.read_csv(smk.input[f"{ds}_forensic"]).to_dict("records")
+        nd = pd.read_csv(smk.input[f"{ds}_sweep"]).query("model_source == 'paper'")
+        sweeps[ds] = dict(zip(nd.paper_filter, nd.r_needed_dps2))
         sim = read_json(smk.input[f"{ds}_simulation"])
         labels[ds] = forensic.hypothesis_label(sim["parameters"].get("excess_colour", "blue"),
                                                sim["arw_dpsh_long_rate"])
     table, sentences, md = forensic.hypotheses(rows, labels, paper.numbers(),
-                                               smk.params.tolerance, smk.params.monte_carlo)
+                                               smk.params.tolerance, smk.params.monte_carlo, sweeps)
     write_csv(smk.output.csv, pd.DataFrame(table))
     write_text(smk.output.md, md)
     write_text(smk.output.summary, "\n\n".join(sentences) + "\n")

@@ -125,8 +125,10 @@ def test_verdicts_and_summary(model, data):
                    "continuous_changing_rate.kf_error_variance"):
         assert status[number] == "as written"
     assert status["long_term_40dps_2h.tau_100_to_1000_s"] == "none"
-    table, sentences, md = forensic.hypotheses({"toy": rows}, {"toy": "toy"}, paper, 0.1, [])
+    table, sentences, md = forensic.hypotheses({"toy": rows}, {"toy": "toy"}, paper, 0.1, [],
+                                               {"toy": {"kf": model["r_static"]}})
     n_written = sum(s == "as written" for s in status.values())
     assert f"reproduces {n_written} of the {len(vs)}" in sentences[0]
     assert "Fig. 9 A-KF/KF ADEV, tau 100-1000 s" in sentences[1]
     assert len(table) == len(rows) and "## `toy`: toy" in md
+    assert f"needs R = {model['r_static']:.3g} for the KF" in md

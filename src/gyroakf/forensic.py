@@ -384,8 +384,11 @@ STATUS_TEXT = {"as written": "yes, as written", "parameter": "yes, with that par
                "metric": "only with another metric", "none": "no"}
 
 
-def render_markdown(verdicts: dict, labels: dict, sentences: list[str], cfg: dict) -> str:
-    """results/hypotheses.md: the summary sentences, then one table per hypothesis."""
+def render_markdown(verdicts: dict, labels: dict, sentences: list[str], cfg: dict,
+                    sweeps: dict | None = None) -> str:
+    """results/hypotheses.md: the summary sentences, then one table per hypothesis, each
+    with the cross-check of the Table 2 roots against the R/q sweep (``sweeps``: {dataset:
+    {"kf"|"akf": R needed by the sweep}}, optional)."""
     out = ["# The paper's filtered numbers under each sensor hypothesis", ""]
     for sentence in sentences:
         out += [sentence, ""]
@@ -417,6 +420,14 @@ def render_markdown(verdicts: dict, labels: dict, sentences: list[str], cfg: dic
                        f"{v['as_written']:.4g} | {par} | {would} | {', '.join(v['metrics'])} | "
                        f"{STATUS_TEXT[v['status']]} |")
         out.append("")
+        sweep = (sweeps or {}).get(ds)
+        if sweep:
+            roots = {v["filter"]: v["needed"] for v in vs if v["number"].startswith("constant_rate")}
+            out += ["Cross-check, Table 2: the R/q sweep (tables/sensitivity_needed.csv, fixed R, "
+                    "paper model, grid interpolation) needs " + " and ".join(
+                        f"R = {sweep[f]:.3g} for the {name}"
+                        + (f" (root finding: {roots[f][0]['r_mean_dps2']:.3g})" if roots.get(f) else "")
+                        for f, name in (("kf", "KF"), ("akf", "A-KF")) if f in sweep) + ".", ""]
     return "\n".join(out) + "\n"
 
 
@@ -427,7 +438,7 @@ def verdicts(rows: list[dict]) -> list[dict]:
 
 
 def hypotheses(rows_by_dataset: dict, labels: dict, paper: dict, tolerance: float,
-               mc_datasets: list[str]) -> tuple[list[dict], list[str], str]:
+               mc_datasets: list[str], sweeps: dict | None = None) -> tuple[list[dict], list[str], str]:
     """Stage function of the cross-dataset table: (csv rows, summary sentences, Markdown)."""
     vs = {ds: verdicts(rows) for ds, rows in rows_by_dataset.items()}
     sentences = summary(vs, labels, tolerance, mc_datasets)
@@ -437,4 +448,4 @@ def hypotheses(rows_by_dataset: dict, labels: dict, paper: dict, tolerance: floa
            "q_band": tuple(paper["time_series_model"]["residual_variance_range"])}
     table = [{"dataset": ds, "hypothesis": labels[ds], **r}
              for ds, rows in rows_by_dataset.items() for r in rows]
-    return table, sentences, render_markdown(vs, labels, sentences, cfg)
+    return table, sentences, render_markdown(vs, labels, sentences, cfg, sweeps)

@@ -39,6 +39,7 @@ rule hypotheses:
     input:
         unpack(lambda wc: {f"{ds}_{k}": p for ds in hypothesis_datasets() for k, p in (
             ("forensic", f"results/{ds}/tables/forensic.csv"),
+            ("sweep", f"results/{ds}/tables/sensitivity_needed.csv"),
             ("simulation", f"results/{ds}/raw/simulation.json"))}),
         code=pkg("forensic"),
     output:
