@@ -119,7 +119,7 @@ def all_outputs():
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
         out += [f"results/{ds}/tables/mle_noise.csv"]
-        if ds in SIMULATED and config["monte_carlo"]["replicates"] > 1:
+        if monte_carlo_on(ds):
             out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
         if available_experiments(ds):
             out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
@@ -127,9 +127,15 @@ def all_outputs():
     return out
 
 
+def monte_carlo_on(ds):
+    """Monte Carlo replicates run on a simulated dataset unless its manifest turns them off."""
+    return (ds in SIMULATED and config["monte_carlo"]["replicates"] > 1
+            and MANIFESTS[ds]["simulate"]["monte_carlo"])
+
+
 def sim_params(ds):
     m = MANIFESTS[ds]
-    p = dict(m["simulate"])
+    p = {k: v for k, v in m["simulate"].items() if k != "monte_carlo"}  # not a sensor term
     t1 = paper.numbers()["table1_variance"]
     p["sample_rate_hz"] = m["sample_rate_hz"]
     p["table_rate_dps"] = [r["rate_dps"] for r in t1]
@@ -213,8 +219,10 @@ def reproduction_inputs(wc):
         inp["baselines"] = f"{r}/tables/baselines.csv"
     if ds in SIMULATED:
         inp["simulation"] = f"{r}/raw/simulation.json"
-        if config["monte_carlo"]["replicates"] > 1:
+        if monte_carlo_on(ds):
             inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
+    if ds in hypothesis_datasets():
+        inp["hypotheses"] = "results/hypotheses_summary.txt"
     return inp | {"code": pkg("reproduction", "variance")}
 
 
@@ -258,3 +266,21 @@ def monte_carlo_cfg(ds):
             "max_ar_order": ts_cfg["max_ar_order"], "burn_in_s": config["experiments"]["burn_in_s"],
             "max_lag_s": config["experiments"]["max_lag_s"],
             "adev_ranges_s": config["allan"]["ratio_ranges_s"]}
+
+
+def hypothesis_datasets():
+    """Simulated datasets that have all three experiments: one sensor hypothesis each."""
+    return [ds for ds in SIMULATED if len(available_experiments(ds)) == 3]
+
+
+def forensic_inputs(wc):
+    logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
+            for e in ("constant", "changing", "long")}
+    return logs | {"arima": f"results/{wc.ds}/models/arima_model.json",
+                   "variance": f"results/{wc.ds}/models/variance_model.json",
+                   "code": pkg("forensic", "kalman", "allan", "metrics")}
+
+
+def hypotheses_outputs():
+    """The cross-dataset table, when this run has a simulated hypothesis."""
+    return list(rules.hypotheses.output) if hypothesis_datasets() else []
