@@ -6,7 +6,7 @@ required: [name, sensor, sample_rate_hz, gyro_unit, reader, constant_rate_logs]
 definitions:
   column: {oneOf: [{type: string}, {type: integer, minimum: 0}]}
 properties:
-  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
+  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", maxLength: 100}
   sensor: {type: string}
   axis: {enum: [x, y, z], default: z, description: "gyro axis for the euroc and rosbag readers"}
   sample_rate_hz: {type: number, exclusiveMinimum: 0}
@@ -21,6 +21,7 @@ properties:
       delimiter: {type: string, default: ","}
       header: {type: boolean, default: true}
       comment: {type: string}
+      decimal: {enum: [".", ","], default: ".", description: "decimal mark of the numbers ('.' or ',')"}
       gyro_column: {$ref: "#/definitions/column"}
       time_column: {$ref: "#/definitions/column"}
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0}
@@ -88,6 +89,14 @@ properties:
       seed: {type: integer, default: 20181114}
       constant_duration_s: {type: number, exclusiveMinimum: 0, default: 60}
       arw_dpsh: {type: number, minimum: 0, default: 0.26}
+      excess_colour:
+        enum: [blue, white]
+        default: blue
+        description: "colour of the per-sample variance above the ARW white part (gyroakf.simulate): blue = no power at DC, white = independent samples (the ARW then follows Table 1)"
+      monte_carlo:
+        type: boolean
+        default: true
+        description: "run the config's monte_carlo replicates on this dataset"
       bias_dps: {type: number, default: 0.1}
       bias_instability_dph: {type: number, minimum: 0, default: 5.1}
       rrw_dphsh: {type: number, minimum: 0, default: 0.0}
