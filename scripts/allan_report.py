@@ -5,8 +5,7 @@ import pandas as pd
 from gyroakf import allan, plotting
 from gyroakf.io import read_json, save_figure, write_csv
 from gyroakf.rulekit import run
-
-DPH = 3600.0
+from gyroakf.units import DPH_PER_DPS as DPH
 
 
 def main(smk):

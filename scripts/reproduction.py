@@ -2,7 +2,7 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import paper, reproduction, variance
+from gyroakf import allan, paper, reproduction, variance
 from gyroakf.io import read_json, write_csv, write_text
 from gyroakf.rulekit import run
 
@@ -46,6 +46,7 @@ def main(smk):
     r["r_static"] = {"fitted": r["variance"]["v0"], "paper": r["paper_variance"]["v0"]}
     near40 = t1.iloc[(t1.rate_dps - 40).abs().argmin()]
     r["raw40"] = float(near40.var_dps2)
+    r["movmean_window_s"] = smk.params.movmean_window_s
     if has("table2"):
         r["table2"] = three(inp.table2, "metric")
         r["table2_rate_dps"] = float(pd.read_csv(inp.table2).rate_dps.iloc[0])
@@ -65,7 +66,8 @@ def main(smk):
         v = fit["value"]
         ieee = nt[(nt.series == "raw") & (nt.method == "ieee952")].set_index("term")["value"]
         r["noise"] = {"B_ieee": float(ieee["B"]),
-                      "note": (f"IEEE 952 reading (minimum {ieee['ADEV_min']:.3g} deg/h / 0.664) of the raw "
+                      "note": (f"IEEE 952 reading (minimum {ieee['ADEV_min']:.3g} deg/h / "
+                               f"{allan.FLICKER_ADEV:.3f}) of the raw "
                                f"long log; the joint fit gives B = {v['B']:.3g} deg/h with N = {v['N']:.3f} "
                                f"deg/sqrt(h), K = {v['K']:.3g} deg/h/sqrt(h), R = {v['R']:.3g} deg/h/h: "
                                "where slow drift dominates the minimum, B is not separable from it")}
@@ -91,7 +93,7 @@ def main(smk):
         lead += ["Every printed filtered number under each hypothesis, with the parameter that "
                  "reproduces it: [hypotheses.md](../hypotheses.md) (table: ../hypotheses.csv)."]
     md = reproduction.render_markdown(rows, title, reproduction.inconsistencies(
-        r["paper_variance"]["v40"] / r["paper_variance"]["v0"]), extra, lead)
+        r["paper_variance"]["v40"] / r["paper_variance"]["v0"], reported), extra, lead)
     write_text(smk.output.md, md)
 
 

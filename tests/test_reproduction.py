@@ -20,6 +20,7 @@ def minimal_results(reported):
 def test_printed_as_in_the_paper():
     assert rep.printed(0.0084) == "0.0084" and rep.printed(0.0040) == "0.004"
     assert rep.printed(3) == "3"
+    assert rep.printed(paper.numbers()["constant_rate_40dps"]["akf_variance"]) == "0.0040"
 
 
 def test_missing_experiments_say_not_available(reported):
@@ -54,7 +55,7 @@ def test_reasons_are_computed_from_the_results(reported):
 
 def test_markdown_lists_the_inconsistencies(reported):
     md = rep.render_markdown(rep.comparison(reported, minimal_results(reported)), "t",
-                             rep.inconsistencies(1.004))
+                             rep.inconsistencies(1.004, reported))
     assert "| variance at 40 deg/s | 0.0267 |" in md
     for needle in ("rad/s", "-0.022", "4x4 companion", "H X_k", "1.0040", "rule graph"):
         assert needle in md

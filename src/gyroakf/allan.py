@@ -20,14 +20,21 @@ import allantools
 import numba
 import numpy as np
 
-from .units import DPH_PER_DPS
+from .units import ARCSEC_PER_DEG, DPH_PER_DPS, SQRT_S_PER_SQRT_H
+
+# AVAR of flicker noise = (2 ln 2 / pi) B^2: the ADEV floor is FLICKER_ADEV B = 0.664 B.
+FLICKER_AVAR = 2.0 * np.log(2.0) / np.pi
+FLICKER_ADEV = float(np.sqrt(FLICKER_AVAR))
+# Each term in its reported unit: factor from the SI-like base (deg, s) and unit name.
+UNITS = {"Q": "arcsec", "N": "deg/sqrt(h)", "B": "deg/h", "K": "deg/h/sqrt(h)", "R": "deg/h/h"}
+FACTOR = {"Q": ARCSEC_PER_DEG, "N": SQRT_S_PER_SQRT_H, "B": DPH_PER_DPS,
+          "K": DPH_PER_DPS * SQRT_S_PER_SQRT_H, "R": DPH_PER_DPS**2}
+TO_SI = {k: 1 / f for k, f in FACTOR.items()}
 
 TERMS = {  # name: (slope, tau read at, side of the minimum, factor to the reported unit, unit)
-    "Q": (-1.0, np.sqrt(3.0), "left", 3600.0, "arcsec"),            # deg -> arcsec
-    "N": (-0.5, 1.0, "left", 60.0, "deg/sqrt(h)"),                   # deg/sqrt(s) -> deg/sqrt(h)
-    "K": (0.5, 3.0, "right", 3600.0 * 60.0, "deg/h/sqrt(h)"),       # deg/s/sqrt(s) -> deg/h/sqrt(h)
-    "R": (1.0, np.sqrt(2.0), "right", 3600.0**2, "deg/h/h"),        # deg/s^2 -> deg/h^2
-}
+    name: (slope, tau, side, FACTOR[name], UNITS[name]) for name, slope, tau, side in (
+        ("Q", -1.0, np.sqrt(3.0), "left"), ("N", -0.5, 1.0, "left"),
+        ("K", 0.5, 3.0, "right"), ("R", 1.0, np.sqrt(2.0), "right"))}
 
 
 def log_taus(n: int, fs_hz: float, per_decade: int = 15, max_fraction: float = 0.1) -> np.ndarray:
@@ -145,7 +152,7 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
     while hi_i < t.size - 1 and abs(slope[hi_i + 1]) < tol:
         hi_i += 1
     flat[lo_i:hi_i + 1] = True
-    specs = dict(TERMS, B=(0.0, 1.0, "", DPH_PER_DPS / 0.664, "deg/h"))
+    specs = dict(TERMS, B=(0.0, 1.0, "", FACTOR["B"] / FLICKER_ADEV, UNITS["B"]))
     regions["B"] = flat
     for name, (s, tau0, _, factor, unit) in specs.items():
         sel = regions[name]
@@ -174,10 +181,6 @@ def mean_ratio(taus: np.ndarray, num: np.ndarray, den: np.ndarray, lo_s: float, 
     return float(np.mean(num[sel] / den[sel])), (float(taus[sel].min()), float(taus[sel].max()))
 
 
-FLICKER_AVAR = 2.0 * np.log(2.0) / np.pi  # AVAR = (2 ln 2 / pi) B^2
-UNITS = {"Q": "arcsec", "N": "deg/sqrt(h)", "B": "deg/h", "K": "deg/h/sqrt(h)", "R": "deg/h/h"}
-TO_SI = {"Q": 1 / 3600.0, "N": 1 / 60.0, "B": 1 / DPH_PER_DPS, "K": 1 / (3600.0 * 60.0),
-         "R": 1 / 3600.0**2}
 
 
 BASIS = {"Q": lambda t: 3.0 / t**2, "N": lambda t: 1.0 / t, "B": lambda t: np.full(t.size, FLICKER_AVAR),

@@ -227,8 +227,9 @@ def kf_and_akf(z, coeffs, q, r_static, var_coef_rps, floor_dps2, rate_source="es
         w = z if rate_source == "measurement" else ref_dps
         if w is None:
             raise ValueError("rate_source 'reference' needs a reference rate")
-        r = np.maximum(np.polynomial.polynomial.polyval(np.asarray(w) * RPS_PER_DPS,
-                                                         var_coef_rps), floor_dps2)
+        from .variance import evaluate
+
+        r = evaluate(var_coef_rps, w, floor_dps2)
         akf, r_akf = run_filter(z, coeffs, q, r_static, r=r)
     return kf, akf, r_akf
 

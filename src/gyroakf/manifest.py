@@ -9,7 +9,7 @@ import numpy as np
 
 from .io import DataError
 from .messages import short_repr, shorten
-from .units import RPS_PER_DPS
+from .units import RPS_PER_DPS, SQRT_S_PER_SQRT_H
 
 
 def check_manifest(m: dict, source: str) -> None:
@@ -126,7 +126,7 @@ def noise_level_warning(path, rate_dps: np.ndarray, fs_hz: float, unit: str) -> 
     sigma = (1.4826 * np.median(dev) or np.std(d)) / np.sqrt(2)
     if not sigma > 0:
         return None
-    arw = sigma / np.sqrt(fs_hz) * 60.0
+    arw = sigma / np.sqrt(fs_hz) * SQRT_S_PER_SQRT_H
     lo, hi = MEMS_ARW_DPSH
     if lo <= arw <= hi:
         return None

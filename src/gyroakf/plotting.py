@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .names import FILTER_NAMES  # noqa: E402
+from .units import DPH_PER_DPS  # noqa: E402
 
 STYLE = {
     "figure.figsize": (7.0, 4.2), "figure.dpi": 110, "savefig.dpi": 110,
@@ -46,7 +47,7 @@ def fig1_variance_model(rate_dps, var_dps2, curve_rate_dps, fitted_dps2, paper_d
 
 
 def fig4_residual_variance(rate_dps, raw_var_dps2, resid_rate_dps, fitted_dps2, paper_dps2,
-                           n: int, d: int, q_dps2: float):
+                           n: int, d: int, q_dps2: float, paper_range_dps2):
     fig, ax = figure()
     order = np.argsort(resid_rate_dps)
     r = np.asarray(resid_rate_dps)[order]
@@ -56,7 +57,7 @@ def fig4_residual_variance(rate_dps, raw_var_dps2, resid_rate_dps, fitted_dps2, 
     ax.semilogy(r, np.asarray(paper_dps2)[order], "^--", color=COLORS["paper"], ms=3,
                 label="residual, paper ARIMA(3,1,0) (Eq. 10)")
     ax.axhline(q_dps2, color=COLORS["akf"], lw=0.8, ls=":", label=f"q = mean = {q_dps2:.4g}")
-    ax.axhspan(0.0014, 0.0034, color=COLORS["paper"], alpha=0.12, label="paper Fig. 4 range")
+    ax.axhspan(*paper_range_dps2, color=COLORS["paper"], alpha=0.12, label="paper Fig. 4 range")
     ax.set_xlabel("turntable rate w (deg/s)")
     ax.set_ylabel("variance ((deg/s)$^2$)")
     ax.set_title("Fig. 4  Residual (innovation) variance of the ARIMA model")
@@ -156,9 +157,9 @@ def fig9_allan(runs: dict, zoom_s):
             t = np.asarray(a["tau_s"])
             c = palette.get(s, "k")
             label = "raw" if s == "raw" else f"{LABELS[s.split('_')[1]]} ({s.split('_')[0]} model)"
-            ax.loglog(t, np.asarray(a["adev_dps"]) * 3600, color=c, label=label,
+            ax.loglog(t, np.asarray(a["adev_dps"]) * DPH_PER_DPS, color=c, label=label,
                       **LINE.get(s.split("_")[-1], LINE["raw"]))
-            ax.fill_between(t, np.asarray(a["lo_dps"]) * 3600, np.asarray(a["hi_dps"]) * 3600,
+            ax.fill_between(t, np.asarray(a["lo_dps"]) * DPH_PER_DPS, np.asarray(a["hi_dps"]) * DPH_PER_DPS,
                             color=c, alpha=0.2, lw=0)
         ax.set_xlabel("averaging time tau (s)")
         ax.set_ylabel("Allan deviation (deg/h)")

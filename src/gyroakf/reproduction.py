@@ -13,13 +13,10 @@ import math
 import numpy as np
 
 from .names import FILTER_NAMES
+from .paper import printed
+from .variance import evaluate
 
 NA = "not available for this dataset"
-
-
-def printed(x) -> str:
-    """A paper number as the paper prints it (shortest round-trip decimal)."""
-    return repr(float(x)) if not float(x).is_integer() else f"{x:g}"
 
 
 def pct(x) -> str:
@@ -73,8 +70,7 @@ def _table1(paper, r):
             note = "simulator calibrated to this raw variance; ratio is sampling scatter"
         else:
             note = ""
-        eq1 = float(np.polynomial.polynomial.polyval(np.deg2rad(e["rate_dps"]), r["paper_eq1_rps"])) \
-            if "paper_eq1_rps" in r else None
+        eq1 = float(evaluate(np.asarray(r["paper_eq1_rps"]), e["rate_dps"])) if "paper_eq1_rps" in r else None
         out.append(_row("Table 1", f"variance at {e['rate_dps']:g} deg/s", e["variance"], ours, eq1,
                         note=note))
     return out
@@ -135,7 +131,9 @@ def _arima(paper, r):
         out.append(_row("Eq. 2-4, 9-10, Fig. 4", f"Phi_{i + 1} (Eq. 10)", p, ours, note=note))
     lo, hi = ts["residual_variance_range"]
     q_note = (f"our residual variance is {a['q'] / r['raw40']:.0%} of the raw variance: the data are "
-              "nearly unpredictable from their past, so q is close to R (the paper's 0.0019 is 7 % "
+              "nearly unpredictable from their past, so q is close to R (the paper's "
+              f"{printed(ts['process_noise_q'])} is "
+              f"{ts['process_noise_q'] / paper['constant_rate_40dps']['raw_variance']:.0%} "
               "of its raw variance)") if r.get("raw40") else ""
     pm = a.get("paper_resid")
     pm_note = (f"the paper's ARIMA(3,1,0) applied to these data leaves {pm['mean']:.4f}, "
@@ -179,9 +177,12 @@ def _table2(paper, r):
         n = r["needed"].get("paper", {})
         q, r0 = r["q"].get("paper"), r["r_static"].get("paper")
         if q and r0 and n:
-            extra["KF / raw"] = (f"paper model: R/q = {r0 / q:.1f} gives this; the paper's 31.5 % needs "
+            pp = paper["constant_rate_40dps"]["printed_percent"]
+            extra["KF / raw"] = (f"paper model: R/q = {r0 / q:.1f} gives this; the paper's "
+                                 f"{pp['kf_over_raw']} needs "
                                  f"R/q = {n['kf']:.2f} (R = {n['kf'] * q:.4f}), see the R/q sweep")
-            extra["A-KF / KF"] = (f"the paper's A-KF ratio 15 % needs R/q = {n['akf']:.2f}, i.e. "
+            extra["A-KF / KF"] = (f"the paper's A-KF ratio {pp['akf_over_raw']} needs "
+                                  f"R/q = {n['akf']:.2f}, i.e. "
                                   f"R_A-KF/R_KF = {n['akf'] / n['kf']:.1f}; Eq. 1 gives "
                                   f"{r['paper_variance']['v40'] / r['paper_variance']['v0']:.4f} at 40 deg/s")
     rate = r.get("table2_rate_dps", 40)
@@ -199,7 +200,9 @@ def _changing(paper, r):
                         f"s^2 var(w) = {floor:.4f} to white noise")
         extra["KF / raw"] = (f"no filter removes the scale-factor error: error variance cannot fall "
                              f"below {floor:.4f} = {floor / ch['fitted']['raw']:.0%} of raw, whereas the "
-                             "paper's KF reaches 31.6 %, so its raw error must have been mostly noise")
+                             "paper's KF reaches "
+                             f"{paper['continuous_changing_rate']['printed_percent']['kf_over_raw']}, "
+                             "so its raw error must have been mostly noise")
     a = r.get("arima")
     if ch and a and ch.get("fitted") and ch["fitted"]["kf"] > ch["fitted"]["raw"]:
         extra["A-KF / raw"] = (f"above 100 % with the fitted model: its AR coefficients sum to "
@@ -216,7 +219,8 @@ def _long(paper, r):
     extra = {}
     mm = r.get("long_movmean")
     if lg and mm:
-        extra["raw"] = (f"slow drift dominates: around a centred 10-s moving mean the raw variance "
+        window = f"{r['movmean_window_s']:g}-s " if "movmean_window_s" in r else ""
+        extra["raw"] = (f"slow drift dominates: around a centred {window}moving mean the raw variance "
                         f"is {mm['fitted']['raw']:.4f}")
         extra["KF / raw"] = (f"a random-walk state model passes drift through; around the moving mean "
                              f"KF/raw is {mm['fitted']['kf'] / mm['fitted']['raw']:.1%} (fitted), "
@@ -313,9 +317,10 @@ def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
     out = [f"# {title}", ""]
     for paragraph in lead or []:
         out += [paragraph, ""]
+    q_text = next((r["paper"] for r in rows if r["quantity"] == "process noise q"), "as printed")
     out += ["Paper value as printed; ours with the fitted model (this dataset's AR order, "
-           "coefficients, q and V(w)) and with the paper's model (Eq. 10, q = 0.0019, Eq. 1); "
-           "ratio = ours / paper.", ""]
+            f"coefficients, q and V(w)) and with the paper's model (Eq. 10, q = {q_text}, Eq. 1); "
+            "ratio = ours / paper.", ""]
     section = None
     for r in rows:
         if r["section"] != section:
@@ -333,20 +338,32 @@ def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
     return "\n".join(out) + "\n"
 
 
-def inconsistencies(paper_v40_over_v0: float) -> list[str]:
-    """The paper's typos and contradictions, each with its resolution here."""
+def inconsistencies(paper_v40_over_v0: float, paper: dict) -> list[str]:
+    """The paper's typos and contradictions, each with its resolution here; the numbers are
+    the paper's own (``paper``: reported_numbers) or computed from them."""
+    eq1 = np.array([float(paper["variance_model"]["coefficients"][f"c{i}"]) for i in range(5)])
+    t1 = {float(e["rate_dps"]): e["variance"] for e in paper["table1_variance"]}
+    w_max = max(t1)
+    in_dps = float(np.polynomial.polynomial.polyval(w_max, eq1))
+    ts = paper["time_series_model"]
+    printed_phi2 = ts["arima_expanded"][1]
+    exact = -np.polynomial.polynomial.polymul(np.r_[1.0, -np.asarray(ts["ar"], dtype=float)],
+                                              [1.0, -1.0])[2]
+    pp = paper["constant_rate_40dps"]["printed_percent"]
     return [
         "Eq. 1 / Eq. 8 give no unit for w. The coefficients reproduce Table 1 only with w in rad/s "
-        "(V(150 deg/s) = 0.0434 vs 0.0458 measured; in deg/s it would be 1.5e5). Rates are kept in "
-        "deg/s and converted to rad/s inside the variance model.",
-        "Eq. 10 prints -0.023 for the second coefficient; expanding Eq. 9 gives -0.022 exactly. The "
-        "pipeline expands by polynomial multiplication.",
+        f"(V({w_max:g} deg/s) = {float(evaluate(eq1, w_max)):.4f} vs {printed(t1[w_max])} measured; "
+        f"in deg/s it would be {in_dps:.1e}). Rates are kept in "
+        "deg/s and converted to rad/s inside the variance model.".replace("e+0", "e"),
+        f"Eq. 10 prints {printed(printed_phi2)} for the second coefficient; expanding Eq. 9 gives "
+        f"{exact:.3f} exactly. The pipeline expands by polynomial multiplication.",
         "The printed transition matrix Phi has five rows; for ARIMA(3,1,0) it is the 4x4 companion "
         "matrix (the stray row is dropped).",
         "Eq. 5 writes the measurement as Z_k = H X_{k-1} + V_k; the filter (and Sec. 4.3.2, 'the "
         "current moment output') measures the current state: z_k = H X_k + v_k.",
         f"Table 2: at 40 deg/s Eq. 1 gives R/R(0) = {paper_v40_over_v0:.4f}, so KF and A-KF use almost "
-        "the same R and should give almost the same variance, yet the paper reports 31.5 % vs 15 %. "
+        f"the same R and should give almost the same variance, yet the paper reports {pp['kf_over_raw']} "
+        f"vs {pp['akf_over_raw']}. "
         "The pipeline runs the method as written and reports what comes out; the R/q sweep shows "
         "which R each printed ratio would have needed.",
         "Sec. 2.2 lists the rates without +-120 deg/s, Table 1 includes them; the simulated dataset "

@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .units import DPH_PER_DPS
+from .units import DPH_PER_DPS, SQRT_S_PER_SQRT_H
 
 
 def constant_profile(rate_dps: float, duration_s: float, fs_hz: float) -> np.ndarray:
@@ -67,13 +67,13 @@ def changing_profile(start_dps: float, peak_dps: float, ramp_s: float, hold_s: f
 
 def white_variance_dps2(arw_dpsh: float, fs_hz: float) -> float:
     """Per-sample variance of white rate noise: sigma^2 = (N / 60)^2 fs, N in deg/sqrt(h)."""
-    return (arw_dpsh / 60.0) ** 2 * fs_hz
+    return (arw_dpsh / SQRT_S_PER_SQRT_H) ** 2 * fs_hz
 
 
 def implied_arw_dpsh(var_dps2: float, fs_hz: float) -> float:
     """ARW of white noise with per-sample variance sigma^2: N = 60 sqrt(sigma^2 / fs), the
     inverse of :func:`white_variance_dps2`."""
-    return 60.0 * float(np.sqrt(var_dps2 / fs_hz))
+    return SQRT_S_PER_SQRT_H * float(np.sqrt(var_dps2 / fs_hz))
 
 
 def excess_noise(var_dps2: np.ndarray, colour: str, rng: np.random.Generator) -> np.ndarray:
@@ -142,7 +142,7 @@ def sensor_noise(rate_dps: np.ndarray, p: dict, rng: np.random.Generator,
     noise = excess_noise(excess_variance(rate_dps, p), p.get("excess_colour", "blue"), rng)
     noise += rng.standard_normal(n) * np.sqrt(var_w)
     noise += flicker_noise(n, p["bias_instability_dph"] / DPH_PER_DPS, rng)
-    k_dps_per_sqrt_s = p["rrw_dphsh"] / DPH_PER_DPS / 60.0
+    k_dps_per_sqrt_s = p["rrw_dphsh"] / DPH_PER_DPS / SQRT_S_PER_SQRT_H
     if k_dps_per_sqrt_s > 0:
         noise += np.cumsum(rng.standard_normal(n)) * k_dps_per_sqrt_s / np.sqrt(fs)
     if drift_dps:
@@ -189,7 +189,7 @@ def expected_slow_variance(p: dict, n: int) -> float:
     # x_i = sum_j h_j w_{i-j}, so E[x_i^2] = b^2 sum_{j<=i} h_j^2 and the record mean
     # x-bar = (1/n) sum_l w_l C_{n-1-l} with C = cumsum(h): E[x-bar^2] = b^2 sum C^2 / n^2.
     total = b**2 * (np.mean(np.cumsum(h**2)) - np.sum(np.cumsum(h) ** 2) / n**2)
-    kk = p["rrw_dphsh"] / DPH_PER_DPS / 60.0
+    kk = p["rrw_dphsh"] / DPH_PER_DPS / SQRT_S_PER_SQRT_H
     return float(total * n / (n - 1) + kk**2 * (n / fs) / 6.0)
 
 

@@ -4,4 +4,7 @@ needs it (Eq. 1), deg/h in Allan-deviation reports."""
 import numpy as np
 
 RPS_PER_DPS = np.pi / 180.0
-DPH_PER_DPS = 3600.0
+S_PER_H = 3600.0
+DPH_PER_DPS = S_PER_H
+ARCSEC_PER_DEG = 3600.0
+SQRT_S_PER_SQRT_H = 60.0  # ARW: deg/sqrt(h) = 60 deg/sqrt(s)

@@ -10,6 +10,7 @@ rule reproduction:
         csv=report("results/{ds}/tables/reproduction.csv", caption="../report/reproduction.rst", category="0. Reproduction", subcategory="{ds}", labels={"dataset": "{ds}", "item": "paper vs ours"}),
     params:
         max_ar_order=config["timeseries"]["max_ar_order"],
+        movmean_window_s=config["experiments"]["movmean_window_s"],
         monte_carlo_off=lambda wc: ("manifest simulate.monte_carlo: false"
                                     if wc.ds in SIMULATED and not MANIFESTS[wc.ds]["simulate"]["monte_carlo"]
                                     else f"config monte_carlo.replicates: {config['monte_carlo']['replicates']}"),
