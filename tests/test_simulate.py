@@ -127,3 +127,16 @@ def test_white_hypothesis_arw_is_implied_by_table1(white):
 def test_excess_colour_is_checked(params):
     with pytest.raises(ValueError, match="excess_colour"):
         sim.simulate_log(np.full(10, 1.0), dict(params, excess_colour="pink"), 0.0, 1)
+
+
+def test_white_dataset_differs_from_the_default_only_in_the_hypothesis():
+    # Same logs, seed, profiles and calibration targets: only the noise colour (and so the
+    # ARW) and the Monte Carlo switch differ.
+    load = lambda n: yaml.safe_load(open(ROOT / f"config/datasets/{n}.yaml"))  # noqa: E731
+    default, white = load("adis16488-sim"), load("adis16488-sim-white")
+    sim_w = dict(white.pop("simulate"))
+    assert (sim_w.pop("excess_colour"), sim_w.pop("monte_carlo")) == ("white", False)
+    assert sim_w == default.pop("simulate")
+    for k in ("name", "sensor"):
+        assert white.pop(k) != default.pop(k)
+    assert white == default
