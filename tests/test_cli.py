@@ -4,21 +4,8 @@ import pandas as pd
 import pytest
 
 from gyroakf import paper
-from gyroakf import timeseries as ts
 from gyroakf import variance as V
 from gyroakf.__main__ import main
-from gyroakf.io import write_json
-
-
-@pytest.fixture()
-def models(tmp_path):
-    d = tmp_path / "models"
-    arima = ts.expand_arima(paper.AR, 1)
-    write_json(d / "arima_model.json", {"sample_rate_hz": 100.0, "arima": arima, "q": 0.0019,
-                                        "paper": {"arima": arima, "q": 0.0019}})
-    write_json(d / "variance_model.json", {"sample_rate_hz": 100.0, "coef_rps": paper.EQ1_RPS,
-                                           "floor_dps2": 1e-4})
-    return d
 
 
 def log(tmp_path, scale=1.0):
@@ -52,7 +39,7 @@ def test_sample_rate_mismatch(tmp_path, models, capsys):
 def test_unit_mismatch(tmp_path, models, capsys):
     out = tmp_path / "filtered.csv"
     assert main(["filter", "--models", str(models), "--input", str(log(tmp_path)), "--output",
-                 str(out), "--gyro-column", "gz", "--unit", "rps"]) == 1
+                 str(out), "--gyro-column", "gz", "--time-column", "t", "--unit", "rps"]) == 1
     err = capsys.readouterr().err
     assert "units or sensor do not match the model" in err and "rad/s and deg/s" in err
     assert not out.exists()
@@ -60,4 +47,4 @@ def test_unit_mismatch(tmp_path, models, capsys):
 
 def test_missing_models(tmp_path, capsys):
     assert main(["filter", "--models", str(tmp_path / "none"), "--input", "x", "--output", "y"]) == 1
-    assert "model file not found" in capsys.readouterr().err
+    assert "model folder not found" in capsys.readouterr().err
