@@ -132,3 +132,10 @@ def test_verdicts_and_summary(model, data):
     assert "Fig. 9 A-KF/KF ADEV, tau 100-1000 s" in sentences[1]
     assert len(table) == len(rows) and "## `toy`: toy" in md
     assert f"needs R = {model['r_static']:.3g} for the KF" in md
+
+
+def test_a_number_no_parameter_moves_is_flagged():
+    flat = {"reach": (0.9995, 1.0), "target": 0.99}
+    assert "does not discriminate" in forensic._flat_text(flat, 0.1)
+    assert forensic._flat_text(dict(flat, reach=(0.5, 1.0)), 0.1) == ""
+    assert forensic._flat_text(dict(flat, reach=None), 0.1) == ""

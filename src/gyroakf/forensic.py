@@ -307,6 +307,17 @@ def _reach_text(v: dict) -> str:
             f"({lo:.3g} to {hi:.3g})")
 
 
+def _flat_text(v: dict, tolerance: float) -> str:
+    """A note when every parameter value gives nearly the same number (it cannot tell
+    filters apart), from the reachable range of the search."""
+    if v["reach"] is None or not np.all(np.isfinite(v["reach"])):
+        return ""
+    lo, hi = v["reach"]
+    if hi - lo > tolerance * abs(v["target"]):
+        return ""
+    return f" (which does not discriminate: every parameter value gives {lo:.4g} to {hi:.4g})"
+
+
 def needed_text(v: dict) -> str:
     """What reproduces a printed number on one dataset, in words (no claim beyond the rows)."""
     if v["status"] == "as written":
@@ -333,7 +344,8 @@ def summary(verdicts: dict, labels: dict, tolerance: float, mc_datasets: list[st
         text = (f"Under the {labels[ds]} (`{ds}`), the method as written reproduces "
                 f"{len(by['as written'])} of the {len(vs)} printed filtered numbers within "
                 f"{tolerance:.0%}")
-        text += (": " + ", ".join(v["label"] for v in by["as written"])) if by["as written"] else ""
+        text += (": " + ", ".join(v["label"] + _flat_text(v, tolerance) for v in by["as written"])
+                 if by["as written"] else "")
         text += "."
         if by["parameter"]:
             text += (" With a parameter the paper's method could produce it also reproduces " +
