@@ -1,6 +1,7 @@
 # Zhang et al. (2018) dynamic-variance A-KF for MEMS gyros, reproduced.
 # Stages: simulate -> ingest -> variance (Table 1, Eq. 1, Fig. 1) -> timeseries (Eq. 2-4,
-# 9-10, Fig. 4) -> filtering (Eq. 5-8, Table 2, Figs. 5-8) -> allan (Fig. 9, IEEE 952).
+# 9-10, Fig. 4) -> filtering (Eq. 5-8, Table 2, Figs. 5-8) -> allan (Fig. 9, IEEE 952) -> imu
+# (noise terms per axis, Kalibr imu.yaml) -> notebooks.
 from snakemake.utils import min_version
 
 min_version("9.0")
@@ -20,6 +21,7 @@ include: "workflow/rules/timeseries.smk"
 include: "workflow/rules/filtering.smk"
 include: "workflow/rules/baselines.smk"
 include: "workflow/rules/allan.smk"
+include: "workflow/rules/imu.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/notebooks.smk"
 

@@ -20,13 +20,9 @@ def main(smk):
     for source in smk.params.sources:
         f = read_npz(getattr(smk.input, source))
         runs[source] = f
-        v = {s: metrics.variance_variants(f[s][b:], window) for s in SERIES}
-        for metric in v["raw"]:
-            raw, kf, akf = (v[s][metric] for s in SERIES)
-            rows.append({"model_source": source, "metric": metric, "rate_dps": exp["rate_dps"],
-                         "n": f["raw"].size - b, "burn_in_s": exp["burn_in_s"],
-                         "raw": raw, "kf": kf, "akf": akf, "kf_over_raw": kf / raw,
-                         "akf_over_raw": akf / raw, "akf_over_kf": akf / kf,
+        for row in metrics.variance_ratios(*(f[s][b:] for s in SERIES), window):
+            rows.append({"model_source": source, "metric": row.pop("metric"), "rate_dps": exp["rate_dps"],
+                         "n": f["raw"].size - b, "burn_in_s": exp["burn_in_s"], **row,
                          "r_static": float(f["r_static"]), "r_akf_mean": float(f["r_akf"].mean()),
                          "rate_source": str(f["rate_source"])})
     write_csv(smk.output.table, pd.DataFrame(rows))

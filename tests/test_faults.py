@@ -1,5 +1,6 @@
 """Interrupted runs resume to the same bytes; fresh runs are byte-identical; SLURM dry-run."""
 import hashlib
+import json
 import os
 import signal
 import subprocess
@@ -10,11 +11,23 @@ from pathlib import Path
 import pytest
 from test_workflow import CONFIG, ROOT, SNAKEMAKE, TINY, smk, workdir
 
-COMPARED = (".csv", ".json", ".md", ".png")
+COMPARED = (".csv", ".json", ".md", ".png", ".ipynb", ".yaml")
+
+
+def content(p: Path) -> bytes:
+    """A file's bytes; an executed notebook without what the format stamps (execution
+    times) and without Snakemake's job cell (it names the working directory)."""
+    if p.suffix != ".ipynb":
+        return p.read_bytes()
+    nb = json.loads(p.read_text())
+    cells = [c for c in nb["cells"] if "snakemake-job-properties" not in c["metadata"].get("tags", [])]
+    for c in cells:
+        c["metadata"].pop("execution", None)
+    return json.dumps({**nb, "cells": cells}, sort_keys=True).encode()
 
 
 def digests(results: Path) -> dict:
-    return {str(p.relative_to(results)): hashlib.sha256(p.read_bytes()).hexdigest()
+    return {str(p.relative_to(results)): hashlib.sha256(content(p)).hexdigest()
             for p in sorted(results.rglob("*")) if p.suffix in COMPARED}
 
 

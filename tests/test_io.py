@@ -143,7 +143,8 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def write_imu_bag(path, ros1: bool, n=300, fs=100.0, wz=0.5):
+def write_imu_bag(path, ros1: bool, n=300, fs=100.0, wz=0.5, w_rps=None, topic="/imu/data"):
+    """Imu messages; angular velocity (0.01, -0.02, wz + 1e-4 k) rad/s, or the rows of w_rps."""
     from rosbags.typesys import Stores, get_typestore
 
     store = get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_HUMBLE)
@@ -163,13 +164,14 @@ def write_imu_bag(path, ros1: bool, n=300, fs=100.0, wz=0.5):
         writer, serialize = Writer(path, version=8), store.serialize_cdr
     t0 = 1_700_000_000 * 10**9
     with writer:
-        conn = writer.add_connection("/imu/data", Imu.__msgtype__, typestore=store)
-        for k in range(n):
+        conn = writer.add_connection(topic, Imu.__msgtype__, typestore=store)
+        w = [(0.01, -0.02, wz + 1e-4 * k) for k in range(n)] if w_rps is None else w_rps
+        for k in range(len(w)):
             ns = t0 + int(k * 1e9 / fs)
             header = (Header(seq=k, stamp=Time(sec=ns // 10**9, nanosec=ns % 10**9), frame_id="imu")
                       if ros1 else Header(stamp=Time(sec=ns // 10**9, nanosec=ns % 10**9), frame_id="imu"))
             msg = Imu(header=header, orientation=Quat(x=0.0, y=0.0, z=0.0, w=1.0),
-                      orientation_covariance=cov, angular_velocity=Vec(x=0.01, y=-0.02, z=wz + 1e-4 * k),
+                      orientation_covariance=cov, angular_velocity=Vec(*map(float, w[k])),
                       angular_velocity_covariance=cov, linear_acceleration=Vec(x=0.0, y=0.0, z=9.81),
                       linear_acceleration_covariance=cov)
             writer.write(conn, ns, serialize(msg, Imu.__msgtype__))

@@ -60,3 +60,33 @@ def test_order_selection_prefers_true_order():
     rows = V.order_selection(rate, var, 5)
     assert min(rows, key=lambda r: r["aicc"])["order"] == 2
     assert min(rows, key=lambda r: r["loo_rmse"])["order"] == 2
+
+
+def test_variance_interval_by_hand():
+    from scipy.stats import chi2
+
+    from gyroakf.variance import variance_interval
+
+    lo, hi = variance_interval(2.0, 10, ci=0.9)
+    assert lo == pytest.approx(20 / chi2.ppf(0.95, 10)) and lo == pytest.approx(20 / 18.307, rel=1e-4)
+    assert hi == pytest.approx(20 / 3.9403, rel=1e-4)
+
+
+def test_variance_interval_covers_at_its_level():
+    from gyroakf.variance import effective_dof, variance_interval
+
+    rng = np.random.default_rng(0)
+    x = rng.standard_normal((2000, 50))
+    lo, hi = variance_interval(x.var(axis=1, ddof=1), 49, ci=0.9)
+    assert 0.87 < np.mean((lo <= 1) & (1 <= hi)) < 0.93
+    # AR(1), phi = 0.8: far fewer degrees of freedom than samples, 0.9-interval holds again.
+    from scipy.signal import lfilter
+
+    e = rng.standard_normal((400, 3000))
+    e[:, 0] /= np.sqrt(1 - 0.64)  # start in the stationary distribution
+    ar = lfilter([1.0], [1.0, -0.8], e, axis=1)
+    dof = np.array([effective_dof(r) for r in ar])
+    assert np.median(dof) == pytest.approx(2999 * 0.36 / 1.64, rel=0.1)  # (1 - phi^2) / (1 + phi^2)
+    lo, hi = variance_interval(ar.var(axis=1, ddof=1), dof, ci=0.9)
+    true = 1 / (1 - 0.64)
+    assert 0.85 < np.mean((lo <= true) & (true <= hi)) < 0.95

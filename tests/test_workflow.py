@@ -1,5 +1,6 @@
 """End to end: the workflow on a small simulated dataset in a temporary directory."""
 import hashlib
+import json
 import os
 import shutil
 import subprocess
@@ -171,3 +172,92 @@ def test_too_few_samples_for_the_ar_orders(tmp_path):
     assert p.returncode != 0
     assert "299 differenced samples, at least 300 needed for AR orders up to 30" in p.stderr
     assert not (d / "results/m/tables/ar_order_selection.csv").exists()
+
+
+def test_imu_yaml_agrees_with_the_noise_terms(tiny):
+    from gyroakf import kalibr
+
+    r = tiny / "results/tiny-sim"
+    doc = yaml.safe_load((r / "models/imu.yaml").read_text())
+    assert doc["update_rate"] == 100.0
+    terms = pd.read_csv(r / "tables/imu_noise_terms.csv").set_index(["axis", "method", "term"])
+    iv = pd.read_csv(r / "models/imu_intervals.csv").query("written").set_index("key")
+    adev = pd.read_csv(r / "tables/imu_allan_deviation.csv")
+    for key, term, conv in (("gyroscope_noise_density", "N", kalibr.noise_density_rps_rthz),
+                            ("gyroscope_random_walk", "K", kalibr.random_walk_rps2_rthz)):
+        row = iv.loc[key]
+        if row.method == "upper_bound":  # not resolved: the largest value the ADEV allows
+            a = adev[adev.axis == row.axis]
+            slope, tau0 = {"N": (-0.5, 1.0), "K": (0.5, 3.0)}[term]
+            value = (a.hi_dph / 3600 * (tau0 / a.tau_s) ** slope).min() * {"N": 60, "K": 216000}[term]
+        else:
+            value = terms.loc[(row.axis, row.method, term), "value"]
+        assert doc[key] == pytest.approx(conv(value), rel=1e-5)
+    # The manifest's axis is the Allan stage's raw series, so both tables agree.
+    allan_terms = pd.read_csv(r / "tables/allan_noise_terms.csv").query("series == 'raw'")
+    n_fit = allan_terms.query("method == 'fit' and term == 'N'").value.iloc[0]
+    assert terms.loc[("z", "fit", "N"), "value"] == pytest.approx(n_fit, rel=1e-9)
+
+
+NOTEBOOKS = sorted(p.name for p in (ROOT / "notebooks").glob("*.ipynb"))
+
+
+def outputs_of(nb) -> list[str]:
+    def text(o):
+        data = o.get("data", {})
+        kinds = ("text/markdown", "text/plain")
+        return "".join(o.get("text", "")) + "".join("".join(data.get(k, "")) for k in kinds)
+
+    return [text(o) for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
+
+
+@pytest.fixture(scope="module")
+def by_hand(tiny):
+    """Every notebook run from notebooks/ with jupyter nbconvert, outside Snakemake."""
+    out = tiny / "by_hand"
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}",
+               GYROAKF_DATASET="tiny-sim")
+    p = subprocess.run(["jupyter", "nbconvert", "--to", "notebook", "--execute", "--output-dir", str(out),
+                        *NOTEBOOKS], cwd=tiny / "notebooks", capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return out
+
+
+def test_notebooks_run_in_the_pipeline_and_by_hand(tiny, by_hand):
+    import nbformat
+
+    for name in NOTEBOOKS:
+        for path in (tiny / "results/tiny-sim/notebooks" / name, by_hand / name):
+            nb = nbformat.read(path, as_version=4)
+            errors = [o for c in nb.cells for o in c.get("outputs", []) if o.output_type == "error"]
+            assert not errors and any(outputs_of(nb)), path
+    text = "\n".join(outputs_of(nbformat.read(by_hand / "01_variance_model.ipynb", as_version=4)))
+    assert "Dataset **tiny-sim**" in text
+
+
+def test_the_r_q_cell_changes_table2(tiny):
+    import nbformat
+    from nbclient import NotebookClient
+
+    name = "03_filtering_experiments.ipynb"
+    nb = nbformat.read(tiny / "notebooks" / name, as_version=4)
+    (cell,) = [c for c in nb.cells if "try" in c.metadata.get("tags", [])]
+    assert "R_SCALE = 1.0" in cell.source and "Q_SCALE = 1.0" in cell.source
+    cell.source = cell.source.replace("R_SCALE = 1.0", "R_SCALE = 10.0").replace(
+        "Q_SCALE = 1.0", "Q_SCALE = 0.1")
+    # read the two tables back out of the kernel
+    nb.cells.append(nbformat.v4.new_code_cell(
+        "import json; print(json.dumps({'tried': tried.kf_over_raw.tolist(), "
+        "'before': before.kf_over_raw.tolist()}))"))
+    os.environ["GYROAKF_DATASET"] = "tiny-sim"
+    try:
+        NotebookClient(nb, timeout=300, resources={"metadata": {"path": str(tiny / "notebooks")}}).execute()
+    finally:
+        del os.environ["GYROAKF_DATASET"]
+    assert "R x 10, q x 0.1" in "".join(outputs_of(nbformat.v4.new_notebook(cells=[cell])))
+    ratios = json.loads(outputs_of(nbformat.v4.new_notebook(cells=[nb.cells[-1]]))[0])
+    t2 = pd.read_csv(tiny / "results/tiny-sim/tables/table2_constant_rate.csv")
+    t2 = t2[t2.model_source == "fitted"]
+    assert ratios["before"] == pytest.approx(t2.kf_over_raw.tolist(), rel=1e-4)  # live = pipeline
+    # R/q 100 times larger: heavier smoothing, every KF variance ratio falls
+    assert all(a < b for a, b in zip(ratios["tried"], ratios["before"])), ratios

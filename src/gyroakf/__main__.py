@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import kalman
+from . import cli_characterize, kalman
 from .io import DataError, read_json, read_log, write_csv
 from .units import RPS_PER_DPS
 
@@ -85,9 +85,10 @@ def main(argv=None) -> int:
     f.add_argument("--unit", choices=["dps", "rps"], default="dps")
     f.add_argument("--axis", choices=["x", "y", "z"], default="z")
     f.add_argument("--topic", default=None, help="ROS bag topic")
+    cli_characterize.add_parser(sub)
     a = p.parse_args(argv)
     try:
-        filter_command(a)
+        (a.run if a.command == "characterize" else filter_command)(a)
     except DataError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

@@ -21,6 +21,16 @@ def variance_variants(y: np.ndarray, window: int) -> dict:
             "var_movmean": float(np.var(y - mov, ddof=1))}
 
 
+def variance_ratios(raw: np.ndarray, kf: np.ndarray, akf: np.ndarray, window: int) -> list[dict]:
+    """Table 2 rows: for each definition of :func:`variance_variants`, the raw, KF and A-KF
+    variances and the ratios KF/raw, A-KF/raw, A-KF/KF (samples after the burn-in)."""
+    v = {s: variance_variants(y, window) for s, y in (("raw", raw), ("kf", kf), ("akf", akf))}
+    return [{"metric": metric, "raw": v["raw"][metric], "kf": v["kf"][metric], "akf": v["akf"][metric],
+             "kf_over_raw": v["kf"][metric] / v["raw"][metric],
+             "akf_over_raw": v["akf"][metric] / v["raw"][metric],
+             "akf_over_kf": v["akf"][metric] / v["kf"][metric]} for metric in v["raw"]]
+
+
 def estimate_lag(y: np.ndarray, ref: np.ndarray, max_lag: int) -> float:
     """Delay of y behind ref in samples: the integer lag L in [-max_lag, max_lag] that
     minimises var(y - ref delayed by L) (the peak of their cross-covariance, without the

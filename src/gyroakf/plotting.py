@@ -226,3 +226,29 @@ def monte_carlo(df, paper: dict):
     ax.legend()
     fig.tight_layout()
     return fig
+
+
+def allan_slopes(results: dict, lines: dict, title: str):
+    """ADEV of each axis (deg/h, EDF band) with the IEEE 952 fixed-slope lines drawn over
+    the taus where each term was read. ``lines``: {axis: {term: (tau_s, adev_dph)}}."""
+    fig, ax = figure()
+    axis_colors = {"x": "tab:blue", "y": "tab:green", "z": "tab:red"}
+    term_style = {"Q": ":", "N": "--", "B": "-", "K": "-.", "R": (0, (5, 1, 1, 1))}
+    labelled = set()
+    for i, (axis, a) in enumerate(results.items()):
+        c = axis_colors.get(axis, f"C{i}")
+        t = np.asarray(a["tau_s"])
+        ax.loglog(t, np.asarray(a["adev_dps"]) * 3600, color=c, label=f"axis {axis}")
+        ax.fill_between(t, np.asarray(a["lo_dps"]) * 3600, np.asarray(a["hi_dps"]) * 3600,
+                        color=c, alpha=0.2, lw=0)
+        for term, (lt, ld) in lines[axis].items():
+            if lt.size:
+                ax.loglog(lt, ld, color="k", lw=1.6, ls=term_style[term],
+                          label=None if term in labelled else f"IEEE 952 {term} line")
+                labelled.add(term)
+    ax.set_xlabel("averaging time tau (s)")
+    ax.set_ylabel("Allan deviation (deg/h)")
+    ax.legend(ncol=2)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    return fig

@@ -94,3 +94,31 @@ def warn_if_floored(coef_rps: np.ndarray, lo_dps: float, hi_dps: float, floor_dp
         warnings.warn(f"{source}: variance model is below the floor {floor_dps2:g} (deg/s)^2 "
                       f"for rates {a:g} .. {b:g} deg/s; R is floored there", stacklevel=2)
     return ranges
+
+
+def variance_interval(var_dps2, dof, ci: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
+    """Chi-square interval of a variance estimate s^2 with ``dof`` degrees of freedom::
+
+        dof s^2 / chi2_{(1+ci)/2}(dof)  <=  sigma^2  <=  dof s^2 / chi2_{(1-ci)/2}(dof)
+
+    Independent Gaussian samples: dof = n - 1 (files pooled about their own means:
+    n - files); correlated samples: :func:`effective_dof`.
+    """
+    from scipy.stats import chi2
+
+    var, dof = np.asarray(var_dps2, dtype=float), np.asarray(dof, dtype=float)
+    return dof * var / chi2.ppf((1 + ci) / 2, dof), dof * var / chi2.ppf((1 - ci) / 2, dof)
+
+
+def effective_dof(x: np.ndarray, max_lag: int = 50) -> float:
+    """Degrees of freedom of the sample variance of a correlated Gaussian series (Bartlett)::
+
+        Var(s^2) = 2 sigma^4 (1 + 2 sum_k rho_k^2) / n   ->   dof = (n - 1) / (1 + 2 sum_{k=1}^{L} rho_k^2)
+
+    with the sample autocorrelations rho_k up to L = ``max_lag``.
+    """
+    x = np.asarray(x, dtype=float) - np.mean(x)
+    lags = min(max_lag, x.size - 2)
+    c0 = np.dot(x, x)
+    rho = np.array([np.dot(x[:-k], x[k:]) / c0 for k in range(1, lags + 1)])
+    return float((x.size - 1) / (1.0 + 2.0 * np.sum(rho**2)))

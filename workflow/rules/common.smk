@@ -148,6 +148,9 @@ def all_outputs():
             out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
         if available_experiments(ds):
             out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
+        if imu_log(ds):
+            out += [f"results/{ds}/{p}" for p in ("models/imu.yaml", "models/imu_intervals.csv",
+                                                   "tables/imu_noise_terms.csv")]
         out += notebook_outputs(ds)
     return out
 
@@ -220,7 +223,7 @@ def allan_series_names():
 
 def allan_input(ds, series):
     source = config["filter"]["model_sources"][0] if series == "raw" else series.split("_", 1)[0]
-    return {"log": f"results/{ds}/filtered/{source}/long.npz", "code": pkg("allan", "simulate")}
+    return {"log": f"results/{ds}/filtered/{source}/long.npz", "code": pkg("allan", "characterize", "simulate")}
 
 
 def reproduction_inputs(wc):
@@ -245,25 +248,10 @@ def reproduction_inputs(wc):
     return inp | {"code": pkg("reproduction", "variance")}
 
 
-def filtering_notebook_inputs(wc):
-    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
-    inp = {}
-    if "constant" in exps:
-        inp |= {"table2": f"{r}/tables/table2_constant_rate.csv", "fig5": f"{r}/figures/fig5_constant_rate.png",
-                "needed": f"{r}/tables/sensitivity_needed.csv", "sensitivity": f"{r}/figures/sensitivity.png"}
-    if "changing" in exps:
-        inp |= {"changing": f"{r}/tables/changing_rate.csv", "fig6": f"{r}/figures/fig6_changing_rate.png",
-                "fig7": f"{r}/figures/fig7_changing_rate_error.png"}
-    if "long" in exps:
-        inp |= {"long": f"{r}/tables/long_term.csv", "fig8": f"{r}/figures/fig8_long_term.png"}
-    return inp
-
-
 def notebook_outputs(ds):
     names = ["01_variance_model", "02_time_series_model"]
-    exps = available_experiments(ds)
-    names += ["03_filtering_experiments"] if exps else []
-    names += ["04_allan_deviation"] if "long" in exps else []
+    names += ["03_filtering_experiments"] if "constant" in available_experiments(ds) else []
+    names += ["04_allan_deviation"] if imu_log(ds) else []
     return [f"results/{ds}/notebooks/{n}.done" for n in names]
 
 

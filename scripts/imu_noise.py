@@ -1,0 +1,35 @@
+"""Noise terms of every axis of the static or long log, and Kalibr's imu.yaml."""
+import logging
+
+from gyroakf import characterize
+from gyroakf.io import DataError, read_json, read_npz, save_figure, write_csv, write_text
+from gyroakf.rulekit import run
+
+
+def main(smk):
+    p = smk.params
+    log = read_npz(smk.input.log)
+    skip = int(round(p.burn_in_s * p.fs_hz))
+    rates = {p.axis: log["rate_dps"][skip:]} | {
+        k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
+        if k.startswith("rate_") and k != "rate_dps"}
+    results = {}
+    for axis, y in rates.items():
+        if axis == p.axis and hasattr(smk.input, "primary"):  # the Allan stage's raw series
+            results[axis] = read_json(smk.input.primary)
+            continue
+        try:
+            results[axis] = characterize.series_noise(y, p.fs_hz, p.allan)
+        except ValueError as e:
+            raise DataError(f"{smk.input.log}: axis {axis}: {e}") from None
+    files = characterize.outputs(dict(sorted(results.items())), p.fs_hz, p.sensor, p.rostopic)
+    write_csv(smk.output.terms, files["noise_terms.csv"])
+    write_csv(smk.output.adev, files["allan_deviation.csv"])
+    write_csv(smk.output.intervals, files["imu_intervals.csv"])
+    write_text(smk.output.yaml, files["imu.yaml"])
+    save_figure(files["allan_deviation.png"], smk.output.fig)
+    for _, row in files["imu_intervals.csv"].query("written").iterrows():
+        logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)
+
+
+run(main, snakemake)  # noqa: F821

@@ -1,0 +1,86 @@
+"""Noise characterisation of a static (or constant-rate) log, one or three axes, as
+allan_variance_ros / imu_utils do it: overlapping ADEV with EDF intervals, the IEEE 952
+graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers.
+
+:func:`series_noise` is the Allan stage's one function (pipeline rule, ``characterize``
+CLI, notebooks and tests call it); :func:`characterize` runs it per axis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from . import allan
+from .units import DPH_PER_DPS
+
+ALLAN_DEFAULTS = {"taus_per_decade": 15, "max_tau_fraction": 0.1, "min_edf": 10,
+                  "slope_tolerance": 0.1, "bootstrap_replicas": 30, "seed": 1}
+
+
+def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+    """ADEV (deg/s, :func:`allan.adev`) of rate samples with the IEEE 952 reading
+    (``ieee952``, :func:`allan.noise_terms`) and the joint fit (``fit``,
+    :func:`allan.fit_noise_terms`); ``cfg`` holds the config's ``allan`` keys.
+    Raises ValueError when the record gives fewer than 3 taus."""
+    cfg = {**ALLAN_DEFAULTS, **(cfg or {})}
+    y = np.asarray(y_dps, dtype=float)
+    taus = allan.log_taus(y.size, fs_hz, cfg["taus_per_decade"], cfg["max_tau_fraction"])
+    if taus.size < 3:
+        raise ValueError(f"{y.size} samples give {taus.size} Allan taus, at least 3 needed")
+    a = allan.adev(y, fs_hz, taus)
+    ieee = allan.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"])
+    fit = allan.fit_noise_terms(a, y.size, fs_hz, allan.fit_terms_for(ieee),
+                                cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"])
+    return {**a, "n": y.size, "ieee952": ieee, "fit": fit}
+
+
+def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | None = None) -> dict:
+    """:func:`series_noise` of each axis: {axis: result}."""
+    return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
+
+
+def terms_table(results: dict[str, dict]) -> pd.DataFrame:
+    """Noise terms of every axis and method, one row each: axis, method, term, value, lo,
+    hi, unit (ieee952 rows also points and the tau range read)."""
+    rows = [{"axis": axis, "method": method, "term": term, **v}
+            for axis, r in results.items() for method in ("ieee952", "fit")
+            for term, v in r[method].items()]
+    return pd.DataFrame(rows)
+
+
+def adev_table(results: dict[str, dict]) -> pd.DataFrame:
+    """The ADEV curves in deg/h with their intervals: axis, tau_s, adev_dph, lo_dph, hi_dph, edf."""
+    cols = ("adev", "lo", "hi")
+    frames = [pd.DataFrame({"axis": axis, "tau_s": r["tau_s"],
+                            **{f"{k}_dph": np.asarray(r[f"{k}_dps"]) * DPH_PER_DPS for k in cols},
+                            "edf": r["edf"]}) for axis, r in results.items()]
+    return pd.concat(frames, ignore_index=True)
+
+
+def slope_line(term: dict, name: str, n_points: int = 20) -> tuple[np.ndarray, np.ndarray]:
+    """The IEEE 952 fixed-slope line of one read term over the taus it was read on, as
+    (tau_s, adev_dph): sigma(tau) = sigma(tau0) (tau / tau0)^slope with sigma(tau0) the
+    term's value in deg/s units (B: the flat line at 0.664 B). Empty where not read."""
+    if not np.isfinite(term["value"]) or not np.isfinite(term.get("tau_lo_s", np.nan)):
+        return np.empty(0), np.empty(0)
+    tau = np.geomspace(term["tau_lo_s"], max(term["tau_hi_s"], term["tau_lo_s"] * 1.01), n_points)
+    if name == "B":
+        return tau, np.full(tau.size, term["value"] * 0.664)
+    slope, tau0, _, factor, _ = allan.TERMS[name]
+    return tau, term["value"] / factor * (tau / tau0) ** slope * DPH_PER_DPS
+
+
+def outputs(results: dict[str, dict], fs_hz: float, sensor: str = "",
+            rostopic: str | None = None) -> dict:
+    """Everything a characterisation writes, by file name: the noise-term and ADEV tables,
+    Kalibr's imu.yaml and its per-axis intervals, the ADEV figure with slope lines."""
+    from . import kalibr, plotting
+
+    table = kalibr.kalibr_table(results)
+    lines = {axis: {name: slope_line(v, name) for name, v in r["ieee952"].items() if name in "QNBKR"}
+             for axis, r in results.items()}
+    title = f"Allan deviation{f', {sensor}' if sensor else ''}: IEEE 952 lines where each term was read"
+    return {"noise_terms.csv": terms_table(results), "allan_deviation.csv": adev_table(results),
+            "imu.yaml": kalibr.imu_yaml(table, fs_hz, sensor, rostopic), "imu_intervals.csv": table,
+            "allan_deviation.png": plotting.allan_slopes(results, lines, title)}

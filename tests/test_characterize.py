@@ -1,0 +1,144 @@
+"""Kalibr unit conversions, imu.yaml, and the characterize command on three-axis logs."""
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from test_io import write_imu_bag
+
+from gyroakf import characterize, kalibr
+from gyroakf.__main__ import main
+
+
+@pytest.mark.parametrize("n_deg_rth,expected", [
+    (60.0, np.pi / 180),                # 1 deg/sqrt(s) = pi/180 rad/sqrt(s)
+    (0.26, 0.26 / 60 * np.pi / 180),    # ADIS16488 datasheet ARW: 7.5631e-5
+    (2.3, 6.6904e-4),                   # ADIS16405 class, by hand: 2.3 / 60 * 0.0174533
+])
+def test_noise_density_by_hand(n_deg_rth, expected):
+    assert kalibr.noise_density_rps_rthz(n_deg_rth) == pytest.approx(expected, rel=1e-4)
+
+
+@pytest.mark.parametrize("k_dph_rth,expected", [
+    (216000.0, np.pi / 180),  # 3600 * 60 deg/h/sqrt(h) = 1 deg/s/sqrt(s)
+    (1.0, 8.0802e-8),         # by hand: 1 / 216000 * 0.0174533
+])
+def test_random_walk_by_hand(k_dph_rth, expected):
+    assert kalibr.random_walk_rps2_rthz(k_dph_rth) == pytest.approx(expected, rel=1e-4)
+
+
+def test_noise_density_is_the_discrete_std_over_sqrt_fs():
+    # Kalibr: sigma_gd = sigma_g * sqrt(fs); white noise of std 0.05 deg/s at 200 Hz.
+    fs, sd = 200.0, 0.05
+    y = np.random.default_rng(3).standard_normal(60_000) * sd
+    r = characterize.series_noise(y, fs, {"bootstrap_replicas": 20})
+    method, n = kalibr.pick_term(r, "N")
+    assert method == "ieee952"  # white noise: the -1/2 line is seen
+    truth = np.deg2rad(sd) / np.sqrt(fs)
+    got = [kalibr.noise_density_rps_rthz(n[k]) for k in ("lo", "value", "hi")]
+    assert got[0] <= truth <= got[2]
+    assert got[1] == pytest.approx(truth, rel=0.03)
+
+
+def fake_terms(n, k):
+    """N read on its slope line; K not seen by the reading, from the fit."""
+    nan = {"value": np.nan, "lo": np.nan, "hi": np.nan, "unit": "deg/h/sqrt(h)"}
+    return {"ieee952": {"N": {"value": n, "lo": 0.9 * n, "hi": 1.1 * n, "unit": "deg/sqrt(h)"}, "K": nan},
+            "fit": {"N": {"value": 2 * n, "lo": n, "hi": 3 * n, "unit": "deg/sqrt(h)"},
+                    "K": {"value": k, "lo": 0.5 * k, "hi": 2 * k, "unit": "deg/h/sqrt(h)"}}}
+
+
+def test_imu_yaml_writes_the_worst_axis_and_no_accelerometer():
+    table = kalibr.kalibr_table({"x": fake_terms(0.2, 3.0), "y": fake_terms(0.3, 1.0),
+                                 "z": fake_terms(0.1, 2.0)})
+    doc = yaml.safe_load(kalibr.imu_yaml(table, 200, "test imu", "/imu0"))
+    assert doc["gyroscope_noise_density"] == pytest.approx(kalibr.noise_density_rps_rthz(0.3), rel=1e-6)
+    assert doc["gyroscope_random_walk"] == pytest.approx(kalibr.random_walk_rps2_rthz(3.0), rel=1e-6)
+    assert doc["update_rate"] == 200.0 and doc["rostopic"] == "/imu0"
+    assert not any(k.startswith("accelerometer") for k in doc)
+    written = dict(table[table.written][["key", "axis"]].values)
+    assert written == {"gyroscope_noise_density": "y", "gyroscope_random_walk": "x"}
+    assert list(table[table.axis == "x"].method) == ["ieee952", "fit"]
+    assert len(table) == 6
+
+
+def noisy_axes(n, fs, sd_dps, seed):
+    rng = np.random.default_rng(seed)
+    return np.column_stack([rng.standard_normal(n) * s for s in sd_dps]) + [0.1, -0.2, 0.3]
+
+
+SD_DPS = (0.02, 0.05, 0.1)  # a different white noise per axis
+
+
+def check_recovered(out, fs):
+    iv = pd.read_csv(out / "imu_intervals.csv")
+    terms = pd.read_csv(out / "noise_terms.csv").query("term == 'N'").set_index(["axis", "method"])
+    for axis, sd in zip("xyz", SD_DPS):
+        truth = sd / np.sqrt(fs) * 60  # deg/sqrt(h)
+        row = iv[(iv.axis == axis) & (iv.key == "gyroscope_noise_density")].iloc[0]
+        lo, hi = terms.loc[(axis, row.method), ["lo", "hi"]]
+        assert lo <= truth <= hi, (axis, truth, lo, hi)
+        assert row.lo <= kalibr.noise_density_rps_rthz(truth) <= row.hi
+    doc = yaml.safe_load((out / "imu.yaml").read_text())
+    written = iv[iv.written & (iv.key == "gyroscope_noise_density")].iloc[0]
+    assert written.axis == "z"  # the noisiest axis
+    assert doc["gyroscope_noise_density"] == pytest.approx(
+        kalibr.noise_density_rps_rthz(terms.loc[("z", written.method), "value"]), rel=1e-5)
+    assert doc["update_rate"] == fs
+    assert (out / "allan_deviation.png").stat().st_size > 0
+
+
+def test_characterize_ros2_bag_three_axes(tmp_path, capsys):
+    fs = 100.0
+    w = np.deg2rad(noisy_axes(12_000, fs, SD_DPS, 1))
+    write_imu_bag(tmp_path / "bag", ros1=False, fs=fs, w_rps=w, topic="/imu0")
+    out = tmp_path / "out"
+    assert main(["characterize", "--input", str(tmp_path / "bag"), "--format", "rosbag",
+                 "--topic", "/imu0", "--fs", "100", "--output-dir", str(out)]) == 0
+    check_recovered(out, fs)
+    assert yaml.safe_load((out / "imu.yaml").read_text())["rostopic"] == "/imu0"
+
+
+def test_characterize_euroc_three_axes(tmp_path):
+    fs = 200.0
+    w = np.deg2rad(noisy_axes(24_000, fs, SD_DPS, 2))
+    t0 = 1403636579758555392
+    head = ("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+            "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]")
+    rows = [f"{t0 + k * 5_000_000},{a:.9f},{b:.9f},{c:.9f},0,0,9.81" for k, (a, b, c) in enumerate(w)]
+    (tmp_path / "data.csv").write_text(head + "\n" + "\n".join(rows) + "\n")
+    out = tmp_path / "out"
+    assert main(["characterize", "--input", str(tmp_path / "data.csv"), "--format", "euroc",
+                 "--fs", "200", "--output-dir", str(out)]) == 0
+    check_recovered(out, fs)
+    assert "rostopic" not in yaml.safe_load((out / "imu.yaml").read_text())
+
+
+def test_characterize_bad_log_one_line_and_nothing_written(tmp_path, capsys):
+    p = tmp_path / "log.csv"
+    p.write_text("t,gz\n" + "\n".join(f"{k / 100:.2f},{'x' if k == 50 else 0.1}" for k in range(500)) + "\n")
+    out = tmp_path / "out"
+    assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t",
+                 "--fs", "100", "--output-dir", str(out)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err == f"error: {p}: line 52: non-numeric value 'x' in gyro column (1 bad cell in all)"
+    assert not out.exists()
+    assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--axes", "x,y",
+                 "--fs", "100", "--output-dir", str(out)]) == 1
+    assert "1 gyro column(s) but 2 axis name(s)" in capsys.readouterr().err
+
+
+def test_upper_bound_of_an_unresolved_term_by_hand():
+    # K line K sqrt(tau / 3) under hi(tau) at each tau: K <= min hi sqrt(3 / tau), in deg/s/sqrt(s)
+    result = {"tau_s": [1.0, 4.0], "hi_dps": [1.0, 1.0]}
+    assert kalibr.upper_bound(result, "K") == pytest.approx(np.sqrt(3 / 4) * 3600 * 60)
+
+
+def test_white_noise_gives_a_random_walk_bound_not_zero():
+    y = np.random.default_rng(5).standard_normal(30_000) * 0.05
+    r = characterize.series_noise(y, 100.0, {"bootstrap_replicas": 5})
+    method, k = kalibr.pick_term(r, "K")
+    assert method == "upper_bound" and r["fit"]["K"]["value"] == 0
+    assert k["value"] == pytest.approx(kalibr.upper_bound(r, "K")) and k["value"] > 0
+    # the bound is a bound: a random walk of that size would have shown at the longest tau
+    tau, hi = np.asarray(r["tau_s"]), np.asarray(r["hi_dps"])
+    assert np.all(k["value"] / (3600 * 60) * np.sqrt(tau / 3) <= hi * (1 + 1e-9))

@@ -1,0 +1,48 @@
+# Stage 6: IMU noise characterisation of the static or long log, every axis listed, and
+# Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user).
+
+
+def imu_log(ds):
+    """The log characterised: the long log, else a static (0 deg/s) constant-rate log."""
+    longs = log_ids(ds, "long")
+    if longs:
+        return longs[0]
+    static = [i for i in log_ids(ds, "constant") if LOGS[ds][i]["rate_dps"] == 0]
+    return static[0] if static else None
+
+
+def imu_inputs(wc):
+    """The manifest's axis reuses the Allan stage's raw series when the log is the long log."""
+    log = imu_log(wc.ds)
+    inp = {"log": f"results/{wc.ds}/ingest/{log}.npz", "code": pkg("allan", "characterize", "kalibr", "plotting")}
+    if LOGS[wc.ds][log]["kind"] == "long":
+        inp["primary"] = f"results/{wc.ds}/allan/raw.json"
+    return inp
+
+
+rule imu_noise:
+    input:
+        unpack(imu_inputs),
+    output:
+        terms=report("results/{ds}/tables/imu_noise_terms.csv", caption="../report/imu_terms.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "noise terms per axis"}),
+        adev="results/{ds}/tables/imu_allan_deviation.csv",
+        yaml=report("results/{ds}/models/imu.yaml", caption="../report/imu_yaml.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "imu.yaml"}),
+        intervals="results/{ds}/models/imu_intervals.csv",
+        fig=report("results/{ds}/figures/imu_allan_deviation.png", caption="../report/imu_fig.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "ADEV per axis"}),
+    params:
+        allan=config["allan"],
+        fs_hz=lambda wc: fs(wc.ds),
+        burn_in_s=config["experiments"]["burn_in_s"],
+        axis=lambda wc: MANIFESTS[wc.ds]["axis"],
+        sensor=lambda wc: MANIFESTS[wc.ds]["sensor"],
+        rostopic=lambda wc: MANIFESTS[wc.ds]["reader"].get("topic"),
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/imu_noise.log",
+    script:
+        "../../scripts/imu_noise.py"
