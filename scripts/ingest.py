@@ -1,8 +1,10 @@
 """Read and validate one raw log; store it as a binary intermediate."""
 import logging
 
-from gyroakf import metrics
-from gyroakf.io import DataError, check_commanded_rate, read_log, write_npz
+from gyroakf import ingest
+from gyroakf.io import DataError, write_npz
+from gyroakf.manifest import check_commanded_rate, noise_level_warning
+from gyroakf.readers import read_log
 from gyroakf.rulekit import run
 
 
@@ -10,20 +12,22 @@ def main(smk):
     p = smk.params.ingest
     path = smk.input.raw
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
-                   p["reference"], p["axis"])
+                   p["reference"], p["axis"], p["axes"])
     y = log["rate_dps"]
-    if p["despike_sigma"]:
-        log["rate_dps"], spikes = metrics.despike(y, p["despike_sigma"])
+    if warning := noise_level_warning(path, y, p["fs_hz"], p["gyro_unit"]):
+        logging.warning("%s", warning)
+    for key in [k for k in log if k.startswith("rate_")] if p["despike_sigma"] else []:
+        log[key], spikes = ingest.despike(log[key], p["despike_sigma"])  # every axis read
         if spikes.size:
-            logging.warning("%s: %d samples beyond %g robust sigmas replaced by interpolation "
-                            "(first at t = %.2f s)", path, spikes.size, p["despike_sigma"],
+            logging.warning("%s: %s: %d samples beyond %g robust sigmas replaced by interpolation "
+                            "(first at t = %.2f s)", path, key, spikes.size, p["despike_sigma"],
                             log["t_s"][spikes[0]])
     if p["rate_dps"] is not None:
         check_commanded_rate(path, float(log["rate_dps"].mean()), p["rate_dps"],
                              p["rate_tolerance_dps"], p["gyro_unit"])
     if p["profile"] is not None:
         try:
-            log["ref_dps"] = metrics.trapezoid_reference(log["t_s"], log["rate_dps"],
+            log["ref_dps"] = ingest.trapezoid_reference(log["t_s"], log["rate_dps"],
                                                          p["profile"]["rate_dps"],
                                                          p["profile"]["angle_deg"])
         except ValueError as e:

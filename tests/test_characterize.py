@@ -124,7 +124,7 @@ def test_characterize_bad_log_one_line_and_nothing_written(tmp_path, capsys):
     assert not out.exists()
     assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--axes", "x,y",
                  "--fs", "100", "--output-dir", str(out)]) == 1
-    assert "1 gyro column(s) but 2 axis name(s)" in capsys.readouterr().err
+    assert f"error: {p}: 1 gyro column(s) for 2 axes (x, y)" in capsys.readouterr().err
 
 
 def test_upper_bound_of_an_unresolved_term_by_hand():

@@ -86,6 +86,18 @@ def test_monte_carlo_replicate_of_the_dataset_seed_is_the_pipeline(tiny):
             assert mc[f"constant_{source}_{ratio}"] == pytest.approx(t2.loc[source, ratio], rel=1e-5)
 
 
+def test_hypotheses_table_covers_every_printed_filtered_number(tiny):
+    from gyroakf import forensic, paper
+
+    h = pd.read_csv(tiny / "results/hypotheses.csv")
+    numbers = {t["number"] for t in forensic.printed_targets(paper.numbers())}
+    assert set(h.number) == numbers and set(h.dataset) == {"tiny-sim"}
+    assert (h.query("kind == 'as written'").groupby("number").size() == 1).all()
+    summary = (tiny / "results/hypotheses_summary.txt").read_text()
+    assert "`tiny-sim`" in summary
+    md = (tiny / "results/tiny-sim/reproduction.md").read_text()
+    assert md.split("\n")[2] == summary.split("\n")[0]  # the first screen of the report
+
 def test_rerun_is_noop_and_config_change_reruns_only_dependents(tiny):
     assert "Nothing to be done" in smk(tiny, "-n").stdout
     (tiny / "changed.yaml").write_text(yaml.safe_dump({"variance_model": {"floor_dps2": 2e-4}}))
@@ -261,3 +273,47 @@ def test_the_r_q_cell_changes_table2(tiny):
     assert ratios["before"] == pytest.approx(t2.kf_over_raw.tolist(), rel=1e-4)  # live = pipeline
     # R/q 100 times larger: heavier smoothing, every KF variance ratio falls
     assert all(a < b for a, b in zip(ratios["tried"], ratios["before"])), ratios
+
+
+def test_manifest_axes_three_axis_euroc_static(tmp_path):
+    """axes: [x, y, z] on a static EuRoC log: every axis characterised, imu.yaml the worst."""
+    import numpy as np
+    from test_characterize import SD_DPS, noisy_axes
+
+    data = tmp_path / "data"
+    data.mkdir()
+    w = np.deg2rad(noisy_axes(24_000, 200.0, SD_DPS, 4))
+    head = ("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+            "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]")
+    rows = [f"{1403636579758555392 + k * 5_000_000},{a:.9f},{b:.9f},{c:.9f},0,0,9.81"
+            for k, (a, b, c) in enumerate(w)]
+    (data / "data.csv").write_text(head + "\n" + "\n".join(rows) + "\n")
+    m = {"name": "euroc3", "sensor": "three-axis test IMU", "sample_rate_hz": 200, "gyro_unit": "rps",
+         "axis": "z", "axes": ["x", "y", "z"], "data_dir": str(data), "reader": {"format": "euroc"},
+         "constant_rate_logs": [{"rate_dps": 0, "files": ["data.csv"]}]}
+    cfg = {"datasets": ["euroc3.yaml"], "allan": {"bootstrap_replicas": 5}}
+    d = workdir(tmp_path / "wf", {"euroc3": m}, cfg)
+    smk(d, "results/euroc3/models/imu.yaml")
+    r = d / "results/euroc3"
+    terms = pd.read_csv(r / "tables/imu_noise_terms.csv").query("term == 'N' and method == 'ieee952'")
+    terms = terms.set_index("axis")
+    for axis, sd in zip("xyz", SD_DPS):
+        truth = sd / np.sqrt(200.0) * 60  # deg/sqrt(h)
+        assert terms.loc[axis, "lo"] <= truth <= terms.loc[axis, "hi"], (axis, truth)
+    iv = pd.read_csv(r / "models/imu_intervals.csv")
+    assert set(iv.axis) == {"x", "y", "z"}
+    doc = yaml.safe_load((r / "models/imu.yaml").read_text())
+    z = iv[(iv.axis == "z") & (iv.key == "gyroscope_noise_density")].iloc[0]
+    assert z.written and doc["gyroscope_noise_density"] == pytest.approx(z.value, rel=1e-5)
+
+
+def test_manifest_axes_must_hold_axis_and_match_columns(tmp_path):
+    data, m = measured(tmp_path, axes=["x", "y"])
+    d = workdir(tmp_path / "wf", {"m": m}, {"datasets": ["m.yaml"]})
+    p = smk(d, "-n", check=False)
+    assert p.returncode != 0 and "m.yaml: axis z is not listed in axes (x, y)" in p.stdout + p.stderr
+    data, m = measured(tmp_path, axes=["x", "y", "z"])
+    d = workdir(tmp_path / "wf2", {"m": m}, {"datasets": ["m.yaml"]})
+    p = smk(d, "-n", check=False)
+    assert p.returncode != 0
+    assert "m.yaml: reader.gyro_column names 1 column(s) for 3 axis/axes (x, y, z)" in p.stdout + p.stderr

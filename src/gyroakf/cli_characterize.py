@@ -12,40 +12,31 @@ stops with the same one-line error; nothing is written then.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from . import characterize
-from .io import DataError, read_log, save_figure, write_csv, write_text
+from .io import DataError, save_figure, write_csv, write_text
+from .readers import read_log
 
 AXES = ("x", "y", "z")
 
 
-def add_parser(sub) -> None:
+def add_parser(sub, formatter_class):
+    """The subcommand's own options; the reader options are added by the caller (the same
+    as ``filter``'s)."""
     c = sub.add_parser("characterize", help="Allan noise terms and Kalibr imu.yaml of a static log",
-                       description=__doc__.splitlines()[0],
-                       formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                       description=__doc__.splitlines()[0], formatter_class=formatter_class)
     c.add_argument("--input", required=True,
                    help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy")
-    c.add_argument("--output-dir", required=True)
-    c.add_argument("--fs", type=float, required=True,
-                   help="sample rate in Hz (checked against the time stamps)")
-    c.add_argument("--format", choices=["delimited", "euroc", "rosbag", "npy"], default="delimited")
+    c.add_argument("--output-dir", required=True, help="folder for the figure, tables and imu.yaml")
     c.add_argument("--axes", default=None,
-                   help="comma-separated axes; euroc/rosbag: default x,y,z; delimited/npy: one name "
-                   "per --gyro-column (default z for one column, x,y,z for three)")
-    c.add_argument("--gyro-column", default="rate_dps",
-                   help="delimited/npy: column name or 0-based index, comma-separated for several axes")
-    c.add_argument("--delimiter", default=",")
-    c.add_argument("--no-header", action="store_true")
-    c.add_argument("--time-column", default=None)
-    c.add_argument("--time-tick", type=float, default=1.0, help="seconds per time tick")
-    c.add_argument("--unit", choices=["dps", "rps"], default="dps", help="delimited/npy gyro unit")
-    c.add_argument("--topic", default=None, help="ROS bag sensor_msgs/Imu topic")
+                   help="comma-separated axes; EuRoC and bags: x,y,z unless --axis names one; "
+                   "delimited/npy: one name per --gyro-column (z for one column, x,y,z for three)")
     c.add_argument("--sensor", default="", help="sensor name for the figure and imu.yaml")
     c.add_argument("--bootstrap-replicas", type=int,
-                   default=characterize.ALLAN_DEFAULTS["bootstrap_replicas"])
-    c.set_defaults(run=run)
+                   default=characterize.ALLAN_DEFAULTS["bootstrap_replicas"],
+                   help="records synthesised for the joint fit's intervals")
+    return c
 
 
 def _col(v: str):
@@ -53,29 +44,31 @@ def _col(v: str):
 
 
 def read_axes(a) -> dict:
-    """{axis: rate_dps} with the manifest readers (one pass per axis)."""
-    columns = [_col(c) for c in a.gyro_column.split(",")]
-    per_column = a.format in ("delimited", "npy")
-    if not per_column:
-        default = AXES
-    else:
-        default = {1: ["z"], 3: list(AXES)}.get(len(columns), [str(c) for c in columns])
-    axes = a.axes.split(",") if a.axes else list(default)
-    if per_column and len(axes) != len(columns):
-        raise DataError(f"{a.input}: {len(columns)} gyro column(s) but {len(axes)} axis name(s) in --axes")
-    if not per_column and not set(axes) <= set(AXES):
-        raise DataError(f"{a.input}: --axes must name x, y or z for the {a.format} reader (got {a.axes})")
+    """{axis: rate_dps}, every axis read in one pass by the manifest readers."""
+    if a.fs is None:
+        raise DataError(f"{a.input}: --fs is required (the sample rate; checked against the time stamps)")
     if a.format == "rosbag" and a.topic is None:
         raise DataError(f"{a.input}: --topic is required for ROS bags")
-    base = {"format": a.format, "delimiter": a.delimiter, "header": not a.no_header,
-            "time_column": _col(a.time_column) if a.time_column else None,
-            "time_tick_s": a.time_tick, "topic": a.topic}
-    out = {}
-    for k, axis in enumerate(axes):
-        reader = {**base, "gyro_column": columns[k] if per_column else None}
-        out[axis] = read_log(a.input, reader, a.fs, a.unit, min_samples=100,
-                             axis=axis if not per_column else "z")["rate_dps"]
-    return out
+    columns = [_col(c) for c in a.gyro_column.split(",")]
+    per_column = a.format in ("delimited", "npy")
+    if a.axes and a.axis:
+        raise DataError(f"{a.input}: give --axes or --axis, not both")
+    if a.axes or a.axis:
+        axes = (a.axes or a.axis).split(",")
+    elif per_column:
+        axes = {1: ["z"], 3: list(AXES)}.get(len(columns), [str(c) for c in columns])
+    else:
+        axes = list(AXES)
+    if not per_column and not set(axes) <= set(AXES):
+        raise DataError(f"{a.input}: --axes must name x, y or z for the {a.format} reader (got {a.axes})")
+    if len(set(axes)) != len(axes):
+        raise DataError(f"{a.input}: an axis is named twice in --axes ({a.axes})")
+    reader = {"format": a.format, "delimiter": a.delimiter, "header": not a.no_header,
+              "gyro_column": columns if len(columns) > 1 else columns[0],
+              "time_column": _col(a.time_column) if a.time_column else None,
+              "time_tick_s": a.time_tick, "topic": a.topic}
+    log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
+    return {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
 
 
 def run(a) -> None:
@@ -86,6 +79,8 @@ def run(a) -> None:
         raise DataError(f"{a.input}: {e}") from None
     files = characterize.outputs(results, a.fs, a.sensor, a.topic if a.format == "rosbag" else None)
     out = Path(a.output_dir)
+    if out.exists() and not out.is_dir():
+        raise DataError(f"{out}: --output-dir is a file, not a folder")
     for name, obj in files.items():
         if name.endswith(".csv"):
             write_csv(out / name, obj)
@@ -93,5 +88,6 @@ def run(a) -> None:
             save_figure(obj, out / name)
         else:
             write_text(out / name, obj)
-    print(f"{out}: {', '.join(files)} ({', '.join(rates)} axis, {next(iter(rates.values())).size} samples)")
+    n = next(iter(rates.values())).size
+    print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / a.fs / 3600:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import yaml
 
-from .io import DataError, log_table, read_npz
+from .io import DataError, read_npz
+from .manifest import log_table
 
 
 @dataclass

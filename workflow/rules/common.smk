@@ -1,58 +1,26 @@
 import math
 import re
+import sys
 from pathlib import Path
 
-import yaml
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
-
 import gyroakf
-from gyroakf.io import DataError, check_manifest, log_table
+from gyroakf import paper
+from gyroakf.io import DataError, remove_orphaned_temporaries
+from gyroakf.manifest import log_table
+from gyroakf.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
 PKG_DIR = Path(gyroakf.__file__).parent
+SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
+CONFIG_SOURCE = ", ".join(map(str, workflow.configfiles)) or "config"
 
-
-def schema_message(e):
-    """The one informative line of a schema validation error."""
-    lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]
-    line = next((ln for ln in lines if "Error validating" not in ln), lines[0] if lines else str(e))
-    return line.removeprefix("ValidationError: ")
-
-
-try:
-    validate(config, "../schemas/config.schema.yaml", set_default=True)
-except WorkflowError as e:
-    raise DataError(f"config: {schema_message(e)}") from None
-
-
-def _load_manifest(path):
-    if not Path(path).is_file():
-        raise DataError(f"{path}: manifest not found (config datasets)")
-    with open(path) as f:
-        m = yaml.safe_load(f)
-    if not isinstance(m, dict):
-        raise DataError(f"{path}: manifest is not a YAML mapping")
-    try:
-        validate(m, "../schemas/manifest.schema.yaml", set_default=True)
-    except WorkflowError as e:
-        raise DataError(f"{path}: {schema_message(e)}") from None
-    check_manifest(m, path)
-    if "simulate" not in m:
-        if "data_dir" not in m:
-            raise DataError(f"{path}: 'data_dir' is required for a measured dataset")
-        m["data_dir"] = m["data_dir"].format(**config["data_roots"])
-        for log in log_table(m):
-            f = Path(m["data_dir"]) / log["file"]
-            if not f.exists():
-                raise DataError(f"{f}: file not found (listed in {path})")
-    m["manifest_path"] = path
-    return m
+check_no_shared_values(config, CONFIG_SOURCE)
+check_schema(config, SCHEMAS / "config.schema.yaml", CONFIG_SOURCE)
 
 
 def _by_name(paths):
     out = {}
     for path in paths:
-        m = _load_manifest(path)
+        m = load_dataset_manifest(path, config["data_roots"], SCHEMAS / "manifest.schema.yaml")
         if m["name"] in out:
             raise DataError(f"{path}: dataset name '{m['name']}' is also used by "
                             f"{out[m['name']]['manifest_path']}")
@@ -61,6 +29,13 @@ def _by_name(paths):
 
 
 MANIFESTS = _by_name(config["datasets"])
+
+
+onstart:
+    for tmp in remove_orphaned_temporaries("results"):
+        print(f"removed {tmp}: temporary of a killed run", file=sys.stderr)
+
+
 LOGS = {ds: {log["id"]: log for log in log_table(m)} for ds, m in MANIFESTS.items()}
 SIMULATED = [ds for ds, m in MANIFESTS.items() if "simulate" in m]
 
@@ -144,7 +119,7 @@ def all_outputs():
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
         out += [f"results/{ds}/tables/mle_noise.csv"]
-        if ds in SIMULATED and config["monte_carlo"]["replicates"] > 1:
+        if monte_carlo_on(ds):
             out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
         if available_experiments(ds):
             out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
@@ -155,12 +130,16 @@ def all_outputs():
     return out
 
 
-def sim_params(ds):
-    from gyroakf.io import paper_numbers
+def monte_carlo_on(ds):
+    """Monte Carlo replicates run on a simulated dataset unless its manifest turns them off."""
+    return (ds in SIMULATED and config["monte_carlo"]["replicates"] > 1
+            and MANIFESTS[ds]["simulate"]["monte_carlo"])
 
+
+def sim_params(ds):
     m = MANIFESTS[ds]
-    p = dict(m["simulate"])
-    t1 = paper_numbers()["table1_variance"]
+    p = {k: v for k, v in m["simulate"].items() if k != "monte_carlo"}  # not a sensor term
+    t1 = paper.numbers()["table1_variance"]
     p["sample_rate_hz"] = m["sample_rate_hz"]
     p["table_rate_dps"] = [r["rate_dps"] for r in t1]
     p["table_var_dps2"] = [r["variance"] for r in t1]
@@ -188,7 +167,7 @@ def ingest_params(wc):
             profile = entry["reference_profile"]
     return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
             "min_samples": m["min_samples"], "reference": ref, "profile": profile,
-            "axis": m["axis"], "despike_sigma": m.get("despike_sigma"),
+            "axis": m["axis"], "axes": m.get("axes", [m["axis"]]), "despike_sigma": m.get("despike_sigma"),
             "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
             "rate_tolerance_dps": m["constant_rate_tolerance_dps"]}
 
@@ -202,7 +181,7 @@ def filter_inputs(wc):
     return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
             "arima": f"results/{wc.ds}/models/arima_model.json",
             "variance": f"results/{wc.ds}/models/variance_model.json",
-            "code": pkg("kalman", "variance", "adaptive")} | (
+            "code": pkg("kalman", "variance", "paper", "sage_husa", "iae", "vb", "rts")} | (
         {"mle": f"results/{wc.ds}/models/mle_noise.json"} if wc.source == "fitted" else {})
 
 
@@ -243,8 +222,10 @@ def reproduction_inputs(wc):
         inp["baselines"] = f"{r}/tables/baselines.csv"
     if ds in SIMULATED:
         inp["simulation"] = f"{r}/raw/simulation.json"
-        if config["monte_carlo"]["replicates"] > 1:
+        if monte_carlo_on(ds):
             inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
+    if ds in hypothesis_datasets():
+        inp["hypotheses"] = "results/hypotheses_summary.txt"
     return inp | {"code": pkg("reproduction", "variance")}
 
 
@@ -259,7 +240,7 @@ def baseline_inputs(wc):
     exps = available_experiments(wc.ds)
     inp = {f"{s}_{e}": f"results/{wc.ds}/filtered/{s}/{e}.npz"
            for s in config["filter"]["model_sources"] for e in exps}
-    return inp | {"code": pkg("adaptive", "metrics", "plotting")}
+    return inp | {"code": pkg("lowpass", "metrics", "plotting", "names")}
 
 
 def monte_carlo_cfg(ds):
@@ -273,3 +254,69 @@ def monte_carlo_cfg(ds):
             "max_ar_order": ts_cfg["max_ar_order"], "burn_in_s": config["experiments"]["burn_in_s"],
             "max_lag_s": config["experiments"]["max_lag_s"],
             "adev_ranges_s": config["allan"]["ratio_ranges_s"]}
+
+
+def hypothesis_datasets():
+    """Simulated datasets that have all three experiments: one sensor hypothesis each."""
+    return [ds for ds in SIMULATED if len(available_experiments(ds)) == 3]
+
+
+def forensic_inputs(wc):
+    logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
+            for e in ("constant", "changing", "long")}
+    return logs | {"arima": f"results/{wc.ds}/models/arima_model.json",
+                   "variance": f"results/{wc.ds}/models/variance_model.json",
+                   "code": pkg("forensic", "kalman", "allan", "metrics")}
+
+
+def hypotheses_outputs():
+    """The cross-dataset table, when this run has a simulated hypothesis."""
+    return list(rules.hypotheses.output) if hypothesis_datasets() else []
+
+
+def imu_log(ds):
+    """The log characterised: the long log, else a static (0 deg/s) constant-rate log."""
+    longs = log_ids(ds, "long")
+    if longs:
+        return longs[0]
+    static = [i for i in log_ids(ds, "constant") if LOGS[ds][i]["rate_dps"] == 0]
+    return static[0] if static else None
+
+
+def imu_inputs(wc):
+    """The manifest's axis reuses the Allan stage's raw series when the log is the long log."""
+    log = imu_log(wc.ds)
+    inp = {"log": f"results/{wc.ds}/ingest/{log}.npz", "code": pkg("allan", "characterize", "kalibr", "plotting")}
+    if LOGS[wc.ds][log]["kind"] == "long":
+        inp["primary"] = f"results/{wc.ds}/allan/raw.json"
+    return inp
+
+
+def notebook_code():
+    return pkg("notebook", "io", "manifest", "plotting")
+
+
+def filtering_notebook_inputs(wc):
+    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
+    inp = {"constant": f"{r}/ingest/{constant_rate_log(wc.ds)}.npz",
+           "table1": f"{r}/tables/table1_variance.csv", "arima": f"{r}/models/arima_model.json",
+           "variance": f"{r}/models/variance_model.json",
+           "table2": f"{r}/tables/table2_constant_rate.csv", "needed": f"{r}/tables/sensitivity_needed.csv",
+           "baselines": f"{r}/tables/baselines.csv", "code": notebook_code() + pkg("kalman", "metrics", "variance")}
+    if "changing" in exps:
+        inp |= {"changing_log": f"{r}/ingest/{experiment_log(wc.ds, 'changing')}.npz",
+                "changing": f"{r}/tables/changing_rate.csv"}
+    if "long" in exps:
+        inp["long"] = f"{r}/tables/long_term.csv"
+    return inp
+
+
+def allan_notebook_inputs(wc):
+    r = f"results/{wc.ds}"
+    inp = {"terms": rules.imu_noise.output.terms, "adev": rules.imu_noise.output.adev,
+           "yaml": rules.imu_noise.output.yaml, "intervals": rules.imu_noise.output.intervals,
+           "code": notebook_code() + pkg("characterize")}
+    if "long" in available_experiments(wc.ds):
+        inp |= {s: f"{r}/allan/{s}.json" for s in allan_series_names()}
+        inp["ratios"] = f"{r}/tables/allan_ratios.csv"
+    return {k: v.format(ds=wc.ds) if isinstance(v, str) else v for k, v in inp.items()}

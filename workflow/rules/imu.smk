@@ -2,24 +2,6 @@
 # Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user).
 
 
-def imu_log(ds):
-    """The log characterised: the long log, else a static (0 deg/s) constant-rate log."""
-    longs = log_ids(ds, "long")
-    if longs:
-        return longs[0]
-    static = [i for i in log_ids(ds, "constant") if LOGS[ds][i]["rate_dps"] == 0]
-    return static[0] if static else None
-
-
-def imu_inputs(wc):
-    """The manifest's axis reuses the Allan stage's raw series when the log is the long log."""
-    log = imu_log(wc.ds)
-    inp = {"log": f"results/{wc.ds}/ingest/{log}.npz", "code": pkg("allan", "characterize", "kalibr", "plotting")}
-    if LOGS[wc.ds][log]["kind"] == "long":
-        inp["primary"] = f"results/{wc.ds}/allan/raw.json"
-    return inp
-
-
 rule imu_noise:
     input:
         unpack(imu_inputs),

@@ -4,10 +4,6 @@
 # lists what its notebook reads, so the executed copy depends on nothing else.
 
 
-def notebook_code():
-    return pkg("notebook", "io", "plotting")
-
-
 rule notebook_variance_model:
     input:
         logs=lambda wc: ingested(wc.ds, "constant"),
@@ -53,21 +49,6 @@ rule notebook_time_series_model:
         "../../notebooks/02_time_series_model.ipynb"
 
 
-def filtering_notebook_inputs(wc):
-    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
-    inp = {"constant": f"{r}/ingest/{constant_rate_log(wc.ds)}.npz",
-           "table1": f"{r}/tables/table1_variance.csv", "arima": f"{r}/models/arima_model.json",
-           "variance": f"{r}/models/variance_model.json",
-           "table2": f"{r}/tables/table2_constant_rate.csv", "needed": f"{r}/tables/sensitivity_needed.csv",
-           "baselines": f"{r}/tables/baselines.csv", "code": notebook_code() + pkg("kalman", "metrics", "variance")}
-    if "changing" in exps:
-        inp |= {"changing_log": f"{r}/ingest/{experiment_log(wc.ds, 'changing')}.npz",
-                "changing": f"{r}/tables/changing_rate.csv"}
-    if "long" in exps:
-        inp["long"] = f"{r}/tables/long_term.csv"
-    return inp
-
-
 rule notebook_filtering:
     input:
         unpack(filtering_notebook_inputs),
@@ -84,17 +65,6 @@ rule notebook_filtering:
         notebook="results/{ds}/notebooks/03_filtering_experiments.ipynb",
     notebook:
         "../../notebooks/03_filtering_experiments.ipynb"
-
-
-def allan_notebook_inputs(wc):
-    r = f"results/{wc.ds}"
-    inp = {"terms": rules.imu_noise.output.terms, "adev": rules.imu_noise.output.adev,
-           "yaml": rules.imu_noise.output.yaml, "intervals": rules.imu_noise.output.intervals,
-           "code": notebook_code() + pkg("characterize")}
-    if "long" in available_experiments(wc.ds):
-        inp |= {s: f"{r}/allan/{s}.json" for s in allan_series_names()}
-        inp["ratios"] = f"{r}/tables/allan_ratios.csv"
-    return {k: v.format(ds=wc.ds) if isinstance(v, str) else v for k, v in inp.items()}
 
 
 rule notebook_allan:
