@@ -5,6 +5,7 @@
 rule forensic:
     input:
         unpack(forensic_inputs),
+        code=code("scripts/forensic.py"),
     output:
         "results/{ds}/tables/forensic.csv",
     params:
@@ -41,7 +42,7 @@ rule hypotheses:
             ("forensic", f"results/{ds}/tables/forensic.csv"),
             ("sweep", f"results/{ds}/tables/sensitivity_needed.csv"),
             ("simulation", f"results/{ds}/raw/simulation.json"))}),
-        code=pkg("forensic"),
+        code=code("scripts/hypotheses.py"),
     output:
         csv=report("results/hypotheses.csv", caption="../report/hypotheses.rst", category="0. Reproduction", subcategory="hypotheses", labels={"dataset": "all simulated", "item": "hypotheses table"}),
         md="results/hypotheses.md",

@@ -10,7 +10,7 @@ rule notebook_variance_model:
         table1="results/{ds}/tables/table1_variance.csv",
         model="results/{ds}/models/variance_model.json",
         orders="results/{ds}/tables/variance_order_selection.csv",
-        code=notebook_code() + pkg("variance"),
+        code=code("notebooks/01_variance_model.ipynb"),
     output:
         touch("results/{ds}/notebooks/01_variance_model.done"),
     threads: 1
@@ -33,7 +33,7 @@ rule notebook_time_series_model:
         orders="results/{ds}/tables/ar_order_selection.csv",
         arima="results/{ds}/models/arima_model.json",
         fig4="results/{ds}/figures/fig4_residual_variance.png",
-        code=notebook_code(),
+        code=code("notebooks/02_time_series_model.ipynb"),
     output:
         touch("results/{ds}/notebooks/02_time_series_model.done"),
     threads: 1
@@ -52,6 +52,7 @@ rule notebook_time_series_model:
 rule notebook_filtering:
     input:
         unpack(filtering_notebook_inputs),
+        code=code("notebooks/03_filtering_experiments.ipynb"),
     output:
         touch("results/{ds}/notebooks/03_filtering_experiments.done"),
     threads: 1
@@ -70,6 +71,7 @@ rule notebook_filtering:
 rule notebook_allan:
     input:
         unpack(allan_notebook_inputs),
+        code=code("notebooks/04_allan_deviation.ipynb"),
     output:
         touch("results/{ds}/notebooks/04_allan_deviation.done"),
     threads: 1
