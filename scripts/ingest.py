@@ -12,15 +12,15 @@ def main(smk):
     p = smk.params.ingest
     path = smk.input.raw
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
-                   p["reference"], p["axis"])
+                   p["reference"], p["axis"], p["axes"])
     y = log["rate_dps"]
     if warning := noise_level_warning(path, y, p["fs_hz"], p["gyro_unit"]):
         logging.warning("%s", warning)
-    if p["despike_sigma"]:
-        log["rate_dps"], spikes = ingest.despike(y, p["despike_sigma"])
+    for key in [k for k in log if k.startswith("rate_")] if p["despike_sigma"] else []:
+        log[key], spikes = ingest.despike(log[key], p["despike_sigma"])  # every axis read
         if spikes.size:
-            logging.warning("%s: %d samples beyond %g robust sigmas replaced by interpolation "
-                            "(first at t = %.2f s)", path, spikes.size, p["despike_sigma"],
+            logging.warning("%s: %s: %d samples beyond %g robust sigmas replaced by interpolation "
+                            "(first at t = %.2f s)", path, key, spikes.size, p["despike_sigma"],
                             log["t_s"][spikes[0]])
     if p["rate_dps"] is not None:
         check_commanded_rate(path, float(log["rate_dps"].mean()), p["rate_dps"],

@@ -39,6 +39,14 @@ def check_manifest(m: dict, source: str) -> None:
         raise DataError(f"{source}: reader.gyro_column is required for delimited files")
     if reader.get("format") == "rosbag" and "topic" not in reader:
         raise DataError(f"{source}: reader.topic is required for ROS bags")
+    axes = m.get("axes", [m.get("axis", "z")])
+    if m.get("axis", "z") not in axes:
+        raise DataError(f"{source}: axis {m.get('axis', 'z')} is not listed in axes ({', '.join(axes)})")
+    cols = reader.get("gyro_column", 0)
+    n_cols = len(cols) if isinstance(cols, list) else 1
+    if reader.get("format", "delimited") in ("delimited", "npy") and n_cols != len(axes):
+        raise DataError(f"{source}: reader.gyro_column names {n_cols} column(s) for {len(axes)} "
+                        f"axis/axes ({', '.join(axes)}): one column per axis")
 
 
 def list_files(m: dict, kind: str | None = None) -> list[tuple[str, str]]:

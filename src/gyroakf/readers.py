@@ -26,8 +26,13 @@ EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns
 
 
 def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
-             reference: dict | None = None, axis: str = "z") -> dict:
-    """Read one log into {'t_s', 'rate_dps'[, 'ref_dps']}; raise DataError on bad input.
+             reference: dict | None = None, axis: str = "z", axes: list[str] | None = None) -> dict:
+    """Read one log into {'t_s', 'rate_dps'[, 'ref_dps', 'rate_<a>_dps']}; raise DataError on
+    bad input.
+
+    ``rate_dps`` is ``axis``; ``axes`` (default ``[axis]``) lists every axis read, in one
+    pass, and each other one is stored as ``rate_<a>_dps``. With several axes a delimited
+    or npy ``gyro_column`` is a list, one column per axis in the order of ``axes``.
 
     ``reader['format']`` (a key of :data:`READERS`):
 
@@ -46,26 +51,41 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     """
     path = Path(path)
     fmt = reader.get("format", "delimited")
-    t, gyro, ref, unit, first_line = READERS[fmt](path, reader, gyro_unit, reference, axis)
+    axes = list(axes or [axis])
+    if axis not in axes:
+        raise DataError(f"{path}: axis {axis} is not among the axes read ({', '.join(axes)})")
+    t, gyro, ref, unit, first_line = READERS[fmt](path, reader, gyro_unit, reference, axes)
     if unit == "rps":
         gyro = gyro / RPS_PER_DPS
-    if gyro.size < min_samples:
-        raise DataError(f"{path}: {gyro.size} samples, at least {min_samples} needed")
+    n = gyro.shape[0]
+    if n < min_samples:
+        raise DataError(f"{path}: {n} samples, at least {min_samples} needed")
     if t is None:
-        t = np.arange(gyro.size) / fs_hz
+        t = np.arange(n) / fs_hz
     else:
         _check_time(t, path, fs_hz, float(reader.get("time_tolerance", 0.2)), first_line)
-    out = {"t_s": t, "rate_dps": gyro}
+    out = {"t_s": t, "rate_dps": gyro[:, axes.index(axis)]}
+    out |= {f"rate_{a}_dps": gyro[:, i] for i, a in enumerate(axes) if a != axis}
     if ref is not None:
         out["ref_dps"] = ref
     return out
 
 
-def read_delimited(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axis: str):
+def gyro_columns(path, spec, axes: list[str]) -> list:
+    """One gyro column per axis: ``spec`` itself for one axis, else a list as long as ``axes``."""
+    specs = spec if isinstance(spec, list) else [spec]
+    if len(specs) != len(axes):
+        raise DataError(f"{path}: {len(specs)} gyro column(s) for {len(axes)} axes ({', '.join(axes)})")
+    return specs
+
+
+def read_delimited(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """Delimited text (CSV, TSV, whitespace; optionally gzipped)."""
+    specs = gyro_columns(path, reader["gyro_column"], axes)
+    roles = ["gyro"] if len(axes) == 1 else [f"gyro {a}" for a in axes]
     df, first_line = _read_table(path, reader)
     header = reader.get("header", True)
-    used = [(reader["gyro_column"], "gyro")] + (
+    used = list(zip(specs, roles)) + (
         [(reader["time_column"], "time")] if reader.get("time_column") is not None else []) + (
         [(reference["column"], "reference")] if reference is not None else [])
     df = _drop_cut_last_row(df, [(_pick(df, c, r, path, header), r) for c, r in used], path,
@@ -74,7 +94,7 @@ def read_delimited(path: Path, reader: dict, gyro_unit: str, reference: dict | N
     def column(spec, role):
         return _numeric(_pick(df, spec, role, path, header), path, role, first_line)
 
-    gyro = column(reader["gyro_column"], "gyro")
+    gyro = np.column_stack([column(c, r) for c, r in zip(specs, roles)])
     t = None
     if reader.get("time_column") is not None:
         raw_t = _pick(df, reader["time_column"], "time", path, header)
@@ -88,20 +108,23 @@ def read_delimited(path: Path, reader: dict, gyro_unit: str, reference: dict | N
     return t, gyro, ref, gyro_unit, first_line
 
 
-def read_euroc(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axis: str):
+def read_euroc(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """EuRoC / ASL imu0/data.csv: a delimited layout with rates in rad/s."""
-    reader = {**reader, **EUROC_READER, "gyro_column": f"w_RS_S_{axis} [rad s^-1]"}
-    return read_delimited(path, reader, "rps", reference, axis)
+    reader = {**reader, **EUROC_READER, "gyro_column": [f"w_RS_S_{a} [rad s^-1]" for a in axes]}
+    return read_delimited(path, reader, "rps", reference, axes)
 
 
-def read_npy(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axis: str):
+def read_npy(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """NumPy .npy array, memory-mapped; time implied by the sample rate."""
-    return None, _read_npy(path, reader), None, gyro_unit, 1
+    cols = gyro_columns(path, reader.get("gyro_column", 0), axes)
+    parts = [_read_npy(path, {**reader, "gyro_column": c}) for c in cols]
+    gyro = parts[0][:, None] if len(parts) == 1 else np.column_stack(parts)  # one axis: still mapped
+    return None, gyro, None, gyro_unit, 1
 
 
-def read_rosbag(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axis: str):
+def read_rosbag(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """ROS 1 bag or ROS 2 bag folder of sensor_msgs/Imu; rates in rad/s."""
-    t, gyro = _read_rosbag(path, reader.get("topic"), axis)
+    t, gyro = _read_rosbag(path, reader.get("topic"), axes)
     return t, gyro, None, "rps", 1
 
 
@@ -234,8 +257,9 @@ def _pick(df: pd.DataFrame, spec, role: str, path, header: bool) -> pd.Series:
     return df[spec]
 
 
-def _read_rosbag(path: Path, topic: str | None, axis: str) -> tuple[np.ndarray, np.ndarray]:
-    """Header stamps (s, from the first) and angular_velocity.<axis> (rad/s) of Imu messages."""
+def _read_rosbag(path: Path, topic: str | None, axes: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Header stamps (s, from the first) and angular_velocity.<axis> (rad/s, a column per
+    axis) of Imu messages, in one pass."""
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
@@ -254,7 +278,7 @@ def _read_rosbag(path: Path, topic: str | None, axis: str) -> tuple[np.ndarray, 
             for conn, _, raw in bag.messages(connections=conns):
                 msg = bag.deserialize(raw, conn.msgtype)
                 stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
-                rates.append(getattr(msg.angular_velocity, axis))
+                rates.append([getattr(msg.angular_velocity, a) for a in axes])
     except DataError:
         raise
     except Exception as e:  # rosbags raises several types for unreadable bags
@@ -262,7 +286,7 @@ def _read_rosbag(path: Path, topic: str | None, axis: str) -> tuple[np.ndarray, 
     if not stamps:
         raise DataError(f"{path}: topic '{topic}' has no messages")
     ns = np.asarray(stamps, dtype=np.int64)
-    return (ns - ns[0]).astype(float) * 1e-9, np.asarray(rates, dtype=float)
+    return (ns - ns[0]).astype(float) * 1e-9, np.asarray(rates, dtype=float).reshape(len(rates), len(axes))
 
 
 def _numeric(s: pd.Series, path, role: str, first_line: int) -> np.ndarray:

@@ -124,6 +124,9 @@ def all_outputs():
             out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
         if available_experiments(ds):
             out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
+        if imu_log(ds):
+            out += [f"results/{ds}/{p}" for p in ("models/imu.yaml", "models/imu_intervals.csv",
+                                                   "tables/imu_noise_terms.csv")]
         out += notebook_outputs(ds)
     return out
 
@@ -165,7 +168,7 @@ def ingest_params(wc):
             profile = entry["reference_profile"]
     return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
             "min_samples": m["min_samples"], "reference": ref, "profile": profile,
-            "axis": m["axis"], "despike_sigma": m.get("despike_sigma"),
+            "axis": m["axis"], "axes": m.get("axes", [m["axis"]]), "despike_sigma": m.get("despike_sigma"),
             "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
             "rate_tolerance_dps": m["constant_rate_tolerance_dps"]}
 
@@ -226,25 +229,10 @@ def reproduction_inputs(wc):
     return inp
 
 
-def filtering_notebook_inputs(wc):
-    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
-    inp = {}
-    if "constant" in exps:
-        inp |= {"table2": f"{r}/tables/table2_constant_rate.csv", "fig5": f"{r}/figures/fig5_constant_rate.png",
-                "needed": f"{r}/tables/sensitivity_needed.csv", "sensitivity": f"{r}/figures/sensitivity.png"}
-    if "changing" in exps:
-        inp |= {"changing": f"{r}/tables/changing_rate.csv", "fig6": f"{r}/figures/fig6_changing_rate.png",
-                "fig7": f"{r}/figures/fig7_changing_rate_error.png"}
-    if "long" in exps:
-        inp |= {"long": f"{r}/tables/long_term.csv", "fig8": f"{r}/figures/fig8_long_term.png"}
-    return inp
-
-
 def notebook_outputs(ds):
     names = ["01_variance_model", "02_time_series_model"]
-    exps = available_experiments(ds)
-    names += ["03_filtering_experiments"] if exps else []
-    names += ["04_allan_deviation"] if "long" in exps else []
+    names += ["03_filtering_experiments"] if "constant" in available_experiments(ds) else []
+    names += ["04_allan_deviation"] if imu_log(ds) else []
     return [f"results/{ds}/notebooks/{n}.done" for n in names]
 
 
@@ -287,3 +275,46 @@ def forensic_inputs(wc):
 def hypotheses_outputs():
     """The cross-dataset table, when this run has a simulated hypothesis."""
     return list(rules.hypotheses.output) if hypothesis_datasets() else []
+
+
+def imu_log(ds):
+    """The log characterised: the long log, else a static (0 deg/s) constant-rate log."""
+    longs = log_ids(ds, "long")
+    if longs:
+        return longs[0]
+    static = [i for i in log_ids(ds, "constant") if LOGS[ds][i]["rate_dps"] == 0]
+    return static[0] if static else None
+
+
+def imu_inputs(wc):
+    """The manifest's axis reuses the Allan stage's raw series when the log is the long log."""
+    log = imu_log(wc.ds)
+    inp = {"log": f"results/{wc.ds}/ingest/{log}.npz"}
+    if LOGS[wc.ds][log]["kind"] == "long":
+        inp["primary"] = f"results/{wc.ds}/allan/raw.json"
+    return inp
+
+
+def filtering_notebook_inputs(wc):
+    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
+    inp = {"constant": f"{r}/ingest/{constant_rate_log(wc.ds)}.npz",
+           "table1": f"{r}/tables/table1_variance.csv", "arima": f"{r}/models/arima_model.json",
+           "variance": f"{r}/models/variance_model.json",
+           "table2": f"{r}/tables/table2_constant_rate.csv", "needed": f"{r}/tables/sensitivity_needed.csv",
+           "baselines": f"{r}/tables/baselines.csv"}
+    if "changing" in exps:
+        inp |= {"changing_log": f"{r}/ingest/{experiment_log(wc.ds, 'changing')}.npz",
+                "changing": f"{r}/tables/changing_rate.csv"}
+    if "long" in exps:
+        inp["long"] = f"{r}/tables/long_term.csv"
+    return inp
+
+
+def allan_notebook_inputs(wc):
+    r = f"results/{wc.ds}"
+    inp = {"terms": rules.imu_noise.output.terms, "adev": rules.imu_noise.output.adev,
+           "yaml": rules.imu_noise.output.yaml, "intervals": rules.imu_noise.output.intervals}
+    if "long" in available_experiments(wc.ds):
+        inp |= {s: f"{r}/allan/{s}.json" for s in allan_series_names()}
+        inp["ratios"] = f"{r}/tables/allan_ratios.csv"
+    return {k: v.format(ds=wc.ds) if isinstance(v, str) else v for k, v in inp.items()}
