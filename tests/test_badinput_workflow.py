@@ -86,3 +86,39 @@ def test_dry_run_stops_with_the_message(dry_runs, case):
     assert len(out) < 5000  # no expanded value in the error text
     assert not (d / "results").exists()
     assert _digests(d) == before
+
+
+@pytest.mark.slow
+def test_kill_9_then_unlock_and_rerun(tmp_path):
+    """kill -9 of the whole process group mid-run leaves Snakemake's lock and our temporaries;
+    the next run stops with the lock error, the README's `make unlock` (snakemake --unlock)
+    clears it, and the rerun completes with no temporary left behind."""
+    import os
+    import signal
+    import socket
+    import subprocess
+    import sys
+    import time
+
+    d = workdir(tmp_path, {"tiny-sim": TINY}, CONFIG)
+    target = "results/tiny-sim/tables/table1_variance.csv"
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
+    p = subprocess.Popen([sys.executable, "-m", "snakemake", "--cores", "2", target], cwd=d, env=env,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 300
+    while not list((d / "results/tiny-sim/raw").glob("*.csv")) and time.time() < deadline:
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    dead = subprocess.Popen(["true"])
+    dead.wait()  # a pid that no longer runs, as after the kill
+    stale = d / f"results/tiny-sim/tables/.table1_variance.csv.tmp~{socket.gethostname()}~{dead.pid}~x.csv"
+    stale.parent.mkdir(parents=True, exist_ok=True)
+    stale.write_text("")
+    locked = smk(d, target, check=False)
+    assert locked.returncode != 0 and "Directory cannot be locked" in locked.stdout + locked.stderr
+    smk(d, "--unlock")
+    rerun = smk(d, "--rerun-incomplete", target)
+    assert "temporary of a killed run" in rerun.stderr
+    assert (d / target).stat().st_size > 0
+    assert not [q for q in (d / "results").rglob(".*") if ".tmp~" in q.name]
