@@ -244,6 +244,7 @@ def test_output_over_the_input_is_refused(tmp_path, models, capsys, link):
     msg = cli_error(capsys, tmp_path, "--models", models, "--input", src, "--output", out,
                     "--gyro-column", "gz", "--time-column", "t")
     assert "refusing to write over an input" in msg and str(src) in msg
+    assert ("is a link to the input" in msg) == (link in ("symlink", "hardlink"))
 
 
 def test_output_over_a_model_file_is_refused(tmp_path, models, capsys):

@@ -77,7 +77,7 @@ def check_output(output, inputs) -> None:
         return
     for src in inputs:
         if Path(src).exists() and os.path.samefile(out, src):
-            how = "is" if out.resolve() == Path(src).resolve() else "is a link to"
+            how = "is" if os.path.abspath(out) == os.path.abspath(src) else "is a link to"
             raise DataError(f"{out}: --output {how} the input {src}; refusing to write over an "
                             "input (give a new file name)")
 
