@@ -21,7 +21,7 @@ real: $(VENV)/.installed
 test: $(VENV)/.installed
 	pytest -q
 
-# End-to-end runs and cross-checks marked slow (kept out of `make test`).
+# Checks too slow for every run (code dependencies in a copy of the tree, compiled-code cache).
 test-slow: $(VENV)/.installed
 	pytest -q -m slow
 

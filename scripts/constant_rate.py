@@ -26,14 +26,10 @@ def main(smk):
             first.setdefault(source, f)
             if source == smk.params.sources[0]:
                 by_log[log] = f
-            v = {s: metrics.variance_variants(f[s][b:], window) for s in SERIES}
-            for metric in v["raw"]:
-                raw, kf, akf = (v[s][metric] for s in SERIES)
-                rows.append({"log": log, "model_source": source, "metric": metric,
-                             "rate_dps": rate, "n": f["raw"].size - b,
-                             "burn_in_s": exp["burn_in_s"], "raw": raw, "kf": kf, "akf": akf,
-                             "kf_over_raw": kf / raw, "akf_over_raw": akf / raw,
-                             "akf_over_kf": akf / kf, "r_static": float(f["r_static"]),
+            for row in metrics.variance_ratios(*(f[s][b:] for s in SERIES), window):
+                rows.append({"log": log, "model_source": source, "metric": row.pop("metric"),
+                             "rate_dps": rate, "n": f["raw"].size - b, "burn_in_s": exp["burn_in_s"],
+                             **row, "r_static": float(f["r_static"]),
                              "r_akf_mean": float(f["r_akf"].mean()),
                              "rate_source": str(f["rate_source"])})
     write_csv(smk.output.table, pd.DataFrame(rows))

@@ -2,7 +2,7 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import paper, reproduction, variance
+from gyroakf import allan, paper, reproduction, variance
 from gyroakf.io import read_json, write_csv, write_text
 from gyroakf.rulekit import run
 
@@ -53,6 +53,7 @@ def main(smk):
     r["r_static"] = {"fitted": r["variance"]["v0"], "paper": r["paper_variance"]["v0"]}
     near40 = t1.iloc[(t1.rate_dps - 40).abs().argmin()]
     r["raw40"] = float(near40.var_dps2)
+    r["movmean_window_s"] = smk.params.movmean_window_s
     if has("table2"):
         r["table2"] = three(inp.table2, "metric")
         r["table2_rate_dps"] = float(pd.read_csv(inp.table2).rate_dps.iloc[0])
@@ -75,7 +76,8 @@ def main(smk):
         v = fit["value"]
         ieee = nt[(nt.series == "raw") & (nt.method == "ieee952")].set_index("term")["value"]
         r["noise"] = {"B_ieee": float(ieee["B"]),
-                      "note": (f"IEEE 952 reading (minimum {ieee['ADEV_min']:.3g} deg/h / 0.664) of the raw "
+                      "note": (f"IEEE 952 reading (minimum {ieee['ADEV_min']:.3g} deg/h / "
+                               f"{allan.FLICKER_ADEV:.3f}) of the raw "
                                f"long log; the joint fit gives B = {v['B']:.3g} deg/h with N = {v['N']:.3f} "
                                f"deg/sqrt(h), K = {v['K']:.3g} deg/h/sqrt(h), R = {v['R']:.3g} deg/h/h: "
                                "where slow drift dominates the minimum, B is not separable from it")}
@@ -99,8 +101,17 @@ def main(smk):
                                               1000.0 * smk.params.max_lag_s)
     if has("monte_carlo"):
         extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
+    elif has("simulation"):
+        extra += ["", "## Replication noise", "", "No Monte Carlo replicates for this dataset "
+                  f"({smk.params.monte_carlo_off}); the numbers above are one simulated record."]
+    lead = []
+    if has("hypotheses"):
+        with open(inp.hypotheses, encoding="utf-8") as f:
+            lead = [p for p in f.read().split("\n\n") if p.strip()]
+        lead += ["Every printed filtered number under each hypothesis, with the parameter that "
+                 "reproduces it: [hypotheses.md](../hypotheses.md) (table: ../hypotheses.csv)."]
     md = reproduction.render_markdown(rows, title, reproduction.inconsistencies(
-        r["paper_variance"]["v40"] / r["paper_variance"]["v0"], len(t1)), extra)
+        r["paper_variance"]["v40"] / r["paper_variance"]["v0"], reported, len(t1)), extra, lead)
     write_text(smk.output.md, md)
 
 

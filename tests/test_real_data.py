@@ -43,3 +43,25 @@ def test_adis16405_allan_matches_datasheet_class(run):
     assert 25 < raw["ieee952", "ADEV_min"] < 35  # SOURCE.md: minimum ~29 deg/h near 100 s
     md = (run / "adis16405-static/reproduction.md").read_text()
     assert "not available for this dataset" in md  # no changing-rate run
+
+
+def test_adis16405_imu_yaml_three_axes_agrees_with_its_noise_terms(run):
+    from gyroakf import kalibr
+
+    r = run / "adis16405-static"
+    doc = yaml.safe_load((r / "models/imu.yaml").read_text())
+    iv = pd.read_csv(r / "models/imu_intervals.csv")
+    terms = pd.read_csv(r / "tables/imu_noise_terms.csv").set_index(["axis", "method", "term"])
+    assert set(iv.axis) == {"x", "y", "z"} and doc["update_rate"] == 100.0
+    for key, term, conv in (("gyroscope_noise_density", "N", kalibr.noise_density_rps_rthz),
+                            ("gyroscope_random_walk", "K", kalibr.random_walk_rps2_rthz)):
+        rows = iv[iv.key == key]
+        written = rows[rows.written].iloc[0]
+        assert written.value == rows.value.max()  # the worst axis
+        assert doc[key] == pytest.approx(written.value, rel=1e-5)
+        for row in rows.itertuples():
+            if row.method != "upper_bound":
+                assert row.value == pytest.approx(conv(terms.loc[(row.axis, row.method, term), "value"]),
+                                                  rel=1e-5)
+    n = iv[iv.key == "gyroscope_noise_density"].set_index("axis").term_value
+    assert ((n > 2.0) & (n < 3.0)).all()  # SOURCE.md: ARW ~2.3 deg/sqrt(h), datasheet class

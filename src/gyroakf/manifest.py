@@ -9,7 +9,7 @@ import numpy as np
 
 from .io import DataError
 from .messages import short_repr, shorten
-from .units import RPS_PER_DPS
+from .units import RPS_PER_DPS, SQRT_S_PER_SQRT_H
 
 
 def check_manifest(m: dict, source: str) -> None:
@@ -44,6 +44,14 @@ def check_manifest(m: dict, source: str) -> None:
         raise DataError(f"{source}: reader.gyro_column is required for delimited files")
     if reader.get("format") == "rosbag" and "topic" not in reader:
         raise DataError(f"{source}: reader.topic is required for ROS bags")
+    axes = m.get("axes", [m.get("axis", "z")])
+    if m.get("axis", "z") not in axes:
+        raise DataError(f"{source}: axis {m.get('axis', 'z')} is not listed in axes ({', '.join(axes)})")
+    cols = reader.get("gyro_column", 0)
+    n_cols = len(cols) if isinstance(cols, list) else 1
+    if reader.get("format", "delimited") in ("delimited", "npy") and n_cols != len(axes):
+        raise DataError(f"{source}: reader.gyro_column names {n_cols} column(s) for {len(axes)} "
+                        f"axis/axes ({', '.join(axes)}): one column per axis")
 
 
 def list_files(m: dict, kind: str | None = None) -> list[tuple[str, str, tuple]]:
@@ -143,7 +151,7 @@ def noise_level_warning(path, rate_dps: np.ndarray, fs_hz: float, unit: str) -> 
     sigma = (1.4826 * np.median(dev) or np.std(d)) / np.sqrt(2)
     if not sigma > 0:
         return None
-    arw = sigma / np.sqrt(fs_hz) * 60.0
+    arw = sigma / np.sqrt(fs_hz) * SQRT_S_PER_SQRT_H
     lo, hi = MEMS_ARW_DPSH
     if lo <= arw <= hi:
         return None

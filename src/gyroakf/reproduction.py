@@ -13,13 +13,10 @@ import math
 import numpy as np
 
 from .names import FILTER_NAMES
+from .paper import printed
+from .variance import evaluate
 
 NA = "not available for this dataset"
-
-
-def printed(x) -> str:
-    """A paper number as the paper prints it (shortest round-trip decimal)."""
-    return repr(float(x)) if not float(x).is_integer() else f"{x:g}"
 
 
 def pct(x) -> str:
@@ -79,8 +76,7 @@ def _table1(paper, r):
             note = "simulator calibrated to this raw variance; ratio is sampling scatter"
         else:
             note = ""
-        eq1 = float(np.polynomial.polynomial.polyval(np.deg2rad(rate), r["paper_eq1_rps"])) \
-            if "paper_eq1_rps" in r else None
+        eq1 = float(evaluate(np.asarray(r["paper_eq1_rps"]), rate)) if "paper_eq1_rps" in r else None
         out.append(_row("Table 1", f"variance at {rate:g} deg/s", pv, ours, eq1, note=note,
                         paper_text=None if pv is not None else "(not in the paper)"))
     return out
@@ -145,7 +141,9 @@ def _arima(paper, r):
         out.append(_row("Eq. 2-4, 9-10, Fig. 4", f"Phi_{i + 1} (Eq. 10)", p, ours, note=note))
     lo, hi = ts["residual_variance_range"]
     q_note = (f"our residual variance is {a['q'] / r['raw40']:.0%} of the raw variance: the data are "
-              "nearly unpredictable from their past, so q is close to R (the paper's 0.0019 is 7 % "
+              "nearly unpredictable from their past, so q is close to R (the paper's "
+              f"{printed(ts['process_noise_q'])} is "
+              f"{ts['process_noise_q'] / paper['constant_rate_40dps']['raw_variance']:.0%} "
               "of its raw variance)") if r.get("raw40") else ""
     pm = a.get("paper_resid")
     pm_note = (f"the paper's ARIMA(3,1,0) applied to these data leaves {pm['mean']:.4f}, "
@@ -189,9 +187,12 @@ def _table2(paper, r):
         n = r["needed"].get("paper", {})
         q, r0 = r["q"].get("paper"), r["r_static"].get("paper")
         if q and r0 and n:
-            extra["KF / raw"] = (f"paper model: R/q = {r0 / q:.1f} gives this; the paper's 31.5 % needs "
+            pp = paper["constant_rate_40dps"]["printed_percent"]
+            extra["KF / raw"] = (f"paper model: R/q = {r0 / q:.1f} gives this; the paper's "
+                                 f"{pp['kf_over_raw']} needs "
                                  f"R/q = {n['kf']:.2f} (R = {n['kf'] * q:.4f}), see the R/q sweep")
-            extra["A-KF / KF"] = (f"the paper's A-KF ratio 15 % needs R/q = {n['akf']:.2f}, i.e. "
+            extra["A-KF / KF"] = (f"the paper's A-KF ratio {pp['akf_over_raw']} needs "
+                                  f"R/q = {n['akf']:.2f}, i.e. "
                                   f"R_A-KF/R_KF = {n['akf'] / n['kf']:.1f}; Eq. 1 gives "
                                   f"{r['paper_variance']['v40'] / r['paper_variance']['v0']:.4f} at 40 deg/s")
     rate = r.get("table2_rate_dps", 40)
@@ -209,7 +210,9 @@ def _changing(paper, r):
                         f"s^2 var(w) = {floor:.4f} to white noise")
         extra["KF / raw"] = (f"no filter removes the scale-factor error: error variance cannot fall "
                              f"below {floor:.4f} = {floor / ch['fitted']['raw']:.0%} of raw, whereas the "
-                             "paper's KF reaches 31.6 %, so its raw error must have been mostly noise")
+                             "paper's KF reaches "
+                             f"{paper['continuous_changing_rate']['printed_percent']['kf_over_raw']}, "
+                             "so its raw error must have been mostly noise")
     a = r.get("arima")
     if ch and a and ch.get("fitted") and ch["fitted"]["kf"] > ch["fitted"]["raw"]:
         extra["A-KF / raw"] = (f"above 100 % with the fitted model: its AR coefficients sum to "
@@ -273,8 +276,9 @@ def drift_statement(raw_var: float, movmean_var: float, window_s: float) -> str:
 def filter_status(var_ratio: float, lag_ms: float | None = None, max_lag_ms: float | None = None,
                   diverged_above: float = 100.0) -> str:
     """'ok', 'diverged' (output variance or error variance more than ``diverged_above`` times
-    the raw one, or not finite: lag alone at a low sample rate costs tens, not hundreds) or 'lag at search limit' (the lag estimate sits at the end of
-    the search window, so neither the lag nor the ratio is a measurement)."""
+    the raw one, or not finite: lag alone at a low sample rate costs tens, not hundreds) or
+    'lag at search limit' (the lag estimate sits at the end of the search window, so neither
+    the lag nor the ratio is a measurement)."""
     if var_ratio is None or not np.isfinite(var_ratio) or var_ratio > diverged_above:
         return "diverged"
     if lag_ms is not None and max_lag_ms is not None and abs(lag_ms) >= 0.999 * max_lag_ms:
@@ -438,8 +442,9 @@ def baselines_section(rows: list[dict], max_lag_ms: float | None = None) -> list
 
 
 def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
-                    extra: list[str] | None = None) -> str:
-    """The comparison as a Markdown document."""
+                    extra: list[str] | None = None, lead: list[str] | None = None) -> str:
+    """The comparison as a Markdown document; ``lead`` paragraphs come first (the summary of
+    the sensor hypotheses)."""
 
     def f(x):
         return "" if x is None or (isinstance(x, float) and not np.isfinite(x)) else f"{x:.4g}"
@@ -447,10 +452,13 @@ def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
     def cell(x, percent):
         return pct(x) if percent and x is not None else f(x)
 
-    out = [f"# {title}", "",
-           "Paper value as printed; ours with the fitted model (this dataset's AR order, "
-           "coefficients, q and V(w)) and with the paper's model (Eq. 10, q = 0.0019, Eq. 1); "
-           "ratio = ours / paper.", ""]
+    out = [f"# {title}", ""]
+    for paragraph in lead or []:
+        out += [paragraph, ""]
+    q_text = next((r["paper"] for r in rows if r["quantity"] == "process noise q"), "as printed")
+    out += ["Paper value as printed; ours with the fitted model (this dataset's AR order, "
+            f"coefficients, q and V(w)) and with the paper's model (Eq. 10, q = {q_text}, Eq. 1); "
+            "ratio = ours / paper.", ""]
     section = None
     for r in rows:
         if r["section"] != section:
@@ -468,21 +476,33 @@ def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
     return "\n".join(out) + "\n"
 
 
-def inconsistencies(paper_v40_over_v0: float, n_rates: int = 18) -> list[str]:
-    """The paper's typos and contradictions, each with its resolution here (``n_rates``: the
+def inconsistencies(paper_v40_over_v0: float, paper: dict, n_rates: int = 18) -> list[str]:
+    """The paper's typos and contradictions, each with its resolution here; the numbers are
+    the paper's own (``paper``: reported_numbers) or computed from them (``n_rates``: the
     number of rates of this dataset's Table 1)."""
+    eq1 = np.array([float(paper["variance_model"]["coefficients"][f"c{i}"]) for i in range(5)])
+    t1 = {float(e["rate_dps"]): e["variance"] for e in paper["table1_variance"]}
+    w_max = max(t1)
+    in_dps = float(np.polynomial.polynomial.polyval(w_max, eq1))
+    ts = paper["time_series_model"]
+    printed_phi2 = ts["arima_expanded"][1]
+    exact = -np.polynomial.polynomial.polymul(np.r_[1.0, -np.asarray(ts["ar"], dtype=float)],
+                                              [1.0, -1.0])[2]
+    pp = paper["constant_rate_40dps"]["printed_percent"]
     return [
         "Eq. 1 / Eq. 8 give no unit for w. The coefficients reproduce Table 1 only with w in rad/s "
-        "(V(150 deg/s) = 0.0434 vs 0.0458 measured; in deg/s it would be 1.5e5). Rates are kept in "
-        "deg/s and converted to rad/s inside the variance model.",
-        "Eq. 10 prints -0.023 for the second coefficient; expanding Eq. 9 gives -0.022 exactly. The "
-        "pipeline expands by polynomial multiplication.",
+        f"(V({w_max:g} deg/s) = {float(evaluate(eq1, w_max)):.4f} vs {printed(t1[w_max])} measured; "
+        f"in deg/s it would be {in_dps:.1e}). Rates are kept in "
+        "deg/s and converted to rad/s inside the variance model.".replace("e+0", "e"),
+        f"Eq. 10 prints {printed(printed_phi2)} for the second coefficient; expanding Eq. 9 gives "
+        f"{exact:.3f} exactly. The pipeline expands by polynomial multiplication.",
         "The printed transition matrix Phi has five rows; for ARIMA(3,1,0) it is the 4x4 companion "
         "matrix (the stray row is dropped).",
         "Eq. 5 writes the measurement as Z_k = H X_{k-1} + V_k; the filter (and Sec. 4.3.2, 'the "
         "current moment output') measures the current state: z_k = H X_k + v_k.",
         f"Table 2: at 40 deg/s Eq. 1 gives R/R(0) = {paper_v40_over_v0:.4f}, so KF and A-KF use almost "
-        "the same R and should give almost the same variance, yet the paper reports 31.5 % vs 15 %. "
+        f"the same R and should give almost the same variance, yet the paper reports {pp['kf_over_raw']} "
+        f"vs {pp['akf_over_raw']}. "
         "The pipeline runs the method as written and reports what comes out; the R/q sweep shows "
         "which R each printed ratio would have needed.",
         "Sec. 2.2 lists the rates without +-120 deg/s, Table 1 includes them (18 rates); this "

@@ -4,7 +4,7 @@
 rule ingest:
     input:
         raw=lambda wc: raw_path(wc.ds, wc.log),
-        code=pkg("io", "readers", "manifest", "ingest"),
+        code=code("scripts/ingest.py"),
     output:
         "results/{ds}/ingest/{log}.npz",
     params:
@@ -24,7 +24,7 @@ rule ingest:
 rule data_quality:
     input:
         logs=lambda wc: [f"results/{wc.ds}/ingest/{i}.npz" for i in LOGS[wc.ds]],
-        code=pkg("quality", "calibration"),
+        code=code("scripts/data_quality.py"),
     output:
         quality=report("results/{ds}/tables/data_quality.csv", caption="../report/data_quality.rst", category="0. Data", subcategory="{ds}", labels={"dataset": "{ds}", "item": "data quality"}),
         calibration=report("results/{ds}/tables/calibration.csv", caption="../report/calibration.rst", category="0. Data", subcategory="{ds}", labels={"dataset": "{ds}", "item": "calibration against the reference"}),

@@ -1,13 +1,16 @@
-# Stage 7: the notebooks a researcher opens, executed headless and saved with their outputs.
-# They read pipeline outputs only; the executed copies are under results/<ds>/notebooks/.
+# Stage 7: the notebooks a researcher opens, executed headless and saved with their outputs
+# (results/<ds>/notebooks/). They recompute from the ingested logs and the models with the
+# package's functions; the same files open by hand with `jupyter lab notebooks/`. Each rule
+# lists what its notebook reads, so the executed copy depends on nothing else.
 
 
 rule notebook_variance_model:
     input:
+        logs=lambda wc: ingested(wc.ds, "constant"),
         table1="results/{ds}/tables/table1_variance.csv",
         model="results/{ds}/models/variance_model.json",
         orders="results/{ds}/tables/variance_order_selection.csv",
-        fig1="results/{ds}/figures/fig1_variance_model.png",
+        code=code("notebooks/01_variance_model.ipynb"),
     output:
         touch("results/{ds}/notebooks/01_variance_model.done"),
     threads: 1
@@ -25,10 +28,12 @@ rule notebook_variance_model:
 
 rule notebook_time_series_model:
     input:
+        logs=lambda wc: ingested(wc.ds, "constant"),
         stationarity="results/{ds}/tables/stationarity.csv",
         orders="results/{ds}/tables/ar_order_selection.csv",
         arima="results/{ds}/models/arima_model.json",
         fig4="results/{ds}/figures/fig4_residual_variance.png",
+        code=code("notebooks/02_time_series_model.ipynb"),
     output:
         touch("results/{ds}/notebooks/02_time_series_model.done"),
     threads: 1
@@ -47,6 +52,7 @@ rule notebook_time_series_model:
 rule notebook_filtering:
     input:
         unpack(filtering_notebook_inputs),
+        code=code("notebooks/03_filtering_experiments.ipynb"),
     output:
         touch("results/{ds}/notebooks/03_filtering_experiments.done"),
     threads: 1
@@ -64,9 +70,8 @@ rule notebook_filtering:
 
 rule notebook_allan:
     input:
-        terms="results/{ds}/tables/allan_noise_terms.csv",
-        ratios="results/{ds}/tables/allan_ratios.csv",
-        fig9="results/{ds}/figures/fig9_allan_deviation.png",
+        unpack(allan_notebook_inputs),
+        code=code("notebooks/04_allan_deviation.ipynb"),
     output:
         touch("results/{ds}/notebooks/04_allan_deviation.done"),
     threads: 1

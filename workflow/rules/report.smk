@@ -4,6 +4,7 @@
 rule reproduction:
     input:
         unpack(reproduction_inputs),
+        code=code("scripts/reproduction.py"),
     output:
         md="results/{ds}/reproduction.md",
         csv=report("results/{ds}/tables/reproduction.csv", caption="../report/reproduction.rst", category="0. Reproduction", subcategory="{ds}", labels={"dataset": "{ds}", "item": "paper vs ours"}),
@@ -13,6 +14,9 @@ rule reproduction:
         scale_tolerance=lambda wc: MANIFESTS[wc.ds].get("calibration", {}).get("scale_tolerance", 0.1),
         logs=lambda wc: {k: log_ids(wc.ds, k) for k in ("constant", "changing", "long")},
         movmean_window_s=config["experiments"]["movmean_window_s"],
+        monte_carlo_off=lambda wc: ("manifest simulate.monte_carlo: false"
+                                    if wc.ds in SIMULATED and not MANIFESTS[wc.ds]["simulate"]["monte_carlo"]
+                                    else f"config monte_carlo.replicates: {config['monte_carlo']['replicates']}"),
     threads: 1
     resources:
         mem_mb=1000,
