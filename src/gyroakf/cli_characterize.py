@@ -17,6 +17,7 @@ from pathlib import Path
 from . import characterize
 from .io import DataError, save_figure, write_csv, write_text
 from .readers import read_log
+from .units import S_PER_H
 
 AXES = ("x", "y", "z")
 
@@ -89,5 +90,5 @@ def run(a) -> None:
         else:
             write_text(out / name, obj)
     n = next(iter(rates.values())).size
-    print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / a.fs / 3600:.2f} h)")
+    print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / a.fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

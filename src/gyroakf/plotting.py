@@ -239,8 +239,8 @@ def allan_slopes(results: dict, lines: dict, title: str):
     for i, (axis, a) in enumerate(results.items()):
         c = axis_colors.get(axis, f"C{i}")
         t = np.asarray(a["tau_s"])
-        ax.loglog(t, np.asarray(a["adev_dps"]) * 3600, color=c, label=f"axis {axis}")
-        ax.fill_between(t, np.asarray(a["lo_dps"]) * 3600, np.asarray(a["hi_dps"]) * 3600,
+        ax.loglog(t, np.asarray(a["adev_dps"]) * DPH_PER_DPS, color=c, label=f"axis {axis}")
+        ax.fill_between(t, np.asarray(a["lo_dps"]) * DPH_PER_DPS, np.asarray(a["hi_dps"]) * DPH_PER_DPS,
                         color=c, alpha=0.2, lw=0)
         for term, (lt, ld) in lines[axis].items():
             if lt.size:
