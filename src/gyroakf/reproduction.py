@@ -14,6 +14,7 @@ import numpy as np
 
 from .names import FILTER_NAMES
 from .paper import printed
+from .units import S_PER_H
 from .variance import evaluate
 
 NA = "not available for this dataset"
@@ -258,9 +259,9 @@ def duration_text(seconds: float) -> str:
     """A duration as a person writes it: 45 s, 30 min, 2 h, 2.8 h."""
     if seconds < 120:
         return f"{seconds:.3g} s"
-    if seconds < 7200 - 60:
+    if seconds < 2 * S_PER_H - 60:
         return f"{seconds / 60:.3g} min"
-    return f"{seconds / 3600:.3g} h"
+    return f"{seconds / S_PER_H:.3g} h"
 
 
 def drift_statement(raw_var: float, movmean_var: float, window_s: float) -> str:
