@@ -3,11 +3,10 @@ a valid log. Every outcome is either the correct result or a one-line DataError 
 file; never another exception, never a hang (each read has a 5 s alarm)."""
 import gzip
 import io
-import signal
-from contextlib import contextmanager
 
 import numpy as np
 import pytest
+from guards import hang_guard
 
 from gyroakf.io import DataError
 from gyroakf.readers import read_log
@@ -21,20 +20,6 @@ TOKENS = ["", " ", "nan", "NaN", "inf", "-inf", "abc", "1e400", "-", "+", ".", "
           "9" * 5000, "-0", "4e1", " 40.5 "]
 
 
-@contextmanager
-def alarm(seconds=5):
-    def hang(signum, frame):
-        raise AssertionError("reader hung")
-
-    old = signal.signal(signal.SIGALRM, hang)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
-
-
 def valid_rows(rng):
     t = np.arange(N) / FS
     y = 40 + rng.normal(0, 0.15, N)
@@ -43,7 +28,7 @@ def valid_rows(rng):
 
 def read(path, reader=READER, min_samples=100):
     """(result or None, message or None); any other exception fails the test."""
-    with alarm():
+    with hang_guard(5):
         try:
             return read_log(path, reader, FS, "dps", min_samples), None
         except DataError as e:

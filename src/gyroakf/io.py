@@ -28,6 +28,8 @@ class DataError(ValueError):
 # power loss) leaves it behind, and the next write of <name>, or the pipeline's start-up
 # sweep, removes it once no process of that id runs on this host.
 _TMP = ".tmp~"
+_UMASK = os.umask(0)
+os.umask(_UMASK)
 
 
 @contextmanager
@@ -42,6 +44,7 @@ def atomic_path(path: str | os.PathLike, suffix: str = ""):
     os.close(fd)
     try:
         yield tmp
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are for everyone to read
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
