@@ -16,7 +16,8 @@ def main(smk):
     a = allan.adev(y, fs, taus)
     ieee = allan.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"])
     fit = allan.fit_noise_terms(a, y.size, fs, allan.fit_terms_for(ieee),
-                                cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"])
+                                cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"],
+                                domain=cfg["bootstrap_domain"])
     logging.info("%s: N %.3g deg/sqrt(h), B %.3g deg/h (fit)", smk.wildcards.series,
                  fit["N"]["value"], fit["B"]["value"])
     write_json(smk.output[0], {**a, "n": y.size, "ieee952": ieee, "fit": fit})

@@ -15,8 +15,7 @@ def runs():
     for seed in SEEDS:
         y = allan.synthesize(int(SECONDS * FS), FS, TRUTH, np.random.default_rng(seed))
         a = allan.adev(y, FS, allan.log_taus(y.size, FS))
-        out.append((a, allan.fit_noise_terms(a, y.size, FS, "NBK", replicas=30, seed=seed),
-                    allan.noise_terms(a)))
+        out.append((a, allan.fit_noise_terms(a, y.size, FS, "NBK", seed=seed), allan.noise_terms(a)))
     return out
 
 
@@ -90,3 +89,46 @@ def test_thinned_oadev_agrees_with_exact():
     _, thin = allan.oadev(y, 100.0, taus, max_terms=20_000)
     np.testing.assert_allclose(thin[t < 0.08], exact[t < 0.08])  # m < 8: never thinned
     np.testing.assert_allclose(thin, exact, rtol=0.03)
+
+
+@pytest.mark.parametrize("term,value", [("Q", 30.0), ("N", 0.26), ("B", 5.1), ("K", 20.0)])
+def test_psd_model_gives_the_ieee_allan_variance(term, value):
+    # int S |H_m|^2 df on a fine grid = the IEEE 952 AVAR of each term (m >> 1 for B and K,
+    # whose discrete processes depart from the continuous law at m of a few samples).
+    fs, size = 10.0, 1 << 22
+    f = np.arange(1, size // 2 + 1) * fs / size
+    ms = np.array([30, 1000])
+    avar = (allan.psd_model(f, fs, {term: value}) * allan.allan_response(f, fs, ms)).sum(1) * fs / size
+    expected = allan.BASIS[term](ms / fs) * (value * allan.TO_SI[term]) ** 2
+    np.testing.assert_allclose(avar, expected, rtol=0.01)
+
+
+def test_avar_correlation_matches_resimulated_records():
+    # Correlations of the AVAR estimates over 60 records against the PSD formula.
+    n, truth = 50_000, {"N": 0.26, "B": 5.1, "K": 20.0}
+    taus = allan.log_taus(n, FS)
+    rng = np.random.default_rng(3)
+    avar = np.array(allan._time_domain_replicas(taus, n, FS, truth, 60, rng)) ** 2
+    corr = allan.avar_correlation(taus, n, FS, truth)
+    emp = np.corrcoef(avar.T)
+    for lag in (1, 3, 8):
+        # 60 records: the sampling error of a correlation r is about (1 - r^2) / sqrt(60)
+        se = (1 - np.diag(corr, lag) ** 2) / np.sqrt(60) + 0.02
+        assert np.mean(np.abs(np.diag(emp, lag) - np.diag(corr, lag)) / se) < 2.0, lag
+    assert np.all(np.linalg.eigvalsh(corr) > -1e-9) and np.allclose(np.diag(corr), 1.0)
+
+
+@pytest.mark.slow
+def test_avar_domain_intervals_match_time_domain_bootstrap(runs):
+    # The AVAR-domain draws stand in for resimulated records: same record, same fit, the
+    # intervals agree within the percentile noise of 200 time-domain replicas.
+    a, _, _ = runs[0]
+    n = int(SECONDS * FS)
+    ref = allan.fit_noise_terms(a, n, FS, "NBK", replicas=200, seed=11, domain="time")
+    new = allan.fit_noise_terms(a, n, FS, "NBK", replicas=2000, seed=11)
+    for k in "NBK":
+        assert new[k]["value"] == ref[k]["value"]
+        w_ref, w_new = ref[k]["hi"] - ref[k]["lo"], new[k]["hi"] - new[k]["lo"]
+        assert w_new == pytest.approx(w_ref, rel=0.25), (k, ref[k], new[k])
+        assert new[k]["lo"] == pytest.approx(ref[k]["lo"], rel=0.2)
+        assert new[k]["hi"] == pytest.approx(ref[k]["hi"], rel=0.2)

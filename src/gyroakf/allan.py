@@ -209,8 +209,89 @@ def synthesize(n: int, fs_hz: float, terms: dict, rng: np.random.Generator) -> n
     return y
 
 
-def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas: int = 20,
-                    seed: int = 0, min_edf: float = 10.0, ci: float = 0.95) -> dict:
+def psd_model(f_hz: np.ndarray, fs_hz: float, terms: dict) -> np.ndarray:
+    """One-sided PSD (deg/s)^2/Hz, 0 < f <= fs/2, of the rate that :func:`synthesize`
+    generates from the IEEE 952 ``terms`` (units of :data:`UNITS`), with w = 2 pi f / fs::
+
+        Q: 8 fs Q^2 sin^2(w/2)      (white angle noise, differenced)
+        N: 2 N^2                    (white rate)
+        B: B^2 / (fs sin(w/2))      (Kasdin's (1 - z^-1)^(-1/2) flicker; ~ B^2 / (pi f))
+        K: K^2 / (2 fs^2 sin^2(w/2))  (random walk; ~ K^2 / (2 pi^2 f^2))
+
+    A ramp R is deterministic: no PSD.
+    """
+    si = {k: terms.get(k, 0.0) * TO_SI[k] for k in "QNBK"}
+    s = np.sin(np.pi * np.asarray(f_hz, float) / fs_hz)
+    return (8.0 * fs_hz * si["Q"] ** 2 * s**2 + 2.0 * si["N"] ** 2 + si["B"] ** 2 / (fs_hz * s)
+            + si["K"] ** 2 / (2.0 * fs_hz**2 * s**2))
+
+
+def allan_response(f_hz: np.ndarray, fs_hz: float, m) -> np.ndarray:
+    """|H_m(f)|^2 of the Allan increment (x_{k+2m} - 2 x_{k+m} + x_k) / (sqrt(2) m tau_0) of
+    rate samples, so that AVAR(m tau_0) = int_0^{fs/2} S(f) |H_m(f)|^2 df::
+
+        |H_m|^2 = 2 sin^4(m w / 2) / (m^2 sin^2(w / 2)),  w = 2 pi f / fs
+
+    ``m`` may be an array: one row per m.
+    """
+    w2 = np.pi * np.asarray(f_hz, float) / fs_hz
+    m = np.asarray(m, float)
+    num = np.square(np.square(np.sin(np.multiply.outer(m, w2))))
+    return 2.0 * num / np.multiply.outer(m**2, np.square(np.sin(w2)))
+
+
+def avar_correlation(tau_s: np.ndarray, n: int, fs_hz: float, terms: dict,
+                     block: int = 1 << 14) -> np.ndarray:
+    """Correlation of the overlapping AVAR estimates at ``tau_s`` for Gaussian noise with
+    the PSD of :func:`psd_model` (long-record limit, Isserlis' theorem and Parseval)::
+
+        Cov(AVAR_i, AVAR_j) = 2 min(M_i, M_j) / (M_i M_j) sum_d C_ij(d)^2
+                            = 2 min(M_i, M_j) / (M_i M_j) int S^2 |H_i|^2 |H_j|^2 df
+
+    with C_ij the cross-covariance of the two Allan-increment sequences and M_i = N - 2 m_i
+    their lengths (N = n + 1 angle samples). The integral is the Riemann sum on the
+    uniform grid of L >= 4 (m_max + 1) frequencies, which is the lag sum exactly because
+    C_ij vanishes beyond 2 (m_i + m_j) lags (for Q, N and K; flicker's slowly decaying
+    tail is folded back). Neighbouring taus share most of their data, hence correlations
+    near 1; ignoring them (a least-squares covariance) would make the intervals too narrow.
+    """
+    ms = np.round(np.asarray(tau_s) * fs_hz).astype(np.int64)
+    size = 1 << int(np.ceil(np.log2(4 * (ms.max() + 1))))
+    f = (np.arange(1, size // 2 + 1)) * fs_hz / size  # 0 < f <= fs/2; f = 0 carries no weight
+    gram = np.zeros((ms.size, ms.size))
+    for start in range(0, f.size, block):
+        fb = f[start:start + block]
+        g = psd_model(fb, fs_hz, terms) * allan_response(fb, fs_hz, ms)
+        gram += g @ g.T
+    d = np.sqrt(np.diag(gram))
+    terms_n = (n + 1 - 2 * ms).astype(float)
+    overlap = np.sqrt(np.minimum.outer(terms_n, terms_n) / np.maximum.outer(terms_n, terms_n))
+    return gram / np.outer(d, d) * overlap
+
+
+def avar_draws(avar: np.ndarray, edf: np.ndarray, corr: np.ndarray, draws: int,
+               rng: np.random.Generator) -> np.ndarray:
+    """``draws`` AVAR curves from the estimator's sampling distribution: each tau's estimate
+    is AVAR chi^2_edf / edf (Greenhall's EDF, as for the ADEV intervals), the taus tied
+    together by a Gaussian copula with correlation ``corr`` (:func:`avar_correlation`)."""
+    from scipy.special import ndtr
+    from scipy.stats import chi2
+
+    w, v = np.linalg.eigh(corr)
+    root = v * np.sqrt(np.clip(w, 0.0, None))  # corr = root root^T; eigh tolerates rank loss
+    z = rng.standard_normal((draws, corr.shape[0])) @ root.T
+    u = np.clip(ndtr(z), 1e-300, 1 - 1e-16)
+    return avar * chi2.ppf(u, edf) / edf
+
+
+def _time_domain_replicas(tau_s, n, fs_hz, terms, replicas, rng):
+    """ADEV curves of ``replicas`` records synthesised from ``terms`` (the reference)."""
+    return [oadev(synthesize(n, fs_hz, terms, rng), fs_hz, tau_s)[1] for _ in range(replicas)]
+
+
+def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas: int = 1000,
+                    seed: int = 0, min_edf: float = 10.0, ci: float = 0.95,
+                    domain: str = "avar") -> dict:
     """Joint fit of the IEEE 952 Allan-variance model to the whole curve::
 
         AVAR(tau) = 3 Q^2 / tau^2 + N^2 / tau + (2 ln 2 / pi) B^2 + K^2 tau / 3 + R^2 tau^2 / 2
@@ -221,19 +302,31 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas:
     reading each slope line alone, the fit does not charge one term with its neighbours'
     share.
 
-    Interval (``ci``, central): parametric bootstrap. ``replicas`` records of the same
-    length are synthesised from the fitted terms (:func:`synthesize`) and fitted the same
-    way; the spread of their estimates is the estimator's own scatter, overlapping-tau
-    correlations included (which a least-squares covariance would ignore).
+    Interval (``ci``, central): parametric bootstrap from the fitted terms, each replica
+    fitted the same way; the spread of their estimates is the estimator's own scatter,
+    overlapping-tau correlations included (which a least-squares covariance would ignore).
+    ``domain='avar'`` draws the replicas' AVAR curves from the estimator's distribution
+    (:func:`avar_draws`: Greenhall EDF per tau, correlations from the model's PSD), so
+    ``replicas`` costs milliseconds; ``domain='time'`` synthesises ``replicas`` records of
+    the same length (:func:`synthesize`) and computes their ADEV (exact, ~0.3 s each for
+    720,000 samples; the reference the AVAR-domain draws are checked against).
     """
     ok = a["edf"] >= min_edf
     t = a["tau_s"][ok]
     mid = _fit(t, a["adev_dps"][ok], terms)
     rng = np.random.default_rng(seed)
-    boot = []
-    for _ in range(replicas):
-        y = synthesize(n, fs_hz, mid, rng)
-        boot.append(_fit(t, oadev(y, fs_hz, t)[1], terms))
+    if replicas == 0:
+        curves = []
+    elif domain == "time":
+        curves = _time_domain_replicas(t, n, fs_hz, mid, replicas, rng)
+    elif domain == "avar":
+        model = np.column_stack([BASIS[k](t) for k in "QNBKR"]) @ np.array(
+            [(mid[k] * TO_SI[k]) ** 2 for k in "QNBKR"])
+        draws = avar_draws(model, a["edf"][ok], avar_correlation(t, n, fs_hz, mid), replicas, rng)
+        curves = np.sqrt(draws)
+    else:
+        raise ValueError(f"bootstrap domain '{domain}': expected 'avar' or 'time'")
+    boot = [_fit(t, dev, terms) for dev in curves]
     pct = [(1 - ci) / 2 * 100, (1 + ci) / 2 * 100]
     out = {}
     for k in "QNBKR":

@@ -110,7 +110,11 @@ properties:
       max_tau_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.1}
       min_edf: {type: number, minimum: 1, default: 10, description: "taus read for noise terms need this many degrees of freedom"}
       slope_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1}
-      bootstrap_replicas: {type: integer, minimum: 0, default: 30}
+      bootstrap_replicas: {type: integer, minimum: 0, default: 1000, description: "replicas of the noise-term fit's parametric bootstrap"}
+      bootstrap_domain:
+        description: '"avar": replicas drawn as AVAR curves (EDF and PSD correlations; milliseconds); "time": resimulated records (exact, ~0.3 s each per 720,000 samples)'
+        enum: [avar, time]
+        default: avar
       seed: {type: integer, default: 1}
       ratio_ranges_s:
         description: tau ranges of the paper's mean A-KF/KF ADEV ratios

@@ -1,0 +1,195 @@
+"""The whole pipeline from nothing, this checkout against a baseline commit, side by side.
+
+    python benchmarks/pipeline_bench.py                    # baseline c1bc75c (main before #13)
+    python benchmarks/pipeline_bench.py --baseline HEAD~3  # any commit
+    python benchmarks/pipeline_bench.py --real             # also the measured datasets (make real)
+
+Each tree (the working tree's files as they are now, and ``git archive`` of the baseline)
+is unpacked into its own temporary directory and run there: a fresh
+``snakemake --cores N`` (no results, no ``.snakemake``, an empty numba cache), then a
+no-op run. The tree's own ``src`` goes ahead of the editable install on PYTHONPATH, and the
+``gyroakf`` each run imports is printed, so the baseline runs the baseline's package.
+Printed: the walls, the speed-up ratios, the ten slowest jobs of each run from their
+Snakemake benchmark files, and every number of the reproduction tables (``reproduction.csv``)
+that differs between the two runs, with the Monte Carlo and bootstrap intervals that bear
+on it. Figures only; nothing is asserted.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import os
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+REAL = ROOT.parent / "shared" / "data" / "real"
+
+
+def unpack_worktree(dest: Path) -> None:
+    """The checkout's tracked and untracked (not ignored) files, as they are on disk."""
+    files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+                           cwd=ROOT, capture_output=True, check=True).stdout.split(b"\0")
+    for f in filter(None, files):
+        src = ROOT / f.decode()
+        if src.is_file():
+            (dest / f.decode()).parent.mkdir(parents=True, exist_ok=True)
+            (dest / f.decode()).write_bytes(src.read_bytes())
+
+
+def unpack_commit(commit: str, dest: Path) -> None:
+    data = subprocess.run(["git", "archive", "--format=tar", commit], cwd=ROOT,
+                          capture_output=True, check=True).stdout
+    with tarfile.open(fileobj=io.BytesIO(data)) as tar:
+        tar.extractall(dest, filter="data")
+
+
+def environment(tree: Path) -> dict:
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}",
+               PYTHONPATH=f"{tree / 'src'}:{os.environ.get('PYTHONPATH', '')}".rstrip(":"),
+               NUMBA_CACHE_DIR=str(tree / ".numba-cache"))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
+def imported_package(tree: Path, env: dict) -> str:
+    return subprocess.run([sys.executable, "-c", "import gyroakf; print(gyroakf.__file__)"],
+                          cwd=tree, env=env, capture_output=True, text=True, check=True).stdout.strip()
+
+
+def snakemake(tree: Path, env: dict, cores: int, extra: list[str]) -> float:
+    t0 = time.perf_counter()
+    p = subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(cores), *extra],
+                       cwd=tree, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"snakemake failed in {tree}:\n{p.stderr[-3000:]}")
+    return wall
+
+
+def slowest_jobs(tree: Path, k: int = 10) -> list[tuple[float, str]]:
+    """(seconds, job) from every Snakemake benchmark file of the run."""
+    rows = []
+    for f in (tree / "benchmarks" / "results").rglob("*.tsv"):
+        with open(f) as fh:
+            for rec in csv.DictReader(fh, delimiter="\t"):
+                rows.append((float(rec["s"]), str(f.relative_to(tree / "benchmarks" / "results"))))
+    return sorted(rows, reverse=True)[:k]
+
+
+def read_table(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+def as_float(s) -> float:
+    try:
+        return float(s)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def compare_reports(a: Path, b: Path) -> None:
+    """Reproduction numbers of run a (this checkout) against run b (baseline), per dataset,
+    with the Monte Carlo intervals (monte_carlo_summary.csv) and the Allan bootstrap
+    intervals (allan_noise_terms.csv) of both runs beside them."""
+    for ds_dir in sorted((a / "results").iterdir()):
+        if not (ds_dir / "tables/reproduction.csv").exists():
+            continue
+        ds = ds_dir.name
+        new, old = (read_table(r / "results" / ds / "tables/reproduction.csv") for r in (a, b))
+        if not old:
+            print(f"\n{ds}: no baseline reproduction table")
+            continue
+        key = [c for c in new[0] if c in ("section", "quantity", "item", "model_source", "metric")
+               and c in old[0]]
+        ours_col = next(c for c in ("ours", "value", "reproduced") if c in new[0])
+        idx = {tuple(r[c] for c in key): r for r in old}
+        same = changed = 0
+        print(f"\n{ds}: reproduction.csv, {len(new)} rows (keys {', '.join(key)}; column {ours_col})")
+        for r in new:
+            o = idx.get(tuple(r[c] for c in key))
+            if o is None:
+                print(f"  new row: {[r[c] for c in key]} = {r[ours_col]}")
+                continue
+            x, y = as_float(r[ours_col]), as_float(o.get(ours_col))
+            if r[ours_col] == o.get(ours_col) or (x == y) or (abs(x - y) <= 1e-9 * max(abs(x), abs(y))):
+                same += 1
+                continue
+            changed += 1
+            print(f"  {' / '.join(r[c] for c in key)}: {o.get(ours_col)} -> {r[ours_col]}")
+        print(f"  identical: {same}, changed: {changed}")
+        for name, label in (("monte_carlo_summary.csv", "quantity"), ("allan_noise_terms.csv", None)):
+            new_t, old_t = (read_table(r / "results" / ds / "tables" / name) for r in (a, b))
+            if not new_t or not old_t:
+                continue
+            cols = [label] if label else [c for c in ("series", "method", "term") if c in new_t[0]]
+            idx = {tuple(r[c] for c in cols): r for r in old_t}
+            print(f"  {name}: value [lo, hi] this checkout | baseline; '!' = an estimate outside "
+                  "the other run's interval")
+            for r in new_t:
+                o = idx.get(tuple(r[c] for c in cols))
+                if o is None:
+                    continue
+                v = "mean" if "mean" in r else "value"
+                xv, ov = as_float(r[v]), as_float(o[v])
+                lo_n, hi_n, lo_o, hi_o = (as_float(t[k]) for t in (r, o) for k in ("lo", "hi"))
+                out = (not lo_o <= xv <= hi_o or not lo_n <= ov <= hi_n) if xv == xv and ov == ov \
+                    and lo_o == lo_o else False
+                print(f"   {'!' if out else ' '} {' / '.join(r[c] for c in cols):38s} "
+                      f"{xv:10.4g} [{lo_n:9.4g}, {hi_n:9.4g}] | {ov:10.4g} [{lo_o:9.4g}, {hi_o:9.4g}]")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--baseline", default="c1bc75c", help="commit to compare with (default c1bc75c)")
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--real", action="store_true", help="also run config/real.yaml (make real)")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary directories")
+    args = ap.parse_args()
+    base = tempfile.mkdtemp(prefix="pipeline-bench-")
+    trees = {"this checkout": Path(base) / "current", f"baseline {args.baseline}": Path(base) / "baseline"}
+    for name, tree in trees.items():
+        tree.mkdir()
+        unpack_worktree(tree) if name == "this checkout" else unpack_commit(args.baseline, tree)
+    runs = [("default config", [])]
+    if args.real:
+        runs.append(("config/real.yaml", ["--configfile", "config/real.yaml",
+                                          "--config", f"data_roots={{real: {REAL}}}"]))
+    walls = {}
+    for name, tree in trees.items():
+        env = environment(tree)
+        print(f"{name}: {tree}, imports {imported_package(tree, env)}", flush=True)
+        for label, extra in runs:
+            fresh = snakemake(tree, env, args.cores, extra)
+            noop = snakemake(tree, env, args.cores, extra)
+            walls[name, label] = (fresh, noop)
+            print(f"  {label}: fresh {fresh:6.1f} s, no-op {noop:5.2f} s", flush=True)
+    (cur, cur_tree), (bl, bl_tree) = trees.items()
+    print(f"\n{'run':24s} {'this checkout':>14s} {'baseline':>10s} {'speed-up':>9s}")
+    for label, _ in runs:
+        for i, kind in enumerate(("fresh", "no-op")):
+            a, b = walls[cur, label][i], walls[bl, label][i]
+            print(f"{label + ' ' + kind:24s} {a:12.2f} s {b:8.2f} s {b / a:8.1f}x")
+    for name, tree in trees.items():
+        print(f"\nten slowest jobs, {name} (benchmark files, s):")
+        for s, job in slowest_jobs(tree):
+            print(f"  {s:7.1f}  {job}")
+    compare_reports(cur_tree, bl_tree)
+    print(f"\n{os.cpu_count()} CPUs; load average at the end {os.getloadavg()[0]:.1f} "
+          "(a loaded machine inflates every figure)")
+    if not args.keep:
+        subprocess.run(["rm", "-rf", base], check=False)
+    else:
+        print(f"kept {base}")
+
+
+if __name__ == "__main__":
+    main()
