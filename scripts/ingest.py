@@ -1,4 +1,4 @@
-"""Read and validate one raw log; store it as a binary intermediate."""
+"""Read and validate each raw log of a dataset; store each as a binary intermediate."""
 import logging
 
 from gyroakf import metrics
@@ -6,9 +6,7 @@ from gyroakf.io import DataError, check_commanded_rate, read_log, write_npz
 from gyroakf.rulekit import run
 
 
-def main(smk):
-    p = smk.params.ingest
-    path = smk.input.raw
+def ingest(path: str, p: dict, out: str) -> None:
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
                    p["reference"], p["axis"])
     y = log["rate_dps"]
@@ -29,7 +27,20 @@ def main(smk):
         except ValueError as e:
             raise DataError(f"{path}: reference profile: {e}") from None
     logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1])
-    write_npz(smk.output[0], **log)
+    write_npz(out, **log)
+
+
+def main(smk):
+    errors = []  # every bad log is named, not only the first
+    for path, p, out in zip(smk.input.raw, smk.params.logs, smk.output):
+        try:
+            ingest(path, p, out)
+        except DataError as e:
+            errors.append(e)
+    for e in errors[:-1]:
+        logging.error("%s", e)
+    if errors:
+        raise errors[-1]
 
 
 run(main, snakemake)  # noqa: F821

@@ -53,6 +53,19 @@ def test_fit_ar_matches_statsmodels_autoreg():
     np.testing.assert_allclose(ours["se"], ref.bse, rtol=1e-2)
 
 
+def test_nested_order_fits_match_statsmodels_ols():
+    import statsmodels.api as sm
+
+    z = simulate_ar([0.4, 0.2, -0.3], 5000, 3)
+    for f in ts.select_order([z, simulate_ar([0.4, 0.2, -0.3], 3000, 4)], 6):
+        y, X = ts.pooled_design([z, simulate_ar([0.4, 0.2, -0.3], 3000, 4)], 6, 6)
+        ref = sm.OLS(y, X[:, :f["n"]]).fit()
+        np.testing.assert_allclose(f["ar"], ref.params, rtol=1e-9)
+        np.testing.assert_allclose(f["se"], ref.bse, rtol=1e-9)
+        assert f["aic"] == pytest.approx(ref.aic, rel=1e-12) and f["bic"] == pytest.approx(ref.bic, rel=1e-12)
+        assert f["sigma2"] == pytest.approx(ref.ssr / ref.nobs, rel=1e-12) and f["nobs"] == ref.nobs
+
+
 def test_pooled_fit_does_not_cross_series():
     a = simulate_ar([0.6], 4000, 1)
     b = simulate_ar([0.6], 4000, 2) + 50.0  # a level jump between series must not matter

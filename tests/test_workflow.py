@@ -89,9 +89,9 @@ def test_rerun_is_noop_and_config_change_reruns_only_dependents(tiny):
     assert "Nothing to be done" in smk(tiny, "-n").stdout
     (tiny / "changed.yaml").write_text(yaml.safe_dump({"variance_model": {"floor_dps2": 2e-4}}))
     out = smk(tiny, "-n", "--configfile", "config.yaml", "changed.yaml", "--quiet", "rules").stdout
-    assert "variance_model" in out and "filter_run" in out
-    for upstream in ("simulate_log", "ingest", "stationarity", "arima_model"):
-        assert f"{upstream} " not in out.replace("\n", " "), out
+    rules = set(out.split())
+    assert {"variance_model", "filter_tiny_sim"} <= rules, out
+    assert not {"simulate_tiny_sim", "ingest_tiny_sim", "stationarity", "arima_model"} & rules, out
 
 
 def test_bad_input_stops_with_one_line_and_no_output(tmp_path):

@@ -166,9 +166,14 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
     return out
 
 
+def tau_mask(taus: np.ndarray, lo_s: float, hi_s: float) -> np.ndarray:
+    """The taus inside [lo_s, hi_s] (up to rounding of whole-sample taus)."""
+    return (taus >= lo_s * (1 - 1e-9)) & (taus <= hi_s * (1 + 1e-9))
+
+
 def mean_ratio(taus: np.ndarray, num: np.ndarray, den: np.ndarray, lo_s: float, hi_s: float):
     """Mean of num/den over the taus inside [lo_s, hi_s], and the range actually covered."""
-    sel = (taus >= lo_s * (1 - 1e-9)) & (taus <= hi_s * (1 + 1e-9))
+    sel = tau_mask(taus, lo_s, hi_s)
     if not sel.any():
         return np.nan, (np.nan, np.nan)
     return float(np.mean(num[sel] / den[sel])), (float(taus[sel].min()), float(taus[sel].max()))

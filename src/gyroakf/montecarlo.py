@@ -71,6 +71,8 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
                     f"{exp}_{source}_akf_over_kf": akf_v / kf_v}
             if exp == "long":
                 taus = allan.log_taus(z.size - b, fs)
+                taus = taus[np.any([allan.tau_mask(taus, lo, hi) for lo, hi in cfg["adev_ranges_s"]],
+                                   axis=0)]  # only the taus the ratios read
                 t, a_kf = allan.oadev(kf[b:], fs, taus)
                 _, a_akf = allan.oadev(akf[b:], fs, taus)
                 for lo, hi in cfg["adev_ranges_s"]:

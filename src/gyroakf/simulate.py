@@ -36,6 +36,8 @@ d_k            slow thermal drift ``A (1 - exp(-t/T_w))`` on the long log only (
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from .units import DPH_PER_DPS
@@ -74,11 +76,33 @@ def flicker_noise(n: int, b_dps: float, rng: np.random.Generator) -> np.ndarray:
     """
     if b_dps == 0 or n == 0:
         return np.zeros(n)
-    k = np.arange(1, n)
-    h = np.r_[1.0, np.cumprod((k - 0.5) / k)]
     w = rng.standard_normal(n) * b_dps
-    size = 1 << int(np.ceil(np.log2(2 * n)))
-    return np.fft.irfft(np.fft.rfft(w, size) * np.fft.rfft(h, size), size)[:n]
+    size = fft_size(2 * n - 1)  # linear, not circular, convolution
+    return np.fft.irfft(np.fft.rfft(w, size) * _flicker_response(n, size), size)[:n]
+
+
+def fft_size(n: int) -> int:
+    """Smallest 2^a 3^b 5^c >= n: a fast FFT length (about 1.4 times cheaper than the next
+    power of two on average)."""
+    best = 1 << max(0, int(np.ceil(np.log2(max(n, 1)))))
+    p5 = 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            p = p35 * (1 << max(0, int(np.ceil(np.log2(n / p35)))))  # times a power of two
+            best = min(best, p)
+            p35 *= 3
+        p5 *= 5
+    return best
+
+
+@functools.lru_cache(maxsize=8)
+def _flicker_response(n: int, size: int) -> np.ndarray:
+    """rfft of the Kasdin filter's first n taps, once per record length (read-only)."""
+    k = np.arange(1, n)
+    out = np.fft.rfft(np.r_[1.0, np.cumprod((k - 0.5) / k)], size)
+    out.flags.writeable = False
+    return out
 
 
 def table_variance(rate_dps: np.ndarray, table_rate_dps: np.ndarray,

@@ -15,10 +15,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
-import statsmodels.api as sm
 from numpy.polynomial import polynomial as P
-from statsmodels.tools.sm_exceptions import InterpolationWarning
-from statsmodels.tsa.stattools import adfuller, kpss
 
 PAPER_AR = np.array([0.242, 0.220, -0.462])
 PAPER_Q_DPS2 = 0.0019
@@ -26,6 +23,9 @@ PAPER_Q_DPS2 = 0.0019
 
 def stationarity_tests(x: np.ndarray, max_d: int = 2) -> list[dict]:
     """ADF (H0: unit root) and KPSS (H0: level-stationary) on x and its differences."""
+    from statsmodels.tools.sm_exceptions import InterpolationWarning  # seconds to import: here only
+    from statsmodels.tsa.stattools import adfuller, kpss
+
     rows = []
     y = np.asarray(x, dtype=float) - np.mean(x)
     for d in range(max_d + 1):
@@ -60,24 +60,52 @@ def lagged(z: np.ndarray, n: int, start: int) -> tuple[np.ndarray, np.ndarray]:
     return y, X
 
 
+def ols_nested(y: np.ndarray, X: np.ndarray, orders) -> list[dict]:
+    """OLS of y on the first n columns of X, for each n in ``orders``, from one QR of X::
+
+        X = Q R,  beta_n = R_n^-1 (Q^T y)_{1..n},  Cov(beta_n) = s^2 R_n^-1 R_n^-T
+
+    with s^2 = SSR / (nobs - n); log-likelihood, AIC and BIC as statsmodels' OLS without a
+    constant: llf = -nobs/2 (log(2 pi SSR / nobs) + 1), AIC = -2 llf + 2 n,
+    BIC = -2 llf + n log(nobs). Returns ar, se, sigma2 (SSR / nobs), aic, bic, nobs per n.
+    """
+    q, r = np.linalg.qr(X)
+    qty = q.T @ y
+    nobs = y.size
+    out = []
+    for n in orders:
+        rn_inv = np.linalg.inv(r[:n, :n])
+        beta = rn_inv @ qty[:n]
+        resid = y - X[:, :n] @ beta
+        ssr = float(resid @ resid)
+        se = np.sqrt(np.sum(rn_inv**2, axis=1) * ssr / (nobs - n))
+        llf = -nobs / 2.0 * (np.log(2.0 * np.pi * ssr / nobs) + 1.0)
+        out.append({"n": n, "ar": beta, "se": se, "sigma2": ssr / nobs,
+                    "aic": float(-2.0 * llf + 2.0 * n), "bic": float(-2.0 * llf + n * np.log(nobs)),
+                    "nobs": nobs})
+    return out
+
+
+def pooled_design(series: list[np.ndarray], n: int, start: int) -> tuple[np.ndarray, np.ndarray]:
+    """The regression of every series' z_k on its own z_{k-1..k-n}, stacked."""
+    ys, Xs = zip(*(lagged(np.asarray(z, float), n, start) for z in series))
+    return np.concatenate(ys), np.vstack(Xs)
+
+
 def fit_ar(series: list[np.ndarray], n: int, start: int | None = None) -> dict:
     """OLS AR(n) without intercept, pooled over several series (lags never cross series).
 
     ``start`` is the first regressand index of each series; a common ``start`` across
     orders makes AIC/BIC comparable. Returns ar, se, sigma2 (residual variance, ML),
-    aic, bic, nobs.
+    aic, bic, nobs (:func:`ols_nested`).
     """
-    start = n if start is None else start
-    ys, Xs = zip(*(lagged(np.asarray(z, float), n, start) for z in series))
-    res = sm.OLS(np.concatenate(ys), np.vstack(Xs)).fit()
-    nobs = int(res.nobs)
-    return {"n": n, "ar": res.params, "se": res.bse, "sigma2": float(res.ssr / nobs),
-            "aic": float(res.aic), "bic": float(res.bic), "nobs": nobs}
+    return ols_nested(*pooled_design(series, n, n if start is None else start), [n])[0]
 
 
 def select_order(series: list[np.ndarray], max_n: int) -> list[dict]:
-    """AIC and BIC of AR(1..max_n), all on the same sample (from index max_n of each series)."""
-    return [fit_ar(series, n, start=max_n) for n in range(1, max_n + 1)]
+    """AIC and BIC of AR(1..max_n), all on the same sample (from index max_n of each
+    series): the nested fits of one design matrix."""
+    return ols_nested(*pooled_design(series, max_n, max_n), range(1, max_n + 1))
 
 
 def expand_arima(ar: np.ndarray, d: int) -> np.ndarray:

@@ -166,19 +166,23 @@ def sim_params(ds):
     return p
 
 
-def sim_log(wc):
-    for i, log in LOGS[wc.ds].items():
-        if log["file"] == wc.file:
-            return {"id": i, "kind": log["kind"], "rate_dps": log["rate_dps"],
-                    "seed_key": list(LOGS[wc.ds]).index(i)}
-    raise DataError(f"{MANIFESTS[wc.ds]['manifest_path']}: no log file '{wc.file}' in the manifest")
+def rule_id(ds):
+    """A dataset's name as part of a rule name (one rule per dataset where a job writes
+    every log of it)."""
+    return re.sub(r"\W", "_", ds)
 
 
-def ingest_params(wc):
-    m, log = MANIFESTS[wc.ds], LOGS[wc.ds][wc.log]
+def sim_log(ds, log_id):
+    log = LOGS[ds][log_id]
+    return {"id": log_id, "kind": log["kind"], "rate_dps": log["rate_dps"],
+            "seed_key": list(LOGS[ds]).index(log_id)}
+
+
+def ingest_params(ds, log_id):
+    m, log = MANIFESTS[ds], LOGS[ds][log_id]
     ref = profile = None
     if log["kind"] == "changing":
-        entry = m["changing_rate_logs"][int(wc.log.split("_")[1])]
+        entry = m["changing_rate_logs"][int(log_id.split("_")[1])]
         if "reference_column" in entry:
             ref = {"column": entry["reference_column"]}
         else:
@@ -195,12 +199,23 @@ def constant_meta(ds):
     return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] for i in ids]}
 
 
-def filter_inputs(wc):
-    return {"log": f"results/{wc.ds}/ingest/{experiment_log(wc.ds, wc.experiment)}.npz",
-            "arima": f"results/{wc.ds}/models/arima_model.json",
-            "variance": f"results/{wc.ds}/models/variance_model.json",
-            "code": pkg("kalman", "variance", "adaptive")} | (
-        {"mle": f"results/{wc.ds}/models/mle_noise.json"} if wc.source == "fitted" else {})
+def filter_runs(ds):
+    """(model source, experiment) of every filtering run of a dataset."""
+    return [(s, e) for s in config["filter"]["model_sources"] for e in available_experiments(ds)]
+
+
+def filtered_path(ds, source, experiment):
+    return f"results/{ds}/filtered/{source}/{experiment}.npz"
+
+
+def filter_inputs(ds):
+    inp = {e: f"results/{ds}/ingest/{experiment_log(ds, e)}.npz" for e in available_experiments(ds)}
+    inp |= {"arima": f"results/{ds}/models/arima_model.json",
+            "variance": f"results/{ds}/models/variance_model.json",
+            "code": pkg("kalman", "variance", "adaptive")}
+    if "fitted" in config["filter"]["model_sources"]:
+        inp["mle"] = f"results/{ds}/models/mle_noise.json"
+    return inp
 
 
 def experiment_params(ds, experiment):
@@ -209,7 +224,7 @@ def experiment_params(ds, experiment):
 
 
 def filtered(ds, experiment):
-    return {s: f"results/{ds}/filtered/{s}/{experiment}.npz"
+    return {s: filtered_path(ds, s, experiment)
             for s in config["filter"]["model_sources"]} | {"code": pkg("metrics", "plotting")}
 
 
@@ -218,9 +233,16 @@ def allan_series_names():
     return ["raw"] + [f"{s}_{f}" for s in config["filter"]["model_sources"] for f in ("kf", "akf")]
 
 
-def allan_input(ds, series):
-    source = config["filter"]["model_sources"][0] if series == "raw" else series.split("_", 1)[0]
-    return {"log": f"results/{ds}/filtered/{source}/long.npz", "code": pkg("allan", "simulate")}
+def allan_series_source(series):
+    """(model source whose long-log file holds the series, column): raw from the first."""
+    if series == "raw":
+        return config["filter"]["model_sources"][0], "raw"
+    return tuple(series.split("_", 1))
+
+
+def allan_inputs(wc):
+    return {s: filtered_path(wc.ds, s, "long") for s in config["filter"]["model_sources"]} | {
+        "code": pkg("allan", "simulate", "plotting")}
 
 
 def reproduction_inputs(wc):
@@ -269,8 +291,7 @@ def notebook_outputs(ds):
 
 def baseline_inputs(wc):
     exps = available_experiments(wc.ds)
-    inp = {f"{s}_{e}": f"results/{wc.ds}/filtered/{s}/{e}.npz"
-           for s in config["filter"]["model_sources"] for e in exps}
+    inp = {f"{s}_{e}": filtered_path(wc.ds, s, e) for s in config["filter"]["model_sources"] for e in exps}
     return inp | {"code": pkg("adaptive", "metrics", "plotting")}
 
 

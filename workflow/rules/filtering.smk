@@ -1,27 +1,34 @@
 # Stage 4: KF and A-KF on the three experiments (Table 2, Figs. 5-8) and the R/q sweep.
+# One filtering job per dataset runs every model source on every experiment: each run
+# takes well under a second once compiled, less than a start-up.
 
 
-rule filter_run:
-    input:
-        unpack(filter_inputs),
-    output:
-        "results/{ds}/filtered/{source}/{experiment}.npz",
-    params:
-        filter=config["filter"],
-        baselines=config["baselines"],
-        rate_dps=lambda wc: LOGS[wc.ds][experiment_log(wc.ds, wc.experiment)]["rate_dps"],
-    threads: 1
-    resources:
-        mem_mb=4000,
-        runtime=30,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/{ds}/filter/{source}_{experiment}.log",
-    benchmark:
-        "benchmarks/results/{ds}/filter_{source}_{experiment}.tsv"
-    script:
-        "../../scripts/filter_run.py"
+for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
+
+    rule:
+        name:
+            f"filter_{rule_id(_ds)}"
+        input:
+            **filter_inputs(_ds),
+        output:
+            [filtered_path(_ds, s, e) for s, e in filter_runs(_ds)],
+        params:
+            filter=config["filter"],
+            baselines=config["baselines"],
+            runs=[{"source": s, "experiment": e,
+                   "rate_dps": LOGS[_ds][experiment_log(_ds, e)]["rate_dps"]} for s, e in filter_runs(_ds)],
+        threads: 1
+        resources:
+            mem_mb=4000,
+            runtime=30,
+        conda:
+            "../envs/gyroakf.yaml"
+        log:
+            f"logs/{_ds}/filter.log",
+        benchmark:
+            f"benchmarks/results/{_ds}/filter.tsv"
+        script:
+            "../../scripts/filter_run.py"
 
 
 rule table2_constant_rate:

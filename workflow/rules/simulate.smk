@@ -1,44 +1,28 @@
-# Stage 0: write the simulated dataset's raw logs (only datasets with a 'simulate' block).
+# Stage 0: write each simulated dataset's raw logs (datasets with a 'simulate' block). One
+# job per dataset writes the calibration and every log: a log takes less than a start-up.
 
+for _ds in SIMULATED:
 
-rule simulate_calibration:
-    input:
-        code=pkg("simulate"),
-    output:
-        "results/{ds}/raw/simulation.json",
-    params:
-        sim=lambda wc: sim_params(wc.ds),
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/{ds}/simulate_calibration.log",
-    localrule: True
-    script:
-        "../../scripts/simulate_calibration.py"
-
-
-rule simulate_log:
-    input:
-        calibration="results/{ds}/raw/simulation.json",
-        code=pkg("simulate"),
-    output:
-        "results/{ds}/raw/{file}",
-    wildcard_constraints:
-        file=r"[^/]+\.csv",
-    params:
-        sim=lambda wc: sim_params(wc.ds),
-        log=sim_log,
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=10,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/{ds}/simulate/{file}.log",
-    script:
-        "../../scripts/simulate_log.py"
+    rule:
+        name:
+            f"simulate_{rule_id(_ds)}"
+        input:
+            code=pkg("simulate"),
+        output:
+            calibration=f"results/{_ds}/raw/simulation.json",
+            logs=[raw_path(_ds, i) for i in LOGS[_ds]],
+        params:
+            sim=sim_params(_ds),
+            logs=[sim_log(_ds, i) for i in LOGS[_ds]],
+        threads: 1
+        resources:
+            mem_mb=2000,
+            runtime=10,
+        conda:
+            "../envs/gyroakf.yaml"
+        log:
+            f"logs/{_ds}/simulate.log",
+        benchmark:
+            f"benchmarks/results/{_ds}/simulate.tsv"
+        script:
+            "../../scripts/simulate.py"

@@ -1,17 +1,41 @@
-"""Fig. 9, the ADEV table, the IEEE 952 noise terms and the paper's A-KF/KF ADEV ratios."""
+"""Allan deviation of each series of the long log with IEEE 952 terms (reading and fit);
+Fig. 9, the ADEV table, the noise terms and the paper's A-KF/KF ADEV ratios."""
+import logging
+
 import numpy as np
 import pandas as pd
 
 from gyroakf import allan, plotting
-from gyroakf.io import read_json, save_figure, write_csv
+from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json
 from gyroakf.rulekit import run
 
 DPH = 3600.0
 
 
+def series(path: str, y: np.ndarray, fs: float, cfg: dict, name: str) -> dict:
+    taus = allan.log_taus(y.size, fs, cfg["taus_per_decade"], cfg["max_tau_fraction"])
+    if taus.size < 3:
+        raise DataError(f"{path}: {y.size} samples give {taus.size} Allan taus, at least 3 needed")
+    a = allan.adev(y, fs, taus)
+    ieee = allan.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"])
+    fit = allan.fit_noise_terms(a, y.size, fs, allan.fit_terms_for(ieee), cfg["bootstrap_replicas"],
+                                cfg["seed"], cfg["min_edf"], domain=cfg["bootstrap_domain"])
+    logging.info("%s: N %.3g deg/sqrt(h), B %.3g deg/h (fit)", name, fit["N"]["value"],
+                 fit["B"]["value"])
+    return {**a, "n": y.size, "ieee952": ieee, "fit": fit}
+
+
 def main(smk):
-    cfg = smk.params.allan
-    runs = {s: read_json(getattr(smk.input, s)) for s in smk.params.series}
+    cfg, fs = smk.params.allan, smk.params.fs_hz
+    burn = int(round(smk.params.burn_in_s * fs))
+    logs = {}
+    runs = {}
+    for (name, (source, column)), out in zip(smk.params.series.items(), smk.output.series):
+        path = getattr(smk.input, source)
+        if path not in logs:
+            logs[path] = read_npz(path)
+        runs[name] = series(path, logs[path][column][burn:], fs, cfg, name)
+        write_json(out, runs[name])
     adev_rows, term_rows = [], []
     for s, a in runs.items():
         for t, d, lo, hi, e in zip(a["tau_s"], a["adev_dps"], a["lo_dps"], a["hi_dps"], a["edf"]):
