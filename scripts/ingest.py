@@ -1,17 +1,19 @@
 """Read and validate each raw log of a dataset; store each as a binary intermediate."""
 import logging
 
-from gyroakf import metrics
-from gyroakf.io import DataError, check_commanded_rate, read_log, write_npz
+from gyroakf import ingest
+from gyroakf.io import DataError, write_npz
+from gyroakf.manifest import check_commanded_rate
+from gyroakf.readers import read_log
 from gyroakf.rulekit import run
 
 
-def ingest(path: str, p: dict, out: str) -> None:
+def ingest_log(path: str, p: dict, out: str) -> None:
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
                    p["reference"], p["axis"])
     y = log["rate_dps"]
     if p["despike_sigma"]:
-        log["rate_dps"], spikes = metrics.despike(y, p["despike_sigma"])
+        log["rate_dps"], spikes = ingest.despike(y, p["despike_sigma"])
         if spikes.size:
             logging.warning("%s: %d samples beyond %g robust sigmas replaced by interpolation "
                             "(first at t = %.2f s)", path, spikes.size, p["despike_sigma"],
@@ -21,7 +23,7 @@ def ingest(path: str, p: dict, out: str) -> None:
                              p["rate_tolerance_dps"], p["gyro_unit"])
     if p["profile"] is not None:
         try:
-            log["ref_dps"] = metrics.trapezoid_reference(log["t_s"], log["rate_dps"],
+            log["ref_dps"] = ingest.trapezoid_reference(log["t_s"], log["rate_dps"],
                                                          p["profile"]["rate_dps"],
                                                          p["profile"]["angle_deg"])
         except ValueError as e:
@@ -34,7 +36,7 @@ def main(smk):
     errors = []  # every bad log is named, not only the first
     for path, p, out in zip(smk.input.raw, smk.params.logs, smk.output):
         try:
-            ingest(path, p, out)
+            ingest_log(path, p, out)
         except DataError as e:
             errors.append(e)
     for e in errors[:-1]:
