@@ -1,11 +1,12 @@
 # Command 1: `make`      -> create .venv from pinned requirements, regenerate every result
 #                           and the HTML report (results/report.html).
-# Command 2: `make test` -> create .venv if needed, run the test suite.
+# Command 2: `make test` -> create .venv if needed, run the test suite (`make test-slow`: the
+#                           slow end-to-end and reference checks).
 VENV ?= .venv
 CORES ?= 2
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all results real test report lint clean
+.PHONY: all results real test test-slow report lint clean
 
 all: results
 
@@ -20,6 +21,11 @@ real: $(VENV)/.installed
 
 test: $(VENV)/.installed
 	pytest -q
+
+# The checks kept out of `make test` for time (marked slow): both measured datasets end to
+# end, the AVAR-domain bootstrap against resimulated records.
+test-slow: $(VENV)/.installed
+	pytest -q -m slow
 
 report: $(VENV)/.installed
 	snakemake --cores $(CORES) --report results/report.html

@@ -20,6 +20,7 @@ import argparse
 import csv
 import io
 import os
+import resource
 import subprocess
 import sys
 import tarfile
@@ -62,14 +63,21 @@ def imported_package(tree: Path, env: dict) -> str:
                           cwd=tree, env=env, capture_output=True, text=True, check=True).stdout.strip()
 
 
-def snakemake(tree: Path, env: dict, cores: int, extra: list[str]) -> float:
-    t0 = time.perf_counter()
+def cpu_children() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def snakemake(tree: Path, env: dict, cores: int, extra: list[str]) -> tuple[float, float]:
+    """(wall, CPU seconds of every process of the run): CPU time is what a busy machine
+    inflates least."""
+    t0, c0 = time.perf_counter(), cpu_children()
     p = subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(cores), *extra],
                        cwd=tree, env=env, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, cpu_children() - c0
     if p.returncode != 0:
         sys.exit(f"snakemake failed in {tree}:\n{p.stderr[-3000:]}")
-    return wall
+    return wall, cpu
 
 
 def slowest_jobs(tree: Path, k: int = 10) -> list[tuple[float, str]]:
@@ -110,21 +118,22 @@ def compare_reports(a: Path, b: Path) -> None:
             continue
         key = [c for c in new[0] if c in ("section", "quantity", "item", "model_source", "metric")
                and c in old[0]]
-        ours_col = next(c for c in ("ours", "value", "reproduced") if c in new[0])
+        cols = [c for c in ("ours", "ours_paper_model") if c in new[0] and c in old[0]]
         idx = {tuple(r[c] for c in key): r for r in old}
         same = changed = 0
-        print(f"\n{ds}: reproduction.csv, {len(new)} rows (keys {', '.join(key)}; column {ours_col})")
+        print(f"\n{ds}: reproduction.csv, {len(new)} rows (keys {', '.join(key)}; columns {', '.join(cols)})")
         for r in new:
             o = idx.get(tuple(r[c] for c in key))
             if o is None:
-                print(f"  new row: {[r[c] for c in key]} = {r[ours_col]}")
+                print(f"  new row: {' / '.join(r[c] for c in key)}")
                 continue
-            x, y = as_float(r[ours_col]), as_float(o.get(ours_col))
-            if r[ours_col] == o.get(ours_col) or (x == y) or (abs(x - y) <= 1e-9 * max(abs(x), abs(y))):
-                same += 1
-                continue
-            changed += 1
-            print(f"  {' / '.join(r[c] for c in key)}: {o.get(ours_col)} -> {r[ours_col]}")
+            for col in cols:
+                x, y = as_float(r[col]), as_float(o[col])
+                if r[col] == o[col] or x == y or abs(x - y) <= 1e-9 * max(abs(x), abs(y)):
+                    same += 1
+                    continue
+                changed += 1
+                print(f"  {' / '.join(r[c] for c in key)} [{col}]: {o[col]} -> {r[col]}")
         print(f"  identical: {same}, changed: {changed}")
         for name, label in (("monte_carlo_summary.csv", "quantity"), ("allan_noise_terms.csv", None)):
             new_t, old_t = (read_table(r / "results" / ds / "tables" / name) for r in (a, b))
@@ -171,13 +180,15 @@ def main() -> None:
             fresh = snakemake(tree, env, args.cores, extra)
             noop = snakemake(tree, env, args.cores, extra)
             walls[name, label] = (fresh, noop)
-            print(f"  {label}: fresh {fresh:6.1f} s, no-op {noop:5.2f} s", flush=True)
+            print(f"  {label}: fresh {fresh[0]:6.1f} s wall ({fresh[1]:6.1f} s CPU), "
+                  f"no-op {noop[0]:5.2f} s wall ({noop[1]:5.2f} s CPU)", flush=True)
     (cur, cur_tree), (bl, bl_tree) = trees.items()
-    print(f"\n{'run':24s} {'this checkout':>14s} {'baseline':>10s} {'speed-up':>9s}")
+    print(f"\n{'run':30s} {'this checkout':>14s} {'baseline':>10s} {'speed-up':>9s}")
     for label, _ in runs:
         for i, kind in enumerate(("fresh", "no-op")):
-            a, b = walls[cur, label][i], walls[bl, label][i]
-            print(f"{label + ' ' + kind:24s} {a:12.2f} s {b:8.2f} s {b / a:8.1f}x")
+            for j, what in enumerate(("wall", "CPU")):
+                a, b = walls[cur, label][i][j], walls[bl, label][i][j]
+                print(f"{label + ' ' + kind + ' ' + what:30s} {a:12.2f} s {b:8.2f} s {b / a:8.1f}x")
     for name, tree in trees.items():
         print(f"\nten slowest jobs, {name} (benchmark files, s):")
         for s, job in slowest_jobs(tree):

@@ -33,9 +33,8 @@ def interrupted_run(d: Path) -> None:
 
 
 @pytest.fixture(scope="module")
-def two_runs(tmp_path_factory):
-    a = workdir(tmp_path_factory.mktemp("fresh"), {"tiny-sim": TINY}, CONFIG)
-    smk(a)
+def two_runs(tiny, tmp_path_factory):
+    a = tiny  # the fresh run (never modified by the tests that read it)
     b = workdir(tmp_path_factory.mktemp("interrupted"), {"tiny-sim": TINY}, CONFIG)
     interrupted_run(b)
     return digests(a / "results"), digests(b / "results")

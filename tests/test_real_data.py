@@ -9,7 +9,8 @@ from test_workflow import smk
 
 ROOT = Path(__file__).resolve().parents[1]
 REAL = ROOT.parent / "shared" / "data" / "real"
-pytestmark = pytest.mark.skipif(not REAL.is_dir(), reason=f"real datasets not present at {REAL}")
+pytestmark = [pytest.mark.skipif(not REAL.is_dir(), reason=f"real datasets not present at {REAL}"),
+              pytest.mark.slow]  # both measured datasets in full: `make test-slow`
 
 
 @pytest.fixture(scope="module")

@@ -50,13 +50,6 @@ def smk(cwd, *args, check=True):
     return p
 
 
-@pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
-    d = workdir(tmp_path_factory.mktemp("wf"), {"tiny-sim": TINY}, CONFIG)
-    smk(d)
-    return d
-
-
 def test_outputs(tiny):
     r = tiny / "results/tiny-sim"
     for f in ("tables/table1_variance.csv", "models/variance_model.json",

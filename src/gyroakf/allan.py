@@ -16,7 +16,6 @@ minimum).
 
 from __future__ import annotations
 
-import allantools
 import numba
 import numpy as np
 
@@ -104,6 +103,8 @@ def oadev(y: np.ndarray, fs_hz: float, taus: np.ndarray,
 def adev(y: np.ndarray, fs_hz: float, taus: np.ndarray, ci: float = 0.683) -> dict:
     """Overlapping ADEV (deg/s) with a confidence interval from Greenhall's EDF, the noise
     type at each tau taken from the local slope."""
+    import allantools  # its scipy.stats import takes a second: only where the EDF is needed
+
     t, dev = oadev(y, fs_hz, taus)
     alpha = alpha_from_slope(local_slope(t, dev)) if t.size > 1 else np.zeros(t.size, int)
     n = y.size

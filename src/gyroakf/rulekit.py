@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import os
 import sys
 import warnings
 
@@ -14,9 +15,7 @@ def run(main, smk) -> None:
 
     Snakemake then removes the job's (atomically written, so never partial) outputs.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
+    os.environ.setdefault("MPLBACKEND", "Agg")  # headless, without importing matplotlib here
     log_path = smk.log[0] if len(smk.log) else None
     handlers = [logging.StreamHandler(sys.stderr)]
     if log_path:
