@@ -29,16 +29,25 @@ def test_datasheet_arw_gives_paper_q():
     assert sim.white_variance_dps2(0.26, 100) == pytest.approx(0.0019, abs=3e-5)
 
 
-def test_per_rate_variance_matches_table1(params):
-    cal = sim.calibration(params)
-    z = []
-    for k, (rate, target) in enumerate(zip(params["table_rate_dps"], params["table_var_dps2"])):
-        y = sim.simulate_log(sim.constant_profile(rate, 60, 100), params, cal["scale_error"], k)
+@pytest.mark.parametrize("colour", ["blue", "white"])
+def test_per_rate_variance_matches_table1(params, colour):
+    # Both hypotheses are calibrated alike: the same raw per-rate variance, blue or white.
+    p = dict(params, excess_colour=colour)
+    cal = sim.calibration(p)
+    z, lag1 = [], []
+    for k, (rate, target) in enumerate(zip(p["table_rate_dps"], p["table_var_dps2"])):
+        y = sim.simulate_log(sim.constant_profile(rate, 60, 100), p, cal["scale_error"], k)
         # sampling s.d. of a variance estimate from 6000 nearly independent samples
         z.append((y.var(ddof=1) - target) / (target * np.sqrt(2 / y.size)))
+        d = y - y.mean()
+        lag1.append(np.dot(d[1:], d[:-1]) / np.dot(d, d))
     z = np.array(z)
     assert np.all(np.abs(z) < 4.5)
     assert abs(z.mean()) < 4.5 / np.sqrt(z.size)
+    if colour == "white":  # neighbouring samples uncorrelated, within sampling error
+        assert np.all(np.abs(lag1) < 4.5 / np.sqrt(6000))
+    else:  # blue: lag-1 autocorrelation -v/2 / V_table, below -0.4 for most of Table 1
+        assert np.median(lag1) < -0.4
 
 
 def test_calibrated_raw_statistics(params):
@@ -92,3 +101,29 @@ def test_seeded_and_deterministic(params):
     c = sim.simulate_log(np.full(500, 10.0), params, 0.01, 4)
     np.testing.assert_array_equal(a, b)
     assert not np.allclose(a, c)
+
+
+@pytest.fixture(scope="module")
+def white(params):
+    return dict(params, excess_colour="white")
+
+
+def test_white_hypothesis_arw_is_implied_by_table1(white):
+    # ARW = 60 sqrt(V_table / fs) (about 0.98 deg/sqrt(h) at the paper's 40 deg/s), read from
+    # the ADEV at tau = 1 s and 10 s within 4 sampling s.d. (Greenhall EDF, white FM).
+    t1 = {e["rate_dps"]: e["variance"] for e in paper.numbers()["table1_variance"]}
+    target = 60 * np.sqrt(t1[40] / 100)
+    assert sim.sensor_arw_dpsh(40, white) == pytest.approx(target, rel=1e-12)
+    assert sim.sensor_arw_dpsh(40, dict(white, excess_colour="blue")) == white["arw_dpsh"]
+    p = dict(white, bias_instability_dph=0.0)
+    y = sim.simulate_log(sim.constant_profile(40.0, 2000, 100), p, 0.0, 5)
+    taus = np.array([1.0, 10.0])
+    _, adev, *_ = allantools.oadev(y, rate=100, data_type="freq", taus=taus)
+    for tau, a in zip(taus, adev):
+        edf = allantools.edf_greenhall(alpha=0, d=2, m=int(tau * 100), N=y.size, overlapping=True)
+        assert abs(a * 60 * np.sqrt(tau) / target - 1) < 4 * np.sqrt(0.5 / edf)
+
+
+def test_excess_colour_is_checked(params):
+    with pytest.raises(ValueError, match="excess_colour"):
+        sim.simulate_log(np.full(10, 1.0), dict(params, excess_colour="pink"), 0.0, 1)

@@ -1,60 +1,26 @@
 import math
 import re
+import sys
 from pathlib import Path
-
-import yaml
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
 
 import gyroakf
 from gyroakf import paper
-from gyroakf.io import DataError
-from gyroakf.manifest import check_manifest, log_table
+from gyroakf.io import DataError, remove_orphaned_temporaries
+from gyroakf.manifest import log_table
+from gyroakf.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
 PKG_DIR = Path(gyroakf.__file__).parent
+SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
+CONFIG_SOURCE = ", ".join(map(str, workflow.configfiles)) or "config"
 
-
-def schema_message(e):
-    """The one informative line of a schema validation error."""
-    lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]
-    line = next((ln for ln in lines if "Error validating" not in ln), lines[0] if lines else str(e))
-    return line.removeprefix("ValidationError: ")
-
-
-try:
-    validate(config, "../schemas/config.schema.yaml", set_default=True)
-except WorkflowError as e:
-    raise DataError(f"config: {schema_message(e)}") from None
-
-
-def _load_manifest(path):
-    if not Path(path).is_file():
-        raise DataError(f"{path}: manifest not found (config datasets)")
-    with open(path) as f:
-        m = yaml.safe_load(f)
-    if not isinstance(m, dict):
-        raise DataError(f"{path}: manifest is not a YAML mapping")
-    try:
-        validate(m, "../schemas/manifest.schema.yaml", set_default=True)
-    except WorkflowError as e:
-        raise DataError(f"{path}: {schema_message(e)}") from None
-    check_manifest(m, path)
-    if "simulate" not in m:
-        if "data_dir" not in m:
-            raise DataError(f"{path}: 'data_dir' is required for a measured dataset")
-        m["data_dir"] = m["data_dir"].format(**config["data_roots"])
-        for log in log_table(m):
-            f = Path(m["data_dir"]) / log["file"]
-            if not f.exists():
-                raise DataError(f"{f}: file not found (listed in {path})")
-    m["manifest_path"] = path
-    return m
+check_no_shared_values(config, CONFIG_SOURCE)
+check_schema(config, SCHEMAS / "config.schema.yaml", CONFIG_SOURCE)
 
 
 def _by_name(paths):
     out = {}
     for path in paths:
-        m = _load_manifest(path)
+        m = load_dataset_manifest(path, config["data_roots"], SCHEMAS / "manifest.schema.yaml")
         if m["name"] in out:
             raise DataError(f"{path}: dataset name '{m['name']}' is also used by "
                             f"{out[m['name']]['manifest_path']}")
@@ -63,6 +29,13 @@ def _by_name(paths):
 
 
 MANIFESTS = _by_name(config["datasets"])
+
+
+onstart:
+    for tmp in remove_orphaned_temporaries("results"):
+        print(f"removed {tmp}: temporary of a killed run", file=sys.stderr)
+
+
 LOGS = {ds: {log["id"]: log for log in log_table(m)} for ds, m in MANIFESTS.items()}
 SIMULATED = [ds for ds, m in MANIFESTS.items() if "simulate" in m]
 
@@ -146,7 +119,7 @@ def all_outputs():
         for e in available_experiments(ds):
             out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
         out += [f"results/{ds}/tables/mle_noise.csv"]
-        if ds in SIMULATED and config["monte_carlo"]["replicates"] > 1:
+        if monte_carlo_on(ds):
             out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
         if available_experiments(ds):
             out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
@@ -154,9 +127,15 @@ def all_outputs():
     return out
 
 
+def monte_carlo_on(ds):
+    """Monte Carlo replicates run on a simulated dataset unless its manifest turns them off."""
+    return (ds in SIMULATED and config["monte_carlo"]["replicates"] > 1
+            and MANIFESTS[ds]["simulate"]["monte_carlo"])
+
+
 def sim_params(ds):
     m = MANIFESTS[ds]
-    p = dict(m["simulate"])
+    p = {k: v for k, v in m["simulate"].items() if k != "monte_carlo"}  # not a sensor term
     t1 = paper.numbers()["table1_variance"]
     p["sample_rate_hz"] = m["sample_rate_hz"]
     p["table_rate_dps"] = [r["rate_dps"] for r in t1]
@@ -262,8 +241,10 @@ def reproduction_inputs(wc):
         inp["baselines"] = f"{r}/tables/baselines.csv"
     if ds in SIMULATED:
         inp["simulation"] = f"{r}/raw/simulation.json"
-        if config["monte_carlo"]["replicates"] > 1:
+        if monte_carlo_on(ds):
             inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
+    if ds in hypothesis_datasets():
+        inp["hypotheses"] = "results/hypotheses_summary.txt"
     return inp | {"code": pkg("reproduction", "variance")}
 
 
@@ -306,3 +287,21 @@ def monte_carlo_cfg(ds):
             "max_ar_order": ts_cfg["max_ar_order"], "burn_in_s": config["experiments"]["burn_in_s"],
             "max_lag_s": config["experiments"]["max_lag_s"],
             "adev_ranges_s": config["allan"]["ratio_ranges_s"]}
+
+
+def hypothesis_datasets():
+    """Simulated datasets that have all three experiments: one sensor hypothesis each."""
+    return [ds for ds in SIMULATED if len(available_experiments(ds)) == 3]
+
+
+def forensic_inputs(wc):
+    logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
+            for e in ("constant", "changing", "long")}
+    return logs | {"arima": f"results/{wc.ds}/models/arima_model.json",
+                   "variance": f"results/{wc.ds}/models/variance_model.json",
+                   "code": pkg("forensic", "kalman", "allan", "metrics")}
+
+
+def hypotheses_outputs():
+    """The cross-dataset table, when this run has a simulated hypothesis."""
+    return list(rules.hypotheses.output) if hypothesis_datasets() else []
