@@ -22,8 +22,9 @@ real: $(VENV)/.installed
 test: $(VENV)/.installed
 	pytest -q
 
-# The checks kept out of `make test` for time (marked slow): both measured datasets end to
-# end, the AVAR-domain bootstrap against resimulated records.
+# Checks kept out of `make test` for time (marked slow): both measured datasets end to end,
+# the AVAR-domain bootstrap against resimulated records, code dependencies in a copy of the
+# tree, the compiled-code cache.
 test-slow: $(VENV)/.installed
 	pytest -q -m slow
 

@@ -8,8 +8,7 @@ import pandas as pd
 from gyroakf import allan, plotting
 from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json
 from gyroakf.rulekit import run
-
-DPH = 3600.0
+from gyroakf.units import DPH_PER_DPS as DPH
 
 
 def series(path: str, y: np.ndarray, fs: float, cfg: dict, name: str) -> dict:

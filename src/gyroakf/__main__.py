@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import kalman
+from . import cli_characterize, kalman
 from .io import DataError, read_json, write_csv
 from .messages import shorten
 from .readers import read_log
@@ -77,7 +77,7 @@ def check_output(output, inputs) -> None:
         return
     for src in inputs:
         if Path(src).exists() and os.path.samefile(out, src):
-            how = "is" if out.resolve() == Path(src).resolve() else "is a link to"
+            how = "is" if os.path.abspath(out) == os.path.abspath(src) else "is a link to"
             raise DataError(f"{out}: --output {how} the input {src}; refusing to write over an "
                             "input (give a new file name)")
 
@@ -197,13 +197,16 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--rate-source", choices=["estimate", "measurement"], default="estimate",
                    help="where the A-KF takes w_k for R_k = V(w_k)")
     add_reader_arguments(f)
+    c = cli_characterize.add_parser(sub, _HelpFormatter)
+    add_reader_arguments(c)
+    c.set_defaults(axis=None)  # characterize: all axes of EuRoC and bags unless one is named
     return p
 
 
 def main(argv=None) -> int:
     a = build_parser().parse_args(argv)
     try:
-        filter_command(a)
+        (cli_characterize.run if a.command == "characterize" else filter_command)(a)
     except DataError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

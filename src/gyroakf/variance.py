@@ -35,6 +35,42 @@ def pooled_stats(stats: list[tuple[int, float, float]]) -> tuple[int, float, flo
     return int(n.sum()), float((n * mean).sum() / n.sum()), float(((n - 1) * var).sum() / (n - 1).sum())
 
 
+def table1(stats_by_rate: dict) -> list[dict]:
+    """Stage Table 1: per rate (ascending), the pooled n, mean and variance of its logs.
+
+    ``stats_by_rate``: {rate_dps: [:func:`log_stats` of each log at that rate]} (statistics,
+    not samples, so that long logs need not be held in memory together).
+    """
+    rows = []
+    for rate in sorted(stats_by_rate):
+        n, mean, var = pooled_stats(stats_by_rate[rate])
+        rows.append({"rate_dps": rate, "n": n, "n_files": len(stats_by_rate[rate]),
+                     "mean_dps": mean, "var_dps2": var})
+    return rows
+
+
+def variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int, floor_dps2: float,
+                   source: str = "Table 1") -> dict:
+    """Stage Eq. 1: V(w) fitted to Table 1, the order capped at rates - 1 (with a warning).
+
+    Returns order, coef_rps (ascending, w in rad/s), rate_range_dps, floored_ranges_dps,
+    v0_dps2 = V(0) and fit_rmse_dps2.
+    """
+    rate_dps, var_dps2 = np.asarray(rate_dps, dtype=float), np.asarray(var_dps2, dtype=float)
+    used = min(int(order), rate_dps.size - 1)
+    if used < order:
+        warnings.warn(f"{source}: {rate_dps.size} rate(s) cannot fit a variance model of order "
+                      f"{order} (variance_model.order); using order {used}"
+                      f"{' (a constant: A-KF = KF)' if used == 0 else ''}", stacklevel=2)
+    coef = fit_variance_model(rate_dps, var_dps2, used)
+    lo, hi = float(rate_dps.min()), float(rate_dps.max())
+    resid = var_dps2 - evaluate(coef, rate_dps)
+    return {"order": used, "coef_rps": coef, "rate_range_dps": [lo, hi],
+            "floored_ranges_dps": warn_if_floored(coef, lo, hi, floor_dps2, source),
+            "v0_dps2": float(evaluate(coef, 0.0, floor_dps2)),
+            "fit_rmse_dps2": float((resid**2).mean() ** 0.5)}
+
+
 def fit_variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int) -> np.ndarray:
     """Least-squares polynomial of variance against rate in rad/s, ascending coefficients."""
     if rate_dps.size <= order:
@@ -92,3 +128,31 @@ def warn_if_floored(coef_rps: np.ndarray, lo_dps: float, hi_dps: float, floor_dp
         warnings.warn(f"{source}: variance model is below the floor {floor_dps2:g} (deg/s)^2 "
                       f"for rates {a:g} .. {b:g} deg/s; R is floored there", stacklevel=2)
     return ranges
+
+
+def variance_interval(var_dps2, dof, ci: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
+    """Chi-square interval of a variance estimate s^2 with ``dof`` degrees of freedom::
+
+        dof s^2 / chi2_{(1+ci)/2}(dof)  <=  sigma^2  <=  dof s^2 / chi2_{(1-ci)/2}(dof)
+
+    Independent Gaussian samples: dof = n - 1 (files pooled about their own means:
+    n - files); correlated samples: :func:`effective_dof`.
+    """
+    from scipy.stats import chi2
+
+    var, dof = np.asarray(var_dps2, dtype=float), np.asarray(dof, dtype=float)
+    return dof * var / chi2.ppf((1 + ci) / 2, dof), dof * var / chi2.ppf((1 - ci) / 2, dof)
+
+
+def effective_dof(x: np.ndarray, max_lag: int = 50) -> float:
+    """Degrees of freedom of the sample variance of a correlated Gaussian series (Bartlett)::
+
+        Var(s^2) = 2 sigma^4 (1 + 2 sum_k rho_k^2) / n   ->   dof = (n - 1) / (1 + 2 sum_{k=1}^{L} rho_k^2)
+
+    with the sample autocorrelations rho_k up to L = ``max_lag``.
+    """
+    x = np.asarray(x, dtype=float) - np.mean(x)
+    lags = min(max_lag, x.size - 2)
+    c0 = np.dot(x, x)
+    rho = np.array([np.dot(x[:-k], x[k:]) / c0 for k in range(1, lags + 1)])
+    return float((x.size - 1) / (1.0 + 2.0 * np.sum(rho**2)))

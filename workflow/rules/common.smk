@@ -3,13 +3,12 @@ import re
 import sys
 from pathlib import Path
 
-import gyroakf
 from gyroakf import paper
+from gyroakf.codedeps import code_inputs
 from gyroakf.io import DataError, remove_orphaned_temporaries
 from gyroakf.manifest import log_table
 from gyroakf.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
-PKG_DIR = Path(gyroakf.__file__).parent
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 CONFIG_SOURCE = ", ".join(map(str, workflow.configfiles)) or "config"
 
@@ -48,9 +47,11 @@ wildcard_constraints:
     series="raw|(fitted|paper)_(kf|akf)",
 
 
-def pkg(*modules):
-    """Package modules used by a job, as inputs: editing the science reruns what it feeds."""
-    return [str(PKG_DIR / f"{m}.py") for m in (*modules, "units")]
+def code(path):
+    """The package files that the rule's script or notebook (``path`` under the workflow's base
+    directory) imports, followed through the package: editing one reruns exactly the jobs that
+    run it. Relative paths, so moving the project reruns nothing."""
+    return code_inputs(Path(workflow.basedir) / path)
 
 
 def fs(ds):
@@ -123,6 +124,9 @@ def all_outputs():
             out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
         if available_experiments(ds):
             out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
+        if imu_log(ds):
+            out += [f"results/{ds}/{p}" for p in ("models/imu.yaml", "models/imu_intervals.csv",
+                                                   "tables/imu_noise_terms.csv")]
         out += notebook_outputs(ds)
     return out
 
@@ -168,7 +172,7 @@ def ingest_params(ds, log_id):
             profile = entry["reference_profile"]
     return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
             "min_samples": m["min_samples"], "reference": ref, "profile": profile,
-            "axis": m["axis"], "despike_sigma": m.get("despike_sigma"),
+            "axis": m["axis"], "axes": m.get("axes", [m["axis"]]), "despike_sigma": m.get("despike_sigma"),
             "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
             "rate_tolerance_dps": m["constant_rate_tolerance_dps"]}
 
@@ -191,7 +195,7 @@ def filter_inputs(ds):
     inp = {e: f"results/{ds}/ingest/{experiment_log(ds, e)}.npz" for e in available_experiments(ds)}
     inp |= {"arima": f"results/{ds}/models/arima_model.json",
             "variance": f"results/{ds}/models/variance_model.json",
-            "code": pkg("kalman", "variance", "paper", "sage_husa", "iae", "vb", "rts")}
+            "code": code("scripts/filter_run.py")}
     if "fitted" in config["filter"]["model_sources"]:
         inp["mle"] = f"results/{ds}/models/mle_noise.json"
     return inp
@@ -203,8 +207,7 @@ def experiment_params(ds, experiment):
 
 
 def filtered(ds, experiment):
-    return {s: filtered_path(ds, s, experiment)
-            for s in config["filter"]["model_sources"]} | {"code": pkg("metrics", "plotting")}
+    return {s: filtered_path(ds, s, experiment) for s in config["filter"]["model_sources"]}
 
 
 def allan_series_names():
@@ -221,7 +224,7 @@ def allan_series_source(series):
 
 def allan_inputs(wc):
     return {s: filtered_path(wc.ds, s, "long") for s in config["filter"]["model_sources"]} | {
-        "code": pkg("allan", "simulate", "plotting")}
+        "code": code("scripts/allan.py")}
 
 
 def reproduction_inputs(wc):
@@ -245,48 +248,37 @@ def reproduction_inputs(wc):
             inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
     if ds in hypothesis_datasets():
         inp["hypotheses"] = "results/hypotheses_summary.txt"
-    return inp | {"code": pkg("reproduction", "variance")}
-
-
-def filtering_notebook_inputs(wc):
-    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
-    inp = {}
-    if "constant" in exps:
-        inp |= {"table2": f"{r}/tables/table2_constant_rate.csv", "fig5": f"{r}/figures/fig5_constant_rate.png",
-                "needed": f"{r}/tables/sensitivity_needed.csv", "sensitivity": f"{r}/figures/sensitivity.png"}
-    if "changing" in exps:
-        inp |= {"changing": f"{r}/tables/changing_rate.csv", "fig6": f"{r}/figures/fig6_changing_rate.png",
-                "fig7": f"{r}/figures/fig7_changing_rate_error.png"}
-    if "long" in exps:
-        inp |= {"long": f"{r}/tables/long_term.csv", "fig8": f"{r}/figures/fig8_long_term.png"}
     return inp
 
 
 def notebook_outputs(ds):
     names = ["01_variance_model", "02_time_series_model"]
-    exps = available_experiments(ds)
-    names += ["03_filtering_experiments"] if exps else []
-    names += ["04_allan_deviation"] if "long" in exps else []
+    names += ["03_filtering_experiments"] if "constant" in available_experiments(ds) else []
+    names += ["04_allan_deviation"] if imu_log(ds) else []
     return [f"results/{ds}/notebooks/{n}.done" for n in names]
 
 
 def baseline_inputs(wc):
     exps = available_experiments(wc.ds)
     inp = {f"{s}_{e}": filtered_path(wc.ds, s, e) for s in config["filter"]["model_sources"] for e in exps}
-    return inp | {"code": pkg("lowpass", "metrics", "plotting", "names")}
+    return inp
 
 
 def monte_carlo_cfg(ds):
-    """What one replicate needs from the config and the manifest."""
-    ts_cfg = config["timeseries"]
+    """What one replicate needs from the config and the manifest: the same choices the
+    pipeline's rules make (d and AR order, possibly 'auto' / a criterion, included)."""
+    ts_cfg, al = config["timeseries"], config["allan"]
     return {"rates_dps": [LOGS[ds][i]["rate_dps"] for i in log_ids(ds, "constant")],
             "constant_rate_dps": LOGS[ds][constant_rate_log(ds)]["rate_dps"],
             "variance_order": config["variance_model"]["order"],
             "floor_dps2": config["variance_model"]["floor_dps2"],
-            "d": 1 if ts_cfg["d"] == "auto" else ts_cfg["d"], "ar_order": ts_cfg["ar_order"],
-            "max_ar_order": ts_cfg["max_ar_order"], "burn_in_s": config["experiments"]["burn_in_s"],
-            "max_lag_s": config["experiments"]["max_lag_s"],
-            "adev_ranges_s": config["allan"]["ratio_ranges_s"]}
+            "d": ts_cfg["d"], "ar_order": ts_cfg["ar_order"], "max_ar_order": ts_cfg["max_ar_order"],
+            "alpha": ts_cfg["alpha"], "max_test_samples": ts_cfg["max_test_samples"],
+            "r_static": config["filter"]["r_static"], "rate_source": config["filter"]["rate_source"],
+            "model_sources": config["filter"]["model_sources"],
+            "burn_in_s": config["experiments"]["burn_in_s"],
+            "taus_per_decade": al["taus_per_decade"], "max_tau_fraction": al["max_tau_fraction"],
+            "adev_ranges_s": al["ratio_ranges_s"]}
 
 
 def hypothesis_datasets():
@@ -298,10 +290,52 @@ def forensic_inputs(wc):
     logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
             for e in ("constant", "changing", "long")}
     return logs | {"arima": f"results/{wc.ds}/models/arima_model.json",
-                   "variance": f"results/{wc.ds}/models/variance_model.json",
-                   "code": pkg("forensic", "kalman", "allan", "metrics")}
+                   "variance": f"results/{wc.ds}/models/variance_model.json"}
 
 
 def hypotheses_outputs():
     """The cross-dataset table, when this run has a simulated hypothesis."""
     return list(rules.hypotheses.output) if hypothesis_datasets() else []
+
+
+def imu_log(ds):
+    """The log characterised: the long log, else a static (0 deg/s) constant-rate log."""
+    longs = log_ids(ds, "long")
+    if longs:
+        return longs[0]
+    static = [i for i in log_ids(ds, "constant") if LOGS[ds][i]["rate_dps"] == 0]
+    return static[0] if static else None
+
+
+def imu_inputs(wc):
+    """The manifest's axis reuses the Allan stage's raw series when the log is the long log."""
+    log = imu_log(wc.ds)
+    inp = {"log": f"results/{wc.ds}/ingest/{log}.npz"}
+    if LOGS[wc.ds][log]["kind"] == "long":
+        inp["primary"] = f"results/{wc.ds}/allan/raw.json"
+    return inp
+
+
+def filtering_notebook_inputs(wc):
+    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
+    inp = {"constant": f"{r}/ingest/{constant_rate_log(wc.ds)}.npz",
+           "table1": f"{r}/tables/table1_variance.csv", "arima": f"{r}/models/arima_model.json",
+           "variance": f"{r}/models/variance_model.json",
+           "table2": f"{r}/tables/table2_constant_rate.csv", "needed": f"{r}/tables/sensitivity_needed.csv",
+           "baselines": f"{r}/tables/baselines.csv"}
+    if "changing" in exps:
+        inp |= {"changing_log": f"{r}/ingest/{experiment_log(wc.ds, 'changing')}.npz",
+                "changing": f"{r}/tables/changing_rate.csv"}
+    if "long" in exps:
+        inp["long"] = f"{r}/tables/long_term.csv"
+    return inp
+
+
+def allan_notebook_inputs(wc):
+    r = f"results/{wc.ds}"
+    inp = {"terms": rules.imu_noise.output.terms, "adev": rules.imu_noise.output.adev,
+           "yaml": rules.imu_noise.output.yaml, "intervals": rules.imu_noise.output.intervals}
+    if "long" in available_experiments(wc.ds):
+        inp |= {s: f"{r}/allan/{s}.json" for s in allan_series_names()}
+        inp["ratios"] = f"{r}/tables/allan_ratios.csv"
+    return {k: v.format(ds=wc.ds) if isinstance(v, str) else v for k, v in inp.items()}

@@ -8,7 +8,7 @@ for _ds in MANIFESTS:
             f"ingest_{rule_id(_ds)}"
         input:
             raw=[raw_path(_ds, i) for i in LOGS[_ds]],
-            code=pkg("io", "readers", "manifest", "ingest"),
+            code=code("scripts/ingest.py"),
         output:
             [f"results/{_ds}/ingest/{i}.npz" for i in LOGS[_ds]],
         params:

@@ -7,7 +7,7 @@ for _ds in SIMULATED:
         name:
             f"simulate_{rule_id(_ds)}"
         input:
-            code=pkg("simulate"),
+            code=code("scripts/simulate.py"),
         output:
             calibration=f"results/{_ds}/raw/simulation.json",
             logs=[raw_path(_ds, i) for i in LOGS[_ds]],

@@ -8,7 +8,13 @@ definitions:
 properties:
   name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", maxLength: 100}
   sensor: {type: string}
-  axis: {enum: [x, y, z], default: z, description: "gyro axis for the euroc and rosbag readers"}
+  axis: {enum: [x, y, z], default: z, description: "gyro axis for the euroc and rosbag readers: the one every stage of the paper's method uses"}
+  axes:
+    type: array
+    items: {enum: [x, y, z]}
+    minItems: 1
+    uniqueItems: true
+    description: "every axis to read (must hold 'axis'); each is analysed for its noise terms and imu.yaml. Delimited/npy: gyro_column is then a list, one column per axis in this order"
   sample_rate_hz: {type: number, exclusiveMinimum: 0}
   gyro_unit: {enum: [dps, rps], description: "deg/s or rad/s in the files"}
   data_dir: {type: string, description: "folder of the files (required unless simulated); {name} expands to a data_roots entry of the config"}
@@ -22,7 +28,9 @@ properties:
       header: {type: boolean, default: true}
       comment: {type: string}
       decimal: {enum: [".", ","], default: ".", description: "decimal mark of the numbers ('.' or ',')"}
-      gyro_column: {$ref: "#/definitions/column"}
+      gyro_column:
+        description: "a name or 0-based index; with several axes a list, one per axis"
+        oneOf: [{type: string}, {type: integer, minimum: 0}, {type: array, minItems: 1, items: {$ref: "#/definitions/column"}}]
       time_column: {$ref: "#/definitions/column"}
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0}
       time_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2}
