@@ -1,6 +1,7 @@
 # Command 1: `make`      -> create .venv from pinned requirements, regenerate every result
 #                           and the HTML report (results/report.html).
-# Command 2: `make test` -> create .venv if needed, run the test suite.
+# Command 2: `make test` -> create .venv if needed, run the test suite (`make test-slow`: the
+#                           slow end-to-end and reference checks).
 VENV ?= .venv
 CORES ?= 2
 export PATH := $(abspath $(VENV))/bin:$(PATH)
@@ -21,7 +22,9 @@ real: $(VENV)/.installed
 test: $(VENV)/.installed
 	pytest -q
 
-# Checks too slow for every run (code dependencies in a copy of the tree, compiled-code cache).
+# Checks kept out of `make test` for time (marked slow): both measured datasets end to end,
+# the AVAR-domain bootstrap against resimulated records, code dependencies in a copy of the
+# tree, the compiled-code cache.
 test-slow: $(VENV)/.installed
 	pytest -q -m slow
 

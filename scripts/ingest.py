@@ -11,9 +11,7 @@ from gyroakf.readers import read_log
 from gyroakf.rulekit import run
 
 
-def main(smk):
-    p = smk.params.ingest
-    path = smk.input.raw
+def ingest_log(path: str, p: dict, out: str) -> None:
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
                    p["reference"], p["axis"], p["axes"])
     q = quality.quality_row(log["t_s"], log["rate_dps"], p["fs_hz"])
@@ -64,8 +62,21 @@ def main(smk):
         if cal["applied"]:
             log["rate_dps"] = calibration.apply_calibration(log["rate_dps"], cal)
     logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1] - log["t_s"][0])
-    write_npz(smk.output[0], **log, **{f"quality_{k}": np.asarray(v) for k, v in q.items()},
+    write_npz(out, **log, **{f"quality_{k}": np.asarray(v) for k, v in q.items()},
               **{f"calibration_{k}": np.asarray(v) for k, v in cal.items()})
+
+
+def main(smk):
+    errors = []  # every bad log is named, not only the first
+    for path, p, out in zip(smk.input.raw, smk.params.logs, smk.output):
+        try:
+            ingest_log(path, p, out)
+        except DataError as e:
+            errors.append(e)
+    for e in errors[:-1]:
+        logging.error("%s", e)
+    if errors:
+        raise errors[-1]
 
 
 run(main, snakemake)  # noqa: F821

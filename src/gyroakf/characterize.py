@@ -15,7 +15,8 @@ from . import allan
 from .units import DPH_PER_DPS
 
 ALLAN_DEFAULTS = {"taus_per_decade": 15, "max_tau_fraction": 0.1, "min_edf": 10,
-                  "slope_tolerance": 0.1, "bootstrap_replicas": 30, "seed": 1}
+                  "slope_tolerance": 0.1, "bootstrap_replicas": 1000, "bootstrap_domain": "avar",
+                  "seed": 1}
 
 
 def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
@@ -31,7 +32,8 @@ def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> di
     a = allan.adev(y, fs_hz, taus)
     ieee = allan.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"])
     fit = allan.fit_noise_terms(a, y.size, fs_hz, allan.fit_terms_for(ieee),
-                                cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"])
+                                cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"],
+                                domain=cfg["bootstrap_domain"])
     return {**a, "n": y.size, "ieee952": ieee, "fit": fit}
 
 

@@ -164,19 +164,23 @@ def sim_params(ds):
     return p
 
 
-def sim_log(wc):
-    for i, log in LOGS[wc.ds].items():
-        if log["file"] == wc.file:
-            return {"id": i, "kind": log["kind"], "rate_dps": log["rate_dps"],
-                    "seed_key": list(LOGS[wc.ds]).index(i)}
-    raise DataError(f"{MANIFESTS[wc.ds]['manifest_path']}: no log file '{wc.file}' in the manifest")
+def rule_id(ds):
+    """A dataset's name as part of a rule name (one rule per dataset where a job writes
+    every log of it)."""
+    return re.sub(r"\W", "_", ds)
 
 
-def ingest_params(wc):
-    m, log = MANIFESTS[wc.ds], LOGS[wc.ds][wc.log]
+def sim_log(ds, log_id):
+    log = LOGS[ds][log_id]
+    return {"id": log_id, "kind": log["kind"], "rate_dps": log["rate_dps"],
+            "seed_key": list(LOGS[ds]).index(log_id)}
+
+
+def ingest_params(ds, log_id):
+    m, log = MANIFESTS[ds], LOGS[ds][log_id]
     ref = profile = None
     if log["kind"] == "changing":
-        entry = m["changing_rate_logs"][int(wc.log.split("_")[1])]
+        entry = m["changing_rate_logs"][int(log_id.split("_")[1])]
         if "reference_column" in entry:
             ref = {"column": entry["reference_column"], "unit": entry.get("reference_unit", "dps"),
                    "sign": entry.get("reference_sign", 1)}
@@ -195,11 +199,24 @@ def constant_meta(ds):
     return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] for i in ids]}
 
 
-def filter_inputs(wc):
-    return {"log": f"results/{wc.ds}/ingest/{run_log(wc.ds, wc.run)}.npz",
-            "arima": f"results/{wc.ds}/models/arima_model.json",
-            "variance": f"results/{wc.ds}/models/variance_model.json"} | (
-        {"mle": f"results/{wc.ds}/models/mle_noise.json"} if wc.source == "fitted" else {})
+def filter_runs(ds):
+    """(model source, run) of every filtering run of a dataset: every run of every experiment."""
+    return [(s, r) for s in config["filter"]["model_sources"] for e in available_experiments(ds)
+            for r in experiment_runs(ds, e)]
+
+
+def filtered_path(ds, source, run):
+    return f"results/{ds}/filtered/{source}/{run}.npz"
+
+
+def filter_inputs(ds):
+    inp = {r: f"results/{ds}/ingest/{run_log(ds, r)}.npz" for _, r in filter_runs(ds)}
+    inp |= {"arima": f"results/{ds}/models/arima_model.json",
+            "variance": f"results/{ds}/models/variance_model.json",
+            "code": code("scripts/filter_run.py")}
+    if "fitted" in config["filter"]["model_sources"]:
+        inp["mle"] = f"results/{ds}/models/mle_noise.json"
+    return inp
 
 
 def experiment_params(ds, experiment):
@@ -211,7 +228,7 @@ def experiment_params(ds, experiment):
 
 def filtered(ds, experiment):
     """Every run of the experiment, per model source (lists in log order)."""
-    return {s: [f"results/{ds}/filtered/{s}/{r}.npz" for r in experiment_runs(ds, experiment)]
+    return {s: [filtered_path(ds, s, r) for r in experiment_runs(ds, experiment)]
             for s in config["filter"]["model_sources"]}
 
 
@@ -220,15 +237,21 @@ def allan_series_names():
     return ["raw"] + [f"{s}_{f}" for s in config["filter"]["model_sources"] for f in ("kf", "akf")]
 
 
-def allan_input(ds, log, series):
-    source = config["filter"]["model_sources"][0] if series == "raw" else series.split("_", 1)[0]
-    return {"log": f"results/{ds}/filtered/{source}/{log}.npz"}
+def allan_series_source(series):
+    """(model source whose long-log file holds the series, column): raw from the first."""
+    if series == "raw":
+        return config["filter"]["model_sources"][0], "raw"
+    return tuple(series.split("_", 1))
 
 
-def allan_report_inputs(wc):
-    """Every series of every long log, named <log>__<series>."""
-    return {f"{log}__{s}": f"results/{wc.ds}/allan/{log}/{s}.json"
-            for log in log_ids(wc.ds, "long") for s in allan_series_names()}
+def allan_path(ds, log, series):
+    return f"results/{ds}/allan/{log}/{series}.json"
+
+
+def allan_inputs(ds):
+    """The filtered file of every long log and model source, named <source>__<log>."""
+    return {f"{s}__{log}": filtered_path(ds, s, log) for s in config["filter"]["model_sources"]
+            for log in log_ids(ds, "long")} | {"code": code("scripts/allan.py")}
 
 
 def reproduction_inputs(wc):
@@ -267,7 +290,7 @@ def notebook_outputs(ds):
 
 def baseline_inputs(wc):
     """The first run of each experiment (the paper's runs); the table names the logs."""
-    return {f"{s}_{e}": f"results/{wc.ds}/filtered/{s}/{experiment_runs(wc.ds, e)[0]}.npz"
+    return {f"{s}_{e}": filtered_path(wc.ds, s, experiment_runs(wc.ds, e)[0])
             for s in config["filter"]["model_sources"] for e in available_experiments(wc.ds)}
 
 
@@ -320,7 +343,7 @@ def imu_inputs(wc):
     log = imu_log(wc.ds)
     inp = {"log": f"results/{wc.ds}/ingest/{log}.npz"}
     if LOGS[wc.ds][log]["kind"] == "long":
-        inp["primary"] = f"results/{wc.ds}/allan/{log}/raw.json"
+        inp["primary"] = allan_path(wc.ds, log, "raw")
     return inp
 
 
@@ -344,6 +367,6 @@ def allan_notebook_inputs(wc):
     inp = {"terms": rules.imu_noise.output.terms, "adev": rules.imu_noise.output.adev,
            "yaml": rules.imu_noise.output.yaml, "intervals": rules.imu_noise.output.intervals}
     if "long" in available_experiments(wc.ds):
-        inp |= {s: f"{r}/allan/{experiment_log(wc.ds, 'long')}/{s}.json" for s in allan_series_names()}
+        inp |= {s: allan_path(wc.ds, experiment_log(wc.ds, "long"), s) for s in allan_series_names()}
         inp["ratios"] = f"{r}/tables/allan_ratios.csv"
     return {k: v.format(ds=wc.ds) if isinstance(v, str) else v for k, v in inp.items()}

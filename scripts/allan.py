@@ -1,19 +1,35 @@
-"""Fig. 9 (first long log), and for every long log the ADEV table, the IEEE 952 noise terms
-and the paper's A-KF/KF ADEV ratios."""
+"""Allan deviation of each series of every long log with IEEE 952 terms (reading and fit);
+Fig. 9 (first long log), and for every long log the ADEV table, the noise terms and the
+paper's A-KF/KF ADEV ratios."""
+import logging
+
 import numpy as np
 import pandas as pd
 
-from gyroakf import allan, plotting
-from gyroakf.io import read_json, save_figure, write_csv
+from gyroakf import allan, characterize, plotting
+from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json
 from gyroakf.rulekit import run
 from gyroakf.units import DPH_PER_DPS as DPH
 
 
 def main(smk):
-    cfg = smk.params.allan
-    adev_rows, term_rows, ratio_rows, first = [], [], [], None
+    cfg, fs = smk.params.allan, smk.params.fs_hz
+    burn = int(round(smk.params.burn_in_s * fs))
+    outs = iter(smk.output.series)
+    files, adev_rows, term_rows, ratio_rows, first = {}, [], [], [], None
     for log in smk.params.logs:
-        runs = {s: read_json(getattr(smk.input, f"{log}__{s}")) for s in smk.params.series}
+        runs = {}
+        for name, (source, column) in smk.params.series.items():
+            path = getattr(smk.input, f"{source}__{log}")
+            if path not in files:
+                files[path] = read_npz(path)
+            try:
+                runs[name] = characterize.series_noise(files[path][column][burn:], fs, cfg)
+            except ValueError as e:
+                raise DataError(f"{path}: {e}") from None
+            logging.info("%s %s: N %.3g deg/sqrt(h), B %.3g deg/h (fit)", log, name,
+                         runs[name]["fit"]["N"]["value"], runs[name]["fit"]["B"]["value"])
+            write_json(next(outs), runs[name])
         first = first or runs
         for s, a in runs.items():
             for t, d, lo, hi, e in zip(a["tau_s"], a["adev_dps"], a["lo_dps"], a["hi_dps"], a["edf"]):
