@@ -83,13 +83,24 @@ def summary(project: Path, *args) -> dict[str, dict]:
 
 
 def rule_scripts(project: Path) -> dict[str, Path]:
-    """Rule name -> its script or notebook, read from the rule files."""
+    """Rule name -> its script or notebook, read from the rule files. A rule written once per
+    dataset (`rule:` with `name: f"<stage>_{rule_id(_ds)}"`) is listed under its stage name."""
     out = {}
     for smk in (project / "workflow/rules").glob("*.smk"):
-        for name, body in re.findall(r"(?ms)^rule (\w+):\n(.*?)(?=^rule |\Z)", smk.read_text()):
-            m = re.search(r'(?:script|notebook):\n\s+"\.\./\.\./([^"]+)"', body)
-            out[name] = project / m.group(1)
+        text = smk.read_text()
+        for name, body in re.findall(r"(?ms)^rule (\w+):\n(.*?)(?=^rule |\Z)", text):
+            out[name] = project / re.search(SCRIPT, body).group(1)
+        for stage, body in re.findall(r'(?ms)^ +rule:\n +name:\n +f"(\w+?)_\{rule_id\(_ds\)\}"'
+                                      r"(.*?)(?=^ *rule|\Z)", text):
+            out[stage] = project / re.search(SCRIPT, body).group(1)
     return out
+
+
+SCRIPT = r'(?:script|notebook):\n\s+"\.\./\.\./([^"]+)"'
+
+
+def script_of(scripts: dict[str, Path], rule: str) -> Path:
+    return scripts.get(rule) or next(p for stage, p in scripts.items() if rule.startswith(stage + "_"))
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +119,7 @@ def test_each_rule_lists_its_scripts_imports(faked):
     scripts = rule_scripts(faked)
     for out, job in summary(faked).items():
         code = {f for f in job["input"] if f.startswith("src/")}
-        assert code == imported_by(scripts[job["rule"]], faked / "src"), job["rule"]
+        assert code == imported_by(script_of(scripts, job["rule"]), faked / "src"), job["rule"]
         assert job["plan"] == "no update", out
 
 
