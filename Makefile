@@ -49,4 +49,4 @@ $(VENV)/.installed: requirements.txt pyproject.toml
 	touch $@
 
 clean:
-	rm -rf results logs .snakemake
+	rm -rf results logs benchmarks/results .snakemake

@@ -39,7 +39,7 @@ def main(smk):
     arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
     mle = read_json(smk.input.mle) if hasattr(smk.input, "mle") else None
     logs = {}
-    for r, out in zip(smk.params.runs, smk.output):
+    for r, out in zip(smk.params.runs, smk.output, strict=True):
         path = getattr(smk.input, r["run"])
         if path not in logs:
             logs[path] = read_npz(path)

@@ -30,7 +30,11 @@ def ingest_log(path: str, p: dict, out: str) -> None:
     if warning := noise_level_warning(path, y, p["fs_hz"], p["gyro_unit"]):
         logging.warning("%s", warning)
     q["spikes_removed"] = 0
-    for key in [k for k in log if k.startswith("rate_")] if p["despike_sigma"] else []:
+    despike = p["despike_sigma"] and p["reference"] is None and p["profile"] is None
+    if p["despike_sigma"] and not despike:  # the whole-log median would take rate steps for spikes
+        logging.warning("%s: not despiked: a changing-rate log's rate steps would be taken for "
+                        "spikes (despike_sigma applies to constant-rate and long logs)", path)
+    for key in [k for k in log if k.startswith("rate_")] if despike else []:
         log[key], spikes = ingest.despike(log[key], p["despike_sigma"])  # every axis read
         q["spikes_removed"] += int(spikes.size)
         if spikes.size:
@@ -68,7 +72,7 @@ def ingest_log(path: str, p: dict, out: str) -> None:
 
 def main(smk):
     errors = []  # every bad log is named, not only the first
-    for path, p, out in zip(smk.input.raw, smk.params.logs, smk.output):
+    for path, p, out in zip(smk.input.raw, smk.params.logs, smk.output, strict=True):
         try:
             ingest_log(path, p, out)
         except DataError as e:

@@ -12,7 +12,7 @@ def first_log(df):
     return df[df.log == df.log.iloc[0]] if "log" in df else df
 
 
-def three(path, metric_col, value_col=None, metric="var"):
+def three(path, metric_col, metric="var"):
     """{source: {raw, kf, akf}} from a Table 2 / long-term / changing-rate table."""
     df = first_log(pd.read_csv(path))
     if "series" in df:  # changing-rate table: one row per series
@@ -66,7 +66,6 @@ def main(smk):
         r["long_movmean"] = three(inp.long, "metric", metric="var_movmean")
         lt = first_log(pd.read_csv(inp.long)).iloc[0]
         r["long_duration_s"] = float(lt.n / vm["sample_rate_hz"] + lt.burn_in_s)
-        r["movmean_window_s"] = smk.params.movmean_window_s
         ar = first_log(pd.read_csv(inp.allan_ratios))
         r["adev_ratio"] = {s: list(g.akf_over_kf_adev) for s, g in ar.groupby("model_source")}
         first = ar[ar.model_source == ar.model_source.iloc[0]]

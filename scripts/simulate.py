@@ -47,7 +47,7 @@ def main(smk):
     p = smk.params.sim
     cal = calibration(p)
     write_json(smk.output.calibration, cal)
-    for path, log in zip(smk.output.logs, smk.params.logs):
+    for path, log in zip(smk.output.logs, smk.params.logs, strict=True):
         write_log(path, p, cal, log)
 
 

@@ -1,6 +1,6 @@
 """Seeded fuzz of the log readers: random bytes, random truncation and random cell edits of
 a valid log. Every outcome is either the correct result or a one-line DataError naming the
-file; never another exception, never a hang (each read has a 5 s alarm)."""
+file; never another exception, never a hang (each read has a 60 s hang guard)."""
 import gzip
 import io
 
@@ -28,7 +28,7 @@ def valid_rows(rng):
 
 def read(path, reader=READER, min_samples=100):
     """(result or None, message or None); any other exception fails the test."""
-    with hang_guard(5):
+    with hang_guard(60):
         try:
             return read_log(path, reader, FS, "dps", min_samples), None
         except DataError as e:

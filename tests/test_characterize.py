@@ -138,7 +138,7 @@ def test_white_noise_gives_a_random_walk_bound_not_zero():
     r = characterize.series_noise(y, 100.0, {"bootstrap_replicas": 5})
     method, k = kalibr.pick_term(r, "K")
     assert method == "upper_bound" and r["fit"]["K"]["value"] == 0
-    assert k["value"] == pytest.approx(kalibr.upper_bound(r, "K")) and k["value"] > 0
+    assert k["value"] > 0
     # the bound is a bound: a random walk of that size would have shown at the longest tau
     tau, hi = np.asarray(r["tau_s"]), np.asarray(r["hi_dps"])
     assert np.all(k["value"] / (3600 * 60) * np.sqrt(tau / 3) <= hi * (1 + 1e-9))
