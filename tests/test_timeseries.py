@@ -99,3 +99,24 @@ def test_differencing_diagnostics():
     # Differenced white noise: MA(1) with a unit root, lag-1 autocorrelation -1/2.
     assert ts.lag1_autocorrelation(np.diff(white)) == pytest.approx(-0.5, abs=0.03)
     assert np.all(np.abs(ts.ar_roots(paper.AR)) > 1.0)
+
+
+@pytest.mark.parametrize("kind", ["white", "walk", "ar2", "short"])
+def test_adf_matches_statsmodels(kind):
+    from statsmodels.tsa.stattools import adfuller
+
+    rng = np.random.default_rng(11)
+    x = {"white": rng.normal(size=3000), "walk": np.cumsum(rng.normal(size=3000)),
+         "ar2": simulate_ar(np.array([0.5, -0.3]), 3000, 12), "short": rng.normal(size=40)}[kind]
+    for d in range(3):
+        y = np.diff(x, d)
+        stat, p, lags = ts.adf_test(y)
+        ref_stat, ref_p, ref_lags, *_ = adfuller(y, autolag="AIC", result_object=False)
+        assert lags == ref_lags
+        assert stat == pytest.approx(ref_stat, rel=1e-9)
+        assert p == pytest.approx(ref_p, rel=1e-9, abs=1e-12)
+
+
+def test_adf_rejects_a_constant_series():
+    with pytest.raises(ValueError, match="constant"):
+        ts.adf_test(np.ones(100))

@@ -21,16 +21,53 @@ from numpy.polynomial import polynomial as P
 from . import paper
 
 
+def adf_test(x: np.ndarray) -> tuple[float, float, int]:
+    """Augmented Dickey-Fuller test with a constant, the lag chosen by AIC::
+
+        dx_k = alpha + gamma x_{k-1} + sum_{i=1..p} delta_i dx_{k-i} + e_k,   H0: gamma = 0
+
+    p in 0..p_max, p_max = ceil(12 (nobs / 100)^(1/4)), by AIC with every p on the same
+    sample (k > p_max): the nested fits of one QR (:func:`ols_nested`). The statistic is
+    gamma / se(gamma) of the chosen p refitted on its own sample; the p-value is MacKinnon's
+    (1994) response surface. The same definitions as statsmodels' ``adfuller(x, 'c',
+    autolag='AIC')`` (tests compare the two), without one OLS fit per candidate p.
+    Returns (statistic, p-value, p).
+    """
+    from statsmodels.tsa.adfvalues import mackinnonp  # slow to import: here only
+
+    x = np.asarray(x, dtype=float)
+    if x.size == 0 or x.max() == x.min():
+        raise ValueError("the series is constant")
+    p_max = min(int(np.ceil(12.0 * (x.size / 100.0) ** 0.25)), x.size // 2 - 2)
+    if p_max < 0:
+        raise ValueError(f"{x.size} samples are too few for the ADF regression")
+    dx = np.diff(x)
+
+    def design(p: int, lags: int) -> tuple[np.ndarray, np.ndarray]:
+        """Regressand dx_k (k >= p) and columns [x_{k-1}, dx_{k-1..k-lags}, 1]."""
+        cols = [x[p:-1]] + [dx[p - i:dx.size - i] for i in range(1, lags + 1)]
+        return dx[p:], np.column_stack(cols + [np.ones(dx.size - p)])
+
+    y, X = design(p_max, p_max)
+    X = np.roll(X, 1, axis=1)  # constant first: the candidates are nested column prefixes
+    fits = ols_nested(y, X, range(2, p_max + 3))
+    p = min(fits, key=lambda f: (f["aic"], f["n"]))["n"] - 2
+    fit = ols_nested(*design(p, p), [p + 2])[0]
+    stat = float(fit["ar"][0] / fit["se"][0])
+    return stat, float(mackinnonp(stat, regression="c", N=1)), p
+
+
 def stationarity_tests(x: np.ndarray, max_d: int = 2) -> list[dict]:
-    """ADF (H0: unit root) and KPSS (H0: level-stationary) on x and its differences."""
+    """ADF (:func:`adf_test`, H0: unit root) and KPSS (H0: level-stationary) on x and its
+    differences."""
     from statsmodels.tools.sm_exceptions import InterpolationWarning  # seconds to import: here only
-    from statsmodels.tsa.stattools import adfuller, kpss
+    from statsmodels.tsa.stattools import kpss
 
     rows = []
     y = np.asarray(x, dtype=float) - np.mean(x)
     for d in range(max_d + 1):
         try:
-            adf_stat, adf_p, *_ = adfuller(y, autolag="AIC", result_object=False)
+            adf_stat, adf_p, _ = adf_test(y)
             with warnings.catch_warnings():
                 # KPSS p-values are table-interpolated and clipped to [0.01, 0.1].
                 warnings.simplefilter("ignore", InterpolationWarning)
