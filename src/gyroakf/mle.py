@@ -7,6 +7,8 @@ coefficients, as :mod:`gyroakf.variance`).
 
 from __future__ import annotations
 
+import functools
+
 import numba
 import numpy as np
 from scipy.optimize import minimize
@@ -20,23 +22,31 @@ from .units import RPS_PER_DPS
 _LOG_2PI = float(np.log(2.0 * np.pi))
 
 
-@numba.njit(cache=True, nogil=True)
-def _loglik_core(z, coeffs, q, r, x0, P0, burn_in):
-    n, m = z.size, x0.size
-    x, P = x0.copy(), P0.copy()
-    Pn, u = np.empty_like(P), np.empty(m)
-    per_sample = r.size == n
-    ll = 0.0
-    for k in range(n):
-        rk = r[k] if per_sample else r[0]
-        xp, p00 = predict_step(coeffs, q, x, P, u, m)
-        s = p00 + rk
-        e = z[k] - xp
-        if k >= burn_in:
-            ll -= 0.5 * (_LOG_2PI + np.log(s) + e * e / s)
-        update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
-        P, Pn = Pn, P
-    return ll
+@functools.cache
+def loglik_core(m: int):
+    """The compiled innovations log-likelihood for state dimension ``m`` (a compile-time
+    constant, as :func:`gyroakf.kalman.kf_core`):
+    ``core(z, coeffs, q, r, x0, P0, burn_in) -> log L``."""
+
+    def core(z, coeffs, q, r, x0, P0, burn_in):
+        n = z.size
+        x, P = x0.copy(), P0.copy()
+        Pn, u = np.empty_like(P), np.empty(m)
+        per_sample = r.size == n
+        ll = 0.0
+        for k in range(n):
+            rk = r[k] if per_sample else r[0]
+            xp, p00 = predict_step(coeffs, q, x, P, u, m)
+            s = p00 + rk
+            e = z[k] - xp
+            if k >= burn_in:
+                ll -= 0.5 * (_LOG_2PI + np.log(s) + e * e / s)
+            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
+            P, Pn = Pn, P
+        return ll
+
+    core.__qualname__ = core.__name__ = f"loglik_core_m{m}"
+    return numba.njit(cache=True, nogil=True)(core)
 
 
 def kf_loglik(z, coeffs, q, r, p0=None, burn_in=0):
@@ -52,7 +62,7 @@ def kf_loglik(z, coeffs, q, r, p0=None, burn_in=0):
     z, coeffs, _, _ = kalman.prepare(z, coeffs, 1.0)
     r_arr = kalman.r_array(r, z.size)
     x0, P0 = kalman.initial_state(z[0], coeffs.size, float(np.mean(r_arr)) if p0 is None else p0)
-    return float(_loglik_core(z, coeffs, float(q), r_arr, x0, P0, int(burn_in)))
+    return float(loglik_core(coeffs.size)(z, coeffs, float(q), r_arr, x0, P0, int(burn_in)))
 
 
 def _residual_variance(z, coeffs):
