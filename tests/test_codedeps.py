@@ -84,13 +84,14 @@ def summary(project: Path, *args) -> dict[str, dict]:
 
 def rule_scripts(project: Path) -> dict[str, Path]:
     """Rule name -> its script or notebook, read from the rule files. A rule written once per
-    dataset (`rule:` with `name: f"<stage>_{rule_id(_ds)}"`) is listed under its stage name."""
+    dataset (`rule:` with `name: f"<stage>_{rule_id(_ds)}"`, or `f"<stage>_{_part}_{rule_id(_ds)}"`)
+    is listed under its stage name."""
     out = {}
     for smk in (project / "workflow/rules").glob("*.smk"):
         text = smk.read_text()
         for name, body in re.findall(r"(?ms)^rule (\w+):\n(.*?)(?=^rule |\Z)", text):
             out[name] = project / re.search(SCRIPT, body).group(1)
-        for stage, body in re.findall(r'(?ms)^ +rule:\n +name:\n +f"(\w+?)_\{rule_id\(_ds\)\}"'
+        for stage, body in re.findall(r'(?ms)^ +rule:\n +name:\n +f"(\w+?)_(?:\{_\w+\}_)?\{rule_id\(_ds\)\}"'
                                       r"(.*?)(?=^ *rule|\Z)", text):
             out[stage] = project / re.search(SCRIPT, body).group(1)
     return out
@@ -101,6 +102,13 @@ SCRIPT = r'(?:script|notebook):\n\s+"\.\./\.\./([^"]+)"'
 
 def script_of(scripts: dict[str, Path], rule: str) -> Path:
     return scripts.get(rule) or next(p for stage, p in scripts.items() if rule.startswith(stage + "_"))
+
+
+def job_imports(job: dict, scripts: dict[str, Path], project: Path) -> set[str]:
+    """What a job's script imports, and each notebook it executes (its notebooks/ inputs)."""
+    run = [script_of(scripts, job["rule"])] + [project / f for f in job["input"]
+                                               if f.startswith("notebooks/")]
+    return set().union(*(imported_by(p, project / "src") for p in run))
 
 
 @pytest.fixture(scope="module")
@@ -119,7 +127,7 @@ def test_each_rule_lists_its_scripts_imports(faked):
     scripts = rule_scripts(faked)
     for out, job in summary(faked).items():
         code = {f for f in job["input"] if f.startswith("src/")}
-        assert code == imported_by(script_of(scripts, job["rule"]), faked / "src"), job["rule"]
+        assert code == job_imports(job, scripts, faked), job["rule"]
         assert job["plan"] == "no update", out
 
 
@@ -135,11 +143,11 @@ def test_editing_each_module_reruns_exactly_its_importers(faked, tmp_path):
     assert {o: j["input"] for o, j in jobs.items()} == {o: j["input"] for o, j in before.items()}
     assert {j["plan"] for j in jobs.values()} == {"no update"}
     scripts = rule_scripts(moved)
-    imports = {rule: imported_by(s, moved / "src") for rule, s in scripts.items()}
+    imports = {o: job_imports(j, scripts, moved) for o, j in jobs.items()}
     pkg = moved / "src/gyroakf"
     for f in sorted(pkg.glob("*.py")) + [pkg / "data/reported_numbers.yaml"]:
         name = str(f.relative_to(moved))
-        expected = {o for o, j in jobs.items() if name in imports[j["rule"]]}
+        expected = {o for o in jobs if name in imports[o]}
         while True:  # and everything downstream
             more = {o for o, j in jobs.items() if j["input"] & expected} - expected
             if not more:

@@ -58,11 +58,11 @@ def find_root(start: Path) -> Path:
 
 
 def _config(root: Path) -> dict:
-    from snakemake.utils import validate
+    from .validation import check_schema
 
     path = root / os.environ.get("GYROAKF_CONFIG", "config.yaml")
     cfg = yaml.safe_load(path.read_text()) if path.is_file() else {"datasets": []}
-    validate(cfg, str(root / "workflow/schemas/config.schema.yaml"), set_default=True)
+    check_schema(cfg, root / "workflow/schemas/config.schema.yaml", str(path))
     return cfg
 
 

@@ -9,11 +9,10 @@ from __future__ import annotations
 
 import copy
 import string
+import sys
 from pathlib import Path
 
 import yaml
-from jsonschema import validators
-from jsonschema.exceptions import relevance
 
 from .io import DataError
 from .manifest import check_manifest, check_one_place, list_files, log_table
@@ -104,6 +103,14 @@ def check_no_shared_values(obj, source: str, path: str = "") -> None:
 def check_schema(obj, schema_path, source: str, set_default: bool = True) -> None:
     """Raise DataError naming the key path and the allowed values for the most relevant
     schema violation of ``obj``; then fill in the schema's defaults."""
+    # jsonschema imports rfc3987_syntax when it is installed (it is, as an extra of
+    # jupyter's dependencies) to check the "iri" string format, and that module builds 38
+    # parsers on import: about 3 s of every Snakemake start-up. No schema here uses
+    # "format", so that import is refused (jsonschema then leaves the format unchecked).
+    sys.modules.setdefault("rfc3987_syntax", None)
+    from jsonschema import validators
+    from jsonschema.exceptions import relevance
+
     with open(schema_path, encoding="utf-8") as f:
         schema = yaml.safe_load(f)
     cls = validators.validator_for(schema)

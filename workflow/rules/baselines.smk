@@ -8,6 +8,7 @@ rule mle_noise:
         arima="results/{ds}/models/arima_model.json",
         variance="results/{ds}/models/variance_model.json",
         code=code("scripts/mle_noise.py"),
+        compiled=rules.compile_filters.output[0],
     output:
         model="results/{ds}/models/mle_noise.json",
         table=report("results/{ds}/tables/mle_noise.csv", caption="../report/mle_noise.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "MLE noise parameters"}),
@@ -32,6 +33,7 @@ rule baselines:
     input:
         unpack(baseline_inputs),
         code=code("scripts/baselines.py"),
+        compiled=rules.compile_filters.output[0],
     output:
         table=report("results/{ds}/tables/baselines.csv", caption="../report/baselines.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "baselines"}),
         fig=report("results/{ds}/figures/baselines_lag.png", caption="../report/baselines_fig.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "variance against lag"}),
@@ -51,27 +53,49 @@ rule baselines:
         "../../scripts/baselines.py"
 
 
-rule monte_carlo:
+rule monte_carlo_batch:
     input:
         calibration="results/{ds}/raw/simulation.json",
+        code=code("scripts/monte_carlo_batch.py"),
+        compiled=rules.compile_filters.output[0],
+    output:
+        temp("results/{ds}/monte_carlo/batch_{batch}.json"),
+    params:
+        sim=lambda wc: sim_params(wc.ds),
+        cfg=lambda wc: monte_carlo_cfg(wc.ds),
+        seeds=lambda wc: monte_carlo_batches(wc.ds)[int(wc.batch)],
+    wildcard_constraints:
+        batch="[0-9]+",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/monte_carlo_batch_{batch}.log",
+    benchmark:
+        "benchmarks/results/{ds}/monte_carlo_batch_{batch}.tsv"
+    script:
+        "../../scripts/monte_carlo_batch.py"
+
+
+rule monte_carlo:
+    input:
+        batches=lambda wc: expand(rules.monte_carlo_batch.output[0], ds=wc.ds,
+                                  batch=range(len(monte_carlo_batches(wc.ds)))),
         code=code("scripts/monte_carlo.py"),
     output:
         replicates="results/{ds}/tables/monte_carlo.csv",
         summary=report("results/{ds}/tables/monte_carlo_summary.csv", caption="../report/monte_carlo.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo"}),
         fig=report("results/{ds}/figures/monte_carlo.png", caption="../report/monte_carlo_fig.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo spread"}),
-    params:
-        sim=lambda wc: sim_params(wc.ds),
-        mc=config["monte_carlo"],
-        cfg=lambda wc: monte_carlo_cfg(wc.ds),
-    threads: 2
+    threads: 1
     resources:
-        mem_mb=4000,
-        runtime=30,
+        mem_mb=1000,
+        runtime=5,
     conda:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/monte_carlo.log",
-    benchmark:
-        "benchmarks/results/{ds}/monte_carlo.tsv"
     script:
         "../../scripts/monte_carlo.py"

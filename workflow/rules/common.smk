@@ -152,6 +152,14 @@ def monte_carlo_on(ds):
             and MANIFESTS[ds]["simulate"]["monte_carlo"])
 
 
+def monte_carlo_batches(ds):
+    """Seeds of each batch of replicates (one job each)."""
+    mc = config["monte_carlo"]
+    seeds = list(range(mc["first_seed"], mc["first_seed"] + mc["replicates"]))
+    step = mc["replicates_per_job"]
+    return [seeds[i:i + step] for i in range(0, len(seeds), step)]
+
+
 def sim_params(ds):
     m = MANIFESTS[ds]
     p = {k: v for k, v in m["simulate"].items() if k != "monte_carlo"}  # not a sensor term
@@ -282,10 +290,7 @@ def reproduction_inputs(wc):
 
 
 def notebook_outputs(ds):
-    names = ["01_variance_model", "02_time_series_model"]
-    names += ["03_filtering_experiments"] if "constant" in available_experiments(ds) else []
-    names += ["04_allan_deviation"] if imu_log(ds) else []
-    return [f"results/{ds}/notebooks/{n}.done" for n in names]
+    return [f"results/{ds}/notebooks/{n}.ipynb" for part in notebook_parts(ds).values() for n in part]
 
 
 def baseline_inputs(wc):
@@ -345,28 +350,3 @@ def imu_inputs(wc):
     if LOGS[wc.ds][log]["kind"] == "long":
         inp["primary"] = allan_path(wc.ds, log, "raw")
     return inp
-
-
-def filtering_notebook_inputs(wc):
-    r, exps = f"results/{wc.ds}", available_experiments(wc.ds)
-    inp = {"constant": f"{r}/ingest/{constant_rate_log(wc.ds)}.npz",
-           "table1": f"{r}/tables/table1_variance.csv", "arima": f"{r}/models/arima_model.json",
-           "variance": f"{r}/models/variance_model.json",
-           "table2": f"{r}/tables/table2_constant_rate.csv", "needed": f"{r}/tables/sensitivity_needed.csv",
-           "baselines": f"{r}/tables/baselines.csv"}
-    if "changing" in exps:
-        inp |= {"changing_log": f"{r}/ingest/{experiment_log(wc.ds, 'changing')}.npz",
-                "changing": f"{r}/tables/changing_rate.csv"}
-    if "long" in exps:
-        inp["long"] = f"{r}/tables/long_term.csv"
-    return inp
-
-
-def allan_notebook_inputs(wc):
-    r = f"results/{wc.ds}"
-    inp = {"terms": rules.imu_noise.output.terms, "adev": rules.imu_noise.output.adev,
-           "yaml": rules.imu_noise.output.yaml, "intervals": rules.imu_noise.output.intervals}
-    if "long" in available_experiments(wc.ds):
-        inp |= {s: allan_path(wc.ds, experiment_log(wc.ds, "long"), s) for s in allan_series_names()}
-        inp["ratios"] = f"{r}/tables/allan_ratios.csv"
-    return {k: v.format(ds=wc.ds) if isinstance(v, str) else v for k, v in inp.items()}

@@ -3,6 +3,50 @@
 # takes well under a second once compiled, less than a start-up.
 
 
+# Compiled code is built once, before the jobs that load it (gyroakf.jit): the shared
+# functions at the start, the ones specialised on a model's state size after its ARIMA fit.
+
+
+rule compile_shared:
+    input:
+        code=code("scripts/compile_filters.py"),
+    output:
+        temp("results/compiled_shared.txt"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/compile_shared.log",
+    benchmark:
+        "benchmarks/results/compile_shared.tsv"
+    script:
+        "../../scripts/compile_filters.py"
+
+
+rule compile_filters:
+    input:
+        shared=rules.compile_shared.output[0],
+        arima="results/{ds}/models/arima_model.json",
+        code=code("scripts/compile_filters.py"),
+    output:
+        temp("results/{ds}/compiled_filters.txt"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        "../envs/gyroakf.yaml"
+    log:
+        "logs/{ds}/compile_filters.log",
+    benchmark:
+        "benchmarks/results/{ds}/compile_filters.tsv"
+    script:
+        "../../scripts/compile_filters.py"
+
+
 for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
 
     rule:
@@ -10,6 +54,7 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             f"filter_{rule_id(_ds)}"
         input:
             **filter_inputs(_ds),
+            compiled=rules.compile_filters.output[0].format(ds=_ds),
         output:
             [filtered_path(_ds, s, r) for s, r in filter_runs(_ds)],
         params:
@@ -109,6 +154,7 @@ rule sensitivity:
         log=lambda wc: f"results/{wc.ds}/ingest/{constant_rate_log(wc.ds)}.npz",
         arima="results/{ds}/models/arima_model.json",
         code=code("scripts/sensitivity.py"),
+        compiled=rules.compile_filters.output[0],
     output:
         table=report("results/{ds}/tables/sensitivity.csv", caption="../report/sensitivity_table.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep"}),
         needed=report("results/{ds}/tables/sensitivity_needed.csv", caption="../report/sensitivity_needed.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q needed"}),

@@ -1,0 +1,48 @@
+"""Execute a dataset's notebooks one after another in one kernel and save each with its
+outputs. Before each notebook a cell (dropped from the saved copy) clears the previous
+notebook's variables and names the job, as Snakemake's notebook directive would: an object
+`snakemake` with the dataset (wildcards.ds) and the run's config, which
+gyroakf.notebook.locate reads. A failing cell stops the job with the cell's error."""
+import json
+import logging
+import time
+from pathlib import Path
+
+import nbformat
+from jupyter_client.manager import KernelManager
+from nbclient import NotebookClient
+from nbclient.exceptions import CellExecutionError
+
+from gyroakf.io import DataError, write_text
+from gyroakf.rulekit import run
+
+SETUP = """%reset -f
+import json as _json
+from types import SimpleNamespace as _NS
+snakemake = _NS(wildcards=_NS(ds={ds!r}), config=_json.loads({config!r}))
+del _json, _NS"""
+
+
+def main(smk):
+    workdir = str(Path.cwd())
+    setup = SETUP.format(ds=smk.params.dataset, config=json.dumps(dict(smk.config)))
+    km = KernelManager(kernel_name="python3")
+    km.start_kernel(cwd=workdir)
+    try:
+        for src, out in zip(smk.params.notebooks, smk.output, strict=True):
+            nb = nbformat.read(src, as_version=4)
+            nb.cells.insert(0, nbformat.v4.new_code_cell(setup))
+            t0 = time.perf_counter()
+            try:
+                NotebookClient(nb, km=km, timeout=600,
+                               resources={"metadata": {"path": workdir}}).execute()
+            except CellExecutionError as e:
+                raise DataError(f"{src}: a cell failed: {str(e).strip().splitlines()[-1]}") from e
+            del nb.cells[0]
+            write_text(out, nbformat.writes(nb))
+            logging.info("%s executed in %.1f s", src, time.perf_counter() - t0)
+    finally:
+        km.shutdown_kernel(now=True)
+
+
+run(main, snakemake)  # noqa: F821

@@ -1,0 +1,47 @@
+"""Compile the package's compiled functions once, before the jobs that call them.
+
+numba compiles a function the first time a process calls it and keeps the machine code in
+its disk cache (one directory per version of the package source, see :mod:`gyroakf`);
+every later process loads it in a fraction of a second. Jobs that start together on an
+empty cache would each compile the same functions, seconds each. So the pipeline compiles
+them in two early jobs: :func:`compile_shared` at the start (everything whose code does not
+depend on the data) and :func:`compile_state_sizes` once a dataset's ARIMA model fixes its
+state size. Each function is called on a few samples with the argument types the stages
+use, so the cache entries are the ones they load.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import allan, iae, kalman, lowpass, mle, rts, sage_husa, vb
+from . import timeseries as ts
+
+_Z = np.linspace(-1.0, 1.0, 32)
+_Q, _R = 0.01, 0.1
+
+
+def compile_state_sizes(state_sizes) -> list[str]:
+    """The filters specialised on the state size m (KF/A-KF, RTS, likelihood), each m."""
+    for m in sorted({int(s) for s in state_sizes}):
+        c = np.full(m, 1.0 / m)
+        kalman.kf_and_akf(_Z, c, _Q, _R, np.array([_R, 0.0, 0.01]), 1e-4)
+        rts.rts_smoother(_Z, c, _Q, _R, _R)
+        mle.kf_loglik(_Z, c, _Q, _R)
+    return [f"{f} (m = {m})" for m in sorted(set(state_sizes))
+            for f in ("kf_core", "rts_core", "loglik_core")]
+
+
+def compile_shared() -> list[str]:
+    """The adaptive-R baselines, the low-pass filters and the overlapping ADEV (compiled for
+    any state size), and the specialised filters for the paper's model."""
+    c = np.full(3, 1.0 / 3)
+    for store_cov in (False, True):
+        sage_husa.sage_husa(_Z, c, _Q, _R, _R, store_cov=store_cov)
+        iae.innovation_adaptive(_Z, c, _Q, _R, _R, window=4, store_cov=store_cov)
+        vb.vb_adaptive(_Z, c, _Q, _R, _R, store_cov=store_cov)
+    lowpass.first_order_lowpass(_Z, 0.5)
+    lowpass.moving_average(_Z, 4)
+    allan.oadev(_Z, 1.0, np.array([1.0, 2.0]))
+    return ["sage_husa", "innovation_adaptive", "vb_adaptive", "first_order_lowpass",
+            "moving_average", "oadev"] + compile_state_sizes([len(ts.paper_model()["arima"])])
