@@ -140,23 +140,25 @@ def lagged(z: np.ndarray, n: int, start: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def ols_nested(y: np.ndarray, X: np.ndarray, orders) -> list[dict]:
-    """OLS of y on the first n columns of X, for each n in ``orders``, from one QR of X::
+    """OLS of y on the first n columns of X, for each n in ``orders``, from one QR of [X y]::
 
-        X = Q R,  beta_n = R_n^-1 (Q^T y)_{1..n},  Cov(beta_n) = s^2 R_n^-1 R_n^-T
+        [X y] = Q [[R, t], [0, rho]],  beta_n = R_n^-1 t_{1..n},
+        SSR_n = rho^2 + sum_{j > n} t_j^2,  Cov(beta_n) = s^2 R_n^-1 R_n^-T
 
-    with s^2 = SSR / (nobs - n); log-likelihood, AIC and BIC as statsmodels' OLS without a
-    constant: llf = -nobs/2 (log(2 pi SSR / nobs) + 1), AIC = -2 llf + 2 n,
-    BIC = -2 llf + n log(nobs). Returns ar, se, sigma2 (SSR / nobs), aic, bic, nobs per n.
+    with s^2 = SSR_n / (nobs - n) (Q itself is never formed); log-likelihood, AIC and BIC
+    as statsmodels' OLS without a constant: llf = -nobs/2 (log(2 pi SSR / nobs) + 1),
+    AIC = -2 llf + 2 n, BIC = -2 llf + n log(nobs). Returns ar, se, sigma2 (SSR / nobs),
+    aic, bic, nobs per n.
     """
-    q, r = np.linalg.qr(X)
-    qty = q.T @ y
+    k = X.shape[1]
+    r_aug = np.linalg.qr(np.column_stack([X, y]), mode="r")
+    r, t, rho2 = r_aug[:k, :k], r_aug[:k, k], r_aug[k, k] ** 2 if r_aug.shape[0] > k else 0.0
     nobs = y.size
     out = []
     for n in orders:
         rn_inv = np.linalg.inv(r[:n, :n])
-        beta = rn_inv @ qty[:n]
-        resid = y - X[:, :n] @ beta
-        ssr = float(resid @ resid)
+        beta = rn_inv @ t[:n]
+        ssr = float(rho2 + t[n:] @ t[n:])
         se = np.sqrt(np.sum(rn_inv**2, axis=1) * ssr / (nobs - n))
         llf = -nobs / 2.0 * (np.log(2.0 * np.pi * ssr / nobs) + 1.0)
         out.append({"n": n, "ar": beta, "se": se, "sigma2": ssr / nobs,
