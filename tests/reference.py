@@ -149,3 +149,17 @@ def kf_loglik_reference(z, coeffs, q, r, p0, burn_in=0):
             ll += -0.5 * (np.log(2 * np.pi * S) + e**2 / S)
         x, P = _ref_update(xm, Pm, H, z[k], r_arr[k])
     return ll
+
+
+def lowpass_reference(z, alpha):
+    """The first-order IIR as a loop: y_0 = z_0, y_k = y_{k-1} + alpha (z_k - y_{k-1})."""
+    y, acc = np.empty(len(z)), z[0]
+    for k, zk in enumerate(z):
+        acc += alpha * (zk - acc)
+        y[k] = acc
+    return y
+
+
+def moving_average_reference(z, n):
+    """The causal moving average as a loop: mean of z_{max(0, k-n+1)..k}."""
+    return np.array([np.mean(z[max(0, k - n + 1):k + 1]) for k in range(len(z))])

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .units import RPS_PER_DPS
+from .units import DPS_PER_RPM, RPS_PER_DPS
 
 # deg/s per unit of each named reference unit.
-DPS_PER_UNIT = {"dps": 1.0, "rps": 1.0 / RPS_PER_DPS, "rpm": 6.0}
+DPS_PER_UNIT = {"dps": 1.0, "rps": 1.0 / RPS_PER_DPS, "rpm": DPS_PER_RPM}
 
 
 def dps_per_unit(unit: str | float) -> float:

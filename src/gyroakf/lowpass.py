@@ -3,34 +3,8 @@ the A-KF can be compared with a plain low-pass filter of the same lag."""
 
 from __future__ import annotations
 
-import numba
 import numpy as np
-
-
-@numba.njit(cache=True, nogil=True)
-def _lowpass_core(z, alpha):
-    y = np.empty(z.size)
-    acc = z[0]
-    for k in range(z.size):
-        acc += alpha * (z[k] - acc)
-        y[k] = acc
-    return y
-
-
-@numba.njit(cache=True, nogil=True)
-def _moving_average_core(z, n):
-    y = np.empty(z.size)
-    s = 0.0
-    for k in range(z.size):
-        s += z[k]
-        if k >= n:
-            s -= z[k - n]
-            if (k + 1) % n == 0:  # re-sum once per window against drift
-                s = 0.0
-                for i in range(k - n + 1, k + 1):
-                    s += z[i]
-        y[k] = s / min(k + 1, n)
-    return y
+from scipy.signal import lfilter
 
 
 def first_order_lowpass(z, alpha):
@@ -42,8 +16,11 @@ def first_order_lowpass(z, alpha):
     """
     if not 0.0 < alpha <= 1.0:
         raise ValueError("alpha must be in (0, 1]")
-    z = np.ascontiguousarray(z, dtype=float)
-    return _lowpass_core(z, float(alpha)) if z.size else z.copy()
+    z = np.asarray(z, dtype=float)
+    if not z.size:
+        return z.copy()
+    # y_k = alpha z_k + (1 - alpha) y_{k-1}, started so that y_0 = z_0.
+    return lfilter([alpha], [1.0, alpha - 1.0], z, zi=[(1.0 - alpha) * z[0]])[0]
 
 
 def moving_average(z, n):
@@ -53,8 +30,13 @@ def moving_average(z, n):
     n = int(n)
     if n < 1:
         raise ValueError("n must be >= 1")
-    z = np.ascontiguousarray(z, dtype=float)
-    return _moving_average_core(z, n) if z.size else z.copy()
+    z = np.asarray(z, dtype=float)
+    if not z.size:
+        return z.copy()
+    y = lfilter(np.full(n, 1.0 / n), [1.0], z)  # each output summed afresh: no running-sum drift
+    head = min(n - 1, z.size)
+    y[:head] = np.cumsum(z[:head]) / np.arange(1, head + 1)
+    return y
 
 
 def lowpass_alpha_for_lag(lag_samples):

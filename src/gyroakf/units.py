@@ -1,5 +1,5 @@
 """Unit conversions, defined once: rates are deg/s in data and names, rad/s where a model
-needs it (Eq. 1), deg/h in Allan-deviation reports."""
+needs it (Eq. 1), deg/h in Allan-deviation reports, lags in ms in tables."""
 
 import numpy as np
 
@@ -8,3 +8,5 @@ S_PER_H = 3600.0
 DPH_PER_DPS = S_PER_H
 ARCSEC_PER_DEG = 3600.0
 SQRT_S_PER_SQRT_H = 60.0  # ARW: deg/sqrt(h) = 60 deg/sqrt(s)
+DPS_PER_RPM = 6.0  # 360 deg per revolution, 60 s per minute
+MS_PER_S = 1000.0
