@@ -2,9 +2,10 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import lowpass, metrics, plotting, reproduction
+from gyroakf import lowpass, metrics, plotting
 from gyroakf.io import read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
+from gyroakf.units import MS_PER_S
 
 FILTERS = ["kf", "akf", "akf_mle", "sage_husa", "iae", "vb", "rts"]
 
@@ -44,14 +45,14 @@ def main(smk):
                 row |= {"changing_err_var_ratio": d["err_var"] / raw, "changing_lag_ms": d["lag_ms"],
                         "changing_noise_var": d["noise_var"]}
             row["status"] = "; ".join(dict.fromkeys(
-                st for st in (reproduction.filter_status(row[k], row.get("changing_lag_ms") if
-                                                         k.startswith("changing") else None,
-                                                         1000.0 * max_lag / fs)
+                st for st in (metrics.filter_status(row[k], row.get("changing_lag_ms") if
+                                                    k.startswith("changing") else None,
+                                                    MS_PER_S * max_lag / fs)
                               for k in row if k.endswith("_ratio")) if st != "ok")) or "ok"
             rows.append(row)
     df = pd.DataFrame(rows)
     write_csv(smk.output.table, df)
-    save_figure(plotting.baselines(df, 1000.0 * max_lag / fs), smk.output.fig)
+    save_figure(plotting.baselines(df, MS_PER_S * max_lag / fs), smk.output.fig)
 
 
 run(main, snakemake)  # noqa: F821

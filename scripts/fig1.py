@@ -13,7 +13,7 @@ def main(smk):
     lo, hi = m["rate_range_dps"]
     w = np.linspace(lo, hi, 301)
     fig = plotting.fig1_variance_model(
-        t.rate_dps, t.var_dps2, w, variance.evaluate(np.array(m["coef_rps"]), w, m["floor_dps2"]),
+        t.rate_dps, t.var_dps2, w, variance.evaluate(np.array(m["var_coef_rps"]), w, m["floor_dps2"]),
         variance.evaluate(paper.EQ1_RPS, w), m["order"])
     save_figure(fig, smk.output[0])
 

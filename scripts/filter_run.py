@@ -27,7 +27,7 @@ def filter_log(path, log, model, source, cfg, bl, rate_dps, mle, out):
         "rts": rts.rts_smoother(z, c, q, r0, r0),
     }
     if source == "fitted":  # the A-KF with q and R(w) from the likelihood fit
-        series["akf_mle"] = kalman.run_filter(z, c, mle["q"], r0, poly_rps=mle["coef_rps"],
+        series["akf_mle"] = kalman.run_filter(z, c, mle["q"], r0, var_coef_rps=mle["var_coef_rps"],
                                               floor_dps2=model["floor_dps2"], store_r=False)[0]
     write_npz(out, t_s=log["t_s"], raw=z, kf=kf, akf=akf, r_akf=r_akf,
               ref=ref if ref is not None else np.full(z.size, np.nan),

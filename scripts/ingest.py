@@ -60,9 +60,9 @@ def ingest_log(path: str, p: dict, out: str) -> None:
             cal = calibration.fit_calibration(log["rate_dps"], log["ref_dps"])
         except ValueError as e:
             raise DataError(f"{path}: calibration against the reference: {e}") from None
-        for msg in calibration.calibration_warnings(cal, path, p["calibration"].get("scale_tolerance", 0.1)):
+        for msg in calibration.calibration_warnings(cal, path, p["calibration"]["scale_tolerance"]):
             logging.warning("%s", msg)
-        cal["applied"] = bool(p["calibration"].get("apply", False))
+        cal["applied"] = bool(p["calibration"]["apply"])
         if cal["applied"]:
             log["rate_dps"] = calibration.apply_calibration(log["rate_dps"], cal)
     logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1] - log["t_s"][0])

@@ -20,13 +20,13 @@ def main(smk):
     if not res["converged"]:
         logging.warning("likelihood fit did not converge: %s", res["message"])
     logging.info("MLE q = %.4g +- %.2g (moment-based %.4g)", res["q"], res["q_se"], arima["q"])
-    write_json(smk.output.model, {**{k: res[k] for k in ("q", "q_se", "coef_rps", "coef_se", "loglik",
+    write_json(smk.output.model, {**{k: res[k] for k in ("q", "q_se", "var_coef_rps", "var_coef_se", "loglik",
                                                            "nobs", "converged", "message")},
                                   "order": order, "arima_n": arima["n"], "arima_d": arima["d"]})
     rows = [{"parameter": "q", "unit": "(deg/s)^2", "mle": res["q"], "se": res["q_se"],
              "moment_based": arima["q"]}]
-    moment = var["coef_rps"]
-    for i, (c, se) in enumerate(zip(res["coef_rps"], res["coef_se"])):
+    moment = var["var_coef_rps"]
+    for i, (c, se) in enumerate(zip(res["var_coef_rps"], res["var_coef_se"])):
         rows.append({"parameter": f"c{i} of R(w), w in rad/s", "unit": f"(deg/s)^2/(rad/s)^{i}",
                      "mle": c, "se": se, "moment_based": moment[i] if i < len(moment) else np.nan})
     write_csv(smk.output.table, pd.DataFrame(rows))

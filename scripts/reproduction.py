@@ -5,6 +5,7 @@ import pandas as pd
 from gyroakf import allan, paper, reproduction, variance
 from gyroakf.io import read_json, write_csv, write_text
 from gyroakf.rulekit import run
+from gyroakf.units import MS_PER_S
 
 
 def first_log(df):
@@ -29,13 +30,14 @@ def main(smk):
     t1 = pd.read_csv(inp.table1)
     r["table1"] = dict(zip(t1.rate_dps.astype(float), t1.var_dps2))
     vm = read_json(inp.variance)
-    coef = np.asarray(vm["coef_rps"])
-    r["variance"] = {"coef_rps": list(coef), "v0": float(variance.evaluate(coef, 0.0, vm["floor_dps2"])),
-                     "v40": float(variance.evaluate(coef, 40.0, vm["floor_dps2"]))}
+    var_coef_rps = np.asarray(vm["var_coef_rps"])
+    r["variance"] = {"var_coef_rps": list(var_coef_rps),
+                     "v0": float(variance.evaluate(var_coef_rps, 0.0, vm["floor_dps2"])),
+                     "v40": float(variance.evaluate(var_coef_rps, 40.0, vm["floor_dps2"]))}
     rate_lo, rate_hi = vm["rate_range_dps"]
     w = np.linspace(rate_lo, rate_hi, 301)
     r["variance"]["max_curve_diff"] = float(np.max(np.abs(
-        variance.evaluate(coef, w) - variance.evaluate(paper.EQ1_RPS, w))))
+        variance.evaluate(var_coef_rps, w) - variance.evaluate(paper.EQ1_RPS, w))))
     r["variance"]["fit_rmse"] = vm["fit_rmse_dps2"]
     r["variance"] |= {"n_rates": len(t1), "order": vm["order"], "order_reason": vm["order_reason"]}
     r["paper_eq1_rps"] = list(paper.EQ1_RPS)
@@ -97,7 +99,7 @@ def main(smk):
         for k in ("changing", "long") if has(f"{k}_summary")}, smk.params.logs)
     if has("baselines"):
         extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"),
-                                              1000.0 * smk.params.max_lag_s)
+                                              MS_PER_S * smk.params.max_lag_s)
     if has("monte_carlo"):
         extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     elif has("simulation"):

@@ -11,7 +11,7 @@ from gyroakf.rulekit import run
 
 def main(smk):
     cfg = smk.params.cfg
-    width = float(cfg.get("bin_width_dps", 10.0))
+    width = float(cfg["bin_width_dps"])
     resid, ref = [], []
     for path in smk.input.logs:
         f = read_npz(path)
@@ -19,7 +19,7 @@ def main(smk):
         resid.append(calibration.apply_calibration(f["rate_dps"], cal) - f["ref_dps"])
         ref.append(f["ref_dps"])
     rows = variance.binned_residual_variance(np.concatenate(resid), np.concatenate(ref), width,
-                                             int(cfg.get("min_samples", 200)))
+                                             int(cfg["min_samples"]))
     t1 = pd.read_csv(smk.input.table1).sort_values("rate_dps")
     source = (f"calibrated residual of {len(smk.input.logs)} changing-rate log(s) "
               f"({', '.join(smk.params.logs)}), bins of {width:g} deg/s")

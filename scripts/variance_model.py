@@ -14,7 +14,7 @@ def main(smk):
     rate, var = t.rate_dps.to_numpy(), t.var_dps2.to_numpy()
     vm = variance.variance_model(rate, var, cfg["order"], cfg["floor_dps2"], smk.input.table,
                                  cfg["max_order_checked"])
-    coef = vm["coef_rps"]
+    var_coef_rps = vm["var_coef_rps"]
     logging.info("variance model order %d: %s", vm["order"], vm["order_reason"])
     orders = pd.DataFrame(vm["order_rows"], columns=["order", "rss", "loo_rmse", "aicc"])
     write_csv(smk.output.orders, orders)
@@ -22,15 +22,15 @@ def main(smk):
         "form": "V(w) = sum_i c_i w^i, coefficients ascending (c0 first)",
         "sample_rate_hz": smk.params.fs_hz,
         "order": vm["order"], "order_configured": cfg["order"],
-        "coef_rps": coef, "coef_dps": variance.coefficients_per_dps(coef),
+        "var_coef_rps": var_coef_rps, "var_coef_dps": variance.coefficients_per_dps(var_coef_rps),
         "floor_dps2": cfg["floor_dps2"], "rate_range_dps": vm["rate_range_dps"],
         "floored_ranges_dps": vm["floored_ranges_dps"],
         "v0_dps2": vm["v0_dps2"], "fit_rmse_dps2": vm["fit_rmse_dps2"],
         "order_reason": vm["order_reason"],
         "best_order_loo": vm["best_order_loo"], "best_order_aicc": vm["best_order_aicc"],
-        "paper_coef_rps": paper.EQ1_RPS,
+        "paper_var_coef_rps": paper.EQ1_RPS,
     }
-    logging.info("V(w) coefficients (rad/s, c0..): %s", coef)
+    logging.info("V(w) coefficients (rad/s, c0..): %s", var_coef_rps)
     write_json(smk.output.model, model)
 
 

@@ -17,7 +17,7 @@ def models(tmp_path):
     arima = ts.expand_arima(paper.AR, 1)
     write_json(d / "arima_model.json", {"sample_rate_hz": 100.0, "arima": arima, "q": 0.0019,
                                         "paper": {"arima": arima, "q": 0.0019}})
-    write_json(d / "variance_model.json", {"sample_rate_hz": 100.0, "coef_rps": paper.EQ1_RPS,
+    write_json(d / "variance_model.json", {"sample_rate_hz": 100.0, "var_coef_rps": paper.EQ1_RPS,
                                            "floor_dps2": 1e-4})
     return d
 

@@ -11,7 +11,7 @@ from gyroakf.kalman import initial_state
 from gyroakf.units import RPS_PER_DPS
 
 
-def kf_reference(z, phi, q, p0, r=None, poly_rps=None, floor_dps2=0.0):
+def kf_reference(z, phi, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0):
     """Plain generic-matrix Kalman filter (the definition), for cross-checking the core.
 
     Returns (estimate, r_used, P history).
@@ -23,8 +23,8 @@ def kf_reference(z, phi, q, p0, r=None, poly_rps=None, floor_dps2=0.0):
     r_arr = None if r is None else np.broadcast_to(np.asarray(r, float), z.shape)
     est, r_used, hist = np.empty(z.size), np.empty(z.size), np.empty((z.size, m, m))
     for k in range(z.size):
-        if poly_rps is not None:
-            rk = max(floor_dps2, np.polynomial.polynomial.polyval(x[0] * RPS_PER_DPS, poly_rps))
+        if var_coef_rps is not None:
+            rk = max(floor_dps2, np.polynomial.polynomial.polyval(x[0] * RPS_PER_DPS, var_coef_rps))
         else:
             rk = r_arr[k]
         x = phi @ x

@@ -194,7 +194,7 @@ def test_mle_noise_recovers_q_and_rate_dependent_r():
     assert fit["converged"], fit["message"]
     assert fit["nobs"] == 3 * (20000 - 100)
     assert abs(fit["q"] - q) < 3 * fit["q_se"]
-    assert np.all(np.abs(fit["coef_rps"] - c_true) < 3 * fit["coef_se"])
+    assert np.all(np.abs(fit["var_coef_rps"] - c_true) < 3 * fit["var_coef_se"])
     assert fit["q_se"] < 0.05 * q  # and the errors are small enough to mean something
     # Exactly order+1 rates: R at the rates is the per-rate ML variance.
     r_true = Pn.polyval(np.array(rates) * kalman.RPS_PER_DPS, c_true)
@@ -211,6 +211,6 @@ def test_mle_noise_with_more_rates_than_coefficients():
     fit = mle.mle_noise(zs, rates, coeffs, order=1)
     assert fit["converged"], fit["message"]
     assert abs(fit["q"] - q) < 3 * fit["q_se"]
-    assert np.all(np.abs(fit["coef_rps"] - c_true) < 3 * fit["coef_se"])
+    assert np.all(np.abs(fit["var_coef_rps"] - c_true) < 3 * fit["var_coef_se"])
     with pytest.raises(ValueError, match="distinct rates"):
         mle.mle_noise(zs[:2], rates[:2], coeffs, order=2)

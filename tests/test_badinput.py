@@ -130,6 +130,10 @@ def _file_is_dir(m):
                                            "an integer >= 0"]),
     (_set("changing_rate_logs", [{"file": "a.csv"}]),
      ["m.yaml: changing_rate_logs[0]: ", "is none of: with reference_column | with reference_profile"]),
+    (_set("changing_rate_logs", [{"file": "a.csv", "reference_column": "w",
+                                  "reference_profile": {"rate_dps": 40, "angle_deg": 3600}}]),
+     ["m.yaml: changing_rate_logs[0]: ", "matches more than one of: with reference_column | with "
+      "reference_profile"]),
     (_set("constant_rate_logs", [{"rate_dps": 40, "files": []}]),
      ["m.yaml: constant_rate_logs[0].files: [] has 0 items, fewer than 1"]),
     (_set("name", "x" * 500_000), ["m.yaml: name: 'xxxxx", "characters)", "more than 100"]),
@@ -141,7 +145,7 @@ def _file_is_dir(m):
                                     "write {{ and }} for a literal brace"]),
     (_data_dir("/data/run{"), ["m.yaml: data_dir '/data/run{': Single '{'"]),
     (_file_is_dir, ["sub.csv: is a directory, not a log file (listed in ", "m.yaml"]),
-], ids=["alias bomb", "repeated key", "sample_rate_hz 0", "enum", "column index", "oneOf",
+], ids=["alias bomb", "repeated key", "sample_rate_hz 0", "enum", "column index", "oneOf", "oneOf twice",
         "empty files", "long name", "long value", "2 MB manifest", "unknown root", "run{2024}", "lone brace",
         "log is a directory"])
 def test_manifest_errors(tmp_path, edit, names):

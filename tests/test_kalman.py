@@ -36,9 +36,9 @@ def test_core_matches_reference_with_rate_dependent_r():
     t = np.arange(8000) / 100
     z = 150 * np.sin(2 * np.pi * t / 40) + rng.normal(0, 0.2, t.size)
     poly = np.array([0.0267, -0.0003, 0.0005, 0.0, 0.0003])
-    est, r_used = kalman.run_filter(z, coeffs, 0.0019, 0.0267, poly_rps=poly, floor_dps2=1e-4)
+    est, r_used = kalman.run_filter(z, coeffs, 0.0019, 0.0267, var_coef_rps=poly, floor_dps2=1e-4)
     ref, r_ref, _ = kf_reference(z, ts.companion(coeffs), 0.0019, 0.0267,
-                                        poly_rps=poly, floor_dps2=1e-4)
+                                        var_coef_rps=poly, floor_dps2=1e-4)
     np.testing.assert_allclose(est, ref, atol=1e-9, rtol=0)
     np.testing.assert_allclose(r_used, r_ref, atol=1e-15)
     assert r_used.max() > 0.04  # R really follows the rate

@@ -1,7 +1,8 @@
 """The paper-versus-ours table: printed values, ratios, computed reasons, missing parts."""
 import pytest
+from mdtable import has_cells
 
-from gyroakf import paper, variance
+from gyroakf import metrics, paper, variance
 from gyroakf import reproduction as rep
 
 
@@ -12,7 +13,7 @@ def reported():
 
 def minimal_results(reported):
     t1 = {float(e["rate_dps"]): e["variance"] * 1.1 for e in reported["table1_variance"]}
-    v = {"coef_rps": list(paper.EQ1_RPS), "v0": 0.0267,
+    v = {"var_coef_rps": list(paper.EQ1_RPS), "v0": 0.0267,
          "v40": float(variance.evaluate(paper.EQ1_RPS, 40.0))}
     return {"table1": t1, "variance": v, "paper_variance": dict(v)}
 
@@ -56,7 +57,7 @@ def test_reasons_are_computed_from_the_results(reported):
 def test_markdown_lists_the_inconsistencies(reported):
     md = rep.render_markdown(rep.comparison(reported, minimal_results(reported)), "t",
                              rep.inconsistencies(1.004, reported))
-    assert "| variance at 40 deg/s | 0.0267 |" in md
+    assert has_cells(md, "variance at 40 deg/s", "0.0267")
     for needle in ("rad/s", "-0.022", "4x4 companion", "H X_k", "1.0040", "rule graph"):
         assert needle in md
 
@@ -66,7 +67,7 @@ def test_baselines_section_compares_with_lowpass_at_equal_lag():
              "changing_err_var_ratio": 0.9}
             for f, v, lag in (("kf", 0.05, 28.0), ("akf", 0.05, 31.0), ("lowpass_iir", 0.04, 30.0))]
     text = "\n".join(rep.baselines_section(rows))
-    assert "| paper | IIR low-pass at the A-KF's lag | 0.04 | 0.9 | 30 |" in text
+    assert has_cells(text, "paper", "IIR low-pass at the A-KF's lag", "0.04", "0.9", "30")
     assert "a first-order low-pass leaves 0.04" in text and "the A-KF is worse" in text
 
 
@@ -76,8 +77,8 @@ def test_replication_section_says_whether_akf_differs():
                {"quantity": "constant_fitted_akf_over_kf", "replicates": 50, "mean": 0.997,
                 "lo": 0.98, "hi": 1.01, "akf_differs_from_kf": False}]
     text = "\n".join(rep.replication_section(summary))
-    assert "| constant rate (Table 2) | paper | 0.996000 | 0.995000 - 0.997000 | yes |" in text
-    assert "| constant rate (Table 2) | fitted | 0.997000 | 0.980000 - 1.010000 | no |" in text
+    assert has_cells(text, "constant rate (Table 2)", "paper", "0.996000", "0.995000 - 0.997000", "yes")
+    assert has_cells(text, "constant rate (Table 2)", "fitted", "0.997000", "0.980000 - 1.010000", "no")
     assert "50 replicates" in text
 
 
@@ -99,6 +100,7 @@ def test_counts_durations_and_drift_are_computed(reported):
     r["variance"] |= {"max_curve_diff": 0.001, "fit_rmse": 0.001, "n_rates": 8}
     r["long"] = {"fitted": {"raw": 0.1, "kf": 0.05, "akf": 0.05}}
     r["long_movmean"] = {"fitted": {"raw": 0.1, "kf": 0.05, "akf": 0.05}}
+    r["movmean_window_s"] = 10.0
     r["long_duration_s"] = 1800.0
     rows = rep.comparison(reported, r)
     c1 = next(x for x in rows if x["quantity"] == "c1 (w in rad/s)")
@@ -111,13 +113,13 @@ def test_counts_durations_and_drift_are_computed(reported):
 
 
 def test_diverged_and_lag_limited_filters_are_flagged():
-    assert rep.filter_status(1e4) == "diverged"
-    assert rep.filter_status(0.9, 2000.0, 2000.0) == "lag at search limit"
-    assert rep.filter_status(0.9, 30.0, 2000.0) == "ok"
+    assert metrics.filter_status(1e4) == "diverged"
+    assert metrics.filter_status(0.9, 2000.0, 2000.0) == "lag at search limit"
+    assert metrics.filter_status(0.9, 30.0, 2000.0) == "ok"
     rows = [{"model_source": "fitted", "filter": f, "constant_var_ratio": v, "changing_lag_ms": lag,
              "changing_err_var_ratio": e}
             for f, v, lag, e in (("akf", 0.05, 31.0, 0.9), ("sage_husa", 0.5, 2000.0, 9.7e3))]
     text = "\n".join(rep.baselines_section(rows, 2000.0))
     assert "9.7e+03" not in text and "9700" not in text
-    assert "| **diverged** |" in text
+    assert has_cells(text, "**diverged**")
     assert "Sage-Husa" in text.split("Not given as ratios:")[1]

@@ -3,6 +3,7 @@ against a reference in another unit and sign, sensor quirks, plateaus, V(w) from
 the variance-model order chosen by the data."""
 import numpy as np
 import pytest
+from mdtable import has_cells
 from scipy.signal import lfilter
 
 from gyroakf import calibration as C
@@ -54,7 +55,7 @@ def test_calibration_recovered_within_se_on_every_log(rpm_rig):
         assert cal["sign"] == 1
         assert abs(cal["scale"] - SCALE) < 3 * cal["scale_se"]
         assert abs(cal["bias_dps"] - BIAS) < 3 * cal["bias_se_dps"]
-        assert C.calibration_warnings(cal, "x") == []
+        assert C.calibration_warnings(cal, "x", 0.1) == []
         back = C.apply_calibration(log["gyro_dps"], cal)
         assert np.std(back - log["true_dps"]) < 0.6
 
@@ -75,7 +76,7 @@ def test_undeclared_rpm_and_sign_are_flagged(rpm_rig):
     cal = C.fit_calibration(log["gyro_dps"], log["encoder_rpm"])  # taken as deg/s
     assert cal["sign"] == -1
     assert cal["scale"] == pytest.approx(6 * SCALE, rel=0.01)
-    msgs = C.calibration_warnings(cal, "enc.csv")
+    msgs = C.calibration_warnings(cal, "enc.csv", 0.1)
     assert any("opposite" in m for m in msgs)
     assert any("looks like rpm (declared deg/s)" in m for m in msgs)
 
@@ -155,7 +156,7 @@ def test_binned_residual_variance_matches_simulated_truth():
     w = np.tile(np.r_[np.linspace(-150, 150, 30000), np.linspace(150, -150, 30000)], 2)
     truth = V.evaluate(np.array([0.03, 0.0, 0.02]), w)
     resid = rng.normal(0, np.sqrt(truth))
-    rows = V.binned_residual_variance(resid, w, bin_width_dps=25.0)
+    rows = V.binned_residual_variance(resid, w, bin_width_dps=25.0, min_samples=100)
     assert [r["rate_dps"] for r in rows] == list(np.arange(-150, 151, 25.0))
     for r in rows:
         sel = np.abs(w - r["rate_dps"]) < 12.5
@@ -164,7 +165,7 @@ def test_binned_residual_variance_matches_simulated_truth():
 
 
 def test_binned_variance_drops_thin_bins():
-    rows = V.binned_residual_variance(np.ones(150), np.r_[np.zeros(120), np.full(30, 50.0)], 10.0)
+    rows = V.binned_residual_variance(np.ones(150), np.r_[np.zeros(120), np.full(30, 50.0)], 10.0, 100)
     assert [r["rate_dps"] for r in rows] == [0.0]
 
 
@@ -243,13 +244,13 @@ def test_data_section_states_the_quirks_and_the_calibration():
     quality = [{"log": "long_0", "kind": "long", **q, "spikes_removed": 2, "dropped_by_window": 100}]
     cal = [{"log": "changing_0", "bias_dps": 0.4, "bias_se_dps": 0.01, "scale": 6.09, "scale_se": 0.002,
             "sign": -1, "applied": False}]
-    text = "\n".join(rep.data_section(quality, cal, []))
+    text = "\n".join(rep.data_section(quality, cal, [], 0.1))
     assert "no reference-rate bin holds enough samples" in text
-    assert "from the residual" not in "\n".join(rep.data_section(quality, cal, None))
-    assert "| long_0 | long | 3000 | 30 s | 100 | 33.33 | continuous | 2 | 0 | 100 |" in text
+    assert "from the residual" not in "\n".join(rep.data_section(quality, cal, None, 0.1))
+    assert has_cells(text, "long_0", "long", "3000", "30 s", "100", "33.33", "continuous", "2", "0", "100")
     assert "Sample-and-hold in 1 log(s) (long_0): the sensor updates every 3 logged samples" in text
     assert "lags 3, 6, 9" in text
-    assert "| changing_0 | 0.4 +- 0.01 | 6.09 +- 0.002 | -1 | no |" in text
+    assert has_cells(text, "changing_0", "0.4 +- 0.01", "6.09 +- 0.002", "-1", "no")
     assert "Check the reference unit and sign of changing_0" in text
 
 
@@ -258,7 +259,7 @@ def test_one_rate_dataset_report():
     from gyroakf import paper as P
     from gyroakf import reproduction as rep
     paper = P.numbers()
-    r = {"table1": {0.0: 0.03}, "variance": {"coef_rps": [0.03], "v0": 0.03, "v40": 0.03,
+    r = {"table1": {0.0: 0.03}, "variance": {"var_coef_rps": [0.03], "v0": 0.03, "v40": 0.03,
                                              "order": 0, "order_reason": "x"}}
     rows = [x for x in rep.comparison(paper, r) if x["section"] == "Table 1"]
     zero = next(x for x in rows if x["quantity"] == "variance at 0 deg/s")

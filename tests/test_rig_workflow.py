@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from mdtable import has_cells
 from scipy.signal import lfilter
 from test_workflow import smk, workdir
 
@@ -141,12 +142,12 @@ def test_report_counts_and_rates(rig):
     r, _, _ = rig
     md = (r / "reproduction.md").read_text()
     for rate in RATES:
-        assert f"| variance at {rate:g} deg/s |" in md
+        assert has_cells(md, f"variance at {rate:g} deg/s")
     assert "by 8 noisy variances" in md and "this dataset has 8 rates." in md
     assert re.search(r"## Long term \(paper 2 h, here 2 min\)", md)
     vm = yaml.safe_load((r / "models/variance_model.json").read_text())
     assert vm["order_configured"] == "auto" and vm["order"] == vm["best_order_loo"]
-    assert f"| order of V(w) | 4 | {vm['order']} |" in md
+    assert has_cells(md, "order of V(w)", "4", str(vm["order"]))
 
 
 def test_binned_variance_against_truth(rig):

@@ -22,24 +22,24 @@ def test_paper_eq1_needs_rad_per_s():
 def test_fit_to_table1_recovers_eq1():
     rate, var = table1()
     assert rate.size == 18
-    coef = V.fit_variance_model(rate, var, 4)
-    np.testing.assert_allclose(coef, paper.EQ1_RPS, atol=1e-4)
+    var_coef_rps = V.fit_variance_model(rate, var, 4)
+    np.testing.assert_allclose(var_coef_rps, paper.EQ1_RPS, atol=1e-4)
     # The fitted curve reproduces Table 1 to within its scatter.
-    assert np.sqrt(np.mean((V.evaluate(coef, rate) - var) ** 2)) < 1e-3
+    assert np.sqrt(np.mean((V.evaluate(var_coef_rps, rate) - var) ** 2)) < 1e-3
 
 
 def test_deg_per_s_coefficients_are_the_same_polynomial():
-    coef = np.array([0.02, -0.001, 0.003, 0.0002, 0.0004])
+    var_coef_rps = np.array([0.02, -0.001, 0.003, 0.0002, 0.0004])
     w_dps = np.linspace(-200, 200, 11)
-    np.testing.assert_allclose(np.polynomial.polynomial.polyval(w_dps, V.coefficients_per_dps(coef)),
-                               V.evaluate(coef, w_dps), rtol=1e-12)
+    np.testing.assert_allclose(np.polynomial.polynomial.polyval(w_dps, V.coefficients_per_dps(var_coef_rps)),
+                               V.evaluate(var_coef_rps, w_dps), rtol=1e-12)
 
 
 def test_floor_and_negative_ranges_warn():
-    coef = np.array([0.01, 0.0, -0.02])  # 0.01 - 0.02 w^2: negative beyond |w| = 0.707 rad/s
-    assert V.evaluate(coef, 60.0, floor_dps2=1e-4) == pytest.approx(1e-4)
+    var_coef_rps = np.array([0.01, 0.0, -0.02])  # 0.01 - 0.02 w^2: negative beyond |w| = 0.707 rad/s
+    assert V.evaluate(var_coef_rps, 60.0, floor_dps2=1e-4) == pytest.approx(1e-4)
     with pytest.warns(UserWarning, match=r"below the floor .* for rates"):
-        ranges = V.warn_if_floored(coef, -90, 90, 1e-4, "model.json")
+        ranges = V.warn_if_floored(var_coef_rps, -90, 90, 1e-4, "model.json")
     assert len(ranges) == 2 and ranges[0][0] == -90 and ranges[1][1] == 90
     assert abs(ranges[1][0] - np.rad2deg(np.sqrt((0.01 - 1e-4) / 0.02))) < 0.2
 

@@ -22,7 +22,8 @@ import pandas as pd
 from . import cli_characterize, kalman
 from .io import DataError, read_json, write_csv
 from .messages import shorten
-from .readers import read_log
+from .quality import white_noise_sd
+from .readers import column_spec, read_log
 from .units import RPS_PER_DPS
 
 UNIT_RATIO = RPS_PER_DPS**-2
@@ -31,9 +32,9 @@ UNIT_RATIO = RPS_PER_DPS**-2
 def check_noise_level(path, z: np.ndarray, r0_dps2: float, limit: float = 300.0) -> None:
     """Raise if the log's sample-to-sample noise is far from the model's R(0).
 
-    var(diff z) / 2 estimates the white part of the noise and ignores slow motion.
+    The white part of the noise (:func:`quality.white_noise_sd`) ignores slow motion.
     """
-    noise = np.var(np.diff(z)) / 2.0
+    noise = white_noise_sd(z) ** 2
     ratio = noise / r0_dps2
     if not 1.0 / limit < ratio < limit:
         hint = (" (about (180/pi)^2: rad/s and deg/s mixed up?)"
@@ -101,7 +102,7 @@ def filter_command(a) -> None:
         raise DataError(f"{a.input}: sample rate {fs:g} Hz does not match the model's {fs_model:g} Hz "
                         f"({models})")
     reader = {"format": a.format, "delimiter": a.delimiter, "header": not a.no_header,
-              "gyro_column": _col(a.gyro_column), "time_column": _col(a.time_column),
+              "gyro_column": column_spec(a.gyro_column), "time_column": column_spec(a.time_column),
               "time_tick_s": a.time_tick, "topic": a.topic}
     try:
         log = read_log(a.input, reader, fs, a.unit, min_samples=10, axis=a.axis)
@@ -127,10 +128,6 @@ def _euroc_hint(path) -> str:
     except (OSError, EOFError):
         return ""
     return "; the header looks like EuRoC's imu0/data.csv: use --format euroc" if "w_RS_S_" in head else ""
-
-
-def _col(v):
-    return int(v) if v is not None and v.isdigit() else v
 
 
 def _positive(text: str) -> float:

@@ -179,14 +179,17 @@ def tau_mask(taus: np.ndarray, lo_s: float, hi_s: float) -> np.ndarray:
     return (taus >= lo_s * (1 - 1e-9)) & (taus <= hi_s * (1 + 1e-9))
 
 
+def taus_in_ranges(taus: np.ndarray, ranges_s) -> np.ndarray:
+    """The taus inside any of the [lo_s, hi_s] ranges (:func:`tau_mask`)."""
+    return np.any([tau_mask(taus, lo, hi) for lo, hi in ranges_s], axis=0)
+
+
 def mean_ratio(taus: np.ndarray, num: np.ndarray, den: np.ndarray, lo_s: float, hi_s: float):
     """Mean of num/den over the taus inside [lo_s, hi_s], and the range actually covered."""
     sel = tau_mask(taus, lo_s, hi_s)
     if not sel.any():
         return np.nan, (np.nan, np.nan)
     return float(np.mean(num[sel] / den[sel])), (float(taus[sel].min()), float(taus[sel].max()))
-
-
 
 
 BASIS = {"Q": lambda t: 3.0 / t**2, "N": lambda t: 1.0 / t, "B": lambda t: np.full(t.size, FLICKER_AVAR),

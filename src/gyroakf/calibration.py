@@ -74,7 +74,7 @@ def apply_calibration(gyro_dps: np.ndarray, cal: dict) -> np.ndarray:
     return (np.asarray(gyro_dps, dtype=float) - cal["bias_dps"]) / (cal["sign"] * cal["scale"])
 
 
-def calibration_warnings(cal: dict, source: str, scale_tolerance: float = 0.1) -> list[str]:
+def calibration_warnings(cal: dict, source: str, scale_tolerance: float) -> list[str]:
     """Messages for a fit that points at a unit or sign mix-up: a negative sign, or a scale
     further than ``scale_tolerance`` from 1 (naming the unit ratio it matches, if any)."""
     out = []

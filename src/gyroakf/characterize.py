@@ -11,12 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import allan
+from . import allan, schemas
 from .units import DPH_PER_DPS
 
-ALLAN_DEFAULTS = {"taus_per_decade": 15, "max_tau_fraction": 0.1, "min_edf": 10,
-                  "slope_tolerance": 0.1, "bootstrap_replicas": 1000, "bootstrap_domain": "avar",
-                  "seed": 1}
+ALLAN_DEFAULTS = schemas.defaults("allan")  # the config's allan: keys, for runs without it
 
 
 def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
@@ -42,21 +40,27 @@ def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | Non
     return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
 
 
-def terms_table(results: dict[str, dict]) -> pd.DataFrame:
-    """Noise terms of every axis and method, one row each: axis, method, term, value, lo,
-    hi, unit (ieee952 rows also points and the tau range read)."""
-    rows = [{"axis": axis, "method": method, "term": term, **v}
-            for axis, r in results.items() for method in ("ieee952", "fit")
+def _labels(key, by: tuple[str, ...]) -> dict:
+    return dict(zip(by, key if isinstance(key, tuple) else (key,), strict=True))
+
+
+def terms_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
+    """Noise terms of every result and method, one row each: the result's labels ``by``
+    (its key, or the parts of a tuple key: ("log", "series") in the Allan stage), method,
+    term, value, lo, hi, unit (ieee952 rows also points and the tau range read)."""
+    rows = [{**_labels(key, by), "method": method, "term": term, **v}
+            for key, r in results.items() for method in ("ieee952", "fit")
             for term, v in r[method].items()]
     return pd.DataFrame(rows)
 
 
-def adev_table(results: dict[str, dict]) -> pd.DataFrame:
-    """The ADEV curves in deg/h with their intervals: axis, tau_s, adev_dph, lo_dph, hi_dph, edf."""
+def adev_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
+    """The ADEV curves in deg/h with their intervals: the labels ``by`` (as in
+    :func:`terms_table`), tau_s, adev_dph, lo_dph, hi_dph, edf."""
     cols = ("adev", "lo", "hi")
-    frames = [pd.DataFrame({"axis": axis, "tau_s": r["tau_s"],
+    frames = [pd.DataFrame({**_labels(key, by), "tau_s": r["tau_s"],
                             **{f"{k}_dph": np.asarray(r[f"{k}_dps"]) * DPH_PER_DPS for k in cols},
-                            "edf": r["edf"]}) for axis, r in results.items()]
+                            "edf": r["edf"]}) for key, r in results.items()]
     return pd.concat(frames, ignore_index=True)
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from . import characterize
 from .io import DataError, save_figure, write_csv, write_text
-from .readers import read_log
+from .readers import column_spec, read_log
 from .units import S_PER_H
 
 AXES = ("x", "y", "z")
@@ -40,17 +40,13 @@ def add_parser(sub, formatter_class):
     return c
 
 
-def _col(v: str):
-    return int(v) if v.isdigit() else v
-
-
 def read_axes(a) -> dict:
     """{axis: rate_dps}, every axis read in one pass by the manifest readers."""
     if a.fs is None:
         raise DataError(f"{a.input}: --fs is required (the sample rate; checked against the time stamps)")
     if a.format == "rosbag" and a.topic is None:
         raise DataError(f"{a.input}: --topic is required for ROS bags")
-    columns = [_col(c) for c in a.gyro_column.split(",")]
+    columns = [column_spec(c) for c in a.gyro_column.split(",")]
     per_column = a.format in ("delimited", "npy")
     if a.axes and a.axis:
         raise DataError(f"{a.input}: give --axes or --axis, not both")
@@ -66,7 +62,7 @@ def read_axes(a) -> dict:
         raise DataError(f"{a.input}: an axis is named twice in --axes ({a.axes})")
     reader = {"format": a.format, "delimiter": a.delimiter, "header": not a.no_header,
               "gyro_column": columns if len(columns) > 1 else columns[0],
-              "time_column": _col(a.time_column) if a.time_column else None,
+              "time_column": column_spec(a.time_column) if a.time_column else None,
               "time_tick_s": a.time_tick, "topic": a.topic}
     log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
     return {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}

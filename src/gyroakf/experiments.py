@@ -1,10 +1,10 @@
 """The paper's experiments as stage functions: constant rate and long term (Table 2, Figs. 5
 and 8), changing rate (Figs. 6-7) and the Allan analysis of the long runs (Fig. 9).
 
-Each takes the filter stage's runs (arrays) and returns records; the rule scripts, the
-notebooks, the Monte Carlo replicate and the tests call them. A *run* is one log filtered
-with one model source: ``{"log", "model_source", "raw", "kf", "akf", ...}`` (the filter
-stage's file contents with their labels). Every metric drops the first ``burn_in_s`` of
+Each takes one filter run (arrays) and returns records; the rule scripts, the notebooks,
+the Monte Carlo replicate and the tests call them. A *run* is one log filtered with one
+model source: ``{"log", "model_source", "raw", "kf", "akf", ...}`` (the filter stage's file
+contents with their labels). Every metric drops the first ``burn_in_s`` of
 raw and filtered series alike (filter transient)::
 
     ratio  X / Y = m(X) / m(Y),   m the experiment's measure of each series   (Table 2)
@@ -32,64 +32,48 @@ def samples(seconds: float, fs_hz: float) -> int:
     return int(round(seconds * fs_hz))
 
 
-def constant_rate(runs: list[dict], fs_hz: float, burn_in_s: float, movmean_window_s: float) -> list[dict]:
-    """Stage Table 2 (constant rate) and long term: for every run and each variance
-    definition of :func:`metrics.variance_variants` (about the mean, a fitted line, a
-    centred moving mean of ``movmean_window_s``), the raw, KF and A-KF variances after the
-    burn-in and their :func:`ratios`.
+def constant_rate(run: dict, fs_hz: float, burn_in_s: float, movmean_window_s: float) -> list[dict]:
+    """Stage Table 2 (constant rate) and long term, one run: for each variance definition of
+    :func:`metrics.variance_variants` (about the mean, a fitted line, a centred moving mean
+    of ``movmean_window_s``) the raw, KF and A-KF variances after the burn-in and their
+    :func:`ratios`.
 
-    A run also holds ``rate_dps`` (its constant rate), ``r_static`` (the KF's R), ``r_akf``
-    (the A-KF's R_k) and ``rate_source``; rows: log, model_source, metric, rate_dps, n,
+    The run also holds ``rate_dps`` (its constant rate), ``r_static`` (the KF's R), ``r_akf``
+    (the A-KF's R_k) and ``rate_source``. Rows: log, model_source, metric, rate_dps, n,
     burn_in_s, raw, kf, akf, the ratios, r_static, r_akf_mean, rate_source.
     """
     b, window = samples(burn_in_s, fs_hz), samples(movmean_window_s, fs_hz)
+    v = {s: metrics.variance_variants(run[s][b:], window) for s in SERIES}
     rows = []
-    for run in runs:
-        v = {s: metrics.variance_variants(run[s][b:], window) for s in SERIES}
-        for metric in v["raw"]:
-            m = {s: v[s][metric] for s in SERIES}
-            rows.append({"log": run["log"], "model_source": run["model_source"], "metric": metric,
-                         "rate_dps": run["rate_dps"], "n": run["raw"].size - b, "burn_in_s": burn_in_s,
-                         **m, **ratios(m), "r_static": float(run["r_static"]),
-                         "r_akf_mean": float(np.mean(run["r_akf"])), "rate_source": str(run["rate_source"])})
+    for metric in v["raw"]:
+        m = {s: v[s][metric] for s in SERIES}
+        rows.append({"log": run["log"], "model_source": run["model_source"], "metric": metric,
+                     "rate_dps": run["rate_dps"], "n": run["raw"].size - b, "burn_in_s": burn_in_s,
+                     **m, **ratios(m), "r_static": float(run["r_static"]),
+                     "r_akf_mean": float(np.mean(run["r_akf"])), "rate_source": str(run["rate_source"])})
     return rows
 
 
-def filter_status(var_ratio: float, lag_ms: float | None = None, max_lag_ms: float | None = None,
-                  diverged_above: float = 100.0) -> str:
-    """'ok', 'diverged' (output variance or error variance more than ``diverged_above`` times
-    the raw one, or not finite: lag alone at a low sample rate costs tens, not hundreds) or
-    'lag at search limit' (the lag estimate sits at the end of the search window, so neither
-    the lag nor the ratio is a measurement)."""
-    if var_ratio is None or not np.isfinite(var_ratio) or var_ratio > diverged_above:
-        return "diverged"
-    if lag_ms is not None and max_lag_ms is not None and abs(lag_ms) >= 0.999 * max_lag_ms:
-        return "lag at search limit"
-    return "ok"
-
-
-def changing_rate(runs: list[dict], fs_hz: float, burn_in_s: float, max_lag_s: float) -> list[dict]:
-    """Stage changing rate (Figs. 6-7): for every run (with its reference rate ``ref``) the
-    error of raw, KF and A-KF against the reference after the burn-in, split into lag, bias
-    and noise (:func:`metrics.error_decomposition`, lag searched within +-``max_lag_s``),
-    its error variance over the raw one and the :func:`filter_status`.
+def changing_rate(run: dict, fs_hz: float, burn_in_s: float, max_lag_s: float) -> list[dict]:
+    """Stage changing rate (Figs. 6-7), one run with its reference rate ``ref``: the error
+    of raw, KF and A-KF against the reference after the burn-in, split into lag, bias and
+    noise (:func:`metrics.error_decomposition`, lag searched within +-``max_lag_s``), its
+    error variance over the raw one and the :func:`metrics.filter_status`.
 
     Rows: log, model_source, series, the decomposition, err_var_over_raw, status,
     burn_in_s, n.
     """
     b, max_lag = samples(burn_in_s, fs_hz), samples(max_lag_s, fs_hz)
     max_lag_ms = MS_PER_S * max_lag / fs_hz
-    rows = []
-    for run in runs:
-        raw_err = None
-        for s in SERIES:
-            d = metrics.error_decomposition(run[s][b:], run["ref"][b:], fs_hz, max_lag)
-            raw_err = d["err_var"] if s == "raw" else raw_err
-            ratio = d["err_var"] / raw_err
-            rows.append({"log": run["log"], "model_source": run["model_source"], "series": s, **d,
-                         "err_var_over_raw": ratio,
-                         "status": filter_status(ratio, d["lag_ms"], max_lag_ms),
-                         "burn_in_s": burn_in_s, "n": run["raw"].size - b})
+    rows, raw_err = [], None
+    for s in SERIES:
+        d = metrics.error_decomposition(run[s][b:], run["ref"][b:], fs_hz, max_lag)
+        raw_err = d["err_var"] if s == "raw" else raw_err
+        ratio = d["err_var"] / raw_err
+        rows.append({"log": run["log"], "model_source": run["model_source"], "series": s, **d,
+                     "err_var_over_raw": ratio,
+                     "status": metrics.filter_status(ratio, d["lag_ms"], max_lag_ms),
+                     "burn_in_s": burn_in_s, "n": run["raw"].size - b})
     return rows
 
 

@@ -45,7 +45,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from . import allan, kalman, metrics
+from . import allan, kalman, markdown, metrics
 
 # Printed filtered numbers: (section, key in reported_numbers.yaml, experiment, filter, label).
 PRINTED = [
@@ -119,7 +119,7 @@ def run_kf(z: np.ndarray, model: dict, r_dps2: float) -> tuple[np.ndarray, np.nd
 def run_akf(z: np.ndarray, model: dict, scale: float) -> tuple[np.ndarray, np.ndarray]:
     """The A-KF with R_k = max(floor, a V(w_{k-1})) (P_{-1} = R_method I); (estimate, R_k)."""
     return kalman.run_filter(z, model["coeffs"], model["q"], model["r_static"],
-                             poly_rps=scale * np.asarray(model["var_coef_rps"]),
+                             var_coef_rps=scale * np.asarray(model["var_coef_rps"]),
                              floor_dps2=model["floor_dps2"])
 
 
@@ -146,7 +146,7 @@ def adev_definitions(akf_dev: np.ndarray, kf_dev: np.ndarray, taus: np.ndarray,
     """A-KF/KF Allan-deviation ratio over the taus in ``tau_range_s``, three definitions."""
     r, _ = allan.mean_ratio(taus, akf_dev, kf_dev, *tau_range_s)
     r2, _ = allan.mean_ratio(taus, akf_dev**2, kf_dev**2, *tau_range_s)
-    sel = (taus >= tau_range_s[0] * (1 - 1e-9)) & (taus <= tau_range_s[1] * (1 + 1e-9))
+    sel = allan.tau_mask(taus, *tau_range_s)
     mean_of = float(akf_dev[sel].mean() / kf_dev[sel].mean()) if sel.any() else np.nan
     return {"mean of ADEV ratios": r, "mean of AVAR ratios": r2,
             "ratio of mean ADEVs": mean_of}
@@ -165,11 +165,9 @@ class _Record:
         if exp == "long":
             taus = allan.log_taus(self.z.size - self.b, cfg["fs_hz"], cfg["taus_per_decade"],
                                   cfg["max_tau_fraction"])
-            keep = np.zeros(taus.size, bool)
-            for lo, hi in cfg["tau_ranges_s"]:
-                keep |= (taus >= lo * (1 - 1e-9)) & (taus <= hi * (1 + 1e-9))
             kf, _ = run_kf(self.z, model, model["r_static"])
-            self.taus, self.kf_dev = allan.oadev(kf[self.b:], cfg["fs_hz"], taus[keep])
+            self.taus, self.kf_dev = allan.oadev(kf[self.b:], cfg["fs_hz"],
+                                                 taus[allan.taus_in_ranges(taus, cfg["tau_ranges_s"])])
 
     def _measure(self, y: np.ndarray, every: bool = True) -> dict:
         """Every definition, or (searching) only the default one, which is cheap."""
@@ -417,10 +415,7 @@ def render_markdown(verdicts: dict, labels: dict, sentences: list[str], cfg: dic
            f"{cfg['tolerance']:.0%}. Every candidate with its value is in hypotheses.csv; "
            "the equations are in gyroakf.forensic.", ""]
     for ds, vs in verdicts.items():
-        out += [f"## `{ds}`: {labels[ds]}", "",
-                "| printed number | printed | as ratio | as written | parameter that gives it "
-                "| method would produce it? | metrics that give it | explained? |",
-                "|---|---:|---:|---:|---|---|---|---|"]
+        cells = []
         for v in vs:
             if v["needed"]:
                 par = "; ".join(_param_text(r) for r in v["needed"])
@@ -428,9 +423,12 @@ def render_markdown(verdicts: dict, labels: dict, sentences: list[str], cfg: dic
             else:
                 par = "none: " + _reach_text(v) if v["reach"] is not None else "none"
                 would = ""
-            out.append(f"| {v['label']} | {v['printed']:g} | {v['target']:.4g} | "
-                       f"{v['as_written']:.4g} | {par} | {would} | {', '.join(v['metrics'])} | "
-                       f"{STATUS_TEXT[v['status']]} |")
+            cells.append([v["label"], f"{v['printed']:g}", f"{v['target']:.4g}", f"{v['as_written']:.4g}",
+                          par, would, ", ".join(v["metrics"]), STATUS_TEXT[v["status"]]])
+        out += [f"## `{ds}`: {labels[ds]}", ""]
+        out += markdown.table(cells, ["printed number", "printed", "as ratio", "as written",
+                                      "parameter that gives it", "method would produce it?",
+                                      "metrics that give it", "explained?"], "lrrrllll")
         out.append("")
         sweep = (sweeps or {}).get(ds)
         if sweep:

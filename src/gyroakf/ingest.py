@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from .quality import robust_sd
+
 
 def despike(y: np.ndarray, k_sigma: float) -> tuple[np.ndarray, np.ndarray]:
-    """Replace samples more than k robust sigmas (1.4826 MAD) from the median by linear
+    """Replace samples more than k robust sigmas (:func:`quality.robust_sd`) from the median by linear
     interpolation between their good neighbours. Returns (cleaned copy, spike indices)."""
     med = np.median(y)
-    sigma = 1.4826 * np.median(np.abs(y - med))
+    sigma = robust_sd(y)
     bad = np.flatnonzero(np.abs(y - med) > k_sigma * sigma) if sigma > 0 else np.array([], int)
     if bad.size == 0:
         return y.copy(), bad

@@ -185,10 +185,11 @@ def p_history(n, m, store_cov):
     return np.empty((n if store_cov else 0, m, m))
 
 
-def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_cov=False,
+def run_filter(z, coeffs, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0, store_cov=False,
                store_r=True):
     """Run the compiled core. Give ``r`` (scalar or per-sample array) for a KF or an A-KF
-    with precomputed R_k, or ``poly_rps`` for the A-KF with R_k = V(previous estimate).
+    with precomputed R_k, or ``var_coef_rps`` (V(w), ascending, w in rad/s) for the A-KF
+    with R_k = V(previous estimate).
 
     Returns (estimate, R_k used or None if not ``store_r``[, P history]).
     """
@@ -196,14 +197,14 @@ def run_filter(z, coeffs, q, p0, r=None, poly_rps=None, floor_dps2=0.0, store_co
     coeffs = np.ascontiguousarray(coeffs, dtype=float)
     m = coeffs.size
     x0, P0 = initial_state(z[0], m, p0)
-    if poly_rps is None:
+    if var_coef_rps is None:
         if r is None:
-            raise ValueError("give r or poly_rps")
+            raise ValueError("give r or var_coef_rps")
         r_arr = r_array(r, z.size)
         poly = np.empty(0)
     else:
         r_arr = np.empty(0)
-        poly = np.ascontiguousarray(poly_rps, dtype=float)
+        poly = np.ascontiguousarray(var_coef_rps, dtype=float)
     p_out = p_history(z.size, m, store_cov)
     r_out = np.empty(z.size if store_r else 0)
     est = kf_core(m)(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out, r_out)
@@ -221,7 +222,7 @@ def kf_and_akf(z, coeffs, q, r_static, var_coef_rps, floor_dps2, rate_source="es
     """
     kf, _ = run_filter(z, coeffs, q, r_static, r=r_static, store_r=False)
     if rate_source == "estimate":
-        akf, r_akf = run_filter(z, coeffs, q, r_static, poly_rps=var_coef_rps,
+        akf, r_akf = run_filter(z, coeffs, q, r_static, var_coef_rps=var_coef_rps,
                                 floor_dps2=floor_dps2)
     else:
         w = z if rate_source == "measurement" else ref_dps
@@ -246,10 +247,11 @@ def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_ze
 
     if source == "paper":
         p = arima["paper"]
-        coeffs, q, var_coef, floor = p["arima"], p["q"], paper.EQ1_RPS, variance["floor_dps2"]
+        coeffs, q, var_coef_rps, floor = p["arima"], p["q"], paper.EQ1_RPS, variance["floor_dps2"]
     else:
-        coeffs, q, var_coef, floor = arima["arima"], arima["q"], variance["coef_rps"], variance["floor_dps2"]
-    var_coef = np.asarray(var_coef, dtype=float)
-    r0 = float(V.evaluate(var_coef, 0.0, floor)) if r_static == "model_at_zero" else float(r_static)
-    return {"coeffs": np.asarray(coeffs, dtype=float), "q": float(q), "var_coef_rps": var_coef,
+        coeffs, q, var_coef_rps, floor = (arima["arima"], arima["q"], variance["var_coef_rps"],
+                                          variance["floor_dps2"])
+    var_coef_rps = np.asarray(var_coef_rps, dtype=float)
+    r0 = float(V.evaluate(var_coef_rps, 0.0, floor)) if r_static == "model_at_zero" else float(r_static)
+    return {"coeffs": np.asarray(coeffs, dtype=float), "q": float(q), "var_coef_rps": var_coef_rps,
             "floor_dps2": float(floor), "r_static": r0}

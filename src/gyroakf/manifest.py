@@ -9,6 +9,7 @@ import numpy as np
 
 from .io import DataError
 from .messages import short_repr, shorten
+from .quality import white_noise_sd
 from .units import RPS_PER_DPS, SQRT_S_PER_SQRT_H
 
 
@@ -141,14 +142,11 @@ MEMS_ARW_DPSH = (0.02, 15.0)
 def noise_level_warning(path, rate_dps: np.ndarray, fs_hz: float, unit: str) -> str | None:
     """A warning when the log's white-noise level is outside what MEMS gyros show.
 
-    sigma = 1.4826 MAD(diff y) / sqrt(2) per sample (robust to spikes, blind to slow motion
-    and ramps); ARW = sigma / sqrt(fs) * 60 deg/sqrt(h).
+    sigma per sample from :func:`quality.white_noise_sd`; ARW = sigma / sqrt(fs) * 60 deg/sqrt(h).
     """
-    d = np.diff(np.asarray(rate_dps, dtype=float))
-    if d.size < 2:
+    if np.size(rate_dps) < 3:
         return None
-    dev = np.abs(d - np.median(d))
-    sigma = (1.4826 * np.median(dev) or np.std(d)) / np.sqrt(2)
+    sigma = white_noise_sd(rate_dps)
     if not sigma > 0:
         return None
     arw = sigma / np.sqrt(fs_hz) * SQRT_S_PER_SQRT_H

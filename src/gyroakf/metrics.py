@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.ndimage import uniform_filter1d
 
+from .units import MS_PER_S
+
 
 def error_variance(y: np.ndarray, ref: np.ndarray | None = None) -> float:
     """Unbiased variance of y about its own mean, or of its error y - ref against a reference."""
@@ -24,16 +26,6 @@ def variance_variants(y: np.ndarray, window: int) -> dict:
     return {"var": error_variance(y),
             "var_detrended": float(np.var(y - line, ddof=1)),
             "var_movmean": float(np.var(y - mov, ddof=1))}
-
-
-def variance_ratios(raw: np.ndarray, kf: np.ndarray, akf: np.ndarray, window: int) -> list[dict]:
-    """Table 2 rows: for each definition of :func:`variance_variants`, the raw, KF and A-KF
-    variances and the ratios KF/raw, A-KF/raw, A-KF/KF (samples after the burn-in)."""
-    v = {s: variance_variants(y, window) for s, y in (("raw", raw), ("kf", kf), ("akf", akf))}
-    return [{"metric": metric, "raw": v["raw"][metric], "kf": v["kf"][metric], "akf": v["akf"][metric],
-             "kf_over_raw": v["kf"][metric] / v["raw"][metric],
-             "akf_over_raw": v["akf"][metric] / v["raw"][metric],
-             "akf_over_kf": v["akf"][metric] / v["kf"][metric]} for metric in v["raw"]]
 
 
 def estimate_lag(y: np.ndarray, ref: np.ndarray, max_lag: int) -> float:
@@ -67,9 +59,22 @@ def error_decomposition(y: np.ndarray, ref: np.ndarray, fs_hz: float, max_lag: i
     ref_lag = shift(ref, lag)
     rest = y - ref_lag
     return {"err_var": error_variance(y, ref), "err_mse": float(np.mean(e**2)),
-            "lag_samples": lag, "lag_ms": 1000.0 * lag / fs_hz,
+            "lag_samples": lag, "lag_ms": MS_PER_S * lag / fs_hz,
             "lag_err_var": float(np.var(ref_lag - ref, ddof=1)),
             "bias": float(rest.mean()), "noise_var": float(np.var(rest, ddof=1))}
+
+
+def filter_status(var_ratio: float, lag_ms: float | None = None, max_lag_ms: float | None = None,
+                  diverged_above: float = 100.0) -> str:
+    """'ok', 'diverged' (output variance or error variance more than ``diverged_above`` times
+    the raw one, or not finite: lag alone at a low sample rate costs tens, not hundreds) or
+    'lag at search limit' (the lag estimate sits at the end of the search window, so neither
+    the lag nor the ratio is a measurement)."""
+    if var_ratio is None or not np.isfinite(var_ratio) or var_ratio > diverged_above:
+        return "diverged"
+    if lag_ms is not None and max_lag_ms is not None and abs(lag_ms) >= 0.999 * max_lag_ms:
+        return "lag at search limit"
+    return "ok"
 
 
 def across_logs(rows: list[dict], by: list[str], ratios: list[str]) -> list[dict]:

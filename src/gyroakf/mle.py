@@ -83,8 +83,9 @@ def mle_noise(z_list, rate_dps_list, coeffs, order=2, p0=None, burn_in=100):
     Hessian (statsmodels ``approx_hess3``) of the total negative log-likelihood in theta, mapped
     by the delta method (q_se = q se(log q); cov(c) = J cov(log v) J^T, J = A^{-1} diag(v)).
 
-    Returns a dict: q, q_se, coef_rps, coef_se, loglik, nobs, converged (optimiser success
-    and a positive-definite Hessian), message, plus anchor_rate_dps, anchor_r_dps2, cov_theta.
+    Returns a dict: q, q_se, var_coef_rps (R(w), ascending, w in rad/s), var_coef_se, loglik,
+    nobs, converged (optimiser success and a positive-definite Hessian), message, plus
+    anchor_rate_dps, anchor_r_dps2, cov_theta.
     """
     zs = [np.ascontiguousarray(z, dtype=float) for z in z_list]
     rates_dps = np.asarray(rate_dps_list, dtype=float).ravel()
@@ -156,10 +157,10 @@ def mle_noise(z_list, rate_dps_list, coeffs, order=2, p0=None, burn_in=100):
     q = float(np.exp(theta[0]))
     v = np.exp(theta[1:])
     Ainv = np.linalg.inv(A)
-    coef = Ainv @ v
+    var_coef_rps = Ainv @ v
     J = Ainv * v[None, :]
-    coef_cov = J @ cov[1:, 1:] @ J.T
-    return {"q": q, "q_se": float(q * np.sqrt(cov[0, 0])), "coef_rps": coef,
-            "coef_se": np.sqrt(np.diag(coef_cov)), "loglik": float(loglik(theta)), "nobs": nobs,
+    var_coef_cov = J @ cov[1:, 1:] @ J.T
+    return {"q": q, "q_se": float(q * np.sqrt(cov[0, 0])), "var_coef_rps": var_coef_rps,
+            "var_coef_se": np.sqrt(np.diag(var_coef_cov)), "loglik": float(loglik(theta)), "nobs": nobs,
             "converged": bool(res.success) and pd, "message": str(res.message),
             "anchor_rate_dps": anchors / RPS_PER_DPS, "anchor_r_dps2": v, "cov_theta": cov}

@@ -3,7 +3,8 @@
 One replicate is the whole method on a freshly seeded copy of the simulated experiment, by
 the same stage functions the pipeline's rules call: Table 1 -> V(w) (Eq. 1) -> d, AR order,
 ARIMA(n,d,0) and q (Eq. 9-10) -> filter model -> KF and A-KF on the constant-rate,
-changing-rate and long runs, for each model source, and the ADEV ratios of Fig. 9. The
+changing-rate and long runs, for each model source, measured by :mod:`gyroakf.experiments`
+(ratios and the ADEV ratios of Fig. 9). The
 simulator's calibration (scale error, drift) is held fixed: it is part of the sensor, not of
 the replicate. Every ratio the reproduction report compares is returned, so their spread over
 replicates is the replication noise of each number.
@@ -13,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import allan, kalman, metrics, simulate
+from . import allan, experiments, kalman, metrics, simulate
 from . import timeseries as ts
 from . import variance as V
 
@@ -25,7 +26,7 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
 
     ``p``: simulator parameters (as the pipeline's sim_params); ``cal``: {scale_error,
     drift_amplitude_dps}; ``cfg``: {rates_dps, constant_rate_dps, variance_order, floor_dps2,
-    d (an order or 'auto'), ar_order ('aic', 'bic' or n), max_ar_order, alpha,
+    max_order_checked, d (an order or 'auto'), ar_order ('aic', 'bic' or n), max_ar_order, alpha,
     max_test_samples, r_static, rate_source, model_sources, burn_in_s, taus_per_decade,
     max_tau_fraction, adev_ranges_s}."""
     p = dict(p, seed=int(seed))
@@ -37,11 +38,11 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
     t1 = V.table1({r: [V.log_stats(x)] for r, x in logs.items()})
     vm = V.variance_model(np.array([r["rate_dps"] for r in t1], dtype=float),
                           np.array([r["var_dps2"] for r in t1]), cfg["variance_order"],
-                          cfg["floor_dps2"], f"Monte Carlo seed {seed}", cfg.get("max_order_checked", 6))
+                          cfg["floor_dps2"], f"Monte Carlo seed {seed}", cfg["max_order_checked"])
     tsm = ts.time_series_model(list(logs.values()), cfg["d"], cfg["ar_order"], cfg["max_ar_order"],
                                cfg["alpha"], cfg["max_test_samples"])
     arima = tsm | {"paper": ts.paper_model()}
-    variance = {"coef_rps": vm["coef_rps"], "floor_dps2": cfg["floor_dps2"]}
+    variance = {"var_coef_rps": vm["var_coef_rps"], "floor_dps2": cfg["floor_dps2"]}
 
     c = p["changing_rate"]
     ref_changing = simulate.changing_profile(c["start_dps"], c["peak_dps"], c["ramp_s"],
@@ -65,19 +66,18 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
             kf, akf, _ = kalman.kf_and_akf(
                 z, m["coeffs"], m["q"], m["r_static"], m["var_coef_rps"], m["floor_dps2"],
                 cfg["rate_source"], ref if ref is not None else np.full(z.size, float(lg["rate_dps"])))
+            # The measure the report compares (Table 2's variance about the mean, the
+            # changing run's error variance), without the stages' other definitions.
             r = ref[b:] if against_ref else None
-            raw_v, kf_v, akf_v = (metrics.error_variance(s[b:], r) for s in (z, kf, akf))
-            out |= {f"{exp}_{source}_kf_over_raw": kf_v / raw_v,
-                    f"{exp}_{source}_akf_over_raw": akf_v / raw_v,
-                    f"{exp}_{source}_akf_over_kf": akf_v / kf_v}
+            m = {s: metrics.error_variance(y[b:], r) for s, y in zip(experiments.SERIES, (z, kf, akf))}
+            out |= {f"{exp}_{source}_{k}": v for k, v in experiments.ratios(m).items()}
             if exp == "long":
                 taus = allan.log_taus(z.size - b, fs, cfg["taus_per_decade"], cfg["max_tau_fraction"])
-                taus = taus[np.any([allan.tau_mask(taus, lo, hi) for lo, hi in cfg["adev_ranges_s"]],
-                                   axis=0)]  # only the taus the ratios read
+                taus = taus[allan.taus_in_ranges(taus, cfg["adev_ranges_s"])]  # only the taus read
                 t, a_kf = allan.oadev(kf[b:], fs, taus)
                 _, a_akf = allan.oadev(akf[b:], fs, taus)
-                for lo, hi in cfg["adev_ranges_s"]:
-                    out[f"adev_{source}_{lo:g}_{hi:g}_s"] = allan.mean_ratio(t, a_akf, a_kf, lo, hi)[0]
+                for row in experiments.adev_ratios(t, a_kf, a_akf, cfg["adev_ranges_s"]):
+                    out[f"adev_{source}_{row['tau_lo_s']:g}_{row['tau_hi_s']:g}_s"] = row["akf_over_kf_adev"]
     return out
 
 

@@ -12,6 +12,25 @@ from __future__ import annotations
 import numpy as np
 
 
+def robust_sd(x: np.ndarray) -> float:
+    """1.4826 MAD, the standard deviation of Gaussian samples, unmoved by a few outliers
+    (0 when more than half the values are equal)."""
+    x = np.asarray(x, dtype=float)
+    return float(1.4826 * np.median(np.abs(x - np.median(x))))
+
+
+def white_noise_sd(rate_dps: np.ndarray) -> float:
+    """Standard deviation per sample of a series' white noise, from its first differences::
+
+        sigma = robust_sd(y_k - y_{k-1}) / sqrt(2)
+
+    blind to slow motion and ramps, robust to spikes; where the MAD is 0 (coarsely
+    quantised data) the plain standard deviation of the differences stands in for it.
+    """
+    d = np.diff(np.asarray(rate_dps, dtype=float))
+    return float((robust_sd(d) or np.std(d)) / np.sqrt(2.0))
+
+
 def change_indices(y: np.ndarray) -> np.ndarray:
     """Indices k at which y_k differs from y_{k-1}."""
     return np.flatnonzero(np.diff(np.asarray(y)) != 0) + 1

@@ -19,6 +19,7 @@ import pandas as pd
 
 from .io import DataError
 from .messages import shorten
+from .quality import white_noise_sd
 from .units import RPS_PER_DPS
 
 EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns]",
@@ -238,8 +239,7 @@ def _drop_cut_last_row(df: pd.DataFrame, columns, path, first_line: int) -> pd.D
 
 
 def _far_outside(x: float, prev: np.ndarray) -> bool:
-    d = np.diff(prev)
-    noise = 1.4826 * np.median(np.abs(d - np.median(d))) or np.mean(np.abs(d - np.median(d)))
+    noise = np.sqrt(2.0) * white_noise_sd(prev)  # of a sample-to-sample step
     band = max(prev.max() - prev.min(), 0.05 * abs(np.median(prev)))
     return abs(x - prev[-1]) > 20 * noise and not prev.min() - band <= x <= prev.max() + band
 
@@ -348,3 +348,8 @@ def _check_time(t: np.ndarray, path, fs_hz: float, tol: float, first_line: int) 
         i = jitter[0] + 1
         raise DataError(f"{path}: line {i + first_line}: time step {dt[jitter[0]]:.6g} s "
                         f"deviates from 1/fs = {nominal:.6g} s by more than {tol:.0%}")
+
+
+def column_spec(text: str | None):
+    """A column given on the command line: digits are a 0-based index, anything else a name."""
+    return int(text) if text is not None and text.isdigit() else text

@@ -8,10 +8,13 @@ written by hand; where an experiment is missing the row says so.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
 
+from . import markdown
+from .metrics import filter_status
 from .names import FILTER_NAMES
 from .paper import printed
 from .units import S_PER_H
@@ -39,7 +42,7 @@ def _row(section, quantity, paper, ours=None, ours_paper_model=None, note="", pa
 def comparison(paper: dict, r: dict) -> list[dict]:
     """Rows for every reported number. ``r`` keys (any may be missing):
 
-    table1 {rate: var}; variance {coef_rps, v0, v40}; paper_variance {v0, v40};
+    table1 {rate: var}; variance {var_coef_rps, v0, v40}; paper_variance {v0, v40};
     table2_rate_dps (the constant rate of this dataset's Table 2, default 40);
     arima {n, d, ar, arima, q, resid_min, resid_max, lag1, criterion, min_root};
     table2 / changing / long {source: {raw, kf, akf}} (variance or error variance);
@@ -88,7 +91,7 @@ def _eq1(paper, r):
     v = r.get("variance")
     out = []
     for i in (4, 3, 2, 1, 0):
-        ours = None if v is None or len(v["coef_rps"]) <= i else v["coef_rps"][i]
+        ours = None if v is None or len(v["var_coef_rps"]) <= i else v["var_coef_rps"][i]
         if i == 4:
             note = "w in rad/s (the only unit in which Eq. 1 fits Table 1)"
         elif i == 1 and v and "max_curve_diff" in v and "n_rates" in v:
@@ -231,7 +234,7 @@ def _long(paper, r):
     mm = r.get("long_movmean")
     if lg and mm:
         extra["raw"] = drift_statement(lg["fitted"]["raw"], mm["fitted"]["raw"],
-                                       r.get("movmean_window_s", 10))
+                                       r["movmean_window_s"])
         extra["KF / raw"] = (f"a random-walk state model passes drift through; around the moving mean "
                              f"KF/raw is {mm['fitted']['kf'] / mm['fitted']['raw']:.1%} (fitted), "
                              f"{mm['paper']['kf'] / mm['paper']['raw']:.1%} (paper model)"
@@ -274,19 +277,6 @@ def drift_statement(raw_var: float, movmean_var: float, window_s: float) -> str:
             f"{movmean_var:.4f}, {max(share, 0.0):.0%} below its variance about the mean")
 
 
-def filter_status(var_ratio: float, lag_ms: float | None = None, max_lag_ms: float | None = None,
-                  diverged_above: float = 100.0) -> str:
-    """'ok', 'diverged' (output variance or error variance more than ``diverged_above`` times
-    the raw one, or not finite: lag alone at a low sample rate costs tens, not hundreds) or
-    'lag at search limit' (the lag estimate sits at the end of the search window, so neither
-    the lag nor the ratio is a measurement)."""
-    if var_ratio is None or not np.isfinite(var_ratio) or var_ratio > diverged_above:
-        return "diverged"
-    if lag_ms is not None and max_lag_ms is not None and abs(lag_ms) >= 0.999 * max_lag_ms:
-        return "lag at search limit"
-    return "ok"
-
-
 def _sensor(paper, r):
     s = paper["sensor"]
     nz = r.get("noise")
@@ -297,20 +287,20 @@ def _sensor(paper, r):
 
 
 def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | None,
-                 scale_tolerance: float = 0.1) -> list[str]:
+                 scale_tolerance: float) -> list[str]:
     """Markdown lines: the data-quality table with what each quirk does to the models, the
     calibration against each reference, and Table 1 from the binned residual (None: no
     changing-rate log)."""
-    out = ["", "## Data", "",
-           "| log | kind | samples | duration | logged (Hz) | effective (Hz) | quantisation step "
-           "(deg/s) | spikes removed | gaps | dropped by window |",
-           "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for q in quality:
-        step = q["quantisation_step_dps"]
-        out.append(f"| {q['log']} | {q['kind']} | {q['n']} | {duration_text(q['duration_s'])} | "
-                   f"{q['logged_rate_hz']:.4g} | {q['effective_rate_hz']:.4g} | "
-                   f"{'continuous' if not np.isfinite(step) else f'{step:.3g}'} | "
-                   f"{q['spikes_removed']} | {q['gaps']} | {q['dropped_by_window']} |")
+    def g(x, spec="", blank=""):
+        return blank if not np.isfinite(x) else f"{x:{spec}}"
+
+    out = ["", "## Data", ""]
+    out += markdown.table(
+        ([q["log"], q["kind"], str(q["n"]), duration_text(q["duration_s"]), g(q["logged_rate_hz"], ".4g"),
+          g(q["effective_rate_hz"], ".4g"), g(q["quantisation_step_dps"], ".3g", "continuous"),
+          str(q["spikes_removed"]), str(q["gaps"]), str(q["dropped_by_window"])] for q in quality),
+        ["log", "kind", "samples", "duration", "logged (Hz)", "effective (Hz)", "quantisation step (deg/s)",
+         "spikes removed", "gaps", "dropped by window"], "llrrrrrrrr")
     held = [q for q in quality if q["hold_samples"] > 1]
     for h in sorted({q["hold_samples"] for q in held}):
         ids = [q["log"] for q in held if q["hold_samples"] == h]
@@ -329,13 +319,12 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
                 "(q^2/12 for a uniform error)."]
     if cal:
         out += ["", "Gyro against the reference, y = b + sign scale w (least squares, Newey-West "
-                "standard errors):", "",
-                "| log | bias (deg/s) | scale | sign | applied before filtering |",
-                "|---|---:|---:|---:|---|"]
-        for c in cal:
-            out.append(f"| {c['log']} | {c['bias_dps']:.4g} +- {c['bias_se_dps']:.2g} | "
-                       f"{c['scale']:.5g} +- {c['scale_se']:.2g} | {c['sign']:+d} | "
-                       f"{'yes' if c['applied'] else 'no'} |")
+                "standard errors):", ""]
+        out += markdown.table(
+            ([c["log"], f"{c['bias_dps']:.4g} +- {c['bias_se_dps']:.2g}",
+              f"{c['scale']:.5g} +- {c['scale_se']:.2g}", f"{c['sign']:+d}", "yes" if c["applied"] else "no"]
+             for c in cal),
+            ["log", "bias (deg/s)", "scale", "sign", "applied before filtering"], "lrrrl")
         bad = [c["log"] for c in cal if c["sign"] < 0 or abs(c["scale"] - 1) > scale_tolerance]
         if bad:
             out += ["", f"Check the reference unit and sign of {', '.join(bad)}: a negative sign or a "
@@ -344,13 +333,12 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
         out += ["", "Table 1 from the residual of the changing-rate logs: no reference-rate bin holds "
                 "enough samples (manifest residual_variance: bin_width_dps, min_samples)."]
     if residual:
-        out += ["", f"Table 1 from the residual ({residual[0]['source']}), against the rate table:", "",
-                "| rate (deg/s) | n | residual variance | rate table | ratio |", "|---:|---:|---:|---:|---:|"]
-        for r in residual:
-            rt, ratio = r["rate_table_var_dps2"], r["over_rate_table"]
-            out.append(f"| {r['rate_dps']:g} | {r['n']} | {r['var_dps2']:.4g} | "
-                       + ("" if not np.isfinite(rt) else f"{rt:.4g} ({r['rate_table']})") + " | "
-                       + ("" if not np.isfinite(ratio) else f"{ratio:.3f}") + " |")
+        out += ["", f"Table 1 from the residual ({residual[0]['source']}), against the rate table:", ""]
+        out += markdown.table(
+            ([f"{r['rate_dps']:g}", str(r["n"]), f"{r['var_dps2']:.4g}",
+              g(r["rate_table_var_dps2"], ".4g") + (f" ({r['rate_table']})" if np.isfinite(
+                  r["rate_table_var_dps2"]) else ""), g(r["over_rate_table"], ".3f")] for r in residual),
+            ["rate (deg/s)", "n", "residual variance", "rate table", "ratio"], "rrrrr")
     return out
 
 
@@ -364,12 +352,11 @@ def logs_section(summaries: dict, logs: dict) -> list[str]:
     for kind, rows in summaries.items():
         ids = logs.get(kind, [])
         out += ["", f"{names[kind].capitalize()} logs ({', '.join(ids)}): the tables above use "
-                f"{ids[0] if ids else 'none'}; over all {len(ids)}:", "",
-                "| model | series / metric | ratio | mean | min | max |", "|---|---|---|---:|---:|---:|"]
-        for r in rows:
-            what = r.get("series", r.get("metric"))
-            out.append(f"| {r['model_source']} | {what} | {r['ratio']} | {r['mean']:.4g} | "
-                       f"{r['min']:.4g} | {r['max']:.4g} |")
+                f"{ids[0] if ids else 'none'}; over all {len(ids)}:", ""]
+        out += markdown.table(
+            ([r["model_source"], r.get("series", r.get("metric")), r["ratio"], f"{r['mean']:.4g}",
+              f"{r['min']:.4g}", f"{r['max']:.4g}"] for r in rows),
+            ["model", "series / metric", "ratio", "mean", "min", "max"], "lllrrr")
     return out
 
 
@@ -378,21 +365,18 @@ def replication_section(summary: list[dict]) -> list[str]:
     names = {"constant": "constant rate (Table 2)", "changing": "changing rate", "long": "long term"}
     out = ["", "## Replication noise (Monte Carlo over simulator seeds)", "",
            "A-KF and KF differ beyond replication noise where the 95 % interval of A-KF / KF "
-           "excludes 1.", "",
-           "| experiment | model | A-KF / KF mean | 95 % interval | excludes 1? |",
-           "|---|---|---:|---|---|"]
-    for r in summary:
-        q = r["quantity"]
-        if not q.endswith("_akf_over_kf"):
-            continue
-        exp, source = q.split("_")[:2]
-        out.append(f"| {names.get(exp, exp)} | {source} | {r['mean']:.6f} | "
-                   f"{r['lo']:.6f} - {r['hi']:.6f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
-    for r in summary:
-        if r["quantity"].startswith("adev_"):
-            _, source, lo, hi, _ = r["quantity"].split("_")
-            out.append(f"| ADEV A-KF/KF, tau {lo}-{hi} s | {source} | {r['mean']:.6f} | "
-                       f"{r['lo']:.6f} - {r['hi']:.6f} | {'yes' if r['akf_differs_from_kf'] else 'no'} |")
+           "excludes 1.", ""]
+
+    def cells(what, source, r):
+        return [what, source, f"{r['mean']:.6f}", f"{r['lo']:.6f} - {r['hi']:.6f}",
+                "yes" if r["akf_differs_from_kf"] else "no"]
+
+    rows = [cells(names.get(q.split("_")[0], q.split("_")[0]), q.split("_")[1], r)
+            for r in summary if (q := r["quantity"]).endswith("_akf_over_kf")]
+    rows += [cells(f"ADEV A-KF/KF, tau {q.split('_')[2]}-{q.split('_')[3]} s", q.split("_")[1], r)
+             for r in summary if (q := r["quantity"]).startswith("adev_")]
+    out += markdown.table(rows, ["experiment", "model", "A-KF / KF mean", "95 % interval", "excludes 1?"],
+                          "llrll")
     n = summary[0]["replicates"] if summary else 0
     out += ["", f"{n} replicates; every ratio with its interval is in tables/monte_carlo_summary.csv."]
     return out
@@ -401,16 +385,14 @@ def replication_section(summary: list[dict]) -> list[str]:
 def baselines_section(rows: list[dict], max_lag_ms: float | None = None) -> list[str]:
     """Markdown lines: is the A-KF better than other adaptive filters and than a low-pass
     filter with the same lag? From the baselines table. A filter whose ratio diverged or whose
-    lag sits at the search limit is flagged (:func:`filter_status`), not given as a ratio."""
+    lag sits at the search limit is flagged (:func:`metrics.filter_status`), not given as a ratio."""
     names = FILTER_NAMES
     cols = [c for c in ("constant_var_ratio", "long_var_ratio", "changing_err_var_ratio", "changing_lag_ms")
             if c in rows[0]]
     head = {"constant_var_ratio": "constant: var / raw", "long_var_ratio": "long: var / raw",
             "changing_err_var_ratio": "changing: error var / raw", "changing_lag_ms": "changing: lag (ms)"}
-    out = ["", "## Beyond the paper: other filters on the same experiments", "",
-           "| model | filter | " + " | ".join(head[c] for c in cols) + " |",
-           "|---|---|" + "---:|" * len(cols)]
-    flagged = []
+    out = ["", "## Beyond the paper: other filters on the same experiments", ""]
+    flagged, table = [], []
     for r in rows:
         lag = r.get("changing_lag_ms")
         cells = []
@@ -424,8 +406,8 @@ def baselines_section(rows: list[dict], max_lag_ms: float | None = None) -> list
                 flagged.append(f"{names.get(r['filter'], r['filter'])} ({r['model_source']}, "
                                f"{head[c].split(':')[0]}): {status}")
             cells.append(f"{r[c]:.4g}" if status == "ok" else f"**{status}**")
-        out.append(f"| {r['model_source']} | {names.get(r['filter'], r['filter'])} | "
-                   + " | ".join(cells) + " |")
+        table.append([r["model_source"], names.get(r["filter"], r["filter"]), *cells])
+    out += markdown.table(table, ["model", "filter", *(head[c] for c in cols)], "ll" + "r" * len(cols))
     if flagged:
         out += ["", "Not given as ratios: " + "; ".join(dict.fromkeys(flagged)) + "."]
     if rows[0].get("logs"):
@@ -460,17 +442,14 @@ def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
     out += ["Paper value as printed; ours with the fitted model (this dataset's AR order, "
             f"coefficients, q and V(w)) and with the paper's model (Eq. 10, q = {q_text}, Eq. 1); "
             "ratio = ours / paper.", ""]
-    section = None
-    for r in rows:
-        if r["section"] != section:
-            section = r["section"]
-            out += ["", f"## {section}", "",
-                    "| quantity | paper | ours (fitted) | ratio | ours (paper model) | ratio "
-                    "| why they differ |",
-                    "|---|---:|---:|---:|---:|---:|---|"]
-        out.append(f"| {r['quantity']} | {r['paper']} | {cell(r['ours'], r['percent'])} | "
-                   f"{f(r['ratio'])} | {cell(r['ours_paper_model'], r['percent'])} | "
-                   f"{f(r['ratio_paper_model'])} | {r['explanation']} |")
+    for section, group in itertools.groupby(rows, key=lambda r: r["section"]):
+        out += ["", f"## {section}", ""]
+        out += markdown.table(
+            ([r["quantity"], r["paper"], cell(r["ours"], r["percent"]), f(r["ratio"]),
+              cell(r["ours_paper_model"], r["percent"]), f(r["ratio_paper_model"]), r["explanation"]]
+             for r in group),
+            ["quantity", "paper", "ours (fitted)", "ratio", "ours (paper model)", "ratio", "why they differ"],
+            "lrrrrrl")
     out += extra or []
     out += ["", "## Typos and inconsistencies in the paper, and what the pipeline does", ""]
     out += [f"- {x}" for x in inconsistencies]

@@ -178,7 +178,9 @@ def describe_error(err) -> str:
     if v == "enum":
         return f"{prefix}{got} is not one of {', '.join(map(repr, err.validator_value))}"
     if v in ("oneOf", "anyOf"):
-        how = "matches more than one of" if "valid under each" in err.message else "is none of"
+        # jsonschema gives a no-match error the subschemas' errors as context; oneOf's
+        # "valid under several" error has none
+        how = "is none of" if err.context else "matches more than one of"
         return f"{prefix}{got} {how}: {' | '.join(allowed(s) for s in err.validator_value)}"
     val = err.validator_value
     if v == "type":

@@ -50,11 +50,11 @@ def table1(stats_by_rate: dict) -> list[dict]:
 
 
 def variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int | str, floor_dps2: float,
-                   source: str = "Table 1", max_checked: int = 6) -> dict:
+                   source: str, max_checked: int) -> dict:
     """Stage Eq. 1: V(w) fitted to Table 1, the order configured (capped at rates - 1, with a
     warning) or "auto" (:func:`resolve_order`: least leave-one-out error, AICc beside it).
 
-    Returns order, order_reason, best_order_loo, best_order_aicc, order_rows, coef_rps
+    Returns order, order_reason, best_order_loo, best_order_aicc, order_rows, var_coef_rps
     (ascending, w in rad/s), rate_range_dps, floored_ranges_dps, v0_dps2 = V(0) and
     fit_rmse_dps2.
     """
@@ -65,14 +65,14 @@ def variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int | str,
         warnings.warn(f"{source}: {rate_dps.size} rate(s) cannot fit a variance model of order "
                       f"{order} (variance_model.order); using order {used}"
                       f"{' (a constant: A-KF = KF)' if used == 0 else ''}", stacklevel=2)
-    coef = fit_variance_model(rate_dps, var_dps2, used)
+    var_coef_rps = fit_variance_model(rate_dps, var_dps2, used)
     lo, hi = float(rate_dps.min()), float(rate_dps.max())
-    resid = var_dps2 - evaluate(coef, rate_dps)
+    resid = var_dps2 - evaluate(var_coef_rps, rate_dps)
     return {"order": used, "order_reason": choice["reason"],
             "best_order_loo": choice["best_order_loo"], "best_order_aicc": choice["best_order_aicc"],
-            "order_rows": choice["rows"], "coef_rps": coef, "rate_range_dps": [lo, hi],
-            "floored_ranges_dps": warn_if_floored(coef, lo, hi, floor_dps2, source),
-            "v0_dps2": float(evaluate(coef, 0.0, floor_dps2)),
+            "order_rows": choice["rows"], "var_coef_rps": var_coef_rps, "rate_range_dps": [lo, hi],
+            "floored_ranges_dps": warn_if_floored(var_coef_rps, lo, hi, floor_dps2, source),
+            "v0_dps2": float(evaluate(var_coef_rps, 0.0, floor_dps2)),
             "fit_rmse_dps2": float((resid**2).mean() ** 0.5)}
 
 
@@ -83,22 +83,22 @@ def fit_variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int) -
     return P.polyfit(rate_dps * RPS_PER_DPS, var_dps2, order)
 
 
-def coefficients_per_dps(coef_rps: np.ndarray) -> np.ndarray:
+def coefficients_per_dps(var_coef_rps: np.ndarray) -> np.ndarray:
     """Same polynomial with w in deg/s: c_i,dps = c_i,rps (pi/180)^i."""
-    return coef_rps * RPS_PER_DPS ** np.arange(coef_rps.size)
+    return var_coef_rps * RPS_PER_DPS ** np.arange(var_coef_rps.size)
 
 
-def evaluate(coef_rps: np.ndarray, rate_dps, floor_dps2: float = 0.0) -> np.ndarray:
+def evaluate(var_coef_rps: np.ndarray, rate_dps, floor_dps2: float = 0.0) -> np.ndarray:
     """V(w) with w given in deg/s, never below ``floor_dps2``."""
-    return np.maximum(P.polyval(np.asarray(rate_dps, dtype=float) * RPS_PER_DPS, coef_rps),
+    return np.maximum(P.polyval(np.asarray(rate_dps, dtype=float) * RPS_PER_DPS, var_coef_rps),
                       floor_dps2)
 
 
-def negative_ranges(coef_rps: np.ndarray, lo_dps: float, hi_dps: float,
+def negative_ranges(var_coef_rps: np.ndarray, lo_dps: float, hi_dps: float,
                     floor_dps2: float, n: int = 2001) -> list[tuple[float, float]]:
     """Rate intervals inside [lo, hi] where the raw polynomial falls below the floor."""
     w = np.linspace(lo_dps, hi_dps, n)
-    below = P.polyval(w * RPS_PER_DPS, coef_rps) < floor_dps2
+    below = P.polyval(w * RPS_PER_DPS, var_coef_rps) < floor_dps2
     edges = np.flatnonzero(np.diff(np.r_[0, below.astype(int), 0]))
     return [(float(w[a]), float(w[b - 1])) for a, b in zip(edges[::2], edges[1::2])]
 
@@ -125,10 +125,10 @@ def order_selection(rate_dps: np.ndarray, var_dps2: np.ndarray, max_order: int) 
     return rows
 
 
-def warn_if_floored(coef_rps: np.ndarray, lo_dps: float, hi_dps: float, floor_dps2: float,
+def warn_if_floored(var_coef_rps: np.ndarray, lo_dps: float, hi_dps: float, floor_dps2: float,
                     source: str) -> list[tuple[float, float]]:
     """Warn, naming the rate range, where V(w) is floored inside the calibrated range."""
-    ranges = negative_ranges(coef_rps, lo_dps, hi_dps, floor_dps2)
+    ranges = negative_ranges(var_coef_rps, lo_dps, hi_dps, floor_dps2)
     for a, b in ranges:
         warnings.warn(f"{source}: variance model is below the floor {floor_dps2:g} (deg/s)^2 "
                       f"for rates {a:g} .. {b:g} deg/s; R is floored there", stacklevel=2)
@@ -144,7 +144,7 @@ def choose_order(rows: list[dict]) -> int:
 
 
 def binned_residual_variance(residual_dps: np.ndarray, ref_dps: np.ndarray, bin_width_dps: float,
-                             min_samples: int = 100) -> list[dict]:
+                             min_samples: int) -> list[dict]:
     """Table 1 without a rate table: variance of the calibrated residual (gyro - reference)
     in bins of the reference rate, centred on multiples of ``bin_width_dps``.
 

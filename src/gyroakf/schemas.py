@@ -1,0 +1,24 @@
+"""The workflow's schemas (``workflow/schemas/``, beside the package in this project's tree)
+and the defaults they write: a default is written once, in its schema, and code that runs
+without the pipeline (the command line, notebooks opened by hand) reads it from there."""
+
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+
+import yaml
+
+SCHEMA_DIR = Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+
+
+@functools.cache
+def _load(name: str) -> dict:
+    with open(SCHEMA_DIR / name, encoding="utf-8") as f:
+        return yaml.safe_load(f)
+
+
+def defaults(section: str, schema: str = "config.schema.yaml") -> dict:
+    """{key: default} of the properties of one top-level ``section`` of a schema."""
+    props = _load(schema)["properties"][section]["properties"]
+    return {k: v["default"] for k, v in props.items() if "default" in v}
