@@ -552,3 +552,14 @@ def test_simulated_log_must_be_csv(tmp_path):
         load_dataset_manifest(p, ROOTS, SCHEMAS / "manifest.schema.yaml")
     one_line(str(e.value), "m.yaml: constant_rate_logs[0].files[0] (-150 deg/s): 'c0.dat': a simulated "
              "dataset's logs are written as CSV files")
+
+
+def test_code_without_the_pipeline_takes_the_schemas_defaults():
+    """What the command line and notebooks use when no config is given is what validating a
+    config fills in (one written default each)."""
+    from gyroakf import characterize, schemas
+
+    config = {"datasets": ["a.yaml"]}
+    check_schema(config, CONFIG_SCHEMA, "config.yaml")
+    assert characterize.ALLAN_DEFAULTS == config["allan"] == schemas.defaults("allan")
+    assert schemas.defaults("experiments")["movmean_window_s"] == config["experiments"]["movmean_window_s"]

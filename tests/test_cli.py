@@ -48,3 +48,9 @@ def test_unit_mismatch(tmp_path, models, capsys):
 def test_missing_models(tmp_path, capsys):
     assert main(["filter", "--models", str(tmp_path / "none"), "--input", "x", "--output", "y"]) == 1
     assert "model folder not found" in capsys.readouterr().err
+
+
+def test_command_line_columns_are_names_or_indices():
+    from gyroakf.readers import column_spec
+
+    assert column_spec("3") == 3 and column_spec("gz") == "gz" and column_spec(None) is None

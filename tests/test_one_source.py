@@ -6,11 +6,16 @@ from pathlib import Path
 
 import pytest
 
-from gyroakf import paper
+from gyroakf import codedeps, paper
 
 ROOT = Path(__file__).resolve().parents[1]
 CODE = sorted([*ROOT.glob("src/gyroakf/*.py"), *ROOT.glob("scripts/*.py"),
-               *ROOT.glob("workflow/rules/*.smk")])
+               *ROOT.glob("workflow/rules/*.smk"), *ROOT.glob("notebooks/*.ipynb")])
+
+
+def python_source(path: Path) -> str:
+    """A module's or script's text; a notebook's code cells."""
+    return codedeps.script_source(path)
 
 
 def _texts(values):
@@ -44,7 +49,7 @@ PAPER = _texts(_walk(paper.numbers())) | {
 
 def code_constants(path: Path):
     """(line, value) of every constant in the code that is not a docstring."""
-    src = path.read_text()
+    src = python_source(path)
     if path.suffix == ".smk":  # Snakemake syntax: only the Python-looking lines matter here
         for i, line in enumerate(src.splitlines(), 1):
             for m in re.finditer(r"(?<![\w.])\d+\.\d+|\"[^\"]*\"", line.split("#")[0]):
@@ -70,20 +75,26 @@ def test_no_paper_number_outside_its_home(path):
     assert not bad
 
 
-# deg/h per deg/s, sqrt(s) per sqrt(h), deg per rad: as floats; 3600 and 180 also as integers
-# (60 as an integer is a text width or an angle of tick labels, not a unit).
+# deg/h per deg/s, sqrt(s) per sqrt(h), deg per rad, ms per s: as floats; 3600 and 180 also as
+# integers (60 as an integer is a text width or an angle of tick labels, 1000 a count, not a unit).
 UNIT_FACTORS = {(float, 3600.0), (float, 60.0), (float, 180.0), (int, 3600), (int, 180),
-                (float, 57.29577951308232), (float, 0.017453292519943295)}
+                (float, 57.29577951308232), (float, 0.017453292519943295), (float, 1000.0)}
+UNIT_NAMES = {"dps", "rps", "rpm", "dph", "ms", "s", "h"}
+NOT_UNITS = {"mle.py": {1000.0}}  # the likelihood's penalty weight outside the admissible set
 
 
-@pytest.mark.parametrize("path", [p for p in CODE if p.name != "units.py" and p.suffix == ".py"],
+@pytest.mark.parametrize("path", [p for p in CODE if p.name != "units.py" and p.suffix != ".smk"],
                          ids=lambda p: p.name)
 def test_no_unit_factor_outside_units(path):
-    tree = ast.parse(path.read_text())
+    tree = ast.parse(python_source(path))
     bad = [n.lineno for n in ast.walk(tree) if isinstance(n, ast.Constant)
-           and (type(n.value), n.value) in UNIT_FACTORS]
+           and (type(n.value), n.value) in UNIT_FACTORS and n.value not in NOT_UNITS.get(path.name, ())]
     bad += [n.lineno for n in ast.walk(tree) if isinstance(n, ast.Attribute)
             and n.attr in ("deg2rad", "rad2deg", "radians", "degrees")]
+    # a table of units (the reference's 'rpm': 6.0 deg/s) names its factors from units.py
+    bad += [v.lineno for n in ast.walk(tree) if isinstance(n, ast.Dict)
+            for k, v in zip(n.keys, n.values) if isinstance(k, ast.Constant) and k.value in UNIT_NAMES
+            and isinstance(v, ast.Constant) and isinstance(v.value, float) and v.value != 1.0]
     assert not bad, f"{path.name}: lines {bad}"
 
 

@@ -1,8 +1,9 @@
 """The paper-versus-ours table: printed values, ratios, computed reasons, missing parts."""
+import mdtable
 import pytest
 from mdtable import has_cells
 
-from gyroakf import metrics, paper, variance
+from gyroakf import markdown, metrics, paper, variance
 from gyroakf import reproduction as rep
 
 
@@ -123,3 +124,12 @@ def test_diverged_and_lag_limited_filters_are_flagged():
     assert "9.7e+03" not in text and "9700" not in text
     assert has_cells(text, "**diverged**")
     assert "Sage-Husa" in text.split("Not given as ratios:")[1]
+
+
+def test_markdown_tables_keep_the_cells_as_formatted():
+    lines = markdown.table([["q", "0.0040", ""], ["ratio", "1e-05", "**diverged**"]],
+                           ["quantity", "paper", "ours"], "lrr")
+    assert mdtable.rows("\n".join(lines)) == [["quantity", "paper", "ours"], ["q", "0.0040", ""],
+                                      ["ratio", "1e-05", "**diverged**"]]
+    assert lines[1].startswith("|:-") and lines[1].endswith("-:|")
+    assert len({len(line) for line in lines}) == 1  # padded into columns

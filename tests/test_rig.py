@@ -267,3 +267,14 @@ def test_one_rate_dataset_report():
     assert sum(x["ours"] is not None for x in rows) == 1
     assert V.resolve_order(np.array([0.0]), np.array([0.03]), 4, 6)["order"] == 0
     assert V.resolve_order(np.array([0.0]), np.array([0.03]), "auto", 6)["order"] == 0
+
+
+def test_white_noise_level_from_first_differences():
+    rng = np.random.default_rng(11)
+    sigma = 0.2
+    y = rng.normal(0, sigma, 50_000) + np.linspace(0, 150, 50_000)  # a ramp barely moves diff y
+    y[::1000] += 50.0  # nor do spikes move the MAD
+    assert Q.white_noise_sd(y) == pytest.approx(sigma, rel=0.03)
+    assert Q.robust_sd(rng.normal(3.0, 2.0, 50_000)) == pytest.approx(2.0, rel=0.03)
+    held = np.r_[np.zeros(60), np.ones(40)]  # one step: the MAD of the differences is 0
+    assert Q.white_noise_sd(held) == pytest.approx(np.std(np.diff(held)) / np.sqrt(2))

@@ -69,8 +69,8 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
             # The measure the report compares (Table 2's variance about the mean, the
             # changing run's error variance), without the stages' other definitions.
             r = ref[b:] if against_ref else None
-            m = {s: metrics.error_variance(y[b:], r) for s, y in zip(experiments.SERIES, (z, kf, akf))}
-            out |= {f"{exp}_{source}_{k}": v for k, v in experiments.ratios(m).items()}
+            measure = {s: metrics.error_variance(y[b:], r) for s, y in zip(experiments.SERIES, (z, kf, akf))}
+            out |= {f"{exp}_{source}_{k}": v for k, v in experiments.ratios(measure).items()}
             if exp == "long":
                 taus = allan.log_taus(z.size - b, fs, cfg["taus_per_decade"], cfg["max_tau_fraction"])
                 taus = taus[allan.taus_in_ranges(taus, cfg["adev_ranges_s"])]  # only the taus read
