@@ -2,7 +2,8 @@
 
 Modules, in the order of the paper: :mod:`simulate` (the default dataset),
 :mod:`variance` (Table 1, Eq. 1), :mod:`timeseries` (Eq. 2-4, 9-10), :mod:`kalman`
-(Eq. 5-8), :mod:`metrics` (Table 2 and the experiments); baselines in :mod:`sage_husa`,
+(Eq. 5-8), :mod:`experiments` (Table 2, the changing-rate and long runs, Fig. 9) with the
+measures of :mod:`metrics`; baselines in :mod:`sage_husa`,
 :mod:`iae`, :mod:`vb`, :mod:`rts`, :mod:`lowpass` and :mod:`mle`; the paper's numbers in
 :mod:`paper`. File I/O: :mod:`io` (results), :mod:`readers` (logs), :mod:`manifest`.
 
