@@ -14,7 +14,7 @@ def main(smk):
         nd = pd.read_csv(smk.input[f"{ds}_sweep"]).query("model_source == 'paper'")
         sweeps[ds] = dict(zip(nd.paper_filter, nd.r_needed_dps2))
         sim = read_json(smk.input[f"{ds}_simulation"])
-        labels[ds] = forensic.hypothesis_label(sim["parameters"].get("excess_colour", "blue"),
+        labels[ds] = forensic.hypothesis_label(sim["parameters"]["excess_colour"],
                                                sim["arw_dpsh_long_rate"])
     table, sentences, md = forensic.hypotheses(rows, labels, paper.numbers(),
                                                smk.params.tolerance, smk.params.monte_carlo, sweeps)
