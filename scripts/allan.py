@@ -8,11 +8,12 @@ import pandas as pd
 from gyroakf import characterize, experiments, plotting
 from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json
 from gyroakf.rulekit import run
+from gyroakf.units import samples
 
 
 def main(smk):
     cfg, fs = smk.params.allan, smk.params.fs_hz
-    burn = experiments.samples(smk.params.burn_in_s, fs)
+    burn = samples(smk.params.burn_in_s, fs)
     outs = iter(smk.output.series)
     files, results, ratio_rows, first = {}, {}, [], None
     for log in smk.params.logs:

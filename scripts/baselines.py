@@ -5,7 +5,7 @@ import pandas as pd
 from gyroakf import lowpass, metrics, plotting
 from gyroakf.io import read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
-from gyroakf.units import MS_PER_S
+from gyroakf.units import MS_PER_S, samples
 
 FILTERS = ["kf", "akf", "akf_mle", "sage_husa", "iae", "vb", "rts"]
 
@@ -13,8 +13,7 @@ FILTERS = ["kf", "akf", "akf_mle", "sage_husa", "iae", "vb", "rts"]
 def main(smk):
     exp = smk.params.exp
     fs = exp["fs_hz"]
-    b = int(round(exp["burn_in_s"] * fs))
-    max_lag = int(round(exp["max_lag_s"] * fs))
+    b, max_lag = samples(exp["burn_in_s"], fs), samples(exp["max_lag_s"], fs)
     rows = []
     for source in smk.params.sources:
         runs = {e: read_npz(getattr(smk.input, f"{source}_{e}"))

@@ -4,12 +4,13 @@ import logging
 from gyroakf import characterize
 from gyroakf.io import DataError, read_json, read_npz, save_figure, write_csv, write_text
 from gyroakf.rulekit import run
+from gyroakf.units import samples
 
 
 def main(smk):
     p = smk.params
     log = read_npz(smk.input.log)
-    skip = int(round(p.burn_in_s * p.fs_hz))
+    skip = samples(p.burn_in_s, p.fs_hz)
     rates = {p.axis: log["rate_dps"][skip:]} | {
         k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
         if k.startswith("rate_") and k != "rate_dps"}

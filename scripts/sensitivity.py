@@ -6,11 +6,12 @@ import pandas as pd
 from gyroakf import kalman, paper, plotting
 from gyroakf.io import read_json, read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
+from gyroakf.units import samples
 
 
 def main(smk):
     exp, sw = smk.params.exp, smk.params.exp["sensitivity"]
-    b = int(round(exp["burn_in_s"] * exp["fs_hz"]))
+    b = samples(exp["burn_in_s"], exp["fs_hz"])
     z = read_npz(smk.input.log)["rate_dps"]
     arima = read_json(smk.input.arima)
     ratios = np.logspace(np.log10(sw["r_over_q_min"]), np.log10(sw["r_over_q_max"]), sw["points"])

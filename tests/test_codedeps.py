@@ -135,7 +135,7 @@ def test_editing_each_module_reruns_exactly_its_importers(faked, tmp_path):
     assert {o: j["input"] for o, j in jobs.items()} == {o: j["input"] for o, j in before.items()}
     assert {j["plan"] for j in jobs.values()} == {"no update"}
     scripts = rule_scripts(moved)
-    imports = {rule: imported_by(s, moved / "src") for rule, s in scripts.items()}
+    imports = {j["rule"]: imported_by(script_of(scripts, j["rule"]), moved / "src") for j in jobs.values()}
     pkg = moved / "src/gyroakf"
     for f in sorted(pkg.glob("*.py")) + [pkg / "data/reported_numbers.yaml"]:
         name = str(f.relative_to(moved))

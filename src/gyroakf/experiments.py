@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import allan, characterize, metrics
-from .units import MS_PER_S
+from .units import MS_PER_S, samples
 
 SERIES = ("raw", "kf", "akf")
 RATIOS = ("kf_over_raw", "akf_over_raw", "akf_over_kf")
@@ -25,11 +25,6 @@ def ratios(m: dict) -> dict:
     """KF/raw, A-KF/raw and A-KF/KF of one measure ``m`` = {raw, kf, akf}."""
     return {"kf_over_raw": m["kf"] / m["raw"], "akf_over_raw": m["akf"] / m["raw"],
             "akf_over_kf": m["akf"] / m["kf"]}
-
-
-def samples(seconds: float, fs_hz: float) -> int:
-    """A duration as a whole number of samples."""
-    return int(round(seconds * fs_hz))
 
 
 def constant_rate(run: dict, fs_hz: float, burn_in_s: float, movmean_window_s: float) -> list[dict]:

@@ -17,6 +17,7 @@ import numpy as np
 from . import allan, experiments, kalman, metrics, simulate
 from . import timeseries as ts
 from . import variance as V
+from .units import samples
 
 EXPERIMENTS = ("constant", "changing", "long")
 
@@ -31,7 +32,7 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
     max_tau_fraction, adev_ranges_s}."""
     p = dict(p, seed=int(seed))
     fs = p["sample_rate_hz"]
-    b = int(round(cfg["burn_in_s"] * fs))
+    b = samples(cfg["burn_in_s"], fs)
     logs = {r: simulate.simulate_log(simulate.constant_profile(r, p["constant_duration_s"], fs), p,
                                      cal["scale_error"], k)
             for k, r in enumerate(cfg["rates_dps"])}

@@ -10,3 +10,8 @@ ARCSEC_PER_DEG = 3600.0
 SQRT_S_PER_SQRT_H = 60.0  # ARW: deg/sqrt(h) = 60 deg/sqrt(s)
 DPS_PER_RPM = 6.0  # 360 deg per revolution, 60 s per minute
 MS_PER_S = 1000.0
+
+
+def samples(seconds: float, fs_hz: float) -> int:
+    """A duration as a whole number of samples at ``fs_hz``."""
+    return int(round(seconds * fs_hz))
