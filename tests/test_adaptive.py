@@ -122,17 +122,18 @@ def test_rts_smoother_beats_the_filter():
     assert err_sm == pytest.approx(var[100:].mean(), rel=0.1)
 
 
-def test_lowpass_and_moving_average_definitions():
+@pytest.mark.parametrize("alpha,n", [(1.0, 1), (0.1, 37), (0.003, 250)])
+def test_lowpass_and_moving_average_equal_their_loops(alpha, n):
+    # scipy.signal.lfilter gives what the defining loops give, to 1e-12 on a 40 deg/s record
     rng = np.random.default_rng(23)
-    z = rng.normal(5, 1, 3000)
-    y = lowpass.first_order_lowpass(z, 0.1)
-    ref = lfilter([0.1], [1, -0.9], z, zi=[0.9 * z[0]])[0]
-    np.testing.assert_allclose(y, ref, rtol=0, atol=1e-12)
+    z = rng.normal(40, 1, 3000) + np.cumsum(rng.normal(0, 0.01, 3000))
+    y = lowpass.first_order_lowpass(z, alpha)
+    np.testing.assert_allclose(y, ref_impl.lowpass_reference(z, alpha), rtol=0, atol=1e-12)
     assert y[0] == z[0]
-    ma = lowpass.moving_average(z, 37)
-    ref = np.array([z[max(0, k - 36):k + 1].mean() for k in range(z.size)])
-    np.testing.assert_allclose(ma, ref, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(lowpass.moving_average(z, n), ref_impl.moving_average_reference(z, n),
+                               rtol=0, atol=1e-12)
     np.testing.assert_array_equal(lowpass.moving_average(z, 1), z)
+    assert lowpass.moving_average(z[:5], 10).size == 5 and lowpass.moving_average(z[:0], 3).size == 0
 
 
 @pytest.mark.parametrize("lag", [0.0, 3.0, 7.5, 40.0])
@@ -193,7 +194,7 @@ def test_mle_noise_recovers_q_and_rate_dependent_r():
     assert fit["converged"], fit["message"]
     assert fit["nobs"] == 3 * (20000 - 100)
     assert abs(fit["q"] - q) < 3 * fit["q_se"]
-    assert np.all(np.abs(fit["coef_rps"] - c_true) < 3 * fit["coef_se"])
+    assert np.all(np.abs(fit["var_coef_rps"] - c_true) < 3 * fit["var_coef_se"])
     assert fit["q_se"] < 0.05 * q  # and the errors are small enough to mean something
     # Exactly order+1 rates: R at the rates is the per-rate ML variance.
     r_true = Pn.polyval(np.array(rates) * kalman.RPS_PER_DPS, c_true)
@@ -210,6 +211,6 @@ def test_mle_noise_with_more_rates_than_coefficients():
     fit = mle.mle_noise(zs, rates, coeffs, order=1)
     assert fit["converged"], fit["message"]
     assert abs(fit["q"] - q) < 3 * fit["q_se"]
-    assert np.all(np.abs(fit["coef_rps"] - c_true) < 3 * fit["coef_se"])
+    assert np.all(np.abs(fit["var_coef_rps"] - c_true) < 3 * fit["var_coef_se"])
     with pytest.raises(ValueError, match="distinct rates"):
         mle.mle_noise(zs[:2], rates[:2], coeffs, order=2)
