@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import allan, iae, kalman, lowpass, mle, rts, sage_husa, vb
+from . import allan, iae, kalman, mle, rts, sage_husa, vb
 from . import timeseries as ts
 
 _Z = np.linspace(-1.0, 1.0, 32)
@@ -33,15 +33,13 @@ def compile_state_sizes(state_sizes) -> list[str]:
 
 
 def compile_shared() -> list[str]:
-    """The adaptive-R baselines, the low-pass filters and the overlapping ADEV (compiled for
-    any state size), and the specialised filters for the paper's model."""
+    """The adaptive-R baselines and the overlapping ADEV (compiled for any state size), and
+    the specialised filters for the paper's model."""
     c = np.full(3, 1.0 / 3)
     for store_cov in (False, True):
         sage_husa.sage_husa(_Z, c, _Q, _R, _R, store_cov=store_cov)
         iae.innovation_adaptive(_Z, c, _Q, _R, _R, window=4, store_cov=store_cov)
         vb.vb_adaptive(_Z, c, _Q, _R, _R, store_cov=store_cov)
-    lowpass.first_order_lowpass(_Z, 0.5)
-    lowpass.moving_average(_Z, 4)
     allan.oadev(_Z, 1.0, np.array([1.0, 2.0]))
-    return ["sage_husa", "innovation_adaptive", "vb_adaptive", "first_order_lowpass",
-            "moving_average", "oadev"] + compile_state_sizes([len(ts.paper_model()["arima"])])
+    paper_size = len(ts.paper_model()["arima"])
+    return ["sage_husa", "innovation_adaptive", "vb_adaptive", "oadev"] + compile_state_sizes([paper_size])
