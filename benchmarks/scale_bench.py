@@ -64,7 +64,7 @@ def run(path: str) -> None:
     stages["adev KF"] = time.perf_counter() - t
     del kf
     t = time.perf_counter()
-    akf, _ = kalman.run_filter(z, coeffs, paper.Q_DPS2, r0, poly_rps=paper.EQ1_RPS,
+    akf, _ = kalman.run_filter(z, coeffs, paper.Q_DPS2, r0, var_coef_rps=paper.EQ1_RPS,
                                floor_dps2=1e-4, store_r=False)
     stages["A-KF"] = time.perf_counter() - t
     t = time.perf_counter()

@@ -195,7 +195,7 @@ def ingest_params(ds, log_id):
         else:
             profile = entry["reference_profile"]
     return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
-            "window": [log["t_start_s"], log["t_end_s"]], "calibration": m.get("calibration", {}),
+            "window": [log["t_start_s"], log["t_end_s"]], "calibration": m["calibration"],
             "min_samples": m["min_samples"], "reference": ref, "profile": profile,
             "axis": m["axis"], "axes": m.get("axes", [m["axis"]]), "despike_sigma": m.get("despike_sigma"),
             "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,

@@ -11,7 +11,7 @@ rule reproduction:
     params:
         max_ar_order=config["timeseries"]["max_ar_order"],
         max_lag_s=config["experiments"]["max_lag_s"],
-        scale_tolerance=lambda wc: MANIFESTS[wc.ds].get("calibration", {}).get("scale_tolerance", 0.1),
+        scale_tolerance=lambda wc: MANIFESTS[wc.ds]["calibration"]["scale_tolerance"],
         logs=lambda wc: {k: log_ids(wc.ds, k) for k in ("constant", "changing", "long")},
         movmean_window_s=config["experiments"]["movmean_window_s"],
         monte_carlo_off=lambda wc: ("manifest simulate.monte_carlo: false"

@@ -73,7 +73,7 @@ rule residual_variance:
     output:
         csv=report("results/{ds}/tables/table1_residual.csv", caption="../report/table1_residual.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 1 from residuals"}),
     params:
-        cfg=lambda wc: MANIFESTS[wc.ds].get("residual_variance", {}),
+        cfg=lambda wc: MANIFESTS[wc.ds]["residual_variance"],
         logs=lambda wc: log_ids(wc.ds, "changing"),
     threads: 1
     resources:
