@@ -1,5 +1,6 @@
-"""Compile the filters before the jobs that call them: the shared ones (no input), or those
-for the state size of a dataset's fitted model (input: its ARIMA model)."""
+"""Compile the filters once, for the state sizes of every dataset's models (fitted and
+paper), so that the jobs after it load them from numba's cache instead of each compiling
+them."""
 import logging
 import time
 
@@ -10,10 +11,7 @@ from gyroakf.rulekit import run
 
 def main(smk):
     t0 = time.perf_counter()
-    if hasattr(smk.input, "arima"):
-        names = jit.compile_state_sizes([len(read_json(smk.input.arima)["arima"])])
-    else:
-        names = jit.compile_shared()
+    names = jit.compile_all([len(read_json(p)["arima"]) for p in smk.input.arima])
     logging.info("compiled %s in %.1f s", ", ".join(names), time.perf_counter() - t0)
     write_text(smk.output[0], "\n".join(names) + "\n")
 

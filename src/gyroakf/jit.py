@@ -3,11 +3,11 @@
 numba compiles a function the first time a process calls it and keeps the machine code in
 its disk cache (one directory per version of the package source, see :mod:`gyroakf`);
 every later process loads it in a fraction of a second. Jobs that start together on an
-empty cache would each compile the same functions, seconds each. So the pipeline compiles
-them in two early jobs: :func:`compile_shared` at the start (everything whose code does not
-depend on the data) and :func:`compile_state_sizes` once a dataset's ARIMA model fixes its
-state size. Each function is called on a few samples with the argument types the stages
-use, so the cache entries are the ones they load.
+empty cache would each compile the same functions, seconds each. So the pipeline calls
+:func:`compile_all` in one job once the ARIMA models fix the state sizes (one process:
+numba's first compile in a process costs seconds more than the next ones). Each function is
+called on a few samples with the argument types the stages use, so the cache entries are
+the ones they load.
 """
 
 from __future__ import annotations
@@ -32,14 +32,14 @@ def compile_state_sizes(state_sizes) -> list[str]:
             for f in ("kf_core", "rts_core", "loglik_core")]
 
 
-def compile_shared() -> list[str]:
+def compile_all(state_sizes) -> list[str]:
     """The adaptive-R baselines and the overlapping ADEV (compiled for any state size), and
-    the specialised filters for the paper's model."""
+    the specialised filters for the paper's model and for each of ``state_sizes``."""
     c = np.full(3, 1.0 / 3)
     for store_cov in (False, True):
         sage_husa.sage_husa(_Z, c, _Q, _R, _R, store_cov=store_cov)
         iae.innovation_adaptive(_Z, c, _Q, _R, _R, window=4, store_cov=store_cov)
         vb.vb_adaptive(_Z, c, _Q, _R, _R, store_cov=store_cov)
     allan.oadev(_Z, 1.0, np.array([1.0, 2.0]))
-    paper_size = len(ts.paper_model()["arima"])
-    return ["sage_husa", "innovation_adaptive", "vb_adaptive", "oadev"] + compile_state_sizes([paper_size])
+    sizes = {len(ts.paper_model()["arima"]), *map(int, state_sizes)}
+    return ["sage_husa", "innovation_adaptive", "vb_adaptive", "oadev"] + compile_state_sizes(sizes)

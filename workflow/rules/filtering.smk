@@ -3,36 +3,16 @@
 # takes well under a second once compiled, less than a start-up.
 
 
-# Compiled code is built once, before the jobs that load it (gyroakf.jit): the shared
-# functions at the start, the ones specialised on a model's state size after its ARIMA fit.
-
-
-rule compile_shared:
-    input:
-        code=code("scripts/compile_filters.py"),
-    output:
-        temp("results/compiled_shared.txt"),
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/compile_shared.log",
-    benchmark:
-        "benchmarks/results/compile_shared.tsv"
-    script:
-        "../../scripts/compile_filters.py"
+# Compiled code is built once, before the jobs that load it (gyroakf.jit), for the state
+# sizes of every dataset's models: one process, so numba's start-up is paid once.
 
 
 rule compile_filters:
     input:
-        shared=rules.compile_shared.output[0],
-        arima="results/{ds}/models/arima_model.json",
+        arima=[f"results/{ds}/models/arima_model.json" for ds in MANIFESTS],
         code=code("scripts/compile_filters.py"),
     output:
-        temp("results/{ds}/compiled_filters.txt"),
+        temp("results/compiled_filters.txt"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -40,9 +20,9 @@ rule compile_filters:
     conda:
         "../envs/gyroakf.yaml"
     log:
-        "logs/{ds}/compile_filters.log",
+        "logs/compile_filters.log",
     benchmark:
-        "benchmarks/results/{ds}/compile_filters.tsv"
+        "benchmarks/results/compile_filters.tsv"
     script:
         "../../scripts/compile_filters.py"
 
@@ -54,7 +34,7 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             f"filter_{rule_id(_ds)}"
         input:
             **filter_inputs(_ds),
-            compiled=rules.compile_filters.output[0].format(ds=_ds),
+            compiled=rules.compile_filters.output[0],
         output:
             [filtered_path(_ds, s, r) for s, r in filter_runs(_ds)],
         params:

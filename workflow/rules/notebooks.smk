@@ -28,7 +28,7 @@ def filtering_notebook_inputs(ds):
            "variance": f"{r}/models/variance_model.json",
            "table2": f"{r}/tables/table2_constant_rate.csv", "needed": f"{r}/tables/sensitivity_needed.csv",
            "baselines": f"{r}/tables/baselines.csv",
-           "compiled": rules.compile_filters.output[0].format(ds=ds)}
+           "compiled": rules.compile_filters.output[0]}
     if "changing" in exps:
         inp |= {"changing_log": f"{r}/ingest/{experiment_log(ds, 'changing')}.npz",
                 "changing": f"{r}/tables/changing_rate.csv"}
