@@ -2,6 +2,7 @@
 import hashlib
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -32,7 +33,10 @@ def digests(results: Path) -> dict:
 
 
 def interrupted_run(d: Path) -> None:
-    """Start the workflow, SIGINT it once filtering has begun, then run it again."""
+    """In a finished run with its filtered logs removed (so that filtering and every job after
+    it, most of the workflow, run again): SIGINT the workflow once filtering has begun, then
+    run it again."""
+    shutil.rmtree(d / "results/tiny-sim/filtered")
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
     p = subprocess.Popen(SNAKEMAKE, cwd=d, env=env, stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL, start_new_session=True)
@@ -40,15 +44,15 @@ def interrupted_run(d: Path) -> None:
     while not (d / "results/tiny-sim/filtered").exists() and time.time() < deadline:
         time.sleep(0.05)
     os.killpg(p.pid, signal.SIGINT)
-    p.wait(timeout=120)
-    assert not (d / "results/tiny-sim/reproduction.md").exists(), "run finished before the signal"
+    assert p.wait(timeout=120) != 0, "run finished before the signal"
     smk(d, "--rerun-incomplete")
 
 
 @pytest.fixture(scope="module")
 def two_runs(tiny, tmp_path_factory):
     a = tiny  # the fresh run (never modified by the tests that read it)
-    b = workdir(tmp_path_factory.mktemp("interrupted"), {"tiny-sim": TINY}, CONFIG)
+    b = tmp_path_factory.mktemp("interrupted") / "wf"
+    shutil.copytree(a, b, symlinks=True)
     interrupted_run(b)
     return digests(a / "results"), digests(b / "results")
 
