@@ -216,28 +216,41 @@ def outputs_of(nb) -> list[str]:
     return [text(o) for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
 
 
-@pytest.fixture(scope="module")
-def by_hand(tiny):
-    """Every notebook run from notebooks/ with jupyter nbconvert, outside Snakemake."""
-    out = tiny / "by_hand"
+def run_by_hand(tiny, names, out):
+    """Notebooks run from notebooks/ with jupyter nbconvert, outside Snakemake."""
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}",
                GYROAKF_DATASET="tiny-sim")
     p = subprocess.run(["jupyter", "nbconvert", "--to", "notebook", "--execute", "--output-dir", str(out),
-                        *NOTEBOOKS], cwd=tiny / "notebooks", capture_output=True, text=True, env=env)
+                        *names], cwd=tiny / "notebooks", capture_output=True, text=True, env=env)
     assert p.returncode == 0, p.stderr[-3000:]
     return out
 
 
-def test_notebooks_run_in_the_pipeline_and_by_hand(tiny, by_hand):
+def no_errors_and_outputs(path):
     import nbformat
 
+    nb = nbformat.read(path, as_version=4)
+    errors = [o for c in nb.cells for o in c.get("outputs", []) if o.output_type == "error"]
+    assert not errors and any(outputs_of(nb)), path
+    return "\n".join(outputs_of(nb))
+
+
+def test_notebooks_run_in_the_pipeline_and_by_hand(tiny, tmp_path):
+    """Every notebook in the pipeline; by hand the one that runs fastest (they share the cell
+    that finds the dataset; the slow test runs all four by hand)."""
     for name in NOTEBOOKS:
-        for path in (tiny / "results/tiny-sim/notebooks" / name, by_hand / name):
-            nb = nbformat.read(path, as_version=4)
-            errors = [o for c in nb.cells for o in c.get("outputs", []) if o.output_type == "error"]
-            assert not errors and any(outputs_of(nb)), path
-    text = "\n".join(outputs_of(nbformat.read(by_hand / "01_variance_model.ipynb", as_version=4)))
+        no_errors_and_outputs(tiny / "results/tiny-sim/notebooks" / name)
+    name = "02_time_series_model.ipynb"
+    text = no_errors_and_outputs(run_by_hand(tiny, [name], tmp_path) / name)
     assert "Dataset **tiny-sim**" in text
+
+
+@pytest.mark.slow
+def test_every_notebook_runs_by_hand(tiny, tmp_path):
+    run_by_hand(tiny, NOTEBOOKS, tmp_path)
+    for name in NOTEBOOKS:
+        text = no_errors_and_outputs(tmp_path / name)
+        assert "Dataset **tiny-sim**" in text, name
 
 
 def test_the_r_q_cell_changes_table2(tiny):

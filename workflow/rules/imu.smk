@@ -6,7 +6,6 @@ rule imu_noise:
     input:
         unpack(imu_inputs),
         code=code("scripts/imu_noise.py"),
-        compiled=rules.compile_filters.output[0],
     output:
         terms=report("results/{ds}/tables/imu_noise_terms.csv", caption="../report/imu_terms.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "noise terms per axis"}),
         adev="results/{ds}/tables/imu_allan_deviation.csv",
