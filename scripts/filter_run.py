@@ -3,7 +3,7 @@ import logging
 
 import numpy as np
 
-from gyroakf import iae, kalman, rts, sage_husa, vb
+from gyroakf import iae, jit, kalman, rts, sage_husa, vb
 from gyroakf.io import DataError, read_json, read_npz, write_npz
 from gyroakf.rulekit import run
 
@@ -37,6 +37,7 @@ def filter_log(path, log, model, source, cfg, bl, rate_dps, mle, out):
 def main(smk):
     cfg, bl = smk.params.filter, smk.params.baselines
     arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
+    jit.ensure_compiled([len(arima["arima"])])
     mle = read_json(smk.input.mle) if hasattr(smk.input, "mle") else None
     logs = {}
     for r, out in zip(smk.params.runs, smk.output, strict=True):

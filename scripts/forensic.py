@@ -3,7 +3,7 @@ written, the parameter that reproduces it and the metric definitions that do."""
 import numpy as np
 import pandas as pd
 
-from gyroakf import forensic, kalman, paper
+from gyroakf import forensic, jit, kalman, paper
 from gyroakf.io import read_json, read_npz, write_csv
 from gyroakf.rulekit import run
 
@@ -15,6 +15,7 @@ def main(smk):
         z = log["rate_dps"]
         ref = log["ref_dps"] if "ref_dps" in log else np.full(z.size, float(rate_dps))
         data[exp] = {"z": z, "ref": ref}
+    jit.ensure_compiled([])  # the paper's model only
     model = kalman.filter_model(read_json(smk.input.arima), read_json(smk.input.variance), "paper")
     rows = forensic.forensics(data, model, paper.numbers(), smk.params.cfg)
     write_csv(smk.output[0], pd.DataFrame(rows))

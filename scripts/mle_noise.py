@@ -4,7 +4,7 @@ import logging
 import numpy as np
 import pandas as pd
 
-from gyroakf import mle
+from gyroakf import jit, mle
 from gyroakf.io import read_json, read_npz, write_csv, write_json
 from gyroakf.rulekit import run
 
@@ -13,6 +13,7 @@ def main(smk):
     cfg = smk.params.baselines
     rates = smk.params.rates
     arima, var = read_json(smk.input.arima), read_json(smk.input.variance)
+    jit.ensure_compiled([len(arima["arima"])])
     order = min(cfg["mle_order"], len(set(rates)) - 1)
     z = [read_npz(p)["rate_dps"] for p in smk.input.logs]
     res = mle.mle_noise(z, rates, np.asarray(arima["arima"]), order=order,

@@ -3,7 +3,7 @@ Table 2 ratios would need."""
 import numpy as np
 import pandas as pd
 
-from gyroakf import kalman, paper, plotting
+from gyroakf import jit, kalman, paper, plotting
 from gyroakf.io import read_json, read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
 from gyroakf.units import samples
@@ -14,6 +14,7 @@ def main(smk):
     b = samples(exp["burn_in_s"], exp["fs_hz"])
     z = read_npz(smk.input.log)["rate_dps"]
     arima = read_json(smk.input.arima)
+    jit.ensure_compiled([len(arima["arima"])])
     ratios = np.logspace(np.log10(sw["r_over_q_min"]), np.log10(sw["r_over_q_max"]), sw["points"])
     t2 = paper.numbers()["constant_rate_40dps"]
     targets = {"kf": t2["kf_variance"] / t2["raw_variance"],

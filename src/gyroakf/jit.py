@@ -1,16 +1,22 @@
-"""Compile the package's compiled functions once, before the jobs that call them.
+"""Compile the package's compiled functions once per version of the source, not once per job.
 
 numba compiles a function the first time a process calls it and keeps the machine code in
 its disk cache (one directory per version of the package source, see :mod:`gyroakf`);
-every later process loads it in a fraction of a second. Jobs that start together on an
-empty cache would each compile the same functions, seconds each. So the pipeline calls
-:func:`compile_all` in one job once the ARIMA models fix the state sizes (one process:
-numba's first compile in a process costs seconds more than the next ones). Each function is
-called on a few samples with the argument types the stages use, so the cache entries are
-the ones they load.
+later processes load it in a fraction of a second. Jobs that start together on an empty
+cache would each compile the same functions, seconds each (the first compile in a process
+costs about 3.5 s more than the next). So every job that runs the filters first calls
+:func:`ensure_compiled`: under a lock on the cache directory it compiles, or loads, every
+kernel for its state sizes; a job that finds the lock taken waits and then loads what the
+other compiled. Each function is called on a few samples with the argument types the stages
+use, so the cache entries are the ones they load. No pipeline job depends on another for
+this, so the rerun rules (a job reruns when what its script imports changes) stay exact.
 """
 
 from __future__ import annotations
+
+import fcntl
+import os
+from pathlib import Path
 
 import numpy as np
 
@@ -43,3 +49,12 @@ def compile_all(state_sizes) -> list[str]:
     allan.oadev(_Z, 1.0, np.array([1.0, 2.0]))
     sizes = {len(ts.paper_model()["arima"]), *map(int, state_sizes)}
     return ["sage_husa", "innovation_adaptive", "vb_adaptive", "oadev"] + compile_state_sizes(sizes)
+
+
+def ensure_compiled(state_sizes) -> list[str]:
+    """:func:`compile_all` under an exclusive lock on the numba cache directory."""
+    cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
+    cache.mkdir(parents=True, exist_ok=True)
+    with open(cache / "compile.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        return compile_all(state_sizes)

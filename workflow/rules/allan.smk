@@ -9,7 +9,6 @@ for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
             f"allan_{rule_id(_ds)}"
         input:
             **allan_inputs(_ds),
-            compiled=rules.compile_filters.output[0],
         output:
             series=[allan_path(_ds, log, s) for log in log_ids(_ds, "long") for s in allan_series_names()],
             adev=f"results/{_ds}/tables/allan_deviation.csv",

@@ -8,7 +8,6 @@ rule mle_noise:
         arima="results/{ds}/models/arima_model.json",
         variance="results/{ds}/models/variance_model.json",
         code=code("scripts/mle_noise.py"),
-        compiled=rules.compile_filters.output[0],
     output:
         model="results/{ds}/models/mle_noise.json",
         table=report("results/{ds}/tables/mle_noise.csv", caption="../report/mle_noise.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "MLE noise parameters"}),
@@ -33,7 +32,6 @@ rule baselines:
     input:
         unpack(baseline_inputs),
         code=code("scripts/baselines.py"),
-        compiled=rules.compile_filters.output[0],
     output:
         table=report("results/{ds}/tables/baselines.csv", caption="../report/baselines.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "baselines"}),
         fig=report("results/{ds}/figures/baselines_lag.png", caption="../report/baselines_fig.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "variance against lag"}),
@@ -56,8 +54,8 @@ rule baselines:
 rule monte_carlo_batch:
     input:
         calibration="results/{ds}/raw/simulation.json",
+        arima=rules.arima_model.output.model,
         code=code("scripts/monte_carlo_batch.py"),
-        compiled=rules.compile_filters.output[0],
     output:
         temp("results/{ds}/monte_carlo/batch_{batch}.json"),
     params:

@@ -104,46 +104,30 @@ def available_experiments(ds):
     return [e for e in ("constant", "changing", "long") if experiment_log(ds, e)]
 
 
-EXPERIMENT_OUTPUTS = {
-    "constant": ["tables/table2_constant_rate.csv", "figures/fig5_constant_rate.png",
-                 "tables/sensitivity.csv", "tables/sensitivity_needed.csv",
-                 "figures/sensitivity.png"],
-    "changing": ["tables/changing_rate.csv", "figures/fig6_changing_rate.png",
-                 "figures/fig7_changing_rate_error.png", "tables/changing_rate_summary.csv",
-                 "figures/changing_rate_logs.png"],
-    "long": ["tables/long_term.csv", "figures/fig8_long_term.png", "tables/long_term_summary.csv",
-             "figures/long_term_logs.png",
-             "tables/allan_deviation.csv", "tables/allan_noise_terms.csv",
-             "tables/allan_ratios.csv", "figures/fig9_allan_deviation.png"],
-}
+def output_of(rule, ds, key=None):
+    """Outputs of the named rule (all, or the one called ``key``) for dataset ``ds``. Paths are
+    written once, in each rule's output block; targets and input functions read them there."""
+    files = getattr(rules, rule).output
+    return expand(files[key] if key else list(files), ds=ds)
+
+
+def dataset_rules(ds):
+    """The rules whose outputs are a dataset's results (the targets of `rule all`)."""
+    exps = available_experiments(ds)
+    names = ["table1", "variance_model", "fig1", "stationarity", "ar_order_selection",
+             "arima_model", "fig4", "data_quality", "reproduction", "mle_noise"]
+    names += ["table2_constant_rate", "sensitivity"] if "constant" in exps else []
+    names += ["changing_rate", "residual_variance"] if "changing" in exps else []
+    names += ["long_term", f"allan_{rule_id(ds)}"] if "long" in exps else []
+    names += ["baselines"] if exps else []
+    names += ["monte_carlo"] if monte_carlo_on(ds) else []
+    names += ["imu_noise"] if imu_log(ds) else []
+    return names
 
 
 def all_outputs():
-    out = []
-    for ds in MANIFESTS:
-        out += [f"results/{ds}/{p}" for p in (
-            "tables/table1_variance.csv", "tables/table1_variance.md",
-            "tables/variance_order_selection.csv", "models/variance_model.json",
-            "figures/fig1_variance_model.png",
-            "tables/stationarity.csv", "tables/ar_order_selection.csv",
-            "tables/ar_coefficients.csv", "models/arima_model.json",
-            "tables/data_quality.csv", "tables/calibration.csv",
-            "figures/fig4_residual_variance.png", "reproduction.md",
-            "tables/reproduction.csv")]
-        for e in available_experiments(ds):
-            out += [f"results/{ds}/{p}" for p in EXPERIMENT_OUTPUTS[e]]
-        if "changing" in available_experiments(ds):
-            out += [f"results/{ds}/tables/table1_residual.csv"]
-        out += [f"results/{ds}/tables/mle_noise.csv"]
-        if monte_carlo_on(ds):
-            out += [f"results/{ds}/tables/monte_carlo_summary.csv", f"results/{ds}/figures/monte_carlo.png"]
-        if available_experiments(ds):
-            out += [f"results/{ds}/tables/baselines.csv", f"results/{ds}/figures/baselines_lag.png"]
-        if imu_log(ds):
-            out += [f"results/{ds}/{p}" for p in ("models/imu.yaml", "models/imu_intervals.csv",
-                                                   "tables/imu_noise_terms.csv")]
-        out += notebook_outputs(ds)
-    return out
+    return [p for ds in MANIFESTS for r in dataset_rules(ds) for p in output_of(r, ds)] + [
+        p for ds in MANIFESTS for p in notebook_outputs(ds)]
 
 
 def monte_carlo_on(ds):
@@ -263,30 +247,32 @@ def allan_inputs(ds):
 
 
 def reproduction_inputs(wc):
-    ds, r = wc.ds, f"results/{wc.ds}"
-    inp = {"table1": f"{r}/tables/table1_variance.csv", "variance": f"{r}/models/variance_model.json",
-           "arima": f"{r}/models/arima_model.json", "data_quality": f"{r}/tables/data_quality.csv",
-           "calibration": f"{r}/tables/calibration.csv"}
-    exps = available_experiments(ds)
+    ds, exps = wc.ds, available_experiments(wc.ds)
+    inp = {"table1": output_of("table1", ds, "csv"), "variance": output_of("variance_model", ds, "model"),
+           "arima": output_of("arima_model", ds, "model"),
+           "data_quality": output_of("data_quality", ds, "quality"),
+           "calibration": output_of("data_quality", ds, "calibration")}
     if "constant" in exps:
-        inp |= {"table2": f"{r}/tables/table2_constant_rate.csv",
-                "needed": f"{r}/tables/sensitivity_needed.csv"}
+        inp |= {"table2": output_of("table2_constant_rate", ds, "table"),
+                "needed": output_of("sensitivity", ds, "needed")}
     if "changing" in exps:
-        inp |= {"changing": f"{r}/tables/changing_rate.csv", "residual": f"{r}/tables/table1_residual.csv",
-                "changing_summary": f"{r}/tables/changing_rate_summary.csv"}
+        inp |= {"changing": output_of("changing_rate", ds, "table"),
+                "residual": output_of("residual_variance", ds, "csv"),
+                "changing_summary": output_of("changing_rate", ds, "summary")}
     if "long" in exps:
-        inp |= {"long": f"{r}/tables/long_term.csv", "long_summary": f"{r}/tables/long_term_summary.csv",
-                "allan_ratios": f"{r}/tables/allan_ratios.csv",
-                "allan_terms": f"{r}/tables/allan_noise_terms.csv"}
+        allan = f"allan_{rule_id(ds)}"
+        inp |= {"long": output_of("long_term", ds, "table"),
+                "long_summary": output_of("long_term", ds, "summary"),
+                "allan_ratios": output_of(allan, ds, "ratios"), "allan_terms": output_of(allan, ds, "terms")}
     if exps:
-        inp["baselines"] = f"{r}/tables/baselines.csv"
+        inp["baselines"] = output_of("baselines", ds, "table")
     if ds in SIMULATED:
-        inp["simulation"] = f"{r}/raw/simulation.json"
+        inp["simulation"] = f"results/{ds}/raw/simulation.json"
         if monte_carlo_on(ds):
-            inp["monte_carlo"] = f"{r}/tables/monte_carlo_summary.csv"
+            inp["monte_carlo"] = output_of("monte_carlo", ds, "summary")
     if ds in hypothesis_datasets():
-        inp["hypotheses"] = "results/hypotheses_summary.txt"
-    return inp
+        inp["hypotheses"] = rules.hypotheses.output.summary
+    return {k: v[0] if isinstance(v, list) else v for k, v in inp.items()}
 
 
 def notebook_outputs(ds):

@@ -3,30 +3,6 @@
 # takes well under a second once compiled, less than a start-up.
 
 
-# Compiled code is built once, before the jobs that load it (gyroakf.jit), for the state
-# sizes of every dataset's models: one process, so numba's start-up is paid once.
-
-
-rule compile_filters:
-    input:
-        arima=[f"results/{ds}/models/arima_model.json" for ds in MANIFESTS],
-        code=code("scripts/compile_filters.py"),
-    output:
-        temp("results/compiled_filters.txt"),
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/compile_filters.log",
-    benchmark:
-        "benchmarks/results/compile_filters.tsv"
-    script:
-        "../../scripts/compile_filters.py"
-
-
 for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
 
     rule:
@@ -34,7 +10,6 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             f"filter_{rule_id(_ds)}"
         input:
             **filter_inputs(_ds),
-            compiled=rules.compile_filters.output[0],
         output:
             [filtered_path(_ds, s, r) for s, r in filter_runs(_ds)],
         params:
@@ -134,7 +109,6 @@ rule sensitivity:
         log=lambda wc: f"results/{wc.ds}/ingest/{constant_rate_log(wc.ds)}.npz",
         arima="results/{ds}/models/arima_model.json",
         code=code("scripts/sensitivity.py"),
-        compiled=rules.compile_filters.output[0],
     output:
         table=report("results/{ds}/tables/sensitivity.csv", caption="../report/sensitivity_table.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep"}),
         needed=report("results/{ds}/tables/sensitivity_needed.csv", caption="../report/sensitivity_needed.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q needed"}),

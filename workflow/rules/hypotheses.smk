@@ -6,7 +6,6 @@ rule forensic:
     input:
         unpack(forensic_inputs),
         code=code("scripts/forensic.py"),
-        compiled=rules.compile_filters.output[0],
     output:
         "results/{ds}/tables/forensic.csv",
     params:

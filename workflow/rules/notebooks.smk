@@ -27,8 +27,7 @@ def filtering_notebook_inputs(ds):
            "table1": f"{r}/tables/table1_variance.csv", "arima": f"{r}/models/arima_model.json",
            "variance": f"{r}/models/variance_model.json",
            "table2": f"{r}/tables/table2_constant_rate.csv", "needed": f"{r}/tables/sensitivity_needed.csv",
-           "baselines": f"{r}/tables/baselines.csv",
-           "compiled": rules.compile_filters.output[0]}
+           "baselines": f"{r}/tables/baselines.csv"}
     if "changing" in exps:
         inp |= {"changing_log": f"{r}/ingest/{experiment_log(ds, 'changing')}.npz",
                 "changing": f"{r}/tables/changing_rate.csv"}
