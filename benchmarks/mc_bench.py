@@ -2,8 +2,8 @@
 
     python benchmarks/mc_bench.py [N]        # default 100; target <= 5 minutes
 
-Runs the pipeline's own monte_carlo rule (and what it needs: the simulator calibration) in a
-scratch copy of the workflow, and prints the replicate time the rule logs and the wall time.
+Runs the pipeline's own monte_carlo rule (and what it needs) in a scratch copy of the
+workflow, and prints the replicate time its batch jobs log and the wall time.
 """
 import re
 import shutil
@@ -32,11 +32,14 @@ def main(n: int = 100) -> None:
         subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", target], cwd=d,
                        check=True, capture_output=True)
         wall = time.perf_counter() - t0
-        log = (d / "logs/adis16488-sim/monte_carlo.log").read_text()
-        m = re.search(r"(\d+) replicates in ([\d.]+) s on (\d+) workers", log)
-        print(f"monte carlo: {m.group(1)} replicates in {float(m.group(2)):.1f} s on {m.group(3)} workers "
-              f"({float(m.group(2)) / int(m.group(1)):.2f} s each); snakemake wall {wall:.1f} s "
-              "including the simulator calibration")
+        # one log per batch job: "seeds a-b in X s"
+        batches = [re.search(r"seeds (\d+)-(\d+) in ([\d.]+) s", p.read_text())
+                   for p in sorted((d / "logs/adis16488-sim").glob("monte_carlo_batch_*.log"))]
+        reps = sum(int(m.group(2)) - int(m.group(1)) + 1 for m in batches)
+        busy = sum(float(m.group(3)) for m in batches)
+        print(f"monte carlo: {reps} replicates in {len(batches)} batch jobs, {busy:.1f} s of "
+              f"replicate time ({busy / reps:.2f} s each); snakemake wall {wall:.1f} s on 2 cores "
+              "including the simulator calibration and the model stages")
 
 
 if __name__ == "__main__":

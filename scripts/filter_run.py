@@ -37,7 +37,8 @@ def filter_log(path, log, model, source, cfg, bl, rate_dps, mle, out):
 def main(smk):
     cfg, bl = smk.params.filter, smk.params.baselines
     arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
-    jit.ensure_compiled([len(arima["arima"])])
+    jit.ensure_compiled([len(arima["arima"]), len(arima["paper"]["arima"])], kalman.kf_and_akf,
+                        rts.rts_smoother, sage_husa.sage_husa, iae.innovation_adaptive, vb.vb_adaptive)
     mle = read_json(smk.input.mle) if hasattr(smk.input, "mle") else None
     logs = {}
     for r, out in zip(smk.params.runs, smk.output, strict=True):

@@ -15,8 +15,8 @@ def main(smk):
         z = log["rate_dps"]
         ref = log["ref_dps"] if "ref_dps" in log else np.full(z.size, float(rate_dps))
         data[exp] = {"z": z, "ref": ref}
-    jit.ensure_compiled([])  # the paper's model only
     model = kalman.filter_model(read_json(smk.input.arima), read_json(smk.input.variance), "paper")
+    jit.ensure_compiled([model["coeffs"].size], kalman.kf_and_akf)
     rows = forensic.forensics(data, model, paper.numbers(), smk.params.cfg)
     write_csv(smk.output[0], pd.DataFrame(rows))
 

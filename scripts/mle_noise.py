@@ -13,7 +13,7 @@ def main(smk):
     cfg = smk.params.baselines
     rates = smk.params.rates
     arima, var = read_json(smk.input.arima), read_json(smk.input.variance)
-    jit.ensure_compiled([len(arima["arima"])])
+    jit.ensure_compiled([len(arima["arima"])], mle.kf_loglik)
     order = min(cfg["mle_order"], len(set(rates)) - 1)
     z = [read_npz(p)["rate_dps"] for p in smk.input.logs]
     res = mle.mle_noise(z, rates, np.asarray(arima["arima"]), order=order,

@@ -1,4 +1,5 @@
-"""Replicates of the simulated dataset with new seeds: the spread of every reported ratio."""
+"""Replicates of the simulated dataset with new seeds, gathered from their batch jobs: the
+spread of every reported ratio."""
 import pandas as pd
 
 from gyroakf import montecarlo, paper, plotting

@@ -2,14 +2,13 @@
 import logging
 import time
 
-from gyroakf import jit, montecarlo
+from gyroakf import montecarlo
 from gyroakf.io import read_json, write_json
 from gyroakf.rulekit import run
 
 
 def main(smk):
     cal = read_json(smk.input.calibration)
-    jit.ensure_compiled([len(read_json(smk.input.arima)["arima"])])  # the likely replicate order
     t0 = time.perf_counter()
     rows = [montecarlo.replicate(smk.params.sim, cal, smk.params.cfg, s) for s in smk.params.seeds]
     logging.info("seeds %d-%d in %.1f s", smk.params.seeds[0], smk.params.seeds[-1],

@@ -1,8 +1,9 @@
 """Execute a dataset's notebooks one after another in one kernel and save each with its
 outputs. Before each notebook a cell (dropped from the saved copy) clears the previous
-notebook's variables and names the job, as Snakemake's notebook directive would: an object
+notebook's variables and cell numbers and names the job: an object
 `snakemake` with the dataset (wildcards.ds) and the run's config, which
-gyroakf.notebook.locate reads. A failing cell stops the job with the cell's error."""
+gyroakf.notebook.locate reads. A failing cell stops the job with the cell's error; the
+notebook as far as it ran is kept beside the job's log."""
 import json
 import logging
 import time
@@ -17,6 +18,7 @@ from gyroakf.io import DataError, write_text
 from gyroakf.rulekit import run
 
 SETUP = """%reset -f
+get_ipython().execution_count = 0
 import json as _json
 from types import SimpleNamespace as _NS
 snakemake = _NS(wildcards=_NS(ds={ds!r}), config=_json.loads({config!r}))
@@ -37,7 +39,10 @@ def main(smk):
                 NotebookClient(nb, km=km, timeout=600,
                                resources={"metadata": {"path": workdir}}).execute()
             except CellExecutionError as e:
-                raise DataError(f"{src}: a cell failed: {str(e).strip().splitlines()[-1]}") from e
+                kept = Path(smk.log[0]).with_name(Path(out).name)
+                write_text(kept, nbformat.writes(nb))
+                raise DataError(f"{src}: a cell failed ({kept} shows where): "
+                                f"{str(e).strip().splitlines()[-1]}") from e
             del nb.cells[0]
             write_text(out, nbformat.writes(nb))
             logging.info("%s executed in %.1f s", src, time.perf_counter() - t0)

@@ -14,7 +14,7 @@ def main(smk):
     b = samples(exp["burn_in_s"], exp["fs_hz"])
     z = read_npz(smk.input.log)["rate_dps"]
     arima = read_json(smk.input.arima)
-    jit.ensure_compiled([len(arima["arima"])])
+    jit.ensure_compiled([len(arima["arima"]), len(arima["paper"]["arima"])], kalman.kf_and_akf)
     ratios = np.logspace(np.log10(sw["r_over_q_min"]), np.log10(sw["r_over_q_max"]), sw["points"])
     t2 = paper.numbers()["constant_rate_40dps"]
     targets = {"kf": t2["kf_variance"] / t2["raw_variance"],

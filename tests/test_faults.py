@@ -16,15 +16,13 @@ COMPARED = (".csv", ".json", ".md", ".png", ".ipynb", ".yaml")
 
 
 def content(p: Path) -> bytes:
-    """A file's bytes; an executed notebook without what the format stamps (execution
-    times) and without Snakemake's job cell (it names the working directory)."""
+    """A file's bytes; an executed notebook without what the format stamps (execution times)."""
     if p.suffix != ".ipynb":
         return p.read_bytes()
     nb = json.loads(p.read_text())
-    cells = [c for c in nb["cells"] if "snakemake-job-properties" not in c["metadata"].get("tags", [])]
-    for c in cells:
+    for c in nb["cells"]:
         c["metadata"].pop("execution", None)
-    return json.dumps({**nb, "cells": cells}, sort_keys=True).encode()
+    return json.dumps(nb, sort_keys=True).encode()
 
 
 def digests(results: Path) -> dict:

@@ -7,7 +7,7 @@ import sys
 
 JOB = """
 from gyroakf import jit, kalman, mle, rts
-jit.ensure_compiled([3])
+jit.ensure_compiled([3], kalman.kf_and_akf, rts.rts_smoother, mle.kf_loglik)
 fs = [kalman.kf_core(3), rts.rts_core(3), mle.loglik_core(3)]
 print(sum(sum(f.stats.cache_misses.values()) for f in fs),
       sum(sum(f.stats.cache_hits.values()) for f in fs))

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import allan, experiments, kalman, metrics, simulate
+from . import allan, experiments, jit, kalman, metrics, simulate
 from . import timeseries as ts
 from . import variance as V
 from .units import samples
@@ -63,6 +63,7 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
            "q": tsm["q"]}
     for source in cfg["model_sources"]:
         m = kalman.filter_model(arima, variance, source, cfg["r_static"])
+        jit.ensure_compiled([m["coeffs"].size], kalman.kf_and_akf)  # once, for all batch jobs
         for exp, (z, ref, against_ref) in runs.items():
             kf, akf, _ = kalman.kf_and_akf(
                 z, m["coeffs"], m["q"], m["r_static"], m["var_coef_rps"], m["floor_dps2"],

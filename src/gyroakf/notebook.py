@@ -1,9 +1,10 @@
 """Where a notebook finds its dataset, run by the pipeline or opened by hand.
 
-Under Snakemake's ``notebook:`` directive the job object names the dataset and the working
-directory is the workflow's. Opened with ``jupyter lab notebooks/`` (or ``jupyter nbconvert
---execute``) after a pipeline run, the first cell names the dataset and :func:`locate`
-walks up from the notebook's folder to the workflow (the folder with ``Snakefile``) and
+Run by the pipeline (scripts/notebooks.py), a first cell sets ``snakemake`` to an object
+naming the dataset and the run's config, and the working directory is the workflow's.
+Opened with ``jupyter lab notebooks/`` (or ``jupyter nbconvert --execute``) after a pipeline
+run, the first cell names the dataset and :func:`locate` walks up from the notebook's
+folder to the workflow (the folder with ``Snakefile``) and
 reads the same manifest and config the pipeline read.
 """
 

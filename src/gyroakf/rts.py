@@ -3,8 +3,8 @@
 State model and forward filter: :mod:`gyroakf.kalman`. The smoothed estimates are computed
 in the modified Bryson-Frazier form (Bierman 1977), which gives the RTS smoother's mean and
 covariance without inverting P-_{k+1}; with H = e_1 and a companion Phi every step is
-O(m) for the mean and O(m^2) for the variance, and only X-_k[0], the first row of P-_k and
-the innovation are stored. Compiled per state size (``numba.njit(cache=True, nogil=True)``);
+O(m) for the mean and O(m^2) for the variance, and only X-_k[0], the first row of P-_k, the
+innovation and its variance S_k are stored. Compiled per state size (``numba.njit(cache=True, nogil=True)``);
 tests compare with the textbook RTS recursion (tests/reference.py). Units: rates deg/s,
 variances (deg/s)^2.
 """

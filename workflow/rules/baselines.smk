@@ -54,7 +54,6 @@ rule baselines:
 rule monte_carlo_batch:
     input:
         calibration="results/{ds}/raw/simulation.json",
-        arima=rules.arima_model.output.model,
         code=code("scripts/monte_carlo_batch.py"),
     output:
         temp("results/{ds}/monte_carlo/batch_{batch}.json"),

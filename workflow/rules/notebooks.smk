@@ -8,40 +8,37 @@
 
 
 def variance_notebook_inputs(ds):
-    r = f"results/{ds}"
-    return {"logs": ingested(ds, "constant"), "table1": f"{r}/tables/table1_variance.csv",
-            "model": f"{r}/models/variance_model.json",
-            "orders": f"{r}/tables/variance_order_selection.csv"}
+    return {"logs": ingested(ds, "constant"), "table1": output_of("table1", ds, "csv"),
+            "model": output_of("variance_model", ds, "model"),
+            "orders": output_of("variance_model", ds, "orders")}
 
 
 def time_series_notebook_inputs(ds):
-    r = f"results/{ds}"
-    return {"logs": ingested(ds, "constant"), "stationarity": f"{r}/tables/stationarity.csv",
-            "orders": f"{r}/tables/ar_order_selection.csv", "arima": f"{r}/models/arima_model.json",
-            "fig4": f"{r}/figures/fig4_residual_variance.png"}
+    return {"logs": ingested(ds, "constant"), "stationarity": output_of("stationarity", ds),
+            "orders": output_of("ar_order_selection", ds), "arima": output_of("arima_model", ds, "model"),
+            "fig4": output_of("fig4", ds)}
 
 
 def filtering_notebook_inputs(ds):
-    r, exps = f"results/{ds}", available_experiments(ds)
-    inp = {"constant": f"{r}/ingest/{constant_rate_log(ds)}.npz",
-           "table1": f"{r}/tables/table1_variance.csv", "arima": f"{r}/models/arima_model.json",
-           "variance": f"{r}/models/variance_model.json",
-           "table2": f"{r}/tables/table2_constant_rate.csv", "needed": f"{r}/tables/sensitivity_needed.csv",
-           "baselines": f"{r}/tables/baselines.csv"}
+    exps = available_experiments(ds)
+    inp = {"constant": f"results/{ds}/ingest/{constant_rate_log(ds)}.npz",
+           "table1": output_of("table1", ds, "csv"), "arima": output_of("arima_model", ds, "model"),
+           "variance": output_of("variance_model", ds, "model"),
+           "table2": output_of("table2_constant_rate", ds, "table"),
+           "needed": output_of("sensitivity", ds, "needed"), "baselines": output_of("baselines", ds, "table")}
     if "changing" in exps:
-        inp |= {"changing_log": f"{r}/ingest/{experiment_log(ds, 'changing')}.npz",
-                "changing": f"{r}/tables/changing_rate.csv"}
+        inp |= {"changing_log": f"results/{ds}/ingest/{experiment_log(ds, 'changing')}.npz",
+                "changing": output_of("changing_rate", ds, "table")}
     if "long" in exps:
-        inp["long"] = f"{r}/tables/long_term.csv"
+        inp["long"] = output_of("long_term", ds, "table")
     return inp
 
 
 def allan_notebook_inputs(ds):
-    r = f"results/{ds}"
-    inp = {k: v.format(ds=ds) for k, v in rules.imu_noise.output.items() if k != "fig"}
+    inp = {k: output_of("imu_noise", ds, k) for k in rules.imu_noise.output.keys() if k != "fig"}
     if "long" in available_experiments(ds):
         inp |= {s: allan_path(ds, experiment_log(ds, "long"), s) for s in allan_series_names()}
-        inp["ratios"] = f"{r}/tables/allan_ratios.csv"
+        inp["ratios"] = output_of(f"allan_{rule_id(ds)}", ds, "ratios")
     return inp
 
 
