@@ -5,8 +5,8 @@
 rule mle_noise:
     input:
         logs=lambda wc: ingested(wc.ds, "constant"),
-        arima="results/{ds}/models/arima_model.json",
-        variance="results/{ds}/models/variance_model.json",
+        arima=rules.arima_model.output.model,
+        variance=rules.variance_model.output.model,
         code=code("scripts/mle_noise.py"),
     output:
         model="results/{ds}/models/mle_noise.json",

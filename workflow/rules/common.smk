@@ -203,11 +203,11 @@ def filtered_path(ds, source, run):
 
 def filter_inputs(ds):
     inp = {r: f"results/{ds}/ingest/{run_log(ds, r)}.npz" for _, r in filter_runs(ds)}
-    inp |= {"arima": f"results/{ds}/models/arima_model.json",
-            "variance": f"results/{ds}/models/variance_model.json",
+    inp |= {"arima": output_of("arima_model", ds, "model")[0],
+            "variance": output_of("variance_model", ds, "model")[0],
             "code": code("scripts/filter_run.py")}
     if "fitted" in config["filter"]["model_sources"]:
-        inp["mle"] = f"results/{ds}/models/mle_noise.json"
+        inp["mle"] = f"results/{ds}/models/mle_noise.json"  # rules.mle_noise comes later
     return inp
 
 
@@ -311,8 +311,8 @@ def hypothesis_datasets():
 def forensic_inputs(wc):
     logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
             for e in ("constant", "changing", "long")}
-    return logs | {"arima": f"results/{wc.ds}/models/arima_model.json",
-                   "variance": f"results/{wc.ds}/models/variance_model.json"}
+    return logs | {"arima": output_of("arima_model", wc.ds, "model")[0],
+                   "variance": output_of("variance_model", wc.ds, "model")[0]}
 
 
 def hypotheses_outputs():

@@ -107,7 +107,7 @@ rule changing_rate:
 rule sensitivity:
     input:
         log=lambda wc: f"results/{wc.ds}/ingest/{constant_rate_log(wc.ds)}.npz",
-        arima="results/{ds}/models/arima_model.json",
+        arima=rules.arima_model.output.model,
         code=code("scripts/sensitivity.py"),
     output:
         table=report("results/{ds}/tables/sensitivity.csv", caption="../report/sensitivity_table.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep"}),

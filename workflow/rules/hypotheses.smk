@@ -39,8 +39,8 @@ rule forensic:
 rule hypotheses:
     input:
         unpack(lambda wc: {f"{ds}_{k}": p for ds in hypothesis_datasets() for k, p in (
-            ("forensic", f"results/{ds}/tables/forensic.csv"),
-            ("sweep", f"results/{ds}/tables/sensitivity_needed.csv"),
+            ("forensic", output_of("forensic", ds)[0]),
+            ("sweep", output_of("sensitivity", ds, "needed")[0]),
             ("simulation", f"results/{ds}/raw/simulation.json"))}),
         code=code("scripts/hypotheses.py"),
     output:

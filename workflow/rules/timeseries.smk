@@ -28,7 +28,7 @@ rule stationarity:
 rule ar_order_selection:
     input:
         logs=lambda wc: ingested(wc.ds, "constant"),
-        stationarity="results/{ds}/tables/stationarity.csv",
+        stationarity=rules.stationarity.output[0],
         code=code("scripts/ar_order_selection.py"),
     output:
         report("results/{ds}/tables/ar_order_selection.csv", caption="../report/ar_orders.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR order selection"}),
@@ -50,8 +50,8 @@ rule ar_order_selection:
 rule arima_model:
     input:
         logs=lambda wc: ingested(wc.ds, "constant"),
-        stationarity="results/{ds}/tables/stationarity.csv",
-        orders="results/{ds}/tables/ar_order_selection.csv",
+        stationarity=rules.stationarity.output[0],
+        orders=rules.ar_order_selection.output[0],
         code=code("scripts/arima_model.py"),
     output:
         model="results/{ds}/models/arima_model.json",
@@ -74,8 +74,8 @@ rule arima_model:
 
 rule fig4:
     input:
-        model="results/{ds}/models/arima_model.json",
-        table1="results/{ds}/tables/table1_variance.csv",
+        model=rules.arima_model.output.model,
+        table1=rules.table1.output.csv,
         code=code("scripts/fig4.py"),
     output:
         report("results/{ds}/figures/fig4_residual_variance.png", caption="../report/fig4.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 4"}),

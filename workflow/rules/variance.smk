@@ -24,7 +24,7 @@ rule table1:
 
 rule variance_model:
     input:
-        table="results/{ds}/tables/table1_variance.csv",
+        table=rules.table1.output.csv,
         code=code("scripts/variance_model.py"),
     output:
         model="results/{ds}/models/variance_model.json",
@@ -47,8 +47,8 @@ rule variance_model:
 
 rule fig1:
     input:
-        table="results/{ds}/tables/table1_variance.csv",
-        model="results/{ds}/models/variance_model.json",
+        table=rules.table1.output.csv,
+        model=rules.variance_model.output.model,
         code=code("scripts/fig1.py"),
     output:
         report("results/{ds}/figures/fig1_variance_model.png", caption="../report/fig1.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 1"}),
@@ -68,7 +68,7 @@ rule fig1:
 rule residual_variance:
     input:
         logs=lambda wc: ingested(wc.ds, "changing"),
-        table1="results/{ds}/tables/table1_variance.csv",
+        table1=rules.table1.output.csv,
         code=code("scripts/residual_variance.py"),
     output:
         csv=report("results/{ds}/tables/table1_residual.csv", caption="../report/table1_residual.rst", category="1. Variance model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 1 from residuals"}),
