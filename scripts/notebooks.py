@@ -1,6 +1,6 @@
 """Execute a dataset's notebooks one after another in one kernel and save each with its
 outputs. Before each notebook a cell (dropped from the saved copy) clears the previous
-notebook's variables and cell numbers and names the job: an object
+notebook's variables and names the job: an object
 `snakemake` with the dataset (wildcards.ds) and the run's config, which
 gyroakf.notebook.locate reads. A failing cell stops the job with the cell's error; the
 notebook as far as it ran is kept beside the job's log."""
@@ -18,7 +18,6 @@ from gyroakf.io import DataError, write_text
 from gyroakf.rulekit import run
 
 SETUP = """%reset -f
-get_ipython().execution_count = 0
 import json as _json
 from types import SimpleNamespace as _NS
 snakemake = _NS(wildcards=_NS(ds={ds!r}), config=_json.loads({config!r}))
@@ -29,7 +28,7 @@ def main(smk):
     workdir = str(Path.cwd())
     setup = SETUP.format(ds=smk.params.dataset, config=json.dumps(dict(smk.config)))
     km = KernelManager(kernel_name="python3")
-    km.start_kernel(cwd=workdir)
+    km.start_kernel(cwd=workdir, extra_arguments=["--HistoryManager.hist_file=:memory:"])
     try:
         for src, out in zip(smk.params.notebooks, smk.output, strict=True):
             nb = nbformat.read(src, as_version=4)

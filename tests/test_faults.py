@@ -31,12 +31,11 @@ def digests(results: Path) -> dict:
 
 
 def interrupted_run(d: Path) -> None:
-    """In a finished run with its filtered logs removed (so that filtering and every job after
-    it, most of the workflow, run again): SIGINT the workflow once filtering has begun, then
-    run it again."""
+    """In a copy of a finished run, filtering forced to run again (and with it every job after
+    it, most of the workflow): SIGINT the workflow once filtering has begun, then run it again."""
     shutil.rmtree(d / "results/tiny-sim/filtered")
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
-    p = subprocess.Popen(SNAKEMAKE, cwd=d, env=env, stdout=subprocess.DEVNULL,
+    p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "filter_tiny_sim"], cwd=d, env=env, stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 120
     while not (d / "results/tiny-sim/filtered").exists() and time.time() < deadline:
@@ -49,8 +48,9 @@ def interrupted_run(d: Path) -> None:
 @pytest.fixture(scope="module")
 def two_runs(tiny, tmp_path_factory):
     a = tiny  # the fresh run (never modified by the tests that read it)
-    b = tmp_path_factory.mktemp("interrupted") / "wf"
-    shutil.copytree(a, b, symlinks=True)
+    # at the depth of the fresh run, so that the code inputs' relative paths are the same
+    b = tmp_path_factory.mktemp("interrupted")
+    shutil.copytree(a, b, symlinks=True, dirs_exist_ok=True)
     interrupted_run(b)
     return digests(a / "results"), digests(b / "results")
 
