@@ -35,8 +35,8 @@ def interrupted_run(d: Path) -> None:
     it, most of the workflow): SIGINT the workflow once filtering has begun, then run it again."""
     shutil.rmtree(d / "results/tiny-sim/filtered")
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
-    p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "filter_tiny_sim"], cwd=d, env=env, stdout=subprocess.DEVNULL,
-                         stderr=subprocess.DEVNULL, start_new_session=True)
+    p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "filter_tiny_sim"], cwd=d, env=env,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 120
     while not (d / "results/tiny-sim/filtered").exists() and time.time() < deadline:
         time.sleep(0.05)
