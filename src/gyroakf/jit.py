@@ -7,7 +7,8 @@ cache would each compile the same functions, seconds each (the first compile in 
 costs about 3.5 s more than the next). So a job that runs the filters first calls
 :func:`ensure_compiled` with the functions it will call: under a lock on the cache directory
 it calls each on a few samples with the argument types the stages use, which compiles it or
-loads it; a job that finds the lock taken waits, then loads what the other compiled. No
+loads it; a job that finds that function's lock taken waits, then loads what the other
+compiled. No
 pipeline job depends on another for this, and this module imports none of the package, so
 the rerun rules (a job reruns when what its script imports changes) stay exact.
 """
@@ -37,13 +38,14 @@ _CALLS = {
 
 def ensure_compiled(state_sizes, *functions) -> list[str]:
     """Call each of ``functions`` (entry points named in ``_CALLS``) once for each state size,
-    under an exclusive lock on the numba cache directory. Returns what was called."""
+    each under its own exclusive lock in the numba cache directory (so a job waits only for
+    the kernels it needs). Returns what was called."""
     cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
     cache.mkdir(parents=True, exist_ok=True)
     sizes = sorted({int(s) for s in state_sizes})
-    with open(cache / "compile.lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        for m in sizes:
-            for f in functions:
+    for m in sizes:
+        for f in functions:
+            with open(cache / f"{f.__name__}-m{m}.lock", "w") as lock:
+                fcntl.flock(lock, fcntl.LOCK_EX)
                 _CALLS[f.__name__](f, np.full(m, 1.0 / m))
     return [f"{f.__name__} (m = {m})" for m in sizes for f in functions]
