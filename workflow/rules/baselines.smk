@@ -56,7 +56,7 @@ rule monte_carlo_batch:
         calibration="results/{ds}/raw/simulation.json",
         code=code("scripts/monte_carlo_batch.py"),
     output:
-        temp("results/{ds}/monte_carlo/batch_{batch}.json"),
+        "results/{ds}/monte_carlo/batch_{batch}.json",  # kept: its params (the seeds) stay a rerun trigger
     params:
         sim=lambda wc: sim_params(wc.ds),
         cfg=lambda wc: monte_carlo_cfg(wc.ds),
