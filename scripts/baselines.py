@@ -1,24 +1,46 @@
-"""Every filter on every experiment with the same metrics; low-pass filters at the A-KF's lag."""
+"""The baseline filters on the first run of every experiment, every filter measured the same
+way as KF and A-KF; low-pass filters at the A-KF's lag."""
 import numpy as np
 import pandas as pd
 
-from gyroakf import lowpass, metrics, plotting
-from gyroakf.io import read_npz, save_figure, write_csv
+from gyroakf import iae, jit, kalman, lowpass, metrics, plotting, rts, sage_husa, vb
+from gyroakf.io import read_json, read_npz, save_figure, write_csv
 from gyroakf.rulekit import run
 from gyroakf.units import MS_PER_S, samples
 
-FILTERS = ["kf", "akf", "akf_mle", "sage_husa", "iae", "vb", "rts"]
+
+def baseline_series(z, model, bl, mle):
+    """The adaptive-R filters and the smoother with the model's q and R_static, and the A-KF
+    with q and R(w) from the likelihood fit (``mle``, fitted model only)."""
+    c, q, r0 = model["coeffs"], model["q"], model["r_static"]
+    series = {}
+    if mle is not None:
+        series["akf_mle"] = kalman.run_filter(z, c, mle["q"], r0, var_coef_rps=mle["var_coef_rps"],
+                                              floor_dps2=model["floor_dps2"], store_r=False)[0]
+    return series | {
+        "sage_husa": sage_husa.sage_husa(z, c, q, r0, r0, b=bl["sage_husa_b"])[0],
+        "iae": iae.innovation_adaptive(z, c, q, r0, r0, window=bl["iae_window"])[0],
+        "vb": vb.vb_adaptive(z, c, q, r0, r0, rho=bl["vb_rho"], iterations=bl["vb_iterations"])[0],
+        "rts": rts.rts_smoother(z, c, q, r0, r0),
+    }
 
 
 def main(smk):
     exp = smk.params.exp
     fs = exp["fs_hz"]
     b, max_lag = samples(exp["burn_in_s"], fs), samples(exp["max_lag_s"], fs)
+    arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
+    jit.ensure_compiled([len(arima["arima"]), len(arima["paper"]["arima"])], kalman.kf_and_akf,
+                        rts.rts_smoother, sage_husa.sage_husa, iae.innovation_adaptive, vb.vb_adaptive)
     rows = []
     for source in smk.params.sources:
+        model = kalman.filter_model(arima, variance, source, smk.params.filter["r_static"])
+        mle = read_json(smk.input.mle) if source == "fitted" else None
         runs = {e: read_npz(getattr(smk.input, f"{source}_{e}"))
                 for e in ("constant", "changing", "long") if hasattr(smk.input, f"{source}_{e}")}
-        series = {e: {f: r[f] for f in ["raw"] + FILTERS if f in r} for e, r in runs.items()}
+        series = {e: {"raw": r["raw"], "kf": r["kf"], "akf": r["akf"],
+                      **baseline_series(r["raw"], model, smk.params.baselines, mle)}
+                  for e, r in runs.items()}
         lag = np.nan
         if "changing" in runs:
             c = runs["changing"]

@@ -9,13 +9,16 @@ import logging
 import time
 from pathlib import Path
 
-import nbformat
-from jupyter_client.manager import KernelManager
-from nbclient import NotebookClient
-from nbclient.exceptions import CellExecutionError
+from gyroakf.validation import without_iri_grammars
 
-from gyroakf.io import DataError, write_text
-from gyroakf.rulekit import run
+without_iri_grammars()  # before nbformat imports jsonschema
+import nbformat  # noqa: E402
+from jupyter_client.manager import KernelManager  # noqa: E402
+from nbclient import NotebookClient  # noqa: E402
+from nbclient.exceptions import CellExecutionError  # noqa: E402
+
+from gyroakf.io import DataError, write_text  # noqa: E402
+from gyroakf.rulekit import run  # noqa: E402
 
 SETUP = """%reset -f
 import json as _json

@@ -3,10 +3,9 @@ every simulated raw log as a logger would: CSV with t_s, rate_dps[, ref_dps]."""
 import logging
 
 import numpy as np
-import pandas as pd
 
 from gyroakf import simulate
-from gyroakf.io import write_csv, write_json
+from gyroakf.io import write_columns_csv, write_json
 from gyroakf.rulekit import run
 
 
@@ -40,7 +39,7 @@ def write_log(path: str, p: dict, cal: dict, log: dict) -> None:
     cols = {"t_s": np.arange(y.size) / fs, "rate_dps": y}
     if log["kind"] == "changing":
         cols["ref_dps"] = ref
-    write_csv(path, pd.DataFrame(cols), float_format="%.6f")
+    write_columns_csv(path, cols, float_format="%.6f")
 
 
 def main(smk):

@@ -30,7 +30,8 @@ def test_constant_rate_gives_the_analytic_kf_ratio_on_white_noise():
     var = rows[0]
     assert var["n"] == z.size - 1000 and var["burn_in_s"] == 10.0 and var["log"] == "c40"
     assert var["kf_over_raw"] == pytest.approx(random_walk_kf_ratio(q, r), rel=0.02)
-    assert var["akf_over_kf"] == 1.0 and var["r_akf_mean"] == pytest.approx(r)
+    # (the KF holds its steady-state gain, the A-KF runs the full recursion: equal to roundoff)
+    assert var["akf_over_kf"] == pytest.approx(1.0, abs=1e-12) and var["r_akf_mean"] == pytest.approx(r)
     assert var["raw"] == pytest.approx(r, rel=0.02)
 
 

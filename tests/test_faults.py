@@ -31,14 +31,15 @@ def digests(results: Path) -> dict:
 
 
 def interrupted_run(d: Path) -> None:
-    """In a copy of a finished run, filtering forced to run again (and with it every job after
-    it, most of the workflow): SIGINT the workflow once filtering has begun, then run it again."""
-    shutil.rmtree(d / "results/tiny-sim/filtered")
+    """In a copy of a finished run, the Allan stage forced to run again (and with it the jobs
+    after it: notebooks, reports): SIGINT the workflow once that job has begun writing, then
+    run it again."""
+    shutil.rmtree(d / "results/tiny-sim/allan")
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
-    p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "filter_tiny_sim"], cwd=d, env=env,
+    p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "allan_tiny_sim"], cwd=d, env=env,
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 120
-    while not (d / "results/tiny-sim/filtered").exists() and time.time() < deadline:
+    while not (d / "results/tiny-sim/allan").exists() and time.time() < deadline:
         time.sleep(0.05)
     os.killpg(p.pid, signal.SIGINT)
     assert p.wait(timeout=120) != 0, "run finished before the signal"

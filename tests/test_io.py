@@ -2,9 +2,10 @@
 import gzip
 
 import numpy as np
+import pandas as pd
 import pytest
 
-from gyroakf.io import DataError, write_csv
+from gyroakf.io import DataError, write_columns_csv, write_csv
 from gyroakf.manifest import check_manifest, log_table
 from gyroakf.readers import read_log
 
@@ -235,3 +236,14 @@ def test_manifest_experiment_rate_must_exist():
     with pytest.raises(DataError, match=r"m.yaml: experiments.constant_rate_dps = 40 deg/s, but no "
                                         r"constant-rate log has that rate \(rates: 0, 30\)"):
         check_manifest(m, "m.yaml")
+
+
+def test_write_columns_csv_writes_what_pandas_writes(tmp_path):
+    rng = np.random.default_rng(3)
+    n = 100_003  # more than one chunk
+    cols = {"t_s": np.arange(n) / 100.0, "rate_dps": rng.normal(-3, 40, n), "ref_dps": np.full(n, 1e-7)}
+    cols["rate_dps"][:3] = [0.0, -0.0, 123456.7890125]
+    for fmt in ("%.6f", "%.6g"):
+        write_columns_csv(tmp_path / "fast.csv", cols, float_format=fmt)
+        write_csv(tmp_path / "pandas.csv", pd.DataFrame(cols), float_format=fmt)
+        assert (tmp_path / "fast.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()

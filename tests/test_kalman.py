@@ -55,6 +55,21 @@ def test_long_input_stays_finite_and_matches():
     assert np.all(np.isfinite(est))
 
 
+@pytest.mark.parametrize("seed,n,d", [(20, 3, 1), (21, 10, 1), (22, 2, 0)])
+def test_fixed_r_holds_the_steady_state_gain_without_changing_the_filter(seed, n, d):
+    """With R fixed the core holds the gain once P stops changing (kalman.STEADY_RTOL):
+    the estimate must stay the full recursion's, and the held P the Riccati fixed point."""
+    rng = np.random.default_rng(seed)
+    coeffs = random_stable_model(rng, n, d)
+    z = rng.normal(0, 0.16, 4000) + 40 + np.cumsum(rng.normal(0, 0.01, 4000))
+    q, r = 10 ** rng.uniform(-3, -1.5), 0.0267
+    est, _, P = kalman.run_filter(z, coeffs, q, r, r=r, store_cov=True)
+    ref, _, P_ref = kf_reference(z, ts.companion(coeffs), q, r, r=np.full(z.size, r))
+    np.testing.assert_allclose(est, ref, atol=1e-10, rtol=0)
+    np.testing.assert_allclose(P[-1], P_ref[-1], rtol=1e-11, atol=1e-15)
+    assert np.all(P[-1] == P[-2])  # held, not recomputed
+
+
 def test_covariance_symmetric_psd():
     rng = np.random.default_rng(12)
     coeffs = random_stable_model(rng, 4, 1)

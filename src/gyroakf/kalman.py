@@ -24,6 +24,16 @@ or a reference rate.
 
 Initial condition (same for KF and A-KF): X_{-1} = z_0 [1, ..., 1]^T, P_{-1} = P0 I.
 
+Steady state: with R fixed (the KF, and the likelihood of :mod:`gyroakf.mle`) P_k converges
+to the fixed point of the Riccati recursion within a few hundred samples. Once one step
+changes no element of P by more than ``STEADY_RTOL`` of max|P_k|, the gain is held, which
+is the same filter to that tolerance at O(m) per step instead of O(m^2)::
+
+    X_k = [Phi_1 X_{k-1} + p g,  X_{k-1,0..m-2} + u g],  g = (z_k - Phi_1 X_{k-1}) / S
+
+with u, p, S of the converged P (tests compare with the full recursion and with the
+algebraic Riccati equation's solution).
+
 :func:`kf_core` is the compiled loop that uses the structure (companion Phi, scalar
 measurement of state 0), O(m^2) per step; tests compare it with the plain matrix form
 (tests/reference.py). The adaptive-R filters (:mod:`gyroakf.sage_husa`, :mod:`gyroakf.iae`,
@@ -82,6 +92,39 @@ def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
             Pn[i, j] = P[i - 1, j - 1] - ci * u[j - 1]
 
 
+STEADY_RTOL = 1e-14
+
+
+@numba.njit(inline="always", nogil=True)
+def at_steady_state(P, Pn):
+    """True when P_k (``Pn``) differs from P_{k-1} (``P``) by at most STEADY_RTOL max|P_k|
+    in every element. P_00 is compared first, so a filter far from it pays O(1) per step."""
+    if abs(Pn[0, 0] - P[0, 0]) > STEADY_RTOL * Pn[0, 0]:
+        return False
+    scale, diff = 0.0, 0.0
+    n = P.shape[0]  # not the compile-time m: rarely run, not worth unrolling
+    for i in range(n):
+        for j in range(n):
+            scale = max(scale, abs(Pn[i, j]))
+            diff = max(diff, abs(Pn[i, j] - P[i, j]))
+    return diff <= STEADY_RTOL * scale
+
+
+@numba.njit(inline="always", nogil=True)
+def steady_step(coeffs, x, u, p00, s_inv, zk, m):
+    """One step at the held gain (u, p00 and 1/S of the converged P): X_k overwrites x.
+    Returns the innovation z_k - H X-."""
+    xp = 0.0
+    for i in range(m):
+        xp += coeffs[i] * x[i]
+    e = zk - xp
+    g = e * s_inv
+    for i in range(m - 1, 0, -1):
+        x[i] = x[i - 1] + u[i - 1] * g
+    x[0] = xp + p00 * g
+    return e
+
+
 @numba.njit(inline="always", nogil=True)
 def loop_state(x0, P0, n):
     """Working X, P, spare P, u of a filter loop over n samples, and its outputs (estimate, R_k)."""
@@ -129,6 +172,8 @@ def kf_core(m: int):
         npoly = poly_rps.size
         store = p_out.shape[0] == n
         store_r = r_out.size == n
+        fixed_r = npoly == 0 and r.size != n
+        steady, p00, s_inv = False, 0.0, 0.0
         for k in range(n):
             # R_k from the rate estimated at k-1 (A-KF, causal) or given.
             if npoly > 0:
@@ -142,9 +187,14 @@ def kf_core(m: int):
                 rk = r[k]
             else:
                 rk = r[0]
-            xp, p00 = predict_step(coeffs, q, x, P, u, m)
-            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
-            P, Pn = Pn, P
+            if steady:
+                steady_step(coeffs, x, u, p00, s_inv, z[k], m)
+            else:
+                xp, p00 = predict_step(coeffs, q, x, P, u, m)
+                update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
+                steady = fixed_r and at_steady_state(P, Pn)
+                s_inv = 1.0 / (p00 + rk)
+                P, Pn = Pn, P
             est[k] = x[0]
             if store_r:
                 r_out[k] = rk

@@ -16,7 +16,7 @@ from statsmodels.tools.numdiff import approx_hess3
 
 from . import kalman
 from . import timeseries as ts
-from .kalman import predict_step, update_step
+from .kalman import at_steady_state, predict_step, steady_step, update_step
 from .units import RPS_PER_DPS
 
 _LOG_2PI = float(np.log(2.0 * np.pi))
@@ -34,15 +34,21 @@ def loglik_core(m: int):
         Pn, u = np.empty_like(P), np.empty(m)
         per_sample = r.size == n
         ll = 0.0
+        steady, p00, s, s_inv, log_s = False, 0.0, 1.0, 1.0, 0.0
         for k in range(n):
-            rk = r[k] if per_sample else r[0]
-            xp, p00 = predict_step(coeffs, q, x, P, u, m)
-            s = p00 + rk
-            e = z[k] - xp
+            if steady:  # S and the gain held (see gyroakf.kalman): O(m) per step
+                e = steady_step(coeffs, x, u, p00, s_inv, z[k], m)
+            else:
+                rk = r[k] if per_sample else r[0]
+                xp, p00 = predict_step(coeffs, q, x, P, u, m)
+                s = p00 + rk
+                s_inv, log_s = 1.0 / s, np.log(s)
+                e = z[k] - xp
+                update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
+                steady = not per_sample and at_steady_state(P, Pn)
+                P, Pn = Pn, P
             if k >= burn_in:
-                ll -= 0.5 * (_LOG_2PI + np.log(s) + e * e / s)
-            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
-            P, Pn = Pn, P
+                ll -= 0.5 * (_LOG_2PI + log_s + e * e / s)
         return ll
 
     core.__qualname__ = core.__name__ = f"loglik_core_m{m}"

@@ -100,14 +100,21 @@ def check_no_shared_values(obj, source: str, path: str = "") -> None:
         stack.extend((v, key_path(where, k)) for k, v in items)
 
 
+def without_iri_grammars() -> None:
+    """Refuse the import of rfc3987_syntax, before jsonschema is first imported.
+
+    jsonschema imports it when it is installed (it is, as an extra of jupyter's
+    dependencies) to check the "iri" string format, and that module builds 38 parsers on
+    import: about 3 s of every Snakemake start-up and of every nbformat import. Neither
+    our schemas nor nbformat's use "format": "iri", so jsonschema then only leaves that
+    format unchecked."""
+    sys.modules.setdefault("rfc3987_syntax", None)
+
+
 def check_schema(obj, schema_path, source: str, set_default: bool = True) -> None:
     """Raise DataError naming the key path and the allowed values for the most relevant
     schema violation of ``obj``; then fill in the schema's defaults."""
-    # jsonschema imports rfc3987_syntax when it is installed (it is, as an extra of
-    # jupyter's dependencies) to check the "iri" string format, and that module builds 38
-    # parsers on import: about 3 s of every Snakemake start-up. No schema here uses
-    # "format", so that import is refused (jsonschema then leaves the format unchecked).
-    sys.modules.setdefault("rfc3987_syntax", None)
+    without_iri_grammars()
     from jsonschema import validators
     from jsonschema.exceptions import relevance
 

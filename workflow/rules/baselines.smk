@@ -39,6 +39,8 @@ rule baselines:
         exp=lambda wc: {"fs_hz": fs(wc.ds), **config["experiments"]},
         sources=config["filter"]["model_sources"],
         logs=lambda wc: {e: experiment_log(wc.ds, e) for e in available_experiments(wc.ds)},
+        filter=config["filter"],
+        baselines=config["baselines"],
     threads: 1
     resources:
         mem_mb=4000,

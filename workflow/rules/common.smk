@@ -206,8 +206,6 @@ def filter_inputs(ds):
     inp |= {"arima": output_of("arima_model", ds, "model")[0],
             "variance": output_of("variance_model", ds, "model")[0],
             "code": code("scripts/filter_run.py")}
-    if "fitted" in config["filter"]["model_sources"]:
-        inp["mle"] = f"results/{ds}/models/mle_noise.json"  # rules.mle_noise comes later
     return inp
 
 
@@ -279,10 +277,18 @@ def notebook_outputs(ds):
     return [f"results/{ds}/notebooks/{n}.ipynb" for part in notebook_parts(ds).values() for n in part]
 
 
+
+
 def baseline_inputs(wc):
-    """The first run of each experiment (the paper's runs); the table names the logs."""
-    return {f"{s}_{e}": filtered_path(wc.ds, s, experiment_runs(wc.ds, e)[0])
-            for s in config["filter"]["model_sources"] for e in available_experiments(wc.ds)}
+    """The first run of each experiment (the paper's runs; the table names the logs), filtered
+    by KF and A-KF, and the models the baseline filters run with."""
+    inp = {f"{s}_{e}": filtered_path(wc.ds, s, experiment_runs(wc.ds, e)[0])
+           for s in config["filter"]["model_sources"] for e in available_experiments(wc.ds)}
+    inp |= {"arima": output_of("arima_model", wc.ds, "model")[0],
+            "variance": output_of("variance_model", wc.ds, "model")[0]}
+    if "fitted" in config["filter"]["model_sources"]:
+        inp["mle"] = output_of("mle_noise", wc.ds, "model")[0]
+    return inp
 
 
 def monte_carlo_cfg(ds):

@@ -14,7 +14,6 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             [filtered_path(_ds, s, r) for s, r in filter_runs(_ds)],
         params:
             filter=config["filter"],
-            baselines=config["baselines"],
             runs=[{"source": s, "run": r, "rate_dps": LOGS[_ds][run_log(_ds, r)]["rate_dps"]}
                   for s, r in filter_runs(_ds)],
         threads: 1
