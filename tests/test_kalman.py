@@ -16,7 +16,7 @@ def random_stable_model(rng, n, d):
     return ts.expand_arima(ar, d)
 
 
-@pytest.mark.parametrize("seed,n,d", [(0, 3, 1), (1, 1, 0), (2, 5, 1), (3, 10, 1), (4, 2, 2)])
+@pytest.mark.parametrize("seed,n,d", [(0, 3, 1), (1, 1, 0), (2, 4, 1), (3, 10, 1), (4, 2, 2)])
 def test_core_matches_reference_time_varying_r(seed, n, d):
     rng = np.random.default_rng(seed)
     coeffs = random_stable_model(rng, n, d)
@@ -55,7 +55,7 @@ def test_long_input_stays_finite_and_matches():
     assert np.all(np.isfinite(est))
 
 
-@pytest.mark.parametrize("seed,n,d", [(20, 3, 1), (21, 10, 1), (22, 2, 0)])
+@pytest.mark.parametrize("seed,n,d", [(20, 3, 1), (21, 10, 1), (22, 2, 2)])
 def test_fixed_r_holds_the_steady_state_gain_without_changing_the_filter(seed, n, d):
     """With R fixed the core holds the gain once P stops changing (kalman.STEADY_RTOL):
     the estimate must stay the full recursion's, and the held P the Riccati fixed point."""
