@@ -186,3 +186,21 @@ def test_compiled_code_follows_an_edit_of_an_inlined_function(tmp_path):
     assert text.count("    p00 = q\n") == 1
     kalman.write_text(text.replace("    p00 = q\n", "    p00 = 2.0 * q\n"))
     assert run_loglik(tmp_path / "src")[0] == ll_2q != ll_q
+
+
+def test_the_kept_graph_follows_an_edit(tmp_path, monkeypatch):
+    pkg = tmp_path / "gyroakf"
+    (pkg / "data").mkdir(parents=True)
+    (pkg / "data" / "numbers.yaml").write_text("x: 1\n")
+    (pkg / "a.py").write_text("from . import b\n")
+    (pkg / "b.py").write_text("X = 1\n")
+    monkeypatch.setattr(codedeps, "PKG_DIR", pkg)
+    for expected in ({"a": {"b", "__init__"}, "b": {"__init__"}},  # parsed, then kept
+                     {"a": {"b", "__init__"}, "b": {"__init__"}}):  # read back
+        codedeps.graph.cache_clear()
+        assert codedeps.graph() == expected
+    assert len(list((pkg / "__pycache__").glob("codedeps-*.json"))) == 1
+    (pkg / "b.py").write_text('PATH = "numbers.yaml"\n')
+    codedeps.graph.cache_clear()
+    assert codedeps.graph()["b"] == {"__init__", "data/numbers.yaml"}
+    codedeps.graph.cache_clear()

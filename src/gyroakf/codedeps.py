@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ast
 import functools
+import hashlib
 import json
 import os
 from pathlib import Path
@@ -43,11 +44,36 @@ def _imports(tree: ast.AST, in_package: bool) -> set[str]:
 
 @functools.cache
 def graph() -> dict[str, frozenset[str]]:
-    """Each package module's direct package imports and the data files it names."""
+    """Each package module's direct package imports and the data files it names.
+
+    Every Snakemake start-up needs it; parsing the modules takes half a second, so the graph
+    is kept in ``__pycache__`` under a hash of the modules' text and the data files' names,
+    and parsed again only when those change."""
     data = {f.name: f for f in PKG_DIR.rglob("*")
             if f.is_file() and f.suffix not in (".py", ".pyc") and "__pycache__" not in f.parts}
+    modules = sorted(PKG_DIR.glob("*.py"))
+    h = hashlib.sha256("\0".join(sorted(str(f.relative_to(PKG_DIR)) for f in data.values())).encode())
+    for f in modules:
+        h.update(f.name.encode() + b"\0" + f.read_bytes())
+    cache = PKG_DIR / "__pycache__" / f"codedeps-{h.hexdigest()[:16]}.json"
+    try:
+        return {k: frozenset(v) for k, v in json.loads(cache.read_text(encoding="utf-8")).items()}
+    except (OSError, ValueError):
+        pass
+    out = _parse(modules, data)
+    try:  # a read-only install parses every time
+        cache.parent.mkdir(exist_ok=True)
+        tmp = cache.with_name(f"{cache.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps({k: sorted(v) for k, v in out.items()}), encoding="utf-8")
+        os.replace(tmp, cache)
+    except OSError:
+        pass
+    return out
+
+
+def _parse(modules, data) -> dict[str, frozenset[str]]:
     out = {}
-    for f in sorted(PKG_DIR.glob("*.py")):
+    for f in modules:
         tree = ast.parse(f.read_text(encoding="utf-8"), str(f))
         deps = set(_imports(tree, in_package=True)) | {"__init__"}
         names = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)
