@@ -32,8 +32,8 @@ def digests(results: Path) -> dict:
 
 def interrupted_run(d: Path) -> None:
     """In a copy of a finished run, the Allan stage forced to run again (and with it the jobs
-    after it: notebooks, reports): SIGINT the workflow once that job has begun writing, then
-    run it again."""
+    after it: notebooks, reports): SIGINT the workflow once that job has started (Snakemake
+    creates its output folder), then run it again."""
     shutil.rmtree(d / "results/tiny-sim/allan")
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
     p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "allan_tiny_sim"], cwd=d, env=env,

@@ -58,7 +58,7 @@ def test_long_input_stays_finite_and_matches():
 @pytest.mark.parametrize("seed,n,d", [(20, 3, 1), (21, 10, 1), (22, 2, 2)])
 def test_fixed_r_holds_the_steady_state_gain_without_changing_the_filter(seed, n, d):
     """With R fixed the core holds the gain once P stops changing (kalman.STEADY_RTOL):
-    the estimate must stay the full recursion's, and the held P the Riccati fixed point."""
+    the estimate and the held P must stay the plain-matrix recursion's."""
     rng = np.random.default_rng(seed)
     coeffs = random_stable_model(rng, n, d)
     z = rng.normal(0, 0.16, 4000) + 40 + np.cumsum(rng.normal(0, 0.01, 4000))

@@ -51,16 +51,19 @@ def graph() -> dict[str, frozenset[str]]:
     and parsed again only when those change."""
     data = {f.name: f for f in PKG_DIR.rglob("*")
             if f.is_file() and f.suffix not in (".py", ".pyc") and "__pycache__" not in f.parts}
-    modules = sorted(PKG_DIR.glob("*.py"))
+    texts = {f: f.read_bytes() for f in sorted(PKG_DIR.glob("*.py"))}  # hashed and parsed alike
     h = hashlib.sha256("\0".join(sorted(str(f.relative_to(PKG_DIR)) for f in data.values())).encode())
-    for f in modules:
-        h.update(f.name.encode() + b"\0" + f.read_bytes())
+    for f, text in texts.items():
+        h.update(f.name.encode() + b"\0" + text)
     cache = PKG_DIR / "__pycache__" / f"codedeps-{h.hexdigest()[:16]}.json"
     try:
-        return {k: frozenset(v) for k, v in json.loads(cache.read_text(encoding="utf-8")).items()}
+        kept = json.loads(cache.read_text(encoding="utf-8"))
     except (OSError, ValueError):
-        pass
-    out = _parse(modules, data)
+        kept = None
+    if (isinstance(kept, dict) and set(kept) == {f.stem for f in texts}
+            and all(isinstance(v, list) for v in kept.values())):
+        return {k: frozenset(v) for k, v in kept.items()}
+    out = _parse(texts, data)
     try:  # a read-only install parses every time
         cache.parent.mkdir(exist_ok=True)
         tmp = cache.with_name(f"{cache.name}.{os.getpid()}.tmp")
@@ -71,10 +74,10 @@ def graph() -> dict[str, frozenset[str]]:
     return out
 
 
-def _parse(modules, data) -> dict[str, frozenset[str]]:
+def _parse(texts, data) -> dict[str, frozenset[str]]:
     out = {}
-    for f in modules:
-        tree = ast.parse(f.read_text(encoding="utf-8"), str(f))
+    for f, text in texts.items():
+        tree = ast.parse(text.decode("utf-8"), str(f))
         deps = set(_imports(tree, in_package=True)) | {"__init__"}
         names = {n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)
                  and isinstance(n.value, str) and n.value in data}

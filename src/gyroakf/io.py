@@ -106,10 +106,13 @@ def write_csv(path, df: pd.DataFrame, float_format: str = "%.6g") -> None:
 
 
 def write_columns_csv(path, columns: dict, float_format: str = "%.6g") -> None:
-    """Equal-length numeric columns as CSV, the text that ``DataFrame.to_csv(index=False,
-    float_format=...)`` writes (tested), in a quarter of its time: one format string per row."""
+    """Equal-length float columns without NaN (a simulated log) as CSV: the text that
+    ``DataFrame.to_csv(index=False, float_format=...)`` writes for them (tested), in a quarter
+    of its time: one format string per row."""
     row = ",".join([float_format] * len(columns))
     cols = [np.asarray(c, dtype=float) for c in columns.values()]
+    if not cols or len({c.size for c in cols}) != 1 or any(np.isnan(c).any() for c in cols):
+        raise ValueError(f"{path}: columns must be non-empty, equally long and without NaN")
     with atomic_path(path, ".csv") as tmp, open(tmp, "w", encoding="utf-8", newline="\n") as f:
         f.write(",".join(columns) + "\n")
         for i in range(0, cols[0].size, 100_000):  # bounded memory on long logs

@@ -35,8 +35,8 @@ with u, p, S of the converged P (tests compare with the full recursion and with 
 algebraic Riccati equation's solution).
 
 :func:`kf_core` is the compiled loop that uses the structure (companion Phi, scalar
-measurement of state 0), O(m^2) per step; tests compare it with the plain matrix form
-(tests/reference.py). The adaptive-R filters (:mod:`gyroakf.sage_husa`, :mod:`gyroakf.iae`,
+measurement of state 0), O(m^2) per step until the gain is held (below); tests compare it
+with the plain matrix form (tests/reference.py). The adaptive-R filters (:mod:`gyroakf.sage_husa`, :mod:`gyroakf.iae`,
 :mod:`gyroakf.vb`), the smoother (:mod:`gyroakf.rts`) and the likelihood (:mod:`gyroakf.mle`)
 are the same loop with another choice of R_k: ordinary ``numba.njit(cache=True, nogil=True)``
 functions over arrays of runtime size m that call :func:`predict_step` and :func:`update_step`,
@@ -98,7 +98,8 @@ STEADY_RTOL = 1e-14
 @numba.njit(inline="always", nogil=True)
 def at_steady_state(P, Pn):
     """True when P_k (``Pn``) differs from P_{k-1} (``P``) by at most STEADY_RTOL max|P_k|
-    in every element. P_00 is compared first, so a filter far from it pays O(1) per step."""
+    in every element, and P_00 by at most STEADY_RTOL P_00 (checked first: a filter far
+    from its steady state pays O(1) per step for this test)."""
     if abs(Pn[0, 0] - P[0, 0]) > STEADY_RTOL * Pn[0, 0]:
         return False
     scale, diff = 0.0, 0.0
@@ -151,7 +152,8 @@ def kf_core(m: int):
     ``r``: R_k per sample, or one value for all (used when ``poly_rps`` is empty). ``poly_rps``: ascending
     coefficients of V(w), w in rad/s, evaluated at the previous estimate when non-empty.
     ``p_out``: (n, m, m) array to store P_k in, or shape (0, m, m) to skip; ``r_out``: (n,)
-    array to store R_k in, or empty.
+    array to store R_k in, or empty. With one R for all samples the gain is held once P has
+    converged (module docstring), and the held P_k is what is stored.
 
     With u = P_{k-1} Phi_1^T (P symmetric, so u_j = sum_i Phi_i P_ji) and
     p = Phi_1 u + q = P-_00, the predict and update steps collapse to::

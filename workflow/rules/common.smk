@@ -277,8 +277,6 @@ def notebook_outputs(ds):
     return [f"results/{ds}/notebooks/{n}.ipynb" for part in notebook_parts(ds).values() for n in part]
 
 
-
-
 def baseline_inputs(wc):
     """The first run of each experiment (the paper's runs; the table names the logs), filtered
     by KF and A-KF, and the models the baseline filters run with."""
