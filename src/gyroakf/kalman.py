@@ -36,11 +36,12 @@ algebraic Riccati equation's solution).
 
 :func:`kf_core` is the compiled loop that uses the structure (companion Phi, scalar
 measurement of state 0), O(m^2) per step until the gain is held (below); tests compare it
-with the plain matrix form (tests/reference.py). The adaptive-R filters (:mod:`gyroakf.sage_husa`, :mod:`gyroakf.iae`,
-:mod:`gyroakf.vb`), the smoother (:mod:`gyroakf.rts`) and the likelihood (:mod:`gyroakf.mle`)
-are the same loop with another choice of R_k: ordinary ``numba.njit(cache=True, nogil=True)``
-functions over arrays of runtime size m that call :func:`predict_step` and :func:`update_step`,
-each tested against a plain generic-matrix form.
+with the plain matrix form (tests/reference.py). The adaptive-R filters
+(:mod:`gyroakf.sage_husa`, :mod:`gyroakf.iae`, :mod:`gyroakf.vb`), the smoother
+(:mod:`gyroakf.rts`) and the likelihood (:mod:`gyroakf.mle`) are the same loop with another
+choice of R_k: ordinary ``numba.njit(cache=True, nogil=True)`` functions over arrays of
+runtime size m that call :func:`predict_step` and :func:`update_step`, each tested against a
+plain generic-matrix form.
 """
 
 from __future__ import annotations
