@@ -1,6 +1,6 @@
 """Compiled once per version of the source: of two jobs that start together on an empty
-cache and need the same kernels (two here), each kernel is compiled by one of them and
-loaded from the cache by the other."""
+cache, one compiles the kernels (two here) and the other waits, then loads them all from the
+cache and compiles nothing."""
 import os
 import subprocess
 import sys
@@ -21,6 +21,6 @@ def test_two_jobs_on_a_cold_cache_compile_once(tmp_path):
             for _ in range(2)]
     counts = sorted(tuple(map(int, p.communicate(timeout=600)[0].split())) for p in jobs)
     assert all(p.returncode == 0 for p in jobs)
-    # Every kernel compiled once in all (whichever job took its lock first), loaded by the other.
-    assert sum(c[0] for c in counts) == 2 and sum(c[1] for c in counts) == 2, counts
-    assert all(sum(c) == 2 for c in counts), counts
+    (misses_b, hits_b), (misses_a, hits_a) = counts
+    assert (misses_b, hits_b) == (0, 2)  # the one that waited loaded both
+    assert misses_a == 2 and hits_a == 0  # the other compiled them

@@ -39,22 +39,13 @@ _CALLS = {
 def ensure_compiled(state_sizes, *functions) -> list[str]:
     """Call each of ``functions`` (entry points named in ``_CALLS``) once for each state size,
     each under its own exclusive lock in the numba cache directory (so a job waits only for
-    the kernels it needs). First the kernels whose lock is free, then, waiting, the others:
-    two jobs that start together compile different kernels side by side instead of one
-    waiting for the other. Returns what was called."""
+    the kernels it needs). Returns what was called."""
     cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
     cache.mkdir(parents=True, exist_ok=True)
     sizes = sorted({int(s) for s in state_sizes})
-    todo = [(f, m) for m in sizes for f in functions]
-    for wait in (False, True):
-        taken = []
-        for f, m in todo:
+    for m in sizes:
+        for f in functions:
             with open(cache / f"{f.__name__}-m{m}.lock", "w") as lock:
-                try:
-                    fcntl.flock(lock, fcntl.LOCK_EX if wait else fcntl.LOCK_EX | fcntl.LOCK_NB)
-                except BlockingIOError:
-                    continue
+                fcntl.flock(lock, fcntl.LOCK_EX)
                 _CALLS[f.__name__](f, np.full(m, 1.0 / m))
-                taken.append((f, m))
-        todo = [c for c in todo if c not in taken]
     return [f"{f.__name__} (m = {m})" for m in sizes for f in functions]
