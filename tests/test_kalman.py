@@ -67,7 +67,8 @@ def test_fixed_r_holds_the_steady_state_gain_without_changing_the_filter(seed, n
     ref, _, P_ref = kf_reference(z, ts.companion(coeffs), q, r, r=np.full(z.size, r))
     np.testing.assert_allclose(est, ref, atol=1e-10, rtol=0)
     np.testing.assert_allclose(P[-1], P_ref[-1], rtol=1e-11, atol=1e-15)
-    assert np.all(P[-1] == P[-2])  # held, not recomputed
+    # held, not recomputed (the plain recursion at m = 11 still moves in the last ulp here)
+    assert np.all(P[-2000:] == P[-1])
 
 
 def test_covariance_symmetric_psd():
