@@ -25,7 +25,8 @@ or a reference rate.
 Initial condition (same for KF and A-KF): X_{-1} = z_0 [1, ..., 1]^T, P_{-1} = P0 I.
 
 Steady state: with R fixed (the KF, and the likelihood of :mod:`gyroakf.mle`) P_k converges
-to the fixed point of the Riccati recursion within a few hundred samples. Once one step
+to the fixed point of the Riccati recursion, for the default dataset within 200 samples
+(slowly or never when q is near 0, where the full recursion simply goes on). Once one step
 changes no element of P by more than ``STEADY_RTOL`` of max|P_k|, the gain is held, which
 is the same filter to that tolerance at O(m) per step instead of O(m^2)::
 
@@ -74,13 +75,18 @@ def predict_step(coeffs, q, x, P, u, m):
 
 
 @numba.njit(inline="always", nogil=True)
-def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
-    """Posterior for R = rk: X_k overwrites x, P_k is written to Pn (P is only read)."""
-    s_inv = 1.0 / (p00 + rk)
-    g = (zk - xp) * s_inv
+def state_update(x, u, xp, p00, g, m):
+    """X_k = [H X- + p00 g, X_{k-1,0..m-2} + u g] with g = innovation / S: overwrites x."""
     for i in range(m - 1, 0, -1):  # downwards: x[i-1] is still X_{k-1} when x[i] is written
         x[i] = x[i - 1] + u[i - 1] * g
     x[0] = xp + p00 * g
+
+
+@numba.njit(inline="always", nogil=True)
+def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
+    """Posterior for R = rk: X_k overwrites x, P_k is written to Pn (P is only read)."""
+    s_inv = 1.0 / (p00 + rk)
+    state_update(x, u, xp, p00, (zk - xp) * s_inv, m)
     f = rk * s_inv
     Pn[0, 0] = p00 * f
     for j in range(1, m):
@@ -120,10 +126,7 @@ def steady_step(coeffs, x, u, p00, s_inv, zk, m):
     for i in range(m):
         xp += coeffs[i] * x[i]
     e = zk - xp
-    g = e * s_inv
-    for i in range(m - 1, 0, -1):
-        x[i] = x[i - 1] + u[i - 1] * g
-    x[0] = xp + p00 * g
+    state_update(x, u, xp, p00, e * s_inv, m)
     return e
 
 

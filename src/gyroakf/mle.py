@@ -61,7 +61,8 @@ def kf_loglik(z, coeffs, q, r, p0=None, burn_in=0):
         log L = sum_{k >= burn_in} -1/2 (log(2 pi S_k) + e_k^2 / S_k)
         e_k = z_k - H X-_k,  S_k = H P-_k H^T + R_k
 
-    with the filter of the module docstring; ``r`` scalar or one per sample. ``p0=None``
+    with the filter of the module docstring; ``r`` scalar or one per sample (scalar: S and
+    the gain are held once P has converged, as in :mod:`gyroakf.kalman`). ``p0=None``
     uses P_{-1} = mean(r) I (the repo's P0 = R convention). The first ``burn_in`` terms,
     dominated by the arbitrary initial condition, are left out.
     """
