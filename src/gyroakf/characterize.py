@@ -8,11 +8,15 @@ CLI, notebooks and tests call it); :func:`characterize` runs it per axis.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 
 from . import allan, schemas
 from .units import DPH_PER_DPS
+
+if TYPE_CHECKING:  # imported by the tables only: the Monte Carlo jobs write none
+    import pandas as pd
 
 ALLAN_DEFAULTS = schemas.defaults("allan")  # the config's allan: keys, for runs without it
 
@@ -51,12 +55,16 @@ def terms_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
     rows = [{**_labels(key, by), "method": method, "term": term, **v}
             for key, r in results.items() for method in ("ieee952", "fit")
             for term, v in r[method].items()]
+    import pandas as pd
+
     return pd.DataFrame(rows)
 
 
 def adev_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
     """The ADEV curves in deg/h with their intervals: the labels ``by`` (as in
     :func:`terms_table`), tau_s, adev_dph, lo_dph, hi_dph, edf."""
+    import pandas as pd
+
     cols = ("adev", "lo", "hi")
     frames = [pd.DataFrame({**_labels(key, by), "tau_s": r["tau_s"],
                             **{f"{k}_dph": np.asarray(r[f"{k}_dps"]) * DPH_PER_DPS for k in cols},

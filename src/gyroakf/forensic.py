@@ -43,7 +43,6 @@ filtered to raw under the same definition, e = y - w_ref)::
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import brentq
 
 from . import allan, kalman, markdown, metrics
 
@@ -94,6 +93,8 @@ def log_roots(f, target: float, lo: float, hi: float, points: int,
 
     Returns (roots, min f, max f over the grid): the reachable range when there is no root.
     """
+    from scipy.optimize import brentq  # half a second to import: here only
+
     grid = np.logspace(np.log10(lo), np.log10(hi), points)
     g = np.array([f(t) for t in grid]) - target
     roots = []

@@ -14,9 +14,12 @@ import socket
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # pandas takes half a second to import; most jobs write no table
+    import pandas as pd
 
 
 class DataError(ValueError):

@@ -137,13 +137,22 @@ def loop_state(x0, P0, n):
 
 
 @numba.njit(inline="always", nogil=True)
+def store_matrix(out, k, M):
+    """out[k] = M, element by element: numpy's broadcasting assignment carries error-message
+    code whose compilation costs every compiling process about 3.5 s."""
+    for i in range(M.shape[0]):
+        for j in range(M.shape[1]):
+            out[k, i, j] = M[i, j]
+
+
+@numba.njit(inline="always", nogil=True)
 def update_and_record(k, x, P, Pn, u, xp, p00, zk, rk, m, est, r_out, p_out):
     """:func:`update_step` with R = rk, then record X_k[0] and R_k, and P_k when ``p_out`` has a
     row per sample. Returns (P_k, spare matrix) for the next step."""
     update_step(x, P, Pn, u, xp, p00, zk, rk, m)
     est[k], r_out[k] = x[0], rk
     if p_out.shape[0] == est.size:
-        p_out[k] = Pn
+        store_matrix(p_out, k, Pn)
     return Pn, P
 
 
@@ -205,7 +214,7 @@ def kf_core(m: int):
             if store_r:
                 r_out[k] = rk
             if store:
-                p_out[k] = P
+                store_matrix(p_out, k, P)
         return est
 
     # One disk-cache entry per m: numba keys its cache by qualified name, not closure value.

@@ -7,7 +7,6 @@ series alike; variances are unbiased (ddof = 1) about the series' own mean unles
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import uniform_filter1d
 
 from .units import MS_PER_S
 
@@ -20,6 +19,8 @@ def error_variance(y: np.ndarray, ref: np.ndarray | None = None) -> float:
 def variance_variants(y: np.ndarray, window: int) -> dict:
     """Variance about the mean, about a least-squares line, and about a centred moving
     mean of ``window`` samples (the last isolates noise from slow drift)."""
+    from scipy.ndimage import uniform_filter1d  # a quarter second to import: here only
+
     k = np.arange(y.size)
     line = np.polyval(np.polyfit(k, y, 1), k)
     mov = uniform_filter1d(y, size=max(1, window), mode="nearest")

@@ -9,7 +9,6 @@ keeps the table's transients out of the constant-rate segment.
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
 
 def window_mask(t_s: np.ndarray, t_start_s: float | None = None,
@@ -28,6 +27,8 @@ def find_plateaus(t_s: np.ndarray, ref_dps: np.ndarray, min_duration_s: float,
                   tolerance_dps: float, window_s: float = 1.0) -> list[dict]:
     """Constant-rate plateaus of a reference: [{rate_dps, t_start_s, t_end_s, n}], in time
     order; rate_dps is the plateau's median reference. Runs shorter than min_duration_s drop."""
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d  # slow to import: here only
+
     t = np.asarray(t_s, dtype=float)
     r = np.asarray(ref_dps, dtype=float)
     fs = 1.0 / np.median(np.diff(t))
