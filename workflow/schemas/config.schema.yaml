@@ -81,7 +81,7 @@ properties:
     properties:
       replicates: {type: integer, minimum: 0, default: 50}
       first_seed: {type: integer, default: 1}
-      replicates_per_job: {type: integer, minimum: 1, default: 10, description: "replicates are run in batches of this many, one job each, so that the scheduler can fit them between the other jobs"}
+      replicates_per_job: {type: integer, minimum: 1, default: 25, description: "replicates are run in batches of this many, one job each, so that the scheduler can fit them between the other jobs"}
   experiments:
     type: object
     additionalProperties: false
