@@ -111,15 +111,19 @@ def output_of(rule, ds, key=None):
     return expand(files[key] if key else list(files), ds=ds)
 
 
+def experiment_output(ds, key):
+    """One table or figure of the dataset's experiments job (filtering.smk), by its key."""
+    return output_of(f"experiments_{rule_id(ds)}", ds, key)
+
+
 def dataset_rules(ds):
     """The rules whose outputs are a dataset's results (the targets of `rule all`)."""
     exps = available_experiments(ds)
     names = ["table1", "variance_model", "fig1", "stationarity", "ar_order_selection",
              "arima_model", "fig4", "data_quality", "reproduction", "mle_noise"]
-    names += ["table2_constant_rate", "sensitivity"] if "constant" in exps else []
-    names += ["changing_rate", "residual_variance"] if "changing" in exps else []
-    names += ["long_term", f"allan_{rule_id(ds)}"] if "long" in exps else []
-    names += ["baselines"] if exps else []
+    names += ["residual_variance"] if "changing" in exps else []
+    names += [f"allan_{rule_id(ds)}"] if "long" in exps else []
+    names += [f"experiments_{rule_id(ds)}", "baselines"] if exps else []
     names += ["monte_carlo"] if monte_carlo_on(ds) else []
     names += ["imu_noise"] if imu_log(ds) else []
     return names
@@ -251,16 +255,14 @@ def reproduction_inputs(wc):
            "data_quality": output_of("data_quality", ds, "quality"),
            "calibration": output_of("data_quality", ds, "calibration")}
     if "constant" in exps:
-        inp |= {"table2": output_of("table2_constant_rate", ds, "table"),
-                "needed": output_of("sensitivity", ds, "needed")}
+        inp |= {"table2": experiment_output(ds, "table2"), "needed": experiment_output(ds, "sensitivity_needed")}
     if "changing" in exps:
-        inp |= {"changing": output_of("changing_rate", ds, "table"),
+        inp |= {"changing": experiment_output(ds, "changing"),
                 "residual": output_of("residual_variance", ds, "csv"),
-                "changing_summary": output_of("changing_rate", ds, "summary")}
+                "changing_summary": experiment_output(ds, "changing_summary")}
     if "long" in exps:
         allan = f"allan_{rule_id(ds)}"
-        inp |= {"long": output_of("long_term", ds, "table"),
-                "long_summary": output_of("long_term", ds, "summary"),
+        inp |= {"long": experiment_output(ds, "long"), "long_summary": experiment_output(ds, "long_summary"),
                 "allan_ratios": output_of(allan, ds, "ratios"), "allan_terms": output_of(allan, ds, "terms")}
     if exps:
         inp["baselines"] = output_of("baselines", ds, "table")

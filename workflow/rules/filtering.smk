@@ -1,6 +1,7 @@
 # Stage 4: KF and A-KF on the three experiments (Table 2, Figs. 5-8) and the R/q sweep.
-# One filtering job per dataset runs every model source on every experiment: each run
-# takes well under a second once compiled, less than a start-up.
+# Two jobs per dataset: one runs every model source on every experiment (each run takes well
+# under a second once compiled, less than a start-up), one makes the experiments' tables and
+# figures and the R/q sweep (each alone is mostly the start-up of its process).
 
 
 for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
@@ -30,100 +31,66 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             "../../scripts/filter_run.py"
 
 
-rule table2_constant_rate:
-    input:
-        unpack(lambda wc: filtered(wc.ds, "constant")),
-        code=code("scripts/constant_rate.py"),
-    output:
-        table=report("results/{ds}/tables/table2_constant_rate.csv", caption="../report/table2.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Table 2"}),
-        fig=report("results/{ds}/figures/fig5_constant_rate.png", caption="../report/fig5.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 5"}),
-    params:
-        exp=lambda wc: experiment_params(wc.ds, "constant"),
-        kind="constant",
-        sources=config["filter"]["model_sources"],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/{ds}/table2_constant_rate.log",
-    script:
-        "../../scripts/constant_rate.py"
+def _report(ds, path, caption, item):
+    return report(f"results/{ds}/{path}", caption=f"../report/{caption}", category="3. Filtering",
+                  subcategory=ds, labels={"dataset": ds, "item": item})
 
 
-rule long_term:
-    input:
-        unpack(lambda wc: filtered(wc.ds, "long")),
-        code=code("scripts/constant_rate.py"),
-    output:
-        table=report("results/{ds}/tables/long_term.csv", caption="../report/long_term.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "long-term table"}),
-        fig=report("results/{ds}/figures/fig8_long_term.png", caption="../report/fig8.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 8"}),
-        summary=report("results/{ds}/tables/long_term_summary.csv", caption="../report/across_logs.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "long-term logs summary"}),
-        per_log=report("results/{ds}/figures/long_term_logs.png", caption="../report/per_log.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "every long log"}),
-    params:
-        exp=lambda wc: experiment_params(wc.ds, "long"),
-        kind="long",
-        sources=config["filter"]["model_sources"],
-    threads: 1
-    resources:
-        mem_mb=4000,
-        runtime=10,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/{ds}/long_term.log",
-    script:
-        "../../scripts/constant_rate.py"
+def experiment_outputs(ds):
+    """The tables and figures of each experiment the dataset has, by key."""
+    exps, out = available_experiments(ds), {}
+    if "constant" in exps:
+        out |= {"table2": _report(ds, "tables/table2_constant_rate.csv", "table2.rst", "Table 2"),
+                "fig5": _report(ds, "figures/fig5_constant_rate.png", "fig5.rst", "Fig. 5"),
+                "sensitivity": _report(ds, "tables/sensitivity.csv", "sensitivity_table.rst", "R/q sweep"),
+                "sensitivity_needed": _report(ds, "tables/sensitivity_needed.csv", "sensitivity_needed.rst", "R/q needed"),
+                "sensitivity_fig": _report(ds, "figures/sensitivity.png", "sensitivity.rst", "R/q sweep figure")}
+    if "changing" in exps:
+        out |= {"changing": _report(ds, "tables/changing_rate.csv", "changing_rate.rst", "changing-rate table"),
+                "fig6": _report(ds, "figures/fig6_changing_rate.png", "fig6.rst", "Fig. 6"),
+                "fig7": _report(ds, "figures/fig7_changing_rate_error.png", "fig7.rst", "Fig. 7"),
+                "changing_summary": _report(ds, "tables/changing_rate_summary.csv", "across_logs.rst", "changing-rate logs summary"),
+                "changing_per_log": _report(ds, "figures/changing_rate_logs.png", "per_log.rst", "every changing-rate log")}
+    if "long" in exps:
+        out |= {"long": _report(ds, "tables/long_term.csv", "long_term.rst", "long-term table"),
+                "fig8": _report(ds, "figures/fig8_long_term.png", "fig8.rst", "Fig. 8"),
+                "long_summary": _report(ds, "tables/long_term_summary.csv", "across_logs.rst", "long-term logs summary"),
+                "long_per_log": _report(ds, "figures/long_term_logs.png", "per_log.rst", "every long log")}
+    return out
 
 
-rule changing_rate:
-    input:
-        unpack(lambda wc: filtered(wc.ds, "changing")),
-        code=code("scripts/changing_rate.py"),
-    output:
-        table=report("results/{ds}/tables/changing_rate.csv", caption="../report/changing_rate.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "changing-rate table"}),
-        fig6=report("results/{ds}/figures/fig6_changing_rate.png", caption="../report/fig6.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 6"}),
-        fig7=report("results/{ds}/figures/fig7_changing_rate_error.png", caption="../report/fig7.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Fig. 7"}),
-        summary=report("results/{ds}/tables/changing_rate_summary.csv", caption="../report/across_logs.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "changing-rate logs summary"}),
-        per_log=report("results/{ds}/figures/changing_rate_logs.png", caption="../report/per_log.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "every changing-rate log"}),
-    params:
-        exp=lambda wc: experiment_params(wc.ds, "changing"),
-        sources=config["filter"]["model_sources"],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/{ds}/changing_rate.log",
-    script:
-        "../../scripts/changing_rate.py"
+def experiment_inputs(ds):
+    """Every filtered run, as <experiment>__<source> (lists in log order), and for the R/q
+    sweep the Table 2 log and the ARIMA model."""
+    inp = {f"{e}__{s}": paths for e in available_experiments(ds) for s, paths in filtered(ds, e).items()}
+    if "constant" in available_experiments(ds):
+        inp |= {"constant_log": f"results/{ds}/ingest/{constant_rate_log(ds)}.npz",
+                "arima": output_of("arima_model", ds, "model")[0]}
+    return inp
 
 
-rule sensitivity:
-    input:
-        log=lambda wc: f"results/{wc.ds}/ingest/{constant_rate_log(wc.ds)}.npz",
-        arima=rules.arima_model.output.model,
-        code=code("scripts/sensitivity.py"),
-    output:
-        table=report("results/{ds}/tables/sensitivity.csv", caption="../report/sensitivity_table.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep"}),
-        needed=report("results/{ds}/tables/sensitivity_needed.csv", caption="../report/sensitivity_needed.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q needed"}),
-        fig=report("results/{ds}/figures/sensitivity.png", caption="../report/sensitivity.rst", category="3. Filtering", subcategory="{ds}", labels={"dataset": "{ds}", "item": "R/q sweep figure"}),
-    params:
-        exp=lambda wc: experiment_params(wc.ds, "constant"),
-        sources=config["filter"]["model_sources"],
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=20,
-    conda:
-        "../envs/gyroakf.yaml"
-    log:
-        "logs/{ds}/sensitivity.log",
-    benchmark:
-        "benchmarks/results/{ds}/sensitivity.tsv"
-    script:
-        "../../scripts/sensitivity.py"
+for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
+
+    rule:
+        name:
+            f"experiments_{rule_id(_ds)}"
+        input:
+            **experiment_inputs(_ds),
+            code=code("scripts/experiments.py"),
+        output:
+            **experiment_outputs(_ds),
+        params:
+            exp={e: experiment_params(_ds, e) for e in available_experiments(_ds)},
+            sources=config["filter"]["model_sources"],
+        threads: 1
+        resources:
+            mem_mb=4000,
+            runtime=30,
+        conda:
+            "../envs/gyroakf.yaml"
+        log:
+            f"logs/{_ds}/experiments.log",
+        benchmark:
+            f"benchmarks/results/{_ds}/experiments.tsv"
+        script:
+            "../../scripts/experiments.py"

@@ -40,7 +40,7 @@ rule hypotheses:
     input:
         unpack(lambda wc: {f"{ds}_{k}": p for ds in hypothesis_datasets() for k, p in (
             ("forensic", output_of("forensic", ds)[0]),
-            ("sweep", output_of("sensitivity", ds, "needed")[0]),
+            ("sweep", experiment_output(ds, "sensitivity_needed")[0]),
             ("simulation", f"results/{ds}/raw/simulation.json"))}),
         code=code("scripts/hypotheses.py"),
     output:

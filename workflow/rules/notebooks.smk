@@ -24,13 +24,13 @@ def filtering_notebook_inputs(ds):
     inp = {"constant": f"results/{ds}/ingest/{constant_rate_log(ds)}.npz",
            "table1": output_of("table1", ds, "csv"), "arima": output_of("arima_model", ds, "model"),
            "variance": output_of("variance_model", ds, "model"),
-           "table2": output_of("table2_constant_rate", ds, "table"),
-           "needed": output_of("sensitivity", ds, "needed"), "baselines": output_of("baselines", ds, "table")}
+           "table2": experiment_output(ds, "table2"), "needed": experiment_output(ds, "sensitivity_needed"),
+           "baselines": output_of("baselines", ds, "table")}
     if "changing" in exps:
         inp |= {"changing_log": f"results/{ds}/ingest/{experiment_log(ds, 'changing')}.npz",
-                "changing": output_of("changing_rate", ds, "table")}
+                "changing": experiment_output(ds, "changing")}
     if "long" in exps:
-        inp["long"] = output_of("long_term", ds, "table")
+        inp["long"] = experiment_output(ds, "long")
     return inp
 
 

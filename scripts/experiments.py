@@ -1,0 +1,103 @@
+"""The filtered experiments' tables and figures, every log of each (the figures show the
+first): Table 2 (constant rate, Fig. 5) and the long-term runs (Fig. 8) by
+:func:`gyroakf.experiments.constant_rate`, the changing-rate runs (Figs. 6 and 7) by
+:func:`gyroakf.experiments.changing_rate`, each with its summary over the logs; and the KF
+variance ratio at the constant rate against R/q with the R/q each of the paper's Table 2
+ratios would need."""
+import numpy as np
+import pandas as pd
+
+from gyroakf import experiments, jit, kalman, paper, plotting
+from gyroakf.io import read_json, read_npz, save_figure, write_csv
+from gyroakf.rulekit import run
+from gyroakf.units import samples
+
+
+def main(smk):
+    out, exps, first_source = smk.output, smk.params.exp, smk.params.sources[0]
+    if "constant" in exps:
+        runs = filtered_runs(smk, "constant", experiments.constant_rate, "movmean_window_s")
+        write_csv(out.table2, pd.DataFrame(runs["rows"]))
+        title = first_title(exps["constant"], "Fig. 5  Constant rate")
+        save_figure(plotting.filtered_series(runs["first"], title), out.fig5)
+        sensitivity(smk, exps["constant"])
+    if "long" in exps:
+        runs = filtered_runs(smk, "long", experiments.constant_rate, "movmean_window_s")
+        write_csv(out.long, pd.DataFrame(runs["rows"]))
+        write_csv(out.long_summary, pd.DataFrame(experiments.summary(runs["rows"])))
+        title = first_title(exps["long"], "Fig. 8  Long term")
+        save_figure(plotting.filtered_series(runs["first"], title), out.fig8)
+        save_figure(plotting.per_log(runs["by_log"], f"Every long log ({first_source} model)", error=False),
+                    out.long_per_log)
+    if "changing" in exps:
+        runs = filtered_runs(smk, "changing", experiments.changing_rate, "max_lag_s")
+        write_csv(out.changing, pd.DataFrame(runs["rows"]))
+        write_csv(out.changing_summary, pd.DataFrame(experiments.summary(runs["rows"])))
+        save_figure(plotting.changing_rate(runs["first"], exps["changing"]["changing_zoom_s"]), out.fig6)
+        save_figure(plotting.changing_rate_error(runs["first"]), out.fig7)
+        save_figure(plotting.per_log(runs["by_log"], f"Every changing-rate log ({first_source} model)",
+                                     error=True), out.changing_per_log)
+
+
+def filtered_runs(smk, experiment, measure, key):
+    """Rows of ``measure`` for every log and model source; the first run of each source and
+    every run of the first source, for the figures."""
+    exp, sources = smk.params.exp[experiment], smk.params.sources
+    rows, first, by_log = [], {}, {}
+    for source in sources:
+        for log, rate, path in zip(exp["logs"], exp["rates_dps"], smk.input[f"{experiment}__{source}"],
+                                   strict=True):
+            r = {"log": log, "model_source": source, "rate_dps": rate, **read_npz(path)}
+            rows += measure(r, exp["fs_hz"], exp["burn_in_s"], exp[key])
+            first.setdefault(source, r)
+            if source == sources[0]:
+                by_log[log] = r
+    return {"rows": rows, "first": first, "by_log": by_log}
+
+
+def first_title(exp, title):
+    return f"{title}, {exp['rate_dps']:g} deg/s ({exp['logs'][0]})"
+
+
+def sensitivity(smk, exp):
+    sw = exp["sensitivity"]
+    b = samples(exp["burn_in_s"], exp["fs_hz"])
+    z = read_npz(smk.input.constant_log)["rate_dps"]
+    arima = read_json(smk.input.arima)
+    jit.ensure_compiled([len(arima["arima"]), len(arima["paper"]["arima"])], kalman.kf_and_akf)
+    ratios = np.logspace(np.log10(sw["r_over_q_min"]), np.log10(sw["r_over_q_max"]), sw["points"])
+    t2 = paper.numbers()["constant_rate_40dps"]
+    targets = {"kf": t2["kf_variance"] / t2["raw_variance"],
+               "akf": t2["akf_variance"] / t2["raw_variance"]}
+    rows, needed, curves = [], [], {}
+    raw_var = np.var(z[b:], ddof=1)
+    for source in smk.params.sources:
+        m = arima["paper"] if source == "paper" else arima
+        coeffs, q = np.asarray(m["arima"]), float(m["q"])
+        vr = np.array([np.var(kalman.run_filter(z, coeffs, q, rq * q, r=rq * q, store_r=False)[0][b:], ddof=1)
+                       for rq in ratios]) / raw_var
+        curves[source] = vr
+        rows += [{"model_source": source, "r_over_q": rq, "r_dps2": rq * q, "q_dps2": q,
+                  "var_ratio": v} for rq, v in zip(ratios, vr)]
+        for name, target in targets.items():
+            needed.append({"model_source": source, "paper_filter": name, "paper_ratio": target,
+                           "r_over_q_needed": crossing(ratios, vr, target), "q_dps2": q})
+    write_csv(smk.output.sensitivity, pd.DataFrame(rows))
+    nd = pd.DataFrame(needed)
+    nd["r_needed_dps2"] = nd.r_over_q_needed * nd.q_dps2
+    write_csv(smk.output.sensitivity_needed, nd)
+    save_figure(plotting.sensitivity(ratios, curves, targets, nd), smk.output.sensitivity_fig)
+
+
+def crossing(x, y, target):
+    """x where the (monotone decreasing) curve y first reaches target; NaN if never."""
+    below = np.flatnonzero(y <= target)
+    if below.size == 0 or below[0] == 0:
+        return float("nan")
+    i = below[0]
+    # Interpolate in log x between the bracketing grid points.
+    lx = np.interp(target, [y[i], y[i - 1]], [np.log(x[i]), np.log(x[i - 1])])
+    return float(np.exp(lx))
+
+
+run(main, snakemake)  # noqa: F821
