@@ -34,7 +34,7 @@ CONFIG = {"datasets": ["tiny-sim.yaml"],
 
 def workdir(tmp_path: Path, manifests: dict, config: dict) -> Path:
     tmp_path.mkdir(parents=True, exist_ok=True)
-    for item in ("Snakefile", "workflow", "scripts", "notebooks"):
+    for item in ("Snakefile", "workflow", "scripts", "notebooks", "profiles"):
         src = ROOT / item
         (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / item)
     for name, m in manifests.items():
