@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def main(n: int = 100) -> None:
     with tempfile.TemporaryDirectory() as d:
         d = Path(d)
-        for item in ("Snakefile", "workflow", "scripts", "notebooks", "config"):
+        for item in ("Snakefile", "workflow", "scripts", "notebooks", "profiles", "config"):
             src = ROOT / item
             (shutil.copytree if src.is_dir() else shutil.copy)(src, d / item)
         cfg = yaml.safe_load((ROOT / "config.yaml").read_text())

@@ -1,9 +1,9 @@
 """The filtered experiments' tables and figures, every log of each (the figures show the
 first): Table 2 (constant rate, Fig. 5) and the long-term runs (Fig. 8) by
 :func:`gyroakf.experiments.constant_rate`, the changing-rate runs (Figs. 6 and 7) by
-:func:`gyroakf.experiments.changing_rate`, each with its summary over the logs; and the KF
-variance ratio at the constant rate against R/q with the R/q each of the paper's Table 2
-ratios would need."""
+:func:`gyroakf.experiments.changing_rate`, the last two with their summary over the logs;
+and the KF variance ratio at the constant rate against R/q with the R/q each of the paper's
+Table 2 ratios would need."""
 import numpy as np
 import pandas as pd
 
@@ -14,29 +14,44 @@ from gyroakf.units import samples
 
 
 def main(smk):
-    out, exps, first_source = smk.output, smk.params.exp, smk.params.sources[0]
+    exps = smk.params.exp  # one function each: a run's arrays go before the next's are read
     if "constant" in exps:
-        runs = filtered_runs(smk, "constant", experiments.constant_rate, "movmean_window_s")
-        write_csv(out.table2, pd.DataFrame(runs["rows"]))
-        title = first_title(exps["constant"], "Fig. 5  Constant rate")
-        save_figure(plotting.filtered_series(runs["first"], title), out.fig5)
+        table2(smk)
         sensitivity(smk, exps["constant"])
     if "long" in exps:
-        runs = filtered_runs(smk, "long", experiments.constant_rate, "movmean_window_s")
-        write_csv(out.long, pd.DataFrame(runs["rows"]))
-        write_csv(out.long_summary, pd.DataFrame(experiments.summary(runs["rows"])))
-        title = first_title(exps["long"], "Fig. 8  Long term")
-        save_figure(plotting.filtered_series(runs["first"], title), out.fig8)
-        save_figure(plotting.per_log(runs["by_log"], f"Every long log ({first_source} model)", error=False),
-                    out.long_per_log)
+        long_term(smk)
     if "changing" in exps:
-        runs = filtered_runs(smk, "changing", experiments.changing_rate, "max_lag_s")
-        write_csv(out.changing, pd.DataFrame(runs["rows"]))
-        write_csv(out.changing_summary, pd.DataFrame(experiments.summary(runs["rows"])))
-        save_figure(plotting.changing_rate(runs["first"], exps["changing"]["changing_zoom_s"]), out.fig6)
-        save_figure(plotting.changing_rate_error(runs["first"]), out.fig7)
-        save_figure(plotting.per_log(runs["by_log"], f"Every changing-rate log ({first_source} model)",
-                                     error=True), out.changing_per_log)
+        changing(smk)
+
+
+def table2(smk):
+    runs = filtered_runs(smk, "constant", experiments.constant_rate, "movmean_window_s")
+    write_csv(smk.output.table2, pd.DataFrame(runs["rows"]))
+    title = first_title(smk.params.exp["constant"], "Fig. 5  Constant rate")
+    save_figure(plotting.filtered_series(runs["first"], title), smk.output.fig5)
+
+
+def long_term(smk):
+    out = smk.output
+    runs = filtered_runs(smk, "long", experiments.constant_rate, "movmean_window_s")
+    write_csv(out.long, pd.DataFrame(runs["rows"]))
+    write_csv(out.long_summary, pd.DataFrame(experiments.summary(runs["rows"])))
+    title = first_title(smk.params.exp["long"], "Fig. 8  Long term")
+    save_figure(plotting.filtered_series(runs["first"], title), out.fig8)
+    save_figure(plotting.per_log(runs["by_log"], f"Every long log ({smk.params.sources[0]} model)",
+                                 error=False), out.long_per_log)
+
+
+def changing(smk):
+    out = smk.output
+    runs = filtered_runs(smk, "changing", experiments.changing_rate, "max_lag_s")
+    write_csv(out.changing, pd.DataFrame(runs["rows"]))
+    write_csv(out.changing_summary, pd.DataFrame(experiments.summary(runs["rows"])))
+    zoom_s = smk.params.exp["changing"]["changing_zoom_s"]
+    save_figure(plotting.changing_rate(runs["first"], zoom_s), out.fig6)
+    save_figure(plotting.changing_rate_error(runs["first"]), out.fig7)
+    save_figure(plotting.per_log(runs["by_log"], f"Every changing-rate log ({smk.params.sources[0]} model)",
+                                 error=True), out.changing_per_log)
 
 
 def filtered_runs(smk, experiment, measure, key):

@@ -54,7 +54,7 @@ def test_every_module_is_in_the_graph_and_paths_are_relative():
 
 def copy_project(dst: Path) -> Path:
     dst.mkdir()
-    for item in ("Snakefile", "workflow", "scripts", "notebooks", "src"):
+    for item in ("Snakefile", "workflow", "scripts", "notebooks", "profiles", "src"):
         s = ROOT / item
         (shutil.copytree if s.is_dir() else shutil.copy)(
             s, dst / item, **({"ignore": shutil.ignore_patterns("__pycache__")} if s.is_dir() else {}))

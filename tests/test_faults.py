@@ -30,19 +30,37 @@ def digests(results: Path) -> dict:
             for p in sorted(results.rglob("*")) if p.suffix in COMPARED}
 
 
+def running_script(group: int, name: str) -> bool:
+    """Whether a process of the process group runs the rule script ``name`` (its cmdline)."""
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            pgrp = int(stat.read_text().rsplit(")", 1)[1].split()[2])
+            cmd = (stat.parent / "cmdline").read_bytes()
+        except (OSError, ValueError, IndexError):
+            continue  # ended meanwhile
+        if pgrp == group and f".{name}.py".encode() in cmd:
+            return True
+    return False
+
+
 def interrupted_run(d: Path) -> None:
     """In a copy of a finished run, the Allan stage forced to run again (and with it the jobs
-    after it: notebooks, reports): SIGINT the workflow once that job has started (Snakemake
-    creates its output folder), then run it again."""
+    after it: notebooks, reports): SIGINT the workflow once that job's script is running (its
+    process, not its output folder, which Snakemake makes first), then run it again; a run
+    that ends otherwise fails with Snakemake's output."""
     shutil.rmtree(d / "results/tiny-sim/allan")
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
-    p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "allan_tiny_sim"], cwd=d, env=env,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.time() + 120
-    while not (d / "results/tiny-sim/allan").exists() and time.time() < deadline:
-        time.sleep(0.05)
-    os.killpg(p.pid, signal.SIGINT)
-    assert p.wait(timeout=120) != 0, "run finished before the signal"
+    out = d / "interrupted_run.log"
+    with open(out, "w") as log:
+        p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "allan_tiny_sim"], cwd=d, env=env,
+                             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        deadline = time.time() + 120
+        while not running_script(p.pid, "allan") and p.poll() is None and time.time() < deadline:
+            time.sleep(0.02)
+        assert p.poll() is None, f"run ended (rc {p.returncode}) before its Allan job ran:\n" \
+                                 f"{out.read_text()[-3000:]}"
+        os.killpg(p.pid, signal.SIGINT)
+        assert p.wait(timeout=120) != 0, f"run finished despite the signal:\n{out.read_text()[-3000:]}"
     smk(d, "--rerun-incomplete")
 
 

@@ -16,7 +16,7 @@ pytestmark = [pytest.mark.skipif(not REAL.is_dir(), reason=f"real datasets not p
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     d = tmp_path_factory.mktemp("real")
-    for item in ("Snakefile", "workflow", "scripts", "notebooks", "config"):
+    for item in ("Snakefile", "workflow", "scripts", "notebooks", "profiles", "config"):
         src = ROOT / item
         (shutil.copytree if src.is_dir() else shutil.copy)(src, d / item)
     cfg = yaml.safe_load((ROOT / "config/real.yaml").read_text())

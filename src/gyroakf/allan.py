@@ -71,7 +71,7 @@ def _oavar_sums(x, ms, strides):
     for j in numba.prange(ms.size):
         m, st = ms[j], strides[j]
         s = 0.0
-        if st == 1:  # a unit stride LLVM can vectorise (same sum, same order: same bits), 1/4 faster
+        if st == 1:  # a constant unit step compiles to a quarter faster code (same order: same bits)
             for i in range(x.size - 2 * m):
                 d = x[i + 2 * m] - 2.0 * x[i + m] + x[i]
                 s += d * d

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import metrics
+from . import allan, characterize, metrics
 from .units import MS_PER_S, samples
 
 SERIES = ("raw", "kf", "akf")
@@ -86,8 +86,6 @@ def adev_ratios(tau_s: np.ndarray, kf_adev: np.ndarray, akf_adev: np.ndarray,
                 ranges_s: list) -> list[dict]:
     """Fig. 9's numbers: the mean A-KF/KF ADEV ratio over the taus of each [lo, hi] range
     (:func:`allan.mean_ratio`), with the tau range actually covered."""
-    from . import allan  # numba: the Allan stages only, not the tables
-
     rows = []
     for lo_s, hi_s in ranges_s:
         r, (c_lo, c_hi) = allan.mean_ratio(np.asarray(tau_s), np.asarray(akf_adev), np.asarray(kf_adev),
@@ -105,8 +103,6 @@ def allan_analysis(series: dict[str, np.ndarray], fs_hz: float, cfg: dict) -> di
     Returns {"series": {name: result}, "ratios": [{model_source, tau_lo_s, ...}]}; raises
     ValueError when the record gives too few taus.
     """
-    from . import characterize
-
     results = {name: characterize.series_noise(y, fs_hz, cfg) for name, y in series.items()}
     ratio_rows = []
     for source in sorted({s.split("_")[0] for s in results if s != "raw"}):

@@ -133,6 +133,10 @@ def read_npz(path) -> dict:
 
 
 def save_figure(fig, path) -> None:
-    """PNG without timestamps or version strings, so reruns give the same bytes."""
+    """PNG without timestamps or version strings, so reruns give the same bytes. The figure
+    is closed: pyplot would keep it, and the arrays it plots, until the process ends."""
+    import matplotlib.pyplot as plt  # loaded already by whatever drew the figure
+
     with atomic_path(path, ".png") as tmp:
         fig.savefig(tmp, format="png", metadata={"Software": None})
+    plt.close(fig)

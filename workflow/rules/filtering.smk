@@ -85,7 +85,7 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
         threads: 1
         resources:
             mem_mb=4000,
-            runtime=30,
+            runtime=40,
         conda:
             "../envs/gyroakf.yaml"
         log:
