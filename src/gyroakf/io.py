@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-if TYPE_CHECKING:  # pandas takes half a second to import; most jobs write no table
+if TYPE_CHECKING:  # half a second to import, and the simulate, filter and Monte Carlo jobs need none
     import pandas as pd
 
 
