@@ -79,7 +79,7 @@ def sensitivity(smk, exp):
     b = samples(exp["burn_in_s"], exp["fs_hz"])
     z = read_npz(smk.input.constant_log)["rate_dps"]
     arima = read_json(smk.input.arima)
-    jit.ensure_compiled([len(arima["arima"]), len(arima["paper"]["arima"])], kalman.kf_and_akf)
+    jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf)
     ratios = np.logspace(np.log10(sw["r_over_q_min"]), np.log10(sw["r_over_q_max"]), sw["points"])
     t2 = paper.numbers()["constant_rate_40dps"]
     targets = {"kf": t2["kf_variance"] / t2["raw_variance"],

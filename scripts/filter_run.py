@@ -28,7 +28,7 @@ def filter_log(path, log, model, source, cfg, rate_dps, out):
 def main(smk):
     cfg = smk.params.filter
     arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
-    jit.ensure_compiled([len(arima["arima"]), len(arima["paper"]["arima"])], kalman.kf_and_akf)
+    jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf)
     logs = {}
     for r, out in zip(smk.params.runs, smk.output, strict=True):
         path = getattr(smk.input, r["run"])

@@ -300,6 +300,12 @@ def kf_and_akf(z, coeffs, q, r_static, var_coef_rps, floor_dps2, rate_source="es
     return kf, akf, r_akf
 
 
+def state_sizes(arima: dict) -> list[int]:
+    """The state size of each model source in an ARIMA model file's contents (fitted, paper):
+    what the compiled cores are compiled for (:func:`gyroakf.jit.ensure_compiled`)."""
+    return [len(arima["arima"]), len(arima["paper"]["arima"])]
+
+
 def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_zero") -> dict:
     """The filter parameters of one model source, from the two model files' contents.
 

@@ -255,14 +255,16 @@ def reproduction_inputs(wc):
            "data_quality": output_of("data_quality", ds, "quality"),
            "calibration": output_of("data_quality", ds, "calibration")}
     if "constant" in exps:
-        inp |= {"table2": experiment_output(ds, "table2"), "needed": experiment_output(ds, "sensitivity_needed")}
+        inp |= {"table2": experiment_output(ds, "table2"),
+                "needed": experiment_output(ds, "sensitivity_needed")}
     if "changing" in exps:
         inp |= {"changing": experiment_output(ds, "changing"),
                 "residual": output_of("residual_variance", ds, "csv"),
                 "changing_summary": experiment_output(ds, "changing_summary")}
     if "long" in exps:
         allan = f"allan_{rule_id(ds)}"
-        inp |= {"long": experiment_output(ds, "long"), "long_summary": experiment_output(ds, "long_summary"),
+        inp |= {"long": experiment_output(ds, "long"),
+                "long_summary": experiment_output(ds, "long_summary"),
                 "allan_ratios": output_of(allan, ds, "ratios"), "allan_terms": output_of(allan, ds, "terms")}
     if exps:
         inp["baselines"] = output_of("baselines", ds, "table")
