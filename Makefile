@@ -19,8 +19,10 @@ real: $(VENV)/.installed
 	snakemake --cores $(CORES) --rerun-incomplete --configfile config/real.yaml
 	snakemake --cores $(CORES) --configfile config/real.yaml --report results/report_real.html
 
+# One pytest-xdist worker per core: most tests are single-threaded; the end-to-end tests
+# share one tiny workflow run (tests/conftest.py).
 test: $(VENV)/.installed
-	pytest -q
+	pytest -q -n $(CORES)
 
 # Checks kept out of `make test` for time (marked slow): both measured datasets end to end,
 # the AVAR-domain bootstrap against resimulated records, code dependencies in a copy of the

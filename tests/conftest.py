@@ -1,3 +1,7 @@
+import fcntl
+import os
+import shutil
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -25,9 +29,22 @@ def models(tmp_path):
 @pytest.fixture(scope="session")
 def tiny(tmp_path_factory):
     """The workflow run once on the tiny simulated dataset, shared by the end-to-end tests
-    (test_workflow reads it, test_faults compares an interrupted run with it)."""
+    (test_workflow reads it, test_faults compares an interrupted run with it). Under
+    pytest-xdist (make test) the workers share one run: the first to need it makes it under
+    a lock, at the depth of a worker's own temporary folders (test_faults copies it there)."""
     from test_workflow import CONFIG, TINY, smk, workdir
 
-    d = workdir(tmp_path_factory.mktemp("wf"), {"tiny-sim": TINY}, CONFIG)
-    smk(d)
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        d = workdir(tmp_path_factory.mktemp("wf"), {"tiny-sim": TINY}, CONFIG)
+        smk(d)
+        return d
+    shared = tmp_path_factory.getbasetemp().parent / "shared"
+    shared.mkdir(exist_ok=True)
+    d = shared / "wf"
+    with open(shared / "wf.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (shared / "wf.done").exists():
+            shutil.rmtree(d, ignore_errors=True)  # a worker's failed attempt
+            smk(workdir(d, {"tiny-sim": TINY}, CONFIG))
+            (shared / "wf.done").touch()
     return d
