@@ -1,6 +1,6 @@
 """Execute a dataset's notebooks one after another in one kernel and save each with its
 outputs. Before each notebook a cell (dropped from the saved copy) clears the previous
-notebook's variables and names the job: an object
+notebook's variables, restarts the cell numbering and names the job: an object
 `snakemake` with the dataset (wildcards.ds) and the run's config, which
 gyroakf.notebook.locate reads. A failing cell stops the job with the cell's error; the
 notebook as far as it ran is kept beside the job's log."""
@@ -20,7 +20,10 @@ from nbclient.exceptions import CellExecutionError  # noqa: E402
 from gyroakf.io import DataError, write_text  # noqa: E402
 from gyroakf.rulekit import run  # noqa: E402
 
+# The cell counter set as a fresh kernel leaves it after this cell (number 1), so that each
+# notebook is numbered as in a kernel of its own.
 SETUP = """%reset -f
+get_ipython().execution_count = 2
 import json as _json
 from types import SimpleNamespace as _NS
 snakemake = _NS(wildcards=_NS(ds={ds!r}), config=_json.loads({config!r}))
