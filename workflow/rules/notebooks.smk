@@ -5,6 +5,7 @@
 # imports every notebook makes, costs more than most notebooks). Each input function lists
 # what its notebook reads, so the executed copies depend on nothing else.
 
+
 def variance_notebook_inputs(ds):
     return {"logs": ingested(ds, "constant"), "table1": output_of("table1", ds, "csv"),
             "model": output_of("variance_model", ds, "model"),
