@@ -20,8 +20,8 @@ from nbclient.exceptions import CellExecutionError  # noqa: E402
 from gyroakf.io import DataError, write_text  # noqa: E402
 from gyroakf.rulekit import run  # noqa: E402
 
-# The cell counter set as a fresh kernel leaves it after this cell (number 1), so that each
-# notebook is numbered as in a kernel of its own.
+# nbclient numbers each notebook's cells from 1 (this cell) while the kernel numbers their
+# outputs: its counter, counted up before a cell runs, is set as a fresh kernel has it here.
 SETUP = """%reset -f
 get_ipython().execution_count = 2
 import json as _json

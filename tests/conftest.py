@@ -31,20 +31,29 @@ def tiny(tmp_path_factory):
     """The workflow run once on the tiny simulated dataset, shared by the end-to-end tests
     (test_workflow reads it, test_faults compares an interrupted run with it). Under
     pytest-xdist (make test) the workers share one run: the first to need it makes it under
-    a lock, at the depth of a worker's own temporary folders (test_faults copies it there)."""
+    a lock, at the depth of a worker's own temporary folders (test_faults copies it there);
+    a failed run fails every worker's tests with its message, without a second attempt."""
     from test_workflow import CONFIG, TINY, smk, workdir
 
-    if not os.environ.get("PYTEST_XDIST_WORKER"):
+    run_id = os.environ.get("PYTEST_XDIST_TESTRUNUID")  # one per session, shared by its workers
+    if run_id is None:
         d = workdir(tmp_path_factory.mktemp("wf"), {"tiny-sim": TINY}, CONFIG)
         smk(d)
         return d
-    shared = tmp_path_factory.getbasetemp().parent / "shared"
+    shared = tmp_path_factory.getbasetemp().parent / f"shared-{run_id}"
     shared.mkdir(exist_ok=True)
-    d = shared / "wf"
+    d, done, failed = shared / "wf", shared / "wf.done", shared / "wf.failed"
     with open(shared / "wf.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        if not (shared / "wf.done").exists():
-            shutil.rmtree(d, ignore_errors=True)  # a worker's failed attempt
-            smk(workdir(d, {"tiny-sim": TINY}, CONFIG))
-            (shared / "wf.done").touch()
+        if failed.exists():
+            raise AssertionError(f"the shared tiny run failed:\n{failed.read_text()}")
+        if not done.exists():
+            if d.exists():  # left by a worker killed while it ran
+                shutil.rmtree(d)
+            try:
+                smk(workdir(d, {"tiny-sim": TINY}, CONFIG))
+            except AssertionError as e:
+                failed.write_text(str(e))
+                raise
+            done.touch()
     return d

@@ -81,9 +81,9 @@ def test_interrupted_run_resumes_to_identical_outputs(two_runs):
     assert not differ, differ
 
 
-def test_no_temporary_files_left(two_runs):
-    a, _ = two_runs
-    assert not [k for k in a if Path(k).name.startswith(".")]
+def test_no_temporary_files_left(tiny):
+    # The fresh run itself (not two_runs: under xdist it could be made again on another worker).
+    assert not [k for k in digests(tiny / "results") if Path(k).name.startswith(".")]
 
 
 def test_slurm_profile_dry_run_two_datasets(tmp_path):

@@ -236,10 +236,17 @@ def no_errors_and_outputs(path):
 
 
 def test_notebooks_run_in_the_pipeline_and_by_hand(tiny, tmp_path):
-    """Every notebook in the pipeline; by hand the one that runs fastest (they share the cell
-    that finds the dataset; the slow test runs all four by hand)."""
+    """Every notebook in the pipeline, each numbered as in a kernel of its own (one job runs
+    them all in one kernel); by hand the one that runs fastest (they share the cell that
+    finds the dataset; the slow test runs all four by hand)."""
+    import nbformat
+
     for name in NOTEBOOKS:
-        no_errors_and_outputs(tiny / "results/tiny-sim/notebooks" / name)
+        path = tiny / "results/tiny-sim/notebooks" / name
+        no_errors_and_outputs(path)
+        counts = [(c.execution_count, o.execution_count) for c in nbformat.read(path, as_version=4).cells
+                  if c.cell_type == "code" for o in c.get("outputs", []) if "execution_count" in o]
+        assert counts and all(i == o for i, o in counts), (name, counts)
     name = "02_time_series_model.ipynb"
     text = no_errors_and_outputs(run_by_hand(tiny, [name], tmp_path) / name)
     assert "Dataset **tiny-sim**" in text
