@@ -1,6 +1,6 @@
-"""Compiled once per version of the source: of two jobs that start together on an empty
-cache, one compiles the kernels (two here) and the other waits, then loads them all from the
-cache and compiles nothing."""
+"""Compiled once per version of the source: two jobs that start together on an empty cache
+compile each kernel (two here) once between them, and each loads from the cache what the
+other compiled."""
 import os
 import subprocess
 import sys
@@ -19,8 +19,7 @@ def test_two_jobs_on_a_cold_cache_compile_once(tmp_path):
     env["NUMBA_CACHE_DIR"] = str(tmp_path)
     jobs = [subprocess.Popen([sys.executable, "-c", JOB], env=env, stdout=subprocess.PIPE, text=True)
             for _ in range(2)]
-    counts = sorted(tuple(map(int, p.communicate(timeout=600)[0].split())) for p in jobs)
+    counts = [tuple(map(int, p.communicate(timeout=600)[0].split())) for p in jobs]
     assert all(p.returncode == 0 for p in jobs)
-    (misses_b, hits_b), (misses_a, hits_a) = counts
-    assert (misses_b, hits_b) == (0, 2)  # the one that waited loaded both
-    assert misses_a == 2 and hits_a == 0  # the other compiled them
+    assert sum(m for m, _ in counts) == 2  # each kernel compiled by one job only
+    assert all(m + h == 2 for m, h in counts)  # and every other one loaded

@@ -7,8 +7,8 @@ cache would each compile the same functions, seconds each (the first compile in 
 costs about 3.5 s more than the next). So a job that runs the filters first calls
 :func:`ensure_compiled` with the functions it will call: under a lock on the cache directory
 it calls each on a few samples with the argument types the stages use, which compiles it or
-loads it; a job that finds that function's lock taken waits, then loads what the other
-compiled. No
+loads it; a job that finds that function's lock taken compiles its other functions first,
+then waits and loads what the other compiled. No
 pipeline job depends on another for this, and this module imports none of the package, so
 the rerun rules (a job reruns when what its script imports changes) stay exact.
 """
@@ -38,14 +38,23 @@ _CALLS = {
 
 def ensure_compiled(state_sizes, *functions) -> list[str]:
     """Call each of ``functions`` (entry points named in ``_CALLS``) once for each state size,
-    each under its own exclusive lock in the numba cache directory (so a job waits only for
-    the kernels it needs). Returns what was called."""
+    each under its own exclusive lock in the numba cache directory, so a job waits only for
+    the kernels it needs. Kernels whose lock is free go first: of two jobs that start
+    together, each compiles what the other is not compiling, and then loads the rest.
+    Returns what was called."""
     cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
     cache.mkdir(parents=True, exist_ok=True)
     sizes = sorted({int(s) for s in state_sizes})
-    for m in sizes:
-        for f in functions:
+    calls = [(m, f) for m in sizes for f in functions]
+    for blocking in (False, True):
+        taken = []
+        for m, f in calls:
             with open(cache / f"{f.__name__}-m{m}.lock", "w") as lock:
-                fcntl.flock(lock, fcntl.LOCK_EX)
+                try:
+                    fcntl.flock(lock, fcntl.LOCK_EX | (0 if blocking else fcntl.LOCK_NB))
+                except BlockingIOError:
+                    continue  # another job compiles it: the blocking pass loads it
                 _CALLS[f.__name__](f, np.full(m, 1.0 / m))
+                taken.append((m, f))
+        calls = [c for c in calls if c not in taken]
     return [f"{f.__name__} (m = {m})" for m in sizes for f in functions]
