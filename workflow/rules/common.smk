@@ -278,7 +278,7 @@ def reproduction_inputs(wc):
 
 
 def notebook_outputs(ds):
-    return [f"results/{ds}/notebooks/{n}.ipynb" for n in dataset_notebooks(ds)]
+    return [f"results/{ds}/notebooks/{n}.ipynb" for part in notebook_parts(ds).values() for n in part]
 
 
 def baseline_inputs(wc):
