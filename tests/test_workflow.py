@@ -236,9 +236,9 @@ def no_errors_and_outputs(path):
 
 
 def test_notebooks_run_in_the_pipeline_and_by_hand(tiny, tmp_path):
-    """Every notebook in the pipeline, each numbered as in a kernel of its own (one job runs
-    them all in one kernel); by hand the one that runs fastest (they share the cell that
-    finds the dataset; the slow test runs all four by hand)."""
+    """Every notebook in the pipeline, each numbered as in a kernel of its own (a job runs
+    two in one kernel); by hand the one that runs fastest (they share the cell that finds
+    the dataset; the slow test runs all four by hand)."""
     import nbformat
 
     for name in NOTEBOOKS:

@@ -45,16 +45,16 @@ def ensure_compiled(state_sizes, *functions) -> list[str]:
     cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
     cache.mkdir(parents=True, exist_ok=True)
     sizes = sorted({int(s) for s in state_sizes})
-    calls = [(m, f) for m in sizes for f in functions]
+    pending = [(m, f) for m in sizes for f in functions]
     for blocking in (False, True):
-        taken = []
-        for m, f in calls:
+        deferred = []
+        for m, f in pending:
             with open(cache / f"{f.__name__}-m{m}.lock", "w") as lock:
                 try:
                     fcntl.flock(lock, fcntl.LOCK_EX | (0 if blocking else fcntl.LOCK_NB))
-                except BlockingIOError:
-                    continue  # another job compiles it: the blocking pass loads it
+                except BlockingIOError:  # another job compiles it: the blocking pass loads it
+                    deferred.append((m, f))
+                    continue
                 _CALLS[f.__name__](f, np.full(m, 1.0 / m))
-                taken.append((m, f))
-        calls = [c for c in calls if c not in taken]
+        pending = deferred
     return [f"{f.__name__} (m = {m})" for m in sizes for f in functions]
