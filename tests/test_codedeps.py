@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from test_workflow import CONFIG, TINY
+from test_workflow import CONFIG, TINY, copy_workflow
 
 from gyroakf import codedeps
 
@@ -53,11 +53,7 @@ def test_every_module_is_in_the_graph_and_paths_are_relative():
 
 
 def copy_project(dst: Path) -> Path:
-    dst.mkdir()
-    for item in ("Snakefile", "workflow", "scripts", "notebooks", "profiles", "src"):
-        s = ROOT / item
-        (shutil.copytree if s.is_dir() else shutil.copy)(
-            s, dst / item, **({"ignore": shutil.ignore_patterns("__pycache__")} if s.is_dir() else {}))
+    copy_workflow(dst, "src")
     (dst / "tiny-sim.yaml").write_text(yaml.safe_dump(TINY))
     (dst / "config.yaml").write_text(yaml.safe_dump(CONFIG))
     return dst

@@ -1,11 +1,10 @@
 """End to end on the measured datasets in ../shared/data/real (skipped when absent)."""
-import shutil
 from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
-from test_workflow import smk
+from test_workflow import copy_workflow, smk
 
 ROOT = Path(__file__).resolve().parents[1]
 REAL = ROOT.parent / "shared" / "data" / "real"
@@ -15,10 +14,7 @@ pytestmark = [pytest.mark.skipif(not REAL.is_dir(), reason=f"real datasets not p
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    d = tmp_path_factory.mktemp("real")
-    for item in ("Snakefile", "workflow", "scripts", "notebooks", "profiles", "config"):
-        src = ROOT / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, d / item)
+    d = copy_workflow(tmp_path_factory.mktemp("real"), "config")
     cfg = yaml.safe_load((ROOT / "config/real.yaml").read_text())
     cfg["data_roots"] = {"real": str(REAL)}
     cfg["allan"] = {"bootstrap_replicas": 3}

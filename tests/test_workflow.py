@@ -32,11 +32,23 @@ CONFIG = {"datasets": ["tiny-sim.yaml"],
           "experiments": {"changing_zoom_s": [5, 10], "sensitivity": {"points": 7}}}
 
 
-def workdir(tmp_path: Path, manifests: dict, config: dict) -> Path:
-    tmp_path.mkdir(parents=True, exist_ok=True)
-    for item in ("Snakefile", "workflow", "scripts", "notebooks", "profiles"):
+WORKFLOW = ("Snakefile", "workflow", "scripts", "notebooks", "profiles")  # what a run reads
+
+
+def copy_workflow(dst: Path, *extra: str) -> Path:
+    """The workflow's files, and the project's ``extra`` items, copied to dst without caches."""
+    dst.mkdir(parents=True, exist_ok=True)
+    for item in WORKFLOW + extra:
         src = ROOT / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / item)
+        if src.is_dir():
+            shutil.copytree(src, dst / item, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy(src, dst / item)
+    return dst
+
+
+def workdir(tmp_path: Path, manifests: dict, config: dict) -> Path:
+    copy_workflow(tmp_path)
     for name, m in manifests.items():
         (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(m))
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(config))
