@@ -2,10 +2,10 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import allan, paper, reproduction, variance
+from gyroakf import paper, reproduction, variance
 from gyroakf.io import read_json, write_csv, write_text
 from gyroakf.rulekit import run
-from gyroakf.units import MS_PER_S
+from gyroakf.units import FLICKER_ADEV, MS_PER_S
 
 
 def first_log(df):
@@ -78,7 +78,7 @@ def main(smk):
         ieee = nt[(nt.series == "raw") & (nt.method == "ieee952")].set_index("term")["value"]
         r["noise"] = {"B_ieee": float(ieee["B"]),
                       "note": (f"IEEE 952 reading (minimum {ieee['ADEV_min']:.3g} deg/h / "
-                               f"{allan.FLICKER_ADEV:.3f}) of the raw "
+                               f"{FLICKER_ADEV:.3f}) of the raw "
                                f"long log; the joint fit gives B = {v['B']:.3g} deg/h with N = {v['N']:.3f} "
                                f"deg/sqrt(h), K = {v['K']:.3g} deg/h/sqrt(h), R = {v['R']:.3g} deg/h/h: "
                                "where slow drift dominates the minimum, B is not separable from it")}

@@ -124,14 +124,17 @@ def test_rts_smoother_beats_the_filter():
 
 @pytest.mark.parametrize("alpha,n", [(1.0, 1), (0.1, 37), (0.003, 250)])
 def test_lowpass_and_moving_average_equal_their_loops(alpha, n):
-    # scipy.signal.lfilter gives what the defining loops give, to 1e-12 on a 40 deg/s record
+    # The defining loops, and scipy.signal.lfilter, to 1e-12 on a 40 deg/s record
     rng = np.random.default_rng(23)
     z = rng.normal(40, 1, 3000) + np.cumsum(rng.normal(0, 0.01, 3000))
     y = lowpass.first_order_lowpass(z, alpha)
     np.testing.assert_allclose(y, ref_impl.lowpass_reference(z, alpha), rtol=0, atol=1e-12)
-    assert y[0] == z[0]
-    np.testing.assert_allclose(lowpass.moving_average(z, n), ref_impl.moving_average_reference(z, n),
+    np.testing.assert_allclose(y, lfilter([alpha], [1.0, alpha - 1.0], z, zi=[(1.0 - alpha) * z[0]])[0],
                                rtol=0, atol=1e-12)
+    assert y[0] == z[0]
+    ma = lowpass.moving_average(z, n)
+    np.testing.assert_allclose(ma, ref_impl.moving_average_reference(z, n), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ma[n - 1:], lfilter(np.full(n, 1.0 / n), [1.0], z)[n - 1:], rtol=0, atol=1e-12)
     np.testing.assert_array_equal(lowpass.moving_average(z, 1), z)
     assert lowpass.moving_average(z[:5], 10).size == 5 and lowpass.moving_average(z[:0], 3).size == 0
 

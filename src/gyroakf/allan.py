@@ -19,11 +19,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from .units import ARCSEC_PER_DEG, DPH_PER_DPS, SQRT_S_PER_SQRT_H
+from .units import ARCSEC_PER_DEG, DPH_PER_DPS, FLICKER_ADEV, FLICKER_AVAR, SQRT_S_PER_SQRT_H
 
-# AVAR of flicker noise = (2 ln 2 / pi) B^2: the ADEV floor is FLICKER_ADEV B = 0.664 B.
-FLICKER_AVAR = 2.0 * np.log(2.0) / np.pi
-FLICKER_ADEV = float(np.sqrt(FLICKER_AVAR))
 # Each term in its reported unit: factor from the SI-like base (deg, s) and unit name.
 UNITS = {"Q": "arcsec", "N": "deg/sqrt(h)", "B": "deg/h", "K": "deg/h/sqrt(h)", "R": "deg/h/h"}
 FACTOR = {"Q": ARCSEC_PER_DEG, "N": SQRT_S_PER_SQRT_H, "B": DPH_PER_DPS,

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import allan, schemas
-from .units import DPH_PER_DPS
+from .units import DPH_PER_DPS, FLICKER_ADEV
 
 if TYPE_CHECKING:  # imported by the tables only: the Monte Carlo jobs write none
     import pandas as pd
@@ -75,12 +75,12 @@ def adev_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
 def slope_line(term: dict, name: str, n_points: int = 20) -> tuple[np.ndarray, np.ndarray]:
     """The IEEE 952 fixed-slope line of one read term over the taus it was read on, as
     (tau_s, adev_dph): sigma(tau) = sigma(tau0) (tau / tau0)^slope with sigma(tau0) the
-    term's value in deg/s units (B: the flat line at allan.FLICKER_ADEV B). Empty where not read."""
+    term's value in deg/s units (B: the flat line at FLICKER_ADEV B). Empty where not read."""
     if not np.isfinite(term["value"]) or not np.isfinite(term.get("tau_lo_s", np.nan)):
         return np.empty(0), np.empty(0)
     tau = np.geomspace(term["tau_lo_s"], max(term["tau_hi_s"], term["tau_lo_s"] * 1.01), n_points)
     if name == "B":
-        return tau, np.full(tau.size, term["value"] * allan.FLICKER_ADEV)
+        return tau, np.full(tau.size, term["value"] * FLICKER_ADEV)
     slope, tau0, _, factor, _ = allan.TERMS[name]
     return tau, term["value"] / factor * (tau / tau0) ** slope * DPH_PER_DPS
 

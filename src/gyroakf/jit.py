@@ -24,8 +24,12 @@ import numpy as np
 _Z = np.linspace(-1.0, 1.0, 32)
 _Q, _R = 0.01, 0.1
 
-# How each compiled entry point is called: the argument types of the stages' calls.
+# How each compiled entry point is called: the argument types of the stages' calls. Those
+# in _ANY_SIZE are compiled once for any state size (the adaptive-R filters' loops take m at
+# run time), so they are called once, whatever the sizes.
+_ANY_SIZE = {"oadev", "sage_husa", "innovation_adaptive", "vb_adaptive"}
 _CALLS = {
+    "oadev": lambda f, c: f(_Z, 100.0, np.array([0.01, 0.02])),
     "kf_and_akf": lambda f, c: f(_Z, c, _Q, _R, np.array([_R, 0.0, 0.01]), 1e-4),
     "rts_smoother": lambda f, c: f(_Z, c, _Q, _R, _R),
     "kf_loglik": lambda f, c: f(_Z, c, _Q, _R),
@@ -37,24 +41,26 @@ _CALLS = {
 
 
 def ensure_compiled(state_sizes, *functions) -> list[str]:
-    """Call each of ``functions`` (entry points named in ``_CALLS``) once for each state size,
-    each under its own exclusive lock in the numba cache directory, so a job waits only for
-    the kernels it needs. Kernels whose lock is free go first: of two jobs that start
-    together, each compiles what the other is not compiling, and then loads the rest.
-    Returns what was called."""
+    """Call each of ``functions`` (entry points named in ``_CALLS``) once for each state size
+    (once for those in ``_ANY_SIZE``), each under its own exclusive lock in the numba cache
+    directory, so a job waits only for the kernels it needs. Kernels whose lock is free go
+    first: of two jobs that start together, each compiles what the other is not compiling,
+    and then loads the rest. Returns what was called."""
     cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
     cache.mkdir(parents=True, exist_ok=True)
     sizes = sorted({int(s) for s in state_sizes})
-    pending = [(m, f) for m in sizes for f in functions]
+    calls = [(f"{f.__name__}-m{m}" if m else f.__name__, m, f) for f in functions
+             for m in ([0] if f.__name__ in _ANY_SIZE else sizes)]
+    pending = calls
     for blocking in (False, True):
         deferred = []
-        for m, f in pending:
-            with open(cache / f"{f.__name__}-m{m}.lock", "w") as lock:
+        for name, m, f in pending:
+            with open(cache / f"{name}.lock", "w") as lock:
                 try:
                     fcntl.flock(lock, fcntl.LOCK_EX | (0 if blocking else fcntl.LOCK_NB))
                 except BlockingIOError:  # another job compiles it: the blocking pass loads it
-                    deferred.append((m, f))
+                    deferred.append((name, m, f))
                     continue
-                _CALLS[f.__name__](f, np.full(m, 1.0 / m))
+                _CALLS[f.__name__](f, np.full(max(m, 1), 1.0 / max(m, 1)))
         pending = deferred
-    return [f"{f.__name__} (m = {m})" for m in sizes for f in functions]
+    return [name for name, _, _ in calls]

@@ -64,10 +64,11 @@ def predict_step(coeffs, q, x, P, u, m):
     for i in range(m):
         xp += coeffs[i] * x[i]
     for j in range(m):
-        s = 0.0
-        for i in range(m):
-            s += coeffs[i] * P[j, i]
-        u[j] = s
+        u[j] = 0.0
+    for i in range(m):  # by rows of P (symmetric): the inner loop vectorises
+        c = coeffs[i]
+        for j in range(m):
+            u[j] += c * P[i, j]
     p00 = q
     for j in range(m):
         p00 += u[j] * coeffs[j]
@@ -84,7 +85,8 @@ def state_update(x, u, xp, p00, g, m):
 
 @numba.njit(inline="always", nogil=True)
 def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
-    """Posterior for R = rk: X_k overwrites x, P_k is written to Pn (P is only read)."""
+    """Posterior for R = rk: X_k overwrites x, P_k is written to Pn (P is only read), its
+    upper triangle computed and mirrored, so that P_k is exactly symmetric."""
     s_inv = 1.0 / (p00 + rk)
     state_update(x, u, xp, p00, (zk - xp) * s_inv, m)
     f = rk * s_inv
@@ -95,8 +97,10 @@ def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
         Pn[j, 0] = v
     for i in range(1, m):
         ci = u[i - 1] * s_inv
-        for j in range(1, m):
-            Pn[i, j] = P[i - 1, j - 1] - ci * u[j - 1]
+        for j in range(i, m):
+            v = P[i - 1, j - 1] - ci * u[j - 1]
+            Pn[i, j] = v
+            Pn[j, i] = v
 
 
 STEADY_RTOL = 1e-14

@@ -3,8 +3,8 @@ the A-KF can be compared with a plain low-pass filter of the same lag."""
 
 from __future__ import annotations
 
+import numba
 import numpy as np
-from scipy.signal import lfilter
 
 
 def first_order_lowpass(z, alpha):
@@ -16,11 +16,19 @@ def first_order_lowpass(z, alpha):
     """
     if not 0.0 < alpha <= 1.0:
         raise ValueError("alpha must be in (0, 1]")
-    z = np.asarray(z, dtype=float)
-    if not z.size:
-        return z.copy()
-    # y_k = alpha z_k + (1 - alpha) y_{k-1}, started so that y_0 = z_0.
-    return lfilter([alpha], [1.0, alpha - 1.0], z, zi=[(1.0 - alpha) * z[0]])[0]
+    z = np.ascontiguousarray(z, dtype=float)
+    return _smooth(z, float(alpha)) if z.size else z.copy()
+
+
+@numba.njit(cache=True, nogil=True)
+def _smooth(z, alpha):
+    # The recursion as written: scipy.signal.lfilter does the same (tested) but its import
+    # costs every baselines job a second.
+    y = np.empty_like(z)
+    y[0] = z[0]
+    for k in range(1, z.size):
+        y[k] = y[k - 1] + alpha * (z[k] - y[k - 1])
+    return y
 
 
 def moving_average(z, n):
@@ -33,7 +41,7 @@ def moving_average(z, n):
     z = np.asarray(z, dtype=float)
     if not z.size:
         return z.copy()
-    y = lfilter(np.full(n, 1.0 / n), [1.0], z)  # each output summed afresh: no running-sum drift
+    y = np.convolve(z, np.full(n, 1.0 / n))[:z.size]  # each output summed afresh: no running-sum drift
     head = min(n - 1, z.size)
     y[:head] = np.cumsum(z[:head]) / np.arange(1, head + 1)
     return y

@@ -61,9 +61,10 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
     }
     out = {"seed": int(seed), "ar_order": tsm["n"], "d": tsm["d"], "variance_order": vm["order"],
            "q": tsm["q"]}
-    for source in cfg["model_sources"]:
-        m = kalman.filter_model(arima, variance, source, cfg["r_static"])
-        jit.ensure_compiled([m["coeffs"].size], kalman.kf_and_akf)  # once, for all batch jobs
+    models = {s: kalman.filter_model(arima, variance, s, cfg["r_static"]) for s in cfg["model_sources"]}
+    # Once for all batch jobs, which start together: each compiles what the others do not.
+    jit.ensure_compiled([m["coeffs"].size for m in models.values()], kalman.kf_and_akf, allan.oadev)
+    for source, m in models.items():
         for exp, (z, ref, against_ref) in runs.items():
             kf, akf, _ = kalman.kf_and_akf(
                 z, m["coeffs"], m["q"], m["r_static"], m["var_coef_rps"], m["floor_dps2"],

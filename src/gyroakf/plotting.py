@@ -66,8 +66,21 @@ def fig4_residual_variance(rate_dps, raw_var_dps2, resid_rate_dps, fitted_dps2, 
     return fig
 
 
-def _stride(n: int, max_points: int = 20000) -> int:
-    return max(1, n // max_points)
+def envelope(t: np.ndarray, y: np.ndarray, buckets: int = 1000) -> tuple[np.ndarray, np.ndarray]:
+    """The points of (t, y) a line plot about ``buckets`` pixel columns wide shows: runs of
+    k = ceil(n / buckets) samples (the last one shorter) each reduced to its minimum and
+    maximum, in time order. A line through them covers, run by run, what the line through
+    every sample covers, where every k-th sample misses the peaks. Series of at most
+    2 ``buckets`` samples are returned whole."""
+    n = y.size
+    if n <= 2 * buckets:
+        return t, y
+    k = -(-n // buckets)
+    runs = -(-n // k)
+    body = np.pad(y, (0, runs * k - n), mode="edge").reshape(runs, k)  # padded with a value of the last run
+    start = np.arange(0, n, k)
+    idx = np.sort(np.stack([start + body.argmin(axis=1), start + body.argmax(axis=1)]), axis=0)
+    return t[idx.T.ravel()], y[idx.T.ravel()]
 
 
 def filtered_series(runs: dict, title: str):
@@ -75,13 +88,11 @@ def filtered_series(runs: dict, title: str):
     fig, axes = figure(len(runs), 1, sharex=True, squeeze=False,
                        figsize=(7.0, 2.4 * len(runs) + 0.6))
     for ax, (source, f) in zip(axes[:, 0], runs.items()):
-        k = _stride(f["raw"].size)
-        t = f["t_s"][::k]
         for s in ("raw", "kf", "akf"):
-            ax.plot(t, f[s][::k], color=COLORS[s], label=LABELS[s], **LINE[s])
+            ax.plot(*envelope(f["t_s"], f[s]), color=COLORS[s], label=LABELS[s], **LINE[s])
         ax.set_ylabel("rate (deg/s)")
         ax.set_title(f"{source} model", loc="left", fontsize=8)
-        ax.legend(ncol=3, loc="upper right")
+        ax.legend(ncol=3, loc="lower right", bbox_to_anchor=(1.0, 1.0))  # above the band
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(title)
     fig.tight_layout()
@@ -134,13 +145,12 @@ def per_log(runs: dict, title: str, error: bool):
     n = len(runs)
     fig, axes = figure(n, 1, squeeze=False, figsize=(7.0, 1.8 * n + 0.8))
     for ax, (log, f) in zip(axes[:, 0], runs.items()):
-        k = _stride(f["raw"].size)
         ref = f["ref"] if error else 0.0
         for s in ("raw", "kf", "akf"):
-            ax.plot(f["t_s"][::k], (f[s] - ref)[::k], color=COLORS[s], label=LABELS[s], **LINE[s])
+            ax.plot(*envelope(f["t_s"], f[s] - ref), color=COLORS[s], label=LABELS[s], **LINE[s])
         ax.set_ylabel("error (deg/s)" if error else "rate (deg/s)")
         ax.set_title(log, loc="left", fontsize=8)
-    axes[0, 0].legend(ncol=3, loc="upper right")
+    axes[0, 0].legend(ncol=3, loc="lower right", bbox_to_anchor=(1.0, 1.0))  # above the band
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(title)
     fig.tight_layout()

@@ -33,6 +33,12 @@ MANIFESTS = _by_name(config["datasets"])
 onstart:
     for tmp in remove_orphaned_temporaries("results"):
         print(f"removed {tmp}: temporary of a killed run", file=sys.stderr)
+    # Snakemake's job rate limiter (--max-jobs-per-timespan, default 100/1s) ends every
+    # scheduling round with a 1 s timer that starts another round, and each finished job adds
+    # a chain of them (snakemake/snakemake#3744): about 1600 rounds, 4 s of the main
+    # process's CPU, on a default run here. It paces cluster submissions; a local run needs none.
+    if workflow.local_exec:
+        workflow.scheduler.job_rate_limiter = None
 
 
 LOGS = {ds: {log["id"]: log for log in log_table(m)} for ds, m in MANIFESTS.items()}
