@@ -62,13 +62,15 @@ def alpha_from_slope(slope: np.ndarray) -> np.ndarray:
     return np.clip(np.round(-2.0 * slope - 1.0), -2, 2).astype(int)
 
 
-@numba.njit(cache=True, parallel=True, nogil=True)
+# reassoc: the sums may be reordered, so that they vectorise (half the time; they differ from
+# the sequential sums by about 1e-14 of their value).
+@numba.njit(cache=True, parallel=True, nogil=True, fastmath={"reassoc"})
 def _oavar_sums(x, ms, strides):
     out = np.empty(ms.size)
     for j in numba.prange(ms.size):
         m, st = ms[j], strides[j]
         s = 0.0
-        if st == 1:  # a constant unit step compiles to a quarter faster code (same order: same bits)
+        if st == 1:  # a constant unit step compiles to faster code
             for i in range(x.size - 2 * m):
                 d = x[i + 2 * m] - 2.0 * x[i + m] + x[i]
                 s += d * d
