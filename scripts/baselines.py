@@ -30,8 +30,8 @@ def main(smk):
     fs = exp["fs_hz"]
     b, max_lag = samples(exp["burn_in_s"], fs), samples(exp["max_lag_s"], fs)
     arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
-    jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf,
-                        rts.rts_smoother, sage_husa.sage_husa, iae.innovation_adaptive, vb.vb_adaptive)
+    jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf, rts.rts_smoother, sage_husa.sage_husa,
+                        iae.innovation_adaptive, vb.vb_adaptive, lowpass.first_order_lowpass)
     rows = []
     for source in smk.params.sources:
         model = kalman.filter_model(arima, variance, source, smk.params.filter["r_static"])

@@ -27,9 +27,10 @@ _Q, _R = 0.01, 0.1
 # How each compiled entry point is called: the argument types of the stages' calls. Those
 # in _ANY_SIZE are compiled once for any state size (the adaptive-R filters' loops take m at
 # run time), so they are called once, whatever the sizes.
-_ANY_SIZE = {"oadev", "sage_husa", "innovation_adaptive", "vb_adaptive"}
+_ANY_SIZE = {"oadev", "first_order_lowpass", "sage_husa", "innovation_adaptive", "vb_adaptive"}
 _CALLS = {
     "oadev": lambda f, c: f(_Z, 100.0, np.array([0.01, 0.02])),
+    "first_order_lowpass": lambda f, c: f(_Z, 0.5),
     "kf_and_akf": lambda f, c: f(_Z, c, _Q, _R, np.array([_R, 0.0, 0.01]), 1e-4),
     "rts_smoother": lambda f, c: f(_Z, c, _Q, _R, _R),
     "kf_loglik": lambda f, c: f(_Z, c, _Q, _R),
