@@ -25,8 +25,8 @@ _Z = np.linspace(-1.0, 1.0, 32)
 _Q, _R = 0.01, 0.1
 
 # How each compiled entry point is called: the argument types of the stages' calls. Those
-# in _ANY_SIZE are compiled once for any state size (the adaptive-R filters' loops take m at
-# run time), so they are called once, whatever the sizes.
+# in _ANY_SIZE have one kernel for every state size (none, or m taken at run time, as the
+# adaptive-R filters' loops do), so they are called, and locked, once whatever the sizes.
 _ANY_SIZE = {"oadev", "first_order_lowpass", "sage_husa", "innovation_adaptive", "vb_adaptive"}
 _CALLS = {
     "oadev": lambda f, c: f(_Z, 100.0, np.array([0.01, 0.02])),
