@@ -5,7 +5,7 @@ import logging
 
 import pandas as pd
 
-from gyroakf import characterize, experiments, plotting
+from gyroakf import allan, characterize, experiments, jit, plotting
 from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json
 from gyroakf.rulekit import run
 from gyroakf.units import samples
@@ -14,6 +14,7 @@ from gyroakf.units import samples
 def main(smk):
     cfg, fs = smk.params.allan, smk.params.fs_hz
     burn = samples(smk.params.burn_in_s, fs)
+    jit.ensure_compiled([], allan.oadev)
     outs = iter(smk.output.series)
     files, results, ratio_rows, first = {}, {}, [], None
     for log in smk.params.logs:

@@ -3,7 +3,7 @@ written, the parameter that reproduces it and the metric definitions that do."""
 import numpy as np
 import pandas as pd
 
-from gyroakf import forensic, jit, kalman, paper
+from gyroakf import allan, forensic, jit, kalman, paper
 from gyroakf.io import read_json, read_npz, write_csv
 from gyroakf.rulekit import run
 
@@ -16,7 +16,7 @@ def main(smk):
         ref = log["ref_dps"] if "ref_dps" in log else np.full(z.size, float(rate_dps))
         data[exp] = {"z": z, "ref": ref}
     model = kalman.filter_model(read_json(smk.input.arima), read_json(smk.input.variance), "paper")
-    jit.ensure_compiled([model["coeffs"].size], kalman.kf_and_akf)
+    jit.ensure_compiled([model["coeffs"].size], kalman.kf_and_akf, allan.oadev)
     rows = forensic.forensics(data, model, paper.numbers(), smk.params.cfg)
     write_csv(smk.output[0], pd.DataFrame(rows))
 

@@ -1,7 +1,7 @@
 """Noise terms of every axis of the static or long log, and Kalibr's imu.yaml."""
 import logging
 
-from gyroakf import characterize
+from gyroakf import allan, characterize, jit
 from gyroakf.io import DataError, read_json, read_npz, save_figure, write_csv, write_text
 from gyroakf.rulekit import run
 from gyroakf.units import samples
@@ -11,6 +11,7 @@ def main(smk):
     p = smk.params
     log = read_npz(smk.input.log)
     skip = samples(p.burn_in_s, p.fs_hz)
+    jit.ensure_compiled([], allan.oadev)
     rates = {p.axis: log["rate_dps"][skip:]} | {
         k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
         if k.startswith("rate_") and k != "rate_dps"}

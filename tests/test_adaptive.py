@@ -88,7 +88,7 @@ def test_adaptive_r_settles_near_truth(fast, kw):
     est, r, P = fast(z, coeffs, q, 0.3, 0.01, store_cov=True, **kw)
     assert r[z.size // 2:].mean() == pytest.approx(r_true, rel=0.15)
     assert np.var(est - x) < 0.2 * np.var(z - x)  # and it filters
-    np.testing.assert_allclose(P, np.swapaxes(P, 1, 2), atol=1e-15)
+    np.testing.assert_array_equal(P, np.swapaxes(P, 1, 2))  # the upper triangle, mirrored
     assert np.linalg.eigvalsh(P).min() > -1e-12
 
 
@@ -136,6 +136,7 @@ def test_lowpass_and_moving_average_equal_their_loops(alpha, n):
     np.testing.assert_allclose(ma, ref_impl.moving_average_reference(z, n), rtol=0, atol=1e-12)
     np.testing.assert_allclose(ma[n - 1:], lfilter(np.full(n, 1.0 / n), [1.0], z)[n - 1:], rtol=0, atol=1e-12)
     np.testing.assert_array_equal(lowpass.moving_average(z, 1), z)
+    np.testing.assert_array_equal(lowpass.first_order_lowpass(z, 1.0), z)
     assert lowpass.moving_average(z[:5], 10).size == 5 and lowpass.moving_average(z[:0], 3).size == 0
 
 

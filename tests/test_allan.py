@@ -1,4 +1,6 @@
 """Allan deviation and IEEE 952 noise terms on data with known terms."""
+import math
+
 import allantools
 import numpy as np
 import pytest
@@ -24,6 +26,16 @@ def test_log_taus():
     assert t[0] == 0.01 and t[-1] == pytest.approx(720.0, rel=0.01)
     per_decade = (t.size - 1) / np.log10(t[-1] / t[0])
     assert 10 <= per_decade <= 16 and np.all(np.diff(t) > 0)
+
+
+def test_reordered_oadev_sums_are_within_1e13_of_the_exact_sums():
+    # 2 h at 100 Hz, the Monte Carlo's long run: the compiled sums may be vectorised in any order
+    y = 40 + np.random.default_rng(3).normal(0, 0.16, 720_000)
+    x = np.r_[0.0, np.cumsum(y - y.mean())] / 100.0
+    ms = np.array([1, 7, 100, 10_000, 72_000])
+    sums = allan._oavar_sums(x, ms, np.ones_like(ms))
+    exact = [math.fsum((x[2 * m:] - 2.0 * x[m:-m] + x[:-2 * m]) ** 2) for m in ms]
+    np.testing.assert_allclose(sums, exact, rtol=1e-13, atol=0)
 
 
 @pytest.mark.parametrize("n,fs", [(10_000, 100.0), (54_321, 10.0)])

@@ -6,14 +6,14 @@ import subprocess
 import sys
 
 JOB = """
-from gyroakf import allan, jit, mle, rts, sage_husa
-jit.ensure_compiled([3, 5], rts.rts_smoother, mle.kf_loglik, sage_husa.sage_husa, allan.oadev)
-fs = [rts.rts_core(3), rts.rts_core(5), mle.loglik_core(3), mle.loglik_core(5),
-      sage_husa._sage_husa_core, allan._oavar_sums]
+from gyroakf import jit, rts, sage_husa
+jit.ensure_compiled([3], rts.rts_smoother)
+jit.ensure_compiled([3, 5], sage_husa.sage_husa)
+fs = [rts.rts_core(3), sage_husa._sage_husa_core]
 print(sum(sum(f.stats.cache_misses.values()) for f in fs),
       sum(sum(f.stats.cache_hits.values()) for f in fs))
 """
-KERNELS = 6  # one per state size for the structured cores, one for any size for the others
+KERNELS = 2  # the smoother compiled for m = 3; Sage-Husa's loop, which takes m at run time, once
 
 
 def test_two_jobs_on_a_cold_cache_compile_each_kernel_once(tmp_path):

@@ -77,7 +77,7 @@ def test_covariance_symmetric_psd():
     z = rng.normal(0, 0.16, 5000)
     _, _, P = kalman.run_filter(z, coeffs, 1e-3, 0.03, r=0.02 + 0.02 * rng.random(z.size),
                                 store_cov=True)
-    np.testing.assert_allclose(P, np.swapaxes(P, 1, 2), atol=1e-15)
+    np.testing.assert_array_equal(P, np.swapaxes(P, 1, 2))  # the upper triangle, mirrored
     assert np.linalg.eigvalsh(P).min() > -1e-12
 
 

@@ -62,8 +62,8 @@ def alpha_from_slope(slope: np.ndarray) -> np.ndarray:
     return np.clip(np.round(-2.0 * slope - 1.0), -2, 2).astype(int)
 
 
-# reassoc: the sums may be reordered, so that they vectorise (half the time; they differ from
-# the sequential sums by about 1e-14 of their value).
+# reassoc: the sums may be reordered, so that they vectorise (half the time). The last bits
+# then depend on the CPU's vector width; both orders are within 1e-13 of the exact sum (tested).
 @numba.njit(cache=True, parallel=True, nogil=True, fastmath={"reassoc"})
 def _oavar_sums(x, ms, strides):
     out = np.empty(ms.size)

@@ -50,8 +50,10 @@ def ensure_compiled(state_sizes, *functions) -> list[str]:
     cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
     cache.mkdir(parents=True, exist_ok=True)
     sizes = sorted({int(s) for s in state_sizes})
-    calls = [(f"{f.__name__}-m{m}" if m else f.__name__, m, f) for f in functions
-             for m in ([0] if f.__name__ in _ANY_SIZE else sizes)]
+    if sizes and sizes[0] < 1:
+        raise ValueError(f"state sizes must be >= 1, not {sizes[0]}")
+    calls = [(f.__name__ if m is None else f"{f.__name__}-m{m}", m, f) for f in functions
+             for m in ([None] if f.__name__ in _ANY_SIZE else sizes)]
     pending = calls
     for blocking in (False, True):
         deferred = []
@@ -62,6 +64,6 @@ def ensure_compiled(state_sizes, *functions) -> list[str]:
                 except BlockingIOError:  # another job compiles it: the blocking pass loads it
                     deferred.append((name, m, f))
                     continue
-                _CALLS[f.__name__](f, np.full(max(m, 1), 1.0 / max(m, 1)))
+                _CALLS[f.__name__](f, np.full(m or 2, 1.0 / (m or 2)))
         pending = deferred
     return [name for name, _, _ in calls]

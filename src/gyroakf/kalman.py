@@ -172,7 +172,7 @@ def kf_core(m: int):
     array to store R_k in, or empty. With one R for all samples the gain is held once P has
     converged (module docstring), and the held P_k is what is stored.
 
-    With u = P_{k-1} Phi_1^T (P symmetric, so u_j = sum_i Phi_i P_ji) and
+    With u = P_{k-1} Phi_1^T (P symmetric, so u_j = sum_i Phi_i P_ij) and
     p = Phi_1 u + q = P-_00, the predict and update steps collapse to::
 
         S = p + R_k,  g = (z_k - Phi_1 X_{k-1}) / S

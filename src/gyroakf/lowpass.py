@@ -22,12 +22,13 @@ def first_order_lowpass(z, alpha):
 
 @numba.njit(cache=True, nogil=True)
 def _smooth(z, alpha):
-    # The recursion as written: scipy.signal.lfilter does the same (tested) but its import
-    # costs every baselines job a second.
+    # As scipy.signal.lfilter([alpha], [1, alpha - 1]) computes it (tested), whose import
+    # costs every baselines job a second; in this form alpha = 1 gives z exactly.
     y = np.empty_like(z)
     y[0] = z[0]
+    beta = 1.0 - alpha
     for k in range(1, z.size):
-        y[k] = y[k - 1] + alpha * (z[k] - y[k - 1])
+        y[k] = alpha * z[k] + beta * y[k - 1]
     return y
 
 

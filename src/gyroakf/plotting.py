@@ -68,10 +68,11 @@ def fig4_residual_variance(rate_dps, raw_var_dps2, resid_rate_dps, fitted_dps2, 
 
 def envelope(t: np.ndarray, y: np.ndarray, buckets: int = 1000) -> tuple[np.ndarray, np.ndarray]:
     """The points of (t, y) a line plot about ``buckets`` pixel columns wide shows: runs of
-    k = ceil(n / buckets) samples (the last one shorter) each reduced to its minimum and
-    maximum, in time order. A line through them covers, run by run, what the line through
-    every sample covers, where every k-th sample misses the peaks. Series of at most
-    2 ``buckets`` samples are returned whole."""
+    k = ceil(n / buckets) samples (the last one shorter when k does not divide n) each
+    reduced to its minimum and maximum, in time order. A line through them covers, run by
+    run, what the line through every sample covers, where every k-th sample misses the
+    peaks. For finite y (a NaN hides its run's extremes). Series of at most 2 ``buckets``
+    samples are returned whole."""
     n = y.size
     if n <= 2 * buckets:
         return t, y

@@ -33,11 +33,12 @@ MANIFESTS = _by_name(config["datasets"])
 onstart:
     for tmp in remove_orphaned_temporaries("results"):
         print(f"removed {tmp}: temporary of a killed run", file=sys.stderr)
-    # Snakemake's job rate limiter (--max-jobs-per-timespan, default 100/1s) ends every
-    # scheduling round with a 1 s timer that starts another round, and each finished job adds
-    # a chain of them (snakemake/snakemake#3744): about 1600 rounds, 4 s of the main
-    # process's CPU, on a default run here. It paces cluster submissions; a local run needs none.
-    if workflow.local_exec:
+    # Snakemake 9's job rate limiter (--max-jobs-per-timespan, default 100/1s, so also a
+    # value given on the command line) is off for local runs: it ends every scheduling round
+    # with a 1 s timer that starts another, and each finished job adds a chain of them (open
+    # PR snakemake/snakemake#3744), about 1600 rounds and 4 s of CPU on a default run here.
+    # It paces cluster submissions, which a local run has none of.
+    if workflow.local_exec and getattr(workflow.scheduler, "job_rate_limiter", None) is not None:
         workflow.scheduler.job_rate_limiter = None
 
 
