@@ -80,8 +80,8 @@ def envelope(t: np.ndarray, y: np.ndarray, buckets: int = 1000) -> tuple[np.ndar
     runs = -(-n // k)
     body = np.pad(y, (0, runs * k - n), mode="edge").reshape(runs, k)  # padded with a value of the last run
     start = np.arange(0, n, k)
-    idx = np.sort(np.stack([start + body.argmin(axis=1), start + body.argmax(axis=1)]), axis=0)
-    return t[idx.T.ravel()], y[idx.T.ravel()]
+    idx = np.sort(np.stack([start + body.argmin(axis=1), start + body.argmax(axis=1)]), axis=0).T.ravel()
+    return t[idx], y[idx]
 
 
 def filtered_series(runs: dict, title: str):
