@@ -62,7 +62,8 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
     out = {"seed": int(seed), "ar_order": tsm["n"], "d": tsm["d"], "variance_order": vm["order"],
            "q": tsm["q"]}
     models = {s: kalman.filter_model(arima, variance, s, cfg["r_static"]) for s in cfg["model_sources"]}
-    # Once for all batch jobs, which start together: each compiles what the others do not.
+    # Compiled once for all batch jobs, which start together (each compiles what the others
+    # do not); after the first replicate a lock and a call per kernel, 0.3 ms.
     jit.ensure_compiled([m["coeffs"].size for m in models.values()], kalman.kf_and_akf, allan.oadev)
     for source, m in models.items():
         for exp, (z, ref, against_ref) in runs.items():

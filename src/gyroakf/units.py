@@ -1,5 +1,6 @@
 """Unit conversions, defined once: rates are deg/s in data and names, rad/s where a model
-needs it (Eq. 1), deg/h in Allan-deviation reports, lags in ms in tables."""
+needs it (Eq. 1), deg/h in Allan-deviation reports, lags in ms in tables; and IEEE 952's
+flicker constant, here so that the report's scripts need not import the compiled ADEV."""
 
 import numpy as np
 
