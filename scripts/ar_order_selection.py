@@ -1,15 +1,14 @@
 """AIC and BIC of AR(1..N) on the differenced constant-rate logs, per log and pooled."""
 import numpy as np
-import pandas as pd
 
 from gyroakf import timeseries as ts
-from gyroakf.io import DataError, read_npz, write_csv
+from gyroakf.io import DataError, read_csv, read_npz, write_csv
 from gyroakf.rulekit import run
 
 
 def resolve_d(cfg, stationarity_csv):
     if cfg["d"] == "auto":
-        return int(pd.read_csv(stationarity_csv).chosen_d_overall.iloc[0])
+        return int(read_csv(stationarity_csv)["chosen_d_overall"][0])
     return int(cfg["d"])
 
 
@@ -34,7 +33,7 @@ def main(smk):
                          "nobs": f["nobs"], "sigma2": f["sigma2"], "aic": f["aic"],
                          "bic": f["bic"], "best_aic": f["n"] == best_aic,
                          "best_bic": f["n"] == best_bic})
-    write_csv(smk.output[0], pd.DataFrame(rows))
+    write_csv(smk.output[0], rows)
 
 
 run(main, snakemake)  # noqa: F821

@@ -2,24 +2,25 @@
 import logging
 
 import numpy as np
-import pandas as pd
 
 from gyroakf import timeseries as ts
-from gyroakf.io import read_npz, write_csv, write_json
+from gyroakf.io import read_csv, read_npz, write_csv, write_json
 from gyroakf.rulekit import run
 
 
 def main(smk):
     cfg = smk.params.cfg
-    orders = pd.read_csv(smk.input.orders)
-    d = int(orders.d.iloc[0])
-    st = pd.read_csv(smk.input.stationarity).drop_duplicates("log_id")
-    tests_d = int(st.chosen_d_overall.iloc[0])
-    agree = int((st.chosen_d_log == tests_d).sum())
-    d_reason = (f"ADF/KPSS choose d = {tests_d} for {agree} of {len(st)} constant-rate logs"
+    orders = read_csv(smk.input.orders)
+    d = int(orders["d"][0])
+    st = read_csv(smk.input.stationarity)
+    first = np.unique(st["log_id"], return_index=True)[1]  # a row per log (one per test in the file)
+    tests_d = int(st["chosen_d_overall"][0])
+    agree = int((st["chosen_d_log"][first] == tests_d).sum())
+    d_reason = (f"ADF/KPSS choose d = {tests_d} for {agree} of {first.size} constant-rate logs"
                 + (" (timeseries.d: auto)" if cfg["d"] == "auto" else f"; configured d = {d}"))
-    pooled = orders[orders.scope == "pooled"]
-    fits = [{"n": r.n, "aic": r.aic, "bic": r.bic} for r in pooled.itertuples()]
+    pooled = orders["scope"] == "pooled"
+    fits = [{"n": int(n), "aic": float(a), "bic": float(b)}
+            for n, a, b in zip(orders["n"][pooled], orders["aic"][pooled], orders["bic"][pooled])]
     n, criterion = ts.resolve_order(cfg["ar_order"], fits)
     x = [read_npz(p)["rate_dps"] for p in smk.input.logs]
     z = [np.diff(xi, n=d) for xi in x]
@@ -32,7 +33,7 @@ def main(smk):
         rows += coefficient_rows(log_id, rate, d, n, f, ts.implied(f["ar"], [zi]))
     pooled = {"ar": model["ar"], "se": model["ar_se"], "sigma2": model["sigma2"]}
     rows = coefficient_rows("pooled", np.nan, d, n, pooled, model["implied"]) + rows
-    write_csv(smk.output.coefficients, pd.DataFrame(rows))
+    write_csv(smk.output.coefficients, rows)
 
     pm = ts.paper_model()
     resid_paper = [float(np.var(ts.residuals(xi, pm["arima"]))) for xi in x]

@@ -1,7 +1,5 @@
 """Per dataset: the data-quality table (effective update rate, quantisation, spikes, gaps,
 samples dropped by windows) and the calibration of the gyro against each reference."""
-import pandas as pd
-
 from gyroakf.io import read_npz, write_csv
 from gyroakf.rulekit import run
 
@@ -20,10 +18,10 @@ def main(smk):
         cal = fields(f, "calibration_")
         if cal:
             c_rows.append(where | cal)
-    write_csv(smk.output.quality, pd.DataFrame(q_rows))
+    write_csv(smk.output.quality, q_rows)
     cols = ["log", "kind", "file", "t_start_s", "t_end_s", "bias_dps", "bias_se_dps", "scale",
             "scale_se", "sign", "residual_var_dps2", "n", "hac_lags", "ref_span_dps", "applied"]
-    write_csv(smk.output.calibration, pd.DataFrame(c_rows, columns=cols))
+    write_csv(smk.output.calibration, c_rows, columns=cols)
 
 
 run(main, snakemake)  # noqa: F821

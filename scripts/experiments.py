@@ -5,7 +5,6 @@ first): Table 2 (constant rate, Fig. 5) and the long-term runs (Fig. 8) by
 and the KF variance ratio at the constant rate against R/q with the R/q each of the paper's
 Table 2 ratios would need."""
 import numpy as np
-import pandas as pd
 
 from gyroakf import experiments, jit, kalman, paper, plotting
 from gyroakf.io import read_json, read_npz, save_figure, write_csv
@@ -26,7 +25,7 @@ def main(smk):
 
 def table2(smk):
     runs = filtered_runs(smk, "constant", experiments.constant_rate, "movmean_window_s")
-    write_csv(smk.output.table2, pd.DataFrame(runs["rows"]))
+    write_csv(smk.output.table2, runs["rows"])
     title = first_title(smk.params.exp["constant"], "Fig. 5  Constant rate")
     save_figure(plotting.filtered_series(runs["first"], title), smk.output.fig5)
 
@@ -34,8 +33,8 @@ def table2(smk):
 def long_term(smk):
     out = smk.output
     runs = filtered_runs(smk, "long", experiments.constant_rate, "movmean_window_s")
-    write_csv(out.long, pd.DataFrame(runs["rows"]))
-    write_csv(out.long_summary, pd.DataFrame(experiments.summary(runs["rows"])))
+    write_csv(out.long, runs["rows"])
+    write_csv(out.long_summary, experiments.summary(runs["rows"]))
     title = first_title(smk.params.exp["long"], "Fig. 8  Long term")
     save_figure(plotting.filtered_series(runs["first"], title), out.fig8)
     save_figure(plotting.per_log(runs["by_log"], f"Every long log ({smk.params.sources[0]} model)",
@@ -45,8 +44,8 @@ def long_term(smk):
 def changing(smk):
     out = smk.output
     runs = filtered_runs(smk, "changing", experiments.changing_rate, "max_lag_s")
-    write_csv(out.changing, pd.DataFrame(runs["rows"]))
-    write_csv(out.changing_summary, pd.DataFrame(experiments.summary(runs["rows"])))
+    write_csv(out.changing, runs["rows"])
+    write_csv(out.changing_summary, experiments.summary(runs["rows"]))
     zoom_s = smk.params.exp["changing"]["changing_zoom_s"]
     save_figure(plotting.changing_rate(runs["first"], zoom_s), out.fig6)
     save_figure(plotting.changing_rate_error(runs["first"]), out.fig7)
@@ -95,13 +94,12 @@ def sensitivity(smk, exp):
         rows += [{"model_source": source, "r_over_q": rq, "r_dps2": rq * q, "q_dps2": q,
                   "var_ratio": v} for rq, v in zip(ratios, vr)]
         for name, target in targets.items():
+            rq_needed = crossing(ratios, vr, target)
             needed.append({"model_source": source, "paper_filter": name, "paper_ratio": target,
-                           "r_over_q_needed": crossing(ratios, vr, target), "q_dps2": q})
-    write_csv(smk.output.sensitivity, pd.DataFrame(rows))
-    nd = pd.DataFrame(needed)
-    nd["r_needed_dps2"] = nd.r_over_q_needed * nd.q_dps2
-    write_csv(smk.output.sensitivity_needed, nd)
-    save_figure(plotting.sensitivity(ratios, curves, targets, nd), smk.output.sensitivity_fig)
+                           "r_over_q_needed": rq_needed, "q_dps2": q, "r_needed_dps2": rq_needed * q})
+    write_csv(smk.output.sensitivity, rows)
+    write_csv(smk.output.sensitivity_needed, needed)
+    save_figure(plotting.sensitivity(ratios, curves, targets, needed), smk.output.sensitivity_fig)
 
 
 def crossing(x, y, target):

@@ -1,19 +1,18 @@
 """Fig. 1: measured variances, the fitted V(w) and the paper's Eq. 1."""
 import numpy as np
-import pandas as pd
 
 from gyroakf import paper, plotting, variance
-from gyroakf.io import read_json, save_figure
+from gyroakf.io import read_csv, read_json, save_figure
 from gyroakf.rulekit import run
 
 
 def main(smk):
-    t = pd.read_csv(smk.input.table)
+    t = read_csv(smk.input.table)
     m = read_json(smk.input.model)
     lo, hi = m["rate_range_dps"]
     w = np.linspace(lo, hi, 301)
     fig = plotting.fig1_variance_model(
-        t.rate_dps, t.var_dps2, w, variance.evaluate(np.array(m["var_coef_rps"]), w, m["floor_dps2"]),
+        t["rate_dps"], t["var_dps2"], w, variance.evaluate(np.array(m["var_coef_rps"]), w, m["floor_dps2"]),
         variance.evaluate(paper.EQ1_RPS, w), m["order"])
     save_figure(fig, smk.output[0])
 

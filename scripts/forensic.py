@@ -1,7 +1,6 @@
 """One dataset's forensic rows: for each filtered number the paper prints, the method as
 written, the parameter that reproduces it and the metric definitions that do."""
 import numpy as np
-import pandas as pd
 
 from gyroakf import allan, forensic, jit, kalman, paper
 from gyroakf.io import read_json, read_npz, write_csv
@@ -18,7 +17,7 @@ def main(smk):
     model = kalman.filter_model(read_json(smk.input.arima), read_json(smk.input.variance), "paper")
     jit.ensure_compiled([model["coeffs"].size], kalman.kf_and_akf, allan.oadev)
     rows = forensic.forensics(data, model, paper.numbers(), smk.params.cfg)
-    write_csv(smk.output[0], pd.DataFrame(rows))
+    write_csv(smk.output[0], rows)
 
 
 run(main, snakemake)  # noqa: F821

@@ -2,7 +2,6 @@
 import logging
 
 import numpy as np
-import pandas as pd
 
 from gyroakf import jit, mle
 from gyroakf.io import read_json, read_npz, write_csv, write_json
@@ -30,7 +29,7 @@ def main(smk):
     for i, (c, se) in enumerate(zip(res["var_coef_rps"], res["var_coef_se"])):
         rows.append({"parameter": f"c{i} of R(w), w in rad/s", "unit": f"(deg/s)^2/(rad/s)^{i}",
                      "mle": c, "se": se, "moment_based": moment[i] if i < len(moment) else np.nan})
-    write_csv(smk.output.table, pd.DataFrame(rows))
+    write_csv(smk.output.table, rows)
 
 
 run(main, snakemake)  # noqa: F821

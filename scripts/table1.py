@@ -1,6 +1,4 @@
 """Table 1: variance of the raw output at each constant rate (files of one rate pooled)."""
-import pandas as pd
-
 from gyroakf import markdown, variance
 from gyroakf.io import read_npz, write_csv, write_text
 from gyroakf.rulekit import run
@@ -10,10 +8,10 @@ def main(smk):
     by_rate = {}
     for path, rate in zip(smk.input.logs, smk.params.rates, strict=True):
         by_rate.setdefault(rate, []).append(variance.log_stats(read_npz(path)["rate_dps"]))
-    df = pd.DataFrame(variance.table1(by_rate))
-    write_csv(smk.output.csv, df)
-    md = markdown.table(([f"{r.rate_dps:g}", str(r.n), f"{r.mean_dps:.4f}", f"{r.var_dps2:.4f}"]
-                         for r in df.itertuples()),
+    rows = variance.table1(by_rate)
+    write_csv(smk.output.csv, rows)
+    md = markdown.table(([f"{r['rate_dps']:g}", str(r["n"]), f"{r['mean_dps']:.4f}", f"{r['var_dps2']:.4f}"]
+                         for r in rows),
                         ["rate (deg/s)", "n", "mean (deg/s)", "variance ((deg/s)^2)"], "rrrr")
     write_text(smk.output.md, "\n".join(md) + "\n")
 

@@ -1,23 +1,20 @@
 """Eq. 1: fit V(w) to Table 1 (w in rad/s), check the order, store both unit forms."""
 import logging
 
-import pandas as pd
-
 from gyroakf import paper, variance
-from gyroakf.io import write_csv, write_json
+from gyroakf.io import read_csv, write_csv, write_json
 from gyroakf.rulekit import run
 
 
 def main(smk):
     cfg = smk.params.cfg
-    t = pd.read_csv(smk.input.table)
-    rate, var = t.rate_dps.to_numpy(), t.var_dps2.to_numpy()
+    t = read_csv(smk.input.table)
+    rate, var = t["rate_dps"], t["var_dps2"]
     vm = variance.variance_model(rate, var, cfg["order"], cfg["floor_dps2"], smk.input.table,
                                  cfg["max_order_checked"])
     var_coef_rps = vm["var_coef_rps"]
     logging.info("variance model order %d: %s", vm["order"], vm["order_reason"])
-    orders = pd.DataFrame(vm["order_rows"], columns=["order", "rss", "loo_rmse", "aicc"])
-    write_csv(smk.output.orders, orders)
+    write_csv(smk.output.orders, vm["order_rows"], columns=["order", "rss", "loo_rmse", "aicc"])
     model = {
         "form": "V(w) = sum_i c_i w^i, coefficients ascending (c0 first)",
         "sample_rate_hz": smk.params.fs_hz,

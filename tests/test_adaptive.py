@@ -218,3 +218,15 @@ def test_mle_noise_with_more_rates_than_coefficients():
     assert np.all(np.abs(fit["var_coef_rps"] - c_true) < 3 * fit["var_coef_se"])
     with pytest.raises(ValueError, match="distinct rates"):
         mle.mle_noise(zs[:2], rates[:2], coeffs, order=2)
+
+
+def test_central_hessian_is_exact_on_a_quadratic_and_matches_statsmodels():
+    from statsmodels.tools.numdiff import approx_hess3
+
+    a = np.array([[4.0, 1.0, -0.5], [1.0, 3.0, 0.2], [-0.5, 0.2, 2.0]])
+    quad = lambda x: 0.5 * x @ a @ x + x.sum()  # noqa: E731
+    x0 = np.array([0.3, -2.0, 5.0])  # no truncation error: only rounding
+    np.testing.assert_allclose(mle.central_hessian(quad, x0), a, rtol=1e-5, atol=1e-5)
+    f = lambda x: np.exp(x[0]) * np.sin(x[1]) + x[0] ** 2 * x[2] ** 3  # noqa: E731
+    x1 = np.array([-1.3, 0.7, 4.0])
+    np.testing.assert_array_equal(mle.central_hessian(f, x1), approx_hess3(x1, f))

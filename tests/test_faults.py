@@ -44,20 +44,22 @@ def running_script(group: int, name: str) -> bool:
 
 
 def interrupted_run(d: Path) -> None:
-    """In a copy of a finished run, the Allan stage forced to run again (and with it the jobs
-    after it: notebooks, reports): SIGINT the workflow once that job's script is running (its
-    process, not its output folder, which Snakemake makes first), then run it again; a run
-    that ends otherwise fails with Snakemake's output."""
-    shutil.rmtree(d / "results/tiny-sim/allan")
+    """In a copy of a finished run, the Monte Carlo summary (three outputs: two tables and a
+    figure) forced to run again, and with it the report that reads it: SIGINT the workflow
+    once that job's script is running (its process, not its outputs), then run it again; a
+    run that ends otherwise fails with Snakemake's output. A job near the end of the DAG,
+    so that the resumed run is seconds, not the allan stage and the notebooks after it."""
+    for f in ("tables/monte_carlo.csv", "tables/monte_carlo_summary.csv", "figures/monte_carlo.png"):
+        (d / "results/tiny-sim" / f).unlink()
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
     out = d / "interrupted_run.log"
     with open(out, "w") as log:
-        p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "allan_tiny_sim"], cwd=d, env=env,
+        p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "monte_carlo"], cwd=d, env=env,
                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.time() + 120
-        while not running_script(p.pid, "allan") and p.poll() is None and time.time() < deadline:
+        while not running_script(p.pid, "monte_carlo") and p.poll() is None and time.time() < deadline:
             time.sleep(0.02)
-        assert p.poll() is None, f"run ended (rc {p.returncode}) before its Allan job ran:\n" \
+        assert p.poll() is None, f"run ended (rc {p.returncode}) before its Monte Carlo job ran:\n" \
                                  f"{out.read_text()[-3000:]}"
         os.killpg(p.pid, signal.SIGINT)
         assert p.wait(timeout=120) != 0, f"run finished despite the signal:\n{out.read_text()[-3000:]}"

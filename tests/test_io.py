@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gyroakf.io import DataError, write_columns_csv, write_csv
+from gyroakf.io import DataError, read_csv, write_columns_csv, write_csv
 from gyroakf.manifest import check_manifest, log_table
 from gyroakf.readers import read_log
 
@@ -247,3 +247,53 @@ def test_write_columns_csv_writes_what_pandas_writes(tmp_path):
         write_columns_csv(tmp_path / "fast.csv", cols, float_format=fmt)
         write_csv(tmp_path / "pandas.csv", pd.DataFrame(cols), float_format=fmt)
         assert (tmp_path / "fast.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()
+
+
+# Tables with every kind of column the stages write: bools, integers, floats with and
+# without gaps (None, NaN), inf, -0, text with commas, quotes and newlines, mixed columns,
+# numpy scalars, a column missing from some rows, a column that is all gaps.
+ROW_TABLES = [
+    [{"a": 1, "b": 2.5, "c": True, "d": "x"}, {"a": 2, "b": np.nan, "c": False, "d": "y, z"}],
+    [{"n": np.int64(3), "v": np.float64(1e-9), "ok": np.bool_(True)},
+     {"n": 7200000, "v": -0.0, "ok": np.False_}],
+    [{"a": 1, "b": None}, {"a": None, "b": None}, {"a": 3}],
+    [{"x": 'say "hi"', "y": float("inf"), "z": True}, {"x": "two\nlines", "y": -float("inf"), "z": None}],
+    [{"m": 1, "s": "1"}, {"m": 2.0, "s": 2}, {"m": True, "s": 3.5}],
+    [{"k": "a", "late": 1.25}, {"k": "b"}, {"k": "c", "other": 123456789}],
+    [{"v": 0.1 + 0.2, "w": 1.0 / 3.0, "i": -12, "t": ""}],
+]
+
+
+@pytest.mark.parametrize("rows", ROW_TABLES)
+@pytest.mark.parametrize("fmt", ["%.6g", "%.10g"])
+def test_write_csv_of_rows_writes_what_pandas_writes(tmp_path, rows, fmt):
+    write_csv(tmp_path / "rows.csv", rows, float_format=fmt)
+    write_csv(tmp_path / "pandas.csv", pd.DataFrame(rows), float_format=fmt)
+    assert (tmp_path / "rows.csv").read_text() == (tmp_path / "pandas.csv").read_text()
+    cols = ["late", "k", "absent"] if "k" in rows[0] else list(rows[0])[::-1]
+    write_csv(tmp_path / "rows.csv", rows, float_format=fmt, columns=cols)
+    write_csv(tmp_path / "pandas.csv", pd.DataFrame(rows, columns=cols), float_format=fmt)
+    assert (tmp_path / "rows.csv").read_text() == (tmp_path / "pandas.csv").read_text()
+
+
+@pytest.mark.parametrize("rows", ROW_TABLES)
+def test_read_csv_types_columns_as_pandas_does(tmp_path, rows):
+    p = tmp_path / "t.csv"
+    write_csv(p, rows)
+    ours, theirs = read_csv(p), pd.read_csv(p, keep_default_na=False, na_values=[""])
+    assert list(ours) == list(theirs.columns)
+    for name, col in ours.items():
+        ref = theirs[name]
+        if ref.dtype.kind not in "biuf":  # text, or True/False with gaps: compared as text
+            assert col.dtype.kind == "U" and list(col) == ["" if v is np.nan or v != v else str(v)
+                                                           for v in ref], name
+        else:
+            assert col.dtype == ref.dtype, name
+            np.testing.assert_array_equal(col, ref.to_numpy(), err_msg=name)
+
+
+def test_write_csv_of_no_rows_is_the_header(tmp_path):
+    write_csv(tmp_path / "rows.csv", [], columns=["a", "b"])
+    write_csv(tmp_path / "pandas.csv", pd.DataFrame([], columns=["a", "b"]))
+    assert (tmp_path / "rows.csv").read_text() == (tmp_path / "pandas.csv").read_text() == "a,b\n"
+    assert {k: v.size for k, v in read_csv(tmp_path / "rows.csv").items()} == {"a": 0, "b": 0}

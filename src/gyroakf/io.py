@@ -7,9 +7,11 @@ line that names the file and what is wrong.
 
 from __future__ import annotations
 
+import csv
 import glob
 import json
 import os
+import re
 import socket
 import tempfile
 from contextlib import contextmanager
@@ -103,9 +105,66 @@ def read_json(path) -> dict:
         return json.load(f)
 
 
-def write_csv(path, df: pd.DataFrame, float_format: str = "%.6g") -> None:
+def write_csv(path, table: pd.DataFrame | list[dict], float_format: str = "%.6g",
+              columns: list[str] | None = None) -> None:
+    """A table as CSV: a DataFrame by ``to_csv(index=False, float_format=...)``, or rows
+    (dicts; the columns in order of first appearance, or ``columns``) as that DataFrame
+    would write them, without importing pandas (a quarter of a small job's time): see
+    :func:`_cells`."""
     with atomic_path(path, ".csv") as tmp:
-        df.to_csv(tmp, index=False, float_format=float_format, lineterminator="\n")
+        if not isinstance(table, list):
+            table.to_csv(tmp, index=False, float_format=float_format, lineterminator="\n")
+            return
+        cols = columns if columns is not None else list(dict.fromkeys(k for r in table for k in r))
+        cells = [_cells([r.get(c) for r in table], float_format) for c in cols]
+        with open(tmp, "w", encoding="utf-8", newline="") as f:
+            w = csv.writer(f, lineterminator="\n")
+            w.writerow(cols)
+            w.writerows(zip(*cells))
+
+
+def _missing(v) -> bool:
+    return v is None or (isinstance(v, (float, np.floating)) and np.isnan(v))
+
+
+def _cells(values: list, float_format: str) -> list[str]:
+    """One column's cells by pandas' rules for a column of these values: all bool (no gap)
+    -> True/False; all integers (no gap) -> the integer; numbers, with gaps (None or NaN)
+    or not -> ``float_format``; anything else -> str(value); a gap -> empty."""
+    given = [v for v in values if not _missing(v)]
+    flags = [isinstance(v, (bool, np.bool_)) for v in given]
+    full = len(given) == len(values) and bool(given)
+    if full and all(flags):
+        return [str(bool(v)) for v in values]
+    if not any(flags) and all(isinstance(v, (int, float, np.integer, np.floating)) for v in given):
+        if full and all(isinstance(v, (int, np.integer)) for v in given):
+            return [str(int(v)) for v in values]
+        return ["" if _missing(v) else float_format % float(v) for v in values]
+    return ["" if _missing(v) else str(v) for v in values]
+
+
+_INT = re.compile(r"[+-]?[0-9]+")
+
+
+def read_csv(path) -> dict[str, np.ndarray]:
+    """A CSV table (as :func:`write_csv` writes it) by columns, typed as ``pandas.read_csv``
+    types them: all integers -> int64, numbers (empty cells NaN) -> float, all True/False ->
+    bool, anything else -> str (empty cells ''). For the jobs that need no pandas."""
+    with open(path, encoding="utf-8", newline="") as f:
+        header, *rows = list(csv.reader(f))
+    out = {}
+    for name, cells in zip(header, zip(*rows, strict=True) if rows else [()] * len(header)):
+        given = [c for c in cells if c != ""]
+        if given and len(given) == len(cells) and all(_INT.fullmatch(c) for c in given):
+            out[name] = np.array([int(c) for c in cells], dtype=np.int64)
+        elif given and len(given) == len(cells) and all(c in ("True", "False") for c in given):
+            out[name] = np.array([c == "True" for c in cells])
+        else:
+            try:
+                out[name] = np.array([float(c) if c else np.nan for c in cells])
+            except ValueError:
+                out[name] = np.array(cells, dtype=str)
+    return out
 
 
 def write_columns_csv(path, columns: dict, float_format: str = "%.6g") -> None:

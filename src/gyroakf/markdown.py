@@ -1,8 +1,9 @@
-"""Markdown tables of the reports, by pandas' ``DataFrame.to_markdown`` (tabulate)."""
+"""Markdown tables of the reports, by tabulate's ``pipe`` format (what pandas'
+``DataFrame.to_markdown`` calls), without importing pandas."""
 
 from __future__ import annotations
 
-import pandas as pd
+from tabulate import tabulate
 
 ALIGN = {"l": "left", "r": "right"}
 
@@ -11,6 +12,5 @@ def table(rows, header: list[str], align: str) -> list[str]:
     """The lines of a Markdown table: ``rows`` of cells the caller formatted as text (kept as
     they are: no number parsing), under ``header``; ``align`` holds a letter per column,
     ``l`` (left) or ``r`` (right)."""
-    df = pd.DataFrame(list(rows), columns=header, dtype=object)
-    return df.to_markdown(index=False, disable_numparse=True,
-                          colalign=[ALIGN[a] for a in align]).splitlines()
+    return tabulate([list(r) for r in rows], headers=header, tablefmt="pipe", disable_numparse=True,
+                    colalign=[ALIGN[a] for a in align]).splitlines()

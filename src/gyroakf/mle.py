@@ -12,7 +12,6 @@ import functools
 import numba
 import numpy as np
 from scipy.optimize import minimize
-from statsmodels.tools.numdiff import approx_hess3
 
 from . import kalman
 from . import timeseries as ts
@@ -80,6 +79,26 @@ def _residual_variance(z, coeffs):
     return float(np.var(ts.residuals(z, coeffs)))
 
 
+def central_hessian(f, x: np.ndarray) -> np.ndarray:
+    """Central-difference Hessian of a scalar f at x, each element from four evaluations::
+
+        H_ij = [f(x + h_i e_i + h_j e_j) - f(x + h_i e_i - h_j e_j)
+                - (f(x - h_i e_i + h_j e_j) - f(x - h_i e_i - h_j e_j))] / (4 h_i h_j)
+
+    with h_i = eps^(1/4) max(|x_i|, 0.1), the step that balances truncation against rounding
+    for a second difference; the rule (and so the numbers) of statsmodels' ``approx_hess3``,
+    which tests compare it with, without importing statsmodels (a second per job)."""
+    x = np.asarray(x, dtype=float)
+    h = np.finfo(float).eps ** 0.25 * np.maximum(np.abs(x), 0.1)
+    e = np.diag(h)
+    out = np.outer(h, h)
+    for i in range(x.size):
+        for j in range(i, x.size):
+            out[i, j] = out[j, i] = (f(x + e[i] + e[j]) - f(x + e[i] - e[j])
+                                     - (f(x - e[i] + e[j]) - f(x - e[i] - e[j]))) / (4.0 * out[i, j])
+    return out
+
+
 def mle_noise(z_list, rate_dps_list, coeffs, order=2, p0=None, burn_in=100):
     """Maximum-likelihood q and rate-dependent R(w) = sum_i c_i w^i (w in rad/s, ascending).
 
@@ -97,7 +116,7 @@ def mle_noise(z_list, rate_dps_list, coeffs, order=2, p0=None, burn_in=100):
 
     Optimiser: scipy L-BFGS-B on the mean negative log-likelihood per sample (well scaled
     gradients), 3-point numerical gradient. Standard errors: inverse of the central-difference
-    Hessian (statsmodels ``approx_hess3``) of the total negative log-likelihood in theta, mapped
+    Hessian (:func:`central_hessian`) of the total negative log-likelihood in theta, mapped
     by the delta method (q_se = q se(log q); cov(c) = J cov(log v) J^T, J = A^{-1} diag(v)).
 
     Returns a dict: q, q_se, var_coef_rps (R(w), ascending, w in rad/s), var_coef_se, loglik,
@@ -167,7 +186,7 @@ def mle_noise(z_list, rate_dps_list, coeffs, order=2, p0=None, burn_in=100):
     res = minimize(lambda t: nll(t) / nobs, theta0, method="L-BFGS-B", jac="3-point",
                    options={"gtol": 1e-9, "ftol": 1e-14, "maxiter": 2000})
     theta = res.x
-    Hm = approx_hess3(theta, nll)
+    Hm = central_hessian(nll, theta)
     eig = np.linalg.eigvalsh(0.5 * (Hm + Hm.T))
     pd = bool(eig.min() > 0)
     cov = np.linalg.inv(Hm) if pd else np.full_like(Hm, np.nan)

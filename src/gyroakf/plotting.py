@@ -159,13 +159,14 @@ def per_log(runs: dict, title: str, error: bool):
 
 
 def sensitivity(r_over_q, curves: dict, paper: dict, needed):
-    """KF variance ratio against R/q, with the paper's Table 2 ratios marked."""
+    """KF variance ratio against R/q, with the paper's Table 2 ratios marked; ``needed``: rows
+    (model_source, paper_ratio, r_over_q_needed) of the R/q where each curve reaches them."""
     fig, ax = figure()
     for (source, vr), color in zip(curves.items(), (COLORS["akf"], COLORS["paper"])):
         ax.loglog(r_over_q, vr, color=color, label=f"{source} model")
-        for _, row in needed[needed.model_source == source].iterrows():
-            if np.isfinite(row.r_over_q_needed):
-                ax.plot(row.r_over_q_needed, row.paper_ratio, "o", color=color, ms=4)
+        for row in needed:
+            if row["model_source"] == source and np.isfinite(row["r_over_q_needed"]):
+                ax.plot(row["r_over_q_needed"], row["paper_ratio"], "o", color=color, ms=4)
     for name, ratio in paper.items():
         ax.axhline(ratio, color="k", lw=0.7, ls=":")
         ax.text(r_over_q[0], ratio, f" paper {LABELS[name]} {ratio:.1%}", va="bottom", fontsize=7)
