@@ -120,3 +120,17 @@ def test_adf_matches_statsmodels(kind):
 def test_adf_rejects_a_constant_series():
     with pytest.raises(ValueError, match="constant"):
         ts.adf_test(np.ones(100))
+
+
+def test_autocorrelations_match_statsmodels_and_an_ar1():
+    from statsmodels.tsa.stattools import acf, pacf
+
+    rng = np.random.default_rng(11)
+    x = lfilter([1.0], [1.0, -0.7], rng.standard_normal(20000))  # AR(1), phi = 0.7
+    r, p = ts.autocorrelation(x, 12), ts.partial_autocorrelation(x, 12)
+    np.testing.assert_allclose(r, acf(x, nlags=12, fft=True), atol=1e-12)
+    np.testing.assert_allclose(p, pacf(x, nlags=12, method="ywm"), atol=1e-12)
+    # Known answers: r(k) = 0.7^k, phi_11 = 0.7 and phi_kk = 0 beyond (within 4 / sqrt(n)).
+    np.testing.assert_allclose(r[:4], 0.7 ** np.arange(4), atol=0.03)
+    assert p[1] == pytest.approx(0.7, abs=0.03) and np.all(np.abs(p[2:]) < 4 / np.sqrt(x.size))
+    assert ts.lag1_autocorrelation(x) == r[1]

@@ -12,10 +12,16 @@ import yaml
 SCHEMA_DIR = Path(__file__).resolve().parents[2] / "workflow" / "schemas"
 
 
+def load_schema(path) -> dict:
+    """A schema file, parsed by libyaml when PyYAML has it (a tenth of the pure-Python
+    parser's time, read at every Snakemake start); the same safe subset either way."""
+    with open(path, encoding="utf-8") as f:
+        return yaml.load(f, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # noqa: S506
+
+
 @functools.cache
 def _load(name: str) -> dict:
-    with open(SCHEMA_DIR / name, encoding="utf-8") as f:
-        return yaml.safe_load(f)
+    return load_schema(SCHEMA_DIR / name)
 
 
 def defaults(section: str, schema: str = "config.schema.yaml") -> dict:

@@ -218,10 +218,36 @@ def residuals(x: np.ndarray, coeffs: np.ndarray) -> np.ndarray:
     return x[m:] - X @ coeffs
 
 
+def autocorrelation(z: np.ndarray, nlags: int) -> np.ndarray:
+    """Sample autocorrelation r(0..nlags) about the mean, the biased (1/N) estimator that
+    keeps the sequence positive definite::
+
+        r(k) = sum_t (z_t - zbar)(z_{t+k} - zbar) / sum_t (z_t - zbar)^2
+    """
+    z = np.asarray(z, float) - np.mean(z)
+    return np.array([np.dot(z[k:], z[:z.size - k]) for k in range(nlags + 1)]) / np.dot(z, z)
+
+
 def lag1_autocorrelation(z: np.ndarray) -> float:
     """r(1) of a series about its mean; -0.5 for differenced white noise (an MA unit root)."""
-    z = z - z.mean()
-    return float(np.dot(z[1:], z[:-1]) / np.dot(z, z))
+    return float(autocorrelation(z, 1)[1])
+
+
+def partial_autocorrelation(z: np.ndarray, nlags: int) -> np.ndarray:
+    """Partial autocorrelation phi_kk (k = 0..nlags) by the Durbin-Levinson recursion on
+    :func:`autocorrelation` (the Yule-Walker estimate, statsmodels' ``pacf(method='ywm')``)::
+
+        phi_kk = (r(k) - sum_{j<k} phi_{k-1,j} r(k-j)) / v_{k-1},   v_k = v_{k-1} (1 - phi_kk^2)
+        phi_kj = phi_{k-1,j} - phi_kk phi_{k-1,k-j}
+    """
+    r = autocorrelation(z, nlags)
+    out, phi, v = np.ones(nlags + 1), np.empty(0), 1.0
+    for k in range(1, nlags + 1):
+        a = (r[k] - phi @ r[k - 1:0:-1]) / v
+        phi = np.r_[phi - a * phi[::-1], a]
+        v *= 1.0 - a * a
+        out[k] = a
+    return out
 
 
 def best_order(fits: list[dict], criterion: str) -> int:

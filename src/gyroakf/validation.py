@@ -17,6 +17,7 @@ import yaml
 from .io import DataError
 from .manifest import check_manifest, check_one_place, list_files, log_table
 from .messages import short_repr, shorten
+from .schemas import load_schema
 
 MAX_MANIFEST_BYTES = 1_000_000
 
@@ -118,8 +119,7 @@ def check_schema(obj, schema_path, source: str, set_default: bool = True) -> Non
     from jsonschema import validators
     from jsonschema.exceptions import relevance
 
-    with open(schema_path, encoding="utf-8") as f:
-        schema = yaml.safe_load(f)
+    schema = load_schema(schema_path)
     cls = validators.validator_for(schema)
     errors = list(cls(schema).iter_errors(obj))
     if errors:
