@@ -43,48 +43,64 @@ def running_script(group: int, name: str) -> bool:
     return False
 
 
-def interrupted_run(d: Path) -> None:
-    """In a copy of a finished run, the Monte Carlo summary (three outputs: two tables and a
-    figure) forced to run again, and with it the report that reads it: SIGINT the workflow
-    once that job's script is running (its process, not its outputs), then run it again; a
-    run that ends otherwise fails with Snakemake's output. A job near the end of the DAG,
-    so that the resumed run is seconds, not the allan stage and the notebooks after it."""
-    for f in ("tables/monte_carlo.csv", "tables/monte_carlo_summary.csv", "figures/monte_carlo.png"):
-        (d / "results/tiny-sim" / f).unlink()
+# (rule, its script, the outputs removed first): the Monte Carlo summary (two tables and a
+# figure), near the end of the DAG, so that the resumed run is seconds; the Allan stage,
+# whose rerun takes the notebooks after it along (slow: their rerun is most of a minute).
+MONTE_CARLO = ("monte_carlo", "monte_carlo",
+               ("tables/monte_carlo.csv", "tables/monte_carlo_summary.csv", "figures/monte_carlo.png"))
+ALLAN = ("allan_tiny_sim", "allan", ("allan",))
+
+
+def interrupted_run(d: Path, rule: str, script: str, outputs: tuple[str, ...]) -> None:
+    """In a copy of a finished run, ``rule`` forced to run again (its ``outputs`` removed),
+    and with it the jobs after it: SIGINT the workflow once that job's script is running
+    (its process, not its outputs, which Snakemake may make first), then run it again; a
+    run that ends otherwise fails with Snakemake's output."""
+    for f in outputs:
+        path = d / "results/tiny-sim" / f
+        shutil.rmtree(path) if path.is_dir() else path.unlink()
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
     out = d / "interrupted_run.log"
     with open(out, "w") as log:
-        p = subprocess.Popen(SNAKEMAKE + ["--forcerun", "monte_carlo"], cwd=d, env=env,
+        p = subprocess.Popen(SNAKEMAKE + ["--forcerun", rule], cwd=d, env=env,
                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.time() + 120
-        while not running_script(p.pid, "monte_carlo") and p.poll() is None and time.time() < deadline:
+        while not running_script(p.pid, script) and p.poll() is None and time.time() < deadline:
             time.sleep(0.02)
-        assert p.poll() is None, f"run ended (rc {p.returncode}) before its Monte Carlo job ran:\n" \
+        assert p.poll() is None, f"run ended (rc {p.returncode}) before its {rule} job ran:\n" \
                                  f"{out.read_text()[-3000:]}"
         os.killpg(p.pid, signal.SIGINT)
         assert p.wait(timeout=120) != 0, f"run finished despite the signal:\n{out.read_text()[-3000:]}"
     smk(d, "--rerun-incomplete")
 
 
-@pytest.fixture(scope="module")
-def two_runs(tiny, tmp_path_factory):
-    a = tiny  # the fresh run (never modified by the tests that read it)
-    # at the depth of the fresh run, so that the code inputs' relative paths are the same
+def resumed(fresh: Path, tmp_path_factory, case) -> tuple[dict, dict]:
+    """Digests of the fresh run (never modified by the tests that read it) and of a copy
+    interrupted in ``case`` and resumed; the copy at the fresh run's depth, so that the code
+    inputs' relative paths are the same."""
     b = tmp_path_factory.mktemp("interrupted")
-    shutil.copytree(a, b, symlinks=True, dirs_exist_ok=True)
-    interrupted_run(b)
-    return digests(a / "results"), digests(b / "results")
+    shutil.copytree(fresh, b, symlinks=True, dirs_exist_ok=True)
+    interrupted_run(b, *case)
+    return digests(fresh / "results"), digests(b / "results")
 
 
-def test_interrupted_run_resumes_to_identical_outputs(two_runs):
-    a, b = two_runs
+def assert_same_outputs(a: dict, b: dict) -> None:
     assert len(a) > 30 and set(a) == set(b)
     differ = [k for k in a if a[k] != b[k]]
     assert not differ, differ
 
 
+def test_interrupted_run_resumes_to_identical_outputs(tiny, tmp_path_factory):
+    assert_same_outputs(*resumed(tiny, tmp_path_factory, MONTE_CARLO))
+
+
+@pytest.mark.slow
+def test_interrupted_allan_stage_resumes_to_identical_outputs_and_notebooks(tiny, tmp_path_factory):
+    assert_same_outputs(*resumed(tiny, tmp_path_factory, ALLAN))
+
+
 def test_no_temporary_files_left(tiny):
-    # The fresh run itself (not two_runs: under xdist it could be made again on another worker).
+    # The fresh run itself (not a resumed copy).
     assert not [k for k in digests(tiny / "results") if Path(k).name.startswith(".")]
 
 

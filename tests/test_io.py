@@ -269,11 +269,11 @@ ROW_TABLES = [
 def test_write_csv_of_rows_writes_what_pandas_writes(tmp_path, rows, fmt):
     write_csv(tmp_path / "rows.csv", rows, float_format=fmt)
     write_csv(tmp_path / "pandas.csv", pd.DataFrame(rows), float_format=fmt)
-    assert (tmp_path / "rows.csv").read_text() == (tmp_path / "pandas.csv").read_text()
+    assert (tmp_path / "rows.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()
     cols = ["late", "k", "absent"] if "k" in rows[0] else list(rows[0])[::-1]
     write_csv(tmp_path / "rows.csv", rows, float_format=fmt, columns=cols)
     write_csv(tmp_path / "pandas.csv", pd.DataFrame(rows, columns=cols), float_format=fmt)
-    assert (tmp_path / "rows.csv").read_text() == (tmp_path / "pandas.csv").read_text()
+    assert (tmp_path / "rows.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes()
 
 
 @pytest.mark.parametrize("rows", ROW_TABLES)
@@ -295,5 +295,20 @@ def test_read_csv_types_columns_as_pandas_does(tmp_path, rows):
 def test_write_csv_of_no_rows_is_the_header(tmp_path):
     write_csv(tmp_path / "rows.csv", [], columns=["a", "b"])
     write_csv(tmp_path / "pandas.csv", pd.DataFrame([], columns=["a", "b"]))
-    assert (tmp_path / "rows.csv").read_text() == (tmp_path / "pandas.csv").read_text() == "a,b\n"
+    assert (tmp_path / "rows.csv").read_bytes() == (tmp_path / "pandas.csv").read_bytes() == b"a,b\n"
     assert {k: v.size for k, v in read_csv(tmp_path / "rows.csv").items()} == {"a": 0, "b": 0}
+
+
+def test_light_jobs_import_neither_pandas_nor_statsmodels():
+    """What the table, model, figure, MLE, experiment and forensic scripts import: pandas and
+    statsmodels (a quarter to one second per job) stay out, so one stray module-level import
+    that would undo it fails here."""
+    import subprocess
+    import sys
+
+    modules = ("io", "markdown", "plotting", "variance", "timeseries", "calibration", "paper",
+               "rulekit", "schemas", "validation", "experiments", "metrics", "mle", "forensic", "kalman")
+    code = (f"import sys; import {', '.join('gyroakf.' + m for m in modules)}; "
+            "print(sorted(m for m in ('pandas', 'statsmodels') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout

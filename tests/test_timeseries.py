@@ -134,3 +134,8 @@ def test_autocorrelations_match_statsmodels_and_an_ar1():
     np.testing.assert_allclose(r[:4], 0.7 ** np.arange(4), atol=0.03)
     assert p[1] == pytest.approx(0.7, abs=0.03) and np.all(np.abs(p[2:]) < 4 / np.sqrt(x.size))
     assert ts.lag1_autocorrelation(x) == r[1]
+
+
+def test_autocorrelation_needs_fewer_lags_than_samples():
+    with pytest.raises(ValueError, match="5 lags of 5 samples"):
+        ts.autocorrelation(np.arange(5.0), 5)

@@ -147,9 +147,10 @@ _INT = re.compile(r"[+-]?[0-9]+")
 
 
 def read_csv(path) -> dict[str, np.ndarray]:
-    """A CSV table (as :func:`write_csv` writes it) by columns, typed as ``pandas.read_csv``
-    types them: all integers -> int64, numbers (empty cells NaN) -> float, all True/False ->
-    bool, anything else -> str (empty cells ''). For the jobs that need no pandas."""
+    """A CSV table (as :func:`write_csv` writes it) by columns, typed as
+    ``pandas.read_csv(keep_default_na=False, na_values=[""])`` types them (only an empty cell
+    is a gap, not "NA" or "null"): all integers -> int64, numbers (gaps NaN) -> float, all
+    True/False -> bool, anything else -> str (gaps ''). For the jobs that need no pandas."""
     with open(path, encoding="utf-8", newline="") as f:
         header, *rows = list(csv.reader(f))
     out = {}

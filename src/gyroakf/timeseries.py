@@ -225,6 +225,8 @@ def autocorrelation(z: np.ndarray, nlags: int) -> np.ndarray:
         r(k) = sum_t (z_t - zbar)(z_{t+k} - zbar) / sum_t (z_t - zbar)^2
     """
     z = np.asarray(z, float) - np.mean(z)
+    if not 0 <= nlags < z.size:
+        raise ValueError(f"{nlags} lags of {z.size} samples: need 0 <= nlags < samples")
     return np.array([np.dot(z[k:], z[:z.size - k]) for k in range(nlags + 1)]) / np.dot(z, z)
 
 
