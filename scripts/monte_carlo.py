@@ -1,7 +1,5 @@
 """Replicates of the simulated dataset with new seeds, gathered from their batch jobs: the
 spread of every reported ratio."""
-import pandas as pd
-
 from gyroakf import montecarlo, paper, plotting
 from gyroakf.io import read_json, save_figure, write_csv
 from gyroakf.rulekit import run
@@ -9,9 +7,9 @@ from gyroakf.rulekit import run
 
 def main(smk):
     rows = [row for path in smk.input.batches for row in read_json(path)]
-    write_csv(smk.output.replicates, pd.DataFrame(rows))
-    write_csv(smk.output.summary, pd.DataFrame(montecarlo.summarise(rows)))
-    save_figure(plotting.monte_carlo(pd.DataFrame(rows), paper.numbers()), smk.output.fig)
+    write_csv(smk.output.replicates, rows)
+    write_csv(smk.output.summary, montecarlo.summarise(rows))
+    save_figure(plotting.monte_carlo(rows, paper.numbers()), smk.output.fig)
 
 
 run(main, snakemake)  # noqa: F821

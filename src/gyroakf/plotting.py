@@ -233,19 +233,21 @@ def baselines(df, max_lag_ms: float | None = None):
     return fig
 
 
-def monte_carlo(df, paper: dict):
-    """Spread of the KF/raw and A-KF/raw ratios over replicates, paper values marked."""
+def monte_carlo(rows: list[dict], paper: dict):
+    """Spread of the KF/raw and A-KF/raw ratios over replicates (a row each, as
+    :func:`gyroakf.montecarlo.replicate` returns them), paper values marked."""
     fig, ax = figure(figsize=(8.0, 4.2))
     printed = {"constant": paper["constant_rate_40dps"], "changing": paper["continuous_changing_rate"],
                "long": paper["long_term_40dps_2h"]}
     cols, labels, marks = [], [], []
+    keys = set().union(*rows)
     for exp, pv in printed.items():
         kind = "error_variance" if exp == "changing" else "variance"
         for source in ("fitted", "paper"):
             for f in ("kf", "akf"):
                 key = f"{exp}_{source}_{f}_over_raw"
-                if key in df:
-                    cols.append(df[key].to_numpy())
+                if key in keys:
+                    cols.append(np.array([r.get(key) for r in rows], dtype=float))
                     labels.append(f"{exp}\n{source}\n{LABELS[f]}")
                     marks.append(pv[f"{f}_{kind}"] / pv[f"raw_{kind}"])
     ax.boxplot(cols, widths=0.6)
@@ -254,7 +256,7 @@ def monte_carlo(df, paper: dict):
     ax.set_xticks(np.arange(1, len(labels) + 1), labels, fontsize=7)
     ax.set_yscale("log")
     ax.set_ylabel("var(filtered) / var(raw)")
-    ax.set_title(f"Monte Carlo: {len(df)} replicates of the simulated dataset")
+    ax.set_title(f"Monte Carlo: {len(rows)} replicates of the simulated dataset")
     ax.legend()
     fig.tight_layout()
     return fig
