@@ -299,16 +299,25 @@ def test_write_csv_of_no_rows_is_the_header(tmp_path):
     assert {k: v.size for k, v in read_csv(tmp_path / "rows.csv").items()} == {"a": 0, "b": 0}
 
 
+# The rule scripts that read and write their tables with gyroakf.io alone.
+LIGHT_SCRIPTS = ("table1", "data_quality", "variance_model", "residual_variance", "ar_order_selection",
+                 "arima_model", "fig1", "fig4", "mle_noise", "experiments", "forensic", "monte_carlo")
+
+
 def test_light_jobs_import_neither_pandas_nor_statsmodels():
-    """What the table, model, figure, MLE, experiment and forensic scripts import: pandas and
-    statsmodels (a quarter to one second per job) stay out, so one stray module-level import
-    that would undo it fails here."""
+    """The module-level imports of those scripts, read from the scripts themselves, run in a
+    fresh interpreter: pandas and statsmodels (a quarter to one second per job) stay out, so
+    a stray import in a script or in a package module it uses fails here."""
+    import ast
     import subprocess
     import sys
+    from pathlib import Path
 
-    modules = ("io", "markdown", "plotting", "variance", "timeseries", "calibration", "paper",
-               "rulekit", "schemas", "validation", "experiments", "metrics", "mle", "forensic", "kalman")
-    code = (f"import sys; import {', '.join('gyroakf.' + m for m in modules)}; "
-            "print(sorted(m for m in ('pandas', 'statsmodels') if m in sys.modules))")
+    scripts = Path(__file__).resolve().parents[1] / "scripts"
+    imports = {ast.unparse(node) for name in LIGHT_SCRIPTS
+               for node in ast.parse((scripts / f"{name}.py").read_text()).body
+               if isinstance(node, (ast.Import, ast.ImportFrom))}
+    code = "\n".join(sorted(imports) + [
+        "import sys", "print(sorted(m for m in ('pandas', 'statsmodels') if m in sys.modules))"])
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout

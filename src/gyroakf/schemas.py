@@ -13,7 +13,7 @@ SCHEMA_DIR = Path(__file__).resolve().parents[2] / "workflow" / "schemas"
 
 
 def load_schema(path) -> dict:
-    """A schema file, parsed by libyaml when PyYAML has it (a tenth of the pure-Python
+    """A schema file, parsed by libyaml when PyYAML has it (an eighth of the pure-Python
     parser's time, read at every Snakemake start); the same safe subset either way."""
     with open(path, encoding="utf-8") as f:
         return yaml.load(f, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # noqa: S506
