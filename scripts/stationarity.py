@@ -1,6 +1,4 @@
 """ADF and KPSS on each constant-rate log (mean removed) and its 1st and 2nd differences."""
-import pandas as pd
-
 from gyroakf import timeseries as ts
 from gyroakf.io import read_npz, write_csv
 from gyroakf.rulekit import run
@@ -17,9 +15,8 @@ def main(smk):
             rows.append({"log_id": log_id, "rate_dps": rate, **r,
                          "adf_rejects_unit_root": r["adf_p"] < alpha,
                          "kpss_rejects_stationarity": r["kpss_p"] < alpha, "chosen_d_log": d})
-    df = pd.DataFrame(rows)
-    df["chosen_d_overall"] = ts.overall_d(chosen)
-    write_csv(smk.output[0], df)
+    overall = ts.overall_d(chosen)
+    write_csv(smk.output[0], [r | {"chosen_d_overall": overall} for r in rows])
 
 
 run(main, snakemake)  # noqa: F821

@@ -301,7 +301,8 @@ def test_write_csv_of_no_rows_is_the_header(tmp_path):
 
 # The rule scripts that read and write their tables with gyroakf.io alone.
 LIGHT_SCRIPTS = ("table1", "data_quality", "variance_model", "residual_variance", "ar_order_selection",
-                 "arima_model", "fig1", "fig4", "mle_noise", "experiments", "forensic", "monte_carlo")
+                 "arima_model", "fig1", "fig4", "mle_noise", "experiments", "forensic", "monte_carlo",
+                 "stationarity")
 
 
 def test_light_jobs_import_neither_pandas_nor_statsmodels():

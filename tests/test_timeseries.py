@@ -1,4 +1,6 @@
 """Eq. 2-4, 9-10: expansion, companion form, AR recovery, differencing diagnostics."""
+import warnings
+
 import numpy as np
 import pytest
 from scipy.signal import lfilter
@@ -115,6 +117,31 @@ def test_adf_matches_statsmodels(kind):
         assert lags == ref_lags
         assert stat == pytest.approx(ref_stat, rel=1e-9)
         assert p == pytest.approx(ref_p, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["white", "walk", "ma3", "short"])
+def test_kpss_matches_statsmodels(kind):
+    from statsmodels.tsa.stattools import kpss
+
+    rng = np.random.default_rng(12)
+    x = {"white": rng.normal(size=3000), "walk": np.cumsum(rng.normal(size=3000)),
+         "ma3": np.convolve(rng.normal(size=5000), [1.0, 0.9, 0.5, 0.2]), "short": rng.normal(size=40)}[kind]
+    for d in range(3):
+        y = np.diff(x, d)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # statsmodels' warning that p is clipped to the table
+            ref = kpss(y, regression="c", nlags="auto", result_object=False)
+        assert ts.kpss_test(y) == (pytest.approx(ref[0], rel=1e-12), pytest.approx(ref[1], abs=1e-12), ref[2])
+
+
+def test_mackinnon_p_matches_statsmodels_across_both_surfaces_and_the_bounds():
+    from statsmodels.tsa.adfvalues import mackinnonp
+
+    stats = np.r_[np.linspace(-20.0, 3.0, 461), ts.TAU_MIN, ts.TAU_STAR, ts.TAU_MAX]
+    ours = np.array([ts.mackinnon_p(t) for t in stats])
+    ref = np.array([mackinnonp(t, regression="c", N=1) for t in stats])
+    np.testing.assert_allclose(ours, ref, rtol=1e-12, atol=0)
+    assert ours[0] == 0.0 and ours[460] == 1.0 and np.all(np.diff(ours[:461]) >= 0)
 
 
 def test_adf_rejects_a_constant_series():

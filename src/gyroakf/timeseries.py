@@ -12,6 +12,7 @@ product polynomial (Eq. 10). The Kalman filter's transition matrix is its compan
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections import Counter
 
@@ -33,8 +34,6 @@ def adf_test(x: np.ndarray) -> tuple[float, float, int]:
     autolag='AIC')`` (tests compare the two), without one OLS fit per candidate p.
     Returns (statistic, p-value, p).
     """
-    from statsmodels.tsa.adfvalues import mackinnonp  # slow to import: here only
-
     x = np.asarray(x, dtype=float)
     if x.size == 0 or x.max() == x.min():
         raise ValueError("the series is constant")
@@ -54,24 +53,77 @@ def adf_test(x: np.ndarray) -> tuple[float, float, int]:
     p = min(fits, key=lambda f: (f["aic"], f["n"]))["n"] - 2
     fit = ols_nested(*design(p, p), [p + 2])[0]
     stat = float(fit["ar"][0] / fit["se"][0])
-    return stat, float(mackinnonp(stat, regression="c", N=1)), p
+    return stat, mackinnon_p(stat), p
+
+
+# MacKinnon (1994)'s response surface for the ADF tau statistic with a constant and one
+# variable (N = 1), as statsmodels' adfvalues tabulates it: p = Phi(c0 + c1 t + c2 t^2 [+ c3 t^3]),
+# the first polynomial up to TAU_STAR, the second above; p = 0 below TAU_MIN, 1 above TAU_MAX.
+TAU_MIN, TAU_STAR, TAU_MAX = -18.83, -1.61, 2.74
+TAU_SMALL_P = (2.1659, 1.4412, 3.8269e-2)
+TAU_LARGE_P = (1.7339, 9.3202e-1, -1.2745e-1, -1.0368e-2)
+
+
+def mackinnon_p(stat: float) -> float:
+    """The ADF p-value of ``stat`` (constant, N = 1) from MacKinnon's (1994) response surface."""
+    if stat > TAU_MAX:
+        return 1.0
+    if stat < TAU_MIN:
+        return 0.0
+    v = 0.0
+    for c in reversed(TAU_SMALL_P if stat <= TAU_STAR else TAU_LARGE_P):
+        v = v * stat + c
+    return 0.5 * math.erfc(-v / math.sqrt(2.0))  # the standard normal CDF
+
+
+# Kwiatkowski et al. (1992), Table 1: the level-stationarity test's upper-tail critical values.
+KPSS_CRIT = (0.347, 0.463, 0.574, 0.739)
+KPSS_P = (0.10, 0.05, 0.025, 0.01)
+
+
+def kpss_test(x: np.ndarray) -> tuple[float, float, int]:
+    """KPSS test of level stationarity (Kwiatkowski et al. 1992, eq. 10-11), H0: stationary::
+
+        e_k = x_k - mean(x),  S_k = e_1 + ... + e_k,  gamma_i = sum_k e_k e_{k-i} / n
+        KPSS = (sum_k S_k^2 / n^2) / s^2(l),  s^2(l) = gamma_0 + 2 sum_{i=1..l} (1 - i/(l+1)) gamma_i
+
+    with the Bartlett-kernel lag l of Hobijn, Franses & Ooms (1998): c = floor(n^(2/9)),
+    s0 = gamma_0 + 2 sum_{i<=c} gamma_i, s1 = 2 sum_{i<=c} i gamma_i,
+    l = min(n - 1, floor(1.1447 ((s1/s0)^2)^(1/3) n^(1/3))). The p-value interpolates the
+    10, 5, 2.5 and 1 % critical values linearly, so it is clipped to [0.01, 0.10]. The same
+    definitions as statsmodels' ``kpss(x, 'c', nlags='auto')`` (tests compare the two).
+    Returns (statistic, p-value, l).
+    """
+    e = np.asarray(x, dtype=float)
+    n = e.size
+    e = e - e.mean()
+
+    def lag_sum(i: int) -> float:  # n gamma_i
+        return np.dot(e[i:], e[: n - i])
+
+    sum_sq = np.sum(e**2)
+    s0, s1 = sum_sq / n, 0.0
+    for i in range(1, int(np.power(n, 2.0 / 9.0)) + 1):
+        g = lag_sum(i) / (n / 2.0)  # 2 gamma_i
+        s0 += g
+        s1 += i * g
+    lags = min(int(1.1447 * np.power((s1 / s0) ** 2, 1.0 / 3.0) * np.power(n, 1.0 / 3.0)), n - 1)
+    s_hat = sum_sq
+    for i in range(1, lags + 1):
+        s_hat += 2 * lag_sum(i) * (1.0 - (i / (lags + 1.0)))
+    stat = float(np.sum(e.cumsum() ** 2) / n**2 / (s_hat / n))
+    return stat, float(np.interp(stat, KPSS_CRIT, KPSS_P)), lags
 
 
 def stationarity_tests(x: np.ndarray, max_d: int = 2) -> list[dict]:
-    """ADF (:func:`adf_test`, H0: unit root) and KPSS (H0: level-stationary) on x and its
-    differences."""
-    from statsmodels.tools.sm_exceptions import InterpolationWarning  # seconds to import: here only
-    from statsmodels.tsa.stattools import kpss
-
+    """ADF (:func:`adf_test`, H0: unit root) and KPSS (:func:`kpss_test`, H0:
+    level-stationary) on x and its differences."""
     rows = []
     y = np.asarray(x, dtype=float) - np.mean(x)
     for d in range(max_d + 1):
         try:
             adf_stat, adf_p, _ = adf_test(y)
-            with warnings.catch_warnings():
-                # KPSS p-values are table-interpolated and clipped to [0.01, 0.1].
-                warnings.simplefilter("ignore", InterpolationWarning)
-                kpss_stat, kpss_p, *_ = kpss(y, regression="c", nlags="auto", result_object=False)
+            kpss_stat, kpss_p, _ = kpss_test(y)
         except (ValueError, OverflowError, ZeroDivisionError, np.linalg.LinAlgError) as e:
             # Degenerate series (constant, exactly periodic): no test, recorded as NaN.
             warnings.warn(f"stationarity tests failed for d = {d}: {e}", stacklevel=2)
