@@ -192,7 +192,7 @@ def kf_core(m: int):
         store = p_out.shape[0] == n
         store_r = r_out.size == n
         fixed_r = npoly == 0 and r.size != n
-        steady, p00, s_inv = False, 0.0, 0.0
+        held, rk, p00 = n, 0.0, 0.0  # held: the first sample at the held gain
         for k in range(n):
             # R_k from the rate estimated at k-1 (A-KF, causal) or given.
             if npoly > 0:
@@ -206,19 +206,27 @@ def kf_core(m: int):
                 rk = r[k]
             else:
                 rk = r[0]
-            if steady:
-                steady_step(coeffs, x, u, p00, s_inv, z[k], m)
-            else:
-                xp, p00 = predict_step(coeffs, q, x, P, u, m)
-                update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
-                steady = fixed_r and at_steady_state(P, Pn)
-                s_inv = 1.0 / (p00 + rk)
-                P, Pn = Pn, P
+            xp, p00 = predict_step(coeffs, q, x, P, u, m)
+            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
+            steady = fixed_r and at_steady_state(P, Pn)
+            P, Pn = Pn, P
             est[k] = x[0]
             if store_r:
                 r_out[k] = rk
             if store:
                 store_matrix(p_out, k, P)
+            if steady:
+                held = k + 1
+                break
+        # The held gain (fixed R only), in a loop of its own, which compiles to tighter code.
+        s_inv = 1.0 / (p00 + rk)
+        for j in range(held, n):
+            steady_step(coeffs, x, u, p00, s_inv, z[j], m)
+            est[j] = x[0]
+            if store_r:
+                r_out[j] = rk
+            if store:
+                store_matrix(p_out, j, P)
         return est
 
     # One disk-cache entry per m: numba keys its cache by qualified name, not closure value.

@@ -33,20 +33,26 @@ def loglik_core(m: int):
         Pn, u = np.empty_like(P), np.empty(m)
         per_sample = r.size == n
         ll = 0.0
-        steady, p00, s, s_inv, log_s = False, 0.0, 1.0, 1.0, 0.0
+        held, p00, s, log_s = n, 0.0, 1.0, 0.0  # held: the first sample at the held gain
         for k in range(n):
-            if steady:  # S and the gain held (see gyroakf.kalman): O(m) per step
-                e = steady_step(coeffs, x, u, p00, s_inv, z[k], m)
-            else:
-                rk = r[k] if per_sample else r[0]
-                xp, p00 = predict_step(coeffs, q, x, P, u, m)
-                s = p00 + rk
-                s_inv, log_s = 1.0 / s, np.log(s)
-                e = z[k] - xp
-                update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
-                steady = not per_sample and at_steady_state(P, Pn)
-                P, Pn = Pn, P
+            rk = r[k] if per_sample else r[0]
+            xp, p00 = predict_step(coeffs, q, x, P, u, m)
+            s = p00 + rk
+            log_s = np.log(s)
+            e = z[k] - xp
+            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
+            steady = not per_sample and at_steady_state(P, Pn)
+            P, Pn = Pn, P
             if k >= burn_in:
+                ll -= 0.5 * (_LOG_2PI + log_s + e * e / s)
+            if steady:
+                held = k + 1
+                break
+        # S and the gain held (see gyroakf.kalman): O(m) per step, in a loop of its own.
+        s_inv = 1.0 / s
+        for j in range(held, n):
+            e = steady_step(coeffs, x, u, p00, s_inv, z[j], m)
+            if j >= burn_in:
                 ll -= 0.5 * (_LOG_2PI + log_s + e * e / s)
         return ll
 
