@@ -80,6 +80,23 @@ def snakemake(tree: Path, env: dict, cores: int, extra: list[str]) -> tuple[floa
     return wall, cpu
 
 
+def speed_reference() -> float:
+    """CPU seconds of a fixed workload (a Python loop, FFTs and sorts of 2 M samples), timed
+    before and after each fresh run: the machine's speed at that moment, to read the run's
+    figures against (on this shared 2-core machine the same code has measured 40 % apart)."""
+    import numpy as np
+
+    t = time.process_time()
+    s = 0
+    for i in range(3_000_000):
+        s += i * i % 7
+    a = np.random.default_rng(0).normal(size=2_000_000)
+    for _ in range(20):
+        np.fft.rfft(a)
+        np.sort(a)
+    return time.process_time() - t
+
+
 def slowest_jobs(tree: Path, k: int = 10) -> list[tuple[float, str]]:
     """(seconds, job) from every Snakemake benchmark file of the run."""
     rows = []
@@ -177,11 +194,14 @@ def main() -> None:
         env = environment(tree)
         print(f"{name}: {tree}, imports {imported_package(tree, env)}", flush=True)
         for label, extra in runs:
+            before = speed_reference()
             fresh = snakemake(tree, env, args.cores, extra)
+            after = speed_reference()
             noop = snakemake(tree, env, args.cores, extra)
             walls[name, label] = (fresh, noop)
             print(f"  {label}: fresh {fresh[0]:6.1f} s wall ({fresh[1]:6.1f} s CPU), "
-                  f"no-op {noop[0]:5.2f} s wall ({noop[1]:5.2f} s CPU)", flush=True)
+                  f"no-op {noop[0]:5.2f} s wall ({noop[1]:5.2f} s CPU); speed reference "
+                  f"{before:.2f} s before, {after:.2f} s after (smaller is faster)", flush=True)
     (cur, cur_tree), (bl, bl_tree) = trees.items()
     print(f"\n{'run':30s} {'this checkout':>14s} {'baseline':>10s} {'speed-up':>9s}")
     for label, _ in runs:
