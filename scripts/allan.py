@@ -6,7 +6,7 @@ import logging
 import pandas as pd
 
 from gyroakf import allan, characterize, experiments, jit, plotting
-from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json
+from gyroakf.io import DataError, read_json, read_npz, save_figure, write_csv, write_json
 from gyroakf.rulekit import run
 from gyroakf.units import samples
 
@@ -24,8 +24,9 @@ def main(smk):
             files.setdefault(path, read_npz(path))
         series = {name: files[paths[name]][column][burn:]
                   for name, (_, column) in smk.params.series.items()}
+        known = {"raw": read_json(smk.input.imu_raw)} if log == smk.params.imu_log else {}
         try:
-            a = experiments.allan_analysis(series, fs, cfg)
+            a = experiments.allan_analysis(series, fs, cfg, known)
         except ValueError as e:  # the record is too short: every series of a log alike
             raise DataError(f"{next(iter(paths.values()))}: {e}") from None
         for name, r in a["series"].items():

@@ -2,7 +2,7 @@
 import logging
 
 from gyroakf import allan, characterize, jit
-from gyroakf.io import DataError, read_json, read_npz, save_figure, write_csv, write_text
+from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json, write_text
 from gyroakf.rulekit import run
 from gyroakf.units import samples
 
@@ -17,13 +17,11 @@ def main(smk):
         if k.startswith("rate_") and k != "rate_dps"}
     results = {}
     for axis, y in rates.items():
-        if axis == p.axis and hasattr(smk.input, "primary"):  # the Allan stage's raw series
-            results[axis] = read_json(smk.input.primary)
-            continue
         try:
             results[axis] = characterize.series_noise(y, p.fs_hz, p.allan)
         except ValueError as e:
             raise DataError(f"{smk.input.log}: axis {axis}: {e}") from None
+    write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of this log
     files = characterize.outputs(dict(sorted(results.items())), p.fs_hz, p.sensor, p.rostopic)
     write_csv(smk.output.terms, files["noise_terms.csv"])
     write_csv(smk.output.adev, files["allan_deviation.csv"])

@@ -95,15 +95,20 @@ def adev_ratios(tau_s: np.ndarray, kf_adev: np.ndarray, akf_adev: np.ndarray,
     return rows
 
 
-def allan_analysis(series: dict[str, np.ndarray], fs_hz: float, cfg: dict) -> dict:
+def allan_analysis(series: dict[str, np.ndarray], fs_hz: float, cfg: dict,
+                   known: dict | None = None) -> dict:
     """Stage Fig. 9 on one long log: :func:`characterize.series_noise` of every series
     (``{"raw": ..., "<source>_kf": ..., "<source>_akf": ...}``, rates after the burn-in)
     and, per model source, the :func:`adev_ratios` over the config's ``ratio_ranges_s``.
+    ``known``: results already computed by that function for some of the series (the IMU
+    stage's raw series), used as they are.
 
     Returns {"series": {name: result}, "ratios": [{model_source, tau_lo_s, ...}]}; raises
     ValueError when the record gives too few taus.
     """
-    results = {name: characterize.series_noise(y, fs_hz, cfg) for name, y in series.items()}
+    known = known or {}
+    results = {name: known[name] if name in known else characterize.series_noise(y, fs_hz, cfg)
+               for name, y in series.items()}
     ratio_rows = []
     for source in sorted({s.split("_")[0] for s in results if s != "raw"}):
         kf, akf = results[f"{source}_kf"], results[f"{source}_akf"]

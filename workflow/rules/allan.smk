@@ -1,6 +1,17 @@
-# Stage 5: Allan deviation of raw, KF and A-KF on every long log, IEEE 952 terms, Fig. 9.
+# Stage 5b: Allan deviation of raw, KF and A-KF on every long log, IEEE 952 terms, Fig. 9.
 # One job per dataset for all logs and series: each series takes about a second, less than a
-# start-up.
+# start-up. The raw series of the log the IMU stage characterises is that stage's result for
+# the manifest's axis (the same function of the same samples), read instead of recomputed.
+
+
+def allan_inputs(ds):
+    """The filtered file of every long log and model source, named <source>__<log>, and the
+    IMU stage's result for the raw series of its log when that is a long log."""
+    inp = {f"{s}__{log}": filtered_path(ds, s, log) for s in config["filter"]["model_sources"]
+           for log in log_ids(ds, "long")}
+    if imu_log(ds) in log_ids(ds, "long"):
+        inp["imu_raw"] = output_of("imu_noise", ds, "primary")[0]
+    return inp | {"code": code("scripts/allan.py")}
 
 for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
 
@@ -21,7 +32,9 @@ for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
             burn_in_s=config["experiments"]["burn_in_s"],
             logs=log_ids(_ds, "long"),
             series={s: allan_series_source(s) for s in allan_series_names()},
+            imu_log=imu_log(_ds),
         threads: 1
+        priority: PRIORITY["analyses"]
         resources:
             mem_mb=4000,
             runtime=60,

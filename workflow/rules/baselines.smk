@@ -15,6 +15,7 @@ rule mle_noise:
         rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in log_ids(wc.ds, "constant")],
         baselines=config["baselines"],
     threads: 1
+    priority: PRIORITY["filters"]
     resources:
         mem_mb=2000,
         runtime=30,
@@ -42,6 +43,7 @@ rule baselines:
         filter=config["filter"],
         baselines=config["baselines"],
     threads: 1
+    priority: PRIORITY["analyses"]
     resources:
         mem_mb=4000,
         runtime=10,
@@ -66,6 +68,7 @@ rule monte_carlo_batch:
     wildcard_constraints:
         batch="[0-9]+",
     threads: 1
+    priority: PRIORITY["analyses"]
     resources:
         mem_mb=2000,
         runtime=30,

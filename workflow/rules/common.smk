@@ -42,6 +42,14 @@ onstart:
         workflow.scheduler.job_rate_limiter = None
 
 
+# Job priorities: Snakemake starts the ready jobs of higher priority first, and among equals
+# its greedy scheduler prefers the larger inputs, which put a 10 s characterisation of a long
+# log ahead of the 0.3 s model jobs that the rest of the dataset waits for. So: the chain to
+# the filters first, then the filters and the MLE, then the analyses that the notebooks and
+# the report wait for (the IMU stage among them: the Allan stage reads it); leaves last (0).
+PRIORITY = {"models": 3, "filters": 2, "analyses": 1}
+
+
 LOGS = {ds: {log["id"]: log for log in log_table(m)} for ds, m in MANIFESTS.items()}
 SIMULATED = [ds for ds, m in MANIFESTS.items() if "simulate" in m]
 
@@ -249,10 +257,6 @@ def allan_path(ds, log, series):
     return f"results/{ds}/allan/{log}/{series}.json"
 
 
-def allan_inputs(ds):
-    """The filtered file of every long log and model source, named <source>__<log>."""
-    return {f"{s}__{log}": filtered_path(ds, s, log) for s in config["filter"]["model_sources"]
-            for log in log_ids(ds, "long")} | {"code": code("scripts/allan.py")}
 
 
 def reproduction_inputs(wc):
@@ -342,12 +346,3 @@ def imu_log(ds):
         return longs[0]
     static = [i for i in log_ids(ds, "constant") if LOGS[ds][i]["rate_dps"] == 0]
     return static[0] if static else None
-
-
-def imu_inputs(wc):
-    """The manifest's axis reuses the Allan stage's raw series when the log is the long log."""
-    log = imu_log(wc.ds)
-    inp = {"log": f"results/{wc.ds}/ingest/{log}.npz"}
-    if LOGS[wc.ds][log]["kind"] == "long":
-        inp["primary"] = allan_path(wc.ds, log, "raw")
-    return inp

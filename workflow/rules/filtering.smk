@@ -18,6 +18,7 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             runs=[{"source": s, "run": r, "rate_dps": LOGS[_ds][run_log(_ds, r)]["rate_dps"]}
                   for s, r in filter_runs(_ds)],
         threads: 1
+        priority: PRIORITY["filters"]
         resources:
             mem_mb=4000,
             runtime=30,
@@ -83,6 +84,7 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             exp={e: experiment_params(_ds, e) for e in available_experiments(_ds)},
             sources=config["filter"]["model_sources"],
         threads: 1
+        priority: PRIORITY["analyses"]
         resources:
             mem_mb=4000,
             runtime=40,

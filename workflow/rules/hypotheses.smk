@@ -23,6 +23,7 @@ rule forensic:
                         "points": config["hypotheses"]["points"],
                         "tolerance": config["hypotheses"]["tolerance"]},
     threads: 1
+    priority: PRIORITY["analyses"]
     resources:
         mem_mb=2000,
         runtime=10,

@@ -1,16 +1,19 @@
-# Stage 6: IMU noise characterisation of the static or long log, every axis listed, and
-# Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user).
+# Stage 5a: IMU noise characterisation of the static or long log, every axis listed, and
+# Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
+# ingested log, so it runs early; the Allan stage reads its result for the manifest's axis
+# (``primary``) as the raw series of that log.
 
 
 rule imu_noise:
     input:
-        unpack(imu_inputs),
+        log=lambda wc: f"results/{wc.ds}/ingest/{imu_log(wc.ds)}.npz",
         code=code("scripts/imu_noise.py"),
     output:
         terms=report("results/{ds}/tables/imu_noise_terms.csv", caption="../report/imu_terms.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "noise terms per axis"}),
         adev="results/{ds}/tables/imu_allan_deviation.csv",
         yaml=report("results/{ds}/models/imu.yaml", caption="../report/imu_yaml.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "imu.yaml"}),
         intervals="results/{ds}/models/imu_intervals.csv",
+        primary="results/{ds}/imu/primary_axis.json",
         fig=report("results/{ds}/figures/imu_allan_deviation.png", caption="../report/imu_fig.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "ADEV per axis"}),
     params:
         allan=config["allan"],
@@ -20,6 +23,7 @@ rule imu_noise:
         sensor=lambda wc: MANIFESTS[wc.ds]["sensor"],
         rostopic=lambda wc: MANIFESTS[wc.ds]["reader"].get("topic"),
     threads: 1
+    priority: PRIORITY["analyses"]
     resources:
         mem_mb=4000,
         runtime=30,

@@ -12,6 +12,7 @@ rule stationarity:
         alpha=config["timeseries"]["alpha"],
         max_samples=config["timeseries"]["max_test_samples"],
     threads: 1
+    priority: PRIORITY["models"]
     resources:
         mem_mb=2000,
         runtime=30,
@@ -36,6 +37,7 @@ rule ar_order_selection:
         logs=lambda wc: constant_meta(wc.ds),
         cfg=config["timeseries"],
     threads: 1
+    priority: PRIORITY["models"]
     resources:
         mem_mb=4000,
         runtime=30,
@@ -61,6 +63,7 @@ rule arima_model:
         cfg=config["timeseries"],
         fs_hz=lambda wc: fs(wc.ds),
     threads: 1
+    priority: PRIORITY["models"]
     resources:
         mem_mb=4000,
         runtime=30,

@@ -11,6 +11,7 @@ rule table1:
     params:
         rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in log_ids(wc.ds, "constant")],
     threads: 1
+    priority: PRIORITY["models"]
     resources:
         mem_mb=4000,
         runtime=10,
@@ -33,6 +34,7 @@ rule variance_model:
         cfg=config["variance_model"],
         fs_hz=lambda wc: fs(wc.ds),
     threads: 1
+    priority: PRIORITY["models"]
     resources:
         mem_mb=1000,
         runtime=5,
