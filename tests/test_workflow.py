@@ -216,6 +216,22 @@ def test_imu_yaml_agrees_with_the_noise_terms(tiny):
     assert terms.loc[("z", "fit", "N"), "value"] == pytest.approx(n_fit, rel=1e-9)
 
 
+def test_the_allan_stage_raw_series_from_the_imu_stage_is_what_it_would_compute(tiny, tmp_path):
+    """The Allan stage reads the long log's raw series from the IMU stage instead of
+    computing it: the same function of its own input (the filtered file's raw column after
+    the burn-in) gives the same file, byte for byte."""
+    from gyroakf import characterize, schemas
+    from gyroakf.io import read_npz, write_json
+    from gyroakf.units import samples
+
+    r = tiny / "results/tiny-sim"
+    burn = samples(schemas.defaults("experiments")["burn_in_s"], TINY["sample_rate_hz"])
+    raw = read_npz(r / "filtered/fitted/long_0.npz")["raw"][burn:]
+    write_json(tmp_path / "raw.json", characterize.series_noise(raw, TINY["sample_rate_hz"], CONFIG["allan"]))
+    assert (tmp_path / "raw.json").read_bytes() == (r / "allan/long_0/raw.json").read_bytes()
+    assert (r / "imu/primary_axis.json").read_bytes() == (r / "allan/long_0/raw.json").read_bytes()
+
+
 NOTEBOOKS = sorted(p.name for p in (ROOT / "notebooks").glob("*.ipynb"))
 
 

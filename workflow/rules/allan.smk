@@ -13,6 +13,7 @@ def allan_inputs(ds):
         inp["imu_raw"] = output_of("imu_noise", ds, "primary")[0]
     return inp | {"code": code("scripts/allan.py")}
 
+
 for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
 
     rule:

@@ -257,8 +257,6 @@ def allan_path(ds, log, series):
     return f"results/{ds}/allan/{log}/{series}.json"
 
 
-
-
 def reproduction_inputs(wc):
     ds, exps = wc.ds, available_experiments(wc.ds)
     inp = {"table1": output_of("table1", ds, "csv"), "variance": output_of("variance_model", ds, "model"),
