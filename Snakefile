@@ -1,7 +1,7 @@
 # Zhang et al. (2018) dynamic-variance A-KF for MEMS gyros, reproduced.
 # Stages: simulate -> ingest -> variance (Table 1, Eq. 1, Fig. 1) -> timeseries (Eq. 2-4,
-# 9-10, Fig. 4) -> filtering (Eq. 5-8, Table 2, Figs. 5-8) -> allan (Fig. 9, IEEE 952) -> imu
-# (noise terms per axis, Kalibr imu.yaml) -> notebooks;
+# 9-10, Fig. 4) -> filtering (Eq. 5-8, Table 2, Figs. 5-8); ingest -> imu (noise terms per
+# axis, Kalibr imu.yaml); filtering + imu -> allan (Fig. 9, IEEE 952) -> notebooks;
 # hypotheses: the paper's filtered numbers under each simulated sensor hypothesis.
 from snakemake.utils import min_version
 

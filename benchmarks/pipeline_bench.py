@@ -80,13 +80,14 @@ def snakemake(tree: Path, env: dict, cores: int, extra: list[str]) -> tuple[floa
     return wall, cpu
 
 
-def speed_reference() -> float:
-    """CPU seconds of a fixed workload (a Python loop, FFTs and sorts of 2 M samples), timed
-    before and after each fresh run: the machine's speed at that moment, to read the run's
-    figures against (on this shared 2-core machine the same code has measured 40 % apart)."""
+def speed_reference() -> tuple[float, float]:
+    """(CPU, wall) seconds of a fixed workload (a Python loop, FFTs and sorts of 2 M samples),
+    timed before and after each fresh run: the machine's speed at that moment, to read the
+    run's figures against. On this shared 2-core machine the CPU figure alone has ranged from
+    1.5 to 3.05 s within a session; a wall well above it means other load."""
     import numpy as np
 
-    t = time.process_time()
+    t, w = time.process_time(), time.perf_counter()
     s = 0
     for i in range(3_000_000):
         s += i * i % 7
@@ -94,7 +95,7 @@ def speed_reference() -> float:
     for _ in range(20):
         np.fft.rfft(a)
         np.sort(a)
-    return time.process_time() - t
+    return time.process_time() - t, time.perf_counter() - w
 
 
 def slowest_jobs(tree: Path, k: int = 10) -> list[tuple[float, str]]:
@@ -201,7 +202,8 @@ def main() -> None:
             walls[name, label] = (fresh, noop)
             print(f"  {label}: fresh {fresh[0]:6.1f} s wall ({fresh[1]:6.1f} s CPU), "
                   f"no-op {noop[0]:5.2f} s wall ({noop[1]:5.2f} s CPU); speed reference "
-                  f"{before:.2f} s before, {after:.2f} s after (smaller is faster)", flush=True)
+                  f"{before[0]:.2f} s CPU ({before[1]:.2f} s wall) before, {after[0]:.2f} s "
+                  f"({after[1]:.2f} s) after (smaller is faster)", flush=True)
     (cur, cur_tree), (bl, bl_tree) = trees.items()
     print(f"\n{'run':30s} {'this checkout':>14s} {'baseline':>10s} {'speed-up':>9s}")
     for label, _ in runs:

@@ -119,19 +119,31 @@ def test_adf_matches_statsmodels(kind):
         assert p == pytest.approx(ref_p, rel=1e-9, abs=1e-12)
 
 
-@pytest.mark.parametrize("kind", ["white", "walk", "ma3", "short"])
+@pytest.mark.parametrize("kind", ["white", "walk", "ma3", "short", "ar1"])
 def test_kpss_matches_statsmodels(kind):
     from statsmodels.tsa.stattools import kpss
 
     rng = np.random.default_rng(12)
     x = {"white": rng.normal(size=3000), "walk": np.cumsum(rng.normal(size=3000)),
-         "ma3": np.convolve(rng.normal(size=5000), [1.0, 0.9, 0.5, 0.2]), "short": rng.normal(size=40)}[kind]
+         "ma3": np.convolve(rng.normal(size=5000), [1.0, 0.9, 0.5, 0.2]), "short": rng.normal(size=40),
+         "ar1": lfilter([1.0], [1.0, -0.995], rng.normal(size=3000))}[kind]
     for d in range(3):
         y = np.diff(x, d)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # statsmodels' warning that p is clipped to the table
             ref = kpss(y, regression="c", nlags="auto", result_object=False)
         assert ts.kpss_test(y) == (pytest.approx(ref[0], rel=1e-12), pytest.approx(ref[1], abs=1e-12), ref[2])
+    if kind == "ar1":  # a statistic inside the table, so the interpolated p-value is compared too
+        assert 0.01 < ts.kpss_test(x)[1] < 0.10
+
+
+def test_stationarity_tests_record_a_constant_series_as_nan_with_a_warning():
+    with pytest.warns(UserWarning) as caught:
+        rows = ts.stationarity_tests(np.full(500, 3.0), max_d=1)
+    expected = [f"stationarity tests failed for d = {d}: the series is constant" for d in (0, 1)]
+    assert [str(w.message) for w in caught] == expected
+    assert [r["d"] for r in rows] == [0, 1]
+    assert all(np.isnan(r[k]) for r in rows for k in ("adf_stat", "adf_p", "kpss_stat", "kpss_p"))
 
 
 def test_mackinnon_p_matches_statsmodels_across_both_surfaces_and_the_bounds():

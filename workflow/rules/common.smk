@@ -42,11 +42,13 @@ onstart:
         workflow.scheduler.job_rate_limiter = None
 
 
-# Job priorities: Snakemake starts the ready jobs of higher priority first, and among equals
-# its greedy scheduler prefers the larger inputs, which put a 10 s characterisation of a long
-# log ahead of the 0.3 s model jobs that the rest of the dataset waits for. So: the chain to
-# the filters first, then the filters and the MLE, then the analyses that the notebooks and
-# the report wait for (the IMU stage among them: the Allan stage reads it); leaves last (0).
+# Job priorities: Snakemake starts the ready jobs of higher priority first (a priority is not
+# passed on to the jobs a job waits for), and among equals its greedy scheduler prefers the
+# larger inputs, which put a 10 s characterisation of a long log ahead of the 0.3 s model
+# jobs that the rest of the dataset waits for. So: the chain to the filters (simulate and
+# ingest included) first, then the filters and the MLE, then the analyses that the notebooks
+# and the report wait for (the IMU stage among them: the Allan stage reads it); short jobs
+# (a second or two) and the leaves at 0.
 PRIORITY = {"models": 3, "filters": 2, "analyses": 1}
 
 

@@ -14,6 +14,7 @@ for _ds in MANIFESTS:
         params:
             logs=[ingest_params(_ds, i) for i in LOGS[_ds]],
         threads: 1
+        priority: PRIORITY["models"]
         resources:
             mem_mb=4000,
             runtime=20,

@@ -15,6 +15,7 @@ for _ds in SIMULATED:
             sim=sim_params(_ds),
             logs=[sim_log(_ds, i) for i in LOGS[_ds]],
         threads: 1
+        priority: PRIORITY["models"]
         resources:
             mem_mb=2000,
             runtime=10,
