@@ -307,7 +307,7 @@ LIGHT_SCRIPTS = ("table1", "data_quality", "variance_model", "residual_variance"
 
 def test_light_jobs_import_neither_pandas_nor_statsmodels():
     """The module-level imports of those scripts, read from the scripts themselves, run in a
-    fresh interpreter: pandas and statsmodels (a quarter to one second per job) stay out, so
+    fresh interpreter: pandas and statsmodels (a third of a second to over a second per job) stay out, so
     a stray import in a script or in a package module it uses fails here."""
     import ast
     import subprocess

@@ -109,7 +109,7 @@ def write_csv(path, table: pd.DataFrame | list[dict], float_format: str = "%.6g"
               columns: list[str] | None = None) -> None:
     """A table as CSV: a DataFrame by ``to_csv(index=False, float_format=...)``, or rows
     (dicts; the columns in order of first appearance, or ``columns``) as that DataFrame
-    would write them, without importing pandas (a quarter of a small job's time): see
+    would write them, without importing pandas (about two fifths of a small job's CPU): see
     :func:`_cells`."""
     with atomic_path(path, ".csv") as tmp:
         if not isinstance(table, list):

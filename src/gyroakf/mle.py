@@ -93,7 +93,7 @@ def central_hessian(f, x: np.ndarray) -> np.ndarray:
 
     with h_i = eps^(1/4) max(|x_i|, 0.1), the step that balances truncation against rounding
     for a second difference; the rule (and so the numbers) of statsmodels' ``approx_hess3``,
-    which tests compare it with, without importing statsmodels (0.8 s of CPU per job)."""
+    which tests compare it with, without importing statsmodels (a third of a second of CPU per job)."""
     x = np.asarray(x, dtype=float)
     h = np.finfo(float).eps ** 0.25 * np.maximum(np.abs(x), 0.1)
     e = np.diag(h)
