@@ -25,3 +25,23 @@ def test_two_jobs_on_a_cold_cache_compile_each_kernel_once(tmp_path):
     assert all(p.returncode == 0 for p in procs)
     assert sum(m for m, _ in counts) == KERNELS  # each kernel compiled by one job only
     assert all(m + h == KERNELS for m, h in counts)  # and every other one loaded
+
+
+BLAS_JOB = """
+import sys
+import numpy as np
+from gyroakf import allan, jit, kalman
+jit.ensure_compiled([4], kalman.kf_and_akf, allan.oadev)
+print("scipy.linalg" in sys.modules)
+@jit.numba.njit
+def dot(a, b):
+    return np.dot(a, b)
+print(dot(np.ones(3), np.arange(3.0)), "scipy.linalg" in sys.modules)
+"""
+
+
+def test_kernels_load_without_scipy_linalg_and_blas_still_works():
+    """numba's BLAS probe (an import of scipy.linalg, a third of a second) is skipped when the
+    package's kernels load (:mod:`gyroakf.jit`), and a kernel that calls BLAS still gets it."""
+    out = subprocess.run([sys.executable, "-c", BLAS_JOB], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "3.0", "True"], out.stdout

@@ -70,6 +70,10 @@ def test_variance_interval_by_hand():
     lo, hi = variance_interval(2.0, 10, ci=0.9)
     assert lo == pytest.approx(20 / chi2.ppf(0.95, 10)) and lo == pytest.approx(20 / 18.307, rel=1e-4)
     assert hi == pytest.approx(20 / 3.9403, rel=1e-4)
+    dof = np.array([1.0, 2.5, 10.0, 57.3, 5999.0])  # effective dofs are not whole numbers
+    lo, hi = variance_interval(np.ones(dof.size), dof, ci=0.95)
+    np.testing.assert_allclose(lo, dof / chi2.ppf(0.975, dof), rtol=1e-13)
+    np.testing.assert_allclose(hi, dof / chi2.ppf(0.025, dof), rtol=1e-13)
 
 
 def test_variance_interval_covers_at_its_level():

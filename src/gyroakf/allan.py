@@ -16,9 +16,9 @@ minimum).
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from .jit import numba
 from .units import ARCSEC_PER_DEG, DPH_PER_DPS, FLICKER_ADEV, FLICKER_AVAR, SQRT_S_PER_SQRT_H
 
 # Each term in its reported unit: factor from the SI-like base (deg, s) and unit name.

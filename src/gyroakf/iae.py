@@ -4,10 +4,10 @@ steps there); units deg/s and (deg/s)^2."""
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
 from . import kalman
+from .jit import numba
 from .kalman import loop_state, predict_step, update_and_record
 
 

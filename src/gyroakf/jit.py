@@ -17,9 +17,30 @@ from __future__ import annotations
 
 import fcntl
 import os
+import sys
 from pathlib import Path
 
+import numba as numba  # re-exported: the kernel modules import it from here
 import numpy as np
+
+
+def _without_blas_probe():
+    """Load numba's array functions with scipy.linalg hidden. Their module probes for BLAS by
+    importing scipy.linalg, which costs a job a third of a second, over half of what
+    loading its cached kernels costs. The probe only decides whether ``np.correlate`` and
+    ``np.convolve`` in a kernel use BLAS, and no kernel here calls them; ``np.dot`` and
+    ``np.linalg`` in a kernel import scipy when numba compiles one (tested). The package's
+    kernel modules import numba from here."""
+    if "numba.np.arraymath" in sys.modules or "scipy.linalg" in sys.modules:
+        return
+    sys.modules["scipy.linalg"] = None  # the probe's import fails: "no BLAS"
+    try:
+        import numba.np.arraymath  # noqa: F401
+    finally:
+        del sys.modules["scipy.linalg"]
+
+
+_without_blas_probe()
 
 _Z = np.linspace(-1.0, 1.0, 32)
 _Q, _R = 0.01, 0.1

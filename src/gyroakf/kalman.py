@@ -49,9 +49,9 @@ from __future__ import annotations
 
 import functools
 
-import numba
 import numpy as np
 
+from .jit import numba
 from .units import RPS_PER_DPS
 
 

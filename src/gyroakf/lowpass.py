@@ -3,8 +3,9 @@ the A-KF can be compared with a plain low-pass filter of the same lag."""
 
 from __future__ import annotations
 
-import numba
 import numpy as np
+
+from .jit import numba
 
 
 def first_order_lowpass(z, alpha):

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import functools
 
-import numba
 import numpy as np
 from scipy.optimize import minimize
 
 from . import kalman
 from . import timeseries as ts
+from .jit import numba
 from .kalman import at_steady_state, predict_step, steady_step, update_step
 from .units import RPS_PER_DPS
 

@@ -14,9 +14,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import allan, experiments, jit, kalman, metrics, simulate
-from . import timeseries as ts
-from . import variance as V
 from .units import samples
 
 EXPERIMENTS = ("constant", "changing", "long")
@@ -30,6 +27,11 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
     max_order_checked, d (an order or 'auto'), ar_order ('aic', 'bic' or n), max_ar_order, alpha,
     max_test_samples, r_static, rate_source, model_sources, burn_in_s, taus_per_decade,
     max_tau_fraction, adev_ranges_s}."""
+    # Here, not at the top: they load numba, which the summary job (summarise) does not need.
+    from . import allan, experiments, jit, kalman, metrics, simulate
+    from . import timeseries as ts
+    from . import variance as V
+
     p = dict(p, seed=int(seed))
     fs = p["sample_rate_hz"]
     b = samples(cfg["burn_in_s"], fs)

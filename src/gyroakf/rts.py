@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import functools
 
-import numba
 import numpy as np
 
 from . import kalman
+from .jit import numba
 from .kalman import predict_step, update_step
 
 

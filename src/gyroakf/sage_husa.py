@@ -4,9 +4,8 @@ and (deg/s)^2."""
 
 from __future__ import annotations
 
-import numba
-
 from . import kalman
+from .jit import numba
 from .kalman import loop_state, predict_step, update_and_record
 
 

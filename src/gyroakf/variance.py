@@ -193,10 +193,13 @@ def variance_interval(var_dps2, dof, ci: float = 0.95) -> tuple[np.ndarray, np.n
     Independent Gaussian samples: dof = n - 1 (files pooled about their own means:
     n - files); correlated samples: :func:`effective_dof`.
     """
-    from scipy.stats import chi2
+    # chi2_q(dof) = 2 P^-1(dof/2, q), P the regularised incomplete gamma function: what
+    # scipy.stats.chi2.ppf evaluates (to 1e-14), without importing scipy.stats (a second).
+    from scipy.special import gammaincinv
 
     var, dof = np.asarray(var_dps2, dtype=float), np.asarray(dof, dtype=float)
-    return dof * var / chi2.ppf((1 + ci) / 2, dof), dof * var / chi2.ppf((1 - ci) / 2, dof)
+    return (dof * var / (2.0 * gammaincinv(dof / 2.0, (1 + ci) / 2)),
+            dof * var / (2.0 * gammaincinv(dof / 2.0, (1 - ci) / 2)))
 
 
 def effective_dof(x: np.ndarray, max_lag: int = 50) -> float:
