@@ -60,6 +60,32 @@ def test_adev_matches_allantools_and_white_noise_theory():
     assert np.all(np.diff(a["hi_dps"] / a["lo_dps"]) > 0)  # fewer clusters, wider interval
 
 
+# Record lengths and averaging factors that reach every case of Greenhall's EDF: the basic
+# sum with F = m and F = inf, the tables (r > 3) and the 100-term sum (r <= 3).
+EDF_CASES = [(a, int(m), n) for n in (40, 1000, 72_000, 720_000) for a in (-2, -1, 0, 1, 2)
+             for m in np.unique(np.round(np.logspace(0, np.log10((n - 3) // 2), 25)))]
+
+
+def test_edf_and_interval_equal_allantools():
+    own, ref = [], []
+    for a, m, n in EDF_CASES:
+        if a == 2 and np.ceil((n - 2 * m) / m) <= 2:  # no EDF there: allantools raises too
+            with pytest.raises(ValueError, match="no EDF"):
+                allan.edf_greenhall(a, m, n)
+            continue
+        own.append(allan.edf_greenhall(a, m, n))
+        ref.append(allantools.edf_greenhall(alpha=a, d=2, m=m, N=n, overlapping=True))
+    np.testing.assert_array_equal(own, ref)
+    dev = np.linspace(0.01, 1.0, len(own))
+    lo, hi = allan.deviation_interval(dev, np.array(own), 0.683)
+    ref_lo, ref_hi = np.array([allantools.confidence_interval(d, e, ci=0.683) for d, e in zip(dev, own)]).T
+    np.testing.assert_array_equal(lo, ref_lo)
+    np.testing.assert_array_equal(hi, ref_hi)
+    branches = {"sum, F = m" if 3 * m <= 100 else "sum, F = inf" if n - 2 * m <= 100
+                else "table" if (n - 2 * m) / m > 3 else "100-term sum" for _, m, n in EDF_CASES}
+    assert len(branches) == 4
+
+
 def test_joint_fit_recovers_known_terms_within_intervals(runs):
     for k in ("N", "B", "K"):
         covered = sum(f[k]["lo"] <= TRUTH[k] <= f[k]["hi"] for _, f, _ in runs)

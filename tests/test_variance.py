@@ -72,8 +72,10 @@ def test_variance_interval_by_hand():
     assert hi == pytest.approx(20 / 3.9403, rel=1e-4)
     dof = np.array([1.0, 2.5, 10.0, 57.3, 5999.0])  # effective dofs are not whole numbers
     lo, hi = variance_interval(np.ones(dof.size), dof, ci=0.95)
-    np.testing.assert_allclose(lo, dof / chi2.ppf(0.975, dof), rtol=1e-13)
-    np.testing.assert_allclose(hi, dof / chi2.ppf(0.025, dof), rtol=1e-13)
+    np.testing.assert_array_equal(lo, dof / chi2.ppf((1 + 0.95) / 2, dof))
+    np.testing.assert_array_equal(hi, dof / chi2.ppf((1 - 0.95) / 2, dof))
+    q = np.linspace(1e-6, 1 - 1e-6, 7)[:, None]
+    np.testing.assert_array_equal(V.chi2_quantile(q, dof), chi2.ppf(q, dof))
 
 
 def test_variance_interval_covers_at_its_level():

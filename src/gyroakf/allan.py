@@ -20,6 +20,7 @@ import numpy as np
 
 from .jit import numba
 from .units import ARCSEC_PER_DEG, DPH_PER_DPS, FLICKER_ADEV, FLICKER_AVAR, SQRT_S_PER_SQRT_H
+from .variance import chi2_quantile
 
 # Each term in its reported unit: factor from the SI-like base (deg, s) and unit name.
 UNITS = {"Q": "arcsec", "N": "deg/sqrt(h)", "B": "deg/h", "K": "deg/h/sqrt(h)", "R": "deg/h/h"}
@@ -111,17 +112,110 @@ def oadev(y: np.ndarray, fs_hz: float, taus: np.ndarray,
     return tau, np.sqrt(avar)
 
 
+# Greenhall & Riley (2003), "Uncertainty of stability variances based on finite
+# differences", for the Allan variance (d = 2): Table 2's (a0, a1) by alpha and Table 3's
+# (b0, b1) for alpha = +1, used when the basic sum would need more than J_MAX terms.
+_EDF_TABLE2 = {1: (790.0, 410.0), 0: (2.0 / 3.0, 1.0 / 3.0), -1: (0.852, 0.375), -2: (1.079, 0.368)}
+_EDF_TABLE3 = (15.23, 12.0)
+_EDF_J_MAX = 100
+
+
+def _edf_sw(t: float, alpha: int) -> float:
+    """Greenhall's Eq. 7: |t|^(3-alpha), times ln|t| (0 at t = 0) for odd alpha; -|t| for 2."""
+    if alpha == 2:
+        return -abs(t)
+    if alpha % 2 == 0:
+        return abs(pow(t, 3 - alpha))
+    return 0.0 if t == 0 else pow(t, 3 - alpha) * float(np.log(abs(t)))
+
+
+def _edf_sx(t: float, f: float, alpha: int) -> float:
+    """Eq. 8: F^2 (2 sw(t) - sw(t - 1/F) - sw(t + 1/F)); sw(t, alpha + 2) for F = inf."""
+    if f == np.inf:
+        return _edf_sw(t, alpha + 2)
+    return pow(f, 2) * (2 * _edf_sw(t, alpha) - _edf_sw(t - 1.0 / f, alpha) - _edf_sw(t + 1.0 / f, alpha))
+
+
+def _edf_sz(t: float, f: float, alpha: int) -> float:
+    """Eq. 9 for d = 2: 6 sx(t) - 4 sx(t - 1) - 4 sx(t + 1) + sx(t - 2) + sx(t + 2)."""
+    return (6 * _edf_sx(t, f, alpha) - 4 * _edf_sx(t - 1.0, f, alpha) - 4 * _edf_sx(t + 1.0, f, alpha)
+            + _edf_sx(t - 2.0, f, alpha) + _edf_sx(t + 2.0, f, alpha))
+
+
+def _edf_basic_sum(j_terms: float, big_m: float, s: float, f: float, alpha: int) -> float:
+    """Eq. 10: sz(0)^2 + (1 - J/M) sz(J/S)^2 + 2 sum_{j=1}^{J-1} (1 - j/M) sz(j/S)^2. Python
+    floats summed in order of j, at most J_MAX terms: the same bits as allantools gives."""
+    inner = 0.0
+    for j in range(1, int(j_terms)):
+        inner += 2 * (1.0 - j / big_m) * pow(_edf_sz(j / s, f, alpha), 2)
+    last = (1 - j_terms / big_m) * pow(_edf_sz(j_terms / s, f, alpha), 2)
+    return pow(_edf_sz(0.0, f, alpha), 2) + last + inner
+
+
+def _edf_scaled_sum(norm: float, j_terms: float, big_m: float, s: float, f: float, alpha: int) -> float:
+    """1/edf from the basic sum: BasicSum(J, M, S, F) / (norm^2 M)."""
+    return (1.0 / (norm**2 * big_m)) * _edf_basic_sum(j_terms, big_m, s, f, alpha)
+
+
+def edf_greenhall(alpha: int, m: int, n: int) -> float:
+    """Equivalent degrees of freedom of the overlapping Allan variance at m samples of n,
+    for power-law noise S_y ~ f^alpha (-2 <= alpha <= 2), Greenhall & Riley (2003)::
+
+        M = n - 2m terms,  J = min(M, 3m),  r = M / m,  c = sz(0, F) (b0 + b1 ln m for alpha = 1
+        outside the first case)
+        1/edf = BasicSum(J, M, m, F) / (c^2 M)      J <= 100, F = m (inf for alpha <= 0 and m > 33)
+              = (a0 - a1/r) / (c^2 r)               r > 3, Table 2's (a0, a1); c = 1 for alpha <= 0
+              = BasicSum(100, 100, 100/r, F) / (100 c^2)   otherwise, F = 100/r (inf for alpha <= 0)
+
+    and 1/edf = (a0 - a1/r) / M, a0 = C(8,4) / C(4,2)^2, a1 = 1, for alpha = 2. The same as
+    ``allantools.edf_greenhall(alpha, d=2, m, N=n, overlapping=True)`` (tested), without its
+    import of scipy.stats (a second)."""
+    alpha, m = int(alpha), int(m)
+    big_m = 1 + np.floor(m * (n - (1 + 2 * m)) / m)  # 1 + floor(S (N - L) / m), S = F = m, L = 1 + 2m
+    j_terms = min(big_m, 3 * m)
+    r = big_m / m
+    if alpha == 2:
+        if np.ceil(r) <= 2:
+            raise ValueError(f"no EDF for alpha = +2 with {n} samples at m = {m}")
+        return 1.0 / ((1.0 / big_m) * (70.0 / 36.0 - 1.0 / r))
+    if alpha not in _EDF_TABLE2:
+        raise ValueError(f"alpha must be in -2..2, not {alpha}")
+    b0, b1 = _EDF_TABLE3
+    if j_terms <= _EDF_J_MAX:
+        f = m if alpha == 1 or 3 * m <= _EDF_J_MAX else np.inf
+        inv = _edf_scaled_sum(_edf_sz(0.0, f, alpha), j_terms, big_m, m, f, alpha)
+    elif r > 3:
+        a0, a1 = _EDF_TABLE2[alpha]
+        scale = (1.0 / ((b0 + b1 * np.log(m)) ** 2 * r)) if alpha == 1 else (1.0 / r)
+        inv = scale * (a0 - a1 / r)
+    elif alpha == 1:
+        m_p = _EDF_J_MAX / r
+        inv = _edf_scaled_sum(b0 + b1 * np.log(m), _EDF_J_MAX, _EDF_J_MAX, m_p, m_p, 1)
+    else:
+        inv = _edf_scaled_sum(_edf_sz(0.0, np.inf, alpha), _EDF_J_MAX, _EDF_J_MAX,
+                              _EDF_J_MAX / r, np.inf, alpha)
+    return 1.0 / inv
+
+
+def deviation_interval(dev: np.ndarray, edf: np.ndarray, ci: float) -> tuple[np.ndarray, np.ndarray]:
+    """Chi-square interval of a deviation with ``edf`` degrees of freedom (NIST SP 1065 Eq. 45)::
+
+        edf dev^2 / chi2_{1-p}(edf)  <=  sigma^2  <=  edf dev^2 / chi2_p(edf),   p = (1 - ci) / 2
+
+    as ``allantools.confidence_interval`` computes it."""
+    p = min(abs(ci), abs(ci - 1)) / 2
+    dev, edf = np.asarray(dev, dtype=float), np.asarray(edf, dtype=float)
+    var = dev * dev
+    return np.sqrt(edf * var / chi2_quantile(1 - p, edf)), np.sqrt(edf * var / chi2_quantile(p, edf))
+
+
 def adev(y: np.ndarray, fs_hz: float, taus: np.ndarray, ci: float = 0.683) -> dict:
     """Overlapping ADEV (deg/s) with a confidence interval from Greenhall's EDF, the noise
     type at each tau taken from the local slope."""
-    import allantools  # its scipy.stats import takes a second: only where the EDF is needed
-
     t, dev = oadev(y, fs_hz, taus)
     alpha = alpha_from_slope(local_slope(t, dev)) if t.size > 1 else np.zeros(t.size, int)
-    n = y.size
-    edf = np.array([allantools.edf_greenhall(alpha=int(a), d=2, m=int(round(tau * fs_hz)), N=n,
-                                             overlapping=True) for a, tau in zip(alpha, t)])
-    lo, hi = np.array([allantools.confidence_interval(d, e, ci=ci) for d, e in zip(dev, edf)]).T
+    edf = np.array([edf_greenhall(a, round(tau * fs_hz), y.size) for a, tau in zip(alpha, t)])
+    lo, hi = deviation_interval(dev, edf, ci)
     return {"tau_s": t, "adev_dps": dev, "lo_dps": lo, "hi_dps": hi, "edf": edf, "alpha": alpha}
 
 
@@ -291,13 +385,12 @@ def avar_draws(avar: np.ndarray, edf: np.ndarray, corr: np.ndarray, draws: int,
     is AVAR chi^2_edf / edf (Greenhall's EDF, as for the ADEV intervals), the taus tied
     together by a Gaussian copula with correlation ``corr`` (:func:`avar_correlation`)."""
     from scipy.special import ndtr
-    from scipy.stats import chi2
 
     w, v = np.linalg.eigh(corr)
     root = v * np.sqrt(np.clip(w, 0.0, None))  # corr = root root^T; eigh tolerates rank loss
     z = rng.standard_normal((draws, corr.shape[0])) @ root.T
     u = np.clip(ndtr(z), 1e-300, 1 - 1e-16)
-    return avar * chi2.ppf(u, edf) / edf
+    return avar * chi2_quantile(u, edf) / edf
 
 
 def _time_domain_replicas(tau_s, n, fs_hz, terms, replicas, rng):

@@ -185,6 +185,15 @@ def resolve_order(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int | str,
             "reason": reason}
 
 
+def chi2_quantile(q, dof) -> np.ndarray:
+    """The chi-square quantile chi2_q(dof) = 2 P^-1(dof/2, q), P the regularised lower
+    incomplete gamma function: what scipy.stats.chi2.ppf evaluates (the same bits), without
+    importing scipy.stats (a second)."""
+    from scipy.special import gammaincinv
+
+    return 2 * gammaincinv(np.asarray(dof, dtype=float) / 2, q)
+
+
 def variance_interval(var_dps2, dof, ci: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
     """Chi-square interval of a variance estimate s^2 with ``dof`` degrees of freedom::
 
@@ -193,13 +202,8 @@ def variance_interval(var_dps2, dof, ci: float = 0.95) -> tuple[np.ndarray, np.n
     Independent Gaussian samples: dof = n - 1 (files pooled about their own means:
     n - files); correlated samples: :func:`effective_dof`.
     """
-    # chi2_q(dof) = 2 P^-1(dof/2, q), P the regularised incomplete gamma function: what
-    # scipy.stats.chi2.ppf evaluates (to 1e-14), without importing scipy.stats (a second).
-    from scipy.special import gammaincinv
-
     var, dof = np.asarray(var_dps2, dtype=float), np.asarray(dof, dtype=float)
-    return (dof * var / (2.0 * gammaincinv(dof / 2.0, (1 + ci) / 2)),
-            dof * var / (2.0 * gammaincinv(dof / 2.0, (1 - ci) / 2)))
+    return dof * var / chi2_quantile((1 + ci) / 2, dof), dof * var / chi2_quantile((1 - ci) / 2, dof)
 
 
 def effective_dof(x: np.ndarray, max_lag: int = 50) -> float:
