@@ -69,9 +69,11 @@ EDF_CASES = [(a, int(m), n) for n in (40, 1000, 72_000, 720_000) for a in (-2, -
 def test_edf_and_interval_equal_allantools():
     own, ref = [], []
     for a, m, n in EDF_CASES:
-        if a == 2 and np.ceil((n - 2 * m) / m) <= 2:  # no EDF there: allantools raises too
+        if a == 2 and np.ceil((n - 2 * m) / m) <= 2:  # no EDF there
             with pytest.raises(ValueError, match="no EDF"):
                 allan.edf_greenhall(a, m, n)
+            with pytest.raises(NotImplementedError):
+                allantools.edf_greenhall(alpha=a, d=2, m=m, N=n, overlapping=True)
             continue
         own.append(allan.edf_greenhall(a, m, n))
         ref.append(allantools.edf_greenhall(alpha=a, d=2, m=m, N=n, overlapping=True))
@@ -81,9 +83,13 @@ def test_edf_and_interval_equal_allantools():
     ref_lo, ref_hi = np.array([allantools.confidence_interval(d, e, ci=0.683) for d, e in zip(dev, own)]).T
     np.testing.assert_array_equal(lo, ref_lo)
     np.testing.assert_array_equal(hi, ref_hi)
+    # The grid itself reaches the four cases (for alpha <= 0; alpha = +1 always takes F = m).
     branches = {"sum, F = m" if 3 * m <= 100 else "sum, F = inf" if n - 2 * m <= 100
                 else "table" if (n - 2 * m) / m > 3 else "100-term sum" for _, m, n in EDF_CASES}
     assert len(branches) == 4
+    for bad in [(0, 5, 10), (0, 0, 10), (3, 5, 1000), (0.5, 5, 1000)]:  # M < 1, m < 1, alpha
+        with pytest.raises(ValueError):
+            allan.edf_greenhall(*bad)
 
 
 def test_joint_fit_recovers_known_terms_within_intervals(runs):

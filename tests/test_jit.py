@@ -40,8 +40,31 @@ print(dot(np.ones(3), np.arange(3.0)), "scipy.linalg" in sys.modules)
 """
 
 
-def test_kernels_load_without_scipy_linalg_and_blas_still_works():
+def test_kernels_run_without_scipy_linalg_and_blas_still_works():
     """numba's BLAS probe (an import of scipy.linalg, a third of a second) is skipped when the
-    package's kernels load (:mod:`gyroakf.jit`), and a kernel that calls BLAS still gets it."""
+    package's kernels run (:mod:`gyroakf.jit`), and a kernel that calls BLAS still gets it."""
     out = subprocess.run([sys.executable, "-c", BLAS_JOB], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "3.0", "True"], out.stdout
+
+
+def test_no_kernel_calls_what_the_blas_probe_decides():
+    """With the probe skipped, np.correlate and np.convolve in a kernel would compile without
+    BLAS in one process and with it in another, and the cache would keep either: so no
+    compiled function of the package (module level, or made per state size) calls them."""
+    import importlib
+    import inspect
+    import pkgutil
+    import re
+
+    from numba.core.dispatcher import Dispatcher
+
+    import gyroakf
+    from gyroakf import kalman, mle, rts
+
+    mods = [importlib.import_module(f"gyroakf.{m.name}") for m in pkgutil.iter_modules(gyroakf.__path__)
+            if m.name not in ("__main__", "cli_characterize")]
+    kernels = {f for mod in mods for f in vars(mod).values() if isinstance(f, Dispatcher)}
+    kernels |= {kalman.kf_core(3), rts.rts_core(3), mle.loglik_core(3)}
+    calls = [f.py_func.__name__ for f in kernels
+             if re.search(r"\.(correlate|convolve)\b", inspect.getsource(f.py_func))]
+    assert len(kernels) >= 15 and not calls, (len(kernels), calls)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from gyroakf import paper
+from gyroakf import chisquare, paper
 from gyroakf import variance as V
 
 
@@ -75,7 +75,7 @@ def test_variance_interval_by_hand():
     np.testing.assert_array_equal(lo, dof / chi2.ppf((1 + 0.95) / 2, dof))
     np.testing.assert_array_equal(hi, dof / chi2.ppf((1 - 0.95) / 2, dof))
     q = np.linspace(1e-6, 1 - 1e-6, 7)[:, None]
-    np.testing.assert_array_equal(V.chi2_quantile(q, dof), chi2.ppf(q, dof))
+    np.testing.assert_array_equal(chisquare.quantile(q, dof), chi2.ppf(q, dof))
 
 
 def test_variance_interval_covers_at_its_level():

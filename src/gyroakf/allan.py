@@ -18,9 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import chisquare
 from .jit import numba
 from .units import ARCSEC_PER_DEG, DPH_PER_DPS, FLICKER_ADEV, FLICKER_AVAR, SQRT_S_PER_SQRT_H
-from .variance import chi2_quantile
 
 # Each term in its reported unit: factor from the SI-like base (deg, s) and unit name.
 UNITS = {"Q": "arcsec", "N": "deg/sqrt(h)", "B": "deg/h", "K": "deg/h/sqrt(h)", "R": "deg/h/h"}
@@ -169,17 +169,21 @@ def edf_greenhall(alpha: int, m: int, n: int) -> float:
 
     and 1/edf = (a0 - a1/r) / M, a0 = C(8,4) / C(4,2)^2, a1 = 1, for alpha = 2. The same as
     ``allantools.edf_greenhall(alpha, d=2, m, N=n, overlapping=True)`` (tested), without its
-    import of scipy.stats (a second)."""
+    import of scipy.stats (about a second). ``n`` counts angle (phase) samples: rate samples
+    + 1, as :func:`oadev` sums M of them. ValueError where there is no EDF (M < 1, or alpha =
+    2 with M <= 2m)."""
+    if int(alpha) != alpha or not -2 <= alpha <= 2:
+        raise ValueError(f"alpha must be an integer in -2..2, not {alpha}")
     alpha, m = int(alpha), int(m)
-    big_m = 1 + np.floor(m * (n - (1 + 2 * m)) / m)  # 1 + floor(S (N - L) / m), S = F = m, L = 1 + 2m
+    big_m = float(n - 2 * m)  # Greenhall's 1 + floor(S (N - L) / m) with S = F = m, L = 1 + 2m
+    if m < 1 or big_m < 1:
+        raise ValueError(f"no EDF at m = {m} with {n} samples")
     j_terms = min(big_m, 3 * m)
     r = big_m / m
     if alpha == 2:
         if np.ceil(r) <= 2:
             raise ValueError(f"no EDF for alpha = +2 with {n} samples at m = {m}")
         return 1.0 / ((1.0 / big_m) * (70.0 / 36.0 - 1.0 / r))
-    if alpha not in _EDF_TABLE2:
-        raise ValueError(f"alpha must be in -2..2, not {alpha}")
     b0, b1 = _EDF_TABLE3
     if j_terms <= _EDF_J_MAX:
         f = m if alpha == 1 or 3 * m <= _EDF_J_MAX else np.inf
@@ -202,11 +206,13 @@ def deviation_interval(dev: np.ndarray, edf: np.ndarray, ci: float) -> tuple[np.
 
         edf dev^2 / chi2_{1-p}(edf)  <=  sigma^2  <=  edf dev^2 / chi2_p(edf),   p = (1 - ci) / 2
 
-    as ``allantools.confidence_interval`` computes it."""
+    as ``allantools.confidence_interval`` computes it (its p, (1 - ci) / 2 as min(ci, 1 - ci) / 2,
+    which is not always the same number as :func:`gyroakf.variance.variance_interval`'s)."""
     p = min(abs(ci), abs(ci - 1)) / 2
     dev, edf = np.asarray(dev, dtype=float), np.asarray(edf, dtype=float)
     var = dev * dev
-    return np.sqrt(edf * var / chi2_quantile(1 - p, edf)), np.sqrt(edf * var / chi2_quantile(p, edf))
+    return (np.sqrt(edf * var / chisquare.quantile(1 - p, edf)),
+            np.sqrt(edf * var / chisquare.quantile(p, edf)))
 
 
 def adev(y: np.ndarray, fs_hz: float, taus: np.ndarray, ci: float = 0.683) -> dict:
@@ -214,7 +220,7 @@ def adev(y: np.ndarray, fs_hz: float, taus: np.ndarray, ci: float = 0.683) -> di
     type at each tau taken from the local slope."""
     t, dev = oadev(y, fs_hz, taus)
     alpha = alpha_from_slope(local_slope(t, dev)) if t.size > 1 else np.zeros(t.size, int)
-    edf = np.array([edf_greenhall(a, round(tau * fs_hz), y.size) for a, tau in zip(alpha, t)])
+    edf = np.array([edf_greenhall(a, round(tau * fs_hz), y.size + 1) for a, tau in zip(alpha, t)])
     lo, hi = deviation_interval(dev, edf, ci)
     return {"tau_s": t, "adev_dps": dev, "lo_dps": lo, "hi_dps": hi, "edf": edf, "alpha": alpha}
 
@@ -390,7 +396,7 @@ def avar_draws(avar: np.ndarray, edf: np.ndarray, corr: np.ndarray, draws: int,
     root = v * np.sqrt(np.clip(w, 0.0, None))  # corr = root root^T; eigh tolerates rank loss
     z = rng.standard_normal((draws, corr.shape[0])) @ root.T
     u = np.clip(ndtr(z), 1e-300, 1 - 1e-16)
-    return avar * chi2_quantile(u, edf) / edf
+    return avar * chisquare.quantile(u, edf) / edf
 
 
 def _time_domain_replicas(tau_s, n, fs_hz, terms, replicas, rng):

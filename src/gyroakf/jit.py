@@ -26,11 +26,14 @@ import numpy as np
 
 def _without_blas_probe():
     """Load numba's array functions with scipy.linalg hidden. Their module probes for BLAS by
-    importing scipy.linalg, which costs a job a third of a second, over half of what
-    loading its cached kernels costs. The probe only decides whether ``np.correlate`` and
-    ``np.convolve`` in a kernel use BLAS, and no kernel here calls them; ``np.dot`` and
-    ``np.linalg`` in a kernel import scipy when numba compiles one (tested). The package's
-    kernel modules import numba from here."""
+    importing scipy.linalg: a third of a second in every job that calls a kernel and imports
+    neither scipy.optimize nor scipy.stats (the filters, experiments, baselines and Monte
+    Carlo jobs). The probe's answer, kept for the process, only decides whether
+    ``np.correlate`` and ``np.convolve`` in a kernel use BLAS, and no kernel calls them
+    (tested); ``np.dot`` in a kernel imports scipy when numba compiles it (tested). The
+    module loads when a kernel module is imported, not at its first call: 0.07 s more for
+    a job that imports the filters without running one. The package's kernel modules
+    import numba from here."""
     if "numba.np.arraymath" in sys.modules or "scipy.linalg" in sys.modules:
         return
     sys.modules["scipy.linalg"] = None  # the probe's import fails: "no BLAS"

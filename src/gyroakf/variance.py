@@ -16,6 +16,7 @@ import warnings
 import numpy as np
 from numpy.polynomial import polynomial as P
 
+from . import chisquare
 from .units import RPS_PER_DPS
 
 
@@ -185,15 +186,6 @@ def resolve_order(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int | str,
             "reason": reason}
 
 
-def chi2_quantile(q, dof) -> np.ndarray:
-    """The chi-square quantile chi2_q(dof) = 2 P^-1(dof/2, q), P the regularised lower
-    incomplete gamma function: what scipy.stats.chi2.ppf evaluates (the same bits), without
-    importing scipy.stats (a second)."""
-    from scipy.special import gammaincinv
-
-    return 2 * gammaincinv(np.asarray(dof, dtype=float) / 2, q)
-
-
 def variance_interval(var_dps2, dof, ci: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
     """Chi-square interval of a variance estimate s^2 with ``dof`` degrees of freedom::
 
@@ -203,7 +195,8 @@ def variance_interval(var_dps2, dof, ci: float = 0.95) -> tuple[np.ndarray, np.n
     n - files); correlated samples: :func:`effective_dof`.
     """
     var, dof = np.asarray(var_dps2, dtype=float), np.asarray(dof, dtype=float)
-    return dof * var / chi2_quantile((1 + ci) / 2, dof), dof * var / chi2_quantile((1 - ci) / 2, dof)
+    return (dof * var / chisquare.quantile((1 + ci) / 2, dof),
+            dof * var / chisquare.quantile((1 - ci) / 2, dof))
 
 
 def effective_dof(x: np.ndarray, max_lag: int = 50) -> float:
