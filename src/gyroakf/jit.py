@@ -31,7 +31,7 @@ def _without_blas_probe():
     Carlo jobs). The probe's answer, kept for the process, only decides whether
     ``np.correlate`` and ``np.convolve`` in a kernel use BLAS, and no kernel calls them
     (tested); ``np.dot`` in a kernel imports scipy when numba compiles it (tested). The
-    module loads when a kernel module is imported, not at its first call: 0.07 s more for
+    module loads when a kernel module is imported, not at its first call: under 0.1 s more for
     a job that imports the filters without running one. The package's kernel modules
     import numba from here."""
     if "numba.np.arraymath" in sys.modules or "scipy.linalg" in sys.modules:
