@@ -204,10 +204,10 @@ def edf_greenhall(alpha: int, m: int, n: int) -> float:
 def deviation_interval(dev: np.ndarray, edf: np.ndarray, ci: float) -> tuple[np.ndarray, np.ndarray]:
     """Chi-square interval of a deviation with ``edf`` degrees of freedom (NIST SP 1065 Eq. 45)::
 
-        edf dev^2 / chi2_{1-p}(edf)  <=  sigma^2  <=  edf dev^2 / chi2_p(edf),   p = (1 - ci) / 2
+        edf dev^2 / chi2_{1-p}(edf)  <=  sigma^2  <=  edf dev^2 / chi2_p(edf),   p = min(ci, 1 - ci) / 2
 
-    as ``allantools.confidence_interval`` computes it (its p, (1 - ci) / 2 as min(ci, 1 - ci) / 2,
-    which is not always the same number as :func:`gyroakf.variance.variance_interval`'s)."""
+    as ``allantools.confidence_interval`` computes it (its p is not always the same float as
+    the (1 - ci) / 2 of :func:`gyroakf.variance.variance_interval`, hence two functions)."""
     p = min(abs(ci), abs(ci - 1)) / 2
     dev, edf = np.asarray(dev, dtype=float), np.asarray(edf, dtype=float)
     var = dev * dev
