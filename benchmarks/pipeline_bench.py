@@ -3,6 +3,7 @@
     python benchmarks/pipeline_bench.py                    # baseline c1bc75c (main before #13)
     python benchmarks/pipeline_bench.py --baseline HEAD~3  # any commit
     python benchmarks/pipeline_bench.py --real             # also the measured datasets (make real)
+    python benchmarks/pipeline_bench.py --baseline HEAD~3 --paired   # and both at once, a core each
 
 Each tree (the working tree's files as they are now, and ``git archive`` of the baseline)
 is unpacked into its own temporary directory and run there: a fresh
@@ -12,7 +13,10 @@ no-op run. The tree's own ``src`` goes ahead of the editable install on PYTHONPA
 Printed: the walls, the speed-up ratios, the ten slowest jobs of each run from their
 Snakemake benchmark files, and every number of the reproduction tables (``reproduction.csv``)
 that differs between the two runs, with the Monte Carlo and bootstrap intervals that bear
-on it. Figures only; nothing is asserted.
+on it. With ``--paired``, two more fresh copies then run at the same time with one core
+each, so that both see the same machine: on a shared machine whose speed drifts during a
+run, their CPU times compare where consecutive runs do not (for two trees of similar cost;
+once the faster one ends, the other runs alone). Figures only; nothing is asserted.
 """
 from __future__ import annotations
 
@@ -78,6 +82,30 @@ def snakemake(tree: Path, env: dict, cores: int, extra: list[str]) -> tuple[floa
     if p.returncode != 0:
         sys.exit(f"snakemake failed in {tree}:\n{p.stderr[-3000:]}")
     return wall, cpu
+
+
+def paired_runs(copies: dict[str, Path], extra: list[str]) -> dict[str, tuple[float, float]]:
+    """(wall, CPU) of a fresh run in each of ``copies`` (unpacked trees), all started together
+    with one core each. CPU from wait4: the run's own and that of the processes it reaped."""
+    procs = {}
+    for name, copy in copies.items():
+        with open(copy / "paired_run.log", "w") as log:
+            procs[name] = (time.perf_counter(), subprocess.Popen(
+                [sys.executable, "-m", "snakemake", "--cores", "1", *extra], cwd=copy,
+                env=environment(copy), stdout=log, stderr=subprocess.STDOUT))
+    out, by_pid = {}, {p.pid: name for name, (_, p) in procs.items()}
+    while by_pid:  # in the order they end, so that each wall is its own
+        pid, status, usage = os.wait4(-1, 0)
+        if pid not in by_pid:
+            continue
+        name = by_pid.pop(pid)
+        t0, p = procs[name]
+        out[name] = (time.perf_counter() - t0, usage.ru_utime + usage.ru_stime)
+        p.returncode = os.waitstatus_to_exitcode(status)
+        if p.returncode != 0:
+            log = (copies[name] / "paired_run.log").read_text()
+            sys.exit(f"snakemake failed in {copies[name]}:\n{log[-3000:]}")
+    return out
 
 
 def speed_reference() -> tuple[float, float]:
@@ -180,6 +208,8 @@ def main() -> None:
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--real", action="store_true", help="also run config/real.yaml (make real)")
     ap.add_argument("--keep", action="store_true", help="keep the temporary directories")
+    ap.add_argument("--paired", action="store_true",
+                    help="also run both trees at the same time, one core each (their CPU compares)")
     args = ap.parse_args()
     base = tempfile.mkdtemp(prefix="pipeline-bench-")
     trees = {"this checkout": Path(base) / "current", f"baseline {args.baseline}": Path(base) / "baseline"}
@@ -216,6 +246,20 @@ def main() -> None:
         for s, job in slowest_jobs(tree):
             print(f"  {s:7.1f}  {job}")
     compare_reports(cur_tree, bl_tree)
+    if args.paired:
+        for k, (label, extra) in enumerate(runs):
+            copies = {name: Path(base) / f"paired-{k}-{i}" for i, name in enumerate(trees)}
+            for name, copy in copies.items():
+                copy.mkdir()
+                unpack_worktree(copy) if name == cur else unpack_commit(args.baseline, copy)
+            before = speed_reference()
+            r = paired_runs(copies, extra)
+            after = speed_reference()
+            (wa, ca), (wb, cb) = r[cur], r[bl]
+            print(f"\npaired, {label}, fresh, both at once with one core each: this checkout "
+                  f"{ca:.1f} s CPU ({wa:.1f} s wall), {bl} {cb:.1f} s CPU ({wb:.1f} s wall), "
+                  f"CPU ratio {cb / ca:.3f}; speed reference {before[0]:.2f} s CPU before, "
+                  f"{after[0]:.2f} s after", flush=True)
     print(f"\n{os.cpu_count()} CPUs; load average at the end {os.getloadavg()[0]:.1f} "
           "(a loaded machine inflates every figure)")
     if not args.keep:
