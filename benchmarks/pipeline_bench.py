@@ -25,6 +25,7 @@ import csv
 import io
 import os
 import resource
+import signal
 import subprocess
 import sys
 import tarfile
@@ -92,7 +93,7 @@ def paired_runs(copies: dict[str, Path], extra: list[str]) -> dict[str, tuple[fl
         with open(copy / "paired_run.log", "w") as log:
             procs[name] = (time.perf_counter(), subprocess.Popen(
                 [sys.executable, "-m", "snakemake", "--cores", "1", *extra], cwd=copy,
-                env=environment(copy), stdout=log, stderr=subprocess.STDOUT))
+                env=environment(copy), stdout=log, stderr=subprocess.STDOUT, start_new_session=True))
     out, by_pid = {}, {p.pid: name for name, (_, p) in procs.items()}
     while by_pid:  # in the order they end, so that each wall is its own
         pid, status, usage = os.wait4(-1, 0)
@@ -103,6 +104,8 @@ def paired_runs(copies: dict[str, Path], extra: list[str]) -> dict[str, tuple[fl
         out[name] = (time.perf_counter() - t0, usage.ru_utime + usage.ru_stime)
         p.returncode = os.waitstatus_to_exitcode(status)
         if p.returncode != 0:
+            for other in by_pid:  # not left running behind the error, nor its jobs
+                os.killpg(other, signal.SIGTERM)
             log = (copies[name] / "paired_run.log").read_text()
             sys.exit(f"snakemake failed in {copies[name]}:\n{log[-3000:]}")
     return out
