@@ -104,11 +104,16 @@ def test_allan_analysis_of_white_noise():
     assert first["covered_lo_s"] == pytest.approx(0.01) and first["covered_hi_s"] == pytest.approx(1.0)
     with pytest.raises(ValueError, match="Allan taus"):
         experiments.allan_analysis({"raw": y[:20]}, FS, cfg)
-    # A result given for a series is used as it is, the others computed as before.
+    # A result given for a series is used as it is, the others computed as before; one of
+    # other samples (here the KF's) is refused.
     given = experiments.allan_analysis({"raw": y, "fitted_kf": kf, "fitted_akf": 0.5 * kf}, FS, cfg,
-                                       {"raw": a["series"]["fitted_kf"]})
-    assert given["series"]["raw"] is a["series"]["fitted_kf"]
+                                       {"raw": a["series"]["raw"]})
+    assert given["series"]["raw"] is a["series"]["raw"]
     np.testing.assert_equal(given["ratios"], a["ratios"])
+    for other in (a["series"]["fitted_kf"], a["series"]["raw"] | {"n": y.size - 1}):
+        with pytest.raises(ValueError, match="raw result given is not of these 100000 samples"):
+            experiments.allan_analysis({"raw": y, "fitted_kf": kf, "fitted_akf": 0.5 * kf}, FS, cfg,
+                                       {"raw": other})
 
 
 def test_allan_tables_carry_log_and_series():

@@ -101,12 +101,19 @@ def allan_analysis(series: dict[str, np.ndarray], fs_hz: float, cfg: dict,
     (``{"raw": ..., "<source>_kf": ..., "<source>_akf": ...}``, rates after the burn-in)
     and, per model source, the :func:`adev_ratios` over the config's ``ratio_ranges_s``.
     ``known``: results already computed by that function for some of the series (the IMU
-    stage's raw series), used as they are.
+    stage's raw series), used as they are once their sample count and first ADEV point
+    agree with the series (one pass over it), so that a result of other samples fails
+    instead of standing in for them.
 
     Returns {"series": {name: result}, "ratios": [{model_source, tau_lo_s, ...}]}; raises
-    ValueError when the record gives too few taus.
+    ValueError when the record gives too few taus or a known result is of other samples.
     """
     known = known or {}
+    for name, r in known.items():
+        y = series[name]
+        first = allan.oadev(y, fs_hz, np.asarray(r["tau_s"][:1]))[1]
+        if r["n"] != y.size or not np.allclose(first, r["adev_dps"][:1], rtol=1e-12, atol=0):
+            raise ValueError(f"the {name} result given is not of these {y.size} samples")
     results = {name: known[name] if name in known else characterize.series_noise(y, fs_hz, cfg)
                for name, y in series.items()}
     ratio_rows = []
