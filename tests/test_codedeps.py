@@ -80,14 +80,13 @@ def summary(project: Path, *args) -> dict[str, dict]:
 
 def rule_scripts(project: Path) -> dict[str, Path]:
     """Rule name -> its script or notebook, read from the rule files. A rule written once per
-    dataset (`rule:` with `name: f"<stage>_{rule_id(_ds)}"`, or `f"<stage>_{_part}_{rule_id(_ds)}"`)
-    is listed under its stage name."""
+    dataset (`rule:` with `name: f"<stage>_{rule_id(_ds)}"`) is listed under its stage name."""
     out = {}
     for smk in (project / "workflow/rules").glob("*.smk"):
         text = smk.read_text()
         for name, body in re.findall(r"(?ms)^rule (\w+):\n(.*?)(?=^rule |\Z)", text):
             out[name] = project / re.search(SCRIPT, body).group(1)
-        for stage, body in re.findall(r'(?ms)^ +rule:\n +name:\n +f"(\w+?)_(?:\{_\w+\}_)?\{rule_id\(_ds\)\}"'
+        for stage, body in re.findall(r'(?ms)^ +rule:\n +name:\n +f"(\w+?)_\{rule_id\(_ds\)\}"'
                                       r"(.*?)(?=^ *rule|\Z)", text):
             out[stage] = project / re.search(SCRIPT, body).group(1)
     return out

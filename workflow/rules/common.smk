@@ -289,7 +289,7 @@ def reproduction_inputs(wc):
 
 
 def notebook_outputs(ds):
-    return [f"results/{ds}/notebooks/{n}.ipynb" for part in notebook_parts(ds).values() for n in part]
+    return [f"results/{ds}/notebooks/{n}.ipynb" for n in notebook_names(ds)]
 
 
 def baseline_inputs(wc):

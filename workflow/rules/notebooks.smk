@@ -1,12 +1,11 @@
 # Stage 7: the notebooks a researcher opens, executed headless and saved with their outputs
 # (results/<ds>/notebooks/). They recompute from the ingested logs and the models with the
-# package's functions; the same files open by hand with `jupyter lab notebooks/`. Two jobs
-# per dataset, each running its notebooks one after another in one kernel (a kernel start
-# costs more than most notebooks): the models' notebooks as soon as the models exist, the
-# experiments' after the filters. One job of all four would save a kernel start, but as a
-# run's last job it leaves a core idle for about as long (measured), and a filter setting
-# would rerun all four. Each input function lists what its notebook reads, so the executed
-# copies depend on nothing else.
+# package's functions; the same files open by hand with `jupyter lab notebooks/`. One job
+# per dataset runs its notebooks one after another in one kernel: a kernel start and its
+# imports cost more than most notebooks (two jobs per dataset, the models' notebooks apart
+# from the experiments', took 2.6 s more CPU per dataset: measured). So a filter setting
+# reruns all of a dataset's notebooks, about 6 s. Each input function lists what its
+# notebook reads, so the executed copies depend on nothing else.
 
 
 def variance_notebook_inputs(ds):
@@ -51,43 +50,42 @@ NOTEBOOKS = {"01_variance_model": variance_notebook_inputs,
              "04_allan_deviation": allan_notebook_inputs}
 
 
-def notebook_parts(ds):
-    """The notebooks of each job: the filtering one needs the constant-rate experiment, the
+def notebook_names(ds):
+    """The dataset's notebooks: the filtering one needs the constant-rate experiment, the
     Allan one a characterised log."""
-    experiments = ["03_filtering_experiments"] if "constant" in available_experiments(ds) else []
-    experiments += ["04_allan_deviation"] if imu_log(ds) else []
-    parts = {"models": ["01_variance_model", "02_time_series_model"], "experiments": experiments}
-    return {k: v for k, v in parts.items() if v}
+    names = ["01_variance_model", "02_time_series_model"]
+    names += ["03_filtering_experiments"] if "constant" in available_experiments(ds) else []
+    return names + (["04_allan_deviation"] if imu_log(ds) else [])
 
 
-def notebook_job_inputs(ds, names):
+def notebook_job_inputs(ds):
     """What each notebook reads, its imports and the notebook itself, by <notebook>__<key>."""
+    names = notebook_names(ds)
     inp = {f"{n}__{k}": v for n in names for k, v in NOTEBOOKS[n](ds).items()}
     return inp | {f"{n}__code": code(f"notebooks/{n}.ipynb") for n in names} | {
         f"{n}__notebook": f"notebooks/{n}.ipynb" for n in names}
 
 
 for _ds in MANIFESTS:
-    for _part, _names in notebook_parts(_ds).items():
 
-        rule:
-            name:
-                f"notebooks_{_part}_{rule_id(_ds)}"
-            input:
-                **notebook_job_inputs(_ds, _names),
-                code=code("scripts/notebooks.py"),
-            output:
-                [f"results/{_ds}/notebooks/{n}.ipynb" for n in _names],
-            params:
-                dataset=_ds,
-                notebooks=[f"notebooks/{n}.ipynb" for n in _names],
-            threads: 1
-            resources:
-                mem_mb=2000,
-                runtime=10,
-            conda:
-                "../envs/gyroakf.yaml"
-            log:
-                f"logs/{_ds}/notebooks_{_part}.log",
-            script:
-                "../../scripts/notebooks.py"
+    rule:
+        name:
+            f"notebooks_{rule_id(_ds)}"
+        input:
+            **notebook_job_inputs(_ds),
+            code=code("scripts/notebooks.py"),
+        output:
+            notebook_outputs(_ds),
+        params:
+            dataset=_ds,
+            notebooks=[f"notebooks/{n}.ipynb" for n in notebook_names(_ds)],
+        threads: 1
+        resources:
+            mem_mb=2000,
+            runtime=10,
+        conda:
+            "../envs/gyroakf.yaml"
+        log:
+            f"logs/{_ds}/notebooks.log",
+        script:
+            "../../scripts/notebooks.py"
