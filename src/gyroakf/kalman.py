@@ -162,12 +162,12 @@ def update_and_record(k, x, P, Pn, u, xp, p00, zk, rk, m, est, r_out, p_out):
 
 # The steps again, each compiled as a function of its own, for the kernels compiled per state
 # size. numba inlines an inline="always" function into every caller and types it again
-# there, which was half of those kernels' compile time; called, a step is typed once per
-# process, and LLVM still inlines it and unrolls its loops for the constant m (same bits,
-# same speed: measured). The adaptive-R loops, whose m is known only at run time, keep the
-# inlined steps: calling these, they ran 1.5-2x slower. Module globals, not closure
-# variables of the kernels: numba's disk cache keys a closure by its pickled cells, and a
-# pickled dispatcher differs in every process.
+# there; called, a step is typed once per process (measured: the likelihood's two kernels
+# compiled in 0.65-1.0 s instead of 1.6-1.75 s), and LLVM still inlines it and unrolls its
+# loops for the constant m (same bits, same speed: measured). The adaptive-R loops, whose m
+# is known only at run time, keep the inlined steps: calling these, they ran 1.5-2x slower.
+# Module globals, not closure variables of the kernels: numba's disk cache keys a closure
+# by its pickled cells, and a pickled dispatcher differs in every process.
 predict_called, update_called, converged_called, steady_called, store_called = (
     numba.njit(nogil=True)(f.py_func)
     for f in (predict_step, update_step, at_steady_state, steady_step, store_matrix))
