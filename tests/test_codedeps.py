@@ -1,6 +1,6 @@
 """Code inputs are computed: each rule depends on exactly the package files its script imports,
 editing a module reruns exactly the jobs that import it, moving the project reruns nothing,
-and compiled code follows an edit of a function compiled in from another module."""
+and compiled code follows an edit of a function inlined from another module."""
 import os
 import re
 import shutil
@@ -172,8 +172,8 @@ def run_loglik(src: Path) -> float:
 
 @pytest.mark.slow
 def test_compiled_code_follows_an_edit_of_an_inlined_function(tmp_path):
-    """mle's compiled likelihood has kalman.predict_step compiled into it. Doubling q inside
-    predict_step must give, from the on-disk cache, the likelihood of the original code at 2 q."""
+    """mle's compiled likelihood inlines kalman.predict_step. Doubling q inside predict_step
+    must give, from the on-disk cache, the likelihood of the original code at 2 q."""
     shutil.copytree(SRC, tmp_path / "src", ignore=shutil.ignore_patterns("__pycache__"))
     ll_q, ll_2q = run_loglik(tmp_path / "src")
     kalman = tmp_path / "src/gyroakf/kalman.py"

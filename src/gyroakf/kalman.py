@@ -160,19 +160,6 @@ def update_and_record(k, x, P, Pn, u, xp, p00, zk, rk, m, est, r_out, p_out):
     return Pn, P
 
 
-# The steps again, each compiled as a function of its own, for the kernels compiled per state
-# size. numba inlines an inline="always" function into every caller and types it again
-# there; called, a step is typed once per process (measured: the likelihood's two kernels
-# compiled in 0.65-1.0 s instead of 1.6-1.75 s), and LLVM still inlines it and unrolls its
-# loops for the constant m (same bits, same speed: measured). The adaptive-R loops, whose m
-# is known only at run time, keep the inlined steps: calling these, they ran 1.5-2x slower.
-# Module globals, not closure variables of the kernels: numba's disk cache keys a closure
-# by its pickled cells, and a pickled dispatcher differs in every process.
-predict_called, update_called, converged_called, steady_called, store_called = (
-    numba.njit(nogil=True)(f.py_func)
-    for f in (predict_step, update_step, at_steady_state, steady_step, store_matrix))
-
-
 @functools.cache
 def kf_core(m: int):
     """The compiled structured filter for state dimension ``m`` (a compile-time constant,
@@ -219,27 +206,27 @@ def kf_core(m: int):
                 rk = r[k]
             else:
                 rk = r[0]
-            xp, p00 = predict_called(coeffs, q, x, P, u, m)
-            update_called(x, P, Pn, u, xp, p00, z[k], rk, m)
-            steady = fixed_r and converged_called(P, Pn)
+            xp, p00 = predict_step(coeffs, q, x, P, u, m)
+            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
+            steady = fixed_r and at_steady_state(P, Pn)
             P, Pn = Pn, P
             est[k] = x[0]
             if store_r:
                 r_out[k] = rk
             if store:
-                store_called(p_out, k, P)
+                store_matrix(p_out, k, P)
             if steady:
                 held = k + 1
                 break
         # The held gain (fixed R only), in a loop of its own, which compiles to tighter code.
         s_inv = 1.0 / (p00 + rk)
         for j in range(held, n):
-            steady_called(coeffs, x, u, p00, s_inv, z[j], m)
+            steady_step(coeffs, x, u, p00, s_inv, z[j], m)
             est[j] = x[0]
             if store_r:
                 r_out[j] = rk
             if store:
-                store_called(p_out, j, P)
+                store_matrix(p_out, j, P)
         return est
 
     # One disk-cache entry per m: numba keys its cache by qualified name, not closure value.

@@ -15,7 +15,7 @@ from scipy.optimize import minimize
 from . import kalman
 from . import timeseries as ts
 from .jit import numba
-from .kalman import converged_called, predict_called, steady_called, update_called
+from .kalman import at_steady_state, predict_step, steady_step, update_step
 from .units import RPS_PER_DPS
 
 _LOG_2PI = float(np.log(2.0 * np.pi))
@@ -36,12 +36,12 @@ def loglik_core(m: int):
         held, p00, s, log_s = n, 0.0, 1.0, 0.0  # held: the first sample at the held gain
         for k in range(n):
             rk = r[k] if per_sample else r[0]
-            xp, p00 = predict_called(coeffs, q, x, P, u, m)
+            xp, p00 = predict_step(coeffs, q, x, P, u, m)
             s = p00 + rk
             log_s = np.log(s)
             e = z[k] - xp
-            update_called(x, P, Pn, u, xp, p00, z[k], rk, m)
-            steady = not per_sample and converged_called(P, Pn)
+            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
+            steady = not per_sample and at_steady_state(P, Pn)
             P, Pn = Pn, P
             if k >= burn_in:
                 ll -= 0.5 * (_LOG_2PI + log_s + e * e / s)
@@ -51,7 +51,7 @@ def loglik_core(m: int):
         # S and the gain held (see gyroakf.kalman): O(m) per step, in a loop of its own.
         s_inv = 1.0 / s
         for j in range(held, n):
-            e = steady_called(coeffs, x, u, p00, s_inv, z[j], m)
+            e = steady_step(coeffs, x, u, p00, s_inv, z[j], m)
             if j >= burn_in:
                 ll -= 0.5 * (_LOG_2PI + log_s + e * e / s)
         return ll

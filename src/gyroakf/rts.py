@@ -17,7 +17,7 @@ import numpy as np
 
 from . import kalman
 from .jit import numba
-from .kalman import predict_called, update_called
+from .kalman import predict_step, update_step
 
 
 @functools.cache
@@ -36,12 +36,12 @@ def rts_core(m: int):
         per_sample = r.size == n
         for k in range(n):  # forward: the filter, keeping X-_k[0], P-_k[0, :], e_k, S_k
             rk = r[k] if per_sample else r[0]
-            xp, p00 = predict_called(coeffs, q, x, P, u, m)
+            xp, p00 = predict_step(coeffs, q, x, P, u, m)
             xp0[k], e[k], s[k] = xp, z[k] - xp, p00 + rk
             row[k, 0] = p00  # P-[0, j] = u_{j-1} (j >= 1): see predict_step
             for j in range(1, m):
                 row[k, j] = u[j - 1]
-            update_called(x, P, Pn, u, xp, p00, z[k], rk, m)
+            update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
             P, Pn = Pn, P
         est, var = np.empty(n), np.empty(n if want_var else 0)
         lam, Lam, W, v = np.zeros(m), np.zeros((m, m)), np.empty((m, m)), np.empty(m)

@@ -3,9 +3,10 @@
 # package's functions; the same files open by hand with `jupyter lab notebooks/`. One job
 # per dataset runs its notebooks one after another in one kernel: a kernel start and its
 # imports cost more than most notebooks (two jobs per dataset, the models' notebooks apart
-# from the experiments', took 2.6 s more CPU per dataset: measured). So a filter setting
-# reruns all of a dataset's notebooks, about 6 s. Each input function lists what its
-# notebook reads, so the executed copies depend on nothing else.
+# from the experiments', took 2.6 s more CPU per dataset: measured). The price: the models'
+# notebooks wait for the filters too, a filter setting reruns all of a dataset's notebooks
+# (about 6 s), and with one dataset the job may be a run's last, on one core. Each input
+# function lists what its notebook reads, so the executed copies depend on nothing else.
 
 
 def variance_notebook_inputs(ds):
