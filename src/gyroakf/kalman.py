@@ -40,9 +40,10 @@ measurement of state 0), O(m^2) per step until the gain is held (below); tests c
 with the plain matrix form (tests/reference.py). The adaptive-R filters
 (:mod:`gyroakf.sage_husa`, :mod:`gyroakf.iae`, :mod:`gyroakf.vb`), the smoother
 (:mod:`gyroakf.rts`) and the likelihood (:mod:`gyroakf.mle`) are the same loop with another
-choice of R_k: ordinary ``numba.njit(cache=True, nogil=True)`` functions over arrays of
-runtime size m that call :func:`predict_step` and :func:`update_step`, each tested against a
-plain generic-matrix form.
+choice of R_k, inlining :func:`predict_step` and :func:`update_step`: the adaptive-R
+filters as ordinary ``numba.njit(cache=True, nogil=True)`` functions over arrays of runtime
+size m, the smoother and the likelihood compiled per state size as :func:`kf_core` is; each
+is tested against a plain generic-matrix form.
 """
 
 from __future__ import annotations
