@@ -33,5 +33,9 @@ def _numba_cache_dir() -> str:
 
 
 os.environ["NUMBA_CACHE_DIR"] = _numba_cache_dir()
+# A pipeline job gets its threads in OMP_NUM_THREADS (Snakemake sets it): numba's parallel
+# loops use as many, instead of one per core in every job at once.
+if "OMP_NUM_THREADS" in os.environ:
+    os.environ.setdefault("NUMBA_NUM_THREADS", os.environ["OMP_NUM_THREADS"])
 if "numba" in sys.modules:  # numba read its configuration already
     sys.modules["numba"].config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]

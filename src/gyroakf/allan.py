@@ -65,13 +65,10 @@ def alpha_from_slope(slope: np.ndarray) -> np.ndarray:
 
 # reassoc: the sums may be reordered, so that they vectorise (half the time). The last bits
 # then depend on the CPU's vector width; both orders are within 1e-13 of the exact sum (tested).
-# One thread: a pipeline job, one per core, ran the parallel loop on one thread anyway, and
-# it cost 0.8 s more to compile; on two threads a 720,000-sample call took 67 ms of CPU
-# against 43 ms.
-@numba.njit(cache=True, nogil=True, fastmath={"reassoc"})
+@numba.njit(cache=True, parallel=True, nogil=True, fastmath={"reassoc"})
 def _oavar_sums(x, ms, strides):
     out = np.empty(ms.size)
-    for j in range(ms.size):
+    for j in numba.prange(ms.size):
         m, st = ms[j], strides[j]
         s = 0.0
         if st == 1:  # a constant unit step compiles to faster code
