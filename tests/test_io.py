@@ -322,3 +322,41 @@ def test_light_jobs_import_neither_pandas_nor_statsmodels():
         "import sys", "print(sorted(m for m in ('pandas', 'statsmodels') if m in sys.modules))"])
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
+
+
+RUN_JOB = """
+import atexit, logging, sys
+from types import SimpleNamespace
+from gyroakf.io import DataError, write_text
+from gyroakf.rulekit import run
+out, fail = sys.argv[1], sys.argv[2] == "fail"
+atexit.register(lambda: print("exit handlers ran"))
+def main(smk):
+    logging.info("working")
+    if fail:
+        raise DataError("a.csv: line 3: not a number")
+    write_text(out, "done\\n")
+run(main, SimpleNamespace(log=[out + ".log"]))
+print("not reached")
+"""
+
+
+@pytest.mark.parametrize("fail", [False, True])
+def test_rule_script_exit(tmp_path, fail):
+    """A job ends by rulekit.run: rc 0 with its output and log written and the exit handlers
+    run, but nothing after run() (the teardown is skipped); on bad input rc 1, the one-line
+    error in the log and no output."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "out.txt"
+    p = subprocess.run([sys.executable, "-c", RUN_JOB, str(out), "fail" if fail else "ok"],
+                       capture_output=True, text=True)
+    log = (tmp_path / "out.txt.log").read_text()
+    assert "INFO working" in log
+    assert "exit handlers ran" in p.stdout and "not reached" not in p.stdout
+    if fail:
+        assert p.returncode == 1 and not out.exists()
+        assert log.strip().endswith("ERROR a.csv: line 3: not a number")
+    else:
+        assert p.returncode == 0 and out.read_text() == "done\n"

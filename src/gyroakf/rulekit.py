@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import atexit
 import logging
 import os
 import sys
@@ -13,7 +14,12 @@ from .io import DataError
 def run(main, smk) -> None:
     """Call ``main(smk)``; on bad input print one line naming the file and exit 1.
 
-    Snakemake then removes the job's (atomically written, so never partial) outputs.
+    Snakemake then removes the job's (atomically written, so never partial) outputs. On
+    success the exit handlers run (logging's closes the log) and the process ends without
+    the interpreter's teardown, which frees every module and numba's compiled code one by
+    one: 0.3 s of CPU in a job that loaded numba, pandas and matplotlib, 7 s in a default
+    run (measured). Nothing is left to a finaliser: the outputs are written by
+    :mod:`gyroakf.io`, closed and renamed before ``main`` returns.
     """
     os.environ.setdefault("MPLBACKEND", "Agg")  # headless, without importing matplotlib here
     log_path = smk.log[0] if len(smk.log) else None
@@ -29,3 +35,7 @@ def run(main, smk) -> None:
     except DataError as e:
         logging.error("%s", e)
         sys.exit(1)
+    atexit._run_exitfuncs()  # CPython's, what a normal exit runs first
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
