@@ -40,14 +40,17 @@ def main(smk):
             nb = nbformat.read(src, as_version=4)
             nb.cells.insert(0, nbformat.v4.new_code_cell(setup))
             t0 = time.perf_counter()
+            client = NotebookClient(nb, km=km, timeout=600, resources={"metadata": {"path": workdir}})
             try:
-                NotebookClient(nb, km=km, timeout=600,
-                               resources={"metadata": {"path": workdir}}).execute()
+                client.execute()
             except CellExecutionError as e:
                 kept = Path(smk.log[0]).with_name(Path(out).name)
                 write_text(kept, nbformat.writes(nb))
                 raise DataError(f"{src}: a cell failed ({kept} shows where): "
                                 f"{str(e).strip().splitlines()[-1]}") from e
+            finally:  # nbclient leaves the channels of a kernel it does not own open
+                if client.kc is not None:
+                    client.kc.stop_channels()
             del nb.cells[0]
             write_text(out, nbformat.writes(nb))
             logging.info("%s executed in %.1f s", src, time.perf_counter() - t0)
