@@ -325,38 +325,51 @@ def test_light_jobs_import_neither_pandas_nor_statsmodels():
 
 
 RUN_JOB = """
-import atexit, logging, sys
+import atexit, logging, os, sys, threading, time
 from types import SimpleNamespace
 from gyroakf.io import DataError, write_text
 from gyroakf.rulekit import run
-out, fail = sys.argv[1], sys.argv[2] == "fail"
+out, case = sys.argv[1], sys.argv[2]
 atexit.register(lambda: print("exit handlers ran"))
+_exit = os._exit
+os._exit = lambda code: (print("os._exit", code, flush=True), _exit(code))
 def main(smk):
     logging.info("working")
-    if fail:
+    if case == "bad input":
         raise DataError("a.csv: line 3: not a number")
-    write_text(out, "done\\n")
+    if case == "bug":
+        raise RuntimeError("a bug")
+    if case == "thread":  # a non-daemon thread that writes after main returns
+        threading.Thread(target=lambda: (time.sleep(0.3), write_text(out, "done\\n"))).start()
+    else:
+        write_text(out, "done\\n")
 run(main, SimpleNamespace(log=[out + ".log"]))
-print("not reached")
+print("after run")
 """
 
 
-@pytest.mark.parametrize("fail", [False, True])
-def test_rule_script_exit(tmp_path, fail):
-    """A job ends by rulekit.run: rc 0 with its output and log written and the exit handlers
-    run, but nothing after run() (the teardown is skipped); on bad input rc 1, the one-line
-    error in the log and no output."""
+@pytest.mark.parametrize("case", ["ok", "thread", "bad input", "bug"])
+def test_rule_script_exit(tmp_path, case):
+    """A job ends in rulekit.run: on success by os._exit(0) after the exit handlers, with its
+    output and log written and nothing after run() executed (the teardown is skipped); with
+    a non-daemon thread still running, by the normal exit, which waits for it; on bad input
+    with rc 1, the one-line error in the log and no output; on a bug with its traceback."""
     import subprocess
     import sys
 
     out = tmp_path / "out.txt"
-    p = subprocess.run([sys.executable, "-c", RUN_JOB, str(out), "fail" if fail else "ok"],
-                       capture_output=True, text=True)
+    p = subprocess.run([sys.executable, "-c", RUN_JOB, str(out), case], capture_output=True, text=True)
     log = (tmp_path / "out.txt.log").read_text()
-    assert "INFO working" in log
-    assert "exit handlers ran" in p.stdout and "not reached" not in p.stdout
-    if fail:
-        assert p.returncode == 1 and not out.exists()
-        assert log.strip().endswith("ERROR a.csv: line 3: not a number")
-    else:
+    assert "INFO working" in log and "exit handlers ran" in p.stdout
+    if case == "ok":
         assert p.returncode == 0 and out.read_text() == "done\n"
+        assert "os._exit 0" in p.stdout and "after run" not in p.stdout
+    elif case == "thread":
+        assert p.returncode == 0 and out.read_text() == "done\n"
+        assert "os._exit" not in p.stdout and "after run" in p.stdout
+    else:
+        assert p.returncode == 1 and not out.exists() and "os._exit" not in p.stdout
+        if case == "bad input":
+            assert log.strip().endswith("ERROR a.csv: line 3: not a number")
+        else:
+            assert "RuntimeError: a bug" in p.stderr

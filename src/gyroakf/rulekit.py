@@ -6,6 +6,7 @@ import atexit
 import logging
 import os
 import sys
+import threading
 import warnings
 
 from .io import DataError
@@ -19,7 +20,9 @@ def run(main, smk) -> None:
     the interpreter's teardown, which frees every module and numba's compiled code one by
     one: 0.3 s of CPU in a job that loaded numba, pandas and matplotlib, 7 s in a default
     run (measured). Nothing is left to a finaliser: the outputs are written by
-    :mod:`gyroakf.io`, closed and renamed before ``main`` returns.
+    :mod:`gyroakf.io`, closed and renamed before ``main`` returns (so a ResourceWarning
+    that an object left open would raise at teardown is not seen). While a non-daemon
+    thread still runs, the exit is the normal one, which waits for it.
     """
     os.environ.setdefault("MPLBACKEND", "Agg")  # headless, without importing matplotlib here
     log_path = smk.log[0] if len(smk.log) else None
@@ -35,7 +38,10 @@ def run(main, smk) -> None:
     except DataError as e:
         logging.error("%s", e)
         sys.exit(1)
-    atexit._run_exitfuncs()  # CPython's, what a normal exit runs first
+    if any(t.is_alive() and not t.daemon for t in threading.enumerate()
+           if t is not threading.main_thread()):
+        return
+    atexit._run_exitfuncs()  # CPython's: the handlers a normal exit runs
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(0)
