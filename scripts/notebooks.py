@@ -40,7 +40,9 @@ def main(smk):
             nb = nbformat.read(src, as_version=4)
             nb.cells.insert(0, nbformat.v4.new_code_cell(setup))
             t0 = time.perf_counter()
-            client = NotebookClient(nb, km=km, timeout=600, resources={"metadata": {"path": workdir}})
+            # kernel_name: nbclient's log line names a kernel it did not start as ''
+            client = NotebookClient(nb, km=km, kernel_name=km.kernel_name, timeout=600,
+                                    resources={"metadata": {"path": workdir}})
             try:
                 client.execute()
             except CellExecutionError as e:

@@ -266,12 +266,14 @@ def no_errors_and_outputs(path):
 def test_notebooks_run_in_the_pipeline_and_by_hand(tiny, tmp_path):
     """Every notebook in the pipeline, each numbered as in a kernel of its own (a job runs a
     dataset's notebooks in one kernel), with a log free of warnings (nbclient's kernel clients
-    left their sockets open: a ResourceWarning each); by hand the one that runs fastest (they
-    share the cell that finds the dataset; the slow test runs all four by hand)."""
+    left their sockets open: a ResourceWarning each) that names the kernel; by hand the one
+    that runs fastest (they share the cell that finds the dataset; the slow test runs all four
+    by hand)."""
     import nbformat
 
     log = (tiny / "logs/tiny-sim/notebooks.log").read_text()
     assert "executed in" in log and "WARNING" not in log, log
+    assert "Executing notebook with kernel: python3" in log, log
 
     for name in NOTEBOOKS:
         path = tiny / "results/tiny-sim/notebooks" / name
