@@ -176,3 +176,20 @@ def test_avar_domain_intervals_match_time_domain_bootstrap(runs):
         assert w_new == pytest.approx(w_ref, rel=0.25), (k, ref[k], new[k])
         assert new[k]["lo"] == pytest.approx(ref[k]["lo"], rel=0.2)
         assert new[k]["hi"] == pytest.approx(ref[k]["hi"], rel=0.2)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="known: the AVAR-domain draws scatter a ramp's "
+                   "deterministic share of the AVAR (fit_noise_terms docstring, README)")
+def test_avar_domain_interval_of_a_ramp_is_as_wide_as_its_scatter():
+    # A ramp and white, flicker and angle noise, 2 h at 100 Hz: R's 95 % interval should be
+    # about 3.92 sd of R's estimates over records; the time domain's is (allan_coverage.py).
+    truth, n, fs = {"Q": 4.0, "N": 0.263, "B": 5.0, "R": 2900.0}, 720_000, 100.0
+    fits = []
+    for seed in range(8):
+        y = allan.synthesize(n, fs, truth, np.random.default_rng([5, seed]))
+        a = allan.adev(y, fs, allan.log_taus(n, fs))
+        fits.append(allan.fit_noise_terms(a, n, fs, "QNBKR", seed=seed)["R"])
+    scatter = 3.92 * np.std([f["value"] for f in fits], ddof=1)
+    width = np.median([f["hi"] - f["lo"] for f in fits])
+    assert width < 2.0 * scatter, (width, scatter)

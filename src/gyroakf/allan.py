@@ -425,6 +425,12 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas:
     ``replicas`` costs milliseconds; ``domain='time'`` synthesises ``replicas`` records of
     the same length (:func:`synthesize`) and computes their ADEV (exact, ~0.3 s each for
     720,000 samples; the reference the AVAR-domain draws are checked against).
+
+    Known limitation of ``domain='avar'``: the draws scale the whole model AVAR by
+    chi^2_edf / edf, a ramp R's share included, although that share is deterministic (only
+    its cross term with the noise scatters). With R fitted the intervals come out several
+    times wider than the estimator's scatter (``benchmarks/allan_coverage.py``); without R
+    they agree with resimulation.
     """
     ok = a["edf"] >= min_edf
     t = a["tau_s"][ok]
