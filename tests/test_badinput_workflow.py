@@ -91,8 +91,8 @@ def test_dry_run_stops_with_the_message(dry_runs, case):
 @pytest.mark.slow
 def test_kill_9_then_unlock_and_rerun(tmp_path):
     """kill -9 of the whole process group mid-run leaves Snakemake's lock and our temporaries;
-    the next run stops with the lock error, the README's `make unlock` (snakemake --unlock)
-    clears it, and the rerun completes with no temporary left behind."""
+    the next run (as `make` runs it) stops with the lock error, the README's `make unlock`
+    (snakemake --unlock) clears it, and the rerun completes with no temporary left behind."""
     import os
     import signal
     import socket
@@ -115,7 +115,9 @@ def test_kill_9_then_unlock_and_rerun(tmp_path):
     stale = d / f"results/tiny-sim/tables/.table1_variance.csv.tmp~{socket.gethostname()}~{dead.pid}~x.csv"
     stale.parent.mkdir(parents=True, exist_ok=True)
     stale.write_text("")
-    locked = smk(d, target, check=False)
+    # As `make` runs it: without --rerun-incomplete, a kill during a job can make Snakemake
+    # stop first on that job's incomplete outputs, before it checks the lock.
+    locked = smk(d, "--rerun-incomplete", target, check=False)
     assert locked.returncode != 0 and "Directory cannot be locked" in locked.stdout + locked.stderr
     smk(d, "--unlock")
     rerun = smk(d, "--rerun-incomplete", target)
