@@ -7,10 +7,10 @@ AVAR-domain bootstrap (the default) against the time-domain one (main before iss
 
 Each record is synthesised with exactly the IEEE 952 terms given (``allan.synthesize``, 2 h at
 100 Hz as the default dataset's long log) and characterised by the Allan stage's function
-(``characterize.series_noise``) once per bootstrap domain, with the config's defaults. Printed
-per term: how many records' 95 % intervals hold the true value, their median width, and the
-scatter of the estimate over the records (3.92 sd is the width a 95 % interval of a normal
-estimator needs). Figures only; nothing is asserted.
+(``characterize.series_noise``) once per bootstrap domain, the other ``allan:`` keys at their
+defaults. Printed per term: how many records' 95 % intervals hold the true value, their median
+width, and the scatter of the estimate over the records (3.92 sd is the width a 95 % interval
+of a normal estimator needs). Figures only; nothing is asserted.
 """
 from __future__ import annotations
 
@@ -24,7 +24,8 @@ from gyroakf import allan, characterize
 
 FS_HZ, N = 100.0, 720_000
 CASES = {  # units of allan.UNITS
-    # the joint fit of adis16488-sim's raw long log (its drift read as K and R), B of the datasheet
+    # the joint fit of adis16488-sim's raw long log (its drift read as K and R); B near the
+    # datasheet's 5.1 deg/h, which that fit, with the drift beside it, sets to 0
     "ramp and random walk": {"Q": 4.0, "N": 0.263, "B": 5.0, "K": 192.0, "R": 2900.0},
     "ramp, no random walk": {"Q": 4.0, "N": 0.263, "B": 5.0, "R": 2900.0},
     "no ramp (the unit test's terms)": {"N": 0.26, "B": 5.1, "K": 20.0},
