@@ -15,14 +15,16 @@ of a normal estimator needs). Figures only; nothing is asserted.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from multiprocessing import Pool
 
-import numpy as np
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")  # two worker processes share the two cores
+import numpy as np  # noqa: E402
 
-from gyroakf import allan, characterize
+from gyroakf import allan, characterize  # noqa: E402
 
-FS_HZ, N = 100.0, 720_000
+FS_HZ, N_SAMPLES = 100.0, 720_000
 CASES = {  # units of allan.UNITS
     # the joint fit of adis16488-sim's raw long log (its drift read as K and R); B near the
     # datasheet's 5.1 deg/h, which that fit, with the drift beside it, sets to 0
@@ -34,7 +36,7 @@ CASES = {  # units of allan.UNITS
 
 def one_record(args):
     truth, seed, methods = args
-    y = allan.synthesize(N, FS_HZ, truth, np.random.default_rng([20181114, seed]))
+    y = allan.synthesize(N_SAMPLES, FS_HZ, truth, np.random.default_rng([20181114, seed]))
     out = {}
     for domain, replicas in methods:
         cfg = {"bootstrap_domain": domain, "bootstrap_replicas": replicas, "seed": seed}
@@ -64,13 +66,17 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--records", type=int, default=20)
     ap.add_argument("--time-replicas", type=int, default=30, help="the baseline's 30")
-    ap.add_argument("--avar-replicas", type=int, default=1000, help="the config's default")
+    ap.add_argument("--avar-replicas", type=int, default=characterize.ALLAN_DEFAULTS["bootstrap_replicas"],
+                    help="the config's default")
     ap.add_argument("--truth", help="terms as Q=..,N=..,B=..,K=..,R=.. (units of allan.UNITS)")
     args = ap.parse_args()
     cases = CASES if args.truth is None else {"given": {
         k.strip(): float(v) for k, v in (p.split("=") for p in args.truth.split(","))}}
+    for truth in cases.values():
+        if unknown := set(truth) - set(allan.UNITS):
+            ap.error(f"--truth: unknown terms {sorted(unknown)}; the terms are {', '.join(allan.UNITS)}")
     methods = [("avar", args.avar_replicas), ("time", args.time_replicas)]
-    print(f"{args.records} records of {N} samples at {FS_HZ:g} Hz per case; 95 % intervals")
+    print(f"{args.records} records of {N_SAMPLES} samples at {FS_HZ:g} Hz per case; 95 % intervals")
     with Pool(2) as pool:
         for name, truth in cases.items():
             t0 = time.perf_counter()

@@ -178,18 +178,40 @@ def test_avar_domain_intervals_match_time_domain_bootstrap(runs):
         assert new[k]["hi"] == pytest.approx(ref[k]["hi"], rel=0.2)
 
 
+def test_mean_increment_covariance_matches_resimulated_records():
+    # The ramp's cross term: the mean Allan increment of white plus random-walk rate noise,
+    # by its covariance formula against 200 resimulated records (variance se ~ 0.1).
+    n, fs, truth = 40_000, 100.0, {"N": 0.26, "K": 200.0}
+    taus = allan.log_taus(n, fs)
+    ms = np.round(taus * fs).astype(int)
+    rng = np.random.default_rng(4)
+    dbar = []
+    for _ in range(200):
+        y = allan.synthesize(n, fs, truth, rng)
+        x = np.r_[0.0, np.cumsum(y - y.mean())] / fs
+        dbar.append([np.mean(x[2 * m:] - 2 * x[m:-m] + x[:-2 * m]) for m in ms])
+    emp = np.cov(np.array(dbar).T)
+    cov = allan.mean_increment_covariance(taus, n, fs, truth)
+    np.testing.assert_allclose(np.diag(emp) / np.diag(cov), 1.0, atol=0.3)
+    d, de = np.sqrt(np.diag(cov)), np.sqrt(np.diag(emp))
+    np.testing.assert_allclose(emp / np.outer(de, de), cov / np.outer(d, d), atol=0.2)
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="known: the AVAR-domain draws scatter a ramp's "
-                   "deterministic share of the AVAR (fit_noise_terms docstring, README)")
-def test_avar_domain_interval_of_a_ramp_is_as_wide_as_its_scatter():
-    # A ramp and white, flicker and angle noise, 2 h at 100 Hz: R's 95 % interval should be
-    # about 3.92 sd of R's estimates over records; the time domain's is (allan_coverage.py).
-    truth, n, fs = {"Q": 4.0, "N": 0.263, "B": 5.0, "R": 2900.0}, 720_000, 100.0
-    fits = []
-    for seed in range(8):
+def test_avar_domain_intervals_with_a_ramp_match_time_domain_bootstrap():
+    # A ramp with white, flicker, angle and random-walk noise, 2 h at 100 Hz (the terms of
+    # the default dataset's raw fit): the AVAR-domain intervals, the ramp held fixed but for
+    # its cross term, as wide as resimulation's (scaling the ramp's share as chi^2 made them
+    # 2.8-78x wider), and holding the truth.
+    truth, n, fs = {"Q": 4.0, "N": 0.263, "B": 5.0, "K": 192.0, "R": 2900.0}, 720_000, 100.0
+    width = {"avar": [], "time": []}
+    for seed in range(6):
         y = allan.synthesize(n, fs, truth, np.random.default_rng([5, seed]))
         a = allan.adev(y, fs, allan.log_taus(n, fs))
-        fits.append(allan.fit_noise_terms(a, n, fs, "QNBKR", seed=seed)["R"])
-    scatter = 3.92 * np.std([f["value"] for f in fits], ddof=1)
-    width = np.median([f["hi"] - f["lo"] for f in fits])
-    assert width < 2.0 * scatter, (width, scatter)
+        for domain, replicas in (("avar", 1000), ("time", 30)):
+            f = allan.fit_noise_terms(a, n, fs, "QNBKR", replicas=replicas, seed=seed, domain=domain)
+            width[domain].append([f[k]["hi"] - f[k]["lo"] for k in "QNBKR"])
+            if domain == "avar":
+                assert sum(f[k]["lo"] <= truth[k] <= f[k]["hi"] for k in "QNBKR") >= 4, (seed, f)
+    ratio = np.median(width["avar"], axis=0) / np.median(width["time"], axis=0)
+    assert np.all((0.6 < ratio) & (ratio < 1.6)), dict(zip("QNBKR", ratio))

@@ -392,11 +392,62 @@ def avar_draws(avar: np.ndarray, edf: np.ndarray, corr: np.ndarray, draws: int,
     together by a Gaussian copula with correlation ``corr`` (:func:`avar_correlation`)."""
     from scipy.special import ndtr
 
-    w, v = np.linalg.eigh(corr)
-    root = v * np.sqrt(np.clip(w, 0.0, None))  # corr = root root^T; eigh tolerates rank loss
-    z = rng.standard_normal((draws, corr.shape[0])) @ root.T
-    u = np.clip(ndtr(z), 1e-300, 1 - 1e-16)
+    u = np.clip(ndtr(normal_draws(corr, draws, rng)), 1e-300, 1 - 1e-16)
     return avar * chisquare.quantile(u, edf) / edf
+
+
+def normal_draws(cov: np.ndarray, draws: int, rng: np.random.Generator) -> np.ndarray:
+    """``draws`` zero-mean Gaussian vectors (rows) with covariance ``cov``."""
+    w, v = np.linalg.eigh(cov)
+    root = v * np.sqrt(np.clip(w, 0.0, None))  # cov = root root^T; eigh tolerates rank loss
+    return rng.standard_normal((draws, cov.shape[0])) @ root.T
+
+
+def mean_increment_covariance(tau_s: np.ndarray, n: int, fs_hz: float, terms: dict,
+                              points: int = 1024, high_points: int = 2048) -> np.ndarray:
+    """Covariance over ``tau_s`` of the mean Allan increment dbar_m = mean_k d_k,
+    d_k = x_{k+2m} - 2 x_{k+m} + x_k (k < M = N - 2m, N = n + 1 angle samples), of noise with
+    the PSD of :func:`psd_model`. A ramp R adds c = R tau^2 to every d_k, so its AVAR estimate
+    is R^2 tau^2 / 2 + R dbar_m + the noise's own: dbar_m is the ramp's only scatter.
+
+    The sum over k telescopes to the rates of the record's two ends, triangle-weighted
+    (tri_m = box_m * box_m)::
+
+        dbar_m = (tau_0 / M) (<tri_m, y at the end> - <tri_m, y at the start>)
+        Cov(dbar_i, dbar_j) = int_0^{fs/2} S(f) 4 tau_0^2 / (M_i M_j) A_i A_j
+                              sin(w L_i / 2) sin(w L_j / 2) df
+        A_i = (sin(m_i w / 2) / sin(w / 2))^2,  L_i = n - 2 m_i,  w = 2 pi f / fs
+
+    evaluated with ``points`` midpoints below 64 fs / n, where the sines (period ~ fs / n)
+    are resolved, and above it on ``high_points`` log-spaced frequencies with their product
+    averaged to cos(w (m_i - m_j)) / 2. Exact for white, angle-white and random-walk noise;
+    for the flicker of :func:`synthesize`, which starts at rest, it is the stationary
+    limit (up to 30 % above resimulated records at the shortest taus, 5 % at the longest).
+    """
+    ms = np.round(np.asarray(tau_s) * fs_hz).astype(np.int64)
+    big_m = (n + 1 - 2 * ms).astype(float)
+    tau0 = 1.0 / fs_hz
+    f_split = min(64.0 * fs_hz / n, fs_hz / 2)
+
+    def envelope(f, weight):
+        w = 2 * np.pi * f / fs_hz
+        a = np.square(np.sin(np.multiply.outer(ms, w) / 2) / np.sin(w / 2))
+        return a * np.sqrt(psd_model(f, fs_hz, terms) * weight), w
+
+    f = (np.arange(points) + 0.5) * (f_split / points)
+    env, w = envelope(f, f_split / points)
+    u = (2 * tau0 / big_m)[:, None] * env * np.sin(np.multiply.outer(n - 2 * ms, w) / 2)
+    cov = u @ u.T
+    if f_split < fs_hz / 2:
+        f = np.geomspace(f_split, fs_hz / 2, high_points)
+        weight = np.gradient(f)
+        weight[[0, -1]] /= 2
+        env, w = envelope(f, weight)
+        env *= (np.sqrt(2) * tau0 / big_m)[:, None]
+        mw = np.multiply.outer(ms, w)
+        uc, us = env * np.cos(mw), env * np.sin(mw)
+        cov += uc @ uc.T + us @ us.T
+    return cov
 
 
 def _time_domain_replicas(tau_s, n, fs_hz, terms, replicas, rng):
@@ -426,11 +477,9 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas:
     the same length (:func:`synthesize`) and computes their ADEV (exact, ~0.3 s each for
     720,000 samples; the reference the AVAR-domain draws are checked against).
 
-    Known limitation of ``domain='avar'``: the draws scale the whole model AVAR by
-    chi^2_edf / edf, a ramp R's share included, although that share is deterministic (only
-    its cross term with the noise scatters). With R fitted the intervals come out several
-    times wider than the estimator's scatter (``benchmarks/allan_coverage.py``); without R
-    they agree with resimulation.
+    A fitted ramp R's share of each AVAR is deterministic: the draws scatter only the noise's
+    share, and add R dbar_m with dbar_m drawn as :func:`mean_increment_covariance` gives
+    (``benchmarks/allan_coverage.py`` compares both domains on records with known terms).
     """
     ok = a["edf"] >= min_edf
     t = a["tau_s"][ok]
@@ -443,7 +492,13 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas:
     elif domain == "avar":
         model = np.column_stack([BASIS[k](t) for k in "QNBKR"]) @ np.array(
             [(mid[k] * TO_SI[k]) ** 2 for k in "QNBKR"])
-        draws = avar_draws(model, a["edf"][ok], avar_correlation(t, n, fs_hz, mid), replicas, rng)
+        ramp = BASIS["R"](t) * (mid["R"] * TO_SI["R"]) ** 2
+        # The noise's share scatters as chi^2; a ramp's is fixed but for its cross term.
+        draws = avar_draws(model - ramp, a["edf"][ok], avar_correlation(t, n, fs_hz, mid), replicas,
+                           rng)
+        if mid["R"] > 0:
+            cross = normal_draws(mean_increment_covariance(t, n, fs_hz, mid), replicas, rng)
+            draws = np.maximum(draws + ramp + mid["R"] * TO_SI["R"] * cross, 1e-12 * model)
         curves = np.sqrt(draws)
     else:
         raise ValueError(f"bootstrap domain '{domain}': expected 'avar' or 'time'")
