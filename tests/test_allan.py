@@ -199,8 +199,8 @@ def test_mean_increment_covariance_matches_resimulated_records():
 
 @pytest.mark.slow
 def test_avar_domain_intervals_with_a_ramp_match_time_domain_bootstrap():
-    # A ramp with white, flicker, angle and random-walk noise, 2 h at 100 Hz (the terms of
-    # the default dataset's raw fit): the AVAR-domain intervals, the ramp held fixed but for
+    # A ramp with white, flicker, angle and random-walk noise, 2 h at 100 Hz (about the terms
+    # of the default dataset's raw fit): the AVAR-domain intervals, the ramp held fixed but for
     # its cross term, as wide as resimulation's (scaling the ramp's share as chi^2 made them
     # 2.8-78x wider), and holding the truth.
     truth, n, fs = {"Q": 4.0, "N": 0.263, "B": 5.0, "K": 192.0, "R": 2900.0}, 720_000, 100.0

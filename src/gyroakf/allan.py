@@ -420,9 +420,10 @@ def mean_increment_covariance(tau_s: np.ndarray, n: int, fs_hz: float, terms: di
 
     evaluated with ``points`` midpoints below 64 fs / n, where the sines (period ~ fs / n)
     are resolved, and above it on ``high_points`` log-spaced frequencies with their product
-    averaged to cos(w (m_i - m_j)) / 2. Exact for white, angle-white and random-walk noise;
-    for the flicker of :func:`synthesize`, which starts at rest, it is the stationary
-    limit (up to 30 % above resimulated records at the shortest taus, 5 % at the longest).
+    averaged to cos(w (m_i - m_j)) / 2. Against resimulated records: white and random-walk
+    rate noise agree within their sampling error (tested); the flicker of :func:`synthesize`,
+    which starts at rest, gets the stationary limit (up to 30 % above the records' at the
+    shortest taus, 5 % at the longest, where a ramp's term is largest).
     """
     ms = np.round(np.asarray(tau_s) * fs_hz).astype(np.int64)
     big_m = (n + 1 - 2 * ms).astype(float)
@@ -493,7 +494,8 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas:
         model = np.column_stack([BASIS[k](t) for k in "QNBKR"]) @ np.array(
             [(mid[k] * TO_SI[k]) ** 2 for k in "QNBKR"])
         ramp = BASIS["R"](t) * (mid["R"] * TO_SI["R"]) ** 2
-        # The noise's share scatters as chi^2; a ramp's is fixed but for its cross term.
+        # The noise's share scatters as chi^2 (with the data's EDF, which reads a ramp's region
+        # as random walk, the fewest degrees of freedom); a ramp's is fixed but for its cross term.
         draws = avar_draws(model - ramp, a["edf"][ok], avar_correlation(t, n, fs_hz, mid), replicas,
                            rng)
         if mid["R"] > 0:
