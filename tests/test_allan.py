@@ -178,23 +178,29 @@ def test_avar_domain_intervals_match_time_domain_bootstrap(runs):
         assert new[k]["hi"] == pytest.approx(ref[k]["hi"], rel=0.2)
 
 
-def test_mean_increment_covariance_matches_resimulated_records():
-    # The ramp's cross term: the mean Allan increment of white plus random-walk rate noise,
-    # by its covariance formula against 200 resimulated records (variance se ~ 0.1).
-    n, fs, truth = 40_000, 100.0, {"N": 0.26, "K": 200.0}
+def test_mean_increment_covariance_matches_the_exact_weights():
+    # The ramp's cross term: dbar_m = sum_j w_j y_j with w from the definition (the mean over
+    # k < M of x_{k+2m} - 2 x_{k+m} + x_k, x_k = tau_0 sum_{j<k} y_j), and the exact covariance
+    # of white (w w^T), angle-white (its differences) and random-walk (its reverse cumulative
+    # sums) noise, as synthesize generates them, against the frequency-domain formula.
+    n, fs = 20_000, 100.0
     taus = allan.log_taus(n, fs)
     ms = np.round(taus * fs).astype(int)
-    rng = np.random.default_rng(4)
-    dbar = []
-    for _ in range(200):
-        y = allan.synthesize(n, fs, truth, rng)
-        x = np.r_[0.0, np.cumsum(y - y.mean())] / fs
-        dbar.append([np.mean(x[2 * m:] - 2 * x[m:-m] + x[:-2 * m]) for m in ms])
-    emp = np.cov(np.array(dbar).T)
-    cov = allan.mean_increment_covariance(taus, n, fs, truth)
-    np.testing.assert_allclose(np.diag(emp) / np.diag(cov), 1.0, atol=0.3)
-    d, de = np.sqrt(np.diag(cov)), np.sqrt(np.diag(emp))
-    np.testing.assert_allclose(emp / np.outer(de, de), cov / np.outer(d, d), atol=0.2)
+    big_m = n + 1 - 2 * ms
+    j = np.arange(n)
+    after = [lambda t, M=M: M - np.clip(t + 1, 0, M) for M in big_m]  # #{k < M: k > t}
+    w = np.array([(after[i](j - 2 * m) - 2 * after[i](j - m) + after[i](j)) / (fs * big_m[i])
+                  for i, m in enumerate(ms)])
+    truth = {"N": 0.26, "Q": 4.0, "K": 200.0}
+    si = {k: v * allan.TO_SI[k] for k, v in truth.items()}
+    dw, rev = np.diff(w, prepend=0.0, append=0.0, axis=1), np.cumsum(w[:, ::-1], axis=1)
+    exact = {"N": si["N"] ** 2 * fs * w @ w.T, "Q": (fs * si["Q"]) ** 2 * dw @ dw.T,
+             "K": si["K"] ** 2 / fs * rev @ rev.T}
+    for k, cov in exact.items():
+        formula = allan.mean_increment_covariance(taus, n, fs, {k: truth[k]})
+        np.testing.assert_allclose(np.diag(formula), np.diag(cov), rtol=1e-2, err_msg=k)
+        d, de = np.sqrt(np.diag(formula)), np.sqrt(np.diag(cov))
+        np.testing.assert_allclose(formula / np.outer(d, d), cov / np.outer(de, de), atol=1e-2, err_msg=k)
 
 
 @pytest.mark.slow

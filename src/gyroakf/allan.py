@@ -415,15 +415,17 @@ def mean_increment_covariance(tau_s: np.ndarray, n: int, fs_hz: float, terms: di
 
         dbar_m = (tau_0 / M) (<tri_m, y at the end> - <tri_m, y at the start>)
         Cov(dbar_i, dbar_j) = int_0^{fs/2} S(f) 4 tau_0^2 / (M_i M_j) A_i A_j
-                              sin(w L_i / 2) sin(w L_j / 2) df
-        A_i = (sin(m_i w / 2) / sin(w / 2))^2,  L_i = n - 2 m_i,  w = 2 pi f / fs
+                              sin(w M_i / 2) sin(w M_j / 2) df
+        A_i = (sin(m_i w / 2) / sin(w / 2))^2,  w = 2 pi f / fs
 
-    evaluated with ``points`` midpoints below 64 fs / n, where the sines (period ~ fs / n)
-    are resolved, and above it on ``high_points`` log-spaced frequencies with their product
-    averaged to cos(w (m_i - m_j)) / 2. Against resimulated records: white and random-walk
-    rate noise agree within their sampling error (tested); the flicker of :func:`synthesize`,
-    which starts at rest, gets the stationary limit (up to 30 % above the records' at the
-    shortest taus, 5 % at the longest, where a ramp's term is largest).
+    (the two ends' weights lie M samples apart), evaluated with ``points`` midpoints below
+    64 fs / n, where the sines (period ~ fs / n) are resolved, and above it on ``high_points``
+    log-spaced frequencies with their product averaged to cos(w (m_i - m_j)) / 2. Against the
+    exact covariance of the weights (tested): white, angle-white and random-walk noise within
+    1 %; the flicker of :func:`synthesize`, which starts at rest, gets the stationary limit
+    (up to 46 % above the exact value at the shortest taus, 5 % at the longest, where a ramp's
+    term is largest). Above oadev's ``max_terms`` the estimate averages every s-th increment
+    only; dbar, carried by low frequencies, hardly changes.
     """
     ms = np.round(np.asarray(tau_s) * fs_hz).astype(np.int64)
     big_m = (n + 1 - 2 * ms).astype(float)
@@ -437,7 +439,7 @@ def mean_increment_covariance(tau_s: np.ndarray, n: int, fs_hz: float, terms: di
 
     f = (np.arange(points) + 0.5) * (f_split / points)
     env, w = envelope(f, f_split / points)
-    u = (2 * tau0 / big_m)[:, None] * env * np.sin(np.multiply.outer(n - 2 * ms, w) / 2)
+    u = (2 * tau0 / big_m)[:, None] * env * np.sin(np.multiply.outer(big_m, w) / 2)
     cov = u @ u.T
     if f_split < fs_hz / 2:
         f = np.geomspace(f_split, fs_hz / 2, high_points)
@@ -500,7 +502,9 @@ def fit_noise_terms(a: dict, n: int, fs_hz: float, terms: str = "NBK", replicas:
                            rng)
         if mid["R"] > 0:
             cross = normal_draws(mean_increment_covariance(t, n, fs_hz, mid), replicas, rng)
-            draws = np.maximum(draws + ramp + mid["R"] * TO_SI["R"] * cross, 1e-12 * model)
+            # Drawn apart from the chi^2 share (uncorrelated, not independent), the sum can in
+            # rare draws fall below zero: floored, not at 0, so that its fit weight stays sane.
+            draws = np.maximum(draws + ramp + mid["R"] * TO_SI["R"] * cross, 1e-3 * model)
         curves = np.sqrt(draws)
     else:
         raise ValueError(f"bootstrap domain '{domain}': expected 'avar' or 'time'")
