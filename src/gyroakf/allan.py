@@ -422,10 +422,11 @@ def mean_increment_covariance(tau_s: np.ndarray, n: int, fs_hz: float, terms: di
     64 fs / n, where the sines (period ~ fs / n) are resolved, and above it on ``high_points``
     log-spaced frequencies with their product averaged to cos(w (m_i - m_j)) / 2. Against the
     exact covariance of the weights (tested): white, angle-white and random-walk noise within
-    1 %; the flicker of :func:`synthesize`, which starts at rest, gets the stationary limit
-    (up to 46 % above the exact value at the shortest taus, 5 % at the longest, where a ramp's
-    term is largest). Above oadev's ``max_terms`` the estimate averages every s-th increment
-    only; dbar, carried by low frequencies, hardly changes.
+    1 %; the flicker of :func:`synthesize`, which starts at rest, gets the stationary limit,
+    an overstatement (720,000 samples: 55 % above the exact variance at the shortest tau,
+    11 % at the longest, where a ramp's term is largest). Above oadev's ``max_terms`` the
+    estimate averages every s-th increment only; dbar, carried by low frequencies, hardly
+    changes.
     """
     ms = np.round(np.asarray(tau_s) * fs_hz).astype(np.int64)
     big_m = (n + 1 - 2 * ms).astype(float)
