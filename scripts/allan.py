@@ -17,7 +17,7 @@ def main(smk):
     jit.ensure_compiled([], allan.oadev)
     outs = iter(smk.output.series)
     files, results, ratio_rows, first = {}, {}, [], None
-    for log in smk.params.logs:
+    for log, user_file in zip(smk.params.logs, smk.params.sources, strict=True):
         paths = {name: getattr(smk.input, f"{source}__{log}")
                  for name, (source, _) in smk.params.series.items()}
         for path in paths.values():
@@ -28,7 +28,7 @@ def main(smk):
         try:
             a = experiments.allan_analysis(series, fs, cfg, known)
         except ValueError as e:  # the record is too short: every series of a log alike
-            raise DataError(f"{next(iter(paths.values()))}: {e}") from None
+            raise DataError(f"{user_file}: {e}") from None
         for name, r in a["series"].items():
             logging.info("%s %s: N %.3g deg/sqrt(h), B %.3g deg/h (fit)", log, name,
                          r["fit"]["N"]["value"], r["fit"]["B"]["value"])

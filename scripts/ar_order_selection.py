@@ -17,7 +17,7 @@ def main(smk):
     d = resolve_d(cfg, smk.input.stationarity)
     z = [np.diff(read_npz(p)["rate_dps"], n=d) for p in smk.input.logs]
     need = 10 * cfg["max_ar_order"]
-    for path, zi in zip(smk.input.logs, z):
+    for path, zi in zip(smk.params.sources, z, strict=True):
         if zi.size < need:
             raise DataError(f"{path}: {zi.size} differenced samples, at least {need} needed for AR "
                             f"orders up to {cfg['max_ar_order']} (timeseries.max_ar_order)")

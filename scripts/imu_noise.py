@@ -20,7 +20,9 @@ def main(smk):
         try:
             results[axis] = characterize.series_noise(y, p.fs_hz, p.allan)
         except ValueError as e:
-            raise DataError(f"{smk.input.log}: axis {axis}: {e}") from None
+            raise DataError(f"{p.source}: axis {axis}: {e}") from None
+        for note in characterize.short_record_notes(results[axis], p.fs_hz, p.allan):
+            logging.warning("%s: axis %s: %s", p.source, axis, note)
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of this log
     files = characterize.outputs(dict(sorted(results.items())), p.fs_hz, p.sensor, p.rostopic)
     write_csv(smk.output.terms, files["noise_terms.csv"])

@@ -7,19 +7,17 @@ import numpy as np
 from gyroakf import calibration, ingest, quality, segments
 from gyroakf.io import DataError, write_npz
 from gyroakf.manifest import check_commanded_rate, noise_level_warning
-from gyroakf.readers import read_log
+from gyroakf.readers import read_log, sample_place
 from gyroakf.rulekit import run
 
 
 def ingest_log(path: str, p: dict, out: str) -> None:
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
                    p["reference"], p["axis"], p["axes"])
-    q = quality.quality_row(log["t_s"], log["rate_dps"], p["fs_hz"])
-    for msg in quality.quality_warnings(q, path):
-        logging.warning("%s", msg)
     keep = segments.window_mask(log["t_s"], *p["window"])
-    q["dropped_by_window"] = int(keep.size - keep.sum())
-    if q["dropped_by_window"]:
+    dropped = int(keep.size - keep.sum())
+    first = int(np.argmax(keep)) if dropped else 0  # samples before the window, for line numbers
+    if dropped:
         if keep.sum() < p["min_samples"]:
             raise DataError(f"{path}: {int(keep.sum())} samples in t_start_s..t_end_s = "
                             f"{p['window'][0]}..{p['window'][1]} s, at least {p['min_samples']} needed")
@@ -27,7 +25,26 @@ def ingest_log(path: str, p: dict, out: str) -> None:
         logging.info("%s: window %s..%s s keeps %d of %d samples", path, *p["window"],
                      keep.sum(), keep.size)
     y = log["rate_dps"]
-    if warning := noise_level_warning(path, y, p["fs_hz"], p["gyro_unit"]):
+    if not np.ptp(y) > 0:
+        raise DataError(f"{path}: the gyro column is constant ({y[0]:g} deg/s in all {y.size} "
+                        "samples): no noise to model; is gyro_column the right column?")
+    # Spikes are looked for on every log and set aside for the checks that follow, so that
+    # a logger glitch is named as one, not blamed on quantisation, the unit or the mean.
+    glitches = quality.spike_indices(y)
+    checked = quality.set_aside(y, glitches)
+    q = quality.quality_row(log["t_s"], checked, p["fs_hz"])  # inside the window
+    q["dropped_by_window"] = dropped
+    q["spikes"] = int(glitches.size)
+    for msg in quality.quality_warnings(q, path):
+        logging.warning("%s", msg)
+    if glitches.size and not p["despike_sigma"]:
+        k = int(glitches[0])
+        logging.warning("%s: %s: %.6g deg/s is a spike (%d lone sample(s) far from both neighbours "
+                        "in this log): spikes enter Table 1's variance and every model fitted to "
+                        "the log; set despike_sigma in the manifest (e.g. %g) to replace them",
+                        path, sample_place(p["reader"], first + k), y[k], glitches.size,
+                        quality.SPIKE_SIGMA)
+    if warning := noise_level_warning(path, checked, p["fs_hz"], p["gyro_unit"]):
         logging.warning("%s", warning)
     q["spikes_removed"] = 0
     despike = p["despike_sigma"] and p["reference"] is None and p["profile"] is None
@@ -42,7 +59,7 @@ def ingest_log(path: str, p: dict, out: str) -> None:
                             "(first at t = %.2f s)", path, key, spikes.size, p["despike_sigma"],
                             log["t_s"][spikes[0]])
     if p["rate_dps"] is not None:
-        check_commanded_rate(path, float(log["rate_dps"].mean()), p["rate_dps"],
+        check_commanded_rate(path, float(quality.set_aside(log["rate_dps"], glitches).mean()), p["rate_dps"],
                              p["rate_tolerance_dps"], p["gyro_unit"])
     if p["reference"] is not None:
         log["ref_dps"] = calibration.reference_to_dps(log["ref_dps"], p["reference"]["unit"],

@@ -75,10 +75,13 @@ def main(smk):
         nt = first_log(pd.read_csv(inp.allan_terms))
         fit = nt[(nt.series == "raw") & (nt.method == "fit")].set_index("term")
         v = fit["value"]
-        ieee = nt[(nt.series == "raw") & (nt.method == "ieee952")].set_index("term")["value"]
+        reading = nt[(nt.series == "raw") & (nt.method == "ieee952")].set_index("term")
+        ieee = reading["value"]
+        bound = ("; an upper bound: the record shows no flat region of the ADEV"
+                 if reading.loc["B"].get("status") == "upper bound" else "")
         r["noise"] = {"B_ieee": float(ieee["B"]),
                       "note": (f"IEEE 952 reading (minimum {ieee['ADEV_min']:.3g} deg/h / "
-                               f"{FLICKER_ADEV:.3f}) of the raw "
+                               f"{FLICKER_ADEV:.3f}{bound}) of the raw "
                                f"long log; the joint fit gives B = {v['B']:.3g} deg/h with N = {v['N']:.3f} "
                                f"deg/sqrt(h), K = {v['K']:.3g} deg/h/sqrt(h), R = {v['R']:.3g} deg/h/h: "
                                "where slow drift dominates the minimum, B is not separable from it")}

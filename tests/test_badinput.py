@@ -484,11 +484,19 @@ def test_euroc_timestamps_written_as_6e(tmp_path):
     assert "duplicate timestamp" in msg and "the timestamps lost precision" in msg and "%.6e" in msg
 
 
-def test_a_2_mb_cell_is_shortened(tmp_path):
+def test_a_500_kb_cell_is_shortened(tmp_path):
+    r = rows()
+    r[10] = "0.10," + "x" * 500_000
+    msg = log_error(tmp_path, "a.csv", "t_s,rate_dps\n" + "\n".join(r) + "\n")
+    assert "line 12: non-numeric value 'xxxxxxxx" in msg and "(500000 characters)" in msg
+
+
+def test_a_2_mb_line_is_refused_before_parsing(tmp_path):
     r = rows()
     r[10] = "0.10," + "x" * 2_000_000
     msg = log_error(tmp_path, "a.csv", "t_s,rate_dps\n" + "\n".join(r) + "\n")
-    assert "line 12: non-numeric value 'xxxxxxxx" in msg and "(2000000 characters)" in msg
+    assert msg.endswith("a.csv: line 12: longer than 1 MB: not a log of numbers (a binary file, or "
+                        "line ends the reader does not know?)")
 
 
 def test_bom_and_crlf_are_read(tmp_path):

@@ -49,7 +49,38 @@ def _enum(d):
     (d / "tiny-sim.yaml").write_text(yaml.safe_dump({**copy.deepcopy(TINY), "gyro_unit": "rpm"}))
 
 
+def _measured_here(d: Path) -> dict:
+    return {**_measured(d), "data_dir": str(d / "data")}
+
+
+def _nan_setting(d):
+    m = _measured_here(d)
+    m["despike_sigma"] = float("nan")
+    (d / "tiny-sim.yaml").write_text(yaml.safe_dump(m))
+
+
+def _short_log(d):
+    m = _measured_here(d)
+    (d / "data/a.csv").write_text("t_s,rate_dps\n" + "".join(f"{k / 100:.2f},40.0\n" for k in range(100)))
+    (d / "tiny-sim.yaml").write_text(yaml.safe_dump(m))
+
+
+def _gzip_bomb(d):
+    import gzip
+
+    m = _measured_here(d)
+    m["reader"]["max_mb"] = 1
+    m["constant_rate_logs"][0]["files"] = ["a.csv.gz"]
+    (d / "data/a.csv.gz").write_bytes(gzip.compress(b"t_s,rate_dps\n" + b"0.00,40.0\n" * 200_000))
+    (d / "tiny-sim.yaml").write_text(yaml.safe_dump(m))
+
+
 CASES = {
+    "not a number": (_nan_setting, "tiny-sim.yaml: despike_sigma: nan is not a finite number"),
+    "too short for the stages": (_short_log, "data/a.csv: 100 samples, at least 200 needed (min_samples "
+                                 "after "
+                                 "experiments.burn_in_s = 1 s; listed in tiny-sim.yaml)"),
+    "gzip bomb": (_gzip_bomb, "data/a.csv.gz: more than 1 MB of text once decompressed (reader.max_mb)"),
     "manifest alias bomb": (_manifest_bomb, "YAML alias *a0: aliases are not allowed in a manifest"),
     "config alias bomb": (_config_bomb, "config.yaml: a"),
     "simulated c0.dat": (_simulated_dat, "tiny-sim.yaml: constant_rate_logs[0].files[0] (-150 deg/s): "

@@ -182,13 +182,14 @@ def test_bad_input_cases(tmp_path, case, manifest, rows, message):
     assert digest == {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data.iterdir()}
 
 
-def test_too_few_samples_for_the_ar_orders(tmp_path):
+def test_too_few_samples_for_the_ar_orders_stop_the_dry_run(tmp_path):
     data, m = measured(tmp_path)
     d = workdir(tmp_path / "wf", {"m": m}, {"datasets": ["m.yaml"], "timeseries": {"max_ar_order": 30}})
-    p = smk(d, "results/m/models/arima_model.json", check=False)
+    p = smk(d, "-n", "results/m/models/arima_model.json", check=False)
     assert p.returncode != 0
-    assert "299 differenced samples, at least 300 needed for AR orders up to 30" in p.stderr
-    assert not (d / "results/m/tables/ar_order_selection.csv").exists()
+    assert (f"{data / 'a.csv'}: 300 samples, at least 301 needed (10 x timeseries.max_ar_order = 300 "
+            "differenced samples after d = 1; listed in m.yaml)") in p.stdout
+    assert not (d / "results").exists()
 
 
 def test_imu_yaml_agrees_with_the_noise_terms(tiny):
@@ -364,3 +365,38 @@ def test_manifest_axes_must_hold_axis_and_match_columns(tmp_path):
     p = smk(d, "-n", check=False)
     assert p.returncode != 0
     assert "m.yaml: reader.gyro_column names 1 column(s) for 3 axis/axes (x, y, z)" in p.stdout + p.stderr
+
+
+def test_a_log_replaced_under_an_old_mtime_is_read_again(tmp_path):
+    """cp -p / rsync -t of new content with an older mtime: Snakemake's mtime check sees
+    nothing, the up-front check's checksum (an ingest parameter) does."""
+    data, m = measured(tmp_path)
+    d = workdir(tmp_path / "wf", {"m": m}, {"datasets": ["m.yaml"]})
+    target = "results/m/ingest/const_p40_0.npz"
+    smk(d, target)
+    assert "Nothing to be done" in smk(d, "-n", target).stdout + smk(d, "-n", target).stderr
+    log = data / "a.csv"
+    before = log.stat()
+    new = tmp_path / "new.csv"
+    new.write_text(log.read_text().replace(",40.0", ",40.1"))
+    os.utime(new, ns=(before.st_atime_ns, before.st_mtime_ns - 3_600 * 10**9))
+    shutil.copy2(new, log)  # cp -p
+    p = smk(d, "-n", target)
+    out = p.stdout + p.stderr
+    assert "ingest_m" in out and "Params have changed" in out, out[-2000:]
+
+
+def test_a_failed_run_marks_its_dataset_incomplete(tmp_path):
+    """A log that passes the up-front check but not ingest (a constant gyro column): one line
+    naming the user's file, and INCOMPLETE.md beside the results the run did make."""
+    rows = [f"{k / 100:.2f},40.000" for k in range(300)]
+    data, m = measured(tmp_path, rows)
+    d = workdir(tmp_path / "wf", {"m": m}, {"datasets": ["m.yaml"]})
+    (d / "results/m/tables").mkdir(parents=True)
+    (d / "results/m/tables/table1_variance.csv").write_text("rate_dps\n40\n")  # an earlier run's
+    p = smk(d, check=False)
+    assert p.returncode != 0
+    assert (f"{data / 'a.csv'}: the gyro column is constant (40 deg/s in all 300 samples): no noise to "
+            "model; is gyro_column the right column?") in p.stderr
+    assert "INCOMPLETE.md: written" in p.stderr
+    assert "stopped with an error" in (d / "results/m/INCOMPLETE.md").read_text()

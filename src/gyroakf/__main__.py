@@ -35,6 +35,8 @@ def check_noise_level(path, z: np.ndarray, r0_dps2: float, limit: float = 300.0)
     The white part of the noise (:func:`quality.white_noise_sd`) ignores slow motion.
     """
     noise = white_noise_sd(z) ** 2
+    if not noise > 0:
+        raise DataError(f"{path}: the gyro column is constant: no noise to filter; is it the right column?")
     ratio = noise / r0_dps2
     if not 1.0 / limit < ratio < limit:
         hint = (" (about (180/pi)^2: rad/s and deg/s mixed up?)"

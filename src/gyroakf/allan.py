@@ -231,7 +231,7 @@ def _readings(taus, dev, slope, tau0):
 
 
 def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
-                half_width_decades: float = 0.25) -> dict:
+                half_width_decades: float = 0.25, min_points: int = 3) -> dict:
     """IEEE 952 terms from :func:`adev` output, in the units of :data:`TERMS` (B and the
     ADEV minimum in deg/h): value, lo, hi, the points used and their tau range.
 
@@ -241,6 +241,13 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
     interval and the spread that neighbouring noise terms cause. NaN where the record
     shows no region of that slope. Only taus with at least ``min_edf`` degrees of freedom
     are read; slopes are smoothed over +-``half_width_decades``.
+
+    Each term has a ``status``: 'read' (a region of at least ``min_points`` taus), 'not
+    resolved' (fewer: value NaN; two or three neighbouring points of a noisy curve can
+    share any slope), or, for B and the ADEV minimum, 'upper bound' when no run of flat
+    slope holds ``min_points`` taus (the ADEV still falling at the longest tau, or a sharp
+    turn): the flicker floor 0.664 B lies below the ADEV at every tau, so B <= min ADEV /
+    0.664 holds, but the record does not show the floor itself (lo is then 0).
     """
     ok = a["edf"] >= min_edf
     t, d, lo, hi = (a[k][ok] for k in ("tau_s", "adev_dps", "lo_dps", "hi_dps"))
@@ -259,22 +266,30 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
     flat[lo_i:hi_i + 1] = True
     specs = dict(TERMS, B=(0.0, 1.0, "", FACTOR["B"] / FLICKER_ADEV, UNITS["B"]))
     regions["B"] = flat
+    # The floor is seen where some run of flat slope holds min_points taus: the minimum of a
+    # noisy floor may fall at any of its taus, the last included.
+    flat_runs = np.diff(np.flatnonzero(np.diff(np.r_[0, np.abs(slope) < tol, 0])))[::2]
+    floor_seen = flat_runs.max(initial=0) >= min_points
     for name, (s, tau0, _, factor, unit) in specs.items():
         sel = regions[name]
-        if name != "B" and sel.sum() < 2:
+        if name != "B" and sel.sum() < min_points:
             out[name] = {"value": np.nan, "lo": np.nan, "hi": np.nan, "points": int(sel.sum()),
-                         "unit": unit, "tau_lo_s": np.nan, "tau_hi_s": np.nan}
+                         "unit": unit, "tau_lo_s": np.nan, "tau_hi_s": np.nan, "status": "not resolved"}
             continue
         r_lo = _readings(t[sel], lo[sel], s, tau0) * factor
         r_hi = _readings(t[sel], hi[sel], s, tau0) * factor
         value = (d[i_min] * factor if name == "B"
                  else float(np.exp(np.mean(np.log(_readings(t[sel], d[sel], s, tau0) * factor)))))
-        out[name] = {"value": float(value), "lo": float(min(r_lo.min(), value)),
+        bound = name == "B" and not floor_seen
+        out[name] = {"value": float(value), "lo": 0.0 if bound else float(min(r_lo.min(), value)),
                      "hi": float(max(r_hi.max(), value)), "points": int(sel.sum()), "unit": unit,
-                     "tau_lo_s": float(t[sel].min()), "tau_hi_s": float(t[sel].max())}
-    out["ADEV_min"] = {"value": float(d[i_min] * DPH_PER_DPS), "lo": float(lo[i_min] * DPH_PER_DPS),
+                     "tau_lo_s": float(t[sel].min()), "tau_hi_s": float(t[sel].max()),
+                     "status": "upper bound" if bound else "read"}
+    out["ADEV_min"] = {"value": float(d[i_min] * DPH_PER_DPS),
+                       "lo": float(lo[i_min] * DPH_PER_DPS) if floor_seen else 0.0,
                        "hi": float(hi[i_min] * DPH_PER_DPS), "points": 1, "unit": "deg/h",
-                       "tau_lo_s": float(t[i_min]), "tau_hi_s": float(t[i_min])}
+                       "tau_lo_s": float(t[i_min]), "tau_hi_s": float(t[i_min]),
+                       "status": "read" if floor_seen else "upper bound"}
     return out
 
 

@@ -40,8 +40,48 @@ def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> di
 
 
 def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | None = None) -> dict:
-    """:func:`series_noise` of each axis: {axis: result}."""
+    """:func:`series_noise` of each axis: {axis: result}. ValueError for a constant axis
+    (nothing to characterise; an Allan deviation of 0 has no slopes)."""
+    for axis, y in rates_dps.items():
+        if not np.ptp(y) > 0:
+            raise ValueError(f"axis {axis} is constant ({y[0]:g} deg/s in all {y.size} samples): "
+                             "no noise to characterise; is the gyro column right?")
     return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
+
+
+# What each IEEE 952 term needs to be read: its slope line over a decade of taus or so, at
+# the taus where it dominates; the record must be 1/max_tau_fraction of the longest of them.
+# Q and R are often absent
+# from a gyro's noise, so only the terms Kalibr's imu.yaml prints are named when unresolved.
+NEEDS = {"N": "taus where the ADEV falls as 1/sqrt(tau)",
+         "K": "taus beyond the ADEV minimum where it rises as sqrt(tau)"}
+
+
+def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> list[str]:
+    """Sentences for the terms of one :func:`series_noise` result that the record does not
+    resolve: bounds (B, the ADEV minimum) and terms read from too few taus, with the length
+    of record each would need (taus read up to ``max_tau_fraction`` of the record)."""
+    cfg = {**ALLAN_DEFAULTS, **(cfg or {})}
+    frac, t_s = cfg["max_tau_fraction"], result["n"] / fs_hz
+    tau_max = float(np.max(result["tau_s"]))
+    i_min = int(np.argmin(result["adev_dps"]))
+    out = []
+    b = result["ieee952"]["B"]
+    if b["status"] == "upper bound":
+        if i_min == len(result["tau_s"]) - 1:
+            why = (f"the ADEV still falls at the longest tau read, {tau_max:.3g} s: its minimum, and "
+                   f"K and R past it, lie at longer taus, which need a record longer than "
+                   f"{tau_max / frac:.3g} s")
+        else:
+            why = "the record shows no flat region around the ADEV minimum"
+        out.append(f"B <= {b['value']:.3g} deg/h is an upper bound ({why}; the record is "
+                   f"{t_s:.4g} s)")
+    for name, need in NEEDS.items():
+        v = result["ieee952"][name]
+        if v["status"] == "not resolved":
+            out.append(f"{name} not resolved ({v['points']} tau(s) of its slope; it needs {need}, "
+                       f"read up to {frac:g} of the record: {tau_max:.3g} s of {t_s:.4g} s here)")
+    return out
 
 
 def _labels(key, by: tuple[str, ...]) -> dict:

@@ -12,6 +12,8 @@ stops with the same one-line error; nothing is written then.
 
 from __future__ import annotations
 
+import os
+import sys
 from pathlib import Path
 
 from . import characterize
@@ -78,6 +80,15 @@ def run(a) -> None:
     out = Path(a.output_dir)
     if out.exists() and not out.is_dir():
         raise DataError(f"{out}: --output-dir is a file, not a folder")
+    try:  # before the first file, so that a folder we cannot write to gets none of them
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise DataError(f"{out}: cannot create the output folder ({e.strerror})") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise DataError(f"{out}: the output folder is not writable")
+    for axis, r in results.items():
+        for note in characterize.short_record_notes(r, a.fs):
+            print(f"warning: {a.input}: axis {axis}: {note}", file=sys.stderr)
     for name, obj in files.items():
         if name.endswith(".csv"):
             write_csv(out / name, obj)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .quality import robust_sd
+from .quality import robust_sd, set_aside
 
 
 def despike(y: np.ndarray, k_sigma: float) -> tuple[np.ndarray, np.ndarray]:
@@ -14,12 +14,7 @@ def despike(y: np.ndarray, k_sigma: float) -> tuple[np.ndarray, np.ndarray]:
     med = np.median(y)
     sigma = robust_sd(y)
     bad = np.flatnonzero(np.abs(y - med) > k_sigma * sigma) if sigma > 0 else np.array([], int)
-    if bad.size == 0:
-        return y.copy(), bad
-    good = np.setdiff1d(np.arange(y.size), bad)
-    out = y.copy()
-    out[bad] = np.interp(bad, good, y[good])
-    return out, bad
+    return (set_aside(y, bad) if bad.size else y.copy()), bad
 
 
 def trapezoid_reference(t_s: np.ndarray, y: np.ndarray, rate_dps: float, angle_deg: float,

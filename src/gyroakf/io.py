@@ -88,6 +88,29 @@ def write_text(path, text: str) -> None:
         f.write(text)
 
 
+INCOMPLETE = "INCOMPLETE.md"
+
+
+def mark_incomplete(dataset_dirs, log_path, when: str) -> list[Path]:
+    """After a failed run: an INCOMPLETE.md in each dataset's results folder that exists,
+    naming the run and its log, since the jobs that finished before the failure keep their
+    outputs (so that the next run resumes) beside older ones. Returns the markers written."""
+    out = []
+    for d in map(Path, dataset_dirs):
+        if d.is_dir():
+            write_text(d / INCOMPLETE, f"# Incomplete\n\nThe run of {when} stopped with an error "
+                       "before every result of this dataset was made: the files here may mix that "
+                       f"run's outputs with older ones. The error is in {log_path}; fix what it "
+                       "names and run `make` again (this file is removed when a run succeeds).\n")
+            out.append(d / INCOMPLETE)
+    return out
+
+
+def clear_incomplete(dataset_dirs) -> None:
+    for d in map(Path, dataset_dirs):
+        (d / INCOMPLETE).unlink(missing_ok=True)
+
+
 def write_json(path, obj) -> None:
     write_text(path, json.dumps(obj, indent=2, sort_keys=False, default=_json_default) + "\n")
 

@@ -62,7 +62,7 @@ def pick_term(result: dict, term: str) -> tuple[str, dict]:
     fit's N runs a few per cent low: relative residuals over noisy long-tau points; the
     reading at tau = 1 s does not.)"""
     reading, fit = result["ieee952"][term], result["fit"][term]
-    if np.isfinite(reading["value"]):
+    if np.isfinite(reading["value"]) and reading.get("status", "read") == "read":
         return "ieee952", reading
     if fit["value"] > 0:
         return "fit", fit

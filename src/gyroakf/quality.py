@@ -31,6 +31,40 @@ def white_noise_sd(rate_dps: np.ndarray) -> float:
     return float((robust_sd(d) or np.std(d)) / np.sqrt(2.0))
 
 
+# A spike is checked for on every log. With sigma the robust standard deviation of the
+# first differences, a lone bad sample A away from its neighbours makes two differences of
+# about +-A in a row; two such differences beyond 8 sigma happen by chance in Gaussian noise
+# far less than once in 1e12 samples, and a rate step (one large difference) is not one.
+SPIKE_SIGMA = 8.0
+
+
+def spike_indices(y: np.ndarray, k_sigma: float = SPIKE_SIGMA) -> np.ndarray:
+    """Indices k of lone outliers: d_k = y_k - y_(k-1) and d_(k+1) of opposite signs, both
+    beyond ``k_sigma`` robust sigmas of the differences (the plain standard deviation where
+    more than half the differences are 0: held or coarsely quantised data). Blind to motion
+    and to steps of the rate, so it runs on constant- and changing-rate logs alike."""
+    d = np.diff(np.asarray(y, dtype=float))
+    if d.size < 3:
+        return np.array([], dtype=int)
+    sigma = robust_sd(d) or float(np.std(d))
+    if not sigma > 0:
+        return np.array([], dtype=int)
+    big = np.abs(d) > k_sigma * sigma
+    pair = big[:-1] & big[1:] & (np.sign(d[:-1]) == -np.sign(d[1:]))
+    return np.flatnonzero(pair) + 1
+
+
+def set_aside(y: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """A copy of ``y`` with the samples at ``idx`` replaced by linear interpolation between
+    their good neighbours (so that the checks after it see the sensor, not the glitch)."""
+    if idx.size == 0:
+        return y
+    good = np.setdiff1d(np.arange(y.size), idx)
+    out = np.array(y, dtype=float)
+    out[idx] = np.interp(idx, good, out[good])
+    return out
+
+
 def change_indices(y: np.ndarray) -> np.ndarray:
     """Indices k at which y_k differs from y_{k-1}."""
     return np.flatnonzero(np.diff(np.asarray(y)) != 0) + 1

@@ -72,6 +72,16 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     return out
 
 
+def sample_place(reader: dict, index: int) -> str:
+    """Where sample ``index`` of a log stands in its file, for a message: the line of a text
+    log (blank and comment lines before it not counted), else the sample's index."""
+    if reader.get("format", "delimited") in ("delimited", "euroc"):
+        head = 1 if reader.get("header", True) or reader.get("format") == "euroc" else 0
+        skip = int(reader.get("skip_rows", 0)) + int(reader.get("skip_rows_after_header", 0))
+        return f"line {index + 1 + head + skip}"
+    return f"sample {index}"
+
+
 def gyro_columns(path, spec, axes: list[str]) -> list:
     """One gyro column per axis: ``spec`` itself for one axis, else a list as long as ``axes``."""
     specs = spec if isinstance(spec, list) else [spec]
@@ -141,6 +151,11 @@ def _read_npy(path: Path, reader: dict) -> np.ndarray:
         raise DataError(f"{path}: not a .npy array ({type(e).__name__}: {shorten(e, 100)})") from None
     if a.dtype.kind not in "biuf" or a.ndim not in (1, 2):
         raise DataError(f"{path}: a 1-D or 2-D numeric array is needed, not {a.ndim}-D {a.dtype}")
+    if a.dtype.kind == "f" and a.dtype.itemsize < 4:
+        raise DataError(f"{path}: half-precision ({a.dtype}) array: store it as float32 or float64 "
+                        "(3 significant digits cannot hold a gyro's noise)")
+    if not a.dtype.isnative:  # compiled kernels take native byte order only
+        a = a.astype(a.dtype.newbyteorder("="))
     if a.ndim == 2:
         col = reader.get("gyro_column", 0)
         if not isinstance(col, int) or not 0 <= col < a.shape[1]:
@@ -164,15 +179,19 @@ def _check_file(path: Path) -> None:
 
 
 def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
+    from .preflight import scan_text
+
     _check_file(path)
+    scan_text(path, reader.get("max_mb", 1000))  # before pandas holds any of it
     delim = reader.get("delimiter", ",")
     header = reader.get("header", True)
+    skip, after = int(reader.get("skip_rows", 0)), int(reader.get("skip_rows_after_header", 0))
     try:
         df = pd.read_csv(path, sep=r"\s+" if delim == "whitespace" else delim,
                          header=0 if header else None, compression="infer",
                          skip_blank_lines=True, comment=reader.get("comment"),
                          decimal=reader.get("decimal", "."),
-                         skiprows=int(reader.get("skip_rows", 0)))
+                         skiprows=list(range(skip)) + list(range(skip + 1, skip + 1 + after)))
     except pd.errors.EmptyDataError:
         raise DataError(f"{path}: file is empty") from None
     except (zlib.error, EOFError, gzip.BadGzipFile) as e:
@@ -184,11 +203,11 @@ def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
         raise DataError(f"{path}: cannot parse as delimited text ({shorten(first, 100)})") from None
     if len(df) == 0:
         raise DataError(f"{path}: no data rows (header only)")
-    skip = int(reader.get("skip_rows", 0))
     if header and not isinstance(df.index, pd.RangeIndex):
         # pandas turns the extra leading fields of rows longer than the header into an index
-        raise DataError(f"{path}: line {2 + skip}: {_extra_fields(path, delim, df.shape[1], skip)}")
-    return df, (2 if header else 1) + skip
+        raise DataError(f"{path}: line {2 + skip + after}: "
+                        f"{_extra_fields(path, delim, df.shape[1], skip + after)}")
+    return df, (2 if header else 1) + skip + after
 
 
 def _extra_fields(path: Path, delim: str, n_header: int, skip_rows: int = 0) -> str:

@@ -298,9 +298,15 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
     out += markdown.table(
         ([q["log"], q["kind"], str(q["n"]), duration_text(q["duration_s"]), g(q["logged_rate_hz"], ".4g"),
           g(q["effective_rate_hz"], ".4g"), g(q["quantisation_step_dps"], ".3g", "continuous"),
-          str(q["spikes_removed"]), str(q["gaps"]), str(q["dropped_by_window"])] for q in quality),
+          str(q.get("spikes", 0)), str(q["spikes_removed"]), str(q["gaps"]), str(q["dropped_by_window"])]
+         for q in quality),
         ["log", "kind", "samples", "duration", "logged (Hz)", "effective (Hz)", "quantisation step (deg/s)",
-         "spikes removed", "gaps", "dropped by window"], "llrrrrrrrr")
+         "spikes found", "spikes removed", "gaps", "dropped by window"], "llrrrrrrrrr")
+    spiky = [q for q in quality if q.get("spikes", 0) and not q["spikes_removed"]]
+    if spiky:
+        out += ["", f"Spikes (lone samples far from both neighbours) were found and kept in "
+                f"{len(spiky)} log(s) ({', '.join(q['log'] for q in spiky)}): they are in every "
+                "variance and model of those logs; `despike_sigma` in the manifest replaces them."]
     held = [q for q in quality if q["hold_samples"] > 1]
     for h in sorted({q["hold_samples"] for q in held}):
         ids = [q["log"] for q in held if q["hold_samples"] == h]

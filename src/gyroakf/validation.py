@@ -8,6 +8,8 @@ shortened (:mod:`gyroakf.messages`).
 from __future__ import annotations
 
 import copy
+import math
+import os
 import string
 import sys
 from pathlib import Path
@@ -119,6 +121,7 @@ def check_schema(obj, schema_path, source: str, set_default: bool = True) -> Non
     from jsonschema import validators
     from jsonschema.exceptions import relevance
 
+    check_finite(obj, source)
     schema = load_schema(schema_path)
     cls = validators.validator_for(schema)
     errors = list(cls(schema).iter_errors(obj))
@@ -128,6 +131,20 @@ def check_schema(obj, schema_path, source: str, set_default: bool = True) -> Non
         raise DataError(f"{source}: {describe_error(max(errors, key=relevance))}")
     if set_default:
         list(validators.extend(cls, {"properties": _set_defaults(cls)})(schema).iter_errors(obj))
+
+
+def check_finite(obj, source: str) -> None:
+    """Refuse NaN and infinity anywhere in a config or manifest: YAML reads ``.nan`` and
+    ``.inf`` as numbers, and JSON schema bounds never reject NaN (every comparison with it is
+    false), so ``despike_sigma: .nan`` would switch despiking off without a word."""
+    stack = [(obj, "")]
+    while stack:
+        node, where = stack.pop()
+        if isinstance(node, float) and not math.isfinite(node):
+            raise DataError(f"{source}: {where or 'top level'}: {node!r} is not a finite number")
+        if isinstance(node, dict | list):
+            items = node.items() if isinstance(node, dict) else enumerate(node)
+            stack.extend((v, key_path(where, k)) for k, v in items)
 
 
 def _set_defaults(cls):
@@ -154,7 +171,7 @@ def load_dataset_manifest(path, data_roots: dict, schema_path) -> dict:
     if "simulate" not in m:
         if "data_dir" not in m:
             raise DataError(f"{path}: 'data_dir' is required for a measured dataset")
-        m["data_dir"] = expand_roots(m["data_dir"], data_roots, path)
+        m["data_dir"] = resolve_data_dir(m["data_dir"], data_roots, path)
         for log in log_table(m):
             f = Path(m["data_dir"]) / log["file"]
             if f.is_dir() and m["reader"].get("format") != "rosbag":
@@ -255,6 +272,24 @@ def _len(x) -> int:
 def _inode(path: Path) -> tuple[int, int]:
     st = path.stat()
     return st.st_dev, st.st_ino
+
+
+def resolve_data_dir(template: str, roots: dict, manifest_path) -> str:
+    """The folder of a measured dataset's logs: ``{root}`` entries expanded from the config's
+    data_roots (themselves relative to the working directory, where Snakemake runs), ``~``
+    expanded to the home folder, and a literal relative path taken from the manifest's own
+    folder, so a manifest and its logs can move together."""
+    if template.startswith("~"):
+        expanded = os.path.expanduser(template)
+        if expanded.startswith("~"):
+            raise DataError(f"{manifest_path}: data_dir {short_repr(template)}: cannot expand '~' "
+                            "(no such user or no HOME); write the absolute path")
+        return expanded
+    out = expand_roots(template, roots, manifest_path)
+    from_root = template.startswith("{") and not template.startswith("{{")
+    if from_root or os.path.isabs(out):
+        return out
+    return str(Path(manifest_path).parent / out)
 
 
 def expand_roots(template: str, roots: dict, source: str, key: str = "data_dir") -> str:

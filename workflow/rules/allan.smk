@@ -32,6 +32,7 @@ for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
             fs_hz=fs(_ds),
             burn_in_s=config["experiments"]["burn_in_s"],
             logs=log_ids(_ds, "long"),
+            sources=[raw_path(_ds, i) for i in log_ids(_ds, "long")],  # the user's files, for messages
             series={s: allan_series_source(s) for s in allan_series_names()},
             imu_log=imu_log(_ds),
         threads: 1

@@ -1,12 +1,15 @@
 import math
 import re
 import sys
+from datetime import datetime
 from pathlib import Path
 
 from gyroakf import paper
 from gyroakf.codedeps import code_inputs
-from gyroakf.io import DataError, remove_orphaned_temporaries
+from gyroakf.io import DataError, clear_incomplete, mark_incomplete, remove_orphaned_temporaries
 from gyroakf.manifest import log_table
+from gyroakf.preflight import FactCache, check_dataset
+from gyroakf.preflight import cache_path as preflight_cache
 from gyroakf.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
@@ -30,6 +33,20 @@ def _by_name(paths):
 MANIFESTS = _by_name(config["datasets"])
 
 
+def _preflight():
+    """{dataset: {log id: sha256}} of the measured datasets, after the up-front check of
+    every log (gyroakf.preflight): bad input stops here, before any job starts."""
+    cache = FactCache(preflight_cache())
+    try:
+        return {ds: check_dataset(m, config, cache) for ds, m in MANIFESTS.items()
+                if "simulate" not in m}
+    finally:
+        cache.save()
+
+
+CHECKSUMS = _preflight()
+
+
 onstart:
     for tmp in remove_orphaned_temporaries("results"):
         print(f"removed {tmp}: temporary of a killed run", file=sys.stderr)
@@ -40,6 +57,16 @@ onstart:
     # It paces cluster submissions, which a local run has none of.
     if workflow.local_exec and getattr(workflow.scheduler, "job_rate_limiter", None) is not None:
         workflow.scheduler.job_rate_limiter = None
+
+
+onsuccess:
+    clear_incomplete(f"results/{ds}" for ds in MANIFESTS)
+
+
+onerror:
+    for marker in mark_incomplete([f"results/{ds}" for ds in MANIFESTS], log,
+                                  datetime.now().isoformat(timespec="seconds")):
+        print(f"{marker}: written: this dataset's results are incomplete", file=sys.stderr)
 
 
 # Job priorities: Snakemake starts the ready jobs of higher priority first (a priority is not
@@ -204,7 +231,9 @@ def ingest_params(ds, log_id):
             "min_samples": m["min_samples"], "reference": ref, "profile": profile,
             "axis": m["axis"], "axes": m.get("axes", [m["axis"]]), "despike_sigma": m.get("despike_sigma"),
             "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
-            "rate_tolerance_dps": m["constant_rate_tolerance_dps"]}
+            "rate_tolerance_dps": m["constant_rate_tolerance_dps"],
+            # the log's content: a new one reruns the job whatever its mtime (params trigger)
+            "sha256": CHECKSUMS.get(ds, {}).get(log_id)}
 
 
 def constant_meta(ds):

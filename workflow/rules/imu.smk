@@ -22,6 +22,7 @@ rule imu_noise:
         axis=lambda wc: MANIFESTS[wc.ds]["axis"],
         sensor=lambda wc: MANIFESTS[wc.ds]["sensor"],
         rostopic=lambda wc: MANIFESTS[wc.ds]["reader"].get("topic"),
+        source=lambda wc: raw_path(wc.ds, imu_log(wc.ds)),  # the user's file, for messages
     threads: 1
     priority: PRIORITY["analyses"]
     resources:

@@ -35,6 +35,7 @@ rule ar_order_selection:
         report("results/{ds}/tables/ar_order_selection.csv", caption="../report/ar_orders.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR order selection"}),
     params:
         logs=lambda wc: constant_meta(wc.ds),
+        sources=lambda wc: [raw_path(wc.ds, i) for i in log_ids(wc.ds, "constant")],  # for messages
         cfg=config["timeseries"],
     threads: 1
     priority: PRIORITY["models"]

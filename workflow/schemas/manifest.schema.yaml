@@ -24,7 +24,7 @@ properties:
     description: "every axis to read (must hold 'axis'); each is analysed for its noise terms and imu.yaml. Delimited/npy: gyro_column is then a list, one column per axis in this order"
   sample_rate_hz: {type: number, exclusiveMinimum: 0}
   gyro_unit: {enum: [dps, rps], description: "deg/s or rad/s in the files"}
-  data_dir: {type: string, description: "folder of the files (required unless simulated); {name} expands to a data_roots entry of the config"}
+  data_dir: {type: string, description: "folder of the files (required unless simulated); {name} expands to a data_roots entry of the config (relative to the working directory), ~ to the home folder; any other relative path is taken from the manifest's folder"}
   reader:
     type: object
     additionalProperties: false
@@ -35,6 +35,8 @@ properties:
       header: {type: boolean, default: true}
       comment: {type: string}
       skip_rows: {type: integer, minimum: 0, default: 0, description: "lines to drop at the top of each file, before the header"}
+      skip_rows_after_header: {type: integer, minimum: 0, default: 0, description: "lines to drop after the header (a row of units)"}
+      max_mb: {type: number, exclusiveMinimum: 0, default: 1000, description: "largest text a delimited log may hold once decompressed, in MB (a gzip bomb is refused before it is parsed); store longer logs as .npy"}
       decimal: {enum: [".", ","], default: ".", description: "decimal mark of the numbers ('.' or ',')"}
       gyro_column:
         description: "a name or 0-based index; with several axes a list, one per axis"

@@ -1,0 +1,291 @@
+"""Issue 31: the up-front check (gyroakf.preflight), outliers, short records, bounded memory,
+content tracking, and the one-line errors that replaced tracebacks."""
+import gzip
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+import zlib
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from gyroakf import allan, characterize, preflight, quality, schemas
+from gyroakf.__main__ import main
+from gyroakf.io import DataError
+from gyroakf.readers import read_log, sample_place
+from gyroakf.validation import check_finite, load_dataset_manifest, resolve_data_dir
+
+CFG = {"timeseries": {"d": 1, "max_ar_order": 10}, "experiments": {"burn_in_s": 1.0, "max_lag_s": 2.0},
+       "allan": {"max_tau_fraction": 0.1}}
+M = {"sample_rate_hz": 100, "min_samples": 100}
+
+
+# ------------------------------------------------------------------ streaming scan
+def test_scan_counts_rows_and_the_longest_line_across_chunks(tmp_path, monkeypatch):
+    monkeypatch.setattr(preflight, "CHUNK_BYTES", 7)  # lines straddle chunk borders
+    p = tmp_path / "a.csv"
+    p.write_bytes(b"t,g\n0,1\n1,22222222222\n2,3")  # last line without a newline
+    assert preflight.scan_text(p, 1) == {"bytes": 25, "rows": 4, "longest_line": 13}
+    gz = tmp_path / "a.csv.gz"
+    gz.write_bytes(gzip.compress(p.read_bytes()))
+    assert preflight.scan_text(gz, 1)["rows"] == 4
+
+
+def test_a_long_line_is_named_by_its_number(tmp_path, monkeypatch):
+    monkeypatch.setattr(preflight, "MAX_LINE_BYTES", 10)
+    monkeypatch.setattr(preflight, "CHUNK_BYTES", 5)
+    p = tmp_path / "a.csv"
+    p.write_bytes(b"t,g\n0,1\n1,1\n" + b"9" * 30 + b"\n2,2\n")
+    with pytest.raises(DataError, match=r"a.csv: line 4: longer than"):
+        preflight.scan_text(p, 1)
+
+
+def _bomb(path, gigabytes: float):
+    """A gzip of many identical members: a few MB that expand to ``gigabytes`` of text."""
+    block = b"0.0,40.0\n" * (1 << 20)  # 9 MiB of rows
+    c = zlib.compressobj(9, zlib.DEFLATED, 31)
+    member = c.compress(block) + c.flush()
+    with open(path, "wb") as f:
+        for _ in range(int(gigabytes * 1e9 / len(block)) + 1):
+            f.write(member)
+    return path
+
+
+def test_a_gzip_bomb_is_refused_within_seconds_and_little_memory(tmp_path):
+    bomb = _bomb(tmp_path / "bomb.csv.gz", 2.0)
+    assert bomb.stat().st_size < 20e6
+    code = textwrap.dedent(f"""
+        import resource, sys, time
+        from gyroakf.io import DataError
+        from gyroakf.readers import read_log
+        t = time.time()
+        try:
+            read_log({str(bomb)!r}, {{"gyro_column": 1, "header": False}}, 100.0, "dps", 100)
+        except DataError as e:
+            print(e)
+        print(time.time() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+    """)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    msg, figures = out.strip().splitlines()
+    seconds, peak_mb = map(float, figures.split())
+    assert msg == (f"{bomb}: more than 1000 MB of text once decompressed (reader.max_mb): raise the "
+                   "limit, or store the log as a .npy array (reader format npy, memory-mapped)")
+    assert seconds < 20 and peak_mb < 400, (seconds, peak_mb)
+
+
+# ------------------------------------------------------------------ samples each stage needs
+def test_required_samples_name_the_binding_setting():
+    need, why = max(preflight.required_samples("constant", M, CFG))
+    assert (need, why) == (200, "min_samples after experiments.burn_in_s = 1 s")
+    ar30 = {**CFG, "timeseries": {"d": 1, "max_ar_order": 30}}
+    need, why = max(preflight.required_samples("constant", M, ar30))
+    assert (need, why) == (301, "10 x timeseries.max_ar_order = 300 differenced samples after d = 1")
+    auto = {**ar30, "timeseries": {"d": "auto", "max_ar_order": 30}}
+    assert max(preflight.required_samples("constant", M, auto))[0] == 302
+    few = {**M, "min_samples": 2}
+    assert max(preflight.required_samples("long", few, CFG))[0] == 100 + 100  # burn-in + a decade of taus
+    assert max(preflight.required_samples("changing", M, CFG))[0] == 100 + 400 + 100
+
+
+def _manifest(tmp_path, rows, **extra):
+    data = tmp_path / "data"
+    data.mkdir(exist_ok=True)
+    (data / "a.csv").write_text("t_s,rate_dps\n" + "".join(f"{k / 100:.2f},{40 + 0.01 * (k % 7):.2f}\n"
+                                                            for k in range(rows)))
+    m = {"name": "m", "sensor": "x", "sample_rate_hz": 100, "gyro_unit": "dps", "data_dir": str(data),
+         "reader": {"gyro_column": "rate_dps", "time_column": "t_s"},
+         "constant_rate_logs": [{"rate_dps": 40, "files": ["a.csv"]}], **extra}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(m))
+    return load_dataset_manifest(tmp_path / "m.yaml", {}, schemas.SCHEMA_DIR / "manifest.schema.yaml")
+
+
+def _cfg():
+    return {k: schemas.defaults(k) for k in ("timeseries", "experiments", "allan")}
+
+
+def test_a_log_of_exactly_min_samples_is_refused_up_front(tmp_path):
+    m = _manifest(tmp_path, 100)
+    cache = preflight.FactCache(tmp_path / "cache.json")
+    with pytest.raises(DataError) as e:
+        preflight.check_dataset(m, _cfg(), cache)
+    assert str(e.value) == (f"{tmp_path / 'data' / 'a.csv'}: 100 samples, at least 200 needed (min_samples "
+                            f"after experiments.burn_in_s = 1 s; listed in {tmp_path / 'm.yaml'})")
+
+
+def test_a_time_window_counts_its_own_samples(tmp_path):
+    m = _manifest(tmp_path, 3000)
+    m["constant_rate_logs"][0]["files"] = [{"file": "a.csv", "t_start_s": 1.0, "t_end_s": 2.5}]
+    with pytest.raises(DataError, match=r"a.csv: 150 samples in its time window, at least 200 needed"):
+        preflight.check_dataset(m, _cfg(), preflight.FactCache(tmp_path / "cache.json"))
+
+
+def test_half_precision_arrays_are_refused_by_name(tmp_path):
+    p = tmp_path / "a.npy"
+    np.save(p, np.zeros(500, np.float16))
+    with pytest.raises(DataError, match=r"a.npy: half-precision \(float16\) array"):
+        read_log(p, {"format": "npy"}, 100.0, "dps", 100)
+    big_endian = tmp_path / "b.npy"
+    np.save(big_endian, np.arange(500, dtype=">f8"))
+    assert read_log(big_endian, {"format": "npy"}, 100.0, "dps", 100)["rate_dps"].dtype.isnative
+
+
+# ------------------------------------------------------------------ content, not mtime
+def test_the_cache_reads_a_log_once_and_again_after_cp_p(tmp_path, monkeypatch):
+    m = _manifest(tmp_path, 400)
+    calls = []
+    real = preflight.log_facts
+    monkeypatch.setattr(preflight, "log_facts", lambda *a: calls.append(a) or real(*a))
+    cache_file = tmp_path / "cache.json"
+    cache = preflight.FactCache(cache_file)
+    first = preflight.check_dataset(m, _cfg(), cache)["const_p40_0"]
+    cache.save()
+    assert preflight.check_dataset(m, _cfg(), preflight.FactCache(cache_file))["const_p40_0"] == first
+    assert len(calls) == 1  # the second run read the saved facts, not the log
+    log = tmp_path / "data" / "a.csv"
+    old = log.stat()
+    other = tmp_path / "new.csv"
+    other.write_text(log.read_text().replace("40.01", "40.02"))
+    os.utime(other, ns=(old.st_atime_ns, old.st_mtime_ns - 10**9))  # older than the original
+    shutil.copy2(other, log)  # as cp -p: new content, an old mtime
+    new = preflight.check_dataset(m, _cfg(), preflight.FactCache(cache_file))["const_p40_0"]
+    assert len(calls) == 2 and new != first and new == preflight.sha256(log)
+
+
+# ------------------------------------------------------------------ numbers and paths
+@pytest.mark.parametrize("value,shown", [(float("nan"), "nan"), (float("inf"), "inf"),
+                                         (-float("inf"), "-inf")])
+def test_non_finite_numbers_are_refused_with_their_key(value, shown):
+    with pytest.raises(DataError) as e:
+        check_finite({"reader": {"time_tolerance": 0.2}, "constant_rate_logs": [{"rate_dps": value}]},
+                     "m.yaml")
+    assert str(e.value) == f"m.yaml: constant_rate_logs[0].rate_dps: {shown} is not a finite number"
+
+
+def test_despike_sigma_nan_is_not_despiking_off(tmp_path):
+    with pytest.raises(DataError, match=r"m.yaml: despike_sigma: nan is not a finite number"):
+        _manifest(tmp_path, 400, despike_sigma=float("nan"))
+
+
+def test_data_dir_home_relative_and_roots(tmp_path, monkeypatch):
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert resolve_data_dir("~/gyro", {}, "cfg/m.yaml") == str(tmp_path / "home" / "gyro")
+    assert resolve_data_dir("logs/run1", {}, "cfg/sets/m.yaml") == "cfg/sets/logs/run1"
+    assert resolve_data_dir("{real}/x", {"real": "../shared"}, "cfg/m.yaml") == "../shared/x"
+    assert resolve_data_dir("/abs/x", {}, "cfg/m.yaml") == "/abs/x"
+    with pytest.raises(DataError, match=r"m.yaml: data_dir '~nosuchuser_x/g': cannot expand '~'"):
+        resolve_data_dir("~nosuchuser_x/g", {}, "m.yaml")
+
+
+def test_a_units_row_after_the_header_is_skipped_and_lines_still_count(tmp_path):
+    p = tmp_path / "a.csv"
+    p.write_text("t,gz\ns,deg/s\n" + "".join(f"{k / 100:.2f},{0.1 * (k % 3)}\n" for k in range(200)))
+    reader = {"gyro_column": "gz", "time_column": "t"}
+    with pytest.raises(DataError, match=r"a.csv: line 2: non-numeric value 'deg/s' in gyro column"):
+        read_log(p, reader, 100.0, "dps", 100)
+    reader["skip_rows_after_header"] = 1
+    assert read_log(p, reader, 100.0, "dps", 100)["rate_dps"].size == 200
+    assert sample_place(reader, 0) == "line 3" and sample_place({"format": "npy"}, 5) == "sample 5"
+    assert preflight.data_rows(preflight.scan_text(p, 1)["rows"], reader) == 200
+
+
+# ------------------------------------------------------------------ outliers
+def test_a_lone_glitch_is_found_and_steps_are_not():
+    rng = np.random.default_rng(3)
+    y = 40 + 0.15 * rng.standard_normal(100_000)
+    assert quality.spike_indices(y).size == 0  # Gaussian noise: none by chance
+    y[5000], y[70_000] = 1000.0, 40.0 + 3.0  # 20 sigma of the differences
+    assert list(quality.spike_indices(y)) == [5000, 70_000]
+    step = np.r_[np.zeros(500), np.full(500, 90.0)] + 0.1 * rng.standard_normal(1000)
+    assert quality.spike_indices(step).size == 0
+    held = np.repeat(np.round(rng.standard_normal(300), 1), 3)  # held: most differences 0
+    held[400] = 50.0
+    assert list(quality.spike_indices(held)) == [400]
+    clean = quality.set_aside(y, quality.spike_indices(y))
+    assert clean[5000] == pytest.approx((y[4999] + y[5001]) / 2) and np.var(clean) < 0.03
+
+
+# ------------------------------------------------------------------ short records
+def test_ten_seconds_of_white_noise_give_a_bound_on_b_not_a_value():
+    y = 0.1 * np.random.default_rng(0).standard_normal(1000)
+    r = characterize.series_noise(y, 100.0)
+    b, adev_min = r["ieee952"]["B"], r["ieee952"]["ADEV_min"]
+    assert b["status"] == "upper bound" and b["lo"] == 0 and b["hi"] >= b["value"] > 0
+    assert adev_min["status"] == "upper bound"
+    assert r["ieee952"]["N"]["status"] == "read"
+    notes = characterize.short_record_notes(r, 100.0)
+    assert notes[0].startswith(f"B <= {b['value']:.3g} deg/h is an upper bound (the ADEV still falls at the "
+                               "longest tau read, 1 s: its minimum, and K and R past it, lie at longer taus, "
+                               "which need a record longer than 10 s; the record is 10 s)")
+    assert any(n.startswith("K not resolved (0 tau(s) of its slope") for n in notes)
+
+
+def test_a_record_that_shows_the_floor_reads_b():
+    fs, n = 100.0, 720_000
+    y = allan.synthesize(n, fs, {"N": 0.1, "B": 20.0, "K": 2.0}, np.random.default_rng(2))  # flat 1-700 s
+    r = characterize.series_noise(y, fs, {"bootstrap_replicas": 5})
+    assert r["ieee952"]["B"]["status"] == "read" and r["ieee952"]["N"]["status"] == "read"
+    assert not [s for s in characterize.short_record_notes(r, fs) if s.startswith("B")]
+
+
+def test_too_few_points_of_a_slope_are_not_a_reading():
+    taus = np.geomspace(0.01, 100, 41)
+    dev = 0.01 / np.sqrt(taus)  # white noise everywhere ...
+    dev[:2] = 0.01 / taus[:2] * np.sqrt(taus[2])  # ... but two points of slope -1
+    a = {"tau_s": taus, "adev_dps": dev, "lo_dps": dev * 0.9, "hi_dps": dev * 1.1, "edf": np.full(41, 100.0)}
+    assert allan.noise_terms(a, min_points=3)["Q"]["status"] == "not resolved"
+    assert np.isnan(allan.noise_terms(a, min_points=3)["Q"]["value"])
+
+
+# ------------------------------------------------------------------ CLI: one line, not a traceback
+def _constant_log(tmp_path):
+    p = tmp_path / "flat.csv"
+    pd.DataFrame({"t": np.arange(3000) / 100.0, "gz": np.full(3000, 0.5)}).to_csv(p, index=False)
+    return p
+
+
+def test_filter_on_a_constant_log(tmp_path, models, capsys):
+    assert main(["filter", "--models", str(models), "--input", str(_constant_log(tmp_path)), "--output",
+                 str(tmp_path / "out.csv"), "--gyro-column", "gz", "--time-column", "t"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("flat.csv: the gyro column is constant: no noise to filter; is it the right column?")
+    assert len(err.splitlines()) == 1 and not (tmp_path / "out.csv").exists()
+
+
+def test_characterize_on_a_constant_log(tmp_path, capsys):
+    assert main(["characterize", "--input", str(_constant_log(tmp_path)), "--gyro-column", "gz",
+                 "--time-column", "t", "--fs", "100", "--output-dir", str(tmp_path / "out")]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("flat.csv: axis z is constant (0.5 deg/s in all 3000 samples): no noise to "
+                        "characterise; is the gyro column right?")
+    assert not (tmp_path / "out").exists()
+
+
+def test_characterize_into_a_folder_that_cannot_be_made(tmp_path, capsys):
+    rng = np.random.default_rng(1)
+    p = tmp_path / "log.csv"
+    pd.DataFrame({"t": np.arange(3000) / 100.0, "gz": 0.1 * rng.standard_normal(3000)}).to_csv(p, index=False)
+    (tmp_path / "afile").write_text("")
+    assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t",
+                 "--fs", "100",
+                 "--output-dir", str(tmp_path / "afile" / "out"), "--bootstrap-replicas", "5"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("afile/out: cannot create the output folder (Not a directory)")
+    assert len(err.splitlines()) == 1
+
+
+def test_characterize_warns_that_a_short_record_bounds_b(tmp_path, capsys):
+    p = tmp_path / "log.csv"
+    y = 0.1 * np.random.default_rng(0).standard_normal(1000)
+    pd.DataFrame({"t": np.arange(1000) / 100.0, "gz": y}).to_csv(p, index=False)
+    assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t",
+                 "--fs", "100",
+                 "--output-dir", str(tmp_path / "out"), "--bootstrap-replicas", "5"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: " in err and "axis z: B <= " in err and "is an upper bound" in err
+    terms = pd.read_csv(tmp_path / "out" / "noise_terms.csv").query("method == 'ieee952'").set_index("term")
+    assert terms.loc["B", "status"] == "upper bound" and terms.loc["N", "status"] == "read"
+
