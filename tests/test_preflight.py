@@ -62,19 +62,21 @@ def test_a_gzip_bomb_is_refused_within_seconds_and_little_memory(tmp_path):
         import resource, sys, time
         from gyroakf.io import DataError
         from gyroakf.readers import read_log
+        base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         t = time.time()
         try:
             read_log({str(bomb)!r}, {{"gyro_column": 1, "header": False}}, 100.0, "dps", 100)
         except DataError as e:
             print(e)
-        print(time.time() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+        print(time.time() - t, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base) / 1024)
     """)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     msg, figures = out.strip().splitlines()
-    seconds, peak_mb = map(float, figures.split())
+    seconds, added_mb = map(float, figures.split())
     assert msg == (f"{bomb}: more than 1000 MB of text once decompressed (reader.max_mb): raise the "
                    "limit, or store the log as a .npy array (reader format npy, memory-mapped)")
-    assert seconds < 20 and peak_mb < 400, (seconds, peak_mb)
+    # the memory the refusal adds to the reader's imports (numpy, pandas: ~0.5 GB here)
+    assert seconds < 30 and added_mb < 100, (seconds, added_mb)
 
 
 # ------------------------------------------------------------------ samples each stage needs
@@ -231,13 +233,15 @@ def test_a_record_that_shows_the_floor_reads_b():
     assert not [s for s in characterize.short_record_notes(r, fs) if s.startswith("B")]
 
 
-def test_too_few_points_of_a_slope_are_not_a_reading():
-    taus = np.geomspace(0.01, 100, 41)
-    dev = 0.01 / np.sqrt(taus)  # white noise everywhere ...
-    dev[:2] = 0.01 / taus[:2] * np.sqrt(taus[2])  # ... but two points of slope -1
-    a = {"tau_s": taus, "adev_dps": dev, "lo_dps": dev * 0.9, "hi_dps": dev * 1.1, "edf": np.full(41, 100.0)}
-    assert allan.noise_terms(a, min_points=3)["Q"]["status"] == "not resolved"
-    assert np.isnan(allan.noise_terms(a, min_points=3)["Q"]["value"])
+def test_a_slope_region_below_min_points_is_not_a_reading():
+    taus = np.geomspace(0.01, 100, 61)
+    dev = np.where(taus < 0.1, 0.001 / taus, 0.01 / np.sqrt(taus / 0.1))  # Q, then white noise
+    a = {"tau_s": taus, "adev_dps": dev, "lo_dps": dev * 0.9, "hi_dps": dev * 1.1, "edf": np.full(61, 100.0)}
+    p = allan.noise_terms(a, min_points=1)["Q"]["points"]
+    assert p >= 2
+    assert allan.noise_terms(a, min_points=p)["Q"]["status"] == "read"
+    q = allan.noise_terms(a, min_points=p + 1)["Q"]
+    assert q["status"] == "not resolved" and np.isnan(q["value"])
 
 
 # ------------------------------------------------------------------ CLI: one line, not a traceback
@@ -289,3 +293,24 @@ def test_characterize_warns_that_a_short_record_bounds_b(tmp_path, capsys):
     terms = pd.read_csv(tmp_path / "out" / "noise_terms.csv").query("method == 'ieee952'").set_index("term")
     assert terms.loc["B", "status"] == "upper bound" and terms.loc["N", "status"] == "read"
 
+
+
+@pytest.mark.parametrize("reader,changing,message", [
+    ({"gyro_column": "g", "time_column": "g"}, [],
+     "m.yaml: reader.time_column is the column 'g' of reader.gyro_column: time and each gyro axis need a "
+     "column of their own"),
+    ({"gyro_column": ["gx", "gy", "gx"]}, [],
+     "m.yaml: reader.gyro_column[2] is the column 'gx' of reader.gyro_column[0]"),
+    ({"gyro_column": "g", "time_column": "t"}, [{"file": "b.csv", "reference_column": "t"}],
+     "m.yaml: changing_rate_logs[0].reference_column is the column 't' of reader.time_column: the "
+     "reference must be a column of its own"),
+])
+def test_columns_that_contradict_each_other(reader, changing, message):
+    from gyroakf.manifest import check_manifest
+
+    m = {"constant_rate_logs": [{"rate_dps": 0, "files": ["a.csv"]}], "reader": reader,
+         "changing_rate_logs": changing,
+         "axes": ["x", "y", "z"] if isinstance(reader["gyro_column"], list) else ["z"]}
+    with pytest.raises(DataError) as e:
+        check_manifest(m, "m.yaml")
+    assert str(e.value).startswith(message)

@@ -231,7 +231,7 @@ def _readings(taus, dev, slope, tau0):
 
 
 def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
-                half_width_decades: float = 0.25, min_points: int = 3) -> dict:
+                half_width_decades: float = 0.25, min_points: int = 4) -> dict:
     """IEEE 952 terms from :func:`adev` output, in the units of :data:`TERMS` (B and the
     ADEV minimum in deg/h): value, lo, hi, the points used and their tau range.
 

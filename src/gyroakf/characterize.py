@@ -32,7 +32,7 @@ def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> di
     if taus.size < 3:
         raise ValueError(f"{y.size} samples give {taus.size} Allan taus, at least 3 needed")
     a = allan.adev(y, fs_hz, taus)
-    ieee = allan.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"])
+    ieee = allan.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"], min_points=cfg["min_points"])
     fit = allan.fit_noise_terms(a, y.size, fs_hz, allan.fit_terms_for(ieee),
                                 cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"],
                                 domain=cfg["bootstrap_domain"])

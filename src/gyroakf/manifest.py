@@ -49,10 +49,35 @@ def check_manifest(m: dict, source: str) -> None:
     if m.get("axis", "z") not in axes:
         raise DataError(f"{source}: axis {m.get('axis', 'z')} is not listed in axes ({', '.join(axes)})")
     cols = reader.get("gyro_column", 0)
+    _check_distinct_columns(m, reader, source)
     n_cols = len(cols) if isinstance(cols, list) else 1
     if reader.get("format", "delimited") in ("delimited", "npy") and n_cols != len(axes):
         raise DataError(f"{source}: reader.gyro_column names {n_cols} column(s) for {len(axes)} "
                         f"axis/axes ({', '.join(axes)}): one column per axis")
+
+
+def _check_distinct_columns(m: dict, reader: dict, source: str) -> None:
+    """Time, gyro and reference are different columns: one read twice would filter the
+    time stamps, or calibrate the gyro against itself (scale 1, no noise)."""
+    if reader.get("format", "delimited") != "delimited":
+        return
+    gyro = reader.get("gyro_column")
+    roles = [(f"reader.gyro_column[{i}]", c) for i, c in enumerate(gyro)] if isinstance(gyro, list) \
+        else [("reader.gyro_column", gyro)]
+    if reader.get("time_column") is not None:
+        roles.append(("reader.time_column", reader["time_column"]))
+    for k, entry in enumerate(m.get("changing_rate_logs", [])):
+        ref = entry.get("reference_column")
+        clash = next((key for key, c in roles if ref is not None and c == ref), None)
+        if clash:
+            raise DataError(f"{source}: changing_rate_logs[{k}].reference_column is the column "
+                            f"{short_repr(ref)} of {clash}: the reference must be a column of its own")
+    seen = {}
+    for key, c in roles:
+        if c in seen:
+            raise DataError(f"{source}: {key} is the column {short_repr(c)} of {seen[c]}: time and "
+                            "each gyro axis need a column of their own")
+        seen[c] = key
 
 
 def list_files(m: dict, kind: str | None = None) -> list[tuple[str, str, tuple]]:
