@@ -125,6 +125,31 @@ def test_a_time_window_counts_its_own_samples(tmp_path):
         preflight.check_dataset(m, _cfg(), preflight.FactCache(tmp_path / "cache.json"))
 
 
+def test_window_counts_agree_with_ingest():
+    from gyroakf.segments import window_mask
+
+    n, fs = 250, 100.0
+    for a in np.round(np.arange(0, 3, 0.03), 2):
+        for b in np.round(np.arange(a + 0.01, 3.5, 0.13), 2):
+            log = {"t_start_s": float(a), "t_end_s": float(b)}
+            assert preflight._window_samples(n, log, fs) == window_mask(np.arange(n) / fs, a, b).sum(), (a, b)
+
+
+def test_other_compressions_and_line_ends(tmp_path):
+    import bz2
+
+    rows = "t,g\n" + "".join(f"{k / 100:.2f},0.{k % 7}\n" for k in range(300))
+    (tmp_path / "a.csv.bz2").write_bytes(bz2.compress(rows.encode()))
+    assert preflight.scan_text(tmp_path / "a.csv.bz2", 1)["rows"] == 301
+    (tmp_path / "mac.csv").write_bytes(rows.replace("\n", "\r").encode())
+    assert preflight.scan_text(tmp_path / "mac.csv", 1)["rows"] == 301
+    (tmp_path / "dos.csv").write_bytes(rows.replace("\n", "\r\n").encode())
+    assert preflight.scan_text(tmp_path / "dos.csv", 1)["rows"] == 301
+    (tmp_path / "a.csv.zip").write_bytes(b"PK")
+    with pytest.raises(DataError, match=r"a.csv.zip: .zip compression is not read: compress the log"):
+        preflight.scan_text(tmp_path / "a.csv.zip", 1)
+
+
 def test_half_precision_arrays_are_refused_by_name(tmp_path):
     p = tmp_path / "a.npy"
     np.save(p, np.zeros(500, np.float16))
@@ -192,6 +217,11 @@ def test_a_units_row_after_the_header_is_skipped_and_lines_still_count(tmp_path)
     assert read_log(p, reader, 100.0, "dps", 100)["rate_dps"].size == 200
     assert sample_place(reader, 0) == "line 3" and sample_place({"format": "npy"}, 5) == "sample 5"
     assert preflight.data_rows(preflight.scan_text(p, 1)["rows"], reader) == 200
+    from gyroakf.manifest import check_manifest
+
+    with pytest.raises(DataError, match=r"m.yaml: reader.skip_rows_after_header needs a header"):
+        check_manifest({"constant_rate_logs": [{"rate_dps": 0, "files": ["a.csv"]}],
+                        "reader": {"gyro_column": 1, "header": False, "skip_rows_after_header": 1}}, "m.yaml")
 
 
 # ------------------------------------------------------------------ outliers
@@ -203,11 +233,33 @@ def test_a_lone_glitch_is_found_and_steps_are_not():
     assert list(quality.spike_indices(y)) == [5000, 70_000]
     step = np.r_[np.zeros(500), np.full(500, 90.0)] + 0.1 * rng.standard_normal(1000)
     assert quality.spike_indices(step).size == 0
-    held = np.repeat(np.round(rng.standard_normal(300), 1), 3)  # held: most differences 0
-    held[400] = 50.0
-    assert list(quality.spike_indices(held)) == [400]
+    held = np.repeat(np.round(rng.standard_normal(3000), 2), 3)  # sample-and-hold at 3
+    held[3000:3003] = 60.0  # a held glitch repeats too
+    assert list(quality.spike_indices(held)) == [3000, 3001, 3002]
+    burst = 40 + 0.15 * rng.standard_normal(10_000)
+    burst[500:502] = 55.0
+    assert list(quality.spike_indices(burst)) == [500, 501]
     clean = quality.set_aside(y, quality.spike_indices(y))
     assert clean[5000] == pytest.approx((y[4999] + y[5001]) / 2) and np.var(clean) < 0.03
+
+
+@pytest.mark.parametrize("noise_lsb,offset_lsb", [(0.18, 0.0), (0.12, 0.2)])
+def test_one_step_flicker_of_a_quantised_log_is_no_spike(noise_lsb, offset_lsb):
+    lsb = 0.061  # deg/s: most differences are 0, the rest one step
+    rng = np.random.default_rng(5)
+    z = np.round((noise_lsb * lsb * rng.standard_normal(100_000) + offset_lsb * lsb) / lsb) * lsb
+    assert quality.spike_indices(z).size == 0
+
+
+def test_a_huge_glitch_is_not_blamed_on_quantisation():
+    rng = np.random.default_rng(4)
+    y = np.round(40 + 0.15 * rng.standard_normal(6000), 4)
+    y[3000] = 1e6
+    raw = quality.quality_warnings(quality.quality_row(np.arange(6000) / 100, y, 100.0), "a.csv")
+    assert any("quantised in steps of" in w for w in raw)  # what the glitch did before
+    clean = quality.set_aside(y, quality.spike_indices(y))
+    assert quality.quality_warnings(quality.quality_row(np.arange(6000) / 100, clean, 100.0), "a.csv") == []
+    assert abs(clean.mean() - 40) < 0.01
 
 
 # ------------------------------------------------------------------ short records
@@ -219,14 +271,24 @@ def test_ten_seconds_of_white_noise_give_a_bound_on_b_not_a_value():
     assert adev_min["status"] == "upper bound"
     assert r["ieee952"]["N"]["status"] == "read"
     notes = characterize.short_record_notes(r, 100.0)
-    assert notes[0].startswith(f"B <= {b['value']:.3g} deg/h is an upper bound (the ADEV still falls at the "
-                               "longest tau read, 1 s: its minimum, and K and R past it, lie at longer taus, "
-                               "which need a record longer than 10 s; the record is 10 s)")
-    assert any(n.startswith("K not resolved (0 tau(s) of its slope") for n in notes)
+    span = 10 ** (4 / 15)  # min_points taus at 15 per decade
+    assert notes[0] == (f"B <= {b['value']:.3g} deg/h is an upper bound (the ADEV still falls at the longest "
+                        f"tau read, 1 s: its floor needs a record of at least {span / 0.1:.3g} s; the "
+                        "record is 10 s)")
+    assert any(n.startswith("K not resolved (0 tau(s) of slope +1/2 past the ADEV minimum at 1 s): reading "
+                            f"it needs a record of at least {span / 0.1:.3g} s") for n in notes)
+
+
+def test_a_vibration_hump_is_no_floor():
+    rng = np.random.default_rng(2)
+    t = np.arange(6000) / 100
+    y = 0.1 * rng.standard_normal(6000) + 0.05 * np.sin(2 * np.pi * 2 * t)  # flat-topped hump, then falls
+    b = characterize.series_noise(y, 100.0, {"bootstrap_replicas": 5})["ieee952"]["B"]
+    assert b["status"] == "upper bound"
 
 
 def test_a_record_that_shows_the_floor_reads_b():
-    fs, n = 100.0, 720_000
+    fs, n = 100.0, 360_000
     y = allan.synthesize(n, fs, {"N": 0.1, "B": 20.0, "K": 2.0}, np.random.default_rng(2))  # flat 1-700 s
     r = characterize.series_noise(y, fs, {"bootstrap_replicas": 5})
     assert r["ieee952"]["B"]["status"] == "read" and r["ieee952"]["N"]["status"] == "read"
@@ -279,6 +341,20 @@ def test_characterize_into_a_folder_that_cannot_be_made(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert err.endswith("afile/out: cannot create the output folder (Not a directory)")
     assert len(err.splitlines()) == 1
+
+
+def test_characterize_into_a_read_only_folder(tmp_path, capsys, monkeypatch):
+    import gyroakf.cli_characterize as cli
+
+    rng = np.random.default_rng(1)
+    p = tmp_path / "log.csv"
+    pd.DataFrame({"t": np.arange(3000) / 100.0, "gz": 0.1 * rng.standard_normal(3000)}).to_csv(p, index=False)
+    (tmp_path / "ro").mkdir()
+    monkeypatch.setattr(cli.os, "access", lambda path, mode: False)  # as root, chmod 555 stops nothing
+    assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t",
+                 "--fs", "100", "--output-dir", str(tmp_path / "ro"), "--bootstrap-replicas", "5"]) == 1
+    assert capsys.readouterr().err.strip().endswith("ro: the output folder is not writable")
+    assert not list((tmp_path / "ro").iterdir())
 
 
 def test_characterize_warns_that_a_short_record_bounds_b(tmp_path, capsys):

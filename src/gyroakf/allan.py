@@ -266,10 +266,7 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
     flat[lo_i:hi_i + 1] = True
     specs = dict(TERMS, B=(0.0, 1.0, "", FACTOR["B"] / FLICKER_ADEV, UNITS["B"]))
     regions["B"] = flat
-    # The floor is seen where some run of flat slope holds min_points taus: the minimum of a
-    # noisy floor may fall at any of its taus, the last included.
-    flat_runs = np.diff(np.flatnonzero(np.diff(np.r_[0, np.abs(slope) < tol, 0])))[::2]
-    floor_seen = flat_runs.max(initial=0) >= min_points
+    floor_seen = _floor_seen(np.abs(slope) < tol, d[i_min], lo, hi, min_points)
     for name, (s, tau0, _, factor, unit) in specs.items():
         sel = regions[name]
         if name != "B" and sel.sum() < min_points:
@@ -291,6 +288,19 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
                        "tau_lo_s": float(t[i_min]), "tau_hi_s": float(t[i_min]),
                        "status": "read" if floor_seen else "upper bound"}
     return out
+
+
+def _floor_seen(flat: np.ndarray, minimum: float, lo: np.ndarray, hi: np.ndarray,
+                min_points: int) -> bool:
+    """Whether the ADEV shows its flicker floor: a run of ``min_points`` or more taus of flat
+    slope whose confidence band holds the minimum. The minimum of a noisy floor may fall at
+    any of its taus, the last included, so the run need not hold it; a flat run far above it
+    (the top of a vibration hump) is no floor."""
+    edges = np.flatnonzero(np.diff(np.r_[0, flat.astype(np.int8), 0]))
+    for a, b in zip(edges[::2], edges[1::2]):
+        if b - a >= min_points and lo[a:b].min() <= minimum <= hi[a:b].max():
+            return True
+    return False
 
 
 def tau_mask(taus: np.ndarray, lo_s: float, hi_s: float) -> np.ndarray:

@@ -49,38 +49,34 @@ def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | Non
     return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
 
 
-# What each IEEE 952 term needs to be read: its slope line over a decade of taus or so, at
-# the taus where it dominates; the record must be 1/max_tau_fraction of the longest of them.
-# Q and R are often absent
-# from a gyro's noise, so only the terms Kalibr's imu.yaml prints are named when unresolved.
-NEEDS = {"N": "taus where the ADEV falls as 1/sqrt(tau)",
-         "K": "taus beyond the ADEV minimum where it rises as sqrt(tau)"}
-
-
 def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> list[str]:
-    """Sentences for the terms of one :func:`series_noise` result that the record does not
-    resolve: bounds (B, the ADEV minimum) and terms read from too few taus, with the length
-    of record each would need (taus read up to ``max_tau_fraction`` of the record)."""
+    """Sentences for the terms of Kalibr's imu.yaml (N, K) and B that one :func:`series_noise`
+    result does not resolve, with the record each would need: a term is read from
+    ``min_points`` taus of its slope, taus run up to ``max_tau_fraction`` of the record, so
+    seeing the ADEV floor past the longest tau read, or K's rise past the minimum, takes a
+    record of (that tau) x 10^(min_points / taus_per_decade) / max_tau_fraction."""
     cfg = {**ALLAN_DEFAULTS, **(cfg or {})}
     frac, t_s = cfg["max_tau_fraction"], result["n"] / fs_hz
-    tau_max = float(np.max(result["tau_s"]))
+    span = 10 ** (cfg["min_points"] / cfg["taus_per_decade"])  # min_points taus on the log grid
+    tau = np.asarray(result["tau_s"])
     i_min = int(np.argmin(result["adev_dps"]))
     out = []
     b = result["ieee952"]["B"]
     if b["status"] == "upper bound":
-        if i_min == len(result["tau_s"]) - 1:
-            why = (f"the ADEV still falls at the longest tau read, {tau_max:.3g} s: its minimum, and "
-                   f"K and R past it, lie at longer taus, which need a record longer than "
-                   f"{tau_max / frac:.3g} s")
+        if i_min == tau.size - 1:
+            why = (f"the ADEV still falls at the longest tau read, {tau[-1]:.3g} s: its floor needs a "
+                   f"record of at least {tau[-1] * span / frac:.3g} s")
         else:
-            why = "the record shows no flat region around the ADEV minimum"
-        out.append(f"B <= {b['value']:.3g} deg/h is an upper bound ({why}; the record is "
-                   f"{t_s:.4g} s)")
-    for name, need in NEEDS.items():
-        v = result["ieee952"][name]
-        if v["status"] == "not resolved":
-            out.append(f"{name} not resolved ({v['points']} tau(s) of its slope; it needs {need}, "
-                       f"read up to {frac:g} of the record: {tau_max:.3g} s of {t_s:.4g} s here)")
+            why = "the record shows no flat region of the ADEV that holds its minimum"
+        out.append(f"B <= {b['value']:.3g} deg/h is an upper bound ({why}; the record is {t_s:.4g} s)")
+    if result["ieee952"]["N"]["status"] == "not resolved":
+        out.append(f"N not resolved ({result['ieee952']['N']['points']} tau(s) of slope -1/2: other "
+                   "noise dominates the short taus; imu.yaml takes N from the joint fit)")
+    if result["ieee952"]["K"]["status"] == "not resolved":
+        out.append(f"K not resolved ({result['ieee952']['K']['points']} tau(s) of slope +1/2 past the "
+                   f"ADEV minimum at {tau[i_min]:.3g} s): reading it needs a record of at least "
+                   f"{tau[i_min] * span / frac:.3g} s (the record is {t_s:.4g} s); imu.yaml takes K "
+                   "from the joint fit or its upper bound")
     return out
 
 

@@ -5,15 +5,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .quality import robust_sd, set_aside
+from .quality import robust_sd, set_aside, spike_indices
 
 
 def despike(y: np.ndarray, k_sigma: float) -> tuple[np.ndarray, np.ndarray]:
-    """Replace samples more than k robust sigmas (:func:`quality.robust_sd`) from the median by linear
-    interpolation between their good neighbours. Returns (cleaned copy, spike indices)."""
+    """Replace by linear interpolation between their good neighbours the samples more than k
+    robust sigmas (:func:`quality.robust_sd`) from the median, and the glitches that
+    :func:`quality.spike_indices` finds (which a drifting log's median would hide). Returns
+    (cleaned copy, spike indices)."""
     med = np.median(y)
     sigma = robust_sd(y)
-    bad = np.flatnonzero(np.abs(y - med) > k_sigma * sigma) if sigma > 0 else np.array([], int)
+    level = np.flatnonzero(np.abs(y - med) > k_sigma * sigma) if sigma > 0 else np.array([], int)
+    bad = np.union1d(level, spike_indices(y))
     return (set_aside(y, bad) if bad.size else y.copy()), bad
 
 

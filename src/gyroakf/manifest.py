@@ -41,6 +41,9 @@ def check_manifest(m: dict, source: str) -> None:
                 raise DataError(f"{source}: {where}: {short_repr(f)}: a simulated dataset's logs are "
                                 "written as CSV files in results/<dataset>/raw: name them <name>.csv")
     reader = m.get("reader", {})
+    if reader.get("skip_rows_after_header") and not reader.get("header", True):
+        raise DataError(f"{source}: reader.skip_rows_after_header needs a header (header: true); "
+                        "without one, skip_rows drops the lines at the top")
     if reader.get("format", "delimited") == "delimited" and "gyro_column" not in reader:
         raise DataError(f"{source}: reader.gyro_column is required for delimited files")
     if reader.get("format") == "rosbag" and "topic" not in reader:

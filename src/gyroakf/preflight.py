@@ -17,9 +17,11 @@ manifest; a log with fewer fails here with the numbers and the setting that asks
 
 from __future__ import annotations
 
+import bz2
 import gzip
 import hashlib
 import json
+import lzma
 import math
 import zlib
 from pathlib import Path
@@ -30,6 +32,8 @@ from .io import DataError, write_json
 from .manifest import log_table
 
 CHUNK_BYTES = 8 << 20
+OPENERS = {".gz": gzip.open, ".bz2": bz2.open, ".xz": lzma.open}  # what the reader decompresses
+UNREAD_COMPRESSION = (".zip", ".zst", ".tar")
 MAX_LINE_BYTES = 1 << 20  # a log row is tens of bytes; a megabyte is not a row of numbers
 CACHE_VERSION = 1
 
@@ -40,7 +44,10 @@ def scan_text(path, max_mb: float) -> dict:
     megabytes of text or a line longer than ``MAX_LINE_BYTES``."""
     path = Path(path)
     limit = int(max_mb * 1e6)
-    opener = gzip.open if path.suffix == ".gz" else open
+    if path.suffix in UNREAD_COMPRESSION:
+        raise DataError(f"{path}: {path.suffix} compression is not read: compress the log with gzip, "
+                        "bzip2 or xz (.gz, .bz2, .xz)")
+    opener = OPENERS.get(path.suffix, open)
     total = rows = longest = 0
     run = 0  # bytes of the line still open at the end of the last chunk
     try:
@@ -49,10 +56,12 @@ def scan_text(path, max_mb: float) -> dict:
                 total += len(chunk)
                 if total > limit:
                     raise DataError(f"{path}: more than {max_mb:g} MB of text"
-                                    f"{' once decompressed' if opener is gzip.open else ''} "
+                                    f"{' once decompressed' if opener is not open else ''} "
                                     "(reader.max_mb): raise the limit, or store the log as a .npy "
                                     "array (reader format npy, memory-mapped)")
-                ends = np.flatnonzero(np.frombuffer(chunk, np.uint8) == 10)
+                b = np.frombuffer(chunk, np.uint8)
+                # \n, \r\n and a lone \r (old Mac) end a line, as pandas reads them
+                ends = np.flatnonzero((b == 10) | ((b == 13) & (np.r_[b[1:], 10] != 10)))
                 # line lengths: the open one plus the chunk's start, those inside, the new tail
                 lengths = np.diff(ends, prepend=-1) - 1
                 if ends.size:
@@ -68,7 +77,7 @@ def scan_text(path, max_mb: float) -> dict:
                                     "file, or line ends the reader does not know?)")
                 longest = max(longest, run, int(lengths.max(initial=0)))
                 rows += int(ends.size)
-    except (zlib.error, EOFError, gzip.BadGzipFile) as e:
+    except (zlib.error, EOFError, gzip.BadGzipFile, OSError, lzma.LZMAError) as e:
         raise DataError(f"{path}: damaged or truncated compressed file ({e})") from None
     return {"bytes": total, "rows": rows + (run > 0), "longest_line": longest}
 
@@ -113,8 +122,13 @@ def _folder_digest(folder: Path) -> str:
 
 
 def _identity(path: Path) -> list:
+    """inode, size, mtime and ctime (ns): any write, replacement or ``cp -p`` changes one of
+    them (ctime cannot be set back). Not the device number, which differs between the NFS
+    clients of a cluster. A folder (a ROS 2 bag) by the identities of its files."""
+    if path.is_dir():
+        return [[str(f.relative_to(path)), *_identity(f)] for f in sorted(path.rglob("*")) if f.is_file()]
     st = path.stat()
-    return [st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns]
+    return [st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns]
 
 
 class FactCache:
@@ -133,14 +147,13 @@ class FactCache:
     def facts(self, path, reader: dict) -> dict:
         path = Path(path)
         key = str(path.resolve())
-        ident = _identity(path) if not path.is_dir() else None
+        ident = _identity(path)
         hit = self.entries.get(key)
-        if ident is not None and hit and hit["identity"] == ident and hit["reader"] == reader:
+        if hit and hit["identity"] == ident and hit["reader"] == reader:
             return hit["facts"]
         facts = log_facts(path, reader)
-        if ident is not None:
-            self.entries[key] = {"identity": ident, "reader": reader, "facts": facts}
-            self.changed = True
+        self.entries[key] = {"identity": ident, "reader": reader, "facts": facts}
+        self.changed = True
         return facts
 
     def save(self) -> None:
@@ -179,11 +192,17 @@ def required_samples(kind: str, m: dict, cfg: dict) -> list[tuple[int, str]]:
 
 
 def _window_samples(n: int, log: dict, fs_hz: float) -> int:
+    """Samples of an n-sample log inside its time window t_start_s <= k / fs < t_end_s, on the
+    nominal time grid, counted with the float comparisons that ingest's
+    :func:`segments.window_mask` makes (without an array of n times)."""
+    def first_at_or_after(t_s):  # the first k with k / fs >= t_s
+        k = max(0, math.floor(t_s * fs_hz) - 1)
+        while k / fs_hz < t_s:
+            k += 1
+        return min(k, n)
+
     a, b = log["t_start_s"], log["t_end_s"]
-    if a is None and b is None:
-        return n
-    span = (b if b is not None else n / fs_hz) - (a or 0.0)
-    return max(0, min(n, math.floor(span * fs_hz)))
+    return max(0, (n if b is None else first_at_or_after(b)) - (0 if a is None else first_at_or_after(a)))
 
 
 def check_dataset(m: dict, cfg: dict, cache: FactCache) -> dict[str, str]:

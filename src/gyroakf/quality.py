@@ -32,26 +32,45 @@ def white_noise_sd(rate_dps: np.ndarray) -> float:
 
 
 # A spike is checked for on every log. With sigma the robust standard deviation of the
-# first differences, a lone bad sample A away from its neighbours makes two differences of
-# about +-A in a row; two such differences beyond 8 sigma happen by chance in Gaussian noise
-# far less than once in 1e12 samples, and a rate step (one large difference) is not one.
+# first differences, a glitch of up to MAX_SPIKE_SAMPLES samples A away from its neighbours
+# makes a difference of about +A into it and -A out of it; two such differences beyond 8
+# sigma happen by chance in Gaussian noise far less than once in 1e12 samples, and a rate
+# step (one large difference) is not one. Held data are looked at as their sequence of
+# distinct values (a held glitch repeats), and a jump of a few quantisation steps is never one.
 SPIKE_SIGMA = 8.0
+MAX_SPIKE_SAMPLES = 2
 
 
 def spike_indices(y: np.ndarray, k_sigma: float = SPIKE_SIGMA) -> np.ndarray:
-    """Indices k of lone outliers: d_k = y_k - y_(k-1) and d_(k+1) of opposite signs, both
-    beyond ``k_sigma`` robust sigmas of the differences (the plain standard deviation where
-    more than half the differences are 0: held or coarsely quantised data). Blind to motion
-    and to steps of the rate, so it runs on constant- and changing-rate logs alike."""
-    d = np.diff(np.asarray(y, dtype=float))
+    """Indices of glitches: runs of at most MAX_SPIKE_SAMPLES values (after merging repeats
+    of a held value) entered and left by differences of opposite signs, both beyond
+    ``k_sigma`` robust sigmas of the differences and beyond 3 quantisation steps; the two
+    within a factor 2 of each other (the level returns). Blind to motion and to steps of the
+    rate, so it runs on constant-rate logs and on a motion log's residual alike."""
+    y = np.asarray(y, dtype=float)
+    if y.size < 4:
+        return np.array([], dtype=int)
+    starts = np.r_[0, change_indices(y)]  # first sample of each run of equal values
+    v = y[starts]
+    d = np.diff(v)
     if d.size < 3:
         return np.array([], dtype=int)
     sigma = robust_sd(d) or float(np.std(d))
-    if not sigma > 0:
+    lo, hi = np.quantile(v, [0.01, 0.99])  # the grid of the values, not of the glitches
+    q = quantisation_step(v[(v >= lo) & (v <= hi)])
+    thr = max(k_sigma * sigma, 3 * q if np.isfinite(q) else 0.0)
+    if not thr > 0:
         return np.array([], dtype=int)
-    big = np.abs(d) > k_sigma * sigma
-    pair = big[:-1] & big[1:] & (np.sign(d[:-1]) == -np.sign(d[1:]))
-    return np.flatnonzero(pair) + 1
+    big = np.abs(d) > thr
+    runs = []
+    for m in range(1, MAX_SPIKE_SAMPLES + 1):  # d[i] enters a glitch of m values, d[i + m] leaves it
+        a, b = d[:-m], d[m:]
+        hit = big[:-m] & big[m:] & (np.sign(a) == -np.sign(b)) & (np.abs(a) <= 2 * np.abs(b)) \
+            & (np.abs(b) <= 2 * np.abs(a))
+        runs += [(i + 1, i + 1 + m) for i in np.flatnonzero(hit)]
+    ends = np.r_[starts[1:], y.size]
+    out = {k for a, b in runs for r in range(a, b) for k in range(starts[r], ends[r])}
+    return np.array(sorted(out), dtype=int)
 
 
 def set_aside(y: np.ndarray, idx: np.ndarray) -> np.ndarray:
@@ -112,7 +131,8 @@ def time_gaps(t_s: np.ndarray, fs_hz: float, factor: float = 1.5) -> tuple[int, 
 
 
 def quality_row(t_s: np.ndarray, rate_dps: np.ndarray, fs_hz: float) -> dict:
-    """Data-quality summary of one log (after reading, before any window or despiking)."""
+    """Data-quality summary of one log (inside its time window, spikes set aside, before
+    despiking)."""
     h = hold_period(rate_dps)
     q = quantisation_step(rate_dps)
     gaps, missing = time_gaps(t_s, fs_hz)

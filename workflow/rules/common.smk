@@ -59,12 +59,18 @@ onstart:
         workflow.scheduler.job_rate_limiter = None
 
 
+def _complete(ds):
+    return all(Path(p).exists() for p in dataset_outputs(ds))
+
+
+# A run of some targets only says nothing of the rest: a marker goes when the dataset's every
+# result exists after a successful run, and comes where one is missing after a failed one.
 onsuccess:
-    clear_incomplete(f"results/{ds}" for ds in MANIFESTS)
+    clear_incomplete(f"results/{ds}" for ds in MANIFESTS if _complete(ds))
 
 
 onerror:
-    for marker in mark_incomplete([f"results/{ds}" for ds in MANIFESTS], log,
+    for marker in mark_incomplete([f"results/{ds}" for ds in MANIFESTS if not _complete(ds)], log,
                                   datetime.now().isoformat(timespec="seconds")):
         print(f"{marker}: written: this dataset's results are incomplete", file=sys.stderr)
 
@@ -173,9 +179,12 @@ def dataset_rules(ds):
     return names
 
 
+def dataset_outputs(ds):
+    return [p for r in dataset_rules(ds) for p in output_of(r, ds)] + notebook_outputs(ds)
+
+
 def all_outputs():
-    return [p for ds in MANIFESTS for r in dataset_rules(ds) for p in output_of(r, ds)] + [
-        p for ds in MANIFESTS for p in notebook_outputs(ds)]
+    return [p for ds in MANIFESTS for p in dataset_outputs(ds)]
 
 
 def monte_carlo_on(ds):
