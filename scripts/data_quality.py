@@ -20,7 +20,8 @@ def main(smk):
             c_rows.append(where | cal)
     write_csv(smk.output.quality, q_rows)
     cols = ["log", "kind", "file", "t_start_s", "t_end_s", "bias_dps", "bias_se_dps", "scale",
-            "scale_se", "sign", "residual_var_dps2", "n", "hac_lags", "ref_span_dps", "applied"]
+            "scale_se", "sign", "delay_ms", "delay_se_ms", "hold_delay_ms", "delay_at_limit", "max_delay_ms",
+            "residual_var_dps2", "n", "hac_lags", "ref_span_dps", "applied"]
     write_csv(smk.output.calibration, c_rows, columns=cols)
 
 

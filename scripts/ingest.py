@@ -9,6 +9,7 @@ from gyroakf.io import DataError, write_npz
 from gyroakf.manifest import check_commanded_rate, noise_level_warning
 from gyroakf.readers import read_log
 from gyroakf.rulekit import run
+from gyroakf.units import MS_PER_S
 
 
 def ingest_log(path: str, p: dict, out: str) -> None:
@@ -57,14 +58,20 @@ def ingest_log(path: str, p: dict, out: str) -> None:
     cal = {}
     if "ref_dps" in log:
         try:
-            cal = calibration.fit_calibration(log["rate_dps"], log["ref_dps"])
+            cal = calibration.fit_calibration_delay(log["rate_dps"], log["ref_dps"], p["fs_hz"],
+                                                    p["calibration"]["max_delay_ms"] / MS_PER_S)
         except ValueError as e:
             raise DataError(f"{path}: calibration against the reference: {e}") from None
+        cal["hold_delay_ms"] = calibration.hold_delay_ms(q["hold_samples"], p["fs_hz"])
         for msg in calibration.calibration_warnings(cal, path, p["calibration"]["scale_tolerance"]):
             logging.warning("%s", msg)
+        logging.info("%s: gyro lags the reference by %.3f +- %.3f ms (of it %.3g ms from sample-and-hold)",
+                     path, cal["delay_ms"], cal["delay_se_ms"], cal["hold_delay_ms"])
         cal["applied"] = bool(p["calibration"]["apply"])
-        if cal["applied"]:
+        if cal["applied"]:  # scaled and aligned: the reference delayed, the gyro untouched
             log["rate_dps"] = calibration.apply_calibration(log["rate_dps"], cal)
+            log["ref_dps"] = calibration.delay_reference(log["ref_dps"],
+                                                         cal["delay_ms"] * p["fs_hz"] / MS_PER_S)
     logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1] - log["t_s"][0])
     write_npz(out, **log, **{f"quality_{k}": np.asarray(v) for k, v in q.items()},
               **{f"calibration_{k}": np.asarray(v) for k, v in cal.items()})

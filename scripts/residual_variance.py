@@ -1,29 +1,28 @@
-"""Table 1 without a rate table: the calibrated residual (gyro - reference) of every
-changing-rate log, binned by reference rate; beside it the rate-table Table 1 where it
-covers the rate."""
+"""Table 1 without a rate table: the calibrated and time-aligned residual (gyro - delayed
+reference) of every changing-rate log, binned by reference rate, with the unaligned residual
+and the rate-of-change terms; beside it the rate-table Table 1 where it covers the rate."""
 import numpy as np
 
-from gyroakf import calibration, variance
+from gyroakf import variance
 from gyroakf.io import read_csv, read_npz, write_csv
 from gyroakf.rulekit import run
+from gyroakf.units import MS_PER_S
 
 
 def main(smk):
     cfg = smk.params.cfg
     width = float(cfg["bin_width_dps"])
-    resid, ref = [], []
-    for path in smk.input.logs:
-        f = read_npz(path)
-        cal = calibration.fit_calibration(f["rate_dps"], f["ref_dps"])
-        resid.append(calibration.apply_calibration(f["rate_dps"], cal) - f["ref_dps"])
-        ref.append(f["ref_dps"])
-    rows = variance.binned_residual_variance(np.concatenate(resid), np.concatenate(ref), width,
-                                             int(cfg["min_samples"]))
+    logs = [(f["rate_dps"], f["ref_dps"]) for f in map(read_npz, smk.input.logs)]
+    out = variance.motion_residual_variance(logs, smk.params.fs_hz, width, int(cfg["min_samples"]),
+                                            smk.params.max_delay_ms / MS_PER_S)
+    rows = out["rows"]
+    delays = ", ".join(f"{log} {f['delay_ms']:.2f} +- {f['delay_se_ms']:.2f} ms"
+                       for log, f in zip(smk.params.logs, out["fits"], strict=True))
     t1 = read_csv(smk.input.table1)
     order = np.argsort(t1["rate_dps"], kind="stable")
     t_rate, t_var = t1["rate_dps"][order], t1["var_dps2"][order]
-    source = (f"calibrated residual of {len(smk.input.logs)} changing-rate log(s) "
-              f"({', '.join(smk.params.logs)}), bins of {width:g} deg/s")
+    source = (f"calibrated and aligned residual of {len(smk.input.logs)} changing-rate log(s) "
+              f"(gyro delay {delays}), bins of {width:g} deg/s")
     exact = dict(zip(t_rate.tolist(), t_var.tolist()))
     for row in rows:
         r = row["rate_dps"]
@@ -34,7 +33,9 @@ def main(smk):
         row |= {"rate_table_var_dps2": v,
                 "rate_table": "measured" if r in exact else ("interpolated" if np.isfinite(v) else ""),
                 "over_rate_table": over, "source": source}
-    write_csv(smk.output.csv, rows, columns=["rate_dps", "ref_mean_dps", "n", "var_dps2",
+    write_csv(smk.output.csv, rows, columns=["rate_dps", "ref_mean_dps", "n", "var_dps2", "var_se_dps2",
+                                             "var_unaligned_dps2", "rate_of_change_share",
+                                             "var_per_ms2_dps2", "delay_se_var_dps2",
                                              "rate_table_var_dps2", "rate_table", "over_rate_table",
                                              "source"])
 

@@ -243,14 +243,15 @@ def test_data_section_states_the_quirks_and_the_calibration():
     q = Q.quality_row(np.arange(3000) / FS, np.repeat(np.random.default_rng(1).normal(0, 1, 1000), 3), FS)
     quality = [{"log": "long_0", "kind": "long", **q, "spikes_removed": 2, "dropped_by_window": 100}]
     cal = [{"log": "changing_0", "bias_dps": 0.4, "bias_se_dps": 0.01, "scale": 6.09, "scale_se": 0.002,
-            "sign": -1, "applied": False}]
+            "sign": -1, "delay_ms": 12.3, "delay_se_ms": 0.4, "hold_delay_ms": 0.0, "applied": False}]
     text = "\n".join(rep.data_section(quality, cal, [], 0.1))
     assert "no reference-rate bin holds enough samples" in text
     assert "from the residual" not in "\n".join(rep.data_section(quality, cal, None, 0.1))
     assert has_cells(text, "long_0", "long", "3000", "30 s", "100", "33.33", "continuous", "2", "0", "100")
     assert "Sample-and-hold in 1 log(s) (long_0): the sensor updates every 3 logged samples" in text
     assert "lags 3, 6, 9" in text
-    assert has_cells(text, "changing_0", "0.4 +- 0.01", "6.09 +- 0.002", "-1", "no")
+    assert has_cells(text, "changing_0", "0.4 +- 0.01", "6.09 +- 0.002", "-1", "12.3 +- 0.4", "no")
+    assert "The gyro lags the reference by 12.3 +- 0.4 ms (one run)." in text
     assert "Check the reference unit and sign of changing_0" in text
 
 

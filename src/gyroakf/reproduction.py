@@ -318,13 +318,18 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
                 "output standard deviation below twice that; the variances include the rounding "
                 "(q^2/12 for a uniform error)."]
     if cal:
-        out += ["", "Gyro against the reference, y = b + sign scale w (least squares, Newey-West "
-                "standard errors):", ""]
+        out += ["", "Gyro against the reference, y = b + sign scale w(t - d) (least squares, the delay d "
+                "searched by cross-correlation and refined by a fractional shift of the reference; "
+                "Newey-West standard errors):", ""]
         out += markdown.table(
             ([c["log"], f"{c['bias_dps']:.4g} +- {c['bias_se_dps']:.2g}",
-              f"{c['scale']:.5g} +- {c['scale_se']:.2g}", f"{c['sign']:+d}", "yes" if c["applied"] else "no"]
+              f"{c['scale']:.5g} +- {c['scale_se']:.2g}", f"{c['sign']:+d}",
+              f"{c['delay_ms']:.3g} +- {c['delay_se_ms']:.2g}" if np.isfinite(c.get("delay_ms", np.nan))
+              else "",
+              "yes" if c["applied"] else "no"]
              for c in cal),
-            ["log", "bias (deg/s)", "scale", "sign", "applied before filtering"], "lrrrl")
+            ["log", "bias (deg/s)", "scale", "sign", "delay (ms)", "applied before filtering"], "lrrrrl")
+        out += delay_lines(cal)
         bad = [c["log"] for c in cal if c["sign"] < 0 or abs(c["scale"] - 1) > scale_tolerance]
         if bad:
             out += ["", f"Check the reference unit and sign of {', '.join(bad)}: a negative sign or a "
@@ -335,11 +340,58 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
     if residual:
         out += ["", f"Table 1 from the residual ({residual[0]['source']}), against the rate table:", ""]
         out += markdown.table(
-            ([f"{r['rate_dps']:g}", str(r["n"]), f"{r['var_dps2']:.4g}",
+            ([f"{r['rate_dps']:g}", str(r["n"]), f"{r['var_dps2']:.4g} +- {r.get('var_se_dps2', np.nan):.2g}",
+              g(r.get("var_unaligned_dps2", np.nan), ".4g"), pct(r.get("rate_of_change_share", np.nan)),
+              g(r.get("var_per_ms2_dps2", np.nan), ".3g"),
               g(r["rate_table_var_dps2"], ".4g") + (f" ({r['rate_table']})" if np.isfinite(
                   r["rate_table_var_dps2"]) else ""), g(r["over_rate_table"], ".3f")] for r in residual),
-            ["rate (deg/s)", "n", "residual variance", "rate table", "ratio"], "rrrrr")
+            ["rate (deg/s)", "n", "aligned residual variance", "without the delay", "rate-of-change share",
+             "added per ms^2 of offset", "rate table", "ratio"], "rrrrrrrr")
+        if "var_per_ms2_dps2" in residual[0]:
+            worst = max(residual, key=lambda r: r["var_per_ms2_dps2"])
+            out += ["", "Variances in (deg/s)^2. A remaining offset of d ms between gyro and reference adds "
+                    "(dw/dt)^2 d^2 to a bin's variance, the 'added per ms^2' column times d^2: up to "
+                    f"{worst['var_per_ms2_dps2']:.3g} (deg/s)^2 per ms^2 (at {worst['rate_dps']:g} deg/s); "
+                    "the fitted delay's own uncertainty adds at most "
+                    f"{max(r['delay_se_var_dps2'] for r in residual):.2g} (deg/s)^2. The rate-of-change "
+                    "share is the part of the unaligned residual variance that the alignment removed."]
     return out
+
+
+def delay_lines(cal: list[dict]) -> list[str]:
+    """Markdown lines: is the gyro's time offset one delay across the rig's runs
+    (:func:`calibration.delay_consistency`), and how much of it is the logger's hold."""
+    from .calibration import delay_consistency
+
+    rows = [c for c in cal if np.isfinite(c.get("delay_ms", np.nan))]
+    if not rows:
+        return []
+    c = delay_consistency([r["delay_ms"] for r in rows], [r["delay_se_ms"] for r in rows])
+    if c["runs"] == 0:
+        return []
+    out = []
+    lag = "lags" if c["mean_ms"] >= 0 else "leads"
+    if c["runs"] == 1:
+        out.append(f"The gyro {lag} the reference by {abs(c['mean_ms']):.3g} +- {c['se_ms']:.2g} ms "
+                   "(one run).")
+    elif c["consistent"]:
+        out.append(f"One delay across the {c['runs']} runs: the gyro {lag} the reference by "
+                   f"{abs(c['mean_ms']):.3g} +- {c['se_ms']:.2g} ms (weighted mean; the runs agree within "
+                   f"their standard errors, chi^2 = {c['chi2']:.3g} on {c['runs'] - 1} dof).")
+    else:
+        out.append(f"The delay differs between the {c['runs']} runs ({c['min_ms']:.3g} to {c['max_ms']:.3g} "
+                   f"ms; chi^2 = {c['chi2']:.3g} on {c['runs'] - 1} dof, beyond their standard errors): "
+                   "each run is aligned with its own.")
+    held = [r for r in rows if r.get("hold_delay_ms", 0) > 0]
+    if held:
+        out.append(f"Of it, sample-and-hold accounts for {held[0]['hold_delay_ms']:.3g} ms in "
+                   f"{', '.join(r['log'] for r in held)} (a value held h samples is on average (h - 1) / 2 "
+                   "samples old); the rest is the sensor's and the loggers'.")
+    limit = [r["log"] for r in rows if r.get("delay_at_limit")]
+    if limit:
+        out.append(f"The delay of {', '.join(limit)} is at the end of the search range: widen "
+                   "calibration.max_delay_ms.")
+    return ["", " ".join(out)]
 
 
 def logs_section(summaries: dict, logs: dict) -> list[str]:

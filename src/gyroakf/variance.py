@@ -164,6 +164,56 @@ def binned_residual_variance(residual_dps: np.ndarray, ref_dps: np.ndarray, bin_
     return rows
 
 
+def motion_residual_variance(logs: list[tuple[np.ndarray, np.ndarray]], fs_hz: float,
+                             bin_width_dps: float, min_samples: int, max_delay_s: float) -> dict:
+    """Stage V(w) from motion: Table 1 from changing-rate logs (gyro y, reference w in deg/s
+    on the gyro's sign), each calibrated and aligned by :func:`calibration.fit_calibration_delay`,
+    the residuals e = y - b - k w(t - d) (:func:`calibration.aligned_residual`, gyro units)
+    pooled and binned by the delayed reference (:func:`binned_residual_variance`). Beside
+    each bin:
+
+    - var_se_dps2 = var sqrt(2 / dof), dof by :func:`effective_dof` of the bin's residual;
+    - var_unaligned_dps2: the same bin of the residual calibrated without a delay
+      (:func:`calibration.fit_calibration`), and rate_of_change_share = 1 - var / var_unaligned,
+      the part of it that was (dw/dt) times the offset;
+    - var_per_ms2_dps2 = mean (dw/dt)^2 10^-6: what a remaining misalignment of d ms adds,
+      (dw/dt)^2 d^2, per ms^2; delay_se_var_dps2 = mean (dw/dt)^2 se_d^2, that of the fit's own
+      delay uncertainty.
+
+    A perfectly aligned, noiseless rig leaves zero. Returns {"rows": [...], "fits": [each log's
+    fit with delay]}.
+    """
+    from . import calibration as cal_
+
+    e, w, rate2, se2, e0, w0 = [], [], [], [], [], []
+    fits = []
+    for y, ref in logs:
+        fit = cal_.fit_calibration_delay(y, ref, fs_hz, max_delay_s)
+        a = cal_.aligned_residual(y, ref, fit, fs_hz)
+        v = a["valid"]
+        e.append(a["residual_dps"][v])
+        w.append(a["ref_dps"][v])
+        rate2.append(a["ref_rate_dps_per_s"][v] ** 2)
+        se2.append(np.full(v.sum(), (fit["delay_se_ms"] / 1e3) ** 2))
+        plain = cal_.fit_calibration(y[v], np.asarray(ref, dtype=float)[v])
+        e0.append(cal_.aligned_residual(y[v], np.asarray(ref, dtype=float)[v], plain, fs_hz)["residual_dps"])
+        w0.append(np.asarray(ref, dtype=float)[v])
+        fits.append(fit)
+    e, w, rate2, se2 = map(np.concatenate, (e, w, rate2, se2))
+    e0, w0 = np.concatenate(e0), np.concatenate(w0)
+    rows = binned_residual_variance(e, w, bin_width_dps, min_samples)
+    j, j0 = np.round(w / bin_width_dps), np.round(w0 / bin_width_dps)
+    for row in rows:
+        sel, sel0 = j == row["rate_dps"] / bin_width_dps, j0 == row["rate_dps"] / bin_width_dps
+        dof = effective_dof(e[sel]) if row["var_dps2"] > 0 else np.inf
+        v0 = float(np.var(e0[sel0], ddof=1)) if sel0.sum() > 1 else np.nan
+        row |= {"var_se_dps2": row["var_dps2"] * float(np.sqrt(2.0 / dof)), "var_unaligned_dps2": v0,
+                "rate_of_change_share": 1.0 - row["var_dps2"] / v0 if v0 > 0 else np.nan,
+                "var_per_ms2_dps2": float(rate2[sel].mean()) * 1e-6,
+                "delay_se_var_dps2": float((rate2[sel] * se2[sel]).mean())}
+    return {"rows": rows, "fits": fits}
+
+
 def resolve_order(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int | str,
                   max_checked: int) -> dict:
     """The order of Eq. 1 to fit: the configured one (capped at rates - 1), or for "auto" the

@@ -77,6 +77,8 @@ rule residual_variance:
     params:
         cfg=lambda wc: MANIFESTS[wc.ds]["residual_variance"],
         logs=lambda wc: log_ids(wc.ds, "changing"),
+        fs_hz=lambda wc: fs(wc.ds),
+        max_delay_ms=lambda wc: MANIFESTS[wc.ds]["calibration"]["max_delay_ms"],
     threads: 1
     resources:
         mem_mb=2000,

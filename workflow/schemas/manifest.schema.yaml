@@ -51,10 +51,11 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: gyro against the reference of each changing-rate log (bias, scale, sign by least squares)
+    description: gyro against the reference of each changing-rate log (bias, scale, sign and time offset by least squares)
     properties:
-      apply: {type: boolean, default: false, description: "filter the calibrated output (y - b) / (sign scale) instead of the raw one"}
+      apply: {type: boolean, default: false, description: "filter the calibrated output (y - b) / (sign scale) instead of the raw one, against the reference delayed by the fitted offset"}
       scale_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1, description: "warn when the fitted scale differs from 1 by more"}
+      max_delay_ms: {type: number, minimum: 0, default: 100, description: "the gyro's time offset against the reference is searched within +- this (ms; positive: the gyro lags)"}
   residual_variance:
     type: object
     additionalProperties: false
