@@ -35,7 +35,7 @@ def main(smk):
     rows = []
     for source in smk.params.sources:
         model = kalman.filter_model(arima, variance, source, smk.params.filter["r_static"])
-        mle = read_json(smk.input.mle) if source == "fitted" else None
+        mle = read_json(smk.input.mle) if source == "fitted" and hasattr(smk.input, "mle") else None
         runs = {e: read_npz(getattr(smk.input, f"{source}_{e}"))
                 for e in ("constant", "changing", "long") if hasattr(smk.input, f"{source}_{e}")}
         series = {e: {"raw": r["raw"], "kf": r["kf"], "akf": r["akf"],

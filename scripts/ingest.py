@@ -69,6 +69,8 @@ def ingest_log(path: str, p: dict, out: str) -> None:
                      path, cal["delay_ms"], cal["delay_se_ms"], cal["hold_delay_ms"])
         cal["applied"] = bool(p["calibration"]["apply"])
         if cal["applied"]:  # scaled and aligned: the reference delayed, the gyro untouched
+            # as read, for the residual stages (their tables do not depend on apply)
+            log["raw_rate_dps"], log["raw_ref_dps"] = log["rate_dps"], log["ref_dps"]
             log["rate_dps"] = calibration.apply_calibration(log["rate_dps"], cal)
             log["ref_dps"] = calibration.delay_reference(log["ref_dps"],
                                                          cal["delay_ms"] * p["fs_hz"] / MS_PER_S)

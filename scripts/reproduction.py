@@ -2,7 +2,7 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import paper, reproduction, variance
+from gyroakf import experiments, paper, reproduction, variance
 from gyroakf.io import read_json, write_csv, write_text
 from gyroakf.rulekit import run
 from gyroakf.units import FLICKER_ADEV, MS_PER_S
@@ -39,7 +39,9 @@ def main(smk):
     r["variance"]["max_curve_diff"] = float(np.max(np.abs(
         variance.evaluate(var_coef_rps, w) - variance.evaluate(paper.EQ1_RPS, w))))
     r["variance"]["fit_rmse"] = vm["fit_rmse_dps2"]
-    r["variance"] |= {"n_rates": len(t1), "order": vm["order"], "order_reason": vm["order_reason"]}
+    r["variance"] |= {"n_rates": len(t1), "order": vm["order"], "order_reason": vm["order_reason"],
+                      "source": vm.get("source", "rate_table"),
+                      "source_configured": smk.params.variance_source}
     r["paper_eq1_rps"] = list(paper.EQ1_RPS)
     r["paper_variance"] = {"v0": float(variance.evaluate(paper.EQ1_RPS, 0.0)),
                            "v40": float(variance.evaluate(paper.EQ1_RPS, 40.0))}
@@ -59,6 +61,7 @@ def main(smk):
     if has("table2"):
         r["table2"] = three(inp.table2, "metric")
         r["table2_rate_dps"] = float(pd.read_csv(inp.table2).rate_dps.iloc[0])
+        r["table2_note"] = experiments.table2_rate([r["table2_rate_dps"]], smk.params.table2_want_dps)["note"]
         nd = pd.read_csv(inp.needed)
         r["needed"] = {s: dict(zip(g.paper_filter, g.r_over_q_needed)) for s, g in nd.groupby("model_source")}
     if has("changing"):

@@ -12,13 +12,16 @@ from gyroakf.units import MS_PER_S
 def main(smk):
     cfg = smk.params.cfg
     width = float(cfg["bin_width_dps"])
-    logs = [(f["rate_dps"], f["ref_dps"]) for f in map(read_npz, smk.input.logs)]
+    # the log as read where ingest calibrated it (calibration: {apply: true})
+    logs = [(f.get("raw_rate_dps", f["rate_dps"]), f.get("raw_ref_dps", f["ref_dps"]))
+            for f in map(read_npz, smk.input.logs)]
     out = variance.motion_residual_variance(logs, smk.params.fs_hz, width, int(cfg["min_samples"]),
                                             smk.params.max_delay_ms / MS_PER_S)
     rows = out["rows"]
     delays = ", ".join(f"{log} {f['delay_ms']:.2f} +- {f['delay_se_ms']:.2f} ms"
                        for log, f in zip(smk.params.logs, out["fits"], strict=True))
-    t1 = read_csv(smk.input.table1)
+    t1 = read_csv(smk.input.table1) if hasattr(smk.input, "table1") else {"rate_dps": np.array([]),
+                                                                         "var_dps2": np.array([])}
     order = np.argsort(t1["rate_dps"], kind="stable")
     t_rate, t_var = t1["rate_dps"][order], t1["var_dps2"][order]
     source = (f"calibrated and aligned residual of {len(smk.input.logs)} changing-rate log(s) "

@@ -17,6 +17,7 @@ def main(smk):
     write_csv(smk.output.orders, vm["order_rows"], columns=["order", "rss", "loo_rmse", "aicc"])
     model = {
         "form": "V(w) = sum_i c_i w^i, coefficients ascending (c0 first)",
+        "source": smk.params.source, "source_table": str(smk.input.table),
         "sample_rate_hz": smk.params.fs_hz,
         "order": vm["order"], "order_configured": cfg["order"],
         "var_coef_rps": var_coef_rps, "var_coef_dps": variance.coefficients_per_dps(var_coef_rps),

@@ -183,6 +183,19 @@ def aligned_residual(gyro_dps: np.ndarray, ref_dps: np.ndarray, cal: dict, fs_hz
             "ref_rate_dps_per_s": np.gradient(wd) * fs_hz, "valid": valid}
 
 
+def residual_log(t_s: np.ndarray, gyro_dps: np.ndarray, ref_dps: np.ndarray, fs_hz: float,
+                 max_delay_s: float) -> dict:
+    """A changing-rate log as noise only, to stand in for constant-rate logs where a rig has
+    none: its :func:`aligned_residual` after :func:`fit_calibration_delay`, over the samples
+    not within the delay search's margin of either end. Returns {t_s, rate_dps (the residual),
+    ref_dps (the delayed reference)}."""
+    a = aligned_residual(gyro_dps, ref_dps, fit_calibration_delay(gyro_dps, ref_dps, fs_hz, max_delay_s),
+                         fs_hz)
+    v = a["valid"]
+    return {"t_s": np.asarray(t_s, dtype=float)[v], "rate_dps": a["residual_dps"][v],
+            "ref_dps": a["ref_dps"][v]}
+
+
 def delay_consistency(delay_ms: np.ndarray, delay_se_ms: np.ndarray) -> dict:
     """Do the runs of one rig share one delay? Inverse-variance mean and its SE, and
     chi2 = sum ((d_i - mean) / se_i)^2 on runs - 1 degrees of freedom; consistent when chi2

@@ -22,8 +22,9 @@ def check_manifest(m: dict, source: str) -> None:
             raise DataError(f"{source}: rate {r:g} deg/s is listed twice in constant_rate_logs;"
                             " put several files of one rate under one entry's 'files'")
         seen[r] = True
-    if not seen:
-        raise DataError(f"{source}: constant_rate_logs is empty")
+    if not seen and not m.get("changing_rate_logs") and not m.get("long_logs"):
+        raise DataError(f"{source}: no logs: list constant_rate_logs, changing_rate_logs (with a "
+                        "reference) or long_logs")
     for log in log_table(m):
         a, b = log["t_start_s"], log["t_end_s"]
         if a is not None and b is not None and b <= a:

@@ -204,11 +204,12 @@ def fig9_allan(runs: dict, zoom_s):
 
 
 def baselines(df, max_lag_ms: float | None = None):
-    """Variance ratio at the constant rate (or the long run) against lag on the changing run;
+    """Variance ratio at the constant rate (or the long run, or the changing run's error
+    variance ratio) against lag on the changing run;
     colour per filter, marker per model source. Lags at ``max_lag_ms`` are where the search
     ended: the filter stopped tracking. Bars when the dataset has no changing-rate run."""
     fig, ax = figure()
-    ycol = "constant_var_ratio" if "constant_var_ratio" in df else "long_var_ratio"
+    ycol = next(c for c in ("constant_var_ratio", "long_var_ratio", "changing_err_var_ratio") if c in df)
     markers = {"fitted": "o", "paper": "s"}
     palette = dict(zip(FILTER_NAMES, plt.get_cmap("tab10").colors))
     if "changing_lag_ms" in df:
@@ -227,7 +228,8 @@ def baselines(df, max_lag_ms: float | None = None):
         labels = [f"{FILTER_NAMES.get(f, f)}\n({s})" for s, f in zip(df.model_source, df["filter"])]
         ax.bar(np.arange(len(df)), df[ycol], color=[palette.get(f, "k") for f in df["filter"]])
         ax.set_xticks(np.arange(len(df)), labels, rotation=60, fontsize=6)
-    ax.set_ylabel(f"var(filtered) / var(raw), {ycol.split('_')[0]} run")
+    ax.set_ylabel(f"{'error ' if ycol.startswith('changing') else ''}var(filtered) / var(raw), "
+                  f"{ycol.split('_')[0]} run")
     ax.set_title("Filters compared: variance reduction against tracking lag (filled: fitted, open: paper)")
     fig.tight_layout()
     return fig

@@ -104,6 +104,12 @@ def _eq1(paper, r):
         out.append(_row("Eq. 1", f"c{i} (w in rad/s)", c[f"c{i}"], ours, note=note))
     if v and "order" in v:
         out.append(_row("Eq. 1", "order of V(w)", 4, v["order"], note=v.get("order_reason", "")))
+    if v and "source" in v:
+        what = {"rate_table": "Table 1 of the rate-table logs (constant-rate, else long)",
+                "residual": "Table 1 from the aligned residual of the changing-rate logs, binned by rate"}
+        out.append(_row("Eq. 1", "V(w) fitted to", None, None, paper_text="Table 1 (rate table)",
+                        note=f"{what.get(v['source'], v['source'])} (variance_model.source: "
+                             f"{v.get('source_configured', v['source'])})"))
     pv = r.get("paper_variance")
     if v and pv:
         out.append(_row("Eq. 1", "V(40 deg/s) / V(0)", None, v["v40"] / v["v0"],
@@ -201,6 +207,8 @@ def _table2(paper, r):
                                   f"{r['paper_variance']['v40'] / r['paper_variance']['v0']:.4f} at 40 deg/s")
     rate = r.get("table2_rate_dps", 40)
     label = "Table 2 (40 deg/s)" if rate == 40 else f"Table 2 (paper 40 deg/s, here {rate:g} deg/s)"
+    if t2 and r.get("table2_note"):
+        extra["raw"] = r["table2_note"]
     return _three(label, paper["constant_rate_40dps"], t2, extra=extra)
 
 

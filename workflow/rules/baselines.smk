@@ -4,7 +4,7 @@
 
 rule mle_noise:
     input:
-        logs=lambda wc: ingested(wc.ds, "constant"),
+        logs=lambda wc: [f"results/{wc.ds}/ingest/{i}.npz" for i in rate_table_logs(wc.ds)],
         arima=rules.arima_model.output.model,
         variance=rules.variance_model.output.model,
         code=code("scripts/mle_noise.py"),
@@ -12,7 +12,7 @@ rule mle_noise:
         model="results/{ds}/models/mle_noise.json",
         table=report("results/{ds}/tables/mle_noise.csv", caption="../report/mle_noise.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "MLE noise parameters"}),
     params:
-        rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in log_ids(wc.ds, "constant")],
+        rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in rate_table_logs(wc.ds)],
         baselines=config["baselines"],
     threads: 1
     priority: PRIORITY["filters"]

@@ -4,6 +4,7 @@ import sys
 from pathlib import Path
 
 from gyroakf import paper
+from gyroakf.experiments import table2_rate
 from gyroakf.codedeps import code_inputs
 from gyroakf.io import DataError, remove_orphaned_temporaries
 from gyroakf.manifest import log_table
@@ -91,13 +92,39 @@ def ingested(ds, kind):
 
 def constant_rate_log(ds):
     """The constant-rate log of the Table 2 experiment (first file at the configured rate;
-    a manifest may name its own rate under experiments.constant_rate_dps)."""
-    want = MANIFESTS[ds].get("experiments", {}).get("constant_rate_dps",
-                                                     config["experiments"]["constant_rate_dps"])
-    for i in log_ids(ds, "constant"):
-        if math.isclose(LOGS[ds][i]["rate_dps"], want):
-            return i
-    return None
+    a manifest may name its own rate under experiments.constant_rate_dps; without a log at
+    the configured rate, the nearest rate stands in: experiments.table2_rate)."""
+    ids = log_ids(ds, "constant")
+    rate = table2_rate([LOGS[ds][i]["rate_dps"] for i in ids], MANIFESTS[ds].get("experiments", {}).get(
+        "constant_rate_dps", config["experiments"]["constant_rate_dps"]))["rate_dps"]
+    return next((i for i in ids if math.isclose(LOGS[ds][i]["rate_dps"], rate)), None)
+
+
+def rate_table_logs(ds):
+    """The logs at one known rate each: the constant-rate logs, else the long logs."""
+    return log_ids(ds, "constant") or log_ids(ds, "long")
+
+
+def model_logs(ds):
+    """The logs the noise models are fitted to: :func:`rate_table_logs`, else the changing-rate
+    logs through their aligned residual (rule aligned_residual)."""
+    return rate_table_logs(ds) or log_ids(ds, "changing")
+
+
+def model_inputs(ds):
+    if rate_table_logs(ds):
+        return [f"results/{ds}/ingest/{i}.npz" for i in rate_table_logs(ds)]
+    return [f"results/{ds}/residual/{i}.npz" for i in log_ids(ds, "changing")]
+
+
+def variance_source(ds):
+    """Where V(w) comes from: config variance_model.source, 'auto' resolved (a rate table
+    when there are constant-rate logs, else the changing-rate logs' residual, else the long
+    logs' rates)."""
+    want = config["variance_model"]["source"]
+    if want != "auto":
+        return want
+    return "rate_table" if log_ids(ds, "constant") or not log_ids(ds, "changing") else "residual"
 
 
 def experiment_runs(ds, experiment):
@@ -137,7 +164,8 @@ def dataset_rules(ds):
     """The rules whose outputs are a dataset's results (the targets of `rule all`)."""
     exps = available_experiments(ds)
     names = ["table1", "variance_model", "fig1", "stationarity", "ar_order_selection",
-             "arima_model", "fig4", "data_quality", "reproduction", "mle_noise"]
+             "arima_model", "fig4", "data_quality", "reproduction"]
+    names += ["mle_noise"] if rate_table_logs(ds) else []  # the likelihood needs a rate per log
     names += ["residual_variance"] if "changing" in exps else []
     names += [f"allan_{rule_id(ds)}"] if "long" in exps else []
     names += [f"experiments_{rule_id(ds)}", "baselines"] if exps else []
@@ -207,9 +235,11 @@ def ingest_params(ds, log_id):
             "rate_tolerance_dps": m["constant_rate_tolerance_dps"]}
 
 
-def constant_meta(ds):
-    ids = log_ids(ds, "constant")
-    return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] for i in ids]}
+def model_meta(ds):
+    """Ids and rates of the :func:`model_logs` (NaN: an aligned residual, at every rate)."""
+    ids = model_logs(ds)
+    return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] if LOGS[ds][i]["kind"] != "changing"
+                                  else float("nan") for i in ids]}
 
 
 def filter_runs(ds):
@@ -299,7 +329,7 @@ def baseline_inputs(wc):
            for s in config["filter"]["model_sources"] for e in available_experiments(wc.ds)}
     inp |= {"arima": output_of("arima_model", wc.ds, "model")[0],
             "variance": output_of("variance_model", wc.ds, "model")[0]}
-    if "fitted" in config["filter"]["model_sources"]:
+    if "fitted" in config["filter"]["model_sources"] and rate_table_logs(wc.ds):
         inp["mle"] = output_of("mle_noise", wc.ds, "model")[0]
     return inp
 

@@ -52,9 +52,9 @@ NOTEBOOKS = {"01_variance_model": variance_notebook_inputs,
 
 
 def notebook_names(ds):
-    """The dataset's notebooks: the filtering one needs the constant-rate experiment, the
-    Allan one a characterised log."""
-    names = ["01_variance_model", "02_time_series_model"]
+    """The dataset's notebooks: the models' and the filtering one need constant-rate logs (they
+    recompute Table 1 and the ARIMA model from them), the Allan one a characterised log."""
+    names = ["01_variance_model", "02_time_series_model"] if log_ids(ds, "constant") else []
     names += ["03_filtering_experiments"] if "constant" in available_experiments(ds) else []
     return names + (["04_allan_deviation"] if imu_log(ds) else [])
 

@@ -10,6 +10,9 @@ rule reproduction:
         csv=report("results/{ds}/tables/reproduction.csv", caption="../report/reproduction.rst", category="0. Reproduction", subcategory="{ds}", labels={"dataset": "{ds}", "item": "paper vs ours"}),
     params:
         max_ar_order=config["timeseries"]["max_ar_order"],
+        variance_source=config["variance_model"]["source"],
+        table2_want_dps=lambda wc: MANIFESTS[wc.ds].get("experiments", {}).get(
+            "constant_rate_dps", config["experiments"]["constant_rate_dps"]),
         max_lag_s=config["experiments"]["max_lag_s"],
         scale_tolerance=lambda wc: MANIFESTS[wc.ds]["calibration"]["scale_tolerance"],
         logs=lambda wc: {k: log_ids(wc.ds, k) for k in ("constant", "changing", "long")},

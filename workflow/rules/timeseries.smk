@@ -3,12 +3,12 @@
 
 rule stationarity:
     input:
-        logs=lambda wc: ingested(wc.ds, "constant"),
+        logs=lambda wc: model_inputs(wc.ds),
         code=code("scripts/stationarity.py"),
     output:
         report("results/{ds}/tables/stationarity.csv", caption="../report/stationarity.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "stationarity"}),
     params:
-        logs=lambda wc: constant_meta(wc.ds),
+        logs=lambda wc: model_meta(wc.ds),
         alpha=config["timeseries"]["alpha"],
         max_samples=config["timeseries"]["max_test_samples"],
     threads: 1
@@ -28,13 +28,13 @@ rule stationarity:
 
 rule ar_order_selection:
     input:
-        logs=lambda wc: ingested(wc.ds, "constant"),
+        logs=lambda wc: model_inputs(wc.ds),
         stationarity=rules.stationarity.output[0],
         code=code("scripts/ar_order_selection.py"),
     output:
         report("results/{ds}/tables/ar_order_selection.csv", caption="../report/ar_orders.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR order selection"}),
     params:
-        logs=lambda wc: constant_meta(wc.ds),
+        logs=lambda wc: model_meta(wc.ds),
         cfg=config["timeseries"],
     threads: 1
     priority: PRIORITY["models"]
@@ -51,7 +51,7 @@ rule ar_order_selection:
 
 rule arima_model:
     input:
-        logs=lambda wc: ingested(wc.ds, "constant"),
+        logs=lambda wc: model_inputs(wc.ds),
         stationarity=rules.stationarity.output[0],
         orders=rules.ar_order_selection.output[0],
         code=code("scripts/arima_model.py"),
@@ -59,7 +59,7 @@ rule arima_model:
         model="results/{ds}/models/arima_model.json",
         coefficients=report("results/{ds}/tables/ar_coefficients.csv", caption="../report/ar_coefficients.rst", category="2. Time-series model", subcategory="{ds}", labels={"dataset": "{ds}", "item": "AR coefficients"}),
     params:
-        logs=lambda wc: constant_meta(wc.ds),
+        logs=lambda wc: model_meta(wc.ds),
         cfg=config["timeseries"],
         fs_hz=lambda wc: fs(wc.ds),
     threads: 1

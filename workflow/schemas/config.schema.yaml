@@ -25,6 +25,10 @@ properties:
         oneOf: [{type: integer, minimum: 0, maximum: 8}, {const: auto}]
         default: 4
       max_order_checked: {type: integer, minimum: 1, maximum: 10, default: 6}
+      source:
+        description: 'Table 1 that V(w) is fitted to: rate_table (the constant-rate logs, else the long logs), residual (the aligned residual of the changing-rate logs, binned by rate) or auto (rate_table when there are constant-rate logs, else residual when there are changing-rate logs)'
+        enum: [rate_table, residual, auto]
+        default: auto
       floor_dps2: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "V(w) is never below this"}
   timeseries:
     type: object

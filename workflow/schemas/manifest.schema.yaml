@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: A gyro dataset manifest. Paths in the log lists are relative to data_dir.
 type: object
 additionalProperties: false
-required: [name, sensor, sample_rate_hz, gyro_unit, reader, constant_rate_logs]
+required: [name, sensor, sample_rate_hz, gyro_unit, reader]
 definitions:
   column: {oneOf: [{type: string}, {type: integer, minimum: 0}]}
   t_start_s: {type: number, minimum: 0, description: "keep samples from this time (s from the log's first sample)"}
@@ -77,7 +77,8 @@ properties:
       constant_rate_dps: {type: number}
   constant_rate_logs:
     type: array
-    minItems: 1
+    default: []
+    description: "optional when changing-rate logs (with a reference) or long logs are given: the models then come from those"
     items:
       type: object
       additionalProperties: false
