@@ -66,6 +66,8 @@ def main(smk):
         r["needed"] = {s: dict(zip(g.paper_filter, g.r_over_q_needed)) for s, g in nd.groupby("model_source")}
     if has("changing"):
         r["changing"] = three(inp.changing, None)
+        r["changing_decomp"] = {s: {row["series"]: row for row in g.to_dict("records")}
+                                for s, g in first_log(pd.read_csv(inp.changing)).groupby("model_source")}
     if has("long"):
         r["long"] = three(inp.long, "metric")
         r["long_movmean"] = three(inp.long, "metric", metric="var_movmean")

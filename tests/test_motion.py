@@ -130,3 +130,25 @@ def test_report_states_one_delay_or_several():
     assert "sample-and-hold accounts for 10 ms in changing_0, changing_1" in text
     cal[1]["delay_ms"] = -5.0
     assert "The delay differs between the 2 runs (-5 to 23.7 ms" in " ".join(delay_lines(cal))
+
+
+def test_causes_come_from_the_decomposition():
+    """A filter that smooths the noise but lags: the lag is named, and the lag-removed error
+    shows the noise reduction apart from it."""
+    from gyroakf import experiments
+    from gyroakf.reproduction import cause_note
+    rng = np.random.default_rng(8)
+    t = np.arange(3000) / FS
+    ref = 100 * np.sin(2 * np.pi * 0.5 * t)
+    raw = ref + rng.normal(0, 1.0, t.size)
+    lagged = np.interp(t - 0.05, t, ref) + rng.normal(0, 0.2, t.size)  # 50 ms late, 5x less noise
+    run = {"log": "c", "model_source": "fitted", "raw": raw, "kf": lagged, "akf": lagged, "ref": ref}
+    rows = {r["series"]: r for r in experiments.changing_rate(run, FS, 0.0, 0.2)}
+    kf = rows["kf"]
+    assert kf["lag_ms"] == pytest.approx(50, abs=1) and kf["err_var_over_raw"] > 1
+    assert kf["lag_removed_over_raw"] == pytest.approx(0.04, rel=0.2)
+    assert kf["lag_share"] + kf["noise_share"] + kf["bias_share"] == pytest.approx(1)
+    note = cause_note(kf, "fitted")
+    assert "mostly lag" in note
+    assert f"own lag removed the error is {100 * kf['lag_removed_over_raw']:.1f}%" in note
+    assert "mostly noise" in cause_note(rows["raw"], "fitted")

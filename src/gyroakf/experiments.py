@@ -69,18 +69,20 @@ def changing_rate(run: dict, fs_hz: float, burn_in_s: float, max_lag_s: float) -
     noise (:func:`metrics.error_decomposition`, lag searched within +-``max_lag_s``), its
     error variance over the raw one and the :func:`metrics.filter_status`.
 
-    Rows: log, model_source, series, the decomposition, err_var_over_raw, status,
-    burn_in_s, n.
+    Rows: log, model_source, series, the decomposition (with its lag, bias and noise shares),
+    err_var_over_raw, lag_removed_over_raw (the error once each series' own best lag is
+    removed, over the raw one's), status, burn_in_s, n.
     """
     b, max_lag = samples(burn_in_s, fs_hz), samples(max_lag_s, fs_hz)
     max_lag_ms = MS_PER_S * max_lag / fs_hz
-    rows, raw_err = [], None
+    rows, raw = [], None
     for s in SERIES:
         d = metrics.error_decomposition(run[s][b:], run["ref"][b:], fs_hz, max_lag)
-        raw_err = d["err_var"] if s == "raw" else raw_err
-        ratio = d["err_var"] / raw_err
+        raw = d if s == "raw" else raw
+        ratio = d["err_var"] / raw["err_var"]
         rows.append({"log": run["log"], "model_source": run["model_source"], "series": s, **d,
                      "err_var_over_raw": ratio,
+                     "lag_removed_over_raw": d["lag_removed_mse"] / raw["lag_removed_mse"],
                      "status": metrics.filter_status(ratio, d["lag_ms"], max_lag_ms),
                      "burn_in_s": burn_in_s, "n": run["raw"].size - b})
     return rows

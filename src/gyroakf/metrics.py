@@ -53,16 +53,23 @@ def error_decomposition(y: np.ndarray, ref: np.ndarray, fs_hz: float, max_lag: i
     """Error against a reference rate, split into lag, bias and noise.
 
     e = y - ref;  lag L from :func:`estimate_lag`;  e_lag = shift(ref, L) - ref (what a pure
-    delay costs);  e_rest = y - shift(ref, L) = bias + noise.
+    delay costs);  e_rest = y - shift(ref, L) = bias + noise. Shares of the three parts
+    (var e_lag, bias^2, var e_rest about its mean) in their sum, the error's mean square but
+    for their cross terms: lag_share, bias_share, noise_share; lag_removed_mse = bias^2 +
+    var e_rest, the error left once the series' own best lag is removed.
     """
     e = y - ref
     lag = estimate_lag(y, ref, max_lag)
     ref_lag = shift(ref, lag)
     rest = y - ref_lag
+    parts = {"lag": float(np.var(ref_lag - ref, ddof=1)), "bias": float(rest.mean()) ** 2,
+             "noise": float(np.var(rest, ddof=1))}
+    total = sum(parts.values())
     return {"err_var": error_variance(y, ref), "err_mse": float(np.mean(e**2)),
             "lag_samples": lag, "lag_ms": MS_PER_S * lag / fs_hz,
-            "lag_err_var": float(np.var(ref_lag - ref, ddof=1)),
-            "bias": float(rest.mean()), "noise_var": float(np.var(rest, ddof=1))}
+            "lag_err_var": parts["lag"], "bias": float(rest.mean()), "noise_var": parts["noise"],
+            "lag_removed_mse": parts["bias"] + parts["noise"],
+            **{f"{k}_share": v / total if total > 0 else np.nan for k, v in parts.items()}}
 
 
 def filter_status(var_ratio: float, lag_ms: float | None = None, max_lag_ms: float | None = None,

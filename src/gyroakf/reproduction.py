@@ -48,6 +48,7 @@ def comparison(paper: dict, r: dict) -> list[dict]:
     table2 / changing / long {source: {raw, kf, akf}} (variance or error variance);
     long_movmean {source: {raw, kf, akf}}; needed {source: {kf, akf}} (R/q each paper
     ratio needs); q {source}; r_static {source}; sim {scale_error, changing_ref_var, ...};
+    changing_decomp {source: {series: changing_rate.csv row}} (lag, bias, noise shares);
     adev_ratio {source: [r(0.01-1 s), r(100-1000 s)]}; adev_cover [[lo, hi], ...];
     noise {B, N} (fit on the raw long log).
     """
@@ -225,14 +226,27 @@ def _changing(paper, r):
                              "paper's KF reaches "
                              f"{paper['continuous_changing_rate']['printed_percent']['kf_over_raw']}, "
                              "so its raw error must have been mostly noise")
-    a = r.get("arima")
-    if ch and a and ch.get("fitted") and ch["fitted"]["kf"] > ch["fitted"]["raw"]:
-        extra["A-KF / raw"] = (f"above 100 % with the fitted model: its AR coefficients sum to "
-                               f"{sum(a['ar']):.2f}, so on a ramp it predicts the next difference as "
-                               f"{sum(a['ar']):.1f}x the last one and the filter adds error; lag in "
-                               "tables/changing_rate.csv")
+    dec = r.get("changing_decomp")
+    for key, series in (("raw", "raw"), ("KF / raw", "kf"), ("A-KF / raw", "akf")):
+        notes = [cause_note(dec[src][series], src) for src in (dec or {}) if series in dec[src]]
+        if notes:
+            extra[key] = "; ".join(filter(None, [extra.get(key, ""), *notes]))
     return _three("Changing rate", paper["continuous_changing_rate"], ch, extra=extra,
                   kind="error_variance")
+
+
+def cause_note(d: dict, source: str) -> str:
+    """Why a series' changing-rate error is what it is, from its error decomposition
+    (:func:`metrics.error_decomposition`, a row of changing_rate.csv): the lag, bias and noise
+    shares of its mean square, the largest named, and the error once its own lag is removed."""
+    shares = {"lag": d["lag_share"], "noise": d["noise_share"], "bias": d["bias_share"]}
+    largest = max(shares, key=lambda k: shares[k] if np.isfinite(shares[k]) else -1)
+    text = (f"{source} model: lag {d['lag_ms']:.3g} ms {pct(shares['lag'])}, noise {pct(shares['noise'])}, "
+            f"bias {pct(shares['bias'])} of the error's mean square, mostly {largest}")
+    if d["series"] != "raw":
+        text += (f"; with each series' own lag removed the error is {pct(d['lag_removed_over_raw'])} "
+                 "of the raw one's")
+    return text
 
 
 def _long(paper, r):
