@@ -1,5 +1,6 @@
-"""Read and validate one raw log; note its quirks, cut its time window, despike, put the
-reference in deg/s on the gyro's sign, calibrate against it; store a binary intermediate."""
+"""Read and validate one raw log; cut its time window, put the reference in deg/s on the
+gyro's sign, calibrate against it (bias, scale, sign, delay); note its quirks and despike (a
+motion log on its residual against the reference); store a binary intermediate."""
 import logging
 
 import numpy as np
@@ -15,36 +16,15 @@ from gyroakf.units import MS_PER_S
 def ingest_log(path: str, p: dict, out: str) -> None:
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
                    p["reference"], p["axis"], p["axes"])
-    q = quality.quality_row(log["t_s"], log["rate_dps"], p["fs_hz"])
-    for msg in quality.quality_warnings(q, path):
-        logging.warning("%s", msg)
     keep = segments.window_mask(log["t_s"], *p["window"])
-    q["dropped_by_window"] = int(keep.size - keep.sum())
-    if q["dropped_by_window"]:
+    dropped = int(keep.size - keep.sum())
+    if dropped:  # every statistic below is of the window only
         if keep.sum() < p["min_samples"]:
             raise DataError(f"{path}: {int(keep.sum())} samples in t_start_s..t_end_s = "
                             f"{p['window'][0]}..{p['window'][1]} s, at least {p['min_samples']} needed")
         log = {k: v[keep] for k, v in log.items()}
         logging.info("%s: window %s..%s s keeps %d of %d samples", path, *p["window"],
                      keep.sum(), keep.size)
-    y = log["rate_dps"]
-    if warning := noise_level_warning(path, y, p["fs_hz"], p["gyro_unit"]):
-        logging.warning("%s", warning)
-    q["spikes_removed"] = 0
-    despike = p["despike_sigma"] and p["reference"] is None and p["profile"] is None
-    if p["despike_sigma"] and not despike:  # the whole-log median would take rate steps for spikes
-        logging.warning("%s: not despiked: a changing-rate log's rate steps would be taken for "
-                        "spikes (despike_sigma applies to constant-rate and long logs)", path)
-    for key in [k for k in log if k.startswith("rate_")] if despike else []:
-        log[key], spikes = ingest.despike(log[key], p["despike_sigma"])  # every axis read
-        q["spikes_removed"] += int(spikes.size)
-        if spikes.size:
-            logging.warning("%s: %s: %d samples beyond %g robust sigmas replaced by interpolation "
-                            "(first at t = %.2f s)", path, key, spikes.size, p["despike_sigma"],
-                            log["t_s"][spikes[0]])
-    if p["rate_dps"] is not None:
-        check_commanded_rate(path, float(log["rate_dps"].mean()), p["rate_dps"],
-                             p["rate_tolerance_dps"], p["gyro_unit"])
     if p["reference"] is not None:
         log["ref_dps"] = calibration.reference_to_dps(log["ref_dps"], p["reference"]["unit"],
                                                       p["reference"]["sign"])
@@ -55,13 +35,37 @@ def ingest_log(path: str, p: dict, out: str) -> None:
                                                          p["profile"]["angle_deg"])
         except ValueError as e:
             raise DataError(f"{path}: reference profile: {e}") from None
-    cal = {}
-    if "ref_dps" in log:
-        try:
-            cal = calibration.fit_calibration_delay(log["rate_dps"], log["ref_dps"], p["fs_hz"],
-                                                    p["calibration"]["max_delay_ms"] / MS_PER_S)
-        except ValueError as e:
-            raise DataError(f"{path}: calibration against the reference: {e}") from None
+    # A motion log's noise is its residual against the reference: the checks of unit, noise
+    # level, quantisation and spikes run on it, not on the motion.
+    cal, resid = fit_reference(path, log, p) if "ref_dps" in log else ({}, None)
+    noise = log["rate_dps"] if resid is None else resid
+    q = quality.quality_row(log["t_s"], log["rate_dps"], p["fs_hz"], noise_dps=noise)
+    q["dropped_by_window"] = dropped
+    for msg in quality.quality_warnings(q, path):
+        logging.warning("%s", msg)
+    if warning := noise_level_warning(path, noise, p["fs_hz"], p["gyro_unit"]):
+        logging.warning("%s", warning)
+    q["spikes_removed"] = 0
+    if p["despike_sigma"] and resid is not None:
+        clean, spikes = ingest.despike(resid, p["despike_sigma"])
+        q["spikes_removed"] = int(spikes.size)
+        if spikes.size:
+            logging.warning("%s: %d samples beyond %g robust sigmas of the residual against the "
+                            "reference replaced by interpolation (first at t = %.2f s)", path,
+                            spikes.size, p["despike_sigma"], log["t_s"][spikes[0]])
+            log["rate_dps"] = log["rate_dps"] + (clean - resid)
+            cal, resid = fit_reference(path, log, p)
+    for key in [k for k in log if k.startswith("rate_")] if p["despike_sigma"] and resid is None else []:
+        log[key], spikes = ingest.despike(log[key], p["despike_sigma"])  # every axis read
+        q["spikes_removed"] += int(spikes.size)
+        if spikes.size:
+            logging.warning("%s: %s: %d samples beyond %g robust sigmas replaced by interpolation "
+                            "(first at t = %.2f s)", path, key, spikes.size, p["despike_sigma"],
+                            log["t_s"][spikes[0]])
+    if p["rate_dps"] is not None:
+        check_commanded_rate(path, float(log["rate_dps"].mean()), p["rate_dps"],
+                             p["rate_tolerance_dps"], p["gyro_unit"])
+    if cal:
         cal["hold_delay_ms"] = calibration.hold_delay_ms(q["hold_samples"], p["fs_hz"])
         for msg in calibration.calibration_warnings(cal, path, p["calibration"]["scale_tolerance"]):
             logging.warning("%s", msg)
@@ -77,6 +81,16 @@ def ingest_log(path: str, p: dict, out: str) -> None:
     logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1] - log["t_s"][0])
     write_npz(out, **log, **{f"quality_{k}": np.asarray(v) for k, v in q.items()},
               **{f"calibration_{k}": np.asarray(v) for k, v in cal.items()})
+
+
+def fit_reference(path: str, log: dict, p: dict) -> tuple[dict, np.ndarray]:
+    """The gyro's bias, scale, sign and delay against the reference, and its residual."""
+    try:
+        cal = calibration.fit_calibration_delay(log["rate_dps"], log["ref_dps"], p["fs_hz"],
+                                                p["calibration"]["max_delay_ms"] / MS_PER_S)
+    except ValueError as e:
+        raise DataError(f"{path}: calibration against the reference: {e}") from None
+    return cal, calibration.aligned_residual(log["rate_dps"], log["ref_dps"], cal, p["fs_hz"])["residual_dps"]
 
 
 def main(smk):

@@ -152,3 +152,20 @@ def test_causes_come_from_the_decomposition():
     assert "mostly lag" in note
     assert f"own lag removed the error is {100 * kf['lag_removed_over_raw']:.1f}%" in note
     assert "mostly noise" in cause_note(rows["raw"], "fitted")
+
+
+def test_quantisation_is_set_against_the_residual_not_the_motion():
+    """A motion log quantised at 0.5 deg/s with 0.2 deg/s of noise: against the motion's spread
+    the step looks negligible; against the residual it is 2.5 noise standard deviations."""
+    from gyroakf import quality as Q
+    rng = np.random.default_rng(9)
+    t, gyro, enc, _ = motion_log(profiles()[0], rng, bias=0.0)
+    ref = -6 * enc
+    q = np.round((ref + rng.normal(0, 0.2, t.size)) / 0.5) * 0.5
+    cal = C.fit_calibration_delay(q, ref, FS)
+    resid = C.aligned_residual(q, ref, cal, FS)["residual_dps"]
+    whole = Q.quality_row(t, q, FS)
+    inside = Q.quality_row(t, q, FS, noise_dps=resid)
+    assert whole["quantisation_over_sd"] < 0.01
+    assert inside["quantisation_over_sd"] == pytest.approx(0.5 / np.std(resid, ddof=1))
+    assert any("quantised in steps of 0.5" in m for m in Q.quality_warnings(inside, "m.csv"))

@@ -68,6 +68,14 @@ def test_calibration_recovers_delay_scale_sign_bias(motion):
     assert "One delay across the 3 runs: the gyro lags the reference by 23." in md
 
 
+def test_motion_checks_run_on_the_residual(motion):
+    r, _ = motion
+    log = (r.parents[1] / "logs/motion/ingest.log").read_text()
+    assert "white noise" not in log  # the noise-level check measured the residual, not the motion
+    q = pd.read_csv(r / "tables/data_quality.csv")
+    assert (q.hold_samples == 1).all() and q.quantisation_step_dps.isna().all()
+
+
 def test_binned_variance_from_motion_matches_truth(motion):
     r, truth = motion
     res = pd.read_csv(r / "tables/table1_residual.csv")

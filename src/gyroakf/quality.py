@@ -77,12 +77,16 @@ def time_gaps(t_s: np.ndarray, fs_hz: float, factor: float = 1.5) -> tuple[int, 
     return int(long.size), int(np.round(long - 1).sum())
 
 
-def quality_row(t_s: np.ndarray, rate_dps: np.ndarray, fs_hz: float) -> dict:
-    """Data-quality summary of one log (after reading, before any window or despiking)."""
+def quality_row(t_s: np.ndarray, rate_dps: np.ndarray, fs_hz: float,
+                noise_dps: np.ndarray | None = None) -> dict:
+    """Data-quality summary of one log (inside its window, before despiking). The
+    quantisation is set against the standard deviation of ``noise_dps`` (a motion log's
+    residual against its reference), else of the output itself (a constant-rate log)."""
     h = hold_period(rate_dps)
     q = quantisation_step(rate_dps)
     gaps, missing = time_gaps(t_s, fs_hz)
-    sd = float(np.std(rate_dps, ddof=1)) if rate_dps.size > 1 else np.nan
+    noise = rate_dps if noise_dps is None else np.asarray(noise_dps, dtype=float)
+    sd = float(np.std(noise, ddof=1)) if noise.size > 1 else np.nan
     return {"n": int(rate_dps.size), "duration_s": float(rate_dps.size / fs_hz),
             "logged_rate_hz": float(fs_hz), "hold_samples": h,
             "effective_rate_hz": float(fs_hz / h), "quantisation_step_dps": q,
@@ -100,8 +104,9 @@ def quality_warnings(row: dict, source: str) -> list[str]:
                    f"an AR model of this log has its lags at multiples of {h}")
     if np.isfinite(row["quantisation_over_sd"]) and row["quantisation_over_sd"] > 0.5:
         out.append(f"{source}: values are quantised in steps of {row['quantisation_step_dps']:.4g}"
-                   f" deg/s, {row['quantisation_over_sd']:.2g} times the output's standard "
-                   "deviation; the variance includes q^2/12 of rounding")
+                   f" deg/s, {row['quantisation_over_sd']:.2g} times the noise's standard "
+                   "deviation (a motion log's: of its residual against the reference); the "
+                   "variance includes q^2/12 of rounding")
     if row["gaps"]:
         out.append(f"{source}: {row['gaps']} gap(s) in time, {row['samples_missing_in_gaps']} "
                    "samples missing")

@@ -336,9 +336,9 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
               and q["quantisation_over_sd"] > 0.5]
     if coarse:
         out += ["", f"Coarse quantisation in {len(coarse)} log(s) ({', '.join(q['log'] for q in coarse)}): "
-                f"steps of up to {max(q['quantisation_step_dps'] for q in coarse):.3g} deg/s against an "
-                "output standard deviation below twice that; the variances include the rounding "
-                "(q^2/12 for a uniform error)."]
+                f"steps of up to {max(q['quantisation_step_dps'] for q in coarse):.3g} deg/s against a "
+                "noise standard deviation (a motion log's: of its residual) below twice that; the "
+                "variances include the rounding (q^2/12 for a uniform error)."]
     if cal:
         out += ["", "Gyro against the reference, y = b + sign scale w(t - d) (least squares, the delay d "
                 "searched by cross-correlation and refined by a fractional shift of the reference; "
