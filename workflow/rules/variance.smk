@@ -88,7 +88,7 @@ rule fig1:
 def residual_variance_inputs(wc):
     """The changing-rate logs, and the rate table's Table 1 to compare with (if any)."""
     inp = {"logs": ingested(wc.ds, "changing")}
-    return inp | ({"table1": output_of("table1", wc.ds, "csv")} if rate_table_logs(wc.ds) else {})
+    return inp | ({"table1": output_of("table1", wc.ds, "csv")[0]} if rate_table_logs(wc.ds) else {})
 
 
 rule residual_variance:
