@@ -228,7 +228,8 @@ def _changing(paper, r):
                              "so its raw error must have been mostly noise")
     dec = r.get("changing_decomp")
     for key, series in (("raw", "raw"), ("KF / raw", "kf"), ("A-KF / raw", "akf")):
-        notes = [cause_note(dec[src][series], src) for src in (dec or {}) if series in dec[src]]
+        sources = list(dec or {})[:1] if series == "raw" else list(dec or {})  # raw: one series
+        notes = [cause_note(dec[src][series], src) for src in sources if series in dec[src]]
         if notes:
             extra[key] = "; ".join(filter(None, [extra.get(key, ""), *notes]))
     return _three("Changing rate", paper["continuous_changing_rate"], ch, extra=extra,
@@ -241,7 +242,8 @@ def cause_note(d: dict, source: str) -> str:
     shares of its mean square, the largest named, and the error once its own lag is removed."""
     shares = {"lag": d["lag_share"], "noise": d["noise_share"], "bias": d["bias_share"]}
     largest = max(shares, key=lambda k: shares[k] if np.isfinite(shares[k]) else -1)
-    text = (f"{source} model: lag {d['lag_ms']:.3g} ms {pct(shares['lag'])}, noise {pct(shares['noise'])}, "
+    who = "raw" if d["series"] == "raw" else f"{source} model"
+    text = (f"{who}: lag {d['lag_ms']:.3g} ms {pct(shares['lag'])}, noise {pct(shares['noise'])}, "
             f"bias {pct(shares['bias'])} of the error's mean square, mostly {largest}")
     if d["series"] != "raw":
         text += (f"; with each series' own lag removed the error is {pct(d['lag_removed_over_raw'])} "
