@@ -130,7 +130,7 @@ def fit_calibration_delay(gyro_dps: np.ndarray, ref_dps: np.ndarray, fs_hz: floa
     max_lag = int(np.ceil(max_delay_s * fs_hz))
     m = max_lag + 1
     if n - 2 * m < 10:
-        raise ValueError(f"{n} samples are too few for a delay search of +-{1e3 * max_delay_s:g} ms")
+        raise ValueError(f"{n} samples are too few for a delay search of +-{MS_PER_S * max_delay_s:g} ms")
     inner = slice(m, n - m)
     yi = y[inner]
     if not float(np.ptp(w[inner])) > 0:

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 
 from . import chisquare
-from .units import RPS_PER_DPS
+from .units import MS_PER_S, RPS_PER_DPS
 
 
 def log_stats(rate_dps: np.ndarray) -> tuple[int, float, float]:
@@ -194,7 +194,7 @@ def motion_residual_variance(logs: list[tuple[np.ndarray, np.ndarray]], fs_hz: f
         e.append(a["residual_dps"][v])
         w.append(a["ref_dps"][v])
         rate2.append(a["ref_rate_dps_per_s"][v] ** 2)
-        se2.append(np.full(v.sum(), (fit["delay_se_ms"] / 1e3) ** 2))
+        se2.append(np.full(v.sum(), (fit["delay_se_ms"] / MS_PER_S) ** 2))
         plain = cal_.fit_calibration(y[v], np.asarray(ref, dtype=float)[v])
         e0.append(cal_.aligned_residual(y[v], np.asarray(ref, dtype=float)[v], plain, fs_hz)["residual_dps"])
         w0.append(np.asarray(ref, dtype=float)[v])
@@ -209,7 +209,7 @@ def motion_residual_variance(logs: list[tuple[np.ndarray, np.ndarray]], fs_hz: f
         v0 = float(np.var(e0[sel0], ddof=1)) if sel0.sum() > 1 else np.nan
         row |= {"var_se_dps2": row["var_dps2"] * float(np.sqrt(2.0 / dof)), "var_unaligned_dps2": v0,
                 "rate_of_change_share": 1.0 - row["var_dps2"] / v0 if v0 > 0 else np.nan,
-                "var_per_ms2_dps2": float(rate2[sel].mean()) * 1e-6,
+                "var_per_ms2_dps2": float(rate2[sel].mean()) / MS_PER_S**2,
                 "delay_se_var_dps2": float((rate2[sel] * se2[sel]).mean())}
     return {"rows": rows, "fits": fits}
 
