@@ -29,6 +29,7 @@ def main(smk):
     r = {}
     t1 = pd.read_csv(inp.table1)
     r["table1"] = dict(zip(t1.rate_dps.astype(float), t1.var_dps2))
+    r["table1_source"] = t1.source.iloc[0] if "source" in t1 and len(t1) else "rate table"
     vm = read_json(inp.variance)
     var_coef_rps = np.asarray(vm["var_coef_rps"])
     r["variance"] = {"var_coef_rps": list(var_coef_rps),

@@ -15,7 +15,8 @@ def main(smk):
         for path, rate in zip(smk.input.logs, smk.params.rates, strict=True):
             by_rate.setdefault(rate, []).append(variance.log_stats(read_npz(path)["rate_dps"]))
         rows = variance.table1(by_rate)
-    write_csv(smk.output.csv, rows)
+    source = "aligned residual" if hasattr(smk.input, "residual") else "rate table"
+    write_csv(smk.output.csv, [r | {"source": source} for r in rows])
     md = markdown.table(([f"{r['rate_dps']:g}", str(r["n"]), f"{r['mean_dps']:.4f}", f"{r['var_dps2']:.4f}"]
                          for r in rows),
                         ["rate (deg/s)", "n", "mean (deg/s)", "variance ((deg/s)^2)"], "rrrr")

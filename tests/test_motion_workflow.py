@@ -96,9 +96,11 @@ def test_no_rate_table_uses_the_residual(motion):
     t1 = pd.read_csv(r / "tables/table1_variance.csv")
     res = pd.read_csv(r / "tables/table1_residual.csv")
     np.testing.assert_allclose(t1.var_dps2, res.var_dps2, rtol=1e-6)
+    assert (t1.source == "aligned residual").all()
     md = (r / "reproduction.md").read_text()
     assert "Table 1 from the aligned residual of the changing-rate logs" in md
     assert "variance_model.source: auto" in md
+    assert "no rate table: the aligned residual of the changing-rate logs in the bin" in md
     for absent in ("Table 2 (40 deg/s)", "Long term"):
         section = md.split(f"## {absent}")[1].split("\n## ")[0]
         assert "not available for this dataset" in section

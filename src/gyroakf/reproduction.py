@@ -42,7 +42,8 @@ def _row(section, quantity, paper, ours=None, ours_paper_model=None, note="", pa
 def comparison(paper: dict, r: dict) -> list[dict]:
     """Rows for every reported number. ``r`` keys (any may be missing):
 
-    table1 {rate: var}; variance {var_coef_rps, v0, v40}; paper_variance {v0, v40};
+    table1 {rate: var}; table1_source ('rate table' or 'aligned residual'); variance
+    {var_coef_rps, v0, v40, source}; paper_variance {v0, v40};
     table2_rate_dps (the constant rate of this dataset's Table 2, default 40);
     arima {n, d, ar, arima, q, resid_min, resid_max, lag1, criterion, min_root};
     table2 / changing / long {source: {raw, kf, akf}} (variance or error variance);
@@ -75,6 +76,9 @@ def _table1(paper, r):
         pv = by_paper.get(rate)
         if ours is None:
             note = NA if t is None else "rate not measured in this dataset"
+        elif r.get("table1_source") == "aligned residual":
+            note = ("no rate table: the aligned residual of the changing-rate logs in the bin around this "
+                    "rate" + ("" if pv is not None else "; rate not in the paper's Table 1"))
         elif pv is None:
             note = "rate not in the paper's Table 1"
         elif sim:
