@@ -16,7 +16,8 @@ def main(smk):
     first = np.unique(st["log_id"], return_index=True)[1]  # a row per log (one per test in the file)
     tests_d = int(st["chosen_d_overall"][0])
     agree = int((st["chosen_d_log"][first] == tests_d).sum())
-    d_reason = (f"ADF/KPSS choose d = {tests_d} for {agree} of {first.size} constant-rate logs"
+    kind = "constant-rate logs" if np.isfinite(smk.params.logs["rates"]).all() else "aligned residuals"
+    d_reason = (f"ADF/KPSS choose d = {tests_d} for {agree} of {first.size} {kind}"
                 + (" (timeseries.d: auto)" if cfg["d"] == "auto" else f"; configured d = {d}"))
     pooled = orders["scope"] == "pooled"
     fits = [{"n": int(n), "aic": float(a), "bic": float(b)}

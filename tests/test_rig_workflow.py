@@ -153,7 +153,7 @@ def test_report_counts_and_rates(rig):
 def test_binned_variance_against_truth(rig):
     r, _, _ = rig
     res = pd.read_csv(r / "tables/table1_residual.csv")
-    assert res.source.iloc[0].startswith("calibrated residual of 3 changing-rate log(s)")
+    assert res.source.iloc[0].startswith("calibrated and aligned residual of 3 changing-rate log(s)")
     for row in res.itertuples():
         # Each bin spans +-25 deg/s; its truth is the mean of V over the samples' rates,
         # bracketed here by V at the bin's edges; sampling error about 2 sqrt(2 / n) (AR(1)).

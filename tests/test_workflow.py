@@ -81,6 +81,20 @@ def test_outputs(tiny):
     assert ((t2.kf_over_raw > 0) & (t2.kf_over_raw < 1.5)).all()
 
 
+def test_motion_outputs_of_a_rig_without_delay(tiny):
+    """The simulator logs gyro and reference at one instant: the fitted delay is zero within its
+    SE, the alignment changes no bin much, and the changing-rate rows carry their shares."""
+    r = tiny / "results/tiny-sim/tables"
+    cal = pd.read_csv(r / "calibration.csv")
+    assert (cal.delay_ms.abs() < 3 * cal.delay_se_ms + 0.05).all() and (cal.hold_delay_ms == 0).all()
+    res = pd.read_csv(r / "table1_residual.csv")
+    assert ((res.var_dps2 / res.var_unaligned_dps2 - 1).abs() < 0.05).all()
+    assert (res.var_se_dps2 > 0).all() and (res.var_per_ms2_dps2 >= 0).all()
+    ch = pd.read_csv(r / "changing_rate.csv")
+    assert ((ch.lag_share + ch.bias_share + ch.noise_share - 1).abs() < 1e-9).all()
+    assert (ch[ch.series == "raw"].lag_removed_over_raw == 1).all()
+
+
 def test_monte_carlo_replicate_of_the_dataset_seed_is_the_pipeline(tiny):
     # Replicate seed 7 is the dataset itself: the same numbers by the same method.
     r = tiny / "results/tiny-sim/tables"
