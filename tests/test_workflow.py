@@ -91,7 +91,7 @@ def test_motion_outputs_of_a_rig_without_delay(tiny):
     assert ((res.var_dps2 / res.var_unaligned_dps2 - 1).abs() < 0.05).all()
     assert (res.var_se_dps2 > 0).all() and (res.var_per_ms2_dps2 >= 0).all()
     ch = pd.read_csv(r / "changing_rate.csv")
-    assert ((ch.lag_share + ch.bias_share + ch.noise_share - 1).abs() < 1e-9).all()
+    assert ((ch.lag_share + ch.bias_share + ch.noise_share - 1).abs() < 1e-5).all()  # 6 digits in the csv
     assert (ch[ch.series == "raw"].lag_removed_over_raw == 1).all()
 
 
