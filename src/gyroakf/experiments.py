@@ -27,6 +27,20 @@ def ratios(m: dict) -> dict:
             "akf_over_kf": m["akf"] / m["kf"]}
 
 
+def table2_rate(rates_dps: list[float], want_dps: float) -> dict:
+    """The constant rate of Table 2: ``want_dps`` when a log has it, else the nearest rate
+    available (the larger on a tie), with a note; None without constant-rate logs.
+    Returns {rate_dps, note}."""
+    if not rates_dps:
+        return {"rate_dps": None, "note": "no constant-rate log: Table 2 not available"}
+    rates = sorted(set(map(float, rates_dps)))
+    if any(np.isclose(r, want_dps) for r in rates):
+        return {"rate_dps": float(want_dps), "note": ""}
+    best = min(rates, key=lambda r: (abs(r - want_dps), -r))
+    return {"rate_dps": best, "note": f"no constant-rate log at {want_dps:g} deg/s: the nearest rate, "
+                                      f"{best:g} deg/s, stands in for Table 2"}
+
+
 def constant_rate(run: dict, fs_hz: float, burn_in_s: float, movmean_window_s: float) -> list[dict]:
     """Stage Table 2 (constant rate) and long term, one run: for each variance definition of
     :func:`metrics.variance_variants` (about the mean, a fitted line, a centred moving mean
@@ -55,18 +69,20 @@ def changing_rate(run: dict, fs_hz: float, burn_in_s: float, max_lag_s: float) -
     noise (:func:`metrics.error_decomposition`, lag searched within +-``max_lag_s``), its
     error variance over the raw one and the :func:`metrics.filter_status`.
 
-    Rows: log, model_source, series, the decomposition, err_var_over_raw, status,
-    burn_in_s, n.
+    Rows: log, model_source, series, the decomposition (with its lag, bias and noise shares),
+    err_var_over_raw, lag_removed_over_raw (the error once each series' own best lag is
+    removed, over the raw one's), status, burn_in_s, n.
     """
     b, max_lag = samples(burn_in_s, fs_hz), samples(max_lag_s, fs_hz)
     max_lag_ms = MS_PER_S * max_lag / fs_hz
-    rows, raw_err = [], None
+    rows, raw = [], None
     for s in SERIES:
         d = metrics.error_decomposition(run[s][b:], run["ref"][b:], fs_hz, max_lag)
-        raw_err = d["err_var"] if s == "raw" else raw_err
-        ratio = d["err_var"] / raw_err
+        raw = d if s == "raw" else raw
+        ratio = d["err_var"] / raw["err_var"]
         rows.append({"log": run["log"], "model_source": run["model_source"], "series": s, **d,
                      "err_var_over_raw": ratio,
+                     "lag_removed_over_raw": d["lag_removed_mse"] / raw["lag_removed_mse"],
                      "status": metrics.filter_status(ratio, d["lag_ms"], max_lag_ms),
                      "burn_in_s": burn_in_s, "n": run["raw"].size - b})
     return rows

@@ -42,12 +42,14 @@ def _row(section, quantity, paper, ours=None, ours_paper_model=None, note="", pa
 def comparison(paper: dict, r: dict) -> list[dict]:
     """Rows for every reported number. ``r`` keys (any may be missing):
 
-    table1 {rate: var}; variance {var_coef_rps, v0, v40}; paper_variance {v0, v40};
+    table1 {rate: var}; table1_source ('rate table' or 'aligned residual'); variance
+    {var_coef_rps, v0, v40, source}; paper_variance {v0, v40};
     table2_rate_dps (the constant rate of this dataset's Table 2, default 40);
     arima {n, d, ar, arima, q, resid_min, resid_max, lag1, criterion, min_root};
     table2 / changing / long {source: {raw, kf, akf}} (variance or error variance);
     long_movmean {source: {raw, kf, akf}}; needed {source: {kf, akf}} (R/q each paper
     ratio needs); q {source}; r_static {source}; sim {scale_error, changing_ref_var, ...};
+    changing_decomp {source: {series: changing_rate.csv row}} (lag, bias, noise shares);
     adev_ratio {source: [r(0.01-1 s), r(100-1000 s)]}; adev_cover [[lo, hi], ...];
     noise {B, N} (fit on the raw long log).
     """
@@ -74,6 +76,9 @@ def _table1(paper, r):
         pv = by_paper.get(rate)
         if ours is None:
             note = NA if t is None else "rate not measured in this dataset"
+        elif r.get("table1_source") == "aligned residual":
+            note = ("no rate table: the aligned residual of the changing-rate logs in the bin around this "
+                    "rate" + ("" if pv is not None else "; rate not in the paper's Table 1"))
         elif pv is None:
             note = "rate not in the paper's Table 1"
         elif sim:
@@ -104,6 +109,12 @@ def _eq1(paper, r):
         out.append(_row("Eq. 1", f"c{i} (w in rad/s)", c[f"c{i}"], ours, note=note))
     if v and "order" in v:
         out.append(_row("Eq. 1", "order of V(w)", 4, v["order"], note=v.get("order_reason", "")))
+    if v and "source" in v:
+        what = {"rate_table": "Table 1 of the rate-table logs (constant-rate, else long)",
+                "residual": "Table 1 from the aligned residual of the changing-rate logs, binned by rate"}
+        out.append(_row("Eq. 1", "V(w) fitted to", None, None, paper_text="Table 1 (rate table)",
+                        note=f"{what.get(v['source'], v['source'])} (variance_model.source: "
+                             f"{v.get('source_configured', v['source'])})"))
     pv = r.get("paper_variance")
     if v and pv:
         out.append(_row("Eq. 1", "V(40 deg/s) / V(0)", None, v["v40"] / v["v0"],
@@ -201,6 +212,8 @@ def _table2(paper, r):
                                   f"{r['paper_variance']['v40'] / r['paper_variance']['v0']:.4f} at 40 deg/s")
     rate = r.get("table2_rate_dps", 40)
     label = "Table 2 (40 deg/s)" if rate == 40 else f"Table 2 (paper 40 deg/s, here {rate:g} deg/s)"
+    if t2 and r.get("table2_note"):
+        extra["raw"] = r["table2_note"]
     return _three(label, paper["constant_rate_40dps"], t2, extra=extra)
 
 
@@ -217,14 +230,29 @@ def _changing(paper, r):
                              "paper's KF reaches "
                              f"{paper['continuous_changing_rate']['printed_percent']['kf_over_raw']}, "
                              "so its raw error must have been mostly noise")
-    a = r.get("arima")
-    if ch and a and ch.get("fitted") and ch["fitted"]["kf"] > ch["fitted"]["raw"]:
-        extra["A-KF / raw"] = (f"above 100 % with the fitted model: its AR coefficients sum to "
-                               f"{sum(a['ar']):.2f}, so on a ramp it predicts the next difference as "
-                               f"{sum(a['ar']):.1f}x the last one and the filter adds error; lag in "
-                               "tables/changing_rate.csv")
+    dec = r.get("changing_decomp")
+    for key, series in (("raw", "raw"), ("KF / raw", "kf"), ("A-KF / raw", "akf")):
+        sources = list(dec or {})[:1] if series == "raw" else list(dec or {})  # raw: one series
+        notes = [cause_note(dec[src][series], src) for src in sources if series in dec[src]]
+        if notes:
+            extra[key] = "; ".join(filter(None, [extra.get(key, ""), *notes]))
     return _three("Changing rate", paper["continuous_changing_rate"], ch, extra=extra,
                   kind="error_variance")
+
+
+def cause_note(d: dict, source: str) -> str:
+    """Why a series' changing-rate error is what it is, from its error decomposition
+    (:func:`metrics.error_decomposition`, a row of changing_rate.csv): the lag, bias and noise
+    shares of its mean square, the largest named, and the error once its own lag is removed."""
+    shares = {"lag": d["lag_share"], "noise": d["noise_share"], "bias": d["bias_share"]}
+    largest = max(shares, key=lambda k: shares[k] if np.isfinite(shares[k]) else -1)
+    who = "raw" if d["series"] == "raw" else f"{source} model"
+    text = (f"{who}: lag {d['lag_ms']:.3g} ms {pct(shares['lag'])}, noise {pct(shares['noise'])}, "
+            f"bias {pct(shares['bias'])} of the error's mean square, mostly {largest}")
+    if d["series"] != "raw":
+        text += (f"; with each series' own lag removed the error is {pct(d['lag_removed_over_raw'])} "
+                 "of the raw one's")
+    return text
 
 
 def _long(paper, r):
@@ -320,17 +348,22 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
               and q["quantisation_over_sd"] > 0.5]
     if coarse:
         out += ["", f"Coarse quantisation in {len(coarse)} log(s) ({', '.join(q['log'] for q in coarse)}): "
-                f"steps of up to {max(q['quantisation_step_dps'] for q in coarse):.3g} deg/s against an "
-                "output standard deviation below twice that; the variances include the rounding "
-                "(q^2/12 for a uniform error)."]
+                f"steps of up to {max(q['quantisation_step_dps'] for q in coarse):.3g} deg/s against a "
+                "noise standard deviation (a motion log's: of its residual) below twice that; the "
+                "variances include the rounding (q^2/12 for a uniform error)."]
     if cal:
-        out += ["", "Gyro against the reference, y = b + sign scale w (least squares, Newey-West "
-                "standard errors):", ""]
+        out += ["", "Gyro against the reference, y = b + sign scale w(t - d) (least squares, the delay d "
+                "searched by cross-correlation and refined by a fractional shift of the reference; "
+                "Newey-West standard errors):", ""]
         out += markdown.table(
             ([c["log"], f"{c['bias_dps']:.4g} +- {c['bias_se_dps']:.2g}",
-              f"{c['scale']:.5g} +- {c['scale_se']:.2g}", f"{c['sign']:+d}", "yes" if c["applied"] else "no"]
+              f"{c['scale']:.5g} +- {c['scale_se']:.2g}", f"{c['sign']:+d}",
+              f"{c['delay_ms']:.3g} +- {c['delay_se_ms']:.2g}" if np.isfinite(c.get("delay_ms", np.nan))
+              else "",
+              "yes" if c["applied"] else "no"]
              for c in cal),
-            ["log", "bias (deg/s)", "scale", "sign", "applied before filtering"], "lrrrl")
+            ["log", "bias (deg/s)", "scale", "sign", "delay (ms)", "applied before filtering"], "lrrrrl")
+        out += delay_lines(cal)
         bad = [c["log"] for c in cal if c["sign"] < 0 or abs(c["scale"] - 1) > scale_tolerance]
         if bad:
             out += ["", f"Check the reference unit and sign of {', '.join(bad)}: a negative sign or a "
@@ -341,11 +374,58 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
     if residual:
         out += ["", f"Table 1 from the residual ({residual[0]['source']}), against the rate table:", ""]
         out += markdown.table(
-            ([f"{r['rate_dps']:g}", str(r["n"]), f"{r['var_dps2']:.4g}",
+            ([f"{r['rate_dps']:g}", str(r["n"]), f"{r['var_dps2']:.4g} +- {r.get('var_se_dps2', np.nan):.2g}",
+              g(r.get("var_unaligned_dps2", np.nan), ".4g"), pct(r.get("rate_of_change_share", np.nan)),
+              g(r.get("var_per_ms2_dps2", np.nan), ".3g"),
               g(r["rate_table_var_dps2"], ".4g") + (f" ({r['rate_table']})" if np.isfinite(
                   r["rate_table_var_dps2"]) else ""), g(r["over_rate_table"], ".3f")] for r in residual),
-            ["rate (deg/s)", "n", "residual variance", "rate table", "ratio"], "rrrrr")
+            ["rate (deg/s)", "n", "aligned residual variance", "without the delay", "rate-of-change share",
+             "added per ms^2 of offset", "rate table", "ratio"], "rrrrrrrr")
+        if "var_per_ms2_dps2" in residual[0]:
+            worst = max(residual, key=lambda r: r["var_per_ms2_dps2"])
+            out += ["", "Variances in (deg/s)^2. A remaining offset of d ms between gyro and reference adds "
+                    "(dw/dt)^2 d^2 to a bin's variance, the 'added per ms^2' column times d^2: up to "
+                    f"{worst['var_per_ms2_dps2']:.3g} (deg/s)^2 per ms^2 (at {worst['rate_dps']:g} deg/s); "
+                    "the fitted delay's own uncertainty adds at most "
+                    f"{max(r['delay_se_var_dps2'] for r in residual):.2g} (deg/s)^2. The rate-of-change "
+                    "share is the part of the unaligned residual variance that the alignment removed."]
     return out
+
+
+def delay_lines(cal: list[dict]) -> list[str]:
+    """Markdown lines: is the gyro's time offset one delay across the rig's runs
+    (:func:`calibration.delay_consistency`), and how much of it is the logger's hold."""
+    from .calibration import delay_consistency
+
+    rows = [c for c in cal if np.isfinite(c.get("delay_ms", np.nan))]
+    if not rows:
+        return []
+    c = delay_consistency([r["delay_ms"] for r in rows], [r["delay_se_ms"] for r in rows])
+    if c["runs"] == 0:
+        return []
+    out = []
+    lag = "lags" if c["mean_ms"] >= 0 else "leads"
+    if c["runs"] == 1:
+        out.append(f"The gyro {lag} the reference by {abs(c['mean_ms']):.3g} +- {c['se_ms']:.2g} ms "
+                   "(one run).")
+    elif c["consistent"]:
+        out.append(f"One delay across the {c['runs']} runs: the gyro {lag} the reference by "
+                   f"{abs(c['mean_ms']):.3g} +- {c['se_ms']:.2g} ms (weighted mean; the runs agree within "
+                   f"their standard errors, chi^2 = {c['chi2']:.3g} on {c['runs'] - 1} dof).")
+    else:
+        out.append(f"The delay differs between the {c['runs']} runs ({c['min_ms']:.3g} to {c['max_ms']:.3g} "
+                   f"ms; chi^2 = {c['chi2']:.3g} on {c['runs'] - 1} dof, beyond their standard errors): "
+                   "each run is aligned with its own.")
+    held = [r for r in rows if r.get("hold_delay_ms", 0) > 0]
+    if held:
+        out.append(f"Of it, sample-and-hold accounts for {held[0]['hold_delay_ms']:.3g} ms in "
+                   f"{', '.join(r['log'] for r in held)} (a value held h samples is on average (h - 1) / 2 "
+                   "samples old); the rest is the sensor's and the loggers'.")
+    limit = [r["log"] for r in rows if r.get("delay_at_limit")]
+    if limit:
+        out.append(f"The delay of {', '.join(limit)} is at the end of the search range: widen "
+                   "calibration.max_delay_ms.")
+    return ["", " ".join(out)]
 
 
 def logs_section(summaries: dict, logs: dict) -> list[str]:

@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: A gyro dataset manifest. Paths in the log lists are relative to data_dir.
 type: object
 additionalProperties: false
-required: [name, sensor, sample_rate_hz, gyro_unit, reader, constant_rate_logs]
+required: [name, sensor, sample_rate_hz, gyro_unit, reader]
 definitions:
   column: {oneOf: [{type: string}, {type: integer, minimum: 0}]}
   t_start_s: {type: number, minimum: 0, description: "keep samples from this time (s from the log's first sample)"}
@@ -53,10 +53,11 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: gyro against the reference of each changing-rate log (bias, scale, sign by least squares)
+    description: gyro against the reference of each changing-rate log (bias, scale, sign and time offset by least squares)
     properties:
-      apply: {type: boolean, default: false, description: "filter the calibrated output (y - b) / (sign scale) instead of the raw one"}
+      apply: {type: boolean, default: false, description: "filter the calibrated output (y - b) / (sign scale) instead of the raw one, against the reference delayed by the fitted offset"}
       scale_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1, description: "warn when the fitted scale differs from 1 by more"}
+      max_delay_ms: {type: number, minimum: 0, default: 100, description: "the gyro's time offset against the reference is searched within +- this (ms; positive: the gyro lags)"}
   residual_variance:
     type: object
     additionalProperties: false
@@ -78,7 +79,8 @@ properties:
       constant_rate_dps: {type: number}
   constant_rate_logs:
     type: array
-    minItems: 1
+    default: []
+    description: "optional when changing-rate logs (with a reference) or long logs are given: the models then come from those"
     items:
       type: object
       additionalProperties: false
