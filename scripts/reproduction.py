@@ -100,6 +100,11 @@ def main(smk):
     if has("baselines"):
         extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"),
                                               MS_PER_S * smk.params.max_lag_s)
+    if has("tradeoff_verdicts"):
+        extra += reproduction.tradeoff_section(
+            pd.read_csv(inp.tradeoff_verdicts).to_dict("records"),
+            pd.read_csv(inp.lag_budget).to_dict("records"),
+            pd.read_csv(inp.intervals).to_dict("records"), smk.params.tradeoff_level)
     if has("monte_carlo"):
         extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     elif has("simulation"):

@@ -21,6 +21,19 @@ def first_order_lowpass(z, alpha):
     return _smooth(z, float(alpha)) if z.size else z.copy()
 
 
+def second_order_lowpass(z, alpha):
+    """Two :func:`first_order_lowpass` stages of the same ``alpha`` in cascade (critically
+    damped second order), causal::
+
+        H(z) = (alpha / (1 - a z^-1))^2,   a = 1 - alpha
+
+    Its ramp lag is twice a stage's, 2 (1 - alpha) / alpha samples, and it keeps
+    alpha^4 (1 + a^2) / (1 - a^2)^3 of a white noise's variance (sum of h_k^2 with
+    h_k = alpha^2 (k + 1) a^k).
+    """
+    return first_order_lowpass(first_order_lowpass(z, alpha), alpha)
+
+
 @numba.njit(cache=True, nogil=True)
 def _smooth(z, alpha):
     # As scipy.signal.lfilter([alpha], [1, alpha - 1]) computes it (tested), whose import

@@ -34,13 +34,45 @@ def estimate_lag(y: np.ndarray, ref: np.ndarray, max_lag: int) -> float:
     minimises var(y - ref delayed by L) (the peak of their cross-covariance, without the
     shrinking-overlap bias of a raw correlation sum), refined by a parabola."""
     lags = np.arange(-max_lag, max_lag + 1)
-    cost = np.array([np.var(y - shift(ref, L)) for L in lags])
+    cost = lag_costs(y, ref, max_lag)
     i = int(np.argmin(cost))
     frac = 0.0
     if 0 < i < lags.size - 1:
         den = cost[i - 1] - 2 * cost[i] + cost[i + 1]
         frac = 0.5 * (cost[i - 1] - cost[i + 1]) / den if den > 0 else 0.0
     return float(lags[i] + frac)
+
+
+def lag_costs(y: np.ndarray, ref: np.ndarray, max_lag: int) -> np.ndarray:
+    """var(y - shift(ref, L)) (ddof 0) for the integer lags L = -max_lag..max_lag, from sums
+    instead of 2 max_lag + 1 shifted copies. With r_L = shift(ref, L) (ends held, so for
+    L >= 0 the first L samples are r_0) and C the cumulative sums::
+
+        n var(y - r_L) = S_yy - 2 S_yr(L) + S_rr(L) - (S_y - S_r(L))^2 / n
+        L >= 0:  S_r(L) = L r_0 + C_r[n - L],    S_yr(L) = r_0 C_y[L] + y[L:] . r[:n-L]
+        L < 0:   S_r(L) = C_r[n] - C_r[l] + l r_{n-1},
+                 S_yr(L) = y[:n-l] . r[l:] + r_{n-1} (C_y[n] - C_y[n-l]),   l = -L
+
+    (S_rr as S_r with r^2). Both series are first centred on the mean of ref, which changes
+    no variance and keeps the sums small."""
+    c = float(np.mean(ref))
+    y, r = np.asarray(y, dtype=float) - c, np.asarray(ref, dtype=float) - c
+    n = y.size
+    max_lag = min(int(max_lag), n - 1)
+    cy, cr, crr = (np.concatenate([[0.0], np.cumsum(v)]) for v in (y, r, r * r))
+    syy, r0, r1 = float(y @ y), r[0], r[-1]
+    cost = np.empty(2 * max_lag + 1)
+    for i, L in enumerate(range(-max_lag, max_lag + 1)):
+        if L >= 0:
+            sr, srr = L * r0 + cr[n - L], L * r0 * r0 + crr[n - L]
+            syr = r0 * cy[L] + y[L:] @ r[:n - L]
+        else:
+            lo = -L
+            sr, srr = cr[n] - cr[lo] + lo * r1, crr[n] - crr[lo] + lo * r1 * r1
+            syr = y[:n - lo] @ r[lo:] + r1 * (cy[n] - cy[n - lo])
+        d = cy[n] - sr
+        cost[i] = (syy - 2.0 * syr + srr - d * d / n) / n
+    return cost
 
 
 def shift(ref: np.ndarray, lag: float) -> np.ndarray:

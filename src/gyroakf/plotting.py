@@ -233,6 +233,57 @@ def baselines(df, max_lag_ms: float | None = None):
     return fig
 
 
+TRADEOFF_NAMES = {"lowpass1": "1st-order low-pass", "lowpass2": "2nd-order low-pass",
+                  "movmean": "moving average", "kf": "KF (R/q)", "akf": "A-KF (scale of V)",
+                  "sage_husa": "Sage-Husa (b)", "iae": "IAE (window)",
+                  "vb": "VB (rho)", "rts": "RTS smoother (offline)"}
+
+
+def tradeoff(df, printed: dict):
+    """Constant-rate variance ratio against lag on the changing-rate run (the rows of
+    :func:`gyroakf.tradeoff.sweep`): a curve per family and model source (hollow: status not
+    ok), the Pareto frontier, the paper's two configurations (stars) and the paper's printed
+    Table 2 ratios (``printed``: reported_numbers' constant_rate_40dps; no lag printed, so
+    lines). Without a lag: the ratio against each family's setting number."""
+    fig, ax = figure(figsize=(8.0, 5.0))
+    has_lag = bool(df.lag_ms.notna().any())
+    grid = df[~df.paper_point.astype(bool)]
+    colors = dict(zip(TRADEOFF_NAMES, plt.get_cmap("tab10").colors))
+    first_source = next((s for s in grid.model_source if s != "none"), "")
+    for (f, source), g in grid.groupby(["filter", "model_source"], sort=False):
+        g = g.sort_values("value")
+        x = g.lag_ms.to_numpy() if has_lag else np.arange(len(g))
+        ok = (g.status == "ok").to_numpy()
+        style = "--" if f == "rts" else "-" if source in ("none", first_source) else ":"
+        label = TRADEOFF_NAMES.get(f, f) + (f" [{source}]" if source != "none" else "")
+        line, = ax.plot(x, g.var_ratio, style, color=colors.get(f, "k"), lw=0.9, label=label)
+        ax.plot(x[ok], g.var_ratio[ok], "o", ms=3, color=line.get_color())
+        ax.plot(x[~ok], g.var_ratio[~ok], "o", ms=4, mfc="none", color=line.get_color())
+    if has_lag:
+        front = df[df.on_frontier.astype(bool)].sort_values("lag_ms")
+        ax.step(front.lag_ms, front.var_ratio, where="post", color="k", lw=2.2, alpha=0.35,
+                label="Pareto frontier (causal)")
+        for r in df[df.paper_point.astype(bool)].itertuples():
+            ax.plot(r.lag_ms, r.var_ratio, "*", ms=13, color=COLORS.get(r.filter, "k"), mec="k", mew=0.5,
+                    label=f"paper's {LABELS.get(r.filter, r.filter)} ({r.model_source})")
+        ax.set_xscale("symlog", linthresh=1.0)
+        ax.set_xlabel("lag on the changing-rate run (ms)")
+    else:
+        ax.set_xlabel("setting number (each family's knob, ascending); "
+                      "no changing-rate run: lag not available")
+    raw = float(printed["raw_variance"])
+    for k, name in (("kf_variance", "KF"), ("akf_variance", "A-KF")):
+        v = float(printed[k]) / raw
+        ax.axhline(v, color=COLORS["paper"], ls=":" if name == "KF" else "-.", lw=1.0,
+                   label=f"paper's printed {name}/raw, Table 2 ({v:.3g}; no lag printed)")
+    ax.set_yscale("log")
+    ax.set_ylabel("var(filtered) / var(raw), constant-rate run")
+    ax.set_title("Noise against lag: every filter family over its knob")
+    ax.legend(fontsize=6, ncol=2, loc="lower left")
+    fig.tight_layout()
+    return fig
+
+
 def monte_carlo(rows: list[dict], paper: dict):
     """Spread of the KF/raw and A-KF/raw ratios over replicates (a row each, as
     :func:`gyroakf.montecarlo.replicate` returns them), paper values marked."""

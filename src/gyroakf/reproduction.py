@@ -424,6 +424,84 @@ def baselines_section(rows: list[dict], max_lag_ms: float | None = None) -> list
     return out
 
 
+def _iv(v, lo, hi) -> str:
+    """A ratio with its interval: 0.148 [0.142, 0.155]."""
+    if v is None or not np.isfinite(v):
+        return ""
+    return f"{v:.3g} [{lo:.3g}, {hi:.3g}]" if np.isfinite(lo) and np.isfinite(hi) else f"{v:.3g}"
+
+
+def tradeoff_section(verdicts: list[dict], budgets: list[dict], intervals: list[dict],
+                     level: float) -> list[str]:
+    """Markdown lines: the paper's KF and A-KF against the noise-lag frontier of every filter
+    family (tables/tradeoff_verdicts.csv), the lag budgets (tables/lag_budget.csv), and the
+    bootstrap intervals of the filtered ratios (tables/intervals.csv), each sentence from
+    those tables."""
+    names = {"kf": "KF", "akf": "A-KF"}
+    out = ["", "## Beyond the paper: noise against lag (every filter family)", ""]
+    pc = f"{100 * level:.0f} %"
+    for v in verdicts:
+        who = f"The paper's {names[v['filter']]} ({v['model_source']} model)"
+        if not np.isfinite(v["lag_ms"]):
+            kept = _iv(v["var_ratio"], v["var_ratio_lo"], v["var_ratio_hi"])
+            out.append(f"- {who} keeps {kept} of the raw "
+                       f"variance ({pc} interval); {v['status']}, so its place on the frontier is not known.")
+            continue
+        over = v["over_frontier"]
+        where = ("on the frontier" if v["on_frontier"] else
+                 f"{over:.3g}x above the frontier ({v['frontier_filter']} reaches "
+                 f"{v['frontier_var_ratio']:.3g} "
+                 "at that lag or less)")
+        if not v["on_frontier"]:
+            where += (", within its interval" if v["frontier_in_interval"] else ", beyond its interval")
+        lp = v["over_lowpass1"]
+        lp_text = ("no first-order low-pass setting spans that lag" if not np.isfinite(lp) else
+                   f"a first-order low-pass of equal lag keeps {v['lowpass1_at_equal_lag']:.3g}: the "
+                   f"{names[v['filter']]} keeps {lp:.3g}x as much noise"
+                   + (f" ({abs(lp - 1) * 100:.0f} % {'less' if lp < 1 else 'more'})" if 0.5 < lp < 2 else ""))
+        out.append(f"- {who} lags {v['lag_ms']:.3g} ms on the changing-rate run and keeps "
+                   f"{_iv(v['var_ratio'], v['var_ratio_lo'], v['var_ratio_hi'])} of the raw variance at the "
+                   f"constant rate ({pc} interval): {where}; {lp_text}.")
+    first = budgets[0]["paper_model_source"] if budgets else ""
+    rows = [b for b in budgets if b["paper_model_source"] == first]
+    if rows and any(np.isfinite(b["paper_lag_ms"]) for b in rows):
+        out += ["", "Lag budgets: the least noise within each budget (causal filters), and the paper's "
+                f"filters ({first} model) against it (tables/lag_budget.csv).", ""]
+        by = {}
+        for b in rows:
+            by.setdefault(b["budget_ms"], {})[b["paper_filter"]] = b
+        table = []
+        for budget, d in by.items():
+            b = next(iter(d.values()))
+            best = "none"
+            if isinstance(b["best_filter"], str):  # empty (read as NaN) when nothing is within the budget
+                source = "" if b["best_model_source"] == "none" else f" ({b['best_model_source']})"
+                best = f"{b['best_filter']}{source}, {b['best_setting']}"
+            lag = "" if not np.isfinite(b["best_lag_ms"]) else f"{b['best_lag_ms']:.3g}"
+            cells = [f"{budget:g}", best, lag,
+                     _iv(b["best_var_ratio"], b["best_var_ratio_lo"], b["best_var_ratio_hi"])]
+            for f in ("kf", "akf"):
+                p = d.get(f)
+                cells.append("" if p is None else ("within, " if p["paper_within_budget"] else "over, ")
+                             + f"{p['paper_over_best']:.3g}x")
+            table.append(cells)
+        out += markdown.table(table, ["budget (ms)", "best filter, setting", "its lag (ms)",
+                                      f"its var ratio [{pc}]", "paper KF: budget, / best",
+                                      "paper A-KF: budget, / best"], "rlrrrr")
+    if intervals:
+        out += ["", f"Intervals on this record ({pc} moving-block bootstrap, tables/intervals.csv): "
+                "is the A-KF's difference from the KF larger than its interval?", ""]
+        for r in intervals:
+            if r["ratio"] != "akf_minus_kf_over_raw":
+                continue
+            larger = r["exceeds_interval"] in (True, "True")
+            verdict = "larger than its interval" if larger else "within its interval"
+            out.append(f"- {r['experiment']} ({r['log']}, {r['model_source']} model): A-KF/raw - KF/raw = "
+                       f"{r['estimate']:.3g} [{r['lo']:.3g}, {r['hi']:.3g}] ({r['measure']}, blocks of "
+                       f"{r['block_samples']} samples): {verdict}.")
+    return out
+
+
 def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
                     extra: list[str] | None = None, lead: list[str] | None = None) -> str:
     """The comparison as a Markdown document; ``lead`` paragraphs come first (the summary of

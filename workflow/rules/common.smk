@@ -141,6 +141,7 @@ def dataset_rules(ds):
     names += ["residual_variance"] if "changing" in exps else []
     names += [f"allan_{rule_id(ds)}"] if "long" in exps else []
     names += [f"experiments_{rule_id(ds)}", "baselines"] if exps else []
+    names += ["tradeoff"] if "constant" in exps else []
     names += ["monte_carlo"] if monte_carlo_on(ds) else []
     names += ["imu_noise"] if imu_log(ds) else []
     return names
@@ -279,6 +280,10 @@ def reproduction_inputs(wc):
                 "allan_ratios": output_of(allan, ds, "ratios"), "allan_terms": output_of(allan, ds, "terms")}
     if exps:
         inp["baselines"] = output_of("baselines", ds, "table")
+    if "constant" in exps:
+        inp |= {"tradeoff_verdicts": output_of("tradeoff", ds, "verdicts"),
+                "lag_budget": output_of("tradeoff", ds, "budget"),
+                "intervals": output_of("tradeoff", ds, "intervals")}
     if ds in SIMULATED:
         inp["simulation"] = f"results/{ds}/raw/simulation.json"
         if monte_carlo_on(ds):

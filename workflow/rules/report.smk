@@ -14,6 +14,7 @@ rule reproduction:
         scale_tolerance=lambda wc: MANIFESTS[wc.ds]["calibration"]["scale_tolerance"],
         logs=lambda wc: {k: log_ids(wc.ds, k) for k in ("constant", "changing", "long")},
         movmean_window_s=config["experiments"]["movmean_window_s"],
+        tradeoff_level=config["tradeoff"]["level"],
         monte_carlo_off=lambda wc: ("manifest simulate.monte_carlo: false"
                                     if wc.ds in SIMULATED and not MANIFESTS[wc.ds]["simulate"]["monte_carlo"]
                                     else f"config monte_carlo.replicates: {config['monte_carlo']['replicates']}"),

@@ -105,6 +105,25 @@ properties:
           r_over_q_min: {type: number, exclusiveMinimum: 0, default: 0.01}
           r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0}
           points: {type: integer, minimum: 3, default: 49}
+  tradeoff:
+    description: the noise-versus-lag trade-off of every filter family (gyroakf.tradeoff, docs/tradeoff.md)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      settings: {type: integer, minimum: 8, maximum: 40, default: 8, description: "points of each family's log grid"}
+      lowpass_tau_s: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, default: [0.002, 0.5], description: "time constant range of lowpass1 and lowpass2 (each stage)"}
+      movmean_window_s: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, default: [0.02, 1.0], description: "moving-average window range (whole samples, at least 2; widened at low sample rates to give 'settings' windows)"}
+      iae_window_s: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, default: [0.2, 20.0], description: "IAE window range"}
+      r_over_q: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, default: [0.01, 10000.0], description: "R/q range of the KF and the RTS smoother"}
+      akf_scale: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2, maxItems: 2, default: [0.01, 100.0], description: "range of the scale s of the A-KF's R_k = s V(w_k)"}
+      sage_husa_one_minus_b: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 2, maxItems: 2, default: [0.0001, 0.3], description: "range of 1 - b, Sage-Husa's forgetting"}
+      vb_one_minus_rho: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 2, maxItems: 2, default: [0.00001, 0.1], description: "range of 1 - rho, the VB filter's forgetting"}
+      budgets_ms: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [5, 10, 20, 50, 100], description: "lag budgets of tables/lag_budget.csv"}
+      long_max_samples: {type: integer, minimum: 100, default: 30000, description: "the sweep's long-run ratio uses the first this many samples of the long log (bounds the stage's time; the intervals table uses the whole log)"}
+      bootstrap_replicas: {type: integer, minimum: 0, default: 200, description: "moving-block bootstrap replicas of every interval (0: none)"}
+      level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "coverage of the intervals"}
+      seed: {type: integer, default: 1}
   hypotheses:
     description: the forensic table of the paper's filtered numbers under each simulated sensor hypothesis (gyroakf.forensic)
     type: object

@@ -1,0 +1,40 @@
+"""The noise-versus-lag trade-off of every filter family on one dataset
+(:func:`gyroakf.tradeoff.stage`): the sweep, the lag budgets, the paper's points against the
+frontier, the bootstrap intervals of every filtered run's ratios, and the figure."""
+import logging
+
+import pandas as pd
+
+from gyroakf import iae, jit, kalman, lowpass, paper, plotting, rts, sage_husa, tradeoff, vb
+from gyroakf.io import read_json, read_npz, save_figure, write_csv
+from gyroakf.rulekit import run
+
+
+def main(smk):
+    inp, cfg = smk.input, smk.params.cfg
+    arima, variance = read_json(inp.arima), read_json(inp.variance)
+    jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf, rts.rts_smoother, sage_husa.sage_husa,
+                        iae.innovation_adaptive, vb.vb_adaptive, lowpass.first_order_lowpass)
+    models = {s: kalman.filter_model(arima, variance, s, smk.params.filter["r_static"])
+              for s in smk.params.sources}
+    runs = {"constant": read_npz(inp.constant)["rate_dps"], "changing": None, "long": None}
+    if hasattr(inp, "changing"):
+        c = read_npz(inp.changing)
+        runs["changing"] = (c["rate_dps"], c["ref_dps"])
+    if hasattr(inp, "long"):
+        runs["long"] = read_npz(inp.long)["rate_dps"]
+    filtered = [{**r, **read_npz(getattr(inp, r["key"]))} for r in smk.params.runs]
+    out = tradeoff.stage(runs, models, filtered, smk.params.fs_hz, cfg)
+    for v in out["verdicts"]:
+        logging.info("%s (%s): lag %.4g ms, var ratio %.4g, %.3gx the frontier (%s), %.3gx a first-order "
+                     "low-pass of equal lag", v["filter"], v["model_source"], v["lag_ms"], v["var_ratio"],
+                     v["over_frontier"], v["frontier_filter"], v["over_lowpass1"])
+    df = pd.DataFrame(out["tradeoff"])
+    write_csv(smk.output.table, df)
+    write_csv(smk.output.budget, out["lag_budget"])
+    write_csv(smk.output.verdicts, out["verdicts"])
+    write_csv(smk.output.intervals, out["intervals"])
+    save_figure(plotting.tradeoff(df, paper.numbers()["constant_rate_40dps"]), smk.output.fig)
+
+
+run(main, snakemake)  # noqa: F821
