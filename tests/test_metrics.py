@@ -44,3 +44,18 @@ def test_despike_replaces_only_outliers():
     clean, bad = ingest.despike(y, 8.0)
     assert list(bad) == [100, 2000]
     assert abs(clean[100]) < 2 and np.array_equal(np.delete(clean, bad), np.delete(y, bad))
+
+
+def test_lag_costs_equal_shifted_variances():
+    """The costs from sums are the variances of y minus each shifted reference (ends held),
+    for leads and lags and a search wider than what a short record allows."""
+    rng = np.random.default_rng(3)
+    t = np.arange(3000) / 100.0
+    ref = np.interp(t, [0, 5, 15, 18, 28, 30], [3, 3, 150, 150, 3, 3])
+    y = metrics.shift(ref, -4.6) + rng.normal(0, 0.2, t.size)
+    for max_lag in (0, 7, 250):
+        brute = np.array([np.var(y - metrics.shift(ref, L)) for L in range(-max_lag, max_lag + 1)])
+        np.testing.assert_allclose(metrics.lag_costs(y, ref, max_lag), brute, rtol=1e-7)
+    assert np.argmin(metrics.lag_costs(y, ref, 50)) - 50 == -5
+    short = metrics.lag_costs(y[:20], ref[:20], 40)  # capped at n - 1 lags either way
+    assert short.size == 2 * 19 + 1

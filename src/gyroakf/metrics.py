@@ -33,6 +33,7 @@ def estimate_lag(y: np.ndarray, ref: np.ndarray, max_lag: int) -> float:
     """Delay of y behind ref in samples: the integer lag L in [-max_lag, max_lag] that
     minimises var(y - ref delayed by L) (the peak of their cross-covariance, without the
     shrinking-overlap bias of a raw correlation sum), refined by a parabola."""
+    max_lag = min(int(max_lag), y.size - 1)
     lags = np.arange(-max_lag, max_lag + 1)
     cost = lag_costs(y, ref, max_lag)
     i = int(np.argmin(cost))

@@ -267,7 +267,11 @@ def tradeoff(df, printed: dict):
             ax.plot(r.lag_ms, r.var_ratio, "*", ms=13, color=COLORS.get(r.filter, "k"), mec="k", mew=0.5,
                     label=f"paper's {LABELS.get(r.filter, r.filter)} ({r.model_source})")
         ax.set_xscale("symlog", linthresh=1.0)
-        ax.set_xlabel("lag on the changing-rate run (ms)")
+        # The offline smoother can lead by seconds at a large R/q: the axis keeps to the causal lags.
+        causal = df.lag_ms[df.causal.astype(bool)]
+        ax.set_xlim(min(-1.0, 2.0 * causal.min()), 1.5 * df.lag_ms.max())
+        ax.set_xlabel("lag on the changing-rate run (ms; offline RTS points leading by more are off the "
+                      "left edge)")
     else:
         ax.set_xlabel("setting number (each family's knob, ascending); "
                       "no changing-rate run: lag not available")

@@ -7,7 +7,9 @@ as the paper's experiments measure KF and A-KF (first ``burn_in_s`` dropped)::
     var_ratio      = var(y) / var(z)                 constant-rate run (raw = 1)
     lag_ms         = lag of y behind the reference     changing-rate run, from
     err_var_ratio  = var(y - ref) / var(z - ref)       :func:`metrics.error_decomposition`
-    long_var_ratio = var(y) / var(z)                 long run (its first ``long_max_samples``)
+    long_var_ratio = var(y) / var(z)                 long run
+
+(the constant-rate and long runs cut to their first ``max_samples``: the stage's time).
 
 Families and knobs (``value``):
 
@@ -108,11 +110,13 @@ def apply(family: str, value: float, z: np.ndarray, model: dict, fs_hz: float,
 
 
 def runs_after_burn_in(runs: dict, fs_hz: float, cfg: dict) -> dict:
-    """The runs as the sweep uses them: the long run cut to its first ``long_max_samples``
-    (bounding the sweep's time), and the burn-in length in samples."""
+    """The runs as the sweep uses them: the constant-rate and long runs cut to their first
+    ``max_samples`` (bounding the sweep's time; the changing-rate run is kept whole, its
+    profile is the point), the burn-in length in samples, and the raw series' blocks."""
     out = dict(runs)
-    if out.get("long") is not None:
-        out["long"] = out["long"][:cfg["long_max_samples"]]
+    for key in ("constant", "long"):
+        if out.get(key) is not None:
+            out[key] = out[key][:cfg["max_samples"]]
     b = out["burn_in"] = samples(cfg["burn_in_s"], fs_hz)
     # The raw series' bootstrap block lengths, the same for every setting.
     out["blocks"] = {}

@@ -120,7 +120,7 @@ properties:
       sage_husa_one_minus_b: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 2, maxItems: 2, default: [0.0001, 0.3], description: "range of 1 - b, Sage-Husa's forgetting"}
       vb_one_minus_rho: {type: array, items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}, minItems: 2, maxItems: 2, default: [0.00001, 0.1], description: "range of 1 - rho, the VB filter's forgetting"}
       budgets_ms: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [5, 10, 20, 50, 100], description: "lag budgets of tables/lag_budget.csv"}
-      long_max_samples: {type: integer, minimum: 100, default: 30000, description: "the sweep's long-run ratio uses the first this many samples of the long log (bounds the stage's time; the intervals table uses the whole log)"}
+      max_samples: {type: integer, minimum: 1000, default: 30000, description: "the sweep uses the first this many samples of the constant-rate and the long log (bounds the stage's time; the changing-rate log is used whole, and the intervals table uses every log whole)"}
       bootstrap_replicas: {type: integer, minimum: 0, default: 200, description: "moving-block bootstrap replicas of every interval (0: none)"}
       level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "coverage of the intervals"}
       seed: {type: integer, default: 1}
