@@ -100,7 +100,7 @@ def test_paper_points_and_frontier(rows):
     front = [r for r in rows if r["on_frontier"]]
     assert front and not any(r["filter"] == "rts" for r in front)
     for r in front:  # no candidate setting both lags less and keeps less noise
-        assert not any(o["lag_ms"] <= r["lag_ms"] and o["var_ratio"] < r["var_ratio"] * (1 - 1e-9)
+        assert not any(abs(o["lag_ms"]) <= abs(r["lag_ms"]) and o["var_ratio"] < r["var_ratio"] * (1 - 1e-9)
                        for o in rows if tradeoff.eligible(o))
     for v in tradeoff.verdicts(rows):
         assert v["over_frontier"] >= 1 - 1e-9 or v["on_frontier"]
@@ -115,8 +115,8 @@ def test_lag_budget(rows):
     best = [t["best_var_ratio"] for t in table[::4]]
     assert np.all(np.diff(best) <= 0)  # a longer budget never does worse
     for t in table:
-        assert t["best_lag_ms"] <= t["budget_ms"] and t["status"] == "ok"
-        assert t["paper_within_budget"] == (t["paper_lag_ms"] <= t["budget_ms"])
+        assert abs(t["best_lag_ms"]) <= t["budget_ms"] and t["status"] == "ok"
+        assert t["paper_within_budget"] == (abs(t["paper_lag_ms"]) <= t["budget_ms"])
         if t["paper_within_budget"]:
             assert t["paper_over_best"] >= 1 - 1e-12
 
@@ -177,11 +177,11 @@ def test_experiment_intervals_difference():
     same = tradeoff.experiment_intervals({"raw": raw, "kf": kf, "akf": kf.copy()}, "constant", FS, 0.0,
                                          100, 0.9, 1)
     diff = {r["ratio"]: r for r in same}["akf_minus_kf_over_raw"]
-    assert diff["estimate"] == 0 and not diff["exceeds_interval"]
+    assert diff["estimate"] == 0 and diff["identical"] and not diff["exceeds_interval"]
     other = tradeoff.experiment_intervals({"raw": raw, "kf": kf, "akf": 0.5 * kf}, "constant", FS, 0.0,
                                           100, 0.9, 1)
     by = {r["ratio"]: r for r in other}
     assert by["akf_over_kf"]["estimate"] == pytest.approx(0.25)
-    assert by["akf_minus_kf_over_raw"]["exceeds_interval"]
+    assert by["akf_minus_kf_over_raw"]["exceeds_interval"] and not by["akf_over_kf"]["identical"]
     for r in other:
         assert r["lo"] <= r["estimate"] <= r["hi"]

@@ -29,6 +29,7 @@ CONFIG = {"datasets": ["tiny-sim.yaml"],
           "timeseries": {"max_ar_order": 4},
           "monte_carlo": {"replicates": 3, "first_seed": 7},  # 7: the manifest's own seed
           "allan": {"bootstrap_replicas": 5},
+          "tradeoff": {"bootstrap_replicas": 50},
           "experiments": {"changing_zoom_s": [5, 10], "sensitivity": {"points": 7}}}
 
 
@@ -79,6 +80,41 @@ def test_outputs(tiny):
     t2 = pd.read_csv(r / "tables/table2_constant_rate.csv")
     assert set(t2.model_source) == {"fitted", "paper"}
     assert ((t2.kf_over_raw > 0) & (t2.kf_over_raw < 1.5)).all()
+
+
+def test_tradeoff_outputs(tiny):
+    """The trade-off stage: every family over at least 8 settings, the paper's points the filter
+    stage's KF and A-KF (Table 2's ratios), lag budgets, an interval for every filtered run."""
+    r = tiny / "results/tiny-sim"
+    t = pd.read_csv(r / "tables/tradeoff.csv", keep_default_na=False, na_values=[""])
+    assert list(t.columns[:7]) == ["filter", "model_source", "knob", "setting", "value", "lag_ms",
+                                   "var_ratio"]
+    for col in ("err_var_ratio", "long_var_ratio", "status", "paper_point", "on_frontier"):
+        assert col in t
+    grid = t[~t.paper_point]
+    sizes = grid.groupby(["filter", "model_source"]).size()
+    assert set(grid["filter"]) == {"lowpass1", "lowpass2", "movmean", "kf", "akf", "sage_husa", "iae", "vb",
+                                   "rts"}
+    assert (sizes >= 8).all() and set(grid.query("filter == 'kf'").model_source) == {"fitted", "paper"}
+    ok = t.query("status == 'ok'")
+    # (A percentile interval need not hold the estimate: the most smoothed settings' blocks
+    # are a large part of this 20 s record.)
+    assert ok.lag_ms.notna().all() and (ok.var_ratio_lo <= ok.var_ratio_hi).all()
+    t2 = pd.read_csv(r / "tables/table2_constant_rate.csv").query("metric == 'var'").set_index("model_source")
+    for p in t[t.paper_point].itertuples():
+        assert p.var_ratio == pytest.approx(t2.loc[p.model_source, f"{p.filter}_over_raw"], rel=1e-9)
+    assert t.on_frontier.any() and not t.query("filter == 'rts'").on_frontier.any()
+    budget = pd.read_csv(r / "tables/lag_budget.csv")
+    assert sorted(set(budget.budget_ms)) == [5, 10, 20, 50, 100] and len(budget) == 5 * 4
+    iv = pd.read_csv(r / "tables/intervals.csv")
+    assert len(iv) == 3 * 2 * 4 and (iv.lo <= iv.hi).all()
+    c = iv.query("experiment == 'constant' and ratio == 'kf_over_raw'").set_index("model_source")
+    for source in ("fitted", "paper"):
+        assert c.loc[source, "estimate"] == pytest.approx(t2.loc[source, "kf_over_raw"], rel=1e-9)
+    assert (r / "figures/tradeoff.png").stat().st_size > 0
+    assert len(pd.read_csv(r / "tables/tradeoff_verdicts.csv")) == 4
+    md = (r / "reproduction.md").read_text()
+    assert "noise against lag" in md and "A-KF/raw - KF/raw beyond its interval?" in md
 
 
 def test_monte_carlo_replicate_of_the_dataset_seed_is_the_pipeline(tiny):

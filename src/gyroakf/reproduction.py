@@ -489,16 +489,24 @@ def tradeoff_section(verdicts: list[dict], budgets: list[dict], intervals: list[
                                       f"its var ratio [{pc}]", "paper KF: budget, / best",
                                       "paper A-KF: budget, / best"], "rlrrrr")
     if intervals:
-        out += ["", f"Intervals on this record ({pc} moving-block bootstrap, tables/intervals.csv): "
-                "is the A-KF's difference from the KF larger than its interval?", ""]
+        out += ["", f"Intervals on this record ({pc} moving-block bootstrap, raw, KF and A-KF resampled "
+                "together; tables/intervals.csv). The last column: is the A-KF's difference from the KF "
+                "larger than its interval?", ""]
+        runs: dict = {}
         for r in intervals:
-            if r["ratio"] != "akf_minus_kf_over_raw":
-                continue
-            larger = r["exceeds_interval"] in (True, "True")
-            verdict = "larger than its interval" if larger else "within its interval"
-            out.append(f"- {r['experiment']} ({r['log']}, {r['model_source']} model): A-KF/raw - KF/raw = "
-                       f"{r['estimate']:.3g} [{r['lo']:.3g}, {r['hi']:.3g}] ({r['measure']}, blocks of "
-                       f"{r['block_samples']} samples): {verdict}.")
+            runs.setdefault((r["experiment"], r["log"], r["model_source"]), {})[r["ratio"]] = r
+        table = []
+        for (experiment, log, source), by in runs.items():
+            d = by["akf_minus_kf_over_raw"]
+            verdict = ("identical to round-off" if d["identical"] in (True, "True") else
+                       ("yes" if d["exceeds_interval"] in (True, "True") else "no")
+                       + f": {d['estimate']:.3g} [{d['lo']:.3g}, {d['hi']:.3g}]")
+            table.append([f"{experiment} ({d['measure']})", log, source,
+                          *(_iv(by[k]["estimate"], by[k]["lo"], by[k]["hi"])
+                            for k in ("kf_over_raw", "akf_over_raw", "akf_over_kf")),
+                          f"{d['block_samples']}", verdict])
+        out += markdown.table(table, ["experiment", "log", "model", "KF / raw", "A-KF / raw", "A-KF / KF",
+                                      "block", "A-KF/raw - KF/raw beyond its interval?"], "lllrrrrl")
     return out
 
 

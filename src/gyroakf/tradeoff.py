@@ -204,9 +204,17 @@ def sweep(runs: dict, models: dict, fs_hz: float, cfg: dict) -> list[dict]:
 
 
 def eligible(r: dict) -> bool:
-    """A frontier candidate: causal, 'ok', with a measured lag and variance ratio."""
+    """A frontier candidate: causal, 'ok', with a measured lag and variance ratio. A lag
+    counts by its size (:func:`delay`)."""
     return (r["causal"] and r["status"] == "ok" and np.isfinite(r["lag_ms"])
             and np.isfinite(r["var_ratio"]))
+
+
+def delay(r: dict) -> float:
+    """The size of a setting's lag: a causal filter that seems to lead the reference (a
+    negative lag, e.g. an adaptive filter thrown by the profile's corners) is as far from it
+    as one that lags by as much, and no nearer a lag budget."""
+    return abs(r["lag_ms"])
 
 
 def curves(rows: list[dict]) -> dict:
@@ -216,16 +224,18 @@ def curves(rows: list[dict]) -> dict:
     for r in rows:
         if eligible(r) and not r["paper_point"]:
             out.setdefault((r["filter"], r["model_source"]), []).append(r)
-    return {k: sorted(v, key=lambda r: r["lag_ms"]) for k, v in out.items()}
+    return {k: sorted(v, key=delay) for k, v in out.items()}
 
 
 def at_equal_lag(curve: list[dict], lag_ms: float) -> float:
-    """A family curve's variance ratio at ``lag_ms``: its log ratio interpolated in lag
-    between its settings (the family tuned to that lag); NaN outside their lag range."""
-    if len(curve) < 2 or not curve[0]["lag_ms"] <= lag_ms <= curve[-1]["lag_ms"]:
+    """A family curve's variance ratio at a lag of size ``lag_ms``: its log ratio
+    interpolated in :func:`delay` between its settings (the family tuned to that lag); NaN
+    outside their range."""
+    lag_ms = abs(lag_ms)
+    if len(curve) < 2 or not delay(curve[0]) <= lag_ms <= delay(curve[-1]):
         return float("nan")
-    return float(np.exp(np.interp(lag_ms, [r["lag_ms"] for r in curve],
-                                  [np.log(r["var_ratio"]) for r in curve])))
+    log_v = [np.log(r["var_ratio"]) for r in curve]
+    return float(np.exp(np.interp(lag_ms, [delay(r) for r in curve], log_v)))
 
 
 def frontier_at(rows: list[dict], lag_ms: float) -> tuple[float, str]:
@@ -235,7 +245,7 @@ def frontier_at(rows: list[dict], lag_ms: float) -> tuple[float, str]:
     best, who = np.inf, ""
     for (f, source), curve in curves(rows).items():
         name = f if source == NO_MODEL else f"{f} ({source})"
-        for v in [r["var_ratio"] for r in curve if r["lag_ms"] <= lag_ms] + [at_equal_lag(curve, lag_ms)]:
+        for v in [r["var_ratio"] for r in curve if delay(r) <= abs(lag_ms)] + [at_equal_lag(curve, lag_ms)]:
             if np.isfinite(v) and v < best:
                 best, who = v, name
     return float(best), who
@@ -251,7 +261,7 @@ def mark_frontier(rows: list[dict]) -> None:
 
 def best_within(rows: list[dict], lag_ms: float) -> dict | None:
     """The candidate setting of least variance ratio among those lagging at most ``lag_ms``."""
-    cand = [r for r in rows if eligible(r) and r["lag_ms"] <= lag_ms]
+    cand = [r for r in rows if eligible(r) and delay(r) <= lag_ms]
     return min(cand, key=lambda r: r["var_ratio"]) if cand else None
 
 
@@ -276,7 +286,7 @@ def lag_budget(rows: list[dict], budgets_ms: list[float]) -> list[dict]:
                         "best_setting": best["setting"], "best_lag_ms": best["lag_ms"],
                         "best_var_ratio": best["var_ratio"], "best_var_ratio_lo": best["var_ratio_lo"],
                         "best_var_ratio_hi": best["var_ratio_hi"]}
-            within = bool(np.isfinite(p["lag_ms"]) and p["lag_ms"] <= budget)
+            within = bool(np.isfinite(p["lag_ms"]) and delay(p) <= budget)
             row |= {"paper_filter": p["filter"], "paper_model_source": p["model_source"],
                     "paper_lag_ms": p["lag_ms"], "paper_var_ratio": p["var_ratio"],
                     "paper_var_ratio_lo": p["var_ratio_lo"], "paper_var_ratio_hi": p["var_ratio_hi"],
@@ -316,7 +326,8 @@ def experiment_intervals(run: dict, experiment: str, fs_hz: float, burn_in_s: fl
     rate, long run) or of the error variance against ``ref`` (changing rate), and of the
     difference A-KF/raw - KF/raw, all from the same blocks. ``exceeds_interval``: the
     interval of the difference excludes 0 (the two filters differ by more than the noise
-    of this record). ``raw_block``: the raw series' block length, if known (returned as
+    of this record); never when the two outputs agree to round-off (``identical``: a flat
+    variance model makes the A-KF the KF). ``raw_block``: the raw series' block length, if known (returned as
     ``raw_block`` of every row)."""
     b = samples(burn_in_s, fs_hz)
     s = {k: np.asarray(run[k], dtype=float)[b:] for k in ("raw", "kf", "akf")}
@@ -324,6 +335,7 @@ def experiment_intervals(run: dict, experiment: str, fs_hz: float, burn_in_s: fl
         ref = np.asarray(run["ref"], dtype=float)[b:]
         s = {k: v - ref for k, v in s.items()}
     v = {k: metrics.error_variance(x) for k, x in s.items()}
+    identical = bool(np.max(np.abs(s["akf"] - s["kf"])) <= 1e-9 * np.sqrt(v["raw"]))
     if raw_block is None:
         raw_block = bootstrap.block_length(s["raw"])
     iv = bootstrap.ratio_intervals({"kf": s["kf"], "akf": s["akf"]}, s["raw"], replicas, level, seed,
@@ -342,7 +354,9 @@ def experiment_intervals(run: dict, experiment: str, fs_hz: float, burn_in_s: fl
         rows.append({"experiment": experiment, "measure": measure_name, "ratio": name, "estimate": e,
                      "lo": lo, "hi": hi, "level": level, "block_samples": iv["block"],
                      "raw_block": raw_block, "n": s["raw"].size, "replicas": replicas,
-                     "exceeds_interval": (not lo <= 0.0 <= hi) if name == "akf_minus_kf_over_raw" else ""})
+                     "identical": identical,
+                     "exceeds_interval": (not identical and not lo <= 0.0 <= hi)
+                     if name == "akf_minus_kf_over_raw" else ""})
     return rows
 
 
