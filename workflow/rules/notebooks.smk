@@ -27,7 +27,9 @@ def filtering_notebook_inputs(ds):
            "table1": output_of("table1", ds, "csv"), "arima": output_of("arima_model", ds, "model"),
            "variance": output_of("variance_model", ds, "model"),
            "table2": experiment_output(ds, "table2"), "needed": experiment_output(ds, "sensitivity_needed"),
-           "baselines": output_of("baselines", ds, "table")}
+           "baselines": output_of("baselines", ds, "table"),
+           "tradeoff": output_of("tradeoff", ds, "table"), "lag_budget": output_of("tradeoff", ds, "budget"),
+           "tradeoff_verdicts": output_of("tradeoff", ds, "verdicts")}
     if "changing" in exps:
         inp |= {"changing_log": f"results/{ds}/ingest/{experiment_log(ds, 'changing')}.npz",
                 "changing": experiment_output(ds, "changing")}
