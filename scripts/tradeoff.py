@@ -26,9 +26,9 @@ def main(smk):
     filtered = [{**r, **read_npz(getattr(inp, r["key"]))} for r in smk.params.runs]
     out = tradeoff.stage(runs, models, filtered, smk.params.fs_hz, cfg)
     for v in out["verdicts"]:
-        logging.info("%s (%s): lag %.4g ms, var ratio %.4g, %.3gx the frontier (%s), %.3gx a first-order "
-                     "low-pass of equal lag", v["filter"], v["model_source"], v["lag_ms"], v["var_ratio"],
-                     v["over_frontier"], v["frontier_filter"], v["over_lowpass1"])
+        logging.info("%s (%s): added lag %.4g ms, var ratio %.4g, %.3gx the frontier (%s), %.3gx a "
+                     "first-order low-pass of equal lag", v["filter"], v["model_source"], v["added_lag_ms"],
+                     v["var_ratio"], v["over_frontier"], v["frontier_filter"], v["over_lowpass1"])
     df = pd.DataFrame(out["tradeoff"])
     write_csv(smk.output.table, df)
     write_csv(smk.output.budget, out["lag_budget"])

@@ -100,7 +100,8 @@ def test_paper_points_and_frontier(rows):
     front = [r for r in rows if r["on_frontier"]]
     assert front and not any(r["filter"] == "rts" for r in front)
     for r in front:  # no candidate setting both lags less and keeps less noise
-        assert not any(abs(o["lag_ms"]) <= abs(r["lag_ms"]) and o["var_ratio"] < r["var_ratio"] * (1 - 1e-9)
+        assert not any(abs(o["added_lag_ms"]) <= abs(r["added_lag_ms"])
+                       and o["var_ratio"] < r["var_ratio"] * (1 - 1e-9)
                        for o in rows if tradeoff.eligible(o))
     for v in tradeoff.verdicts(rows):
         assert v["over_frontier"] >= 1 - 1e-9 or v["on_frontier"]
@@ -115,8 +116,8 @@ def test_lag_budget(rows):
     best = [t["best_var_ratio"] for t in table[::4]]
     assert np.all(np.diff(best) <= 0)  # a longer budget never does worse
     for t in table:
-        assert abs(t["best_lag_ms"]) <= t["budget_ms"] and t["status"] == "ok"
-        assert t["paper_within_budget"] == (abs(t["paper_lag_ms"]) <= t["budget_ms"])
+        assert abs(t["best_added_lag_ms"]) <= t["budget_ms"] and t["status"] == "ok"
+        assert t["paper_within_budget"] == (abs(t["paper_added_lag_ms"]) <= t["budget_ms"])
         if t["paper_within_budget"]:
             assert t["paper_over_best"] >= 1 - 1e-12
 
@@ -124,7 +125,8 @@ def test_lag_budget(rows):
 def test_without_changing_rate_run():
     cfg = config(settings=8, bootstrap_replicas=20)
     rows = tradeoff.sweep(white_runs(20_000, changing=False), {"fitted": model()}, FS, cfg)
-    assert all(np.isnan(r["lag_ms"]) and tradeoff.NOT_AVAILABLE in r["status"] for r in rows)
+    assert all(np.isnan(r["lag_ms"]) and np.isnan(r["added_lag_ms"]) and tradeoff.NOT_AVAILABLE in r["status"]
+               for r in rows)
     assert all(np.isfinite(r["var_ratio"]) and r["var_ratio_lo"] <= r["var_ratio_hi"] for r in rows)
     assert not any(r["on_frontier"] for r in rows)
     table = tradeoff.lag_budget(rows, [10.0])

@@ -240,19 +240,19 @@ TRADEOFF_NAMES = {"lowpass1": "1st-order low-pass", "lowpass2": "2nd-order low-p
 
 
 def tradeoff(df, printed: dict):
-    """Constant-rate variance ratio against lag on the changing-rate run (the rows of
+    """Constant-rate variance ratio against the lag added on the changing-rate run (the rows of
     :func:`gyroakf.tradeoff.sweep`): a curve per family and model source (hollow: status not
     ok), the Pareto frontier, the paper's two configurations (stars) and the paper's printed
     Table 2 ratios (``printed``: reported_numbers' constant_rate_40dps; no lag printed, so
     lines). Without a lag: the ratio against each family's setting number."""
     fig, ax = figure(figsize=(8.0, 5.0))
-    has_lag = bool(df.lag_ms.notna().any())
+    has_lag = bool(df.added_lag_ms.notna().any())
     grid = df[~df.paper_point.astype(bool)]
     colors = dict(zip(TRADEOFF_NAMES, plt.get_cmap("tab10").colors))
     first_source = next((s for s in grid.model_source if s != "none"), "")
     for (f, source), g in grid.groupby(["filter", "model_source"], sort=False):
         g = g.sort_values("value")
-        x = g.lag_ms.to_numpy() if has_lag else np.arange(len(g))
+        x = g.added_lag_ms.to_numpy() if has_lag else np.arange(len(g))
         ok = (g.status == "ok").to_numpy()
         style = "--" if f == "rts" else "-" if source in ("none", first_source) else ":"
         label = TRADEOFF_NAMES.get(f, f) + (f" [{source}]" if source != "none" else "")
@@ -260,18 +260,19 @@ def tradeoff(df, printed: dict):
         ax.plot(x[ok], g.var_ratio[ok], "o", ms=3, color=line.get_color())
         ax.plot(x[~ok], g.var_ratio[~ok], "o", ms=4, mfc="none", color=line.get_color())
     if has_lag:
-        front = df[df.on_frontier.astype(bool)].sort_values("lag_ms")
-        ax.step(front.lag_ms, front.var_ratio, where="post", color="k", lw=2.2, alpha=0.35,
+        front = df[df.on_frontier.astype(bool)].sort_values("added_lag_ms")
+        ax.step(front.added_lag_ms, front.var_ratio, where="post", color="k", lw=2.2, alpha=0.35,
                 label="Pareto frontier (causal)")
         for r in df[df.paper_point.astype(bool)].itertuples():
-            ax.plot(r.lag_ms, r.var_ratio, "*", ms=13, color=COLORS.get(r.filter, "k"), mec="k", mew=0.5,
+            ax.plot(r.added_lag_ms, r.var_ratio, "*", ms=13, color=COLORS.get(r.filter, "k"), mec="k",
+                    mew=0.5,
                     label=f"paper's {LABELS.get(r.filter, r.filter)} ({r.model_source})")
         ax.set_xscale("symlog", linthresh=1.0)
         # The offline smoother can lead by seconds at a large R/q: the axis keeps to the causal lags.
-        causal = df.lag_ms[df.causal.astype(bool)]
-        ax.set_xlim(min(-1.0, 2.0 * causal.min()), 1.5 * df.lag_ms.max())
-        ax.set_xlabel("lag on the changing-rate run (ms; offline RTS points leading by more are off the "
-                      "left edge)")
+        causal = df.added_lag_ms[df.causal.astype(bool)]
+        ax.set_xlim(min(-1.0, 2.0 * causal.min()), 1.5 * df.added_lag_ms.max())
+        ax.set_xlabel("lag added on the changing-rate run (ms, over the raw record's; offline RTS points "
+                      "leading by more are off the left edge)")
     else:
         ax.set_xlabel("setting number (each family's knob, ascending); "
                       "no changing-rate run: lag not available")

@@ -442,7 +442,7 @@ def tradeoff_section(verdicts: list[dict], budgets: list[dict], intervals: list[
     pc = f"{100 * level:.0f} %"
     for v in verdicts:
         who = f"The paper's {names[v['filter']]} ({v['model_source']} model)"
-        if not np.isfinite(v["lag_ms"]):
+        if not np.isfinite(v["added_lag_ms"]):
             kept = _iv(v["var_ratio"], v["var_ratio_lo"], v["var_ratio_hi"])
             out.append(f"- {who} keeps {kept} of the raw "
                        f"variance ({pc} interval); {v['status']}, so its place on the frontier is not known.")
@@ -459,12 +459,14 @@ def tradeoff_section(verdicts: list[dict], budgets: list[dict], intervals: list[
                    f"a first-order low-pass of equal lag keeps {v['lowpass1_at_equal_lag']:.3g}: the "
                    f"{names[v['filter']]} keeps {lp:.3g}x as much noise"
                    + (f" ({abs(lp - 1) * 100:.0f} % {'less' if lp < 1 else 'more'})" if 0.5 < lp < 2 else ""))
-        out.append(f"- {who} lags {v['lag_ms']:.3g} ms on the changing-rate run and keeps "
+        raw_lag = v["lag_ms"] - v["added_lag_ms"]
+        out.append(f"- {who} adds {v['added_lag_ms']:.3g} ms of lag on the changing-rate run "
+                   f"({v['lag_ms']:.3g} ms measured, the raw record's {raw_lag:.3g} ms) and keeps "
                    f"{_iv(v['var_ratio'], v['var_ratio_lo'], v['var_ratio_hi'])} of the raw variance at the "
                    f"constant rate ({pc} interval): {where}; {lp_text}.")
     first = budgets[0]["paper_model_source"] if budgets else ""
     rows = [b for b in budgets if b["paper_model_source"] == first]
-    if rows and any(np.isfinite(b["paper_lag_ms"]) for b in rows):
+    if rows and any(np.isfinite(b["paper_added_lag_ms"]) for b in rows):
         out += ["", "Lag budgets: the least noise within each budget (causal filters), and the paper's "
                 f"filters ({first} model) against it (tables/lag_budget.csv).", ""]
         by = {}
@@ -477,7 +479,7 @@ def tradeoff_section(verdicts: list[dict], budgets: list[dict], intervals: list[
             if isinstance(b["best_filter"], str):  # empty (read as NaN) when nothing is within the budget
                 source = "" if b["best_model_source"] == "none" else f" ({b['best_model_source']})"
                 best = f"{b['best_filter']}{source}, {b['best_setting']}"
-            lag = "" if not np.isfinite(b["best_lag_ms"]) else f"{b['best_lag_ms']:.3g}"
+            lag = "" if not np.isfinite(b["best_added_lag_ms"]) else f"{b['best_added_lag_ms']:.3g}"
             cells = [f"{budget:g}", best, lag,
                      _iv(b["best_var_ratio"], b["best_var_ratio_lo"], b["best_var_ratio_hi"])]
             for f in ("kf", "akf"):
@@ -485,7 +487,7 @@ def tradeoff_section(verdicts: list[dict], budgets: list[dict], intervals: list[
                 cells.append("" if p is None else ("within, " if p["paper_within_budget"] else "over, ")
                              + f"{p['paper_over_best']:.3g}x")
             table.append(cells)
-        out += markdown.table(table, ["budget (ms)", "best filter, setting", "its lag (ms)",
+        out += markdown.table(table, ["budget (ms added)", "best filter, setting", "its added lag (ms)",
                                       f"its var ratio [{pc}]", "paper KF: budget, / best",
                                       "paper A-KF: budget, / best"], "rlrrrr")
     if intervals:

@@ -6,10 +6,14 @@ as the paper's experiments measure KF and A-KF (first ``burn_in_s`` dropped)::
 
     var_ratio      = var(y) / var(z)                 constant-rate run (raw = 1)
     lag_ms         = lag of y behind the reference     changing-rate run, from
-    err_var_ratio  = var(y - ref) / var(z - ref)       :func:`metrics.error_decomposition`
+    added_lag_ms   = lag_ms - the raw record's lag      :func:`metrics.error_decomposition`
+    err_var_ratio  = var(y - ref) / var(z - ref)
     long_var_ratio = var(y) / var(z)                 long run
 
 (the constant-rate and long runs cut to their first ``max_samples``: the stage's time).
+The frontier and the lag budgets use the lag a filter adds: a reference rebuilt from a
+profile (turntable-xinli: the raw gyro lags it by 40 ms) or a clock offset delays the raw
+record itself, and no filter can remove that.
 
 Families and knobs (``value``):
 
@@ -43,6 +47,7 @@ FAMILIES = CAUSAL + ("rts",)
 KNOBS = {"lowpass1": "tau_s", "lowpass2": "tau_s", "movmean": "window_samples", "kf": "r_over_q",
          "akf": "v_scale", "sage_husa": "b", "iae": "window_samples", "vb": "rho", "rts": "r_over_q"}
 PER_SOURCE = ("kf", "akf")  # swept with every model source; the others with the first
+LOWPASS = ("lowpass1", "lowpass2", "movmean")  # no model
 NOT_AVAILABLE = "lag not available (no changing-rate run)"
 NO_MODEL = "none"  # the model source of the low-pass families
 
@@ -109,10 +114,11 @@ def apply(family: str, value: float, z: np.ndarray, model: dict, fs_hz: float,
     raise ValueError(f"unknown filter family {family!r}")
 
 
-def runs_after_burn_in(runs: dict, fs_hz: float, cfg: dict) -> dict:
+def prepare_runs(runs: dict, fs_hz: float, cfg: dict) -> dict:
     """The runs as the sweep uses them: the constant-rate and long runs cut to their first
     ``max_samples`` (bounding the sweep's time; the changing-rate run is kept whole, its
-    profile is the point), the burn-in length in samples, and the raw series' blocks."""
+    profile is the point), the burn-in length in samples, the raw series' bootstrap blocks
+    and the raw record's lag on the changing-rate run."""
     out = dict(runs)
     for key in ("constant", "long"):
         if out.get(key) is not None:
@@ -123,18 +129,21 @@ def runs_after_burn_in(runs: dict, fs_hz: float, cfg: dict) -> dict:
     for key in ("constant", "long"):
         if out.get(key) is not None:
             out["blocks"][key] = bootstrap.block_length(out[key][b:])
+    out["raw_lag_ms"] = np.nan
     if out.get("changing") is not None:
         z, ref = out["changing"]
         out["blocks"]["changing"] = bootstrap.block_length(z[b:] - ref[b:])
+        out["raw_lag_ms"] = metrics.error_decomposition(z[b:], ref[b:], fs_hz,
+                                                        samples(cfg["max_lag_s"], fs_hz))["lag_ms"]
     return out
 
 
 def measure(family: str, value: float, runs: dict, model: dict, fs_hz: float, cfg: dict,
             seed: int) -> dict:
     """One setting's row: the ratios, the lag, their intervals and the status (module
-    docstring). ``runs``: from :func:`runs_after_burn_in`."""
+    docstring). ``runs``: from :func:`prepare_runs`."""
     b = runs["burn_in"]
-    row: dict = {"lag_ms": np.nan}
+    row: dict = {"lag_ms": np.nan, "added_lag_ms": np.nan}
     statuses = []
 
     def ratio(key, run, raw, y):
@@ -158,6 +167,7 @@ def measure(family: str, value: float, runs: dict, model: dict, fs_hz: float, cf
         yc = filtered(zc)
         max_lag = samples(cfg["max_lag_s"], fs_hz)
         row["lag_ms"] = metrics.error_decomposition(yc[b:], ref[b:], fs_hz, max_lag)["lag_ms"]
+        row["added_lag_ms"] = row["lag_ms"] - runs["raw_lag_ms"]
         err = ratio("err_var_ratio", "changing", zc - ref, yc - ref)
         # Only a lost ramp or a non-finite error: a long lag makes a large error ratio, not a divergence.
         statuses.append(metrics.filter_status(err, row["lag_ms"], MS_PER_S * max_lag / fs_hz, np.inf))
@@ -175,18 +185,17 @@ def measure(family: str, value: float, runs: dict, model: dict, fs_hz: float, cf
 
 def sweep(runs: dict, models: dict, fs_hz: float, cfg: dict) -> list[dict]:
     """Every family at every setting (and the paper's points), one row each: filter,
-    model_source, knob, setting, value, lag_ms, var_ratio, err_var_ratio, long_var_ratio
+    model_source, knob, setting, value, lag_ms, added_lag_ms, var_ratio, err_var_ratio, long_var_ratio
     (each ratio with _lo, _hi: its bootstrap interval), status, paper_point, causal.
 
     ``runs``: {"constant": z, "changing": (z, ref) or None, "long": z or None} (deg/s);
     ``models``: {source: :func:`kalman.filter_model` dict}, in config order; ``cfg``: the
     ``tradeoff`` config with ``burn_in_s``, ``max_lag_s`` and ``vb_iterations``."""
-    runs = runs_after_burn_in(runs, fs_hz, cfg)
+    runs = prepare_runs(runs, fs_hz, cfg)
     first = next(iter(models))
     jobs = []
     for family in FAMILIES:
-        sources = list(models) if family in PER_SOURCE else [first] if family not in (
-            "lowpass1", "lowpass2", "movmean") else [NO_MODEL]
+        sources = list(models) if family in PER_SOURCE else [NO_MODEL] if family in LOWPASS else [first]
         for source in sources:
             jobs += [(family, source, v, False) for v in knob_grid(family, cfg, fs_hz)]
     for source, m in models.items():  # the paper's configurations
@@ -206,15 +215,15 @@ def sweep(runs: dict, models: dict, fs_hz: float, cfg: dict) -> list[dict]:
 def eligible(r: dict) -> bool:
     """A frontier candidate: causal, 'ok', with a measured lag and variance ratio. A lag
     counts by its size (:func:`delay`)."""
-    return (r["causal"] and r["status"] == "ok" and np.isfinite(r["lag_ms"])
+    return (r["causal"] and r["status"] == "ok" and np.isfinite(r["added_lag_ms"])
             and np.isfinite(r["var_ratio"]))
 
 
 def delay(r: dict) -> float:
-    """The size of a setting's lag: a causal filter that seems to lead the reference (a
-    negative lag, e.g. an adaptive filter thrown by the profile's corners) is as far from it
-    as one that lags by as much, and no nearer a lag budget."""
-    return abs(r["lag_ms"])
+    """The size of the lag a setting adds: a causal filter that seems to lead the raw record
+    (a negative lag, e.g. an adaptive filter thrown by the profile's corners) is as far from
+    it as one that lags by as much, and no nearer a lag budget."""
+    return abs(r["added_lag_ms"])
 
 
 def curves(rows: list[dict]) -> dict:
@@ -256,7 +265,7 @@ def mark_frontier(rows: list[dict]) -> None:
     less (:func:`frontier_at`; the Pareto frontier of lag against constant-rate variance)."""
     for r in rows:
         r["on_frontier"] = bool(eligible(r)
-                                and r["var_ratio"] <= frontier_at(rows, r["lag_ms"])[0] * (1 + 1e-9))
+                                and r["var_ratio"] <= frontier_at(rows, r["added_lag_ms"])[0] * (1 + 1e-9))
 
 
 def best_within(rows: list[dict], lag_ms: float) -> dict | None:
@@ -270,8 +279,9 @@ def paper_points(rows: list[dict]) -> list[dict]:
 
 
 def lag_budget(rows: list[dict], budgets_ms: list[float]) -> list[dict]:
-    """For each lag budget and each paper point: the best candidate within the budget
-    (filter, model source, setting, lag, variance ratio with its interval) and the paper
+    """For each lag budget (of added lag, :func:`delay`) and each paper point: the best
+    candidate within the budget (filter, model source, setting, lag, variance ratio with its
+    interval) and the paper
     point against it (its lag, ratio and interval, whether it is within the budget, and
     paper / best). Without a changing-rate run every row says so in ``status``."""
     out = []
@@ -279,20 +289,23 @@ def lag_budget(rows: list[dict], budgets_ms: list[float]) -> list[dict]:
         best = best_within(rows, budget)
         for p in paper_points(rows):
             row = {"budget_ms": budget, "best_filter": "", "best_model_source": "", "best_setting": "",
-                   "best_lag_ms": np.nan, "best_var_ratio": np.nan, "best_var_ratio_lo": np.nan,
+                   "best_lag_ms": np.nan, "best_added_lag_ms": np.nan, "best_var_ratio": np.nan,
+                   "best_var_ratio_lo": np.nan,
                    "best_var_ratio_hi": np.nan}
             if best is not None:
                 row |= {"best_filter": best["filter"], "best_model_source": best["model_source"],
                         "best_setting": best["setting"], "best_lag_ms": best["lag_ms"],
+                        "best_added_lag_ms": best["added_lag_ms"],
                         "best_var_ratio": best["var_ratio"], "best_var_ratio_lo": best["var_ratio_lo"],
                         "best_var_ratio_hi": best["var_ratio_hi"]}
-            within = bool(np.isfinite(p["lag_ms"]) and delay(p) <= budget)
+            within = bool(np.isfinite(p["added_lag_ms"]) and delay(p) <= budget)
             row |= {"paper_filter": p["filter"], "paper_model_source": p["model_source"],
-                    "paper_lag_ms": p["lag_ms"], "paper_var_ratio": p["var_ratio"],
+                    "paper_lag_ms": p["lag_ms"], "paper_added_lag_ms": p["added_lag_ms"],
+                    "paper_var_ratio": p["var_ratio"],
                     "paper_var_ratio_lo": p["var_ratio_lo"], "paper_var_ratio_hi": p["var_ratio_hi"],
                     "paper_within_budget": within,
                     "paper_over_best": p["var_ratio"] / row["best_var_ratio"],
-                    "status": NOT_AVAILABLE if not np.isfinite(p["lag_ms"]) else
+                    "status": NOT_AVAILABLE if not np.isfinite(p["added_lag_ms"]) else
                     "ok" if best is not None else "no filter within the budget"}
             out.append(row)
     return out
@@ -306,10 +319,11 @@ def verdicts(rows: list[dict]) -> list[dict]:
     out = []
     lp = curves(rows).get(("lowpass1", NO_MODEL), [])
     for p in paper_points(rows):
-        lag = p["lag_ms"]
+        lag = p["added_lag_ms"]
         front, who = frontier_at(rows, lag) if np.isfinite(lag) else (np.nan, "")
         lp_v = at_equal_lag(lp, lag) if np.isfinite(lag) else np.nan
-        out.append({"filter": p["filter"], "model_source": p["model_source"], "lag_ms": lag,
+        out.append({"filter": p["filter"], "model_source": p["model_source"], "lag_ms": p["lag_ms"],
+                    "added_lag_ms": lag,
                     "var_ratio": p["var_ratio"], "var_ratio_lo": p["var_ratio_lo"],
                     "var_ratio_hi": p["var_ratio_hi"], "status": p["status"],
                     "on_frontier": p["on_frontier"], "frontier_var_ratio": front, "frontier_filter": who,
