@@ -271,8 +271,7 @@ def tradeoff(df, printed: dict):
         # The offline smoother can lead by seconds at a large R/q: the axis keeps to the causal lags.
         causal = df.added_lag_ms[df.causal.astype(bool)]
         ax.set_xlim(min(-1.0, 2.0 * causal.min()), 1.5 * df.added_lag_ms.max())
-        ax.set_xlabel("lag added on the changing-rate run (ms, over the raw record's; offline RTS points "
-                      "leading by more are off the left edge)")
+        ax.set_xlabel("lag added on the changing-rate run (ms, over the raw record's)")
     else:
         ax.set_xlabel("setting number (each family's knob, ascending); "
                       "no changing-rate run: lag not available")
