@@ -1,7 +1,7 @@
-"""Noise terms of every axis of the static or long log, and Kalibr's imu.yaml."""
+"""Noise terms of every axis of the static or long log (Allan and GMWM), and Kalibr's imu.yaml."""
 import logging
 
-from gyroakf import allan, characterize, jit
+from gyroakf import allan, characterize, jit, wavelet
 from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json, write_text
 from gyroakf.rulekit import run
 from gyroakf.units import samples
@@ -11,23 +11,30 @@ def main(smk):
     p = smk.params
     log = read_npz(smk.input.log)
     skip = samples(p.burn_in_s, p.fs_hz)
-    jit.ensure_compiled([], allan.oadev)
+    jit.ensure_compiled([], allan.oadev, wavelet.gm_wv)
     rates = {p.axis: log["rate_dps"][skip:]} | {
         k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
         if k.startswith("rate_") and k != "rate_dps"}
-    results = {}
+    results, gm = {}, {}
     for axis, y in rates.items():
         try:
             results[axis] = characterize.series_noise(y, p.fs_hz, p.allan)
+            gm[axis] = characterize.series_gmwm(y, p.fs_hz, p.gmwm)
         except ValueError as e:
             raise DataError(f"{smk.input.log}: axis {axis}: {e}") from None
+        logging.info("axis %s: GMWM selected %s of %d candidates", axis, gm[axis]["model"],
+                     len(gm[axis]["selection"]))
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of this log
-    files = characterize.outputs(dict(sorted(results.items())), p.fs_hz, p.sensor, p.rostopic)
+    files = characterize.outputs(dict(sorted(results.items())), p.fs_hz, p.sensor, p.rostopic,
+                                 dict(sorted(gm.items())))
     write_csv(smk.output.terms, files["noise_terms.csv"])
     write_csv(smk.output.adev, files["allan_deviation.csv"])
     write_csv(smk.output.intervals, files["imu_intervals.csv"])
     write_text(smk.output.yaml, files["imu.yaml"])
     save_figure(files["allan_deviation.png"], smk.output.fig)
+    for name in ("wavelet_variance", "gmwm_terms", "gmwm_selection", "noise_model_comparison"):
+        write_csv(getattr(smk.output, name), files[f"{name}.csv"])
+    save_figure(files["wavelet_variance.png"], smk.output.wv_fig)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)
 

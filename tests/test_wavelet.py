@@ -1,6 +1,7 @@
 """Haar wavelet variance: closed forms of each process against the exact WV from its
 autocovariance and against long simulated records; the measured ADIS16405 log against the
 ``wv`` R package's published values for the same recording."""
+from decimal import Decimal, getcontext
 from pathlib import Path
 
 import numpy as np
@@ -106,9 +107,13 @@ def test_gm_closed_form_keeps_its_digits_for_long_correlation_times():
     # a -> 0: the GM is a random walk of increment variance 2 a sigma2 at scales << 1/a
     a = 1e-9
     np.testing.assert_allclose(wavelet.gm_wv(1.0, a, TAU), wavelet.rw_wv(2 * a, TAU), rtol=1e-6)
-    # either side of the series' switch (2 m a = 1) the two forms agree
-    t = np.array([998.0, 1000.0, 1002.0])
-    assert np.ptp(wavelet.gm_wv(1.0, 1e-3, t) / wavelet.gm_wv(1.0, 1e-3, t).mean()) < 1e-2
+    # either side of the series' switch (2 m a = 0.01), against the closed form in 40 digits
+    getcontext().prec = 40
+    for a, tau in ((1e-3, 8), (1e-3, 10), (1e-3, 12), (1e-6, 4096), (1e-2, 2)):
+        phi, m = Decimal(-a).exp(), Decimal(tau // 2)
+        bracket = m - 3 * phi - m * phi**2 + 4 * phi ** (m + 1) - phi ** (2 * m + 1)
+        exact = bracket / (2 * m**2 * (1 - phi) ** 2)
+        assert wavelet.gm_wv(1.0, a, np.array([tau]))[0] == pytest.approx(float(exact), rel=1e-9), (a, tau)
 
 
 def test_wn_and_qn_closed_forms_against_their_autocovariance():

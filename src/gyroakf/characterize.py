@@ -1,9 +1,11 @@
 """Noise characterisation of a static (or constant-rate) log, one or three axes, as
 allan_variance_ros / imu_utils do it: overlapping ADEV with EDF intervals, the IEEE 952
-graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers.
+graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers; beside
+them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.gmwm`).
 
 :func:`series_noise` is the Allan stage's one function (pipeline rule, ``characterize``
-CLI, notebooks and tests call it); :func:`characterize` runs it per axis.
+CLI, notebooks and tests call it); :func:`characterize` runs it per axis, and
+:func:`series_gmwm` the GMWM.
 """
 
 from __future__ import annotations
@@ -12,13 +14,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import allan, schemas
+from . import allan, gmwm, schemas
 from .units import DPH_PER_DPS, FLICKER_ADEV
 
 if TYPE_CHECKING:  # imported by the tables only: the Monte Carlo jobs write none
     import pandas as pd
 
 ALLAN_DEFAULTS = schemas.defaults("allan")  # the config's allan: keys, for runs without it
+GMWM_DEFAULTS = schemas.defaults("gmwm")
 
 
 def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
@@ -42,6 +45,17 @@ def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> di
 def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | None = None) -> dict:
     """:func:`series_noise` of each axis: {axis: result}."""
     return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
+
+
+def series_gmwm(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+    """Haar WV and GMWM of rate samples (:func:`gmwm.series_gmwm`) with the config's
+    ``gmwm`` keys. Raises ValueError for a bad model name or too short a record."""
+    cfg = {**GMWM_DEFAULTS, **(cfg or {})}
+    y = np.asarray(y_dps, dtype=float)
+    if y.size < 64:
+        raise ValueError(f"{y.size} samples give too few wavelet scales for a GMWM fit (64 samples needed)")
+    return gmwm.series_gmwm(y, fs_hz, cfg["model"], cfg["max_gm"], cfg["starts"], cfg["bootstrap_replicas"],
+                            cfg["weights"], cfg["seed"], interval=cfg["interval"])
 
 
 def _labels(key, by: tuple[str, ...]) -> dict:
@@ -72,6 +86,62 @@ def adev_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
+def wavelet_table(gm: dict) -> pd.DataFrame:
+    """Haar WV per axis: axis, scale (level j; tau = 2^j samples), tau_s, wv_dps2, lo_dps2,
+    hi_dps2, n_coef (coefficients without boundary, M_j)."""
+    import pandas as pd
+
+    return pd.concat([pd.DataFrame({"axis": axis, "scale": r["wv"]["level"],
+                                    "tau_s": r["wv"]["tau"] / r["fs_hz"], "wv_dps2": r["wv"]["wv"],
+                                    "lo_dps2": r["wv"]["lo"], "hi_dps2": r["wv"]["hi"],
+                                    "n_coef": r["wv"]["n_coef"]}) for axis, r in gm.items()],
+                     ignore_index=True)
+
+
+def gmwm_terms_table(gm: dict) -> pd.DataFrame:
+    """The selected model's parameters per axis: axis, process, parameter, value, lo, hi, unit."""
+    import pandas as pd
+
+    return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r["terms"]],
+                        columns=["axis", "process", "parameter", "value", "lo", "hi", "unit"])
+
+
+def gmwm_selection_table(gm: dict) -> pd.DataFrame:
+    """Every candidate per axis: axis, model, n_params, objective, optimism, wvic, delta_wvic, selected."""
+    import pandas as pd
+
+    return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r["selection"]])
+
+
+def comparison_table(results: dict, gm: dict) -> pd.DataFrame:
+    """Per axis and IEEE 952 term, the graphical reading, the Allan joint fit and the terms the
+    GMWM model implies (:func:`gmwm.ieee952_equivalents`; its intervals those of the process'
+    parameter, mapped), side by side: axis, term, unit, then value, lo, hi of each estimator
+    (NaN where it has none). B has no GMWM value (a GM is not flicker noise); the GMs are in
+    gmwm_terms.csv."""
+    import pandas as pd
+
+    rows = []
+    for axis, r in results.items():
+        g = gm.get(axis)
+        eq = {}
+        if g is not None:
+            terms = {(t["process"], t["parameter"]): t for t in g["terms"]}
+            for bound in ("value", "lo", "hi"):
+                vals = gmwm.ieee952_equivalents([(p, k, t[bound]) for (p, k), t in terms.items()], g["fs_hz"])
+                for term, v in vals.items():
+                    eq.setdefault(term, {})[bound] = v
+        for term in "QNBKR":
+            row = {"axis": axis, "term": term, "unit": allan.UNITS[term]}
+            for method in ("ieee952", "fit"):
+                v = r[method].get(term, {})
+                row |= {f"{method}_{b}": v.get(b, np.nan) for b in ("value", "lo", "hi")}
+            row |= {f"gmwm_{b}": eq.get(term, {}).get(b, np.nan) for b in ("value", "lo", "hi")}
+            row["gmwm_model"] = g["model"] if g is not None else ""
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def slope_line(term: dict, name: str, n_points: int = 20) -> tuple[np.ndarray, np.ndarray]:
     """The IEEE 952 fixed-slope line of one read term over the taus it was read on, as
     (tau_s, adev_dph): sigma(tau) = sigma(tau0) (tau / tau0)^slope with sigma(tau0) the
@@ -86,15 +156,25 @@ def slope_line(term: dict, name: str, n_points: int = 20) -> tuple[np.ndarray, n
 
 
 def outputs(results: dict[str, dict], fs_hz: float, sensor: str = "",
-            rostopic: str | None = None) -> dict:
+            rostopic: str | None = None, gm: dict | None = None) -> dict:
     """Everything a characterisation writes, by file name: the noise-term and ADEV tables,
-    Kalibr's imu.yaml and its per-axis intervals, the ADEV figure with slope lines."""
+    Kalibr's imu.yaml and its per-axis intervals, the ADEV figure with slope lines; with
+    ``gm`` ({axis: :func:`series_gmwm`}) also the wavelet-variance, GMWM term, selection and
+    comparison tables and the WV figure."""
     from . import kalibr, plotting
 
-    table = kalibr.kalibr_table(results)
+    gm = {axis: {**r, "fs_hz": fs_hz} for axis, r in (gm or {}).items()}
+    table = kalibr.kalibr_table(results, gm)
     lines = {axis: {name: slope_line(v, name) for name, v in r["ieee952"].items() if name in "QNBKR"}
              for axis, r in results.items()}
     title = f"Allan deviation{f', {sensor}' if sensor else ''}: IEEE 952 lines where each term was read"
-    return {"noise_terms.csv": terms_table(results), "allan_deviation.csv": adev_table(results),
-            "imu.yaml": kalibr.imu_yaml(table, fs_hz, sensor, rostopic), "imu_intervals.csv": table,
-            "allan_deviation.png": plotting.allan_slopes(results, lines, title)}
+    files = {"noise_terms.csv": terms_table(results), "allan_deviation.csv": adev_table(results),
+             "imu.yaml": kalibr.imu_yaml(table, fs_hz, sensor, rostopic), "imu_intervals.csv": table,
+             "allan_deviation.png": plotting.allan_slopes(results, lines, title)}
+    if gm:
+        files |= {"wavelet_variance.csv": wavelet_table(gm), "gmwm_terms.csv": gmwm_terms_table(gm),
+                  "gmwm_selection.csv": gmwm_selection_table(gm),
+                  "noise_model_comparison.csv": comparison_table(results, gm),
+                  "wavelet_variance.png": plotting.wavelet_variance(
+                      gm, f"Haar wavelet variance{f', {sensor}' if sensor else ''} and the GMWM model")}
+    return files

@@ -51,9 +51,10 @@ _Q, _R = 0.01, 0.1
 # How each compiled entry point is called: the argument types of the stages' calls. Those
 # in _ANY_SIZE have one kernel for every state size (none, or m taken at run time, as the
 # adaptive-R filters' loops do), so they are called, and locked, once whatever the sizes.
-_ANY_SIZE = {"oadev", "first_order_lowpass", "sage_husa", "innovation_adaptive", "vb_adaptive"}
+_ANY_SIZE = {"oadev", "gm_wv", "first_order_lowpass", "sage_husa", "innovation_adaptive", "vb_adaptive"}
 _CALLS = {
     "oadev": lambda f, c: f(_Z, 100.0, np.array([0.01, 0.02])),
+    "gm_wv": lambda f, c: f(1.0, 0.01, np.array([2.0, 4.0])),
     "first_order_lowpass": lambda f, c: f(_Z, 0.5),
     "kf_and_akf": lambda f, c: f(_Z, c, _Q, _R, np.array([_R, 0.0, 0.01]), 1e-4),
     "rts_smoother": lambda f, c: f(_Z, c, _Q, _R, _R),

@@ -13,7 +13,9 @@ Kalibr takes one number per sensor; the file carries the largest (worst) axis of
 term, and the per-axis values stay in :func:`kalibr_table`. Each value is the IEEE 952
 reading (as allan_variance_ros reads it), or the joint fit where the record has no slope
 region for the term, or the ADEV's upper bound on it where neither resolves it
-(:func:`pick_term`). A gyro-only dataset has no
+(:func:`pick_term`). The GMWM model's values (noise density from its WN, random walk from
+its RW, :mod:`gyroakf.gmwm`) are offered beside them as commented alternatives, and listed in
+:func:`kalibr_table` (method ``gmwm``). A gyro-only dataset has no
 accelerometer: the ``accelerometer_*`` keys are left out (not invented), and the file's
 header says so; Kalibr needs them added from an accelerometer analysis before use.
 """
@@ -23,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .allan import TERMS, TO_SI
+from .allan import TERMS, TO_SI, UNITS
 from .units import RPS_PER_DPS
 
 KEYS = {  # Kalibr key: (IEEE 952 term, SI unit)
@@ -70,26 +72,49 @@ def pick_term(result: dict, term: str) -> tuple[str, dict]:
     return "upper_bound", {"value": bound, "lo": 0.0, "hi": bound, "unit": fit["unit"]}
 
 
-def kalibr_table(results_by_axis: dict[str, dict]) -> pd.DataFrame:
+GMWM_SOURCE = {"N": ("WN", "sigma2"), "K": ("RW", "gamma2")}
+
+
+def gmwm_term(gm: dict, term: str) -> dict | None:
+    """N or K (units of ``allan.UNITS``) from an axis' GMWM fit (``characterize.series_gmwm``
+    with ``fs_hz``), with its interval; None where the selected model has no such process."""
+    from .gmwm import ieee952_equivalents
+
+    proc, par = GMWM_SOURCE[term]
+    row = next((t for t in gm["terms"] if (t["process"], t["parameter"]) == (proc, par)), None)
+    if row is None:
+        return None
+    conv = {b: ieee952_equivalents([(proc, par, row[b])], gm["fs_hz"])[term] for b in ("value", "lo", "hi")}
+    return {**conv, "unit": UNITS[term]}
+
+
+def kalibr_table(results_by_axis: dict[str, dict], gm: dict | None = None) -> pd.DataFrame:
     """Kalibr's values per axis with their intervals, from each axis' noise terms
-    (``characterize.series_noise`` output: ``ieee952`` and ``fit``, units of ``allan.UNITS``).
+    (``characterize.series_noise`` output: ``ieee952`` and ``fit``, units of ``allan.UNITS``),
+    and, with ``gm`` ({axis: GMWM result with fs_hz}), the GMWM model's as method ``gmwm``.
 
     Columns: axis, key, value, lo, hi, unit, term, method, term_value, term_lo, term_hi,
     term_unit, written. ``written`` marks the axis whose value goes into imu.yaml (the
-    largest value of each key).
+    largest value of each key among the Allan-based rows).
     """
     rows = []
+
+    def row(axis, key, term, unit, method, t):
+        conv = TO_KALIBR[term]
+        rows.append({"axis": axis, "key": key, "value": conv(t["value"]), "lo": conv(t["lo"]),
+                     "hi": conv(t["hi"]), "unit": unit, "term": term, "method": method,
+                     "term_value": t["value"], "term_lo": t["lo"], "term_hi": t["hi"],
+                     "term_unit": t["unit"]})
+
     for axis, result in results_by_axis.items():
         for key, (term, unit) in KEYS.items():
-            method, t = pick_term(result, term)
-            conv = TO_KALIBR[term]
-            rows.append({"axis": axis, "key": key, "value": conv(t["value"]), "lo": conv(t["lo"]),
-                         "hi": conv(t["hi"]), "unit": unit, "term": term, "method": method,
-                         "term_value": t["value"], "term_lo": t["lo"], "term_hi": t["hi"],
-                         "term_unit": t["unit"]})
+            row(axis, key, term, unit, *pick_term(result, term))
+            if gm and axis in gm and (t := gmwm_term(gm[axis], term)) is not None:
+                row(axis, key, term, unit, f"gmwm {gm[axis]['model']}", t)
     df = pd.DataFrame(rows)
     df["written"] = False
-    for _, g in df.groupby("key", sort=False):
+    allan_rows = ~df["method"].str.startswith("gmwm")
+    for _, g in df[allan_rows].groupby("key", sort=False):
         df.loc[g["value"].idxmax(), "written"] = True
     return df
 
@@ -102,6 +127,8 @@ def imu_yaml(table: pd.DataFrame, update_rate_hz: float, sensor: str = "",
     axes = ", ".join(dict.fromkeys(table["axis"]))
     of = f" of {sensor}" if sensor else ""
     lines = [f"# Kalibr IMU noise parameters{of} (gyroakf, IEEE 952 Allan analysis).",
+             "# Estimator of each value: in parentheses after it (ieee952: slope-line reading; fit: Allan",
+             "# joint fit; upper_bound: the ADEV's bound; gmwm: wavelet-variance GMWM fit).",
              f"# Axes analysed: {axes}; each value is the largest over these axes (Kalibr takes one",
              "# number per sensor); per-axis values and intervals are in imu_intervals.csv. Values are",
              "# the IEEE 952 slope-line reading (interval: ADEV 68 % bounds and the region's spread),",
@@ -121,6 +148,19 @@ def imu_yaml(table: pd.DataFrame, update_rate_hz: float, sensor: str = "",
         lines.append(f"{key}: {row['value']:.6e}  # {unit}; {term} = {row['term_value']:.4g} "
                      f"{row['term_unit']} ({row['method']}), axis {row['axis']}, "
                      f"[{row['lo']:.3e}, {row['hi']:.3e}]")
+    gm_rows = table[table["method"].str.startswith("gmwm")]
+    if len(gm_rows):
+        lines += ["", "# Option: the GMWM noise model's values (wavelet variance; gmwm_terms.csv), the",
+                  "# largest axis of each; uncomment to use them instead of the Allan-based values above."]
+        for key, (term, unit) in KEYS.items():
+            g = gm_rows[gm_rows["key"] == key]
+            if g.empty:
+                lines.append(f"# {key}: no {GMWM_SOURCE[term][0]} process in the selected GMWM models")
+                continue
+            r = g.loc[g["value"].idxmax()]
+            lines.append(f"# {key}: {r['value']:.6e}  # {unit}; {term} = {r['term_value']:.4g} "
+                         f"{r['term_unit']} ({r['method']}, {GMWM_SOURCE[term][0]}), axis {r['axis']}, "
+                         f"[{r['lo']:.3e}, {r['hi']:.3e}]")
     if rostopic is not None:
         lines.append(f"rostopic: {rostopic}")
     lines.append(f"update_rate: {float(update_rate_hz):.1f}  # Hz")

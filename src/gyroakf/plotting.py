@@ -286,3 +286,26 @@ def allan_slopes(results: dict, lines: dict, title: str):
     ax.set_title(title, fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def wavelet_variance(gm: dict, title: str):
+    """Per axis: the Haar WV with its intervals, the GMWM model's WV and each process' share
+    (dashed). ``gm``: {axis: series_gmwm result with fs_hz}."""
+    fig, axes = figure(1, len(gm), figsize=(4.2 * len(gm), 3.8), squeeze=False)
+    for ax, (axis, r) in zip(axes[0], gm.items()):
+        w = r["wv"]
+        t = np.asarray(w["tau"]) / r["fs_hz"]
+        ax.fill_between(t, w["lo"], w["hi"], color="0.8", lw=0, label="95 % interval")
+        ax.loglog(t, w["wv"], "ko", ms=3, label="empirical WV")
+        ax.loglog(t, np.sum(list(r["components"].values()), axis=0), "tab:red", lw=1.6,
+                  label=f"GMWM {r['model']}")
+        for i, (name, comp) in enumerate(r["components"].items()):
+            ax.loglog(t, comp, ls="--", lw=1.0, color=f"C{i}", label=name)
+        ax.set_xlabel("scale tau (s)")
+        ax.set_ylabel("wavelet variance ((deg/s)^2)")
+        ax.set_title(f"axis {axis}", fontsize=9)
+        ax.set_ylim(np.min(w["lo"]) / 10, np.max(w["hi"]) * 3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return fig

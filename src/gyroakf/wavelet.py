@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from . import allan, chisquare
+from .jit import numba
 
 UNITS = {("WN", "sigma2"): "(deg/s)^2", ("QN", "q2"): "(deg/s)^2", ("RW", "gamma2"): "(deg/s)^2",
          ("DR", "omega"): "deg/s", ("GM", "sigma2"): "(deg/s)^2", ("GM", "tau_s"): "s"}
@@ -44,7 +45,8 @@ def haar_wv(y: np.ndarray, levels: int | None = None, alpha: float = 0.05) -> di
     ``levels``, default :func:`default_levels`; scales needing more than N samples dropped),
     with (1 - alpha) chi-square intervals of eta_j = max(M_j / 2^j, 1) degrees of freedom.
 
-    Returns arrays: level, tau (samples), wv, lo, hi (units of y squared), n_coef (M_j), eta.
+    Returns arrays level, tau (samples), wv, lo, hi (units of y squared), n_coef (M_j), eta;
+    and alpha.
     """
     y = np.asarray(y, dtype=float)
     levels = default_levels(y.size) if levels is None else int(levels)
@@ -60,7 +62,8 @@ def haar_wv(y: np.ndarray, levels: int | None = None, alpha: float = 0.05) -> di
     eta = np.maximum(n_coef / tau, 1.0)
     lo = eta * wv / chisquare.quantile(1.0 - alpha / 2.0, eta)
     hi = eta * wv / chisquare.quantile(alpha / 2.0, eta)
-    return {"level": level, "tau": tau, "wv": wv, "lo": lo, "hi": hi, "n_coef": n_coef, "eta": eta}
+    return {"level": level, "tau": tau, "wv": wv, "lo": lo, "hi": hi, "n_coef": n_coef, "eta": eta,
+            "alpha": alpha}
 
 
 def wn_wv(sigma2: float, tau) -> np.ndarray:
@@ -85,7 +88,27 @@ def dr_wv(omega: float, tau) -> np.ndarray:
     return omega**2 * np.asarray(tau, dtype=float) ** 2 / 16.0
 
 
-_SERIES_ORDERS = np.arange(3, 24)
+_SERIES_ORDERS = 10  # (2ma)^n / n! < 1e-16 relative beyond, at 2ma <= 0.01
+
+
+@numba.njit(cache=True, nogil=True)
+def _gm_unit_wv(m, a):
+    # bracket / (1 - phi)^2 with both scaled by a^2, so that a -> 0 (phi -> 1) does not divide 0 by 0
+    out = np.empty(m.size)
+    e1_a = -math.expm1(-a) / a if a > 0.0 else 1.0
+    for i in range(m.size):
+        mi = m[i]
+        if 2.0 * mi * a <= 0.01:
+            bracket, coef = 0.0, 0.5
+            for n in range(3, _SERIES_ORDERS + 1):
+                coef *= a / n
+                s_n = mi * 2.0**n + 3.0 - 4.0 * (mi + 1.0) ** n + (2.0 * mi + 1.0) ** n
+                bracket += coef * s_n if n % 2 == 1 else -coef * s_n
+        else:
+            bracket = (-mi * math.expm1(-2.0 * a) - 3.0 * math.expm1(-a) + 4.0 * math.expm1(-(mi + 1.0) * a)
+                       - math.expm1(-(2.0 * mi + 1.0) * a)) / (a * a)
+        out[i] = bracket / (2.0 * mi * mi * e1_a * e1_a)
+    return out
 
 
 def gm_wv(sigma2: float, a: float, tau) -> np.ndarray:
@@ -96,30 +119,14 @@ def gm_wv(sigma2: float, a: float, tau) -> np.ndarray:
 
     (Guerrier et al. 2013; ``wv::ar1_to_wv`` with its innovation variance sigma2 (1 - phi^2)).
     With E(k) = 1 - phi^k the bracket is m E(2) + 3 E(1) - 4 E(m+1) + E(2m+1), whose terms of
-    order a and a^2 cancel; where 2 m a <= 1 it is summed as the series
+    order a and a^2 cancel, so the closed form loses about 3 log10(1 / (2 m a)) digits; where
+    2 m a <= 0.01 (at most 6 digits lost above) the bracket is summed as the series
     sum_{n>=3} (-1)^(n+1) a^n S_n / n!, S_n = m 2^n + 3 - 4 (m+1)^n + (2m+1)^n, so a correlation
-    time long against the scale (the usual case) loses no digits.
+    time long against the scale (the usual case) loses no digits. Compiled: the GMWM calls it
+    some 10^5 times per record.
     """
     m = np.asarray(tau, dtype=float) / 2.0
-    e1 = -math.expm1(-a)
-    out = np.empty(m.shape)
-    small = 2.0 * m * a <= 1.0
-    if np.any(small):
-        ms = m[small][:, None]
-        n = _SERIES_ORDERS[None, :].astype(float)
-        s_n = ms * 2.0**n + 3.0 - 4.0 * (ms + 1.0) ** n + (2.0 * ms + 1.0) ** n
-        log_coef = n * math.log(a) - np.array([math.lgamma(k + 1.0) for k in _SERIES_ORDERS])
-        sign = np.where(_SERIES_ORDERS % 2 == 1, 1.0, -1.0)
-        out[small] = (sign * np.exp(log_coef) * s_n).sum(axis=1)
-    big = ~small
-    if np.any(big):
-        mb = m[big]
-
-        def e(k):
-            return -np.expm1(-k * a)
-
-        out[big] = mb * e(2.0) + 3.0 * e1 - 4.0 * e(mb + 1.0) + e(2.0 * mb + 1.0)
-    return sigma2 * out / (2.0 * m**2 * e1**2)
+    return sigma2 * _gm_unit_wv(np.atleast_1d(m), float(a)).reshape(m.shape)
 
 
 def wv_from_autocovariance(acov: np.ndarray, tau: int) -> float:

@@ -1,5 +1,5 @@
-# Stage 5a: IMU noise characterisation of the static or long log, every axis listed, and
-# Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
+# Stage 5a: IMU noise characterisation of the static or long log, every axis listed (Allan
+# and GMWM), and Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
 # ingested log, so it runs early; the Allan stage reads its result for the manifest's axis
 # (``primary``) as the raw series of that log.
 
@@ -15,8 +15,14 @@ rule imu_noise:
         intervals="results/{ds}/models/imu_intervals.csv",
         primary="results/{ds}/imu/primary_axis.json",
         fig=report("results/{ds}/figures/imu_allan_deviation.png", caption="../report/imu_fig.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "ADEV per axis"}),
+        wavelet_variance="results/{ds}/tables/wavelet_variance.csv",
+        gmwm_terms=report("results/{ds}/tables/gmwm_terms.csv", caption="../report/gmwm_terms.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "GMWM noise model"}),
+        gmwm_selection="results/{ds}/tables/gmwm_selection.csv",
+        noise_model_comparison=report("results/{ds}/tables/noise_model_comparison.csv", caption="../report/noise_model_comparison.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Allan vs GMWM"}),
+        wv_fig=report("results/{ds}/figures/imu_wavelet_variance.png", caption="../report/gmwm_fig.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "wavelet variance and GMWM"}),
     params:
         allan=config["allan"],
+        gmwm=config["gmwm"],
         fs_hz=lambda wc: fs(wc.ds),
         burn_in_s=config["experiments"]["burn_in_s"],
         axis=lambda wc: MANIFESTS[wc.ds]["axis"],

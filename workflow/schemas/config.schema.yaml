@@ -134,3 +134,26 @@ properties:
         items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         default: [[0.01, 1.0], [100.0, 1000.0]]
       zoom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.01, 1.0]}
+  gmwm:
+    description: wavelet variance and GMWM noise model of the IMU stage and `characterize` (docs/gmwm.md)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      model:
+        description: '"auto" selects the sum by WVIC over WN with every sub-sum of QN, RW, DR and 0..max_gm GMs; or a sum such as "WN+GM+RW"'
+        type: string
+        pattern: '^(auto|\s*\d*\s*\*?\s*(WN|QN|RW|DR|GM|AR1)(\s*\+\s*\d*\s*\*?\s*(WN|QN|RW|DR|GM|AR1))*\s*)$'
+        default: auto
+      max_gm: {type: integer, minimum: 0, maximum: 3, default: 3, description: "most GM (AR(1)) processes in a candidate sum"}
+      starts: {type: integer, minimum: 1, default: 4, description: "starting points of each fit (a guess and perturbed copies)"}
+      bootstrap_replicas: {type: integer, minimum: 0, default: 30, description: "records resimulated for the parametric-bootstrap intervals (0: none)"}
+      weights:
+        description: '"fast": diagonal weights from the WV intervals; "bootstrap": the inverse of the WV covariance over records resimulated from the fast fit'
+        enum: [fast, bootstrap]
+        default: fast
+      interval:
+        description: '"basic": bootstrap quantiles reflected about the estimate on a log scale; "percentile": the quantiles'
+        enum: [basic, percentile]
+        default: basic
+      seed: {type: integer, default: 1}

@@ -1,0 +1,103 @@
+"""GMWM on simulated composites with known processes: every parameter within its bootstrap
+interval, and the model selection picks the true sum. The Allan joint fit of the same
+records is printed beside it (``pytest -s``): it documents that fit's bias, it asserts
+nothing (a GM is not an IEEE 952 term)."""
+import numpy as np
+import pytest
+
+from gyroakf import characterize, gmwm, wavelet
+
+FS, N = 100.0, 200_000
+N_LONG = 720_000  # 2 h, the default dataset's long log: a 50 s GM needs it
+
+
+def _x(model, params):
+    """Transformed parameters from natural ones, in the order of the model."""
+    x = []
+    for p, v in zip(model, params):
+        if p == "GM":
+            var, tau_s = v
+            x += [np.log(var), -np.log(np.expm1(1.0 / (FS * tau_s)))]
+        else:
+            x.append(np.log(v**2) if p == "DR" else np.log(v))
+    return np.array(x)
+
+
+CASES = {  # model: natural parameters in order (GM: (sigma2, tau_s))
+    "WN+GM+RW": (("WN", "GM", "RW"), (2.5e-3, (1e-4, 2.0), 4e-7)),
+    "WN+QN+DR": (("WN", "QN", "DR"), (2.5e-3, 2e-3, 6e-7)),
+    "WN+GM+GM": (("WN", "GM", "GM"), (2.5e-3, (4e-4, 0.5), (1e-4, 50.0))),
+}
+
+
+def _record(name, seed, n=N):
+    model, params = CASES[name]
+    x = _x(model, params)
+    return model, x, gmwm.simulate(model, x, n, FS, np.random.default_rng(seed))
+
+
+def test_parse_model_and_candidates():
+    assert gmwm.parse_model("rw + WN+2GM") == ("WN", "GM", "GM", "RW")
+    assert gmwm.model_name(("RW", "GM", "WN")) == "WN+GM+RW"
+    with pytest.raises(ValueError, match="'XX'"):
+        gmwm.parse_model("WN+XX")
+    with pytest.raises(ValueError, match="more than once"):
+        gmwm.parse_model("WN+WN")
+    c = gmwm.candidates()
+    assert len(c) == 32 and len(set(c)) == 32 and all("WN" in m for m in c)
+
+
+def test_simulated_record_has_the_model_wv():
+    # the simulator and the closed forms agree (mean WV over records; RW and GM scatter)
+    model, x, _ = _record("WN+GM+RW", 0)
+    rng = np.random.default_rng(5)
+    wvs = [wavelet.haar_wv(gmwm.simulate(model, x, 50_000, FS, rng), 10)["wv"] for _ in range(60)]
+    mean = np.mean(wvs, axis=0)
+    np.testing.assert_allclose(mean, gmwm.model_wv(model, x, 2 ** np.arange(1, 11)), rtol=0.08)
+
+
+def test_jacobian_against_finite_differences():
+    model, x, _ = _record("WN+GM+GM", 0)
+    tau = 2.0 ** np.arange(1, 17)
+    a = gmwm.jacobian(model, x, tau)
+    for i in range(x.size):
+        h = np.zeros(x.size)
+        h[i] = 1e-5
+        fd = (gmwm.model_wv(model, x + h, tau) - gmwm.model_wv(model, x - h, tau)) / 2e-5
+        np.testing.assert_allclose(a[:, i], fd, rtol=1e-5, atol=1e-12 * np.abs(fd).max())
+
+
+@pytest.mark.parametrize("name", [pytest.param("WN+GM+RW", marks=pytest.mark.slow), "WN+QN+DR",
+                                  pytest.param("WN+GM+GM", marks=pytest.mark.slow)])
+def test_gmwm_recovers_every_parameter_within_its_interval(name, capsys):
+    # one record each; benchmarks/gmwm_coverage.py counts the coverage over many (docs/gmwm.md)
+    model, x, y = _record(name, 12, N_LONG)
+    r = gmwm.series_gmwm(y, FS, model=name, replicas=50, seed=1)
+    truth = gmwm.natural(model, x, FS)
+    for (p, k, true), row in zip(truth, r["terms"]):
+        assert (row["process"], row["parameter"]) == (p, k)
+        assert row["lo"] <= true <= row["hi"], (p, k, true, row)
+    allan = characterize.series_noise(y, FS, {"bootstrap_replicas": 5})["fit"]
+    with capsys.disabled():
+        print(f"\n{name}: truth {[(p, k, f'{v:.3g}') for p, k, v in truth]}\n"
+              f"  GMWM IEEE 952 equivalents {({k: round(float(v), 4) for k, v in r['ieee952'].items()})}\n"
+              f"  Allan joint fit {({k: round(v['value'], 4) for k, v in allan.items() if v['value']})}")
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_selection_picks_the_true_sum_on_one_record(name):
+    _, _, y = _record(name, 3)
+    sel = gmwm.select(wavelet.haar_wv(y), gmwm.candidates(max_gm=2), starts=4)
+    chosen = [r["model"] for r in sel["table"] if r["selected"]]
+    assert chosen == [name], sel["table"][:3]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(CASES))
+def test_selection_picks_the_true_sum_in_most_seeds(name):
+    hits = 0
+    for seed in range(5):
+        _, _, y = _record(name, 100 + seed)
+        sel = gmwm.select(wavelet.haar_wv(y))
+        hits += [r["model"] for r in sel["table"] if r["selected"]] == [name]
+    assert hits >= 4
