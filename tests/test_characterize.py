@@ -85,6 +85,14 @@ def check_recovered(out, fs):
         kalibr.noise_density_rps_rthz(terms.loc[("z", written.method), "value"]), rel=1e-5)
     assert doc["update_rate"] == fs
     assert (out / "allan_deviation.png").stat().st_size > 0
+    # GMWM beside it: the white noise's per-sample variance within its interval on every axis
+    gm = pd.read_csv(out / "gmwm_terms.csv").query("process == 'WN'").set_index("axis")
+    for axis, sd in zip("xyz", SD_DPS):
+        assert gm.loc[axis, "lo"] <= sd**2 <= gm.loc[axis, "hi"], (axis, sd**2, gm.loc[axis].to_dict())
+    wv = pd.read_csv(out / "wavelet_variance.csv")
+    assert list(wv.columns) == ["axis", "scale", "tau_s", "wv_dps2", "lo_dps2", "hi_dps2", "n_coef"]
+    assert set(pd.read_csv(out / "gmwm_selection.csv").query("selected").axis) == set("xyz")
+    assert "# gyroscope_noise_density:" in (out / "imu.yaml").read_text()  # the GMWM option
 
 
 def test_characterize_ros2_bag_three_axes(tmp_path, capsys):
@@ -93,7 +101,7 @@ def test_characterize_ros2_bag_three_axes(tmp_path, capsys):
     write_imu_bag(tmp_path / "bag", ros1=False, fs=fs, w_rps=w, topic="/imu0")
     out = tmp_path / "out"
     assert main(["characterize", "--input", str(tmp_path / "bag"), "--format", "rosbag",
-                 "--topic", "/imu0", "--fs", "100", "--output-dir", str(out)]) == 0
+                 "--topic", "/imu0", "--fs", "100", "--output-dir", str(out), "--noise-model", "WN"]) == 0
     check_recovered(out, fs)
     assert yaml.safe_load((out / "imu.yaml").read_text())["rostopic"] == "/imu0"
 
@@ -108,7 +116,7 @@ def test_characterize_euroc_three_axes(tmp_path):
     (tmp_path / "data.csv").write_text(head + "\n" + "\n".join(rows) + "\n")
     out = tmp_path / "out"
     assert main(["characterize", "--input", str(tmp_path / "data.csv"), "--format", "euroc",
-                 "--fs", "200", "--output-dir", str(out)]) == 0
+                 "--fs", "200", "--output-dir", str(out), "--gmwm-replicas", "10"]) == 0
     check_recovered(out, fs)
     assert "rostopic" not in yaml.safe_load((out / "imu.yaml").read_text())
 
@@ -125,6 +133,15 @@ def test_characterize_bad_log_one_line_and_nothing_written(tmp_path, capsys):
     assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--axes", "x,y",
                  "--fs", "100", "--output-dir", str(out)]) == 1
     assert f"error: {p}: 1 gyro column(s) for 2 axes (x, y)" in capsys.readouterr().err
+
+
+def test_characterize_bad_noise_model_one_line(tmp_path, capsys):
+    p = tmp_path / "log.csv"
+    p.write_text("gz\n" + "\n".join("0.1" for _ in range(500)) + "\n")
+    assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--fs", "100",
+                 "--output-dir", str(tmp_path / "out"), "--noise-model", "WN+XX"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err == "error: --noise-model: 'XX' in noise model 'WN+XX' is not one of WN, QN, RW, DR, GM"
 
 
 def test_upper_bound_of_an_unresolved_term_by_hand():

@@ -6,7 +6,9 @@
 
 Writes to the output directory: allan_deviation.png (ADEV per axis with the IEEE 952 lines),
 noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, imu.yaml
-(Kalibr) and imu_intervals.csv. The log is read with the manifest readers, so a bad log
+(Kalibr) and imu_intervals.csv; and the wavelet variance and GMWM noise model
+(docs/gmwm.md): wavelet_variance.csv/.png, gmwm_terms.csv, gmwm_selection.csv,
+noise_model_comparison.csv. The log is read with the manifest readers, so a bad log
 stops with the same one-line error; nothing is written then.
 """
 
@@ -14,7 +16,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import characterize
+from . import characterize, gmwm
 from .io import DataError, save_figure, write_csv, write_text
 from .readers import column_spec, read_log
 from .units import S_PER_H
@@ -37,6 +39,11 @@ def add_parser(sub, formatter_class):
     c.add_argument("--bootstrap-replicas", type=int,
                    default=characterize.ALLAN_DEFAULTS["bootstrap_replicas"],
                    help="records synthesised for the joint fit's intervals")
+    c.add_argument("--noise-model", default="auto",
+                   help='GMWM noise model: "auto" (selected by WVIC) or a sum such as "WN+GM+RW" '
+                   "(processes WN, QN, RW, DR, GM; GM may repeat: 2GM)")
+    c.add_argument("--gmwm-replicas", type=int, default=characterize.GMWM_DEFAULTS["bootstrap_replicas"],
+                   help="records resimulated for the GMWM parameters' intervals")
     return c
 
 
@@ -69,12 +76,19 @@ def read_axes(a) -> dict:
 
 
 def run(a) -> None:
+    if a.noise_model != "auto":
+        try:
+            gmwm.parse_model(a.noise_model)
+        except ValueError as e:
+            raise DataError(f"--noise-model: {e}") from None
     rates = read_axes(a)
     try:
         results = characterize.characterize(rates, a.fs, {"bootstrap_replicas": a.bootstrap_replicas})
+        cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas}
+        gm = {axis: characterize.series_gmwm(y, a.fs, cfg) for axis, y in rates.items()}
     except ValueError as e:
         raise DataError(f"{a.input}: {e}") from None
-    files = characterize.outputs(results, a.fs, a.sensor, a.topic if a.format == "rosbag" else None)
+    files = characterize.outputs(results, a.fs, a.sensor, a.topic if a.format == "rosbag" else None, gm)
     out = Path(a.output_dir)
     if out.exists() and not out.is_dir():
         raise DataError(f"{out}: --output-dir is a file, not a folder")

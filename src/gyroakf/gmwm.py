@@ -158,6 +158,11 @@ def guess(model, wv: dict) -> np.ndarray:
     return np.array(x, dtype=float)
 
 
+def _phi_mask(model) -> np.ndarray:
+    """True at each GM's logit phi in the transformed parameters."""
+    return np.array([k == 1 for p in model for k in range(2 if p == "GM" else 1)])
+
+
 def fast_weights(wv: dict) -> np.ndarray:
     """The WV's standard errors s_j from its intervals: (hi - lo) / (2 z_{1-alpha/2})."""
     from scipy.special import ndtri
@@ -198,9 +203,16 @@ def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None 
     points = [base] + [base + rng.normal(0.0, 1.5, base.size) for _ in range(max(0, starts - 1))]
     if x0 is not None:
         points.append(np.asarray(x0, float))
+    # Bounds 40 e-folds either side of the guess (a variance 4e-18 of it is no process) and
+    # logit phi in [-10, 30] (tau from 1e-4 to 1e13 samples): a collapsing process stops there
+    # instead of drifting to -inf, which took most of the search's time.
+    lo, hi = base - 40.0, base + 40.0
+    is_phi = _phi_mask(model)
+    lo[is_phi], hi[is_phi] = -10.0, 30.0
     best = None
     for p0 in points:
-        r = least_squares(resid, p0, jac=jac, method="trf", max_nfev=50 * base.size)
+        r = least_squares(resid, np.clip(p0, lo + 1e-9, hi - 1e-9), jac=jac, bounds=(lo, hi), method="trf",
+                          ftol=1e-6, xtol=1e-6, max_nfev=50 * base.size)
         if best is None or r.cost < best.cost:
             best = r
     x = _sort_gms(model, best.x)
@@ -232,7 +244,7 @@ def optimism(fitted: dict, wv: dict, cov: np.ndarray | None = None) -> float:
 
 
 def select(wv: dict, models=None, starts: int = 6, seed: int = 0, cov: np.ndarray | None = None,
-           tie: float = 1e-6) -> dict:
+           tie: float = 1e-4) -> dict:
     """Fit every candidate (default :func:`candidates`) and rank by WVIC. Returns ``best``
     (the fit) and ``table`` rows (model, n_params, objective, optimism, wvic, delta_wvic,
     selected), sorted by WVIC. Models within ``tie`` (relative) of the least WVIC fit the WV
