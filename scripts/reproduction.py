@@ -100,6 +100,12 @@ def main(smk):
     if has("baselines"):
         extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"),
                                               MS_PER_S * smk.params.max_lag_s)
+    if has("noise_model_comparison"):
+        records = {k: pd.read_csv(getattr(inp, k)).to_dict("records")
+                   for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection")}
+        n_scales = pd.read_csv(inp.wavelet_variance).groupby("axis").size().to_dict()
+        extra += reproduction.noise_model_section(records["noise_model_comparison"], records["gmwm_terms"],
+                                                  records["gmwm_selection"], n_scales)
     if has("monte_carlo"):
         extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     elif has("simulation"):

@@ -80,7 +80,7 @@ def test_gmwm_recovers_every_parameter_within_its_interval(name, capsys):
     allan = characterize.series_noise(y, FS, {"bootstrap_replicas": 5})["fit"]
     with capsys.disabled():
         print(f"\n{name}: truth {[(p, k, f'{v:.3g}') for p, k, v in truth]}\n"
-              f"  GMWM IEEE 952 equivalents {({k: round(float(v), 4) for k, v in r['ieee952'].items()})}\n"
+              f"  GMWM IEEE 952 equivalents {({k: round(v['value'], 4) for k, v in r['ieee952'].items()})}\n"
               f"  Allan joint fit {({k: round(v['value'], 4) for k, v in allan.items() if v['value']})}")
 
 
@@ -101,3 +101,18 @@ def test_selection_picks_the_true_sum_in_most_seeds(name):
         sel = gmwm.select(wavelet.haar_wv(y))
         hits += [r["model"] for r in sel["table"] if r["selected"]] == [name]
     assert hits >= 4
+
+
+def test_a_gm_faster_than_the_sampling_counts_as_white_noise_in_n():
+    # at scales >> tau an AR(1) is white of per-sample variance sigma2 (1 + phi) / (1 - phi)
+    sigma2, tau_s = 0.12, 0.0055
+    phi = np.exp(-1 / (FS * tau_s))
+    long_run = sigma2 * (1 + phi) / (1 - phi)
+    tau = np.array([2.0**12])
+    gm = wavelet.gm_wv(sigma2, 1 / (FS * tau_s), tau)[0]
+    assert gm == pytest.approx(wavelet.wn_wv(long_run, tau)[0], rel=1e-3)
+    fast = [("WN", "sigma2", 0.0), ("GM1", "sigma2", sigma2), ("GM1", "tau_s", tau_s)]
+    assert gmwm.ieee952_equivalents(fast, FS)["N"] == pytest.approx(np.sqrt(long_run / FS) * 60)
+    slow = gmwm.ieee952_equivalents([("WN", "sigma2", 0.0025), ("GM1", "sigma2", sigma2), ("GM1", "tau_s", 5.0)],
+                                    FS)
+    assert slow["N"] == pytest.approx(np.sqrt(0.0025 / FS) * 60)  # a slow GM is not white noise

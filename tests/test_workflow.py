@@ -29,6 +29,7 @@ CONFIG = {"datasets": ["tiny-sim.yaml"],
           "timeseries": {"max_ar_order": 4},
           "monte_carlo": {"replicates": 3, "first_seed": 7},  # 7: the manifest's own seed
           "allan": {"bootstrap_replicas": 5},
+          "gmwm": {"bootstrap_replicas": 5, "max_gm": 1},
           "experiments": {"changing_zoom_s": [5, 10], "sensitivity": {"points": 7}}}
 
 
@@ -214,6 +215,27 @@ def test_imu_yaml_agrees_with_the_noise_terms(tiny):
     allan_terms = pd.read_csv(r / "tables/allan_noise_terms.csv").query("series == 'raw'")
     n_fit = allan_terms.query("method == 'fit' and term == 'N'").value.iloc[0]
     assert terms.loc[("z", "fit", "N"), "value"] == pytest.approx(n_fit, rel=1e-9)
+
+
+def test_imu_stage_writes_the_wavelet_variance_and_gmwm_tables(tiny):
+    from gyroakf import schemas, wavelet
+    from gyroakf.units import samples
+
+    r = tiny / "results/tiny-sim"
+    wv = pd.read_csv(r / "tables/wavelet_variance.csv")
+    assert list(wv.columns) == ["axis", "scale", "tau_s", "wv_dps2", "lo_dps2", "hi_dps2", "n_coef"]
+    n = 300 * 100 - samples(schemas.defaults("experiments")["burn_in_s"], 100)  # the long log less burn-in
+    assert list(wv.scale) == list(range(1, wavelet.default_levels(n) + 1))
+    assert (wv.n_coef == n - 2**wv.scale + 1).all() and (wv.lo_dps2 < wv.wv_dps2).all()
+    terms = pd.read_csv(r / "tables/gmwm_terms.csv")
+    assert list(terms.columns) == ["axis", "process", "parameter", "value", "lo", "hi", "unit"]
+    sel = pd.read_csv(r / "tables/gmwm_selection.csv")
+    assert sel.selected.sum() == 1 and len(sel) == 8  # WN with QN, RW, DR subsets and 0..1 GM
+    chosen = sel[sel.selected].iloc[0]
+    assert chosen.wvic == sel.wvic.min() or abs(chosen.wvic - sel.wvic.min()) < 1e-3
+    assert set(terms.process.str.rstrip("0123456789")) == set(chosen.model.split("+"))
+    assert "Noise model: IEEE 952 reading, Allan joint fit and GMWM" in (r / "reproduction.md").read_text()
+    assert (r / "figures/imu_wavelet_variance.png").stat().st_size > 0
 
 
 def test_the_allan_stage_raw_series_from_the_imu_stage_is_what_it_would_compute(tiny, tmp_path):

@@ -55,7 +55,7 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dic
     if y.size < 64:
         raise ValueError(f"{y.size} samples give too few wavelet scales for a GMWM fit (64 samples needed)")
     return gmwm.series_gmwm(y, fs_hz, cfg["model"], cfg["max_gm"], cfg["starts"], cfg["bootstrap_replicas"],
-                            cfg["weights"], cfg["seed"], interval=cfg["interval"])
+                            cfg["weights"], cfg["seed"], interval_kind=cfg["interval"])
 
 
 def _labels(key, by: tuple[str, ...]) -> dict:
@@ -115,22 +115,15 @@ def gmwm_selection_table(gm: dict) -> pd.DataFrame:
 
 def comparison_table(results: dict, gm: dict) -> pd.DataFrame:
     """Per axis and IEEE 952 term, the graphical reading, the Allan joint fit and the terms the
-    GMWM model implies (:func:`gmwm.ieee952_equivalents`; its intervals those of the process'
-    parameter, mapped), side by side: axis, term, unit, then value, lo, hi of each estimator
-    (NaN where it has none). B has no GMWM value (a GM is not flicker noise); the GMs are in
-    gmwm_terms.csv."""
+    GMWM model implies (:func:`gmwm.ieee952_equivalents`, with bootstrap intervals), side by
+    side: axis, term, unit, then value, lo, hi of each estimator (NaN where it has none). B
+    has no GMWM value (a GM is not flicker noise); the GMs are in gmwm_terms.csv."""
     import pandas as pd
 
     rows = []
     for axis, r in results.items():
         g = gm.get(axis)
-        eq = {}
-        if g is not None:
-            terms = {(t["process"], t["parameter"]): t for t in g["terms"]}
-            for bound in ("value", "lo", "hi"):
-                vals = gmwm.ieee952_equivalents([(p, k, t[bound]) for (p, k), t in terms.items()], g["fs_hz"])
-                for term, v in vals.items():
-                    eq.setdefault(term, {})[bound] = v
+        eq = g["ieee952"] if g is not None else {}
         for term in "QNBKR":
             row = {"axis": axis, "term": term, "unit": allan.UNITS[term]}
             for method in ("ieee952", "fit"):

@@ -319,24 +319,31 @@ def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 1
     reps = replicate_wv(model, x, n, levels, fs_hz, replicas, seed)
     est = np.array([[v for _, _, v in natural(model, fit(r, model, starts, seed + i, cov, x0=x)["x"], fs_hz)]
                     for i, r in enumerate(reps)])
-    q_lo, q_hi = np.percentile(est, [50 * (1 - level), 50 * (1 + level)], axis=0)
     rows = natural(model, x, fs_hz)
-    value = np.array([v for _, _, v in rows])
-    lo, hi = (q_lo, q_hi) if kind == "percentile" else (value**2 / q_hi, value**2 / q_lo)
-    return {"intervals": {(p, k): (float(lo[i]), float(hi[i])) for i, (p, k, _) in enumerate(rows)},
+    return {"intervals": {(p, k): interval(v, est[:, i], level, kind) for i, (p, k, v) in enumerate(rows)},
             "estimates": est, "replicas": reps}
 
 
 def ieee952_equivalents(rows: list[tuple[str, str, float]], fs_hz: float) -> dict:
-    """The IEEE 952 terms a fit implies (units of :data:`gyroakf.allan.UNITS`): N from WN
-    (N^2 = sigma2 / fs), Q from QN (Q = sqrt(q2) / fs), K from RW (K^2 = gamma2 fs), R from
-    DR (R = omega fs). GMs have no IEEE 952 term (the Allan model's B is not a GM)."""
+    """The IEEE 952 terms a fit implies (units of :data:`gyroakf.allan.UNITS`): N from the
+    white noise (N^2 = sigma2 / fs), Q from QN (Q = sqrt(q2) / fs), K from RW (K^2 = gamma2
+    fs), R from DR (R = omega fs). A GM faster than the sampling (tau_s < 1 / fs, phi < 1/e)
+    is white at every scale the WV has: its long-run variance sigma2 (1 + phi) / (1 - phi)
+    counts as white noise in N (measured sensors' internal filters correlate neighbouring
+    samples so; the WN itself may then vanish). Other GMs have no IEEE 952 term (the Allan
+    model's B is not a GM)."""
     from .allan import FACTOR
 
     v = {(p, k): val for p, k, val in rows}
+    white, has_white = v.get(("WN", "sigma2"), 0.0), ("WN", "sigma2") in v
+    for p, k in list(v):
+        if k == "tau_s" and v[p, k] * fs_hz < 1.0:
+            phi = np.exp(-1.0 / (v[p, k] * fs_hz))
+            white += v[p, "sigma2"] * (1.0 + phi) / (1.0 - phi)
+            has_white = True
     out = {}
-    if ("WN", "sigma2") in v:
-        out["N"] = np.sqrt(v["WN", "sigma2"] / fs_hz) * FACTOR["N"]
+    if has_white:
+        out["N"] = np.sqrt(white / fs_hz) * FACTOR["N"]
     if ("QN", "q2") in v:
         out["Q"] = np.sqrt(v["QN", "q2"]) / fs_hz * FACTOR["Q"]
     if ("RW", "gamma2") in v:
@@ -344,6 +351,12 @@ def ieee952_equivalents(rows: list[tuple[str, str, float]], fs_hz: float) -> dic
     if ("DR", "omega") in v:
         out["R"] = v["DR", "omega"] * fs_hz * FACTOR["R"]
     return out
+
+
+def interval(value: float, draws: np.ndarray, level: float = 0.95, kind: str = "basic") -> tuple:
+    """The bootstrap interval of a positive quantity from its replicas' values (:func:`bootstrap`)."""
+    q_lo, q_hi = np.percentile(draws, [50 * (1 - level), 50 * (1 + level)])
+    return (float(q_lo), float(q_hi)) if kind == "percentile" else (value**2 / q_hi, value**2 / q_lo)
 
 
 def terms_rows(fitted: dict, fs_hz: float, intervals: dict) -> list[dict]:
@@ -358,16 +371,18 @@ def terms_rows(fitted: dict, fs_hz: float, intervals: dict) -> list[dict]:
 
 def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: int = 3, starts: int = 6,
                 replicas: int = 100, weights: str = "fast", seed: int = 0, levels: int | None = None,
-                interval: str = "basic") -> dict:
+                interval_kind: str = "basic") -> dict:
     """Wavelet variance and GMWM of one axis' rate samples: ``model`` a sum such as
     'WN+GM+RW', or 'auto' (:func:`select` over :func:`candidates` with up to ``max_gm``
     GMs); ``weights`` 'fast' or 'bootstrap' (V from ``replicas`` records resimulated from the
     fast fit, then refitted and reselected with Omega = V^-1). Intervals from ``replicas``
-    parametric-bootstrap records (none when 0), of ``interval`` kind (:func:`bootstrap`).
+    parametric-bootstrap records (none when 0), of ``interval_kind`` (:func:`bootstrap`), for
+    the parameters and for the IEEE 952 terms they imply (from each replica's estimates).
 
     Returns wv (:func:`wavelet.haar_wv`), fit, model (its name), selection (rows of
     :func:`select`; the one model when given), terms (:func:`terms_rows`), ieee952
-    (:func:`ieee952_equivalents`), components (each process' WV at the scales)."""
+    ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
+    the scales)."""
     y = np.asarray(y_dps, dtype=float)
     wv = wavelet.haar_wv(y, levels)
     levels = int(wv["level"][-1])
@@ -382,16 +397,23 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
                                          max(replicas, 2 * levels), seed + 1))
         sel = select(wv, models, starts, seed, cov)
     best = sel["best"]
+    rows = natural(best["model"], best["x"], fs_hz)
+    ieee = {k: {"value": float(v), "lo": np.nan, "hi": np.nan}
+            for k, v in ieee952_equivalents(rows, fs_hz).items()}
     boot = {}
     if replicas:
-        boot = bootstrap(best, y.size, fs_hz, levels, replicas, seed + 2, cov=cov, starts=starts,
-                         kind=interval)["intervals"]
-    rows = natural(best["model"], best["x"], fs_hz)
+        b = bootstrap(best, y.size, fs_hz, levels, replicas, seed + 2, cov=cov, starts=starts,
+                      kind=interval_kind)
+        boot = b["intervals"]
+        keys = [(p, k) for p, k, _ in rows]
+        eq = [ieee952_equivalents([(*key, v) for key, v in zip(keys, e)], fs_hz) for e in b["estimates"]]
+        for term, t in ieee.items():
+            t["lo"], t["hi"] = interval(t["value"], np.array([e[term] for e in eq]), kind=interval_kind)
     comps = components(best["model"], best["x"], np.asarray(wv["tau"], float))
     labels, k = [], 0
     for p in best["model"]:
         k += p == "GM"
         labels.append(f"GM{k}" if p == "GM" else p)
     return {"wv": wv, "fit": best, "model": model_name(best["model"]), "selection": sel["table"],
-            "terms": terms_rows(best, fs_hz, boot), "ieee952": ieee952_equivalents(rows, fs_hz),
+            "terms": terms_rows(best, fs_hz, boot), "ieee952": ieee,
             "components": dict(zip(labels, comps)), "weights": weights}

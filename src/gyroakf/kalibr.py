@@ -72,20 +72,15 @@ def pick_term(result: dict, term: str) -> tuple[str, dict]:
     return "upper_bound", {"value": bound, "lo": 0.0, "hi": bound, "unit": fit["unit"]}
 
 
-GMWM_SOURCE = {"N": ("WN", "sigma2"), "K": ("RW", "gamma2")}
+GMWM_SOURCE = {"N": "WN (and GMs faster than the sampling)", "K": "RW"}
 
 
 def gmwm_term(gm: dict, term: str) -> dict | None:
-    """N or K (units of ``allan.UNITS``) from an axis' GMWM fit (``characterize.series_gmwm``
-    with ``fs_hz``), with its interval; None where the selected model has no such process."""
-    from .gmwm import ieee952_equivalents
-
-    proc, par = GMWM_SOURCE[term]
-    row = next((t for t in gm["terms"] if (t["process"], t["parameter"]) == (proc, par)), None)
-    if row is None:
-        return None
-    conv = {b: ieee952_equivalents([(proc, par, row[b])], gm["fs_hz"])[term] for b in ("value", "lo", "hi")}
-    return {**conv, "unit": UNITS[term]}
+    """N or K (units of ``allan.UNITS``) the GMWM fit of an axis implies
+    (``characterize.series_gmwm``: its ``ieee952``), with its interval; None where the
+    selected model has no such process."""
+    t = gm["ieee952"].get(term)
+    return None if t is None else {**t, "unit": UNITS[term]}
 
 
 def kalibr_table(results_by_axis: dict[str, dict], gm: dict | None = None) -> pd.DataFrame:
@@ -155,11 +150,11 @@ def imu_yaml(table: pd.DataFrame, update_rate_hz: float, sensor: str = "",
         for key, (term, unit) in KEYS.items():
             g = gm_rows[gm_rows["key"] == key]
             if g.empty:
-                lines.append(f"# {key}: no {GMWM_SOURCE[term][0]} process in the selected GMWM models")
+                lines.append(f"# {key}: no {GMWM_SOURCE[term]} process in the selected GMWM models")
                 continue
             r = g.loc[g["value"].idxmax()]
             lines.append(f"# {key}: {r['value']:.6e}  # {unit}; {term} = {r['term_value']:.4g} "
-                         f"{r['term_unit']} ({r['method']}, {GMWM_SOURCE[term][0]}), axis {r['axis']}, "
+                         f"{r['term_unit']} ({r['method']}: {GMWM_SOURCE[term]}), axis {r['axis']}, "
                          f"[{r['lo']:.3e}, {r['hi']:.3e}]")
     if rostopic is not None:
         lines.append(f"rostopic: {rostopic}")

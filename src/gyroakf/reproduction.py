@@ -490,3 +490,68 @@ def inconsistencies(paper_v40_over_v0: float, paper: dict, n_rates: int = 18) ->
         "Fig. 2 (a photograph of the equipment) cannot be reproduced; Fig. 3 (the experimental "
         "scheme) is the pipeline's own rule graph (`snakemake --rulegraph`).",
     ]
+
+
+def _overlap(a: tuple, b: tuple) -> bool:
+    return a[0] <= b[1] and b[0] <= a[1]
+
+
+def noise_model_section(comparison: list[dict], terms: list[dict], selection: list[dict],
+                        n_scales: dict) -> list[str]:
+    """Markdown lines: per axis of the IMU stage's log, the IEEE 952 reading, the Allan joint
+    fit and the terms the GMWM model implies side by side (noise_model_comparison.csv), where
+    their intervals do not overlap, the GMWM model selected with its parameters
+    (gmwm_terms.csv) and its margin (gmwm_selection.csv), and whether any candidate fits the
+    WV within its intervals (objective against ``n_scales`` {axis: scales})."""
+    out = ["", "## Noise model: IEEE 952 reading, Allan joint fit and GMWM side by side", "",
+           "The IMU stage's log, every axis. N, Q, K, R as each estimator gives them (GMWM: from its "
+           "WN, QN, RW and DR processes), with intervals; a blank where an estimator has no such term. "
+           "B is the Allan model's flicker term; the GMWM model has Gauss-Markov processes instead "
+           "(listed below). Tables: tables/noise_model_comparison.csv, gmwm_terms.csv, "
+           "gmwm_selection.csv.", ""]
+
+    def cell(r, m):
+        v = r[f"{m}_value"]
+        if not np.isfinite(v) or (m == "fit" and v == 0):
+            return ""
+        lo, hi = r[f"{m}_lo"], r[f"{m}_hi"]
+        return f"{v:.4g} [{lo:.3g}, {hi:.3g}]" if np.isfinite(lo) and np.isfinite(hi) else f"{v:.4g}"
+
+    rows, notes = [], []
+    for r in comparison:
+        cells = [cell(r, m) for m in ("ieee952", "fit", "gmwm")]
+        if any(cells):
+            rows.append([r["axis"], r["term"], r["unit"], *cells])
+        have = {m: (r[f"{m}_lo"], r[f"{m}_hi"]) for m in ("ieee952", "fit", "gmwm")
+                if np.isfinite(r[f"{m}_value"]) and r[f"{m}_value"] > 0
+                and np.isfinite(r[f"{m}_lo"]) and np.isfinite(r[f"{m}_hi"])}
+        names = {"ieee952": "IEEE 952 reading", "fit": "Allan joint fit", "gmwm": "GMWM"}
+        for a, b in (("ieee952", "gmwm"), ("fit", "gmwm"), ("ieee952", "fit")):
+            if a in have and b in have and not _overlap(have[a], have[b]):
+                notes.append(f"axis {r['axis']} {r['term']}: the {names[a]} ({r[f'{a}_value']:.4g}) and the "
+                             f"{names[b]} ({r[f'{b}_value']:.4g}) disagree (intervals apart)")
+        for m in ("ieee952", "fit"):
+            if m in have and "gmwm" not in have and r["term"] in "NK":
+                proc = {"N": "WN", "K": "RW"}[r["term"]]
+                notes.append(f"axis {r['axis']} {r['term']}: the {names[m]} gives {r[f'{m}_value']:.4g} "
+                             f"{r['unit']}; the GMWM model selected has no {proc}")
+    out += markdown.table(rows, ["axis", "term", "unit", "IEEE 952 reading", "Allan joint fit", "GMWM"],
+                          "lll" + "r" * 3)
+    out.append("")
+    for axis in dict.fromkeys(t["axis"] for t in selection):
+        sel = [s for s in selection if s["axis"] == axis]
+        chosen = next(s for s in sel if s["selected"])
+        others = [s for s in sel if not s["selected"]]
+        margin = min((s["wvic"] for s in others), default=np.nan) - chosen["wvic"]
+        params = "; ".join(f"{t['process']} {t['parameter']} = {t['value']:.4g} "
+                           f"[{t['lo']:.3g}, {t['hi']:.3g}] {t['unit']}" for t in terms if t["axis"] == axis)
+        j = n_scales[axis]
+        fits = (f"its objective {chosen['objective']:.4g} over {j} scales is "
+                + ("within what the WV intervals allow" if chosen["objective"] <= 2 * j else
+                   f"{chosen['objective'] / j:.3g} times the number of scales: no candidate sum fits this WV "
+                   "within its intervals, the selected one is the least misfit"))
+        out.append(f"- axis {axis}: GMWM selected **{chosen['model']}** of {len(sel)} candidates "
+                   f"(WVIC {chosen['wvic']:.4g}, next {margin:+.3g}); {fits}. {params}.")
+    if notes:
+        out += ["", "Where they disagree: " + "; ".join(notes) + "."]
+    return out

@@ -279,6 +279,9 @@ def reproduction_inputs(wc):
                 "allan_ratios": output_of(allan, ds, "ratios"), "allan_terms": output_of(allan, ds, "terms")}
     if exps:
         inp["baselines"] = output_of("baselines", ds, "table")
+    if imu_log(ds):  # the noise models side by side (issue 32)
+        inp |= {k: output_of("imu_noise", ds, k)
+                for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection", "wavelet_variance")}
     if ds in SIMULATED:
         inp["simulation"] = f"results/{ds}/raw/simulation.json"
         if monte_carlo_on(ds):
