@@ -113,6 +113,6 @@ def test_a_gm_faster_than_the_sampling_counts_as_white_noise_in_n():
     assert gm == pytest.approx(wavelet.wn_wv(long_run, tau)[0], rel=1e-3)
     fast = [("WN", "sigma2", 0.0), ("GM1", "sigma2", sigma2), ("GM1", "tau_s", tau_s)]
     assert gmwm.ieee952_equivalents(fast, FS)["N"] == pytest.approx(np.sqrt(long_run / FS) * 60)
-    slow = gmwm.ieee952_equivalents([("WN", "sigma2", 0.0025), ("GM1", "sigma2", sigma2), ("GM1", "tau_s", 5.0)],
-                                    FS)
+    slow = [("WN", "sigma2", 0.0025), ("GM1", "sigma2", sigma2), ("GM1", "tau_s", 5.0)]
+    slow = gmwm.ieee952_equivalents(slow, FS)
     assert slow["N"] == pytest.approx(np.sqrt(0.0025 / FS) * 60)  # a slow GM is not white noise
