@@ -228,7 +228,7 @@ def test_imu_stage_writes_the_wavelet_variance_and_gmwm_tables(tiny):
     assert list(wv.scale) == list(range(1, wavelet.default_levels(n) + 1))
     assert (wv.n_coef == n - 2**wv.scale + 1).all() and (wv.lo_dps2 < wv.wv_dps2).all()
     terms = pd.read_csv(r / "tables/gmwm_terms.csv")
-    assert list(terms.columns) == ["axis", "process", "parameter", "value", "lo", "hi", "unit"]
+    assert list(terms.columns) == ["axis", "process", "parameter", "value", "lo", "hi", "unit", "max_share"]
     sel = pd.read_csv(r / "tables/gmwm_selection.csv")
     assert sel.selected.sum() == 1 and len(sel) == 8  # WN with QN, RW, DR subsets and 0..1 GM
     chosen = sel[sel.selected].iloc[0]

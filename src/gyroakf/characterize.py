@@ -99,11 +99,12 @@ def wavelet_table(gm: dict) -> pd.DataFrame:
 
 
 def gmwm_terms_table(gm: dict) -> pd.DataFrame:
-    """The selected model's parameters per axis: axis, process, parameter, value, lo, hi, unit."""
+    """The selected model's parameters per axis: axis, process, parameter, value, lo, hi, unit,
+    max_share (the largest share of the model's WV the process has at any scale)."""
     import pandas as pd
 
     return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r["terms"]],
-                        columns=["axis", "process", "parameter", "value", "lo", "hi", "unit"])
+                        columns=["axis", "process", "parameter", "value", "lo", "hi", "unit", "max_share"])
 
 
 def gmwm_selection_table(gm: dict) -> pd.DataFrame:

@@ -380,7 +380,9 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     the parameters and for the IEEE 952 terms they imply (from each replica's estimates).
 
     Returns wv (:func:`wavelet.haar_wv`), fit, model (its name), selection (rows of
-    :func:`select`; the one model when given), terms (:func:`terms_rows`), ieee952
+    :func:`select`; the one model when given), terms (:func:`terms_rows` with max_share, the
+    largest share of the model's WV the process has at any scale: near 0, the data hold no
+    such process beside the others), ieee952
     ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
     the scales)."""
     y = np.asarray(y_dps, dtype=float)
@@ -414,6 +416,9 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     for p in best["model"]:
         k += p == "GM"
         labels.append(f"GM{k}" if p == "GM" else p)
+    total = np.sum(comps, axis=0)
+    share = {name: float(np.max(c / total)) for name, c in zip(labels, comps)}
+    terms = [{**t, "max_share": share[t["process"]]} for t in terms_rows(best, fs_hz, boot)]
     return {"wv": wv, "fit": best, "model": model_name(best["model"]), "selection": sel["table"],
-            "terms": terms_rows(best, fs_hz, boot), "ieee952": ieee,
+            "terms": terms, "ieee952": ieee,
             "components": dict(zip(labels, comps)), "weights": weights}

@@ -541,8 +541,15 @@ def noise_model_section(comparison: list[dict], terms: list[dict], selection: li
     for axis in dict.fromkeys(t["axis"] for t in selection):
         sel = [s for s in selection if s["axis"] == axis]
         chosen = next(s for s in sel if s["selected"])
-        others = [s for s in sel if not s["selected"]]
-        margin = min((s["wvic"] for s in others), default=np.nan) - chosen["wvic"]
+        tol = 1e-4 * max(1.0, abs(chosen["wvic"]))  # select()'s tie: the same fit, a process more at 0
+        distinct = [s for s in sel if s["wvic"] - chosen["wvic"] > tol]
+        nxt = min(distinct, key=lambda s: s["wvic"]) if distinct else None
+        margin = (f"next distinct fit {nxt['model']} by {nxt['wvic'] - chosen['wvic']:+.3g}" if nxt
+                  else "no other distinct fit")
+        idle = sorted({t["process"] for t in terms if t["axis"] == axis and t.get("max_share", 1.0) < 0.01})
+        idle_text = (f" {', '.join(idle)} contribute{'s' if len(idle) == 1 else ''} under 1 % of the "
+                     "model's WV at every scale (collapsed: the data hold no such process beside the "
+                     "others)." if idle else "")
         params = "; ".join(f"{t['process']} {t['parameter']} = {t['value']:.4g} "
                            f"[{t['lo']:.3g}, {t['hi']:.3g}] {t['unit']}" for t in terms if t["axis"] == axis)
         j = n_scales[axis]
@@ -551,7 +558,7 @@ def noise_model_section(comparison: list[dict], terms: list[dict], selection: li
                    f"{chosen['objective'] / j:.3g} times the number of scales: no candidate sum fits this WV "
                    "within its intervals, the selected one is the least misfit"))
         out.append(f"- axis {axis}: GMWM selected **{chosen['model']}** of {len(sel)} candidates "
-                   f"(WVIC {chosen['wvic']:.4g}, next {margin:+.3g}); {fits}. {params}.")
+                   f"(WVIC {chosen['wvic']:.4g}; {margin}); {fits}. {params}.{idle_text}")
     if notes:
         out += ["", "Where they disagree: " + "; ".join(notes) + "."]
     return out
