@@ -114,6 +114,14 @@ def main(smk):
             pd.read_csv(inp.tradeoff_verdicts).to_dict("records"),
             pd.read_csv(inp.lag_budget).to_dict("records"),
             pd.read_csv(inp.intervals).to_dict("records"), smk.params.tradeoff_level)
+
+
+    if has("noise_model_comparison"):
+        records = {k: pd.read_csv(getattr(inp, k)).to_dict("records")
+                   for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection")}
+        n_scales = pd.read_csv(inp.wavelet_variance).groupby("axis").size().to_dict()
+        extra += reproduction.noise_model_section(records["noise_model_comparison"], records["gmwm_terms"],
+                                                  records["gmwm_selection"], n_scales)
     if has("monte_carlo"):
         extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     elif has("simulation"):
