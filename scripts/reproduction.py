@@ -114,8 +114,6 @@ def main(smk):
             pd.read_csv(inp.tradeoff_verdicts).to_dict("records"),
             pd.read_csv(inp.lag_budget).to_dict("records"),
             pd.read_csv(inp.intervals).to_dict("records"), smk.params.tradeoff_level)
-
-
     if has("noise_model_comparison"):
         records = {k: pd.read_csv(getattr(inp, k)).to_dict("records")
                    for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection")}

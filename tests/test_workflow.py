@@ -30,8 +30,6 @@ CONFIG = {"datasets": ["tiny-sim.yaml"],
           "monte_carlo": {"replicates": 3, "first_seed": 7},  # 7: the manifest's own seed
           "allan": {"bootstrap_replicas": 5},
           "tradeoff": {"bootstrap_replicas": 50},
-
-
           "gmwm": {"bootstrap_replicas": 5, "max_gm": 1},
           "experiments": {"changing_zoom_s": [5, 10], "sensitivity": {"points": 7}}}
 

@@ -352,8 +352,6 @@ def reproduction_inputs(wc):
         inp |= {"tradeoff_verdicts": output_of("tradeoff", ds, "verdicts"),
                 "lag_budget": output_of("tradeoff", ds, "budget"),
                 "intervals": output_of("tradeoff", ds, "intervals")}
-
-
     if imu_log(ds):  # the noise models side by side (issue 32)
         inp |= {k: output_of("imu_noise", ds, k)
                 for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection", "wavelet_variance")}
