@@ -1,7 +1,12 @@
-"""Command line: apply a calibrated KF / A-KF to a new log, without the pipeline.
+"""Command line: apply a calibrated KF / A-KF to a new log, or characterise a static one,
+without the pipeline.
 
-    python -m gyroakf filter --models results/<dataset>/models --input my.csv \\
+    gyroakf filter --models results/<dataset>/models --input my.csv \\
         --output filtered.csv [--gyro-column gz --time-column t --time-tick 0.001 ...]
+    gyroakf characterize --input imu0/data.csv --format euroc --output-dir out
+    gyroakf --version
+
+``python -m gyroakf`` is the same command.
 
 The log is read with the same reader as the pipeline's manifests; the sample rate and the
 noise level must match the model's (a wrong unit shows as a variance off by (180/pi)^2).
@@ -19,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import cli_characterize, kalman
+from . import __version__, cli_characterize, kalman
 from .io import DataError, read_json, write_csv
 from .messages import shorten
 from .quality import white_noise_sd
@@ -156,8 +161,10 @@ def add_reader_arguments(p: argparse.ArgumentParser) -> None:
                    "the samples are taken as evenly spaced at --fs")
     g.add_argument("--time-tick", type=_positive, default=1.0, help="seconds per unit of the time "
                    "column (0.001 for ms, 1e-9 for ns)")
-    g.add_argument("--fs", type=_positive, default=None, help="sample rate in Hz; required when "
-                   "there is no time column, and checked against the model's")
+    g.add_argument("--fs", type=_positive, default=None, help="sample rate in Hz, checked against "
+                   "the time stamps; required without them (EuRoC and bags have them, CSV with "
+                   "--time-column). Without --fs, filter takes the model's rate and characterize "
+                   "the stamps' median step; filter checks it against the model's")
     g.add_argument("--unit", choices=["dps", "rps"], default="dps", help="unit of the gyro column: "
                    "deg/s or rad/s (EuRoC and ROS bags are always rad/s)")
     g.add_argument("--axis", choices=["x", "y", "z"], default="z", help="gyro axis of EuRoC and ROS "
@@ -180,7 +187,8 @@ class _HelpFormatter(argparse.HelpFormatter):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m gyroakf", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="gyroakf", description=" ".join(__doc__.split("\n\n")[0].split()))
+    p.add_argument("--version", action="version", version=f"gyroakf {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     f = sub.add_parser("filter", help="run KF and A-KF on a log with a calibrated model",
                        formatter_class=_HelpFormatter)

@@ -1,6 +1,7 @@
-"""The workflow's schemas (``workflow/schemas/``, beside the package in this project's tree)
-and the defaults they write: a default is written once, in its schema, and code that runs
-without the pipeline (the command line, notebooks opened by hand) reads it from there."""
+"""The workflow's schemas (``workflow/schemas/``, shipped in the package as ``data/schemas``,
+a link to that folder in this project's tree) and the defaults they write: a default is
+written once, in its schema, and code that runs without the pipeline (the command line,
+notebooks opened by hand) reads it from there."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ from pathlib import Path
 
 import yaml
 
-SCHEMA_DIR = Path(__file__).resolve().parents[2] / "workflow" / "schemas"
+SCHEMA_DIR = Path(__file__).resolve().parent / "data" / "schemas"
 
 
 def load_schema(path) -> dict:
