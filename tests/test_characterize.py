@@ -7,6 +7,7 @@ from test_io import write_imu_bag
 
 from gyroakf import characterize, kalibr
 from gyroakf.__main__ import main
+from gyroakf.io import DataError
 
 
 @pytest.mark.parametrize("n_deg_rth,expected", [
@@ -98,19 +99,80 @@ def test_characterize_ros2_bag_three_axes(tmp_path, capsys):
     assert yaml.safe_load((out / "imu.yaml").read_text())["rostopic"] == "/imu0"
 
 
-def test_characterize_euroc_three_axes(tmp_path):
-    fs = 200.0
-    w = np.deg2rad(noisy_axes(24_000, fs, SD_DPS, 2))
+def write_euroc(path, w_rps, step_ns=5_000_000, jitter_ns=None):
     t0 = 1403636579758555392
+    ns = t0 + np.arange(len(w_rps)) * step_ns + (0 if jitter_ns is None else jitter_ns)
     head = ("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
             "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]")
-    rows = [f"{t0 + k * 5_000_000},{a:.9f},{b:.9f},{c:.9f},0,0,9.81" for k, (a, b, c) in enumerate(w)]
-    (tmp_path / "data.csv").write_text(head + "\n" + "\n".join(rows) + "\n")
+    rows = [f"{t},{a:.9f},{b:.9f},{c:.9f},0,0,9.81" for t, (a, b, c) in zip(ns, w_rps)]
+    path.write_text(head + "\n" + "\n".join(rows) + "\n")
+    return path
+
+
+def test_characterize_euroc_three_axes_rate_from_the_stamps(tmp_path, capsys):
+    fs = 200.0
+    w = np.deg2rad(noisy_axes(24_000, fs, SD_DPS, 2))
     out = tmp_path / "out"
-    assert main(["characterize", "--input", str(tmp_path / "data.csv"), "--format", "euroc",
-                 "--fs", "200", "--output-dir", str(out)]) == 0
+    assert main(["characterize", "--input", str(write_euroc(tmp_path / "data.csv", w)), "--format", "euroc",
+                 "--output-dir", str(out)]) == 0  # no --fs: EuRoC's ns stamps give it
+    assert "data.csv: 200 Hz from the time stamps (median step 5 ms; jitter " in capsys.readouterr().out
     check_recovered(out, fs)
     assert "rostopic" not in yaml.safe_load((out / "imu.yaml").read_text())
+
+
+def test_stamp_rate_is_the_median_step_with_its_jitter():
+    from gyroakf.readers import stamp_rate
+
+    # 100 Hz, 20 steps 1 ms off and one 30 ms gap: the median step ignores both
+    dt = np.r_[np.full(80, 0.010), np.full(10, 0.009), np.full(10, 0.011), 0.030]
+    r = stamp_rate(np.r_[0, np.cumsum(dt)], "log.csv")
+    assert r["fs_hz"] == pytest.approx(100.0) and r["time_step_s"] == pytest.approx(0.01)
+    assert r["max_jitter_s"] == pytest.approx(0.020)
+    assert r["jitter_s"] == pytest.approx(np.sqrt((20 * 0.001**2 + 0.02**2) / 101))
+    with pytest.raises(DataError, match="log.csv: the time stamps do not advance"):
+        stamp_rate(np.zeros(10), "log.csv")
+
+
+def test_characterize_rate_from_jittery_bag_and_column_stamps(tmp_path, capsys):
+    fs = 100.0
+    w = np.deg2rad(noisy_axes(12_000, fs, SD_DPS, 1))
+    jitter = np.random.default_rng(7).integers(-20_000, 20_001, len(w))  # +-20 us
+    write_euroc(tmp_path / "data.csv", w, step_ns=10_000_000, jitter_ns=jitter)
+    assert main(["characterize", "--input", str(tmp_path / "data.csv"), "--format", "euroc",
+                 "--axis", "z", "--output-dir", str(tmp_path / "o1"), "--bootstrap-replicas", "5"]) == 0
+    line = capsys.readouterr().out.splitlines()[0]
+    assert line.startswith(f"{tmp_path / 'data.csv'}: 100 Hz from the time stamps (median step ")
+    step_ms = float(line.split("median step ")[1].split(" ms")[0])
+    rms = float(line.split("jitter ")[1].split(" us")[0])
+    assert step_ms == pytest.approx(10.0, abs=1e-3)  # the median of the jittered steps
+    assert 15 < rms < 18  # a step is the difference of two uniform +-20 us: RMS 16.3 us
+    rate = yaml.safe_load((tmp_path / "o1" / "imu.yaml").read_text())["update_rate"]
+    assert rate == pytest.approx(1e3 / step_ms, rel=1e-5)
+    write_imu_bag(tmp_path / "imu.bag", ros1=True, fs=fs, w_rps=w[:2000], topic="/imu0")
+    assert main(["characterize", "--input", str(tmp_path / "imu.bag"), "--format", "rosbag",
+                 "--topic", "/imu0", "--output-dir", str(tmp_path / "o2"), "--bootstrap-replicas", "5"]) == 0
+    assert "100 Hz from the time stamps" in capsys.readouterr().out
+    p = tmp_path / "log.csv"
+    p.write_text("t_ms,gz\n" + "\n".join(f"{4 * k},{x:.5f}" for k, x in enumerate(w[:3000, 2])) + "\n")
+    assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t_ms",
+                 "--time-tick", "0.001", "--output-dir", str(tmp_path / "o3"),
+                 "--bootstrap-replicas", "5"]) == 0
+    assert "250 Hz from the time stamps (median step 4 ms" in capsys.readouterr().out
+
+
+def test_characterize_fs_given_is_checked_and_required_without_stamps(tmp_path, capsys):
+    w = np.deg2rad(noisy_axes(3000, 200.0, SD_DPS, 2))
+    src = write_euroc(tmp_path / "data.csv", w)
+    out = tmp_path / "out"
+    assert main(["characterize", "--input", str(src), "--format", "euroc", "--fs", "100",
+                 "--output-dir", str(out)]) == 1
+    assert f"{src}: time steps are 0.005 s (200 Hz) but the sample rate is 100 Hz" in capsys.readouterr().err
+    p = tmp_path / "static.csv"
+    p.write_text("gz\n" + "\n".join(f"{x:.5f}" for x in w[:, 2]) + "\n")
+    assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--output-dir", str(out)]) == 1
+    assert capsys.readouterr().err.strip() == (
+        f"error: {p}: --fs is required (the sample rate; checked against the time stamps)")
+    assert not out.exists()
 
 
 def test_characterize_bad_log_one_line_and_nothing_written(tmp_path, capsys):

@@ -1,8 +1,12 @@
-"""``python -m gyroakf characterize``: noise terms and Kalibr imu.yaml of a static log, no manifest.
+"""``gyroakf characterize``: noise terms and Kalibr imu.yaml of a static log, no manifest.
 
-    python -m gyroakf characterize --input imu0/data.csv --format euroc --fs 200 --output-dir out
-    python -m gyroakf characterize --input bag/ --format rosbag --topic /imu0 --fs 200 --output-dir out
-    python -m gyroakf characterize --input log.csv --gyro-column gx,gy,gz --fs 100 --output-dir out
+    gyroakf characterize --input imu0/data.csv --format euroc --output-dir out
+    gyroakf characterize --input bag/ --format rosbag --topic /imu0 --output-dir out
+    gyroakf characterize --input log.csv --gyro-column gx,gy,gz --fs 100 --output-dir out
+
+A log with time stamps (EuRoC, a ROS bag, a --time-column) gives its own sample rate, the
+median time step (the jitter is printed); --fs is then optional and, given, checked
+against the stamps. Without stamps --fs is required.
 
 Writes to the output directory: allan_deviation.png (ADEV per axis with the IEEE 952 lines),
 noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, imu.yaml
@@ -40,9 +44,15 @@ def add_parser(sub, formatter_class):
     return c
 
 
-def read_axes(a) -> dict:
-    """{axis: rate_dps}, every axis read in one pass by the manifest readers."""
-    if a.fs is None:
+def has_stamps(a) -> bool:
+    """Whether the log's samples carry time stamps (the rate can then be read from them)."""
+    return a.format in ("euroc", "rosbag") or a.time_column is not None
+
+
+def read_axes(a) -> tuple[dict, float]:
+    """({axis: rate_dps}, sample rate in Hz), every axis read in one pass by the manifest
+    readers; the rate is --fs, or the time stamps' when --fs is not given (printed)."""
+    if a.fs is None and not has_stamps(a):
         raise DataError(f"{a.input}: --fs is required (the sample rate; checked against the time stamps)")
     if a.format == "rosbag" and a.topic is None:
         raise DataError(f"{a.input}: --topic is required for ROS bags")
@@ -65,16 +75,21 @@ def read_axes(a) -> dict:
               "time_column": column_spec(a.time_column) if a.time_column else None,
               "time_tick_s": a.time_tick, "topic": a.topic}
     log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
-    return {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
+    if a.fs is None:
+        print(f"{a.input}: {log['fs_hz']:.6g} Hz from the time stamps (median step "
+              f"{log['time_step_s'] * 1e3:.6g} ms; jitter {log['jitter_s'] * 1e6:.3g} us RMS, "
+              f"{log['max_jitter_s'] * 1e6:.3g} us at most)")
+    rates = {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
+    return rates, a.fs or log["fs_hz"]
 
 
 def run(a) -> None:
-    rates = read_axes(a)
+    rates, fs = read_axes(a)
     try:
-        results = characterize.characterize(rates, a.fs, {"bootstrap_replicas": a.bootstrap_replicas})
+        results = characterize.characterize(rates, fs, {"bootstrap_replicas": a.bootstrap_replicas})
     except ValueError as e:
         raise DataError(f"{a.input}: {e}") from None
-    files = characterize.outputs(results, a.fs, a.sensor, a.topic if a.format == "rosbag" else None)
+    files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None)
     out = Path(a.output_dir)
     if out.exists() and not out.is_dir():
         raise DataError(f"{out}: --output-dir is a file, not a folder")
@@ -86,5 +101,5 @@ def run(a) -> None:
         else:
             write_text(out / name, obj)
     n = next(iter(rates.values())).size
-    print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / a.fs / S_PER_H:.2f} h)")
+    print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

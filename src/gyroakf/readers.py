@@ -48,6 +48,9 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
       ROS 2 bag folder, header stamps as time, angular_velocity.<axis> in rad/s.
 
     time_tolerance: allowed relative deviation of a time step from 1/fs.
+    ``fs_hz`` None: the rate is the log's own, from its time stamps (:func:`stamp_rate`;
+    returned as ``fs_hz`` with ``time_step_s`` and ``jitter_s``); a log without stamps
+    then raises DataError.
     ``reference``: {'column': ...} for a reference-rate column in deg/s.
     """
     path = Path(path)
@@ -61,15 +64,35 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     n = gyro.shape[0]
     if n < min_samples:
         raise DataError(f"{path}: {n} samples, at least {min_samples} needed")
+    stamps = {}
     if t is None:
+        if fs_hz is None:
+            raise DataError(f"{path}: the {fmt} log has no time stamps, so the sample rate must be given")
         t = np.arange(n) / fs_hz
     else:
+        if fs_hz is None:
+            stamps = stamp_rate(t, path)
+            fs_hz = stamps["fs_hz"]
         _check_time(t, path, fs_hz, float(reader.get("time_tolerance", 0.2)), first_line)
-    out = {"t_s": t, "rate_dps": gyro[:, axes.index(axis)]}
+    out = {"t_s": t, "rate_dps": gyro[:, axes.index(axis)]} | stamps
     out |= {f"rate_{a}_dps": gyro[:, i] for i, a in enumerate(axes) if a != axis}
     if ref is not None:
         out["ref_dps"] = ref
     return out
+
+
+def stamp_rate(t_s: np.ndarray, path) -> dict:
+    """The sample rate of time stamps: fs = 1 / median step, robust to gaps and to the
+    odd late sample; ``jitter_s`` is the steps' RMS deviation from the median step and
+    ``max_jitter_s`` the largest (gaps included: :func:`read_log` then refuses them)."""
+    dt = np.diff(t_s)
+    step = float(np.median(dt)) if dt.size else 0.0
+    if not step > 0:
+        raise DataError(f"{path}: the time stamps do not advance (median step {step:g} s): "
+                        "no sample rate can be read from them")
+    dev = dt - step
+    return {"fs_hz": 1.0 / step, "time_step_s": step, "jitter_s": float(np.sqrt(np.mean(dev**2))),
+            "max_jitter_s": float(np.max(np.abs(dev)))}
 
 
 def gyro_columns(path, spec, axes: list[str]) -> list:
