@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import __version__, cli_characterize, kalman
+from . import __version__, cli_characterize, kalman, progress
 from .io import DataError, read_json, write_csv
 from .messages import shorten
 from .quality import white_noise_sd
@@ -109,19 +109,24 @@ def filter_command(a) -> None:
     reader = {"format": a.format, "delimiter": a.delimiter, "header": not a.no_header,
               "gyro_column": column_spec(a.gyro_column), "time_column": column_spec(a.time_column),
               "time_tick_s": a.time_tick, "topic": a.topic}
+    progress.reading(a.input, a.quiet)
     try:
         log = read_log(a.input, reader, fs, a.unit, min_samples=10, axis=a.axis)
     except DataError as e:
         raise DataError(f"{e}{_euroc_hint(a.input) if a.format == 'delimited' else ''}") from None
     z = log["rate_dps"]
-    check_noise_level(a.input, z, model["r_static"])
-    kf, akf, r_akf = kalman.kf_and_akf(z, model["coeffs"], model["q"], model["r_static"],
-                                       model["var_coef_rps"], model["floor_dps2"], a.rate_source)
-    try:
-        write_csv(a.output, pd.DataFrame({"t_s": log["t_s"], "raw_dps": z, "kf_dps": kf,
-                                          "akf_dps": akf, "akf_r_dps2": r_akf}), float_format="%.7g")
-    except OSError as e:
-        raise DataError(f"{a.output}: cannot write the output ({e.strerror or shorten(e, 80)})") from None
+    with progress.Stages(3, z.size, a.quiet) as stages:
+        stages.step("filter: noise level against the model")
+        check_noise_level(a.input, z, model["r_static"])
+        stages.step(f"filter: KF and A-KF over {z.size} samples")
+        kf, akf, r_akf = kalman.kf_and_akf(z, model["coeffs"], model["q"], model["r_static"],
+                                           model["var_coef_rps"], model["floor_dps2"], a.rate_source)
+        stages.step(f"filter: writing {a.output}")
+        try:
+            write_csv(a.output, pd.DataFrame({"t_s": log["t_s"], "raw_dps": z, "kf_dps": kf,
+                                              "akf_dps": akf, "akf_r_dps2": r_akf}), float_format="%.7g")
+        except OSError as e:
+            raise DataError(f"{a.output}: cannot write the output ({e.strerror or shorten(e, 80)})") from None
     print(f"{a.output}: {z.size} samples filtered ({a.source} model, R from {a.rate_source})")
 
 
@@ -205,6 +210,9 @@ def build_parser() -> argparse.ArgumentParser:
     c = cli_characterize.add_parser(sub, _HelpFormatter)
     add_reader_arguments(c)
     c.set_defaults(axis=None)  # characterize: all axes of EuRoC and bags unless one is named
+    for s in (f, c):
+        s.add_argument("--quiet", action="store_true", help="no progress on stderr (shown only on a "
+                       f"terminal, for logs of {progress.MIN_SAMPLES:,} samples or more)")
     return p
 
 

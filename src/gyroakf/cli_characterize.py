@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import characterize
+from . import characterize, progress
 from .io import DataError, save_figure, write_csv, write_text
 from .readers import column_spec, read_log
 from .units import S_PER_H
@@ -74,6 +74,7 @@ def read_axes(a) -> tuple[dict, float]:
               "gyro_column": columns if len(columns) > 1 else columns[0],
               "time_column": column_spec(a.time_column) if a.time_column else None,
               "time_tick_s": a.time_tick, "topic": a.topic}
+    progress.reading(a.input, a.quiet)
     log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
     if a.fs is None:
         print(f"{a.input}: {log['fs_hz']:.6g} Hz from the time stamps (median step "
@@ -85,21 +86,28 @@ def read_axes(a) -> tuple[dict, float]:
 
 def run(a) -> None:
     rates, fs = read_axes(a)
-    try:
-        results = characterize.characterize(rates, fs, {"bootstrap_replicas": a.bootstrap_replicas})
-    except ValueError as e:
-        raise DataError(f"{a.input}: {e}") from None
-    files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None)
     out = Path(a.output_dir)
     if out.exists() and not out.is_dir():
         raise DataError(f"{out}: --output-dir is a file, not a folder")
-    for name, obj in files.items():
-        if name.endswith(".csv"):
-            write_csv(out / name, obj)
-        elif name.endswith(".png"):
-            save_figure(obj, out / name)
-        else:
-            write_text(out / name, obj)
     n = next(iter(rates.values())).size
+    cfg = {"bootstrap_replicas": a.bootstrap_replicas}
+    with progress.Stages(len(rates) + 2, n, a.quiet) as stages:
+        results = {}
+        for axis, y in rates.items():  # characterize.characterize, one axis a stage
+            stages.step(f"characterize: axis {axis}, Allan deviation and noise terms ({n} samples)")
+            try:
+                results[axis] = characterize.series_noise(y, fs, cfg)
+            except ValueError as e:
+                raise DataError(f"{a.input}: {e}") from None
+        stages.step("characterize: tables, imu.yaml and figure")
+        files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None)
+        stages.step(f"characterize: writing {out}")
+        for name, obj in files.items():
+            if name.endswith(".csv"):
+                write_csv(out / name, obj)
+            elif name.endswith(".png"):
+                save_figure(obj, out / name)
+            else:
+                write_text(out / name, obj)
     print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")
