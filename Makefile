@@ -6,7 +6,7 @@ VENV ?= .venv
 CORES ?= 2
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all results real test test-slow report lint unlock clean
+.PHONY: all results real test test-slow report docs lint unlock clean
 
 all: results
 
@@ -30,6 +30,12 @@ test: $(VENV)/.installed
 test-slow: $(VENV)/.installed
 	pytest -q -m slow
 
+# The documentation site (Sphinx, warnings are errors) into docs/_build/html; the notebooks
+# are shown executed when `make` has run, else as saved.
+docs: $(VENV)/.installed
+	sphinx-build -W --keep-going -b html -q docs docs/_build/html
+	@echo "docs/_build/html/index.html"
+
 report: $(VENV)/.installed
 	snakemake --cores $(CORES) --report results/report.html
 
@@ -51,4 +57,4 @@ $(VENV)/.installed: requirements.txt pyproject.toml
 	touch $@
 
 clean:
-	rm -rf results logs benchmarks/results .snakemake
+	rm -rf results logs benchmarks/results .snakemake docs/_build docs/_generated

@@ -1,5 +1,5 @@
 """Command line: apply a calibrated KF / A-KF to a new log, or characterise a static one,
-without the pipeline.
+without the pipeline::
 
     gyroakf filter --models results/<dataset>/models --input my.csv \\
         --output filtered.csv [--gyro-column gz --time-column t --time-tick 0.001 ...]
@@ -196,7 +196,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"gyroakf {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     f = sub.add_parser("filter", help="run KF and A-KF on a log with a calibrated model",
-                       formatter_class=_HelpFormatter)
+                       description="KF and A-KF of a log with the models of a pipeline run; writes "
+                       "t_s, raw_dps, kf_dps, akf_dps, akf_r_dps2", formatter_class=_HelpFormatter)
     f.add_argument("--models", required=True, help="the models/ folder of a pipeline run: "
                    "results/<dataset>/models")
     f.add_argument("--input", required=True, help="the log to filter (never modified)")

@@ -343,8 +343,8 @@ def psd_model(f_hz: np.ndarray, fs_hz: float, terms: dict) -> np.ndarray:
 
 
 def allan_response(f_hz: np.ndarray, fs_hz: float, m) -> np.ndarray:
-    """|H_m(f)|^2 of the Allan increment (x_{k+2m} - 2 x_{k+m} + x_k) / (sqrt(2) m tau_0) of
-    rate samples, so that AVAR(m tau_0) = int_0^{fs/2} S(f) |H_m(f)|^2 df::
+    """``|H_m(f)|^2`` of the Allan increment (x_{k+2m} - 2 x_{k+m} + x_k) / (sqrt(2) m tau_0) of
+    rate samples, so that ``AVAR(m tau_0) = int_0^{fs/2} S(f) |H_m(f)|^2 df``::
 
         |H_m|^2 = 2 sin^4(m w / 2) / (m^2 sin^2(w / 2)),  w = 2 pi f / fs
 

@@ -41,7 +41,7 @@ def fit_calibration(gyro_dps: np.ndarray, ref_dps: np.ndarray, hac_lags: int | N
     """Least-squares bias, scale and sign of the gyro against the reference.
 
     beta = (X'X)^-1 X'y with X = [1, w];  Cov(beta) = (X'X)^-1 S (X'X)^-1 with
-    S = sum_{l=-L..L} (1 - |l|/(L+1)) sum_k x_k e_k e_{k-l} x_{k-l}'  (Newey-West).
+    S = sum_{l=-L..L} (1 - abs(l)/(L+1)) sum_k x_k e_k e_{k-l} x_{k-l}'  (Newey-West).
     Returns bias_dps, scale, sign, their standard errors (bias_se_dps, scale_se),
     residual_var_dps2, n, hac_lags and ref_span_dps (max - min of the reference).
     """

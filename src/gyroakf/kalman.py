@@ -269,7 +269,8 @@ def run_filter(z, coeffs, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0, stor
     with precomputed R_k, or ``var_coef_rps`` (V(w), ascending, w in rad/s) for the A-KF
     with R_k = V(previous estimate).
 
-    Returns (estimate, R_k used or None if not ``store_r``[, P history]).
+    Returns (estimate, R_k used or None if not ``store_r``), and the P history
+    third with ``store_cov``.
     """
     z = np.ascontiguousarray(z, dtype=float)
     coeffs = np.ascontiguousarray(coeffs, dtype=float)

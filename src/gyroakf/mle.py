@@ -91,7 +91,7 @@ def central_hessian(f, x: np.ndarray) -> np.ndarray:
         H_ij = [f(x + h_i e_i + h_j e_j) - f(x + h_i e_i - h_j e_j)
                 - (f(x - h_i e_i + h_j e_j) - f(x - h_i e_i - h_j e_j))] / (4 h_i h_j)
 
-    with h_i = eps^(1/4) max(|x_i|, 0.1), the step that balances truncation against rounding
+    with h_i = eps^(1/4) max(abs(x_i), 0.1), the step that balances truncation against rounding
     for a second difference; the rule (and so the numbers) of statsmodels' ``approx_hess3``,
     which tests compare it with, without importing statsmodels (a third of a second of CPU per job)."""
     x = np.asarray(x, dtype=float)

@@ -93,7 +93,7 @@ def flicker_noise(n: int, b_dps: float, rng: np.random.Generator) -> np.ndarray:
 
     Kasdin & Walter (1992): white noise of variance q_d through (1 - z^-1)^(-1/2), whose
     impulse response is h_0 = 1, h_k = h_{k-1} (k - 1/2) / k, has the one-sided PSD
-    S(f) ~ (q_d / pi) / f, and flicker noise has AVAR = 2 ln 2 h_-1. With q_d = B^2 that is
+    S(f) ~ (q_d / pi) / f, and flicker noise has AVAR = 2 ln 2 h_{-1}. With q_d = B^2 that is
     AVAR = (2 ln 2 / pi) B^2, i.e. sigma = 0.664 B. Convolution by FFT, so O(n log n).
     """
     if b_dps == 0 or n == 0:
@@ -203,7 +203,7 @@ def expected_slow_variance(p: dict, n: int) -> float:
     """Expected sample variance over n samples of the flicker and RRW terms.
 
     Flicker: E[sample variance] of the filtered sequence, sum over lags of the filter's
-    autocovariance weighted by the triangle (1 - |j|/n); RRW: K^2 L / 6 for a record of
+    autocovariance weighted by the triangle (1 - abs(j)/n); RRW: K^2 L / 6 for a record of
     length L.
     """
     b = p["bias_instability_dph"] / DPH_PER_DPS

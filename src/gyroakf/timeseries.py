@@ -259,7 +259,7 @@ def companion(coeffs: np.ndarray) -> np.ndarray:
 
 
 def ar_roots(ar: np.ndarray) -> np.ndarray:
-    """Roots z of 1 - phi_1 z - ... - phi_n z^n; the AR part is stationary iff all |z| > 1."""
+    """Roots z of 1 - phi_1 z - ... - phi_n z^n; the AR part is stationary iff all abs(z) > 1."""
     return P.polyroots(np.r_[1.0, -np.asarray(ar, float)])
 
 

@@ -149,7 +149,7 @@ def binned_residual_variance(residual_dps: np.ndarray, ref_dps: np.ndarray, bin_
     """Table 1 without a rate table: variance of the calibrated residual (gyro - reference)
     in bins of the reference rate, centred on multiples of ``bin_width_dps``.
 
-    Bin j holds |w - j b| < b / 2; var_j is unbiased about the bin's own mean. Bins with fewer
+    Bin j holds abs(w - j b) < b / 2; var_j is unbiased about the bin's own mean. Bins with fewer
     than ``min_samples`` samples are left out. Returns [{rate_dps, ref_mean_dps, n, var_dps2}].
     """
     e = np.asarray(residual_dps, dtype=float)

@@ -13,8 +13,8 @@ definitions:
     default: dps
   reference_sign: {enum: [1, -1], default: 1, description: "-1 when the reference turns opposite to the gyro axis"}
 properties:
-  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", maxLength: 100}
-  sensor: {type: string}
+  name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$", maxLength: 100, description: "the dataset's name: results go to results/<name>/"}
+  sensor: {type: string, description: "the sensor, for the report, figures and imu.yaml"}
   axis: {enum: [x, y, z], default: z, description: "gyro axis for the euroc and rosbag readers: the one every stage of the paper's method uses"}
   axes:
     type: array
@@ -22,27 +22,28 @@ properties:
     minItems: 1
     uniqueItems: true
     description: "every axis to read (must hold 'axis'); each is analysed for its noise terms and imu.yaml. Delimited/npy: gyro_column is then a list, one column per axis in this order"
-  sample_rate_hz: {type: number, exclusiveMinimum: 0}
+  sample_rate_hz: {type: number, exclusiveMinimum: 0, description: "sample rate of every log; time stamps, when read, are checked against it"}
   gyro_unit: {enum: [dps, rps], description: "deg/s or rad/s in the files"}
   data_dir: {type: string, description: "folder of the files (required unless simulated); {name} expands to a data_roots entry of the config"}
   reader:
     type: object
+    description: how to read the files (one reader for every log of the dataset)
     additionalProperties: false
     properties:
-      format: {enum: [delimited, euroc, rosbag, npy], default: delimited}
+      format: {enum: [delimited, euroc, rosbag, npy], default: delimited, description: "delimited text (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, NumPy .npy (memory-mapped)"}
       topic: {type: string, description: "rosbag: the sensor_msgs/Imu topic"}
-      delimiter: {type: string, default: ","}
-      header: {type: boolean, default: true}
-      comment: {type: string}
+      delimiter: {type: string, default: ",", description: "field delimiter: a character, or 'whitespace'"}
+      header: {type: boolean, default: true, description: "the first line (after skip_rows) names the columns; without it columns are 0-based indices"}
+      comment: {type: string, description: "lines starting with this character are skipped"}
       skip_rows: {type: integer, minimum: 0, default: 0, description: "lines to drop at the top of each file, before the header"}
       decimal: {enum: [".", ","], default: ".", description: "decimal mark of the numbers ('.' or ',')"}
       gyro_column:
         description: "a name or 0-based index; with several axes a list, one per axis"
         oneOf: [{type: string}, {type: integer, minimum: 0}, {type: array, minItems: 1, items: {$ref: "#/definitions/column"}}]
-      time_column: {$ref: "#/definitions/column"}
-      time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0}
-      time_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2}
-  min_samples: {type: integer, minimum: 2, default: 100}
+      time_column: {$ref: "#/definitions/column", description: "time column (name or index); without it the samples are taken as evenly spaced at sample_rate_hz"}
+      time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0, description: "seconds per unit of the time column (0.001 for ms, 1e-9 for ns)"}
+      time_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2, description: "allowed relative deviation of a time step from 1 / sample_rate_hz"}
+  min_samples: {type: integer, minimum: 2, default: 100, description: "a log with fewer samples is an error"}
   despike_sigma:
     type: number
     exclusiveMinimum: 0
@@ -61,8 +62,8 @@ properties:
     default: {}
     description: V(w) from the calibrated residual of the changing-rate logs, binned by reference rate
     properties:
-      bin_width_dps: {type: number, exclusiveMinimum: 0, default: 10}
-      min_samples: {type: integer, minimum: 2, default: 200}
+      bin_width_dps: {type: number, exclusiveMinimum: 0, default: 10, description: "width of the reference-rate bins, centred on its multiples"}
+      min_samples: {type: integer, minimum: 2, default: 200, description: "bins with fewer samples are left out"}
   constant_rate_tolerance_dps:
     type: number
     exclusiveMinimum: 0
@@ -73,16 +74,17 @@ properties:
     additionalProperties: false
     description: per-dataset overrides of the config's experiments block
     properties:
-      constant_rate_dps: {type: number}
+      constant_rate_dps: {type: number, description: "the constant rate of Table 2 and Fig. 5 for this dataset"}
   constant_rate_logs:
     type: array
+    description: "logs at constant rates (Table 1, V(w), Table 2): one entry per rate"
     minItems: 1
     items:
       type: object
       additionalProperties: false
       required: [rate_dps, files]
       properties:
-        rate_dps: {type: number}
+        rate_dps: {type: number, description: "the commanded rate of the logs"}
         files:
           type: array
           minItems: 1
@@ -94,11 +96,12 @@ properties:
                 additionalProperties: false
                 required: [file]
                 properties:
-                  file: {type: string}
+                  file: {type: string, description: "file name, relative to data_dir"}
                   t_start_s: {$ref: "#/definitions/t_start_s"}
                   t_end_s: {$ref: "#/definitions/t_end_s"}
   changing_rate_logs:
     type: array
+    description: "runs with a changing rate (Figs. 6-7), each with its reference rate: a column, or a profile"
     default: []
     items:
       type: object
@@ -106,10 +109,10 @@ properties:
       required: [file]
       oneOf: [{required: [reference_column]}, {required: [reference_profile]}]
       properties:
-        file: {type: string}
+        file: {type: string, description: "file name, relative to data_dir"}
         t_start_s: {$ref: "#/definitions/t_start_s"}
         t_end_s: {$ref: "#/definitions/t_end_s"}
-        reference_column: {$ref: "#/definitions/column"}
+        reference_column: {$ref: "#/definitions/column", description: "the reference rate column (name or index), in reference_unit"}
         reference_unit: {$ref: "#/definitions/reference_unit"}
         reference_sign: {$ref: "#/definitions/reference_sign"}
         reference_profile:
@@ -118,18 +121,19 @@ properties:
           additionalProperties: false
           required: [rate_dps, angle_deg]
           properties:
-            rate_dps: {type: number}
-            angle_deg: {type: number}
+            rate_dps: {type: number, description: "the commanded constant rate"}
+            angle_deg: {type: number, description: "the total angle turned"}
   long_logs:
     type: array
+    description: "long constant-rate logs (the long-term experiment, Fig. 8, and the Allan analysis, Fig. 9)"
     default: []
     items:
       type: object
       additionalProperties: false
       required: [rate_dps, file]
       properties:
-        rate_dps: {type: number}
-        file: {type: string}
+        rate_dps: {type: number, description: "the commanded rate"}
+        file: {type: string, description: "file name, relative to data_dir"}
         t_start_s: {$ref: "#/definitions/t_start_s"}
         t_end_s: {$ref: "#/definitions/t_end_s"}
   simulate:

@@ -1,0 +1,248 @@
+"""The generated parts of the documentation, written into ``docs/_generated/`` when a build
+starts, so that they cannot drift from what they describe:
+
+- the manifest and config references, from ``workflow/schemas/*.schema.yaml`` (every key
+  with its type, default, whether required, and description);
+- the command-line reference, from the argparse parsers of ``gyroakf.__main__``;
+- the API reference, one page per module (autodoc), grouped by the layers of
+  ``docs/layers.yaml`` (the same mapping ``tests/test_layers.py`` checks the imports by);
+- the notebooks, from their executed copies in ``results/<dataset>/notebooks/`` when the
+  pipeline has run, else the unexecuted ones in ``notebooks/`` (MyST-NB renders them as
+  they are: it executes nothing).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+from pathlib import Path
+
+import yaml
+
+DOCS = Path(__file__).resolve().parents[1]
+ROOT = DOCS.parent
+OUT = DOCS / "_generated"
+
+
+# ------------------------------------------------------------------ schema references
+def _resolve(node: dict, root: dict) -> dict:
+    while isinstance(node, dict) and "$ref" in node:
+        ref = node["$ref"]
+        target = root
+        for part in ref.lstrip("#/").split("/"):
+            target = target[part]
+        node = {**target, **{k: v for k, v in node.items() if k != "$ref"}}
+    return node
+
+
+def _type(node: dict, root: dict) -> str:
+    """A short type: enums listed, alternatives joined by 'or', arrays as 'list of ...'."""
+    node = _resolve(node, root)
+    if "const" in node:
+        return f"`{json.dumps(node['const'])}`"
+    if "enum" in node:
+        return " / ".join(f"`{json.dumps(v)}`" for v in node["enum"])
+    for key in ("oneOf", "anyOf"):
+        if key in node and all(isinstance(a, dict) and ("type" in a or "const" in a or "enum" in a
+                                                        or "$ref" in a) for a in node[key]):
+            return " or ".join(_type(a, root) for a in node[key])
+    t = node.get("type")
+    if t == "array":
+        items = node.get("items")
+        return f"list of {_type(items, root)}" if isinstance(items, dict) and items else "list"
+    if t == "object" and isinstance(node.get("additionalProperties"), dict):
+        return f"mapping to {_type(node['additionalProperties'], root)}"
+    bounds = [f"{op} {node[k]}" for k, op in (("minimum", ">="), ("exclusiveMinimum", ">"),
+                                               ("maximum", "<="), ("exclusiveMaximum", "<")) if k in node]
+    return (t or "any") + (f" ({', '.join(bounds)})" if bounds else "")
+
+
+def _cell(text) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def schema_rows(node: dict, root: dict, path: str = "", required: bool = False):
+    """(key path, type, default, required, description) of every key, depth first; the
+    items of a list of objects are written ``key[].sub``."""
+    node = _resolve(node, root)
+    if path:
+        default = f"`{json.dumps(node['default'])}`" if "default" in node else ""
+        yield path, _type(node, root), default, "yes" if required else "", node.get("description", "")
+    subs = [node]
+    if node.get("type") == "array" and isinstance(node.get("items"), dict):
+        items = _resolve(node["items"], root)
+        subs = [items] + [_resolve(a, root) for a in items.get("oneOf", []) if isinstance(a, dict)]
+        path = f"{path}[]"
+    for sub in subs:
+        need = set(sub.get("required", []))
+        for key, child in sub.get("properties", {}).items():
+            yield from schema_rows(child, root, f"{path}.{key}" if path else key, key in need)
+
+
+def schema_reference(schema_file: Path) -> str:
+    root = yaml.safe_load(schema_file.read_text(encoding="utf-8"))
+    lines = [f"Generated from `{schema_file.relative_to(ROOT)}` ({root.get('description', '')}). "
+             "A key of a list's items is written `key[].sub`; defaults are filled in by the "
+             "validation, and a key that is not listed is an error.", "",
+             "| key | type | default | required | description |", "|---|---|---|---|---|"]
+    lines += [f"| `{p}` | {_cell(t)} | {_cell(d)} | {r} | {_cell(desc)} |"
+              for p, t, d, r, desc in schema_rows(root, root)]
+    return "\n".join(lines) + "\n"
+
+
+# ------------------------------------------------------------------ CLI reference
+def cli_reference() -> str:
+    from gyroakf.__main__ import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    out = ["```text", parser.format_usage().strip(), "```", "",
+           "`gyroakf --version` prints the version; `python -m gyroakf` is the same command.", ""]
+    for name, p in sub.choices.items():
+        out += [f"## `gyroakf {name}`", "", p.description or "", "", "```text",
+                p.format_usage().strip(), "```", ""]
+        for group in p._action_groups:
+            actions = [a for a in group._group_actions if a.option_strings and a.dest != "help"]
+            if not actions:
+                continue
+            title = "options" if group.title in ("options", "optional arguments") else group.title
+            out += [f"**{title}**", "",
+                    "| option | default | what |", "|---|---|---|"]
+            for a in actions:
+                flag = ", ".join(f"`{s}`" for s in a.option_strings)
+                if a.choices:
+                    flag += " {" + ", ".join(map(str, a.choices)) + "}"
+                elif a.nargs != 0:
+                    flag += f" `{a.metavar or a.dest.upper()}`"
+                default = ("required" if a.required else "off" if isinstance(a, argparse._StoreTrueAction)
+                           else "none" if a.default is None else f"`{a.default}`")
+                out.append(f"| {flag} | {default} | {_cell(a.help or '')} |")
+            out.append("")
+    return "\n".join(out)
+
+
+# ------------------------------------------------------------------ API reference
+def api_reference() -> str:
+    """The layers' page body (a table per layer) and one autodoc page per module."""
+    import importlib
+
+    layers = yaml.safe_load((DOCS / "layers.yaml").read_text(encoding="utf-8"))["layers"]
+    pages = OUT / "api"
+    pages.mkdir(parents=True, exist_ok=True)
+    out = []
+    for i, layer in enumerate(layers):
+        out += [f"## {i}. {layer['title']}", "", layer["description"].strip(), "",
+                "| module | what |", "|---|---|"]
+        for mod in layer["modules"]:
+            doc = (importlib.import_module(f"gyroakf.{mod}").__doc__ or "").strip()
+            first = " ".join(doc.split("\n\n")[0].split())
+            out.append(f"| [`gyroakf.{mod}`](_generated/api/gyroakf.{mod}) | {_cell(first)} |")
+            _write(pages / f"gyroakf.{mod}.md",
+                   f"# `gyroakf.{mod}`\n\nLayer {i}: {layer['title']}.\n\n"
+                   f"```{{eval-rst}}\n.. automodule:: gyroakf.{mod}\n   :members:\n```\n")
+        out += ["", "```{toctree}", ":hidden:", ""]
+        out += [f"_generated/api/gyroakf.{m}" for m in layer["modules"]] + ["```", ""]
+    return "\n".join(out)
+
+
+# ------------------------------------------------------------------ outputs
+# Units of a column, by the suffix of its name (the project writes units into names).
+SUFFIX_UNITS = [("_dps2", "(deg/s)^2"), ("_dps", "deg/s"), ("_dph", "deg/h"), ("_deg", "deg"),
+                ("_ms", "ms"), ("_hz", "Hz"), ("_s", "s"), ("_samples", "samples")]
+
+
+def column_unit(name: str) -> str:
+    return next((u for suf, u in SUFFIX_UNITS if name.endswith(suf)), "")
+
+
+def report_entries() -> list[tuple[str, str, str]]:
+    """(path under results/, caption file, category) of every report item of the rules, in
+    the rules' order: ``report(".../x", caption="../report/c.rst", category="...")`` and
+    the filtering rule's ``_report(ds, "tables/x.csv", "c.rst", "item")``."""
+    import re
+
+    out = []
+    for rule in sorted((ROOT / "workflow" / "rules").glob("*.smk")):
+        text = rule.read_text(encoding="utf-8")
+        for m in re.finditer(r'report\(f?"results/(?:\{[^}]*\}/)?([^"]+)", caption="\.\./report/([^"]+)", '
+                             r'category="([^"]+)"', text):
+            out.append((m[1], m[2], m[3]))
+        for m in re.finditer(r'_report\(ds, "([^"]+)", "([^"]+)", "[^"]+"\)', text):
+            out.append((m[1], m[2], "3. Filtering"))
+    return out
+
+
+def outputs_reference() -> str:
+    columns = yaml.safe_load((DOCS / "columns.yaml").read_text(encoding="utf-8"))
+    entries = sorted(report_entries(), key=lambda e: (e[2], e[0]))
+    out, category = [], None
+    for path, caption, cat in entries:
+        if cat != category:
+            category = cat
+            out += [f"## {cat.split('. ', 1)[-1].capitalize()}", ""]
+        where = path if path.startswith("hypotheses") else f"<dataset>/{path}"
+        text = " ".join((ROOT / "workflow" / "report" / caption).read_text(encoding="utf-8").split())
+        out += [f"### `results/{where}`", "", text, ""]
+        name = Path(path).name
+        if name in columns:
+            cols = ", ".join(f"`{c}`" + (f" ({column_unit(c)})" if column_unit(c) else "")
+                             for c in columns[name])
+            out += [f"Columns: {cols}.", ""]
+    return "\n".join(out)
+
+
+def outputs_unreported() -> str:
+    """The columns of the tables that are not report items."""
+    columns = yaml.safe_load((DOCS / "columns.yaml").read_text(encoding="utf-8"))
+    reported = {Path(p).name for p, _, _ in report_entries()}
+    return "\n".join(f"Columns of `{name}`: " + ", ".join(f"`{c}`" for c in cols) + ".\n"
+                     for name, cols in columns.items() if name not in reported)
+
+
+# ------------------------------------------------------------------ notebooks
+def notebooks() -> str:
+    """Copies the notebooks to render; returns where they came from (a sentence)."""
+    config = yaml.safe_load((ROOT / "config.yaml").read_text(encoding="utf-8"))
+    dataset = yaml.safe_load((ROOT / config["datasets"][0]).read_text(encoding="utf-8"))["name"]
+    executed = ROOT / "results" / dataset / "notebooks"
+    sources = sorted((ROOT / "notebooks").glob("*.ipynb"))
+    dest = OUT / "notebooks"
+    if dest.exists():
+        shutil.rmtree(dest)
+    dest.mkdir(parents=True)
+    n_run = 0
+    for src in sources:
+        copy = executed / src.name
+        use = copy if copy.exists() else src
+        n_run += use is copy
+        _write(dest / src.name, use.read_text(encoding="utf-8"))
+    if n_run == len(sources):
+        return (f"The notebooks below are the copies the pipeline executed for `{dataset}` "
+                f"(`results/{dataset}/notebooks/`), with their outputs.")
+    return (f"The pipeline has not run here (no `results/{dataset}/notebooks/`), so "
+            f"{len(sources) - n_run} of these notebooks are shown without outputs: run `make`, "
+            "then `make docs`, to see them executed.")
+
+
+def _write(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text(encoding="utf-8") != text:  # unchanged: not rebuilt
+        path.write_text(text, encoding="utf-8")
+
+
+def generate(app=None) -> None:
+    OUT.mkdir(exist_ok=True)
+    for name in ("manifest", "config"):
+        schema = ROOT / "workflow" / "schemas" / f"{name}.schema.yaml"
+        _write(OUT / f"{name}-reference.md", schema_reference(schema))
+    _write(OUT / "cli-reference.md", cli_reference())
+    _write(OUT / "api-layers.md", api_reference())
+    _write(OUT / "outputs-reference.md", outputs_reference())
+    _write(OUT / "outputs-unreported.md", outputs_unreported())
+    _write(OUT / "notebooks-source.md", notebooks() + "\n")
+
+
+def setup(app):
+    app.connect("builder-inited", generate)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}

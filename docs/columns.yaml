@@ -1,0 +1,54 @@
+# The columns of every table the pipeline writes, by file name (results/<dataset>/tables/
+# and results/hypotheses.csv). docs/outputs.md lists them with the units their names carry;
+# tests/test_docs.py checks them against the headers of the tiny workflow run's tables.
+allan_deviation.csv: [log, series, tau_s, adev_dph, lo_dph, hi_dph, edf]
+allan_noise_terms.csv: [log, series, method, term, value, lo, hi, points, unit, tau_lo_s, tau_hi_s,
+  fitted]
+allan_ratios.csv: [log, model_source, tau_lo_s, tau_hi_s, covered_lo_s, covered_hi_s, akf_over_kf_adev]
+ar_coefficients.csv: [scope, rate_dps, d, n, lag, phi, se, sigma2, min_root_modulus, ar_stationary,
+  diff_lag1_autocorr]
+ar_order_selection.csv: [scope, rate_dps, d, n, nobs, sigma2, aic, bic, best_aic, best_bic]
+baselines.csv: [model_source, filter, akf_lag_samples, logs, constant_var_ratio, long_var_ratio,
+  changing_err_var_ratio, changing_lag_ms, changing_noise_var, status]
+calibration.csv: [log, kind, file, t_start_s, t_end_s, bias_dps, bias_se_dps, scale, scale_se, sign,
+  residual_var_dps2, n, hac_lags, ref_span_dps, applied]
+changing_rate.csv: [log, model_source, series, err_var, err_mse, lag_samples, lag_ms, lag_err_var, bias,
+  noise_var, err_var_over_raw, status, burn_in_s, n]
+changing_rate_summary.csv: [model_source, series, ratio, logs, mean, min, max]
+data_quality.csv: [log, kind, file, t_start_s, t_end_s, n, duration_s, logged_rate_hz, hold_samples,
+  effective_rate_hz, quantisation_step_dps, quantisation_over_sd, gaps, samples_missing_in_gaps,
+  dropped_by_window, spikes_removed]
+forensic.csv: [number, label, experiment, filter, printed, target, kind, candidate, value,
+  value_over_target, matches, theta, r_mean_dps2, r_method_dps2, r_factor, q_equiv_dps2, plausible,
+  reach_lo, reach_hi]
+imu_allan_deviation.csv: [axis, tau_s, adev_dph, lo_dph, hi_dph, edf]
+imu_noise_terms.csv: [axis, method, term, value, lo, hi, points, unit, tau_lo_s, tau_hi_s, fitted]
+long_term.csv: [log, model_source, metric, rate_dps, n, burn_in_s, raw, kf, akf, kf_over_raw,
+  akf_over_raw, akf_over_kf, r_static, r_akf_mean, rate_source]
+long_term_summary.csv: [model_source, metric, ratio, logs, mean, min, max]
+mle_noise.csv: [parameter, unit, mle, se, moment_based]
+monte_carlo.csv: [seed, ar_order, d, variance_order, q, constant_fitted_kf_over_raw,
+  constant_fitted_akf_over_raw, constant_fitted_akf_over_kf, changing_fitted_kf_over_raw,
+  changing_fitted_akf_over_raw, changing_fitted_akf_over_kf, long_fitted_kf_over_raw,
+  long_fitted_akf_over_raw, long_fitted_akf_over_kf, adev_fitted_0.01_1_s, adev_fitted_100_1000_s,
+  constant_paper_kf_over_raw, constant_paper_akf_over_raw, constant_paper_akf_over_kf,
+  changing_paper_kf_over_raw, changing_paper_akf_over_raw, changing_paper_akf_over_kf,
+  long_paper_kf_over_raw, long_paper_akf_over_raw, long_paper_akf_over_kf, adev_paper_0.01_1_s,
+  adev_paper_100_1000_s]
+monte_carlo_summary.csv: [quantity, replicates, mean, sd, lo, hi, akf_differs_from_kf]
+reproduction.csv: [section, quantity, paper, paper_value, ours, ratio, ours_paper_model,
+  ratio_paper_model, explanation, percent]
+sensitivity.csv: [model_source, r_over_q, r_dps2, q_dps2, var_ratio]
+sensitivity_needed.csv: [model_source, paper_filter, paper_ratio, r_over_q_needed, q_dps2,
+  r_needed_dps2]
+stationarity.csv: [log_id, rate_dps, d, adf_stat, adf_p, kpss_stat, kpss_p, adf_rejects_unit_root,
+  kpss_rejects_stationarity, chosen_d_log, chosen_d_overall]
+table1_residual.csv: [rate_dps, ref_mean_dps, n, var_dps2, rate_table_var_dps2, rate_table,
+  over_rate_table, source]
+table1_variance.csv: [rate_dps, n, n_files, mean_dps, var_dps2]
+table2_constant_rate.csv: [log, model_source, metric, rate_dps, n, burn_in_s, raw, kf, akf, kf_over_raw,
+  akf_over_raw, akf_over_kf, r_static, r_akf_mean, rate_source]
+variance_order_selection.csv: [order, rss, loo_rmse, aicc]
+hypotheses.csv: [dataset, hypothesis, number, label, experiment, filter, printed, target, kind,
+  candidate, value, value_over_target, matches, theta, r_mean_dps2, r_method_dps2, r_factor,
+  q_equiv_dps2, plausible, reach_lo, reach_hi]
