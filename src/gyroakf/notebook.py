@@ -88,3 +88,11 @@ def locate(smk=None, dataset: str = "adis16488-sim") -> Dataset:
         cfg = _config(root)
     m = _manifest(root, name, cfg)
     return Dataset(name, root, m, cfg, log_table(m))
+
+
+def interactive() -> bool:
+    """Whether a Jupyter server (JupyterLab, Jupyter Notebook) runs this kernel, so that
+    widgets have a frontend to show them: the server names the session in the kernel's
+    environment (``JPY_SESSION_NAME``); nbclient and nbconvert, which run the pipeline's
+    notebooks and save their outputs, do not."""
+    return bool(os.environ.get("JPY_SESSION_NAME"))
