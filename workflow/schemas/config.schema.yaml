@@ -24,7 +24,7 @@ properties:
         description: 'polynomial order of Eq. 1 (paper: 4), or "auto": the order with the least leave-one-out error (AICc shown beside it)'
         oneOf: [{type: integer, minimum: 0, maximum: 8}, {const: auto}]
         default: 4
-      max_order_checked: {type: integer, minimum: 1, maximum: 10, default: 6}
+      max_order_checked: {type: integer, minimum: 1, maximum: 10, default: 6, description: "highest order of the order check (tables/variance_order_selection.csv)"}
       floor_dps2: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "V(w) is never below this"}
   timeseries:
     type: object
@@ -35,9 +35,9 @@ properties:
         description: difference order; "auto" takes it from the ADF/KPSS tests (paper 1)
         oneOf: [{type: integer, minimum: 0, maximum: 2}, {const: auto}]
         default: 1
-      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "level of the ADF and KPSS tests"}
       max_test_samples: {type: integer, minimum: 100, default: 20000, description: "ADF/KPSS use the first this many samples of each log"}
-      max_ar_order: {type: integer, minimum: 1, maximum: 30, default: 10}
+      max_ar_order: {type: integer, minimum: 1, maximum: 30, default: 10, description: "highest AR order the selection fits"}
       ar_order:
         description: '"bic", "aic", or a fixed order (paper: 3)'
         oneOf: [{type: integer, minimum: 1, maximum: 30}, {enum: [aic, bic]}]
@@ -67,20 +67,20 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      sage_husa_b: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.97}
-      iae_window: {type: integer, minimum: 2, default: 100}
-      vb_rho: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.999}
-      vb_iterations: {type: integer, minimum: 1, default: 3}
+      sage_husa_b: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.97, description: "Sage-Husa forgetting factor"}
+      iae_window: {type: integer, minimum: 2, default: 100, description: "IAE sliding window of innovations, samples"}
+      vb_rho: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.999, description: "variational-Bayes forgetting of the R posterior per step"}
+      vb_iterations: {type: integer, minimum: 1, default: 3, description: "variational-Bayes fixed-point iterations per step"}
       mle_order: {type: integer, minimum: 0, maximum: 6, default: 2, description: "order of R(w) in the likelihood fit (capped at rates - 1)"}
-      mle_burn_in: {type: integer, minimum: 0, default: 100}
+      mle_burn_in: {type: integer, minimum: 0, default: 100, description: "samples at the start of each log left out of the likelihood"}
   monte_carlo:
     description: replicates of a simulated dataset with new seeds (simulated datasets only)
     type: object
     additionalProperties: false
     default: {}
     properties:
-      replicates: {type: integer, minimum: 0, default: 50}
-      first_seed: {type: integer, default: 1}
+      replicates: {type: integer, minimum: 0, default: 50, description: "number of replicates (0: none)"}
+      first_seed: {type: integer, default: 1, description: "simulator seed of the first replicate; the others follow it"}
       replicates_per_job: {type: integer, minimum: 1, default: 25, description: "replicates are run in batches of this many, one job each, so that the scheduler can fit them between the other jobs"}
   experiments:
     type: object
