@@ -26,7 +26,8 @@ test: $(VENV)/.installed
 
 # Checks kept out of `make test` for time (marked slow): both measured datasets end to end,
 # the AVAR-domain bootstrap against resimulated records, code dependencies in a copy of the
-# tree, the compiled-code cache, an interrupted Allan stage resumed with its notebooks.
+# tree, the compiled-code cache, an interrupted Allan stage resumed with its notebooks, the
+# wheel installed into a fresh venv (tests/test_install.py), the docs build (tests/test_docs.py).
 test-slow: $(VENV)/.installed
 	pytest -q -m slow
 
