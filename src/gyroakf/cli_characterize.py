@@ -21,7 +21,7 @@ from pathlib import Path
 from . import characterize, progress
 from .io import DataError, save_figure, write_csv, write_text
 from .readers import column_spec, read_log
-from .units import S_PER_H
+from .units import MS_PER_S, S_PER_H, US_PER_S
 
 AXES = ("x", "y", "z")
 
@@ -78,8 +78,8 @@ def read_axes(a) -> tuple[dict, float]:
     log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
     if a.fs is None:
         print(f"{a.input}: {log['fs_hz']:.6g} Hz from the time stamps (median step "
-              f"{log['time_step_s'] * 1e3:.6g} ms; jitter {log['jitter_s'] * 1e6:.3g} us RMS, "
-              f"{log['max_jitter_s'] * 1e6:.3g} us at most)")
+              f"{log['time_step_s'] * MS_PER_S:.6g} ms; jitter {log['jitter_s'] * US_PER_S:.3g} us RMS, "
+              f"{log['max_jitter_s'] * US_PER_S:.3g} us at most)")
     rates = {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
     return rates, a.fs or log["fs_hz"]
 
