@@ -45,6 +45,18 @@ def test_schema_reference_lists_every_key_with_its_default():
     assert rows["name"][3] == "yes" and rows["axis"][3] == ""
 
 
+def test_the_example_manifests_are_valid():
+    """The manifests a newcomer copies from the README and the docs pass the schema."""
+    import re
+
+    from gyroakf.schemas import SCHEMA_DIR
+    from gyroakf.validation import check_schema
+
+    for page in ("README.md", "docs/own-gyroscope.md"):
+        (example,) = re.findall(r"```yaml\n(name: my-gyro.*?)```", (ROOT / page).read_text(), re.S)
+        check_schema(yaml.safe_load(example), SCHEMA_DIR / "manifest.schema.yaml", page)
+
+
 def test_cli_reference_lists_every_option():
     from gyroakf.__main__ import build_parser
 
