@@ -87,24 +87,25 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      constant_rate_dps: {type: number, default: 40}
-      burn_in_s: {type: number, minimum: 0, default: 1.0}
-      movmean_window_s: {type: number, exclusiveMinimum: 0, default: 10.0}
-      max_lag_s: {type: number, exclusiveMinimum: 0, default: 2.0}
+      constant_rate_dps: {type: number, default: 40, description: "the constant-rate log of Table 2 and Fig. 5"}
+      burn_in_s: {type: number, minimum: 0, default: 1.0, description: "filter start-up left out of every measure"}
+      movmean_window_s: {type: number, exclusiveMinimum: 0, default: 10.0, description: "window of the moving mean that Table 2's third variance is taken about"}
+      max_lag_s: {type: number, exclusiveMinimum: 0, default: 2.0, description: "largest lag searched by cross-covariance on the changing-rate run"}
       changing_zoom_s:
         type: array
         items: {type: number}
         minItems: 2
         maxItems: 2
         default: [20.0, 40.0]
+        description: "time window (s) of the changing-rate run drawn in Fig. 6's zoom"
       sensitivity:
         type: object
         additionalProperties: false
         default: {}
         properties:
-          r_over_q_min: {type: number, exclusiveMinimum: 0, default: 0.01}
-          r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0}
-          points: {type: integer, minimum: 3, default: 49}
+          r_over_q_min: {type: number, exclusiveMinimum: 0, default: 0.01, description: "smallest R/q of the sweep"}
+          r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0, description: "largest R/q of the sweep"}
+          points: {type: integer, minimum: 3, default: 49, description: "R/q values of the sweep, evenly spaced in log"}
   hypotheses:
     description: the forensic table of the paper's filtered numbers under each simulated sensor hypothesis (gyroakf.forensic)
     type: object
