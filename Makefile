@@ -6,7 +6,7 @@ VENV ?= .venv
 CORES ?= 2
 export PATH := $(abspath $(VENV))/bin:$(PATH)
 
-.PHONY: all results real test test-slow report lint unlock clean
+.PHONY: all results real test test-slow report docs lint unlock clean
 
 all: results
 
@@ -26,9 +26,16 @@ test: $(VENV)/.installed
 
 # Checks kept out of `make test` for time (marked slow): both measured datasets end to end,
 # the AVAR-domain bootstrap against resimulated records, code dependencies in a copy of the
-# tree, the compiled-code cache, an interrupted Allan stage resumed with its notebooks.
+# tree, the compiled-code cache, an interrupted Allan stage resumed with its notebooks, the
+# wheel installed into a fresh venv (tests/test_install.py), the docs build (tests/test_docs.py).
 test-slow: $(VENV)/.installed
 	pytest -q -m slow
+
+# The documentation site (Sphinx, warnings are errors) into docs/_build/html; the notebooks
+# are shown executed when `make` has run, else as saved.
+docs: $(VENV)/.installed
+	sphinx-build -W --keep-going -b html -q docs docs/_build/html
+	@echo "docs/_build/html/index.html"
 
 report: $(VENV)/.installed
 	snakemake --cores $(CORES) --report results/report.html
@@ -51,4 +58,4 @@ $(VENV)/.installed: requirements.txt pyproject.toml
 	touch $@
 
 clean:
-	rm -rf results logs benchmarks/results .snakemake
+	rm -rf results logs benchmarks/results .snakemake docs/_build docs/_generated

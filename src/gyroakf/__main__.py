@@ -1,7 +1,12 @@
-"""Command line: apply a calibrated KF / A-KF to a new log, without the pipeline.
+"""Command line: apply a calibrated KF / A-KF to a new log, or characterise a static one,
+without the pipeline::
 
-    python -m gyroakf filter --models results/<dataset>/models --input my.csv \\
+    gyroakf filter --models results/<dataset>/models --input my.csv \\
         --output filtered.csv [--gyro-column gz --time-column t --time-tick 0.001 ...]
+    gyroakf characterize --input imu0/data.csv --format euroc --output-dir out
+    gyroakf --version
+
+``python -m gyroakf`` is the same command.
 
 The log is read with the same reader as the pipeline's manifests; the sample rate and the
 noise level must match the model's (a wrong unit shows as a variance off by (180/pi)^2).
@@ -19,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import cli_characterize, kalman
+from . import __version__, cli_characterize, kalman, progress
 from .io import DataError, read_json, write_csv
 from .messages import shorten
 from .quality import white_noise_sd
@@ -106,19 +111,24 @@ def filter_command(a) -> None:
     reader = {"format": a.format, "delimiter": a.delimiter, "header": not a.no_header,
               "gyro_column": column_spec(a.gyro_column), "time_column": column_spec(a.time_column),
               "time_tick_s": a.time_tick, "topic": a.topic}
+    progress.reading(a.input, a.quiet)
     try:
         log = read_log(a.input, reader, fs, a.unit, min_samples=10, axis=a.axis)
     except DataError as e:
         raise DataError(f"{e}{_euroc_hint(a.input) if a.format == 'delimited' else ''}") from None
     z = log["rate_dps"]
-    check_noise_level(a.input, z, model["r_static"])
-    kf, akf, r_akf = kalman.kf_and_akf(z, model["coeffs"], model["q"], model["r_static"],
-                                       model["var_coef_rps"], model["floor_dps2"], a.rate_source)
-    try:
-        write_csv(a.output, pd.DataFrame({"t_s": log["t_s"], "raw_dps": z, "kf_dps": kf,
-                                          "akf_dps": akf, "akf_r_dps2": r_akf}), float_format="%.7g")
-    except OSError as e:
-        raise DataError(f"{a.output}: cannot write the output ({e.strerror or shorten(e, 80)})") from None
+    with progress.Stages(3, z.size, a.quiet) as stages:
+        stages.step("filter: noise level against the model")
+        check_noise_level(a.input, z, model["r_static"])
+        stages.step(f"filter: KF and A-KF over {z.size} samples")
+        kf, akf, r_akf = kalman.kf_and_akf(z, model["coeffs"], model["q"], model["r_static"],
+                                           model["var_coef_rps"], model["floor_dps2"], a.rate_source)
+        stages.step(f"filter: writing {a.output}")
+        try:
+            write_csv(a.output, pd.DataFrame({"t_s": log["t_s"], "raw_dps": z, "kf_dps": kf,
+                                              "akf_dps": akf, "akf_r_dps2": r_akf}), float_format="%.7g")
+        except OSError as e:
+            raise DataError(f"{a.output}: cannot write the output ({e.strerror or shorten(e, 80)})") from None
     print(f"{a.output}: {z.size} samples filtered ({a.source} model, R from {a.rate_source})")
 
 
@@ -158,8 +168,10 @@ def add_reader_arguments(p: argparse.ArgumentParser) -> None:
                    "the samples are taken as evenly spaced at --fs")
     g.add_argument("--time-tick", type=_positive, default=1.0, help="seconds per unit of the time "
                    "column (0.001 for ms, 1e-9 for ns)")
-    g.add_argument("--fs", type=_positive, default=None, help="sample rate in Hz; required when "
-                   "there is no time column, and checked against the model's")
+    g.add_argument("--fs", type=_positive, default=None, help="sample rate in Hz, checked against "
+                   "the time stamps; required without them (EuRoC and bags have them, CSV with "
+                   "--time-column). Without --fs, filter takes the model's rate and characterize "
+                   "the stamps' median step; filter checks it against the model's")
     g.add_argument("--unit", choices=["dps", "rps"], default="dps", help="unit of the gyro column: "
                    "deg/s or rad/s (EuRoC and ROS bags are always rad/s)")
     g.add_argument("--axis", choices=["x", "y", "z"], default="z", help="gyro axis of EuRoC and ROS "
@@ -182,10 +194,12 @@ class _HelpFormatter(argparse.HelpFormatter):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m gyroakf", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="gyroakf", description=" ".join(__doc__.split("\n\n")[0].split()))
+    p.add_argument("--version", action="version", version=f"gyroakf {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     f = sub.add_parser("filter", help="run KF and A-KF on a log with a calibrated model",
-                       formatter_class=_HelpFormatter)
+                       description="KF and A-KF of a log with the models of a pipeline run; writes "
+                       "t_s, raw_dps, kf_dps, akf_dps, akf_r_dps2", formatter_class=_HelpFormatter)
     f.add_argument("--models", required=True, help="the models/ folder of a pipeline run: "
                    "results/<dataset>/models")
     f.add_argument("--input", required=True, help="the log to filter (never modified)")
@@ -199,6 +213,9 @@ def build_parser() -> argparse.ArgumentParser:
     c = cli_characterize.add_parser(sub, _HelpFormatter)
     add_reader_arguments(c)
     c.set_defaults(axis=None)  # characterize: all axes of EuRoC and bags unless one is named
+    for s in (f, c):
+        s.add_argument("--quiet", action="store_true", help="no progress on stderr (shown only on a "
+                       f"terminal, for logs of {progress.MIN_SAMPLES:,} samples or more)")
     return p
 
 

@@ -1,8 +1,12 @@
-"""``python -m gyroakf characterize``: noise terms and Kalibr imu.yaml of a static log, no manifest.
+"""``gyroakf characterize``: noise terms and Kalibr imu.yaml of a static log, no manifest.
 
-    python -m gyroakf characterize --input imu0/data.csv --format euroc --fs 200 --output-dir out
-    python -m gyroakf characterize --input bag/ --format rosbag --topic /imu0 --fs 200 --output-dir out
-    python -m gyroakf characterize --input log.csv --gyro-column gx,gy,gz --fs 100 --output-dir out
+    gyroakf characterize --input imu0/data.csv --format euroc --output-dir out
+    gyroakf characterize --input bag/ --format rosbag --topic /imu0 --output-dir out
+    gyroakf characterize --input log.csv --gyro-column gx,gy,gz --fs 100 --output-dir out
+
+A log with time stamps (EuRoC, a ROS bag, a --time-column) gives its own sample rate, the
+median time step (the jitter is printed); --fs is then optional and, given, checked
+against the stamps. Without stamps --fs is required.
 
 Writes to the output directory: allan_deviation.png (ADEV per axis with the IEEE 952 lines),
 noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, imu.yaml
@@ -18,10 +22,10 @@ import os
 import sys
 from pathlib import Path
 
-from . import characterize, gmwm
+from . import characterize, gmwm, progress
 from .io import DataError, save_figure, write_csv, write_text
 from .readers import column_spec, read_log
-from .units import S_PER_H
+from .units import MS_PER_S, S_PER_H, US_PER_S
 
 AXES = ("x", "y", "z")
 
@@ -49,9 +53,15 @@ def add_parser(sub, formatter_class):
     return c
 
 
-def read_axes(a) -> dict:
-    """{axis: rate_dps}, every axis read in one pass by the manifest readers."""
-    if a.fs is None:
+def has_stamps(a) -> bool:
+    """Whether the log's samples carry time stamps (the rate can then be read from them)."""
+    return a.format in ("euroc", "rosbag") or a.time_column is not None
+
+
+def read_axes(a) -> tuple[dict, float]:
+    """({axis: rate_dps}, sample rate in Hz), every axis read in one pass by the manifest
+    readers; the rate is --fs, or the time stamps' when --fs is not given (printed)."""
+    if a.fs is None and not has_stamps(a):
         raise DataError(f"{a.input}: --fs is required (the sample rate; checked against the time stamps)")
     if a.format == "rosbag" and a.topic is None:
         raise DataError(f"{a.input}: --topic is required for ROS bags")
@@ -73,8 +83,14 @@ def read_axes(a) -> dict:
               "gyro_column": columns if len(columns) > 1 else columns[0],
               "time_column": column_spec(a.time_column) if a.time_column else None,
               "time_tick_s": a.time_tick, "topic": a.topic}
+    progress.reading(a.input, a.quiet)
     log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
-    return {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
+    if a.fs is None:
+        print(f"{a.input}: {log['fs_hz']:.6g} Hz from the time stamps (median step "
+              f"{log['time_step_s'] * MS_PER_S:.6g} ms; jitter {log['jitter_s'] * US_PER_S:.3g} us RMS, "
+              f"{log['max_jitter_s'] * US_PER_S:.3g} us at most)")
+    rates = {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
+    return rates, a.fs or log["fs_hz"]
 
 
 def run(a) -> None:
@@ -83,33 +99,41 @@ def run(a) -> None:
             gmwm.parse_model(a.noise_model)
         except ValueError as e:
             raise DataError(f"--noise-model: {e}") from None
-    rates = read_axes(a)
-    try:
-        results = characterize.characterize(rates, a.fs, {"bootstrap_replicas": a.bootstrap_replicas})
-        cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas}
-        gm = {axis: characterize.series_gmwm(y, a.fs, cfg) for axis, y in rates.items()}
-    except ValueError as e:
-        raise DataError(f"{a.input}: {e}") from None
-    files = characterize.outputs(results, a.fs, a.sensor, a.topic if a.format == "rosbag" else None, gm)
+    rates, fs = read_axes(a)
     out = Path(a.output_dir)
     if out.exists() and not out.is_dir():
         raise DataError(f"{out}: --output-dir is a file, not a folder")
-    try:  # before the first file, so that a folder we cannot write to gets none of them
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise DataError(f"{out}: cannot create the output folder ({e.strerror})") from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise DataError(f"{out}: the output folder is not writable")
-    for axis, r in results.items():
-        for note in characterize.short_record_notes(r, a.fs):
-            print(f"warning: {a.input}: axis {axis}: {note}", file=sys.stderr)
-    for name, obj in files.items():
-        if name.endswith(".csv"):
-            write_csv(out / name, obj)
-        elif name.endswith(".png"):
-            save_figure(obj, out / name)
-        else:
-            write_text(out / name, obj)
     n = next(iter(rates.values())).size
-    print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / a.fs / S_PER_H:.2f} h)")
+    cfg = {"bootstrap_replicas": a.bootstrap_replicas}
+    gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas}
+    with progress.Stages(2 * len(rates) + 2, n, a.quiet) as stages:
+        results, gm = {}, {}
+        for axis, y in rates.items():  # characterize.characterize, one axis a stage
+            stages.step(f"characterize: axis {axis}, Allan deviation and noise terms ({n} samples)")
+            try:
+                results[axis] = characterize.characterize({axis: y}, fs, cfg)[axis]
+                stages.step(f"characterize: axis {axis}, wavelet variance and GMWM")
+                gm[axis] = characterize.series_gmwm(y, fs, gm_cfg)
+            except ValueError as e:
+                raise DataError(f"{a.input}: {e}") from None
+        stages.step("characterize: tables, imu.yaml and figure")
+        files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None, gm)
+        stages.step(f"characterize: writing {out}")
+        try:  # before the first file, so that a folder we cannot write to gets none of them
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise DataError(f"{out}: cannot create the output folder ({e.strerror})") from None
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise DataError(f"{out}: the output folder is not writable")
+        for name, obj in files.items():
+            if name.endswith(".csv"):
+                write_csv(out / name, obj)
+            elif name.endswith(".png"):
+                save_figure(obj, out / name)
+            else:
+                write_text(out / name, obj)
+    for axis, r in results.items():
+        for note in characterize.short_record_notes(r, fs):
+            print(f"warning: {a.input}: axis {axis}: {note}", file=sys.stderr)
+    print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

@@ -24,7 +24,7 @@ properties:
         description: 'polynomial order of Eq. 1 (paper: 4), or "auto": the order with the least leave-one-out error (AICc shown beside it)'
         oneOf: [{type: integer, minimum: 0, maximum: 8}, {const: auto}]
         default: 4
-      max_order_checked: {type: integer, minimum: 1, maximum: 10, default: 6}
+      max_order_checked: {type: integer, minimum: 1, maximum: 10, default: 6, description: "highest order of the order check (tables/variance_order_selection.csv)"}
       source:
         description: 'Table 1 that V(w) is fitted to: rate_table (the constant-rate logs, else the long logs), residual (the aligned residual of the changing-rate logs, binned by rate) or auto (rate_table when there are constant-rate logs, else residual when there are changing-rate logs)'
         enum: [rate_table, residual, auto]
@@ -39,9 +39,9 @@ properties:
         description: difference order; "auto" takes it from the ADF/KPSS tests (paper 1)
         oneOf: [{type: integer, minimum: 0, maximum: 2}, {const: auto}]
         default: 1
-      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "level of the ADF and KPSS tests"}
       max_test_samples: {type: integer, minimum: 100, default: 20000, description: "ADF/KPSS use the first this many samples of each log"}
-      max_ar_order: {type: integer, minimum: 1, maximum: 30, default: 10}
+      max_ar_order: {type: integer, minimum: 1, maximum: 30, default: 10, description: "highest AR order the selection fits"}
       ar_order:
         description: '"bic", "aic", or a fixed order (paper: 3)'
         oneOf: [{type: integer, minimum: 1, maximum: 30}, {enum: [aic, bic]}]
@@ -71,44 +71,45 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      sage_husa_b: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.97}
-      iae_window: {type: integer, minimum: 2, default: 100}
-      vb_rho: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.999}
-      vb_iterations: {type: integer, minimum: 1, default: 3}
+      sage_husa_b: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.97, description: "Sage-Husa forgetting factor"}
+      iae_window: {type: integer, minimum: 2, default: 100, description: "IAE sliding window of innovations, samples"}
+      vb_rho: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.999, description: "variational-Bayes forgetting of the R posterior per step"}
+      vb_iterations: {type: integer, minimum: 1, default: 3, description: "variational-Bayes fixed-point iterations per step"}
       mle_order: {type: integer, minimum: 0, maximum: 6, default: 2, description: "order of R(w) in the likelihood fit (capped at rates - 1)"}
-      mle_burn_in: {type: integer, minimum: 0, default: 100}
+      mle_burn_in: {type: integer, minimum: 0, default: 100, description: "samples at the start of each log left out of the likelihood"}
   monte_carlo:
     description: replicates of a simulated dataset with new seeds (simulated datasets only)
     type: object
     additionalProperties: false
     default: {}
     properties:
-      replicates: {type: integer, minimum: 0, default: 50}
-      first_seed: {type: integer, default: 1}
+      replicates: {type: integer, minimum: 0, default: 50, description: "number of replicates (0: none)"}
+      first_seed: {type: integer, default: 1, description: "simulator seed of the first replicate; the others follow it"}
       replicates_per_job: {type: integer, minimum: 1, default: 25, description: "replicates are run in batches of this many, one job each, so that the scheduler can fit them between the other jobs"}
   experiments:
     type: object
     additionalProperties: false
     default: {}
     properties:
-      constant_rate_dps: {type: number, default: 40}
-      burn_in_s: {type: number, minimum: 0, default: 1.0}
-      movmean_window_s: {type: number, exclusiveMinimum: 0, default: 10.0}
-      max_lag_s: {type: number, exclusiveMinimum: 0, default: 2.0}
+      constant_rate_dps: {type: number, default: 40, description: "the constant-rate log of Table 2 and Fig. 5"}
+      burn_in_s: {type: number, minimum: 0, default: 1.0, description: "filter start-up left out of every measure"}
+      movmean_window_s: {type: number, exclusiveMinimum: 0, default: 10.0, description: "window of the moving mean that Table 2's third variance is taken about"}
+      max_lag_s: {type: number, exclusiveMinimum: 0, default: 2.0, description: "largest lag searched by cross-covariance on the changing-rate run"}
       changing_zoom_s:
         type: array
         items: {type: number}
         minItems: 2
         maxItems: 2
         default: [20.0, 40.0]
+        description: "time window (s) of the changing-rate run drawn in Fig. 6's zoom"
       sensitivity:
         type: object
         additionalProperties: false
         default: {}
         properties:
-          r_over_q_min: {type: number, exclusiveMinimum: 0, default: 0.01}
-          r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0}
-          points: {type: integer, minimum: 3, default: 49}
+          r_over_q_min: {type: number, exclusiveMinimum: 0, default: 0.01, description: "smallest R/q of the sweep"}
+          r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0, description: "largest R/q of the sweep"}
+          points: {type: integer, minimum: 3, default: 49, description: "R/q values of the sweep, evenly spaced in log"}
   tradeoff:
     description: the noise-versus-lag trade-off of every filter family (gyroakf.tradeoff, docs/tradeoff.md)
     type: object
