@@ -9,14 +9,14 @@ layers:
       Reading, checking and cleaning the logs, and what every other layer stands on: units,
       the one error type, result files, the schemas' defaults, the paper's numbers, the
       simulated default dataset, and the compiled-code cache.
-    modules: [units, messages, io, names, schemas, paper, jit, readers, manifest, validation,
-              ingest, quality, segments, calibration, simulate]
+    modules: [units, messages, io, names, schemas, paper, jit, chisquare, readers, manifest, validation,
+              ingest, quality, segments, calibration, simulate, preflight]
   - title: Noise models
     description: >
       The paper's models of the gyro's random error: per-rate variance and V(w) (Table 1,
       Eq. 1), the ARIMA state model (Eq. 2-4, 9-10), the Allan deviation and IEEE 952 terms,
       and Kalibr's numbers from them.
-    modules: [chisquare, variance, timeseries, allan, kalibr]
+    modules: [variance, timeseries, allan, wavelet, gmwm, kalibr]
   - title: Filters
     description: >
       The KF and A-KF of the paper (Eq. 5-8), and the baselines run on the same experiments:
@@ -28,7 +28,7 @@ layers:
       The paper's experiments as stage functions (Table 2, Figs. 5-9), the measures shared
       by raw and filtered series, the noise characterisation of a log, Monte Carlo
       replicates, and the figures.
-    modules: [metrics, experiments, characterize, montecarlo, plotting]
+    modules: [metrics, bootstrap, experiments, tradeoff, characterize, montecarlo, plotting]
   - title: Report
     description: >
       The paper against the pipeline, number by number, with the reason for each difference;
