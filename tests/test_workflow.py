@@ -87,8 +87,8 @@ def test_tradeoff_outputs(tiny):
     stage's KF and A-KF (Table 2's ratios), lag budgets, an interval for every filtered run."""
     r = tiny / "results/tiny-sim"
     t = pd.read_csv(r / "tables/tradeoff.csv", keep_default_na=False, na_values=[""])
-    assert list(t.columns[:7]) == ["filter", "model_source", "knob", "setting", "value", "lag_ms",
-                                   "var_ratio"]
+    assert list(t.columns[:8]) == ["filter", "model_source", "knob", "setting", "value", "lag_ms",
+                                   "added_lag_ms", "var_ratio"]
     for col in ("err_var_ratio", "long_var_ratio", "status", "paper_point", "on_frontier"):
         assert col in t
     grid = t[~t.paper_point]
