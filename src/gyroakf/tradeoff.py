@@ -53,6 +53,7 @@ NO_MODEL = "none"  # the model source of the low-pass families
 
 
 def log_grid(lo: float, hi: float, points: int) -> np.ndarray:
+    """``points`` values from lo to hi, evenly spaced in log."""
     return np.logspace(np.log10(lo), np.log10(hi), points)
 
 
@@ -78,6 +79,7 @@ def knob_grid(family: str, cfg: dict, fs_hz: float) -> np.ndarray:
 
 
 def setting_label(family: str, value: float) -> str:
+    """The setting as the tables print it: "tau_s=0.05", "N=11", "1-b=0.03"."""
     if KNOBS[family] == "window_samples":
         return f"N={int(value)}"
     if family in ("sage_husa", "vb"):
@@ -275,6 +277,7 @@ def best_within(rows: list[dict], lag_ms: float) -> dict | None:
 
 
 def paper_points(rows: list[dict]) -> list[dict]:
+    """The rows of the paper's own KF and A-KF configurations."""
     return [r for r in rows if r["paper_point"]]
 
 
