@@ -230,7 +230,7 @@ def test_imu_stage_writes_the_wavelet_variance_and_gmwm_tables(tiny):
     terms = pd.read_csv(r / "tables/gmwm_terms.csv")
     assert list(terms.columns) == ["axis", "process", "parameter", "value", "lo", "hi", "unit", "max_share"]
     sel = pd.read_csv(r / "tables/gmwm_selection.csv")
-    assert sel.selected.sum() == 1 and len(sel) == 8  # WN with QN, RW, DR subsets and 0..1 GM
+    assert sel.selected.sum() == 1 and len(sel) == 16  # WN with the 8 subsets of QN, RW, DR, 0..1 GM
     chosen = sel[sel.selected].iloc[0]
     assert chosen.wvic == sel.wvic.min() or abs(chosen.wvic - sel.wvic.min()) < 1e-3
     assert set(terms.process.str.rstrip("0123456789")) == set(chosen.model.split("+"))
