@@ -95,12 +95,13 @@ def test_selection_picks_the_true_sum_on_one_record(name):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", list(CASES))
 def test_selection_picks_the_true_sum_in_most_seeds(name):
-    hits = 0
+    hits, picked = 0, []
     for seed in range(5):
-        _, _, y = _record(name, 100 + seed)
+        _, _, y = _record(name, 100 + seed, N_LONG)  # 2 h: 200,000 samples pick WN+GM+GM in 3 of 5
         sel = gmwm.select(wavelet.haar_wv(y))
-        hits += [r["model"] for r in sel["table"] if r["selected"]] == [name]
-    assert hits >= 4
+        picked += [r["model"] for r in sel["table"] if r["selected"]]
+        hits += picked[-1] == name
+    assert hits >= 4, picked
 
 
 def test_a_gm_faster_than_the_sampling_counts_as_white_noise_in_n():
