@@ -14,6 +14,13 @@ def allan_inputs(ds):
     return inp | {"code": code("scripts/allan.py")}
 
 
+def allan_series_source(series):
+    """(model source whose long-log file holds the series, column): raw from the first."""
+    if series == "raw":
+        return config["filter"]["model_sources"][0], "raw"
+    return tuple(series.split("_", 1))
+
+
 for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
 
     rule:

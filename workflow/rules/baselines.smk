@@ -29,6 +29,18 @@ rule mle_noise:
         "../../scripts/mle_noise.py"
 
 
+def baseline_inputs(wc):
+    """The first run of each experiment (the paper's runs; the table names the logs), filtered
+    by KF and A-KF, and the models the baseline filters run with."""
+    inp = {f"{s}_{e}": filtered_path(wc.ds, s, experiment_runs(wc.ds, e)[0])
+           for s in config["filter"]["model_sources"] for e in available_experiments(wc.ds)}
+    inp |= {"arima": output_of("arima_model", wc.ds, "model")[0],
+            "variance": output_of("variance_model", wc.ds, "model")[0]}
+    if "fitted" in config["filter"]["model_sources"] and rate_table_logs(wc.ds):
+        inp["mle"] = output_of("mle_noise", wc.ds, "model")[0]
+    return inp
+
+
 rule baselines:
     input:
         unpack(baseline_inputs),
@@ -53,6 +65,32 @@ rule baselines:
         "logs/{ds}/baselines.log",
     script:
         "../../scripts/baselines.py"
+
+
+def monte_carlo_batches(ds):
+    """Seeds of each batch of replicates (one job each)."""
+    mc = config["monte_carlo"]
+    seeds = list(range(mc["first_seed"], mc["first_seed"] + mc["replicates"]))
+    step = mc["replicates_per_job"]
+    return [seeds[i:i + step] for i in range(0, len(seeds), step)]
+
+
+def monte_carlo_cfg(ds):
+    """What one replicate needs from the config and the manifest: the same choices the
+    pipeline's rules make (d and AR order, possibly 'auto' / a criterion, included)."""
+    ts_cfg, al = config["timeseries"], config["allan"]
+    return {"rates_dps": [LOGS[ds][i]["rate_dps"] for i in log_ids(ds, "constant")],
+            "constant_rate_dps": LOGS[ds][constant_rate_log(ds)]["rate_dps"],
+            "variance_order": config["variance_model"]["order"],
+            "max_order_checked": config["variance_model"]["max_order_checked"],
+            "floor_dps2": config["variance_model"]["floor_dps2"],
+            "d": ts_cfg["d"], "ar_order": ts_cfg["ar_order"], "max_ar_order": ts_cfg["max_ar_order"],
+            "alpha": ts_cfg["alpha"], "max_test_samples": ts_cfg["max_test_samples"],
+            "r_static": config["filter"]["r_static"], "rate_source": config["filter"]["rate_source"],
+            "model_sources": config["filter"]["model_sources"],
+            "burn_in_s": config["experiments"]["burn_in_s"],
+            "taus_per_decade": al["taus_per_decade"], "max_tau_fraction": al["max_tau_fraction"],
+            "adev_ranges_s": al["ratio_ranges_s"]}
 
 
 rule monte_carlo_batch:

@@ -1,3 +1,6 @@
+# What every stage needs: the config and manifests (checked up front, gyroakf.preflight), the
+# logs and their paths, the experiments a dataset has, and the targets. An input function
+# that one stage uses lives in that stage's rule file, beside its rule.
 import math
 import re
 import sys
@@ -144,12 +147,6 @@ def model_logs(ds):
     return rate_table_logs(ds) or log_ids(ds, "changing")
 
 
-def model_inputs(ds):
-    if rate_table_logs(ds):
-        return [f"results/{ds}/ingest/{i}.npz" for i in rate_table_logs(ds)]
-    return [f"results/{ds}/residual/{i}.npz" for i in log_ids(ds, "changing")]
-
-
 def variance_source(ds):
     """Where V(w) comes from: config variance_model.source, 'auto' resolved (a rate table
     when there are constant-rate logs, else the changing-rate logs' residual, else the long
@@ -222,14 +219,6 @@ def monte_carlo_on(ds):
             and MANIFESTS[ds]["simulate"]["monte_carlo"])
 
 
-def monte_carlo_batches(ds):
-    """Seeds of each batch of replicates (one job each)."""
-    mc = config["monte_carlo"]
-    seeds = list(range(mc["first_seed"], mc["first_seed"] + mc["replicates"]))
-    step = mc["replicates_per_job"]
-    return [seeds[i:i + step] for i in range(0, len(seeds), step)]
-
-
 def sim_params(ds):
     m = MANIFESTS[ds]
     p = {k: v for k, v in m["simulate"].items() if k != "monte_carlo"}  # not a sensor term
@@ -248,62 +237,8 @@ def rule_id(ds):
     return re.sub(r"\W", "_", ds)
 
 
-def sim_log(ds, log_id):
-    log = LOGS[ds][log_id]
-    return {"id": log_id, "kind": log["kind"], "rate_dps": log["rate_dps"],
-            "seed_key": list(LOGS[ds]).index(log_id)}
-
-
-def ingest_params(ds, log_id):
-    m, log = MANIFESTS[ds], LOGS[ds][log_id]
-    ref = profile = None
-    if log["kind"] == "changing":
-        entry = m["changing_rate_logs"][int(log_id.split("_")[1])]
-        if "reference_column" in entry:
-            ref = {"column": entry["reference_column"], "unit": entry.get("reference_unit", "dps"),
-                   "sign": entry.get("reference_sign", 1)}
-        else:
-            profile = entry["reference_profile"]
-    return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
-            "window": [log["t_start_s"], log["t_end_s"]], "calibration": m["calibration"],
-            "min_samples": m["min_samples"], "reference": ref, "profile": profile,
-            "axis": m["axis"], "axes": m.get("axes", [m["axis"]]), "despike_sigma": m.get("despike_sigma"),
-            "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
-            "rate_tolerance_dps": m["constant_rate_tolerance_dps"],
-            # the log's content: a new one reruns the job whatever its mtime (params trigger)
-            "sha256": CHECKSUMS.get(ds, {}).get(log_id)}
-
-
-def model_meta(ds):
-    """Ids and rates of the :func:`model_logs` (NaN: an aligned residual, at every rate)."""
-    ids = model_logs(ds)
-    return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] if LOGS[ds][i]["kind"] != "changing"
-                                  else float("nan") for i in ids]}
-
-
-def filter_runs(ds):
-    """(model source, run) of every filtering run of a dataset: every run of every experiment."""
-    return [(s, r) for s in config["filter"]["model_sources"] for e in available_experiments(ds)
-            for r in experiment_runs(ds, e)]
-
-
 def filtered_path(ds, source, run):
     return f"results/{ds}/filtered/{source}/{run}.npz"
-
-
-def filter_inputs(ds):
-    inp = {r: f"results/{ds}/ingest/{run_log(ds, r)}.npz" for _, r in filter_runs(ds)}
-    inp |= {"arima": output_of("arima_model", ds, "model")[0],
-            "variance": output_of("variance_model", ds, "model")[0],
-            "code": code("scripts/filter_run.py")}
-    return inp
-
-
-def experiment_params(ds, experiment):
-    runs = experiment_runs(ds, experiment)
-    logs = [run_log(ds, r) for r in runs]
-    return {"fs_hz": fs(ds), "rate_dps": LOGS[ds][logs[0]]["rate_dps"], "logs": logs,
-            "rates_dps": [LOGS[ds][i]["rate_dps"] for i in logs], **config["experiments"]}
 
 
 def filtered(ds, experiment):
@@ -317,97 +252,17 @@ def allan_series_names():
     return ["raw"] + [f"{s}_{f}" for s in config["filter"]["model_sources"] for f in ("kf", "akf")]
 
 
-def allan_series_source(series):
-    """(model source whose long-log file holds the series, column): raw from the first."""
-    if series == "raw":
-        return config["filter"]["model_sources"][0], "raw"
-    return tuple(series.split("_", 1))
-
-
 def allan_path(ds, log, series):
     return f"results/{ds}/allan/{log}/{series}.json"
-
-
-def reproduction_inputs(wc):
-    ds, exps = wc.ds, available_experiments(wc.ds)
-    inp = {"table1": output_of("table1", ds, "csv"), "variance": output_of("variance_model", ds, "model"),
-           "arima": output_of("arima_model", ds, "model"),
-           "data_quality": output_of("data_quality", ds, "quality"),
-           "calibration": output_of("data_quality", ds, "calibration")}
-    if "constant" in exps:
-        inp |= {"table2": experiment_output(ds, "table2"),
-                "needed": experiment_output(ds, "sensitivity_needed")}
-    if "changing" in exps:
-        inp |= {"changing": experiment_output(ds, "changing"),
-                "residual": output_of("residual_variance", ds, "csv"),
-                "changing_summary": experiment_output(ds, "changing_summary")}
-    if "long" in exps:
-        allan = f"allan_{rule_id(ds)}"
-        inp |= {"long": experiment_output(ds, "long"),
-                "long_summary": experiment_output(ds, "long_summary"),
-                "allan_ratios": output_of(allan, ds, "ratios"), "allan_terms": output_of(allan, ds, "terms")}
-    if exps:
-        inp["baselines"] = output_of("baselines", ds, "table")
-    if "constant" in exps:
-        inp |= {"tradeoff_verdicts": output_of("tradeoff", ds, "verdicts"),
-                "lag_budget": output_of("tradeoff", ds, "budget"),
-                "intervals": output_of("tradeoff", ds, "intervals")}
-    if imu_log(ds):  # the noise models side by side (issue 32)
-        inp |= {k: output_of("imu_noise", ds, k)
-                for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection", "wavelet_variance")}
-    if ds in SIMULATED:
-        inp["simulation"] = f"results/{ds}/raw/simulation.json"
-        if monte_carlo_on(ds):
-            inp["monte_carlo"] = output_of("monte_carlo", ds, "summary")
-    if ds in hypothesis_datasets():
-        inp["hypotheses"] = rules.hypotheses.output.summary
-    return {k: v[0] if isinstance(v, list) else v for k, v in inp.items()}
 
 
 def notebook_outputs(ds):
     return [f"results/{ds}/notebooks/{n}.ipynb" for n in notebook_names(ds)]
 
 
-def baseline_inputs(wc):
-    """The first run of each experiment (the paper's runs; the table names the logs), filtered
-    by KF and A-KF, and the models the baseline filters run with."""
-    inp = {f"{s}_{e}": filtered_path(wc.ds, s, experiment_runs(wc.ds, e)[0])
-           for s in config["filter"]["model_sources"] for e in available_experiments(wc.ds)}
-    inp |= {"arima": output_of("arima_model", wc.ds, "model")[0],
-            "variance": output_of("variance_model", wc.ds, "model")[0]}
-    if "fitted" in config["filter"]["model_sources"] and rate_table_logs(wc.ds):
-        inp["mle"] = output_of("mle_noise", wc.ds, "model")[0]
-    return inp
-
-
-def monte_carlo_cfg(ds):
-    """What one replicate needs from the config and the manifest: the same choices the
-    pipeline's rules make (d and AR order, possibly 'auto' / a criterion, included)."""
-    ts_cfg, al = config["timeseries"], config["allan"]
-    return {"rates_dps": [LOGS[ds][i]["rate_dps"] for i in log_ids(ds, "constant")],
-            "constant_rate_dps": LOGS[ds][constant_rate_log(ds)]["rate_dps"],
-            "variance_order": config["variance_model"]["order"],
-            "max_order_checked": config["variance_model"]["max_order_checked"],
-            "floor_dps2": config["variance_model"]["floor_dps2"],
-            "d": ts_cfg["d"], "ar_order": ts_cfg["ar_order"], "max_ar_order": ts_cfg["max_ar_order"],
-            "alpha": ts_cfg["alpha"], "max_test_samples": ts_cfg["max_test_samples"],
-            "r_static": config["filter"]["r_static"], "rate_source": config["filter"]["rate_source"],
-            "model_sources": config["filter"]["model_sources"],
-            "burn_in_s": config["experiments"]["burn_in_s"],
-            "taus_per_decade": al["taus_per_decade"], "max_tau_fraction": al["max_tau_fraction"],
-            "adev_ranges_s": al["ratio_ranges_s"]}
-
-
 def hypothesis_datasets():
     """Simulated datasets that have all three experiments: one sensor hypothesis each."""
     return [ds for ds in SIMULATED if len(available_experiments(ds)) == 3]
-
-
-def forensic_inputs(wc):
-    logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
-            for e in ("constant", "changing", "long")}
-    return logs | {"arima": output_of("arima_model", wc.ds, "model")[0],
-                   "variance": output_of("variance_model", wc.ds, "model")[0]}
 
 
 def hypotheses_outputs():

@@ -4,6 +4,20 @@
 # figures and the R/q sweep (each alone is mostly the start-up of its process).
 
 
+def filter_runs(ds):
+    """(model source, run) of every filtering run of a dataset: every run of every experiment."""
+    return [(s, r) for s in config["filter"]["model_sources"] for e in available_experiments(ds)
+            for r in experiment_runs(ds, e)]
+
+
+def filter_inputs(ds):
+    inp = {r: f"results/{ds}/ingest/{run_log(ds, r)}.npz" for _, r in filter_runs(ds)}
+    inp |= {"arima": output_of("arima_model", ds, "model")[0],
+            "variance": output_of("variance_model", ds, "model")[0],
+            "code": code("scripts/filter_run.py")}
+    return inp
+
+
 for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
 
     rule:
@@ -68,6 +82,13 @@ def experiment_inputs(ds):
         inp |= {"constant_log": f"results/{ds}/ingest/{constant_rate_log(ds)}.npz",
                 "arima": output_of("arima_model", ds, "model")[0]}
     return inp
+
+
+def experiment_params(ds, experiment):
+    runs = experiment_runs(ds, experiment)
+    logs = [run_log(ds, r) for r in runs]
+    return {"fs_hz": fs(ds), "rate_dps": LOGS[ds][logs[0]]["rate_dps"], "logs": logs,
+            "rates_dps": [LOGS[ds][i]["rate_dps"] for i in logs], **config["experiments"]}
 
 
 for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:

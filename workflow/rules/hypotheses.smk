@@ -2,6 +2,13 @@
 # per dataset the forensic rows, then one cross-dataset table and the report's summary.
 
 
+def forensic_inputs(wc):
+    logs = {e: f"results/{wc.ds}/ingest/{experiment_log(wc.ds, e)}.npz"
+            for e in ("constant", "changing", "long")}
+    return logs | {"arima": output_of("arima_model", wc.ds, "model")[0],
+                   "variance": output_of("variance_model", wc.ds, "model")[0]}
+
+
 rule forensic:
     input:
         unpack(forensic_inputs),

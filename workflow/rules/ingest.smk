@@ -1,6 +1,26 @@
 # Stage 1: read and validate each raw log into a binary intermediate (t_s, rate_dps[, ref_dps]).
 # One job per dataset reads all its logs: a log takes less than a start-up.
 
+def ingest_params(ds, log_id):
+    m, log = MANIFESTS[ds], LOGS[ds][log_id]
+    ref = profile = None
+    if log["kind"] == "changing":
+        entry = m["changing_rate_logs"][int(log_id.split("_")[1])]
+        if "reference_column" in entry:
+            ref = {"column": entry["reference_column"], "unit": entry.get("reference_unit", "dps"),
+                   "sign": entry.get("reference_sign", 1)}
+        else:
+            profile = entry["reference_profile"]
+    return {"reader": m["reader"], "fs_hz": m["sample_rate_hz"], "gyro_unit": m["gyro_unit"],
+            "window": [log["t_start_s"], log["t_end_s"]], "calibration": m["calibration"],
+            "min_samples": m["min_samples"], "reference": ref, "profile": profile,
+            "axis": m["axis"], "axes": m.get("axes", [m["axis"]]), "despike_sigma": m.get("despike_sigma"),
+            "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
+            "rate_tolerance_dps": m["constant_rate_tolerance_dps"],
+            # the log's content: a new one reruns the job whatever its mtime (params trigger)
+            "sha256": CHECKSUMS.get(ds, {}).get(log_id)}
+
+
 for _ds in MANIFESTS:
 
     rule:

@@ -1,6 +1,42 @@
 # Stage 6: the reproduction report (paper versus this dataset, with computed reasons).
 
 
+def reproduction_inputs(wc):
+    ds, exps = wc.ds, available_experiments(wc.ds)
+    inp = {"table1": output_of("table1", ds, "csv"), "variance": output_of("variance_model", ds, "model"),
+           "arima": output_of("arima_model", ds, "model"),
+           "data_quality": output_of("data_quality", ds, "quality"),
+           "calibration": output_of("data_quality", ds, "calibration")}
+    if "constant" in exps:
+        inp |= {"table2": experiment_output(ds, "table2"),
+                "needed": experiment_output(ds, "sensitivity_needed")}
+    if "changing" in exps:
+        inp |= {"changing": experiment_output(ds, "changing"),
+                "residual": output_of("residual_variance", ds, "csv"),
+                "changing_summary": experiment_output(ds, "changing_summary")}
+    if "long" in exps:
+        allan = f"allan_{rule_id(ds)}"
+        inp |= {"long": experiment_output(ds, "long"),
+                "long_summary": experiment_output(ds, "long_summary"),
+                "allan_ratios": output_of(allan, ds, "ratios"), "allan_terms": output_of(allan, ds, "terms")}
+    if exps:
+        inp["baselines"] = output_of("baselines", ds, "table")
+    if "constant" in exps:
+        inp |= {"tradeoff_verdicts": output_of("tradeoff", ds, "verdicts"),
+                "lag_budget": output_of("tradeoff", ds, "budget"),
+                "intervals": output_of("tradeoff", ds, "intervals")}
+    if imu_log(ds):  # the noise models side by side (issue 32)
+        inp |= {k: output_of("imu_noise", ds, k)
+                for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection", "wavelet_variance")}
+    if ds in SIMULATED:
+        inp["simulation"] = f"results/{ds}/raw/simulation.json"
+        if monte_carlo_on(ds):
+            inp["monte_carlo"] = output_of("monte_carlo", ds, "summary")
+    if ds in hypothesis_datasets():
+        inp["hypotheses"] = rules.hypotheses.output.summary
+    return {k: v[0] if isinstance(v, list) else v for k, v in inp.items()}
+
+
 rule reproduction:
     input:
         unpack(reproduction_inputs),

@@ -1,6 +1,12 @@
 # Stage 0: write each simulated dataset's raw logs (datasets with a 'simulate' block). One
 # job per dataset writes the calibration and every log: a log takes less than a start-up.
 
+def sim_log(ds, log_id):
+    log = LOGS[ds][log_id]
+    return {"id": log_id, "kind": log["kind"], "rate_dps": log["rate_dps"],
+            "seed_key": list(LOGS[ds]).index(log_id)}
+
+
 for _ds in SIMULATED:
 
     rule:

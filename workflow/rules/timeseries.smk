@@ -1,6 +1,19 @@
 # Stage 3: differencing, stationarity tests, AR order selection, ARIMA state model, Fig. 4.
 
 
+def model_inputs(ds):
+    if rate_table_logs(ds):
+        return [f"results/{ds}/ingest/{i}.npz" for i in rate_table_logs(ds)]
+    return [f"results/{ds}/residual/{i}.npz" for i in log_ids(ds, "changing")]
+
+
+def model_meta(ds):
+    """Ids and rates of the :func:`model_logs` (NaN: an aligned residual, at every rate)."""
+    ids = model_logs(ds)
+    return {"ids": ids, "rates": [LOGS[ds][i]["rate_dps"] if LOGS[ds][i]["kind"] != "changing"
+                                  else float("nan") for i in ids]}
+
+
 rule stationarity:
     input:
         logs=lambda wc: model_inputs(wc.ds),
