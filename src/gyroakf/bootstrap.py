@@ -26,7 +26,8 @@ MAX_BLOCKS = 1000
 
 
 def flat_top(t: np.ndarray) -> np.ndarray:
-    """Politis-White's flat-top lag window: 1 for |t| <= 1/2, 2 (1 - |t|) to |t| = 1, then 0."""
+    """Politis-White's flat-top lag window: 1 for abs(t) <= 1/2, 2 (1 - abs(t)) to abs(t) = 1,
+    then 0."""
     a = np.abs(t)
     return np.where(a <= 0.5, 1.0, np.where(a <= 1.0, 2.0 * (1.0 - a), 0.0))
 

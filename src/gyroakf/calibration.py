@@ -50,7 +50,7 @@ def newey_west_lags(n: int) -> int:
 
 def hac_covariance(X: np.ndarray, e: np.ndarray, lags: int) -> np.ndarray:
     """Newey-West covariance of least-squares coefficients with regressors (or Jacobian) X and
-    residuals e: (X'X)^-1 S (X'X)^-1, S = sum_{l=-L..L} (1 - |l|/(L+1)) sum_k x_k e_k e_{k-l} x_{k-l}'."""
+    residuals e: (X'X)^-1 S (X'X)^-1, S = sum_{l=-L..L} (1 - abs(l)/(L+1)) sum_k x_k e_k e_{k-l} x_{k-l}'."""
     xtx_inv = np.linalg.inv(X.T @ X)
     u = X * e[:, None]
     S = u.T @ u

@@ -381,7 +381,7 @@ def stage(runs: dict, models: dict, filtered: list[dict], fs_hz: float, cfg: dic
     """The trade-off stage of one dataset: {"tradeoff": :func:`sweep` rows, "lag_budget":
     :func:`lag_budget` rows, "verdicts": :func:`verdicts` rows, "intervals":
     :func:`experiment_intervals` rows of every filtered run}. ``filtered``: the filter
-    stage's runs, each {"experiment", "log", "model_source", **file contents}."""
+    stage's runs, each {"experiment", "log", "model_source", ``**file contents``}."""
     rows = sweep(runs, models, fs_hz, cfg)
     intervals, raw_blocks = [], {}  # every model source's run of a log has the same raw series
     for i, f in enumerate(filtered):

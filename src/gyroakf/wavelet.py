@@ -131,7 +131,7 @@ def gm_wv(sigma2: float, a: float, tau) -> np.ndarray:
 
 def wv_from_autocovariance(acov: np.ndarray, tau: int) -> float:
     """nu^2 at scale tau (samples) of a stationary process from its autocovariance
-    acov[0 .. tau-1]: the variance of the Haar filter's output, sum_l sum_k h_l h_k acov(|l-k|)
+    acov[0 .. tau-1]: the variance of the Haar filter's output, sum_l sum_k h_l h_k acov(abs(l-k))
     (h_l = 1/tau for l < tau/2, -1/tau after). An independent check of the closed forms."""
     h = np.r_[np.ones(tau // 2), -np.ones(tau // 2)] / tau
     lag = np.abs(np.subtract.outer(np.arange(tau), np.arange(tau)))

@@ -10,7 +10,7 @@ rule mle_noise:
         code=code("scripts/mle_noise.py"),
     output:
         model="results/{ds}/models/mle_noise.json",
-        table=report("results/{ds}/tables/mle_noise.csv", caption="../report/mle_noise.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "MLE noise parameters"}),
+        table=report("results/{ds}/tables/mle_noise.csv", caption="../report/mle_noise.rst", category="6. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "MLE noise parameters"}),
     params:
         rates=lambda wc: [LOGS[wc.ds][i]["rate_dps"] for i in rate_table_logs(wc.ds)],
         baselines=config["baselines"],
@@ -46,8 +46,8 @@ rule baselines:
         unpack(baseline_inputs),
         code=code("scripts/baselines.py"),
     output:
-        table=report("results/{ds}/tables/baselines.csv", caption="../report/baselines.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "baselines"}),
-        fig=report("results/{ds}/figures/baselines_lag.png", caption="../report/baselines_fig.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "variance against lag"}),
+        table=report("results/{ds}/tables/baselines.csv", caption="../report/baselines.rst", category="6. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "baselines"}),
+        fig=report("results/{ds}/figures/baselines_lag.png", caption="../report/baselines_fig.rst", category="6. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "variance against lag"}),
     params:
         exp=lambda wc: {"fs_hz": fs(wc.ds), **config["experiments"]},
         sources=config["filter"]["model_sources"],
@@ -127,8 +127,8 @@ rule monte_carlo:
         code=code("scripts/monte_carlo.py"),
     output:
         replicates="results/{ds}/tables/monte_carlo.csv",
-        summary=report("results/{ds}/tables/monte_carlo_summary.csv", caption="../report/monte_carlo.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo"}),
-        fig=report("results/{ds}/figures/monte_carlo.png", caption="../report/monte_carlo_fig.rst", category="5. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo spread"}),
+        summary=report("results/{ds}/tables/monte_carlo_summary.csv", caption="../report/monte_carlo.rst", category="6. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo"}),
+        fig=report("results/{ds}/figures/monte_carlo.png", caption="../report/monte_carlo_fig.rst", category="6. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Monte Carlo spread"}),
     threads: 1
     resources:
         mem_mb=1000,

@@ -271,9 +271,11 @@ def hypotheses_outputs():
 
 
 def imu_log(ds):
-    """The log characterised: the long log, else a static (0 deg/s) constant-rate log."""
+    """The log characterised: the long log, else the constant-rate log nearest 0 deg/s (the
+    first listed among equals; a rate table's noise at a constant rate is the sensor's
+    noise there, and the report names the log)."""
     longs = log_ids(ds, "long")
     if longs:
         return longs[0]
-    static = [i for i in log_ids(ds, "constant") if LOGS[ds][i]["rate_dps"] == 0]
-    return static[0] if static else None
+    const = log_ids(ds, "constant")
+    return min(const, key=lambda i: abs(LOGS[ds][i]["rate_dps"])) if const else None

@@ -24,7 +24,7 @@ def tradeoff_runs(ds):
 
 
 def _tradeoff_report(path, caption, item):
-    return report(f"results/{{ds}}/{path}", caption=f"../report/{caption}", category="5. Beyond the paper",
+    return report(f"results/{{ds}}/{path}", caption=f"../report/{caption}", category="6. Beyond the paper",
                   subcategory="{ds}", labels={"dataset": "{ds}", "item": item})
 
 
