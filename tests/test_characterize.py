@@ -122,7 +122,7 @@ def test_characterize_euroc_three_axes_rate_from_the_stamps(tmp_path, capsys):
     w = np.deg2rad(noisy_axes(24_000, fs, SD_DPS, 2))
     out = tmp_path / "out"
     assert main(["characterize", "--input", str(write_euroc(tmp_path / "data.csv", w)), "--format", "euroc",
-                 "--output-dir", str(out), "--gmwm-replicas", "10"]) == 0  # no --fs: EuRoC's stamps give it
+                 "--output-dir", str(out), "--noise-model", "WN+RW", "--gmwm-replicas", "10"]) == 0  # no --fs
     assert "data.csv: 200 Hz from the time stamps (median step 5 ms; jitter " in capsys.readouterr().out
     check_recovered(out, fs)
     assert "rostopic" not in yaml.safe_load((out / "imu.yaml").read_text())
@@ -141,6 +141,7 @@ def test_stamp_rate_is_the_median_step_with_its_jitter():
         stamp_rate(np.zeros(10), "log.csv")
 
 
+@pytest.mark.slow
 def test_characterize_rate_from_jittery_bag_and_column_stamps(tmp_path, capsys):
     fs = 100.0
     w = np.deg2rad(noisy_axes(12_000, fs, SD_DPS, 1))

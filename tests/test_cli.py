@@ -94,6 +94,7 @@ def test_progress_on_a_terminal_for_long_logs_only_and_not_with_quiet(tmp_path, 
         assert f"filter: {stage}" in shown
 
 
+@pytest.mark.slow
 def test_characterize_progress_names_each_axis(tmp_path, monkeypatch):
     term = Terminal()
     monkeypatch.setattr(sys, "stderr", term)

@@ -67,7 +67,8 @@ def test_jacobian_against_finite_differences():
         np.testing.assert_allclose(a[:, i], fd, rtol=1e-5, atol=1e-12 * np.abs(fd).max())
 
 
-@pytest.mark.parametrize("name", [pytest.param("WN+GM+RW", marks=pytest.mark.slow), "WN+QN+DR",
+@pytest.mark.parametrize("name", [pytest.param("WN+GM+RW", marks=pytest.mark.slow),
+                                  pytest.param("WN+QN+DR", marks=pytest.mark.slow),
                                   pytest.param("WN+GM+GM", marks=pytest.mark.slow)])
 def test_gmwm_recovers_every_parameter_within_its_interval(name, capsys):
     # one record each; benchmarks/gmwm_coverage.py counts the coverage over many (docs/gmwm.md)

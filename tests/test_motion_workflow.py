@@ -1,6 +1,8 @@
 """The workflow on rigs without a rate table, and on every mix of present and absent
 experiments: the synthetic motion rig of motion_rig.py (three changing-rate logs, no
-constant-rate log; in `make test`), and a matrix of manifests (slow)."""
+constant-rate log), and a matrix of manifests. Slow (make test-slow): the default suite runs
+the motion stages end to end on test_workflow's tiny dataset, and test_motion.py checks the
+delay, scale, sign and binned V(w) of the same rig at unit level."""
 import numpy as np
 import pandas as pd
 import pytest
@@ -12,6 +14,7 @@ CFG = {"timeseries": {"max_ar_order": 3}, "filter": {"model_sources": ["fitted"]
        "monte_carlo": {"replicates": 0}, "allan": {"bootstrap_replicas": 2},
        "experiments": {"changing_zoom_s": [2, 6], "sensitivity": {"points": 3}}}
 READER = {"gyro_column": "gyro_dps", "time_column": "t_s", "skip_rows": 1}
+pytestmark = pytest.mark.slow
 
 
 def write_rig(data, rng, duration_s=40.0):

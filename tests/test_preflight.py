@@ -337,7 +337,8 @@ def test_characterize_into_a_folder_that_cannot_be_made(tmp_path, capsys):
     (tmp_path / "afile").write_text("")
     assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t",
                  "--fs", "100",
-                 "--output-dir", str(tmp_path / "afile" / "out"), "--bootstrap-replicas", "5"]) == 1
+                 "--output-dir", str(tmp_path / "afile" / "out"), "--bootstrap-replicas", "5",
+                 "--noise-model", "WN+RW", "--gmwm-replicas", "5"]) == 1
     err = capsys.readouterr().err.strip()
     assert err.endswith("afile/out: cannot create the output folder (Not a directory)")
     assert len(err.splitlines()) == 1
@@ -352,7 +353,8 @@ def test_characterize_into_a_read_only_folder(tmp_path, capsys, monkeypatch):
     (tmp_path / "ro").mkdir()
     monkeypatch.setattr(cli.os, "access", lambda path, mode: False)  # as root, chmod 555 stops nothing
     assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t",
-                 "--fs", "100", "--output-dir", str(tmp_path / "ro"), "--bootstrap-replicas", "5"]) == 1
+                 "--fs", "100", "--output-dir", str(tmp_path / "ro"), "--bootstrap-replicas", "5",
+                 "--noise-model", "WN+RW", "--gmwm-replicas", "5"]) == 1
     assert capsys.readouterr().err.strip().endswith("ro: the output folder is not writable")
     assert not list((tmp_path / "ro").iterdir())
 
@@ -363,7 +365,8 @@ def test_characterize_warns_that_a_short_record_bounds_b(tmp_path, capsys):
     pd.DataFrame({"t": np.arange(1000) / 100.0, "gz": y}).to_csv(p, index=False)
     assert main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t",
                  "--fs", "100",
-                 "--output-dir", str(tmp_path / "out"), "--bootstrap-replicas", "5"]) == 0
+                 "--output-dir", str(tmp_path / "out"), "--bootstrap-replicas", "5",
+                 "--noise-model", "WN+RW", "--gmwm-replicas", "5"]) == 0
     err = capsys.readouterr().err
     assert "warning: " in err and "axis z: B <= " in err and "is an upper bound" in err
     terms = pd.read_csv(tmp_path / "out" / "noise_terms.csv").query("method == 'ieee952'").set_index("term")

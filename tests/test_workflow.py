@@ -411,7 +411,8 @@ def test_manifest_axes_three_axis_euroc_static(tmp_path):
     m = {"name": "euroc3", "sensor": "three-axis test IMU", "sample_rate_hz": 200, "gyro_unit": "rps",
          "axis": "z", "axes": ["x", "y", "z"], "data_dir": str(data), "reader": {"format": "euroc"},
          "constant_rate_logs": [{"rate_dps": 0, "files": ["data.csv"]}]}
-    cfg = {"datasets": ["euroc3.yaml"], "allan": {"bootstrap_replicas": 5}}
+    cfg = {"datasets": ["euroc3.yaml"], "allan": {"bootstrap_replicas": 5},
+           "gmwm": {"bootstrap_replicas": 5, "model": "WN+RW"}}
     d = workdir(tmp_path / "wf", {"euroc3": m}, cfg)
     smk(d, "results/euroc3/models/imu.yaml")
     r = d / "results/euroc3"
@@ -439,6 +440,7 @@ def test_manifest_axes_must_hold_axis_and_match_columns(tmp_path):
     assert "m.yaml: reader.gyro_column names 1 column(s) for 3 axis/axes (x, y, z)" in p.stdout + p.stderr
 
 
+@pytest.mark.slow
 def test_a_log_replaced_under_an_old_mtime_is_read_again(tmp_path):
     """cp -p / rsync -t of new content with an older mtime: Snakemake's mtime check sees
     nothing, the up-front check's checksum (an ingest parameter) does."""
