@@ -47,7 +47,9 @@ def ingest_log(path: str, p: dict, out: str) -> None:
     # Spikes are looked for on every log (a motion log's on its residual) and set aside for
     # the checks that follow, so that a glitch is named as one, not blamed on quantisation,
     # the unit or the mean.
-    glitches = quality.spike_indices(noise)
+    # a rebuilt profile's corners are sharper than the table's: no spike is looked for there
+    corners = quality.near_corners(log["ref_dps"]) if p["profile"] is not None else None
+    glitches = quality.spike_indices(noise, keep_out=corners)
     checked = quality.set_aside(noise, glitches)
     q = quality.quality_row(log["t_s"], quality.set_aside(log["rate_dps"], glitches), p["fs_hz"],
                             noise_dps=checked)
@@ -57,16 +59,18 @@ def ingest_log(path: str, p: dict, out: str) -> None:
         logging.warning("%s", msg)
     if glitches.size and not p["despike_sigma"]:
         k = int(glitches[0])
-        logging.warning("%s: %s: %.6g deg/s is a spike (%d lone sample(s) far from both neighbours "
-                        "in this log): spikes enter Table 1's variance and every model fitted to "
-                        "the log; set despike_sigma in the manifest (e.g. %g) to replace them",
-                        path, sample_place(p["reader"], first + k), log["rate_dps"][k], glitches.size,
+        where = "in this log" if resid is None else "in its residual against the reference"
+        logging.warning("%s: %s: %.6g deg/s (%.3g from its neighbours) is a spike (%d sample(s) far "
+                        "from both neighbours %s): spikes enter Table 1's variance and every model "
+                        "fitted to the log; set despike_sigma in the manifest (e.g. %g) to replace them",
+                        path, sample_place(p["reader"], first + k), log["rate_dps"][k],
+                        noise[k] - np.median(noise[max(0, k - 3):k + 4]), glitches.size, where,
                         quality.SPIKE_SIGMA)
     if warning := noise_level_warning(path, checked, p["fs_hz"], p["gyro_unit"]):
         logging.warning("%s", warning)
     q["spikes_removed"] = 0
     if p["despike_sigma"] and resid is not None:
-        clean, spikes = ingest.despike(resid, p["despike_sigma"])
+        clean, spikes = ingest.despike(resid, p["despike_sigma"], keep_out=corners)
         q["spikes_removed"] = int(spikes.size)
         if spikes.size:
             logging.warning("%s: %d samples beyond %g robust sigmas of the residual against the "

@@ -119,7 +119,7 @@ def main(smk):
                    for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection")}
         n_scales = pd.read_csv(inp.wavelet_variance).groupby("axis").size().to_dict()
         extra += reproduction.noise_model_section(records["noise_model_comparison"], records["gmwm_terms"],
-                                                  records["gmwm_selection"], n_scales)
+                                                  records["gmwm_selection"], n_scales, smk.params.imu_log)
     if has("monte_carlo"):
         extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     elif has("simulation"):

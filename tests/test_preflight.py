@@ -393,3 +393,20 @@ def test_columns_that_contradict_each_other(reader, changing, message):
     with pytest.raises(DataError) as e:
         check_manifest(m, "m.yaml")
     assert str(e.value).startswith(message)
+
+
+def test_the_corners_of_a_rebuilt_profile_are_no_spikes():
+    """A profile rebuilt from commanded rate and angle turns its corners at once; the table
+    turns them smoothly, so the residual jumps in and out there as a glitch would."""
+    fs = 10.0
+    t = np.arange(400) / fs
+    knots = ([2, 3, 30, 31], [0, 120, 120, 0])
+    ref = np.interp(t, *knots)
+    table = np.convolve(np.interp(t, *knots), np.ones(3) / 3, mode="same")  # a rounded corner
+    gyro = table + 0.05 * np.random.default_rng(8).standard_normal(t.size)
+    gyro[200] += 5.0  # a real glitch in the hold
+    corners = quality.near_corners(ref)
+    assert corners[[20, 30, 300, 310]].all() and not corners[200]
+    found = quality.spike_indices(gyro - ref)
+    assert 200 in found and (corners[found]).any()  # the corners read as spikes ...
+    assert list(quality.spike_indices(gyro - ref, keep_out=corners)) == [200]  # ... unless kept out

@@ -93,6 +93,19 @@ def read_axes(a) -> tuple[dict, float]:
     return rates, a.fs or log["fs_hz"]
 
 
+def check_output_dir(out: Path) -> None:
+    """DataError unless ``out`` is a writable folder or can be made as one (its nearest
+    existing parent a writable folder); nothing is created."""
+    if out.exists() and not out.is_dir():
+        raise DataError(f"{out}: --output-dir is a file, not a folder")
+    parent = next(p for p in [out, *out.parents] if p.exists())
+    if not parent.is_dir():
+        raise DataError(f"{out}: cannot create the output folder (Not a directory)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise DataError(f"{out}: the output folder is not writable" if parent == out else
+                        f"{out}: cannot create the output folder ({parent} is not writable)")
+
+
 def run(a) -> None:
     if a.noise_model != "auto":
         try:
@@ -101,8 +114,7 @@ def run(a) -> None:
             raise DataError(f"--noise-model: {e}") from None
     rates, fs = read_axes(a)
     out = Path(a.output_dir)
-    if out.exists() and not out.is_dir():
-        raise DataError(f"{out}: --output-dir is a file, not a folder")
+    check_output_dir(out)  # before the work, which can take minutes
     n = next(iter(rates.values())).size
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas}
@@ -119,12 +131,10 @@ def run(a) -> None:
         stages.step("characterize: tables, imu.yaml and figure")
         files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None, gm)
         stages.step(f"characterize: writing {out}")
-        try:  # before the first file, so that a folder we cannot write to gets none of them
+        try:
             out.mkdir(parents=True, exist_ok=True)
         except OSError as e:
             raise DataError(f"{out}: cannot create the output folder ({e.strerror})") from None
-        if not os.access(out, os.W_OK | os.X_OK):
-            raise DataError(f"{out}: the output folder is not writable")
         for name, obj in files.items():
             if name.endswith(".csv"):
                 write_csv(out / name, obj)

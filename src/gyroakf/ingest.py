@@ -8,15 +8,18 @@ import numpy as np
 from .quality import robust_sd, set_aside, spike_indices
 
 
-def despike(y: np.ndarray, k_sigma: float) -> tuple[np.ndarray, np.ndarray]:
+def despike(y: np.ndarray, k_sigma: float,
+            keep_out: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Replace by linear interpolation between their good neighbours the samples more than k
     robust sigmas (:func:`quality.robust_sd`) from the median, and the glitches that
-    :func:`quality.spike_indices` finds (which a drifting log's median would hide). Returns
-    (cleaned copy, spike indices)."""
+    :func:`quality.spike_indices` finds (which a drifting log's median would hide), except
+    where ``keep_out`` is true. Returns (cleaned copy, spike indices)."""
     med = np.median(y)
     sigma = robust_sd(y)
     level = np.flatnonzero(np.abs(y - med) > k_sigma * sigma) if sigma > 0 else np.array([], int)
-    bad = np.union1d(level, spike_indices(y))
+    bad = np.union1d(level, spike_indices(y, keep_out=keep_out))
+    if keep_out is not None:
+        bad = bad[~keep_out[bad]]
     return (set_aside(y, bad) if bad.size else y.copy()), bad
 
 

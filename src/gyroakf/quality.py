@@ -41,12 +41,14 @@ SPIKE_SIGMA = 8.0
 MAX_SPIKE_SAMPLES = 2
 
 
-def spike_indices(y: np.ndarray, k_sigma: float = SPIKE_SIGMA) -> np.ndarray:
+def spike_indices(y: np.ndarray, k_sigma: float = SPIKE_SIGMA,
+                  keep_out: np.ndarray | None = None) -> np.ndarray:
     """Indices of glitches: runs of at most MAX_SPIKE_SAMPLES values (after merging repeats
     of a held value) entered and left by differences of opposite signs, both beyond
     ``k_sigma`` robust sigmas of the differences and beyond 3 quantisation steps; the two
     within a factor 2 of each other (the level returns). Blind to motion and to steps of the
-    rate, so it runs on constant-rate logs and on a motion log's residual alike."""
+    rate, so it runs on constant-rate logs and on a motion log's residual alike. Samples
+    where ``keep_out`` is true are never flagged (:func:`near_corners`)."""
     y = np.asarray(y, dtype=float)
     if y.size < 4:
         return np.array([], dtype=int)
@@ -69,8 +71,22 @@ def spike_indices(y: np.ndarray, k_sigma: float = SPIKE_SIGMA) -> np.ndarray:
             & (np.abs(b) <= 2 * np.abs(a))
         runs += [(i + 1, i + 1 + m) for i in np.flatnonzero(hit)]
     ends = np.r_[starts[1:], y.size]
-    out = {k for a, b in runs for r in range(a, b) for k in range(starts[r], ends[r])}
-    return np.array(sorted(out), dtype=int)
+    out = np.array(sorted({k for a, b in runs for r in range(a, b) for k in range(starts[r], ends[r])}),
+                   dtype=int)
+    return out if keep_out is None else out[~keep_out[out]]
+
+
+def near_corners(ref_dps: np.ndarray, width: int = 3) -> np.ndarray:
+    """Samples within ``width`` of a corner of a piecewise-linear reference (a rate profile
+    rebuilt from its commanded rate and angle): there the gyro's residual against it jumps
+    in and out as a glitch would, since the real table turns the corner smoothly."""
+    ref = np.asarray(ref_dps, dtype=float)
+    curv = np.abs(np.diff(ref, 2))
+    corners = np.flatnonzero(curv > 1e-9 * max(float(np.max(np.abs(ref))), 1.0)) + 1
+    mask = np.zeros(ref.size, dtype=bool)
+    for c in corners:
+        mask[max(0, c - width):c + width + 1] = True
+    return mask
 
 
 def set_aside(y: np.ndarray, idx: np.ndarray) -> np.ndarray:

@@ -671,14 +671,19 @@ def _overlap(a: tuple, b: tuple) -> bool:
 
 
 def noise_model_section(comparison: list[dict], terms: list[dict], selection: list[dict],
-                        n_scales: dict) -> list[str]:
+                        n_scales: dict, log: dict | None = None) -> list[str]:
     """Markdown lines: per axis of the IMU stage's log, the IEEE 952 reading, the Allan joint
     fit and the terms the GMWM model implies side by side (noise_model_comparison.csv), where
     their intervals do not overlap, the GMWM model selected with its parameters
     (gmwm_terms.csv) and its margin (gmwm_selection.csv), and whether any candidate fits the
-    WV within its intervals (objective against ``n_scales`` {axis: scales})."""
+    WV within its intervals (objective against ``n_scales`` {axis: scales}). ``log``: the
+    IMU stage's {id, kind, rate_dps}, named in the text."""
+    log = log or {}
+    which = (f" (`{log['id']}`, {log['rate_dps']:g} deg/s"
+             + ("; the constant-rate log nearest 0 deg/s, as the dataset has no long log)"
+                if log.get("kind") == "constant" else ")") if log.get("id") else "")
     out = ["", "## Noise model: IEEE 952 reading, Allan joint fit and GMWM side by side", "",
-           "The IMU stage's log, every axis. N, Q, K, R as each estimator gives them (GMWM: from its "
+           f"The IMU stage's log{which}, every axis. N, Q, K, R as each estimator gives them (GMWM: from its "
            "WN, QN, RW and DR processes), with intervals; a blank where an estimator has no such term. "
            "B is the Allan model's flicker term; the GMWM model has Gauss-Markov processes instead "
            "(listed below). Tables: tables/noise_model_comparison.csv, gmwm_terms.csv, "

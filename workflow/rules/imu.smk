@@ -1,4 +1,5 @@
-# Stage 5a: IMU noise characterisation of the static or long log, every axis listed (Allan
+# Stage 5a: IMU noise characterisation of the long log (else the constant-rate log nearest
+# 0 deg/s, common.smk imu_log), every axis listed (Allan
 # and GMWM), and Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
 # ingested log, so it runs early; the Allan stage reads its result for the manifest's axis
 # (``primary``) as the raw series of that log.

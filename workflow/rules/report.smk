@@ -54,6 +54,8 @@ rule reproduction:
         logs=lambda wc: {k: log_ids(wc.ds, k) for k in ("constant", "changing", "long")},
         movmean_window_s=config["experiments"]["movmean_window_s"],
         tradeoff_level=config["tradeoff"]["level"],
+        imu_log=lambda wc: ({"id": imu_log(wc.ds), "kind": LOGS[wc.ds][imu_log(wc.ds)]["kind"],
+                             "rate_dps": LOGS[wc.ds][imu_log(wc.ds)]["rate_dps"]} if imu_log(wc.ds) else {}),
         monte_carlo_off=lambda wc: ("manifest simulate.monte_carlo: false"
                                     if wc.ds in SIMULATED and not MANIFESTS[wc.ds]["simulate"]["monte_carlo"]
                                     else f"config monte_carlo.replicates: {config['monte_carlo']['replicates']}"),

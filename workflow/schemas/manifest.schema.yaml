@@ -49,7 +49,7 @@ properties:
   despike_sigma:
     type: number
     exclusiveMinimum: 0
-    description: "replace samples further than this many robust sigmas (1.4826 MAD) from the median by interpolation; off when absent"
+    description: "replace by interpolation the samples further than this many robust sigmas (1.4826 MAD) from the median, and the glitches the spike detector finds (a motion log: in its residual against the reference, the calibration then refitted); off when absent"
   calibration:
     type: object
     additionalProperties: false
