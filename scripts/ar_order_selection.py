@@ -3,6 +3,7 @@ import numpy as np
 
 from gyroakf import timeseries as ts
 from gyroakf.io import DataError, read_csv, read_npz, write_csv
+from gyroakf.preflight import SAMPLES_PER_AR_ORDER
 from gyroakf.rulekit import run
 
 
@@ -16,7 +17,7 @@ def main(smk):
     cfg = smk.params.cfg
     d = resolve_d(cfg, smk.input.stationarity)
     z = [np.diff(read_npz(p)["rate_dps"], n=d) for p in smk.input.logs]
-    need = 10 * cfg["max_ar_order"]
+    need = SAMPLES_PER_AR_ORDER * cfg["max_ar_order"]
     for path, zi in zip(smk.params.sources, z, strict=True):
         if zi.size < need:
             raise DataError(f"{path}: {zi.size} differenced samples, at least {need} needed for AR "

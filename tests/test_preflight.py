@@ -179,7 +179,8 @@ def test_the_cache_reads_a_log_once_and_again_after_cp_p(tmp_path, monkeypatch):
     os.utime(other, ns=(old.st_atime_ns, old.st_mtime_ns - 10**9))  # older than the original
     shutil.copy2(other, log)  # as cp -p: new content, an old mtime
     new = preflight.check_dataset(m, _cfg(), preflight.FactCache(cache_file))["const_p40_0"]
-    assert len(calls) == 2 and new != first and new == preflight.sha256(log)
+    assert len(calls) == 2 and new != first
+    assert new == preflight.scan_text(log, 1, digest=True)["sha256"] == preflight.sha256(log)  # plain text
 
 
 # ------------------------------------------------------------------ numbers and paths

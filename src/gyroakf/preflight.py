@@ -2,11 +2,12 @@
 later stage will need from each log, so that bad input stops ``snakemake -n`` and never a
 job half-way through a run.
 
-Per log it learns, in one streaming pass and without parsing numbers: the size of its text
-once decompressed (capped, so a gzip bomb is refused within seconds), the number of rows (an
-upper bound on the samples: blank and comment lines count), the longest line, and a SHA-256
-of the file's bytes. The facts are kept in a cache keyed by the file's identity (device,
-inode, size, mtime and ctime in ns), so a no-op run reads no log again; ``cp -p`` or
+Per text log it learns, in one streaming pass and without parsing numbers: the size of its
+text once decompressed (capped, so a gzip bomb is refused within seconds), the number of rows
+(an upper bound on the samples: blank and comment lines count), the longest line, and a
+SHA-256 of that text (of the file's bytes for other formats). The facts are kept in a cache
+keyed by the file's identity (inode, size, mtime and ctime in ns), so a no-op run reads no
+log again; ``cp -p`` or
 ``rsync -t`` of new content under an old mtime still changes the inode or the ctime, so the
 log is read again, and its new checksum, passed to the ingest job as a parameter, makes
 Snakemake rerun it (its ``params`` rerun trigger) whatever the mtime says.
@@ -34,14 +35,16 @@ from .manifest import log_table
 CHUNK_BYTES = 8 << 20
 OPENERS = {".gz": gzip.open, ".bz2": bz2.open, ".xz": lzma.open}  # what the reader decompresses
 UNREAD_COMPRESSION = (".zip", ".zst", ".tar")
+SAMPLES_PER_AR_ORDER = 10  # differenced samples per AR order tried (the AR stage checks it too)
 MAX_LINE_BYTES = 1 << 20  # a log row is tens of bytes; a megabyte is not a row of numbers
-CACHE_VERSION = 1
+CACHE_VERSION = 2  # 2: a text log's checksum is of its text
 
 
-def scan_text(path, max_mb: float) -> dict:
-    """{'bytes', 'rows', 'longest_line'} of a text log (``.gz`` decompressed on the fly) in
-    one pass of ``CHUNK_BYTES``, holding one chunk at a time. DataError beyond ``max_mb``
-    megabytes of text or a line longer than ``MAX_LINE_BYTES``."""
+def scan_text(path, max_mb: float, digest: bool = False) -> dict:
+    """{'bytes', 'rows', 'longest_line'[, 'sha256' of the text]} of a text log (``.gz``,
+    ``.bz2``, ``.xz`` decompressed on the fly) in one pass of ``CHUNK_BYTES``, holding one
+    chunk at a time. DataError beyond ``max_mb`` megabytes of text or a line longer than
+    ``MAX_LINE_BYTES``."""
     path = Path(path)
     limit = int(max_mb * 1e6)
     if path.suffix in UNREAD_COMPRESSION:
@@ -50,6 +53,7 @@ def scan_text(path, max_mb: float) -> dict:
     opener = OPENERS.get(path.suffix, open)
     total = rows = longest = 0
     run = 0  # bytes of the line still open at the end of the last chunk
+    h = hashlib.sha256() if digest else None
     try:
         with opener(path, "rb") as f:
             while chunk := f.read(CHUNK_BYTES):
@@ -59,6 +63,8 @@ def scan_text(path, max_mb: float) -> dict:
                                     f"{' once decompressed' if opener is not open else ''} "
                                     "(reader.max_mb): raise the limit, or store the log as a .npy "
                                     "array (reader format npy, memory-mapped)")
+                if h is not None:
+                    h.update(chunk)
                 b = np.frombuffer(chunk, np.uint8)
                 # \n, \r\n and a lone \r (old Mac) end a line, as pandas reads them
                 ends = np.flatnonzero((b == 10) | ((b == 13) & (np.r_[b[1:], 10] != 10)))
@@ -79,7 +85,8 @@ def scan_text(path, max_mb: float) -> dict:
                 rows += int(ends.size)
     except (zlib.error, EOFError, gzip.BadGzipFile, OSError, lzma.LZMAError) as e:
         raise DataError(f"{path}: damaged or truncated compressed file ({e})") from None
-    return {"bytes": total, "rows": rows + (run > 0), "longest_line": longest}
+    out = {"bytes": total, "rows": rows + (run > 0), "longest_line": longest}
+    return out | ({"sha256": h.hexdigest()} if h is not None else {})
 
 
 def sha256(path) -> str:
@@ -95,17 +102,18 @@ def data_rows(scan_rows: int, reader: dict) -> int:
 
 
 def log_facts(path, reader: dict) -> dict:
-    """What the up-front check knows of one log file: its checksum and, where the format
-    says so without parsing, its sample count ('samples'; None where unknown: ROS bags)."""
+    """What the up-front check knows of one log file: its checksum (of the text for a text
+    log, so that the one pass serves both) and, where the format says so without parsing, its
+    sample count ('samples'; None where unknown: ROS bags)."""
     path = Path(path)
     fmt = reader.get("format", "delimited")
     if path.is_dir():  # a ROS 2 bag folder
         return {"sha256": _folder_digest(path), "samples": None}
-    facts = {"sha256": sha256(path), "samples": None}
     if fmt in ("delimited", "euroc"):
-        scan = scan_text(path, reader.get("max_mb", 1000))
-        facts |= {"samples": data_rows(scan["rows"], reader), "text_bytes": scan["bytes"]}
-    elif fmt == "npy":
+        scan = scan_text(path, reader.get("max_mb", 1000), digest=True)
+        return {"sha256": scan["sha256"], "samples": data_rows(scan["rows"], reader)}
+    facts = {"sha256": sha256(path), "samples": None}
+    if fmt == "npy":
         try:
             a = np.load(path, mmap_mode="r")
         except Exception:  # the reader names what is wrong; nothing to count here
@@ -178,8 +186,9 @@ def required_samples(kind: str, m: dict, cfg: dict) -> list[tuple[int, str]]:
             (burn + least, f"min_samples after experiments.burn_in_s = {ex['burn_in_s']:g} s")]
     if kind == "constant":
         d = 2 if ts["d"] == "auto" else int(ts["d"])
-        need.append((10 * ts["max_ar_order"] + d, f"10 x timeseries.max_ar_order = "
-                     f"{10 * ts['max_ar_order']} differenced samples after d = {d}"))
+        n_ar = SAMPLES_PER_AR_ORDER * ts["max_ar_order"]
+        need.append((n_ar + d, f"{SAMPLES_PER_AR_ORDER} x timeseries.max_ar_order = {n_ar} "
+                     f"differenced samples after d = {d}"))
     if kind == "long":
         taus = math.ceil(10 / al["max_tau_fraction"])
         need.append((burn + taus, f"a decade of Allan taus below allan.max_tau_fraction = "
