@@ -1,7 +1,8 @@
 # Zhang et al. (2018) dynamic-variance A-KF for MEMS gyros, reproduced.
 # Stages: simulate -> ingest -> variance (Table 1, Eq. 1, Fig. 1) -> timeseries (Eq. 2-4,
 # 9-10, Fig. 4) -> filtering (Eq. 5-8, Table 2, Figs. 5-8); ingest -> imu (noise terms per
-# axis, Kalibr imu.yaml); filtering + imu -> allan (Fig. 9, IEEE 952) -> notebooks;
+# axis, Kalibr imu.yaml, GMWM: the gmwm model source's state model) -> filtering;
+# filtering + imu -> allan (Fig. 9, IEEE 952) -> notebooks;
 # hypotheses: the paper's filtered numbers under each simulated sensor hypothesis.
 from snakemake.utils import min_version
 
@@ -19,10 +20,10 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/ingest.smk"
 include: "workflow/rules/variance.smk"
 include: "workflow/rules/timeseries.smk"
+include: "workflow/rules/imu.smk"
 include: "workflow/rules/filtering.smk"
 include: "workflow/rules/baselines.smk"
 include: "workflow/rules/tradeoff.smk"
-include: "workflow/rules/imu.smk"
 include: "workflow/rules/allan.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/notebooks.smk"

@@ -14,7 +14,7 @@ timeseries:
   ar_order: bic       # "aic", "bic", or a fixed order such as the paper's 3
 
 filter:
-  model_sources: [fitted, paper]
+  model_sources: [fitted, paper, gmwm]  # gmwm: the IMU stage's GMWM noise model as state model
   r_static: model_at_zero
   rate_source: estimate
 

@@ -19,10 +19,10 @@ layers:
     modules: [variance, timeseries, allan, wavelet, gmwm, kalibr]
   - title: Filters
     description: >
-      The KF and A-KF of the paper (Eq. 5-8), and the baselines run on the same experiments:
-      Sage-Husa, IAE, variational Bayes, the RTS smoother, low-pass filters, the A-KF with
-      maximum-likelihood noise.
-    modules: [kalman, sage_husa, iae, vb, rts, lowpass, mle]
+      The KF and A-KF of the paper (Eq. 5-8), the same filters with a GMWM noise model as state
+      model, and the baselines run on the same experiments: Sage-Husa, IAE, variational Bayes,
+      the RTS smoother, low-pass filters, the A-KF with maximum-likelihood noise.
+    modules: [kalman, gmwm_kf, sage_husa, iae, vb, rts, lowpass, mle]
   - title: Experiments
     description: >
       The paper's experiments as stage functions (Table 2, Figs. 5-9), the measures shared

@@ -3,7 +3,7 @@ first): Table 2 (constant rate, Fig. 5) and the long-term runs (Fig. 8) by
 :func:`gyroakf.experiments.constant_rate`, the changing-rate runs (Figs. 6 and 7) by
 :func:`gyroakf.experiments.changing_rate`, the last two with their summary over the logs;
 and the KF variance ratio at the constant rate against R/q with the R/q each of the paper's
-Table 2 ratios would need."""
+Table 2 ratios would need, for the ARIMA model sources (the paper's question of its own model)."""
 import numpy as np
 
 from gyroakf import experiments, jit, kalman, paper, plotting
@@ -85,7 +85,7 @@ def sensitivity(smk, exp):
                "akf": t2["akf_variance"] / t2["raw_variance"]}
     rows, needed, curves = [], [], {}
     raw_var = np.var(z[b:], ddof=1)
-    for source in smk.params.sources:
+    for source in [s for s in smk.params.sources if s in kalman.ARIMA_SOURCES]:
         m = arima["paper"] if source == "paper" else arima
         coeffs, q = np.asarray(m["arima"]), float(m["q"])
         vr = np.array([np.var(kalman.run_filter(z, coeffs, q, rq * q, r=rq * q, store_r=False)[0][b:], ddof=1)

@@ -3,9 +3,9 @@ import logging
 
 import numpy as np
 
-from gyroakf import jit, kalman
-from gyroakf.io import DataError, read_json, read_npz, write_npz
-from gyroakf.rulekit import run
+from gyroakf import gmwm_kf, jit, kalman
+from gyroakf.io import DataError, read_npz, write_npz
+from gyroakf.rulekit import filter_models, run
 
 
 def filter_log(path, log, model, source, cfg, rate_dps, out):
@@ -15,9 +15,8 @@ def filter_log(path, log, model, source, cfg, rate_dps, out):
         ref = np.full(z.size, rate_dps)  # commanded rate of a constant-rate log
     if cfg["rate_source"] == "reference" and ref is None:
         raise DataError(f"{path}: filter.rate_source is 'reference' but the log has none")
-    c, q, r0 = model["coeffs"], model["q"], model["r_static"]
-    kf, akf, r_akf = kalman.kf_and_akf(z, c, q, r0, model["var_coef_rps"], model["floor_dps2"],
-                                       cfg["rate_source"], ref)
+    q, r0 = model["q"], model["r_static"]
+    kf, akf, r_akf = kalman.kf_and_akf(z, model, cfg["rate_source"], ref)
     logging.info("%s, %s model: R_static %.5g, A-KF R mean %.5g (range %.5g..%.5g), q %.5g",
                  path, source, r0, r_akf.mean(), r_akf.min(), r_akf.max(), q)
     write_npz(out, t_s=log["t_s"], raw=z, kf=kf, akf=akf, r_akf=r_akf,
@@ -27,15 +26,14 @@ def filter_log(path, log, model, source, cfg, rate_dps, out):
 
 def main(smk):
     cfg = smk.params.filter
-    arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
-    jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf)
+    models = filter_models(smk)
+    jit.ensure_compiled(kalman.companion_sizes(models.values()), kalman.kf_and_akf, gmwm_kf.gmwm_filter_core)
     logs = {}
     for r, out in zip(smk.params.runs, smk.output, strict=True):
         path = getattr(smk.input, r["run"])
         if path not in logs:
             logs[path] = read_npz(path)
-        model = kalman.filter_model(arima, variance, r["source"], cfg["r_static"])
-        filter_log(path, logs[path], model, r["source"], cfg, r["rate_dps"], out)
+        filter_log(path, logs[path], models[r["source"]], r["source"], cfg, r["rate_dps"], out)
 
 
 run(main, snakemake)  # noqa: F821

@@ -5,18 +5,17 @@ import logging
 
 import pandas as pd
 
-from gyroakf import iae, jit, kalman, lowpass, paper, plotting, rts, sage_husa, tradeoff, vb
-from gyroakf.io import read_json, read_npz, save_figure, write_csv
-from gyroakf.rulekit import run
+from gyroakf import gmwm_kf, iae, jit, kalman, lowpass, paper, plotting, rts, sage_husa, tradeoff, vb
+from gyroakf.io import read_npz, save_figure, write_csv
+from gyroakf.rulekit import filter_models, run
 
 
 def main(smk):
     inp, cfg = smk.input, smk.params.cfg
-    arima, variance = read_json(inp.arima), read_json(inp.variance)
-    jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf, rts.rts_smoother, sage_husa.sage_husa,
-                        iae.innovation_adaptive, vb.vb_adaptive, lowpass.first_order_lowpass)
-    models = {s: kalman.filter_model(arima, variance, s, smk.params.filter["r_static"])
-              for s in smk.params.sources}
+    models = filter_models(smk)
+    jit.ensure_compiled(kalman.companion_sizes(models.values()), kalman.kf_and_akf, rts.rts_smoother,
+                        sage_husa.sage_husa, iae.innovation_adaptive, vb.vb_adaptive,
+                        lowpass.first_order_lowpass, gmwm_kf.gmwm_filter_core)
     runs = {"constant": read_npz(inp.constant)["rate_dps"], "changing": None, "long": None}
     if hasattr(inp, "changing"):
         c = read_npz(inp.changing)

@@ -163,3 +163,21 @@ def lowpass_reference(z, alpha):
 def moving_average_reference(z, n):
     """The causal moving average as a loop: mean of z_{max(0, k-n+1)..k}."""
     return np.array([np.mean(z[max(0, k - n + 1):k + 1]) for k in range(len(z))])
+
+
+def statespace_reference(z, Phi, Q, H, x0, P0, r=None, var_coef_rps=None, floor_dps2=0.0):
+    """Plain matrix Kalman filter for any (Phi, Q, H) and scalar R_k: the definition the
+    GMWM state model's compiled core is compared with. Returns (X_k[0], R_k) per sample."""
+    z = np.asarray(z, dtype=float)
+    H = np.asarray(H, dtype=float)[None, :]
+    x, P = np.array(x0, dtype=float), np.array(P0, dtype=float)
+    r_arr = None if r is None else np.broadcast_to(np.asarray(r, float), z.shape)
+    est, r_used = np.empty(z.size), np.empty(z.size)
+    for k in range(z.size):
+        if var_coef_rps is not None:
+            rk = max(floor_dps2, np.polynomial.polynomial.polyval(x[0] * RPS_PER_DPS, var_coef_rps))
+        else:
+            rk = r_arr[k]
+        x, P = _ref_update(Phi @ x, Phi @ P @ Phi.T + Q, H, z[k], rk)
+        est[k], r_used[k] = x[0], rk
+    return est, r_used

@@ -191,7 +191,7 @@ CONFIG_SCHEMA = SCHEMAS / "config.schema.yaml"
     ({"datasets": ["a.yaml"], "timeseries": {"d": 3}},
      "config.yaml: timeseries.d: 3 is none of: an integer >= 0 and <= 2 | 'auto'"),
     ({"datasets": ["a.yaml"], "filter": {"model_sources": ["fited"]}},
-     "config.yaml: filter.model_sources[0]: 'fited' is not one of 'fitted', 'paper'"),
+     "config.yaml: filter.model_sources[0]: 'fited' is not one of 'fitted', 'paper', 'gmwm'"),
     ({"datasets": ["a.yaml"], "filtr": {}},
      "config.yaml: Additional properties are not allowed ('filtr' was"),
 ], ids=["datasets []", "max_ar_order ten", "ar_order ten", "d 3", "enum in a list", "unknown key"])

@@ -22,7 +22,7 @@ def test_constant_rate_gives_the_analytic_kf_ratio_on_white_noise():
     q, r = 0.002, 0.03
     z = 40.0 + rng.normal(0, np.sqrt(r), 200_000)
     # V(w) a constant: the A-KF is the KF
-    kf, akf, r_akf = kalman.kf_and_akf(z, [1.0], q, r, np.array([r]), 1e-4)
+    kf, akf, r_akf = kalman.kf_and_akf(z, kalman.model_dict([1.0], q, [r], 1e-4, r))
     run = {"log": "c40", "model_source": "fitted", "rate_dps": 40.0, "raw": z, "kf": kf, "akf": akf,
            "r_static": r, "r_akf": r_akf, "rate_source": "estimate"}
     rows = experiments.constant_rate(run, FS, burn_in_s=10.0, movmean_window_s=10.0)

@@ -104,8 +104,7 @@ def test_inversion_recovers_known_parameters(model, data):
 def test_as_written_is_the_pipeline_filter(model, data):
     rows = forensic.forensics(data, model, PAPER, CFG)
     z, b = data["constant"]["z"], CFG["burn_in"]
-    kf, akf, _ = kalman.kf_and_akf(z, model["coeffs"], model["q"], model["r_static"],
-                                   model["var_coef_rps"], model["floor_dps2"])
+    kf, akf, _ = kalman.kf_and_akf(z, model)
     raw = np.var(z[b:], ddof=1)
     aw = {r["number"]: r["value"] for r in rows if r["kind"] == "as written"}
     assert aw["constant_rate_40dps.kf_variance"] == pytest.approx(np.var(kf[b:], ddof=1) / raw, rel=1e-12)

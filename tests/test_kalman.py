@@ -99,6 +99,6 @@ def test_kf_and_akf_agree_when_variance_model_is_flat():
     rng = np.random.default_rng(14)
     z = 40 + rng.normal(0, 0.16, 3000)
     coeffs = ts.expand_arima(paper.AR, 1)
-    kf, akf, r = kalman.kf_and_akf(z, coeffs, 0.0019, 0.0267, np.array([0.0267]), 1e-4)
+    kf, akf, r = kalman.kf_and_akf(z, kalman.model_dict(coeffs, 0.0019, [0.0267], 1e-4, 0.0267))
     np.testing.assert_allclose(kf, akf, atol=1e-12)
     assert np.all(r == 0.0267)

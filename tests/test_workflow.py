@@ -79,7 +79,7 @@ def test_outputs(tiny):
     t1 = pd.read_csv(r / "tables/table1_variance.csv")
     assert list(t1.rate_dps) == [-150, -40, -5, 5, 40, 150] and (t1.n == 2000).all()
     t2 = pd.read_csv(r / "tables/table2_constant_rate.csv")
-    assert set(t2.model_source) == {"fitted", "paper"}
+    assert set(t2.model_source) == {"fitted", "paper", "gmwm"}
     assert ((t2.kf_over_raw > 0) & (t2.kf_over_raw < 1.5)).all()
 
 
@@ -110,7 +110,8 @@ def test_tradeoff_outputs(tiny):
     sizes = grid.groupby(["filter", "model_source"]).size()
     assert set(grid["filter"]) == {"lowpass1", "lowpass2", "movmean", "kf", "akf", "sage_husa", "iae", "vb",
                                    "rts"}
-    assert (sizes >= 8).all() and set(grid.query("filter == 'kf'").model_source) == {"fitted", "paper"}
+    assert (sizes >= 8).all()
+    assert set(grid.query("filter == 'kf'").model_source) == {"fitted", "paper", "gmwm"}
     ok = t.query("status == 'ok'")
     # (A percentile interval need not hold the estimate: the most smoothed settings' blocks
     # are a large part of this 20 s record.)
@@ -120,14 +121,15 @@ def test_tradeoff_outputs(tiny):
         assert p.var_ratio == pytest.approx(t2.loc[p.model_source, f"{p.filter}_over_raw"], rel=1e-9)
     assert t.on_frontier.any() and not t.query("filter == 'rts'").on_frontier.any()
     budget = pd.read_csv(r / "tables/lag_budget.csv")
-    assert sorted(set(budget.budget_ms)) == [5, 10, 20, 50, 100] and len(budget) == 5 * 4
+    # KF and A-KF of each of the 3 sources
+    assert sorted(set(budget.budget_ms)) == [5, 10, 20, 50, 100] and len(budget) == 5 * 2 * 3
     iv = pd.read_csv(r / "tables/intervals.csv")
-    assert len(iv) == 3 * 2 * 4 and (iv.lo <= iv.hi).all()
+    assert len(iv) == 3 * 3 * 4 and (iv.lo <= iv.hi).all()  # experiments x sources x ratios
     c = iv.query("experiment == 'constant' and ratio == 'kf_over_raw'").set_index("model_source")
-    for source in ("fitted", "paper"):
+    for source in ("fitted", "paper", "gmwm"):
         assert c.loc[source, "estimate"] == pytest.approx(t2.loc[source, "kf_over_raw"], rel=1e-9)
     assert (r / "figures/tradeoff.png").stat().st_size > 0
-    assert len(pd.read_csv(r / "tables/tradeoff_verdicts.csv")) == 4
+    assert len(pd.read_csv(r / "tables/tradeoff_verdicts.csv")) == 6
     md = (r / "reproduction.md").read_text()
     assert "noise against lag" in md and "A-KF/raw - KF/raw beyond its interval?" in md
 

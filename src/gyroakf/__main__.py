@@ -121,8 +121,7 @@ def filter_command(a) -> None:
         stages.step("filter: noise level against the model")
         check_noise_level(a.input, z, model["r_static"])
         stages.step(f"filter: KF and A-KF over {z.size} samples")
-        kf, akf, r_akf = kalman.kf_and_akf(z, model["coeffs"], model["q"], model["r_static"],
-                                           model["var_coef_rps"], model["floor_dps2"], a.rate_source)
+        kf, akf, r_akf = kalman.kf_and_akf(z, model, a.rate_source)
         stages.step(f"filter: writing {a.output}")
         try:
             write_csv(a.output, pd.DataFrame({"t_s": log["t_s"], "raw_dps": z, "kf_dps": kf,

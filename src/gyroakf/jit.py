@@ -51,12 +51,16 @@ _Q, _R = 0.01, 0.1
 # How each compiled entry point is called: the argument types of the stages' calls. Those
 # in _ANY_SIZE have one kernel for every state size (none, or m taken at run time, as the
 # adaptive-R filters' loops do), so they are called, and locked, once whatever the sizes.
-_ANY_SIZE = {"oadev", "gm_wv", "first_order_lowpass", "sage_husa", "innovation_adaptive", "vb_adaptive"}
+_ANY_SIZE = {"oadev", "gm_wv", "first_order_lowpass", "sage_husa", "innovation_adaptive", "vb_adaptive",
+             "gmwm_filter_core"}
 _CALLS = {
     "oadev": lambda f, c: f(_Z, 100.0, np.array([0.01, 0.02])),
     "gm_wv": lambda f, c: f(1.0, 0.01, np.array([2.0, 4.0])),
     "first_order_lowpass": lambda f, c: f(_Z, 0.5),
-    "kf_and_akf": lambda f, c: f(_Z, c, _Q, _R, np.array([_R, 0.0, 0.01]), 1e-4),
+    "kf_and_akf": lambda f, c: f(_Z, {"coeffs": c, "q": _Q, "r_static": _R, "floor_dps2": 1e-4,
+                                      "var_coef_rps": np.array([_R, 0.0, 0.01])}),
+    "gmwm_filter_core": lambda f, c: f(_Z, np.eye(2), np.eye(2) * _Q, np.ones(2), np.array([_R]), np.zeros(2),
+                                       np.eye(2), np.empty(0), 0.0, np.empty(0)),
     "rts_smoother": lambda f, c: f(_Z, c, _Q, _R, _R),
     "kf_loglik": lambda f, c: f(_Z, c, _Q, _R),
     "sage_husa": lambda f, c: [f(_Z, c, _Q, _R, _R, store_cov=s) for s in (False, True)],

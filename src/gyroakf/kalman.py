@@ -136,6 +136,21 @@ def steady_step(coeffs, x, u, p00, s_inv, zk, m):
 
 
 @numba.njit(inline="always", nogil=True)
+def r_at(k, estimate, r, poly_rps, floor_dps2):
+    """R_k: max(floor, R(w)) at w = the estimate of step k-1 (the A-KF, causal) when the
+    ascending coefficients ``poly_rps`` (w in rad/s) are given, else the given R_k (``r``:
+    one per sample, or one for all)."""
+    npoly = poly_rps.size
+    if npoly > 0:
+        w = estimate * RPS_PER_DPS
+        rk = poly_rps[npoly - 1]
+        for i in range(npoly - 2, -1, -1):
+            rk = rk * w + poly_rps[i]
+        return max(rk, floor_dps2)
+    return r[k] if r.size > 1 else r[0]
+
+
+@numba.njit(inline="always", nogil=True)
 def loop_state(x0, P0, n):
     """Working X, P, spare P, u of a filter loop over n samples, and its outputs (estimate, R_k)."""
     return x0.copy(), P0.copy(), np.empty_like(P0), np.empty(x0.size), np.empty(n), np.empty(n)
@@ -195,18 +210,7 @@ def kf_core(m: int):
         fixed_r = npoly == 0 and r.size != n
         held, rk, p00 = n, 0.0, 0.0  # held: the first sample at the held gain
         for k in range(n):
-            # R_k from the rate estimated at k-1 (A-KF, causal) or given.
-            if npoly > 0:
-                w = x[0] * RPS_PER_DPS
-                rk = poly_rps[npoly - 1]
-                for i in range(npoly - 2, -1, -1):
-                    rk = rk * w + poly_rps[i]
-                if rk < floor_dps2:
-                    rk = floor_dps2
-            elif r.size == n:
-                rk = r[k]
-            else:
-                rk = r[0]
+            rk = r_at(k, x[0], r, poly_rps, floor_dps2)
             xp, p00 = predict_step(coeffs, q, x, P, u, m)
             update_step(x, P, Pn, u, xp, p00, z[k], rk, m)
             steady = fixed_r and at_steady_state(P, Pn)
@@ -291,52 +295,105 @@ def run_filter(z, coeffs, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0, stor
     return (est, r_used, p_out) if store_cov else (est, r_used)
 
 
-def kf_and_akf(z, coeffs, q, r_static, var_coef_rps, floor_dps2, rate_source="estimate",
-               ref_dps=None):
-    """The paper's two filters on one log, same initial state and P0 = R_static.
+def run_model(z, model: dict, r=None, var_coef_rps=None, floor_dps2=0.0, store_r=True):
+    """Run the filter of a :func:`filter_model` dict on z: the ARIMA companion form
+    (:func:`run_filter`) or a GMWM state model (:func:`gyroakf.gmwm_kf.run_gmwm_filter`),
+    with P0 = R_static. Give ``r`` (scalar or per sample) or ``var_coef_rps`` (R_k = max(floor,
+    R(previous estimate))). Returns (estimate, R_k used or None if not ``store_r``)."""
+    if model.get("kind") == "gmwm":
+        from .gmwm_kf import run_gmwm_filter
 
-    KF: R_k = ``r_static``. A-KF: R_k = max(floor, V(w_k)) with w_k the previous estimate
+        return run_gmwm_filter(z, model, model["r_static"], r=r, var_coef_rps=var_coef_rps,
+                               floor_dps2=floor_dps2, store_r=store_r)
+    return run_filter(z, model["coeffs"], model["q"], model["r_static"], r=r, var_coef_rps=var_coef_rps,
+                      floor_dps2=floor_dps2, store_r=store_r)
+
+
+def kf_and_akf(z, model: dict, rate_source="estimate", ref_dps=None):
+    """The paper's two filters on one log with one :func:`filter_model` dict, same initial
+    state and P0 = R_static.
+
+    KF: R_k = R_static. A-KF: R_k = max(floor, V(w_k)) with w_k the previous estimate
     (``rate_source='estimate'``), the raw z_k ('measurement') or ``ref_dps`` ('reference').
     Returns (kf estimate, A-KF estimate, R_k used by the A-KF).
     """
-    kf, _ = run_filter(z, coeffs, q, r_static, r=r_static, store_r=False)
+    poly, floor = model["var_coef_rps"], model["floor_dps2"]
+    kf, _ = run_model(z, model, r=model["r_static"], store_r=False)
     if rate_source == "estimate":
-        akf, r_akf = run_filter(z, coeffs, q, r_static, var_coef_rps=var_coef_rps,
-                                floor_dps2=floor_dps2)
+        akf, r_akf = run_model(z, model, var_coef_rps=poly, floor_dps2=floor)
     else:
         w = z if rate_source == "measurement" else ref_dps
         if w is None:
             raise ValueError("rate_source 'reference' needs a reference rate")
         from .variance import evaluate
 
-        r = evaluate(var_coef_rps, w, floor_dps2)
-        akf, r_akf = run_filter(z, coeffs, q, r_static, r=r)
+        akf, r_akf = run_model(z, model, r=evaluate(poly, w, floor))
     return kf, akf, r_akf
 
 
+def scaled(model: dict, r_scale: float = 1.0, q_scale: float = 1.0) -> dict:
+    """A :func:`filter_model` dict with R (R_static, V(w) and its floor) times ``r_scale``
+    and the rate's process noise (q; for 'gmwm' the rate state's) times ``q_scale``."""
+    out = model | {"r_static": model["r_static"] * r_scale, "var_coef_rps": model["var_coef_rps"] * r_scale,
+                   "floor_dps2": model["floor_dps2"] * r_scale, "q": model["q"] * q_scale}
+    if model.get("kind") == "gmwm":
+        out["Q"] = model["Q"].copy()
+        out["Q"][0, 0] *= q_scale
+    return out
+
+
 def state_sizes(arima: dict) -> list[int]:
-    """The state size of each model source in an ARIMA model file's contents (fitted, paper):
-    what the compiled cores are compiled for (:func:`gyroakf.jit.ensure_compiled`)."""
+    """The state size of each ARIMA model source in an ARIMA model file's contents (fitted,
+    paper): what the compiled cores are compiled for (:func:`gyroakf.jit.ensure_compiled`)."""
     return [len(arima["arima"]), len(arima["paper"]["arima"])]
 
 
-def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_zero") -> dict:
-    """The filter parameters of one model source, from the two model files' contents.
+def companion_sizes(models) -> list[int]:
+    """The state sizes of the ARIMA models among :func:`filter_model` dicts: what the
+    compiled companion cores are compiled for (:func:`gyroakf.jit.ensure_compiled`)."""
+    return [m["coeffs"].size for m in models if m.get("kind") != "gmwm"]
+
+
+ARIMA_SOURCES = ("fitted", "paper")  # model sources with an ARIMA (companion) state model
+
+
+def model_dict(coeffs, q, var_coef_rps, floor_dps2, r_static) -> dict:
+    """An ARIMA model source's filter parameters, as :func:`filter_model` returns them."""
+    return {"kind": "arima", "coeffs": np.asarray(coeffs, dtype=float), "q": float(q),
+            "var_coef_rps": np.asarray(var_coef_rps, dtype=float), "floor_dps2": float(floor_dps2),
+            "r_static": float(r_static)}
+
+
+def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_zero",
+                 gmwm: dict | None = None) -> dict:
+    """The filter parameters of one model source, from the model files' contents.
 
     'fitted': this dataset's ARIMA, q and V(w). 'paper': Eq. 10, q = 0.0019 and Eq. 1
-    exactly as published. R_static (the KF's R) is V(0) of that source's variance model
-    unless a number is given.
+    exactly as published. 'gmwm': :func:`gyroakf.gmwm_kf.state_model` of ``gmwm`` ({terms,
+    fs_hz, rate_q_dps2: a number or 'fitted_q', the fitted ARIMA's q}), R(w) = WN + V(w) -
+    V(0) of the fitted variance model. R_static (the KF's R) is R(0) of that source's
+    variance model (for 'gmwm' the fitted WN) unless a number is given.
     """
     from . import paper
     from . import variance as V
 
+    floor = variance["floor_dps2"]
+    if source == "gmwm":
+        from .gmwm_kf import state_model
+
+        if gmwm is None:
+            raise ValueError("model source 'gmwm' needs the GMWM terms")
+        rate_q = arima["q"] if gmwm["rate_q_dps2"] == "fitted_q" else gmwm["rate_q_dps2"]
+        sm = state_model(gmwm["terms"], gmwm["fs_hz"], float(rate_q))
+        poly = np.array(variance["var_coef_rps"], dtype=float)
+        poly[0] = sm["r_wn"]  # R(w) = WN + V(w) - V(0)
+        r0 = float(V.evaluate(poly, 0.0, floor)) if r_static == "model_at_zero" else float(r_static)
+        return sm | {"kind": "gmwm", "var_coef_rps": poly, "floor_dps2": float(floor), "r_static": r0}
     if source == "paper":
         p = arima["paper"]
-        coeffs, q, var_coef_rps, floor = p["arima"], p["q"], paper.EQ1_RPS, variance["floor_dps2"]
+        coeffs, q, poly = p["arima"], p["q"], paper.EQ1_RPS
     else:
-        coeffs, q, var_coef_rps, floor = (arima["arima"], arima["q"], variance["var_coef_rps"],
-                                          variance["floor_dps2"])
-    var_coef_rps = np.asarray(var_coef_rps, dtype=float)
-    r0 = float(V.evaluate(var_coef_rps, 0.0, floor)) if r_static == "model_at_zero" else float(r_static)
-    return {"coeffs": np.asarray(coeffs, dtype=float), "q": float(q), "var_coef_rps": var_coef_rps,
-            "floor_dps2": float(floor), "r_static": r0}
+        coeffs, q, poly = arima["arima"], arima["q"], variance["var_coef_rps"]
+    poly = np.asarray(poly, dtype=float)
+    r0 = float(V.evaluate(poly, 0.0, floor)) if r_static == "model_at_zero" else float(r_static)
+    return model_dict(coeffs, q, poly, floor, r0)

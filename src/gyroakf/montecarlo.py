@@ -66,12 +66,11 @@ def replicate(p: dict, cal: dict, cfg: dict, seed: int) -> dict:
     models = {s: kalman.filter_model(arima, variance, s, cfg["r_static"]) for s in cfg["model_sources"]}
     # Compiled once for all batch jobs, which start together (each compiles what the others
     # do not); after the first replicate a lock and a call per kernel, 0.3 ms.
-    jit.ensure_compiled([m["coeffs"].size for m in models.values()], kalman.kf_and_akf, allan.oadev)
+    jit.ensure_compiled(kalman.companion_sizes(models.values()), kalman.kf_and_akf, allan.oadev)
     for source, m in models.items():
         for exp, (z, ref, against_ref) in runs.items():
             kf, akf, _ = kalman.kf_and_akf(
-                z, m["coeffs"], m["q"], m["r_static"], m["var_coef_rps"], m["floor_dps2"],
-                cfg["rate_source"], ref if ref is not None else np.full(z.size, float(lg["rate_dps"])))
+                z, m, cfg["rate_source"], ref if ref is not None else np.full(z.size, float(lg["rate_dps"])))
             # The measure the report compares (Table 2's variance about the mean, the
             # changing run's error variance), without the stages' other definitions.
             r = ref[b:] if against_ref else None

@@ -50,6 +50,32 @@ class Dataset:
         """An ingested log (t_s, rate_dps[, ref_dps, rate_<axis>_dps]) as the stages read it."""
         return read_npz(self.path(f"ingest/{log_id}.npz"))
 
+    @property
+    def model_sources(self) -> list[str]:
+        """The configured model sources the pipeline ran on this dataset: 'gmwm' needs a
+        long or constant-rate log for the IMU stage (as the workflow's ``model_sources``)."""
+        static = any(log["kind"] in ("long", "constant") for log in self.logs)
+        return [s for s in self.config["filter"]["model_sources"] if s != "gmwm" or static]
+
+    def filter_model(self, source: str, variance: dict | None = None) -> dict:
+        """:func:`gyroakf.kalman.filter_model` of a model source from the pipeline's model
+        files (and, for 'gmwm', its GMWM terms of the manifest's axis); ``variance``: another
+        variance model's contents in place of the pipeline's."""
+        import json
+
+        from . import gmwm_kf, kalman, schemas
+        from .io import read_csv
+
+        arima = json.loads(self.path("models/arima_model.json").read_text())
+        if variance is None:
+            variance = json.loads(self.path("models/variance_model.json").read_text())
+        fcfg, gmwm = self.config["filter"], None
+        if source == "gmwm":
+            axis = self.manifest.get("axis", schemas.top_default("axis"))
+            gmwm = gmwm_kf.gmwm_spec(read_csv(self.path("tables/gmwm_terms.csv")), axis, self.fs_hz,
+                                     fcfg["gmwm_rate_q_dps2"])
+        return kalman.filter_model(arima, variance, source, fcfg["r_static"], gmwm)
+
 
 def find_root(start: Path) -> Path:
     for d in (start, *start.parents):

@@ -45,3 +45,26 @@ def run(main, smk) -> None:
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(0)
+
+
+def filter_models(smk) -> dict:
+    """{model source: :func:`gyroakf.kalman.filter_model` dict} of a filtering job: the
+    sources ``smk.params.sources`` (else those of ``smk.params.runs``) from its inputs arima,
+    variance and, for 'gmwm', gmwm_terms (read for ``smk.params.axis``)."""
+    from . import gmwm_kf, kalman
+    from .io import read_csv, read_json
+
+    sources = (getattr(smk.params, "sources", None)
+               or list(dict.fromkeys(r["source"] for r in smk.params.runs)))
+    arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
+    cfg = smk.params.filter
+    gmwm = None
+    if "gmwm" in sources:
+        path = smk.input.gmwm_terms
+        try:
+            gmwm = gmwm_kf.gmwm_spec(read_csv(path), smk.params.axis, arima["sample_rate_hz"],
+                                     cfg["gmwm_rate_q_dps2"])
+            return {s: kalman.filter_model(arima, variance, s, cfg["r_static"], gmwm) for s in sources}
+        except (KeyError, ValueError) as e:
+            raise DataError(f"{path}: {e}") from None
+    return {s: kalman.filter_model(arima, variance, s, cfg["r_static"]) for s in sources}

@@ -29,3 +29,8 @@ def defaults(section: str, schema: str = "config.schema.yaml") -> dict:
     """{key: default} of the properties of one top-level ``section`` of a schema."""
     props = _load(schema)["properties"][section]["properties"]
     return {k: v["default"] for k, v in props.items() if "default" in v}
+
+
+def top_default(key: str, schema: str = "manifest.schema.yaml"):
+    """The default of one top-level property of a schema (e.g. a manifest's ``axis``)."""
+    return _load(schema)["properties"][key]["default"]

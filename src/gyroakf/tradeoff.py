@@ -22,12 +22,13 @@ Families and knobs (``value``):
 - ``lowpass2``: :func:`lowpass.second_order_lowpass`, two such stages of time constant tau
   each (lag 2 tau).
 - ``movmean``: :func:`lowpass.moving_average` of M samples (lag (M - 1) / 2, keeps 1 / M).
-- ``kf``: the KF of each model source, R / q (q the model's, P0 = R).
+- ``kf``: the KF of each model source, R / q (q the model's: for 'gmwm' the rate's, the
+  bias states' as fitted; P0 = R).
 - ``akf``: the A-KF of each model source, R_k = s max(floor, V(w_k)), scale s (q the model's,
   P0 = R_static, w_k the previous estimate).
-- ``sage_husa``, ``iae``, ``vb``: the adaptive-R filters with the first model source,
+- ``sage_husa``, ``iae``, ``vb``: the adaptive-R filters with the first ARIMA model source,
   forgetting factor b, window N (samples), forgetting rho.
-- ``rts``: the RTS smoother with the first model source, R / q: the non-causal reference,
+- ``rts``: the RTS smoother with the first ARIMA model source, R / q: the non-causal reference,
   never a frontier point.
 
 The paper's own configurations (KF with R = R_static, A-KF with s = 1, each source) are
@@ -46,7 +47,7 @@ CAUSAL = ("lowpass1", "lowpass2", "movmean", "kf", "akf", "sage_husa", "iae", "v
 FAMILIES = CAUSAL + ("rts",)
 KNOBS = {"lowpass1": "tau_s", "lowpass2": "tau_s", "movmean": "window_samples", "kf": "r_over_q",
          "akf": "v_scale", "sage_husa": "b", "iae": "window_samples", "vb": "rho", "rts": "r_over_q"}
-PER_SOURCE = ("kf", "akf")  # swept with every model source; the others with the first
+PER_SOURCE = ("kf", "akf")  # swept with every model source; the others with the first ARIMA one
 LOWPASS = ("lowpass1", "lowpass2", "movmean")  # no model
 NOT_AVAILABLE = "lag not available (no changing-rate run)"
 NO_MODEL = "none"  # the model source of the low-pass families
@@ -99,11 +100,10 @@ def apply(family: str, value: float, z: np.ndarray, model: dict, fs_hz: float,
     if family == "movmean":
         return lowpass.moving_average(z, int(value))
     if family == "kf":
-        r = value * q
-        return kalman.run_filter(z, c, q, r, r=r, store_r=False)[0]
+        return kalman.run_model(z, model | {"r_static": value * q}, r=value * q, store_r=False)[0]
     if family == "akf":
-        return kalman.run_filter(z, c, q, r0, var_coef_rps=value * model["var_coef_rps"],
-                                 floor_dps2=value * model["floor_dps2"], store_r=False)[0]
+        return kalman.run_model(z, model, var_coef_rps=value * model["var_coef_rps"],
+                                floor_dps2=value * model["floor_dps2"], store_r=False)[0]
     if family == "sage_husa":
         return sage_husa.sage_husa(z, c, q, r0, r0, b=value)[0]
     if family == "iae":
@@ -194,10 +194,11 @@ def sweep(runs: dict, models: dict, fs_hz: float, cfg: dict) -> list[dict]:
     ``models``: {source: :func:`kalman.filter_model` dict}, in config order; ``cfg``: the
     ``tradeoff`` config with ``burn_in_s``, ``max_lag_s`` and ``vb_iterations``."""
     runs = prepare_runs(runs, fs_hz, cfg)
-    first = next(iter(models))
+    # The adaptive-R filters' and the smoother's state model: the first ARIMA source.
+    first = [s for s, m in models.items() if m.get("kind") != "gmwm"][:1]
     jobs = []
     for family in FAMILIES:
-        sources = list(models) if family in PER_SOURCE else [NO_MODEL] if family in LOWPASS else [first]
+        sources = list(models) if family in PER_SOURCE else [NO_MODEL] if family in LOWPASS else first
         for source in sources:
             jobs += [(family, source, v, False) for v in knob_grid(family, cfg, fs_hz)]
     for source, m in models.items():  # the paper's configurations

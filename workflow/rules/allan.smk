@@ -7,17 +7,17 @@
 def allan_inputs(ds):
     """The filtered file of every long log and model source, named <source>__<log>, and the
     IMU stage's result for the raw series of its log when that is a long log."""
-    inp = {f"{s}__{log}": filtered_path(ds, s, log) for s in config["filter"]["model_sources"]
+    inp = {f"{s}__{log}": filtered_path(ds, s, log) for s in model_sources(ds)
            for log in log_ids(ds, "long")}
     if imu_log(ds) in log_ids(ds, "long"):
         inp["imu_raw"] = output_of("imu_noise", ds, "primary")[0]
     return inp | {"code": code("scripts/allan.py")}
 
 
-def allan_series_source(series):
+def allan_series_source(ds, series):
     """(model source whose long-log file holds the series, column): raw from the first."""
     if series == "raw":
-        return config["filter"]["model_sources"][0], "raw"
+        return model_sources(ds)[0], "raw"
     return tuple(series.split("_", 1))
 
 
@@ -29,7 +29,7 @@ for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
         input:
             **allan_inputs(_ds),
         output:
-            series=[allan_path(_ds, log, s) for log in log_ids(_ds, "long") for s in allan_series_names()],
+            series=[allan_path(_ds, log, s) for log in log_ids(_ds, "long") for s in allan_series_names(_ds)],
             adev=f"results/{_ds}/tables/allan_deviation.csv",
             terms=report(f"results/{_ds}/tables/allan_noise_terms.csv", caption="../report/allan_terms.rst", category="4. Allan deviation", subcategory=_ds, labels={"dataset": _ds, "item": "noise terms"}),
             ratios=report(f"results/{_ds}/tables/allan_ratios.csv", caption="../report/allan_ratios.rst", category="4. Allan deviation", subcategory=_ds, labels={"dataset": _ds, "item": "ADEV ratios"}),
@@ -40,7 +40,7 @@ for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
             burn_in_s=config["experiments"]["burn_in_s"],
             logs=log_ids(_ds, "long"),
             sources=[raw_path(_ds, i) for i in log_ids(_ds, "long")],  # the user's files, for messages
-            series={s: allan_series_source(s) for s in allan_series_names()},
+            series={s: allan_series_source(_ds, s) for s in allan_series_names(_ds)},
             imu_log=imu_log(_ds),
         threads: 1
         priority: PRIORITY["analyses"]

@@ -29,11 +29,18 @@ rule mle_noise:
         "../../scripts/mle_noise.py"
 
 
+def arima_sources(ds):
+    """The model sources with an ARIMA state model (not 'gmwm'): what the adaptive-R filters,
+    the smoother and the Monte Carlo replicates (which refit the ARIMA model and V(w) per
+    record, not GMWM) run with."""
+    return [s for s in model_sources(ds) if s != "gmwm"]
+
+
 def baseline_inputs(wc):
     """The first run of each experiment (the paper's runs; the table names the logs), filtered
     by KF and A-KF, and the models the baseline filters run with."""
     inp = {f"{s}_{e}": filtered_path(wc.ds, s, experiment_runs(wc.ds, e)[0])
-           for s in config["filter"]["model_sources"] for e in available_experiments(wc.ds)}
+           for s in arima_sources(wc.ds) for e in available_experiments(wc.ds)}
     inp |= {"arima": output_of("arima_model", wc.ds, "model")[0],
             "variance": output_of("variance_model", wc.ds, "model")[0]}
     if "fitted" in config["filter"]["model_sources"] and rate_table_logs(wc.ds):
@@ -50,7 +57,7 @@ rule baselines:
         fig=report("results/{ds}/figures/baselines_lag.png", caption="../report/baselines_fig.rst", category="6. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "variance against lag"}),
     params:
         exp=lambda wc: {"fs_hz": fs(wc.ds), **config["experiments"]},
-        sources=config["filter"]["model_sources"],
+        sources=lambda wc: arima_sources(wc.ds),
         logs=lambda wc: {e: experiment_log(wc.ds, e) for e in available_experiments(wc.ds)},
         filter=config["filter"],
         baselines=config["baselines"],
@@ -87,7 +94,7 @@ def monte_carlo_cfg(ds):
             "d": ts_cfg["d"], "ar_order": ts_cfg["ar_order"], "max_ar_order": ts_cfg["max_ar_order"],
             "alpha": ts_cfg["alpha"], "max_test_samples": ts_cfg["max_test_samples"],
             "r_static": config["filter"]["r_static"], "rate_source": config["filter"]["rate_source"],
-            "model_sources": config["filter"]["model_sources"],
+            "model_sources": arima_sources(ds),
             "burn_in_s": config["experiments"]["burn_in_s"],
             "taus_per_decade": al["taus_per_decade"], "max_tau_fraction": al["max_tau_fraction"],
             "adev_ranges_s": al["ratio_ranges_s"]}

@@ -241,15 +241,21 @@ def filtered_path(ds, source, run):
     return f"results/{ds}/filtered/{source}/{run}.npz"
 
 
+def model_sources(ds):
+    """The configured model sources a dataset runs: 'gmwm' needs the IMU stage's log
+    (imu_log), which a rig with motion runs only does not have (said at start-up)."""
+    return [s for s in config["filter"]["model_sources"] if s != "gmwm" or imu_log(ds)]
+
+
 def filtered(ds, experiment):
     """Every run of the experiment, per model source (lists in log order)."""
     return {s: [filtered_path(ds, s, r) for r in experiment_runs(ds, experiment)]
-            for s in config["filter"]["model_sources"]}
+            for s in model_sources(ds)}
 
 
-def allan_series_names():
+def allan_series_names(ds):
     """raw once, then <source>_kf and <source>_akf for each model source."""
-    return ["raw"] + [f"{s}_{f}" for s in config["filter"]["model_sources"] for f in ("kf", "akf")]
+    return ["raw"] + [f"{s}_{f}" for s in model_sources(ds) for f in ("kf", "akf")]
 
 
 def allan_path(ds, log, series):
@@ -279,3 +285,18 @@ def imu_log(ds):
         return longs[0]
     const = log_ids(ds, "constant")
     return min(const, key=lambda i: abs(LOGS[ds][i]["rate_dps"])) if const else None
+
+
+def _check_model_sources():
+    """'gmwm' is fitted on the IMU stage's log: a dataset without one runs the other sources,
+    said here; one left with no source at all stops the run."""
+    for ds, m in MANIFESTS.items():
+        if "gmwm" in config["filter"]["model_sources"] and not imu_log(ds):
+            if not model_sources(ds):
+                raise DataError(f"{m['manifest_path']}: filter.model_sources is [gmwm], which needs a "
+                                "long or constant-rate log to fit GMWM on, and this dataset has none")
+            print(f"{m['manifest_path']}: no long or constant-rate log to fit GMWM on: model source "
+                  f"gmwm not run for {ds} (runs {', '.join(model_sources(ds))})", file=sys.stderr)
+
+
+_check_model_sources()

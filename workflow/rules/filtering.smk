@@ -6,7 +6,7 @@
 
 def filter_runs(ds):
     """(model source, run) of every filtering run of a dataset: every run of every experiment."""
-    return [(s, r) for s in config["filter"]["model_sources"] for e in available_experiments(ds)
+    return [(s, r) for s in model_sources(ds) for e in available_experiments(ds)
             for r in experiment_runs(ds, e)]
 
 
@@ -15,6 +15,8 @@ def filter_inputs(ds):
     inp |= {"arima": output_of("arima_model", ds, "model")[0],
             "variance": output_of("variance_model", ds, "model")[0],
             "code": code("scripts/filter_run.py")}
+    if "gmwm" in model_sources(ds):
+        inp["gmwm_terms"] = output_of("imu_noise", ds, "gmwm_terms")[0]
     return inp
 
 
@@ -29,6 +31,7 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             [filtered_path(_ds, s, r) for s, r in filter_runs(_ds)],
         params:
             filter=config["filter"],
+            axis=MANIFESTS[_ds]["axis"],
             runs=[{"source": s, "run": r, "rate_dps": LOGS[_ds][run_log(_ds, r)]["rate_dps"]}
                   for s, r in filter_runs(_ds)],
         threads: 1
@@ -103,7 +106,7 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
             **experiment_outputs(_ds),
         params:
             exp={e: experiment_params(_ds, e) for e in available_experiments(_ds)},
-            sources=config["filter"]["model_sources"],
+            sources=model_sources(_ds),
         threads: 1
         priority: PRIORITY["analyses"]
         resources:

@@ -42,7 +42,7 @@ def allan_notebook_inputs(ds):
     inp = {k: output_of("imu_noise", ds, k) for k in rules.imu_noise.output.keys()
            if k not in ("fig", "primary")}
     if "long" in available_experiments(ds):
-        inp |= {s: allan_path(ds, experiment_log(ds, "long"), s) for s in allan_series_names()}
+        inp |= {s: allan_path(ds, experiment_log(ds, "long"), s) for s in allan_series_names(ds)}
         inp["ratios"] = output_of(f"allan_{rule_id(ds)}", ds, "ratios")
     return inp
 

@@ -10,6 +10,8 @@ def tradeoff_inputs(wc):
     inp = {e: f"results/{ds}/ingest/{experiment_log(ds, e)}.npz" for e in exps}
     inp |= {"arima": output_of("arima_model", ds, "model")[0],
             "variance": output_of("variance_model", ds, "model")[0]}
+    if "gmwm" in model_sources(ds):
+        inp["gmwm_terms"] = output_of("imu_noise", ds, "gmwm_terms")[0]
     for e in exps:
         for s, paths in filtered(ds, e).items():
             inp |= {f"{e}__{s}__{i}": p for i, p in enumerate(paths)}
@@ -19,7 +21,7 @@ def tradeoff_inputs(wc):
 def tradeoff_runs(ds):
     """Labels of the filtered runs tradeoff_inputs names: experiment, log, model source."""
     return [{"key": f"{e}__{s}__{i}", "experiment": e, "log": run_log(ds, r), "model_source": s}
-            for e in available_experiments(ds) for s in config["filter"]["model_sources"]
+            for e in available_experiments(ds) for s in model_sources(ds)
             for i, r in enumerate(experiment_runs(ds, e))]
 
 
@@ -43,8 +45,9 @@ rule tradeoff:
         cfg=lambda wc: config["tradeoff"] | {"burn_in_s": config["experiments"]["burn_in_s"],
                                              "max_lag_s": config["experiments"]["max_lag_s"],
                                              "vb_iterations": config["baselines"]["vb_iterations"]},
-        sources=config["filter"]["model_sources"],
+        sources=lambda wc: model_sources(wc.ds),
         filter=config["filter"],
+        axis=lambda wc: MANIFESTS[wc.ds]["axis"],
         runs=lambda wc: tradeoff_runs(wc.ds),
     threads: 1
     priority: PRIORITY["analyses"]

@@ -53,10 +53,19 @@ properties:
     properties:
       model_sources:
         type: array
-        items: {enum: [fitted, paper]}
+        description: >-
+          state models of the KF and A-KF: fitted (this dataset's ARIMA), paper (Eq. 10),
+          gmwm (the IMU stage's GMWM noise model and a random-walk rate, gyroakf.gmwm_kf)
+        items: {enum: [fitted, paper, gmwm]}
         minItems: 1
         uniqueItems: true
-        default: [fitted, paper]
+        default: [fitted, paper, gmwm]
+      gmwm_rate_q_dps2:
+        description: >-
+          process noise of the rate in the gmwm state model, (deg/s)^2 per sample; fitted_q =
+          the fitted ARIMA model's q (what the paper's filters run with)
+        oneOf: [{const: fitted_q}, {type: number, exclusiveMinimum: 0}]
+        default: fitted_q
       r_static:
         description: KF measurement noise; "model_at_zero" = V(0) of the variance model
         oneOf: [{const: model_at_zero}, {type: number, exclusiveMinimum: 0}]
