@@ -1,7 +1,9 @@
-"""KF throughput: the compiled structured core against filterpy and statsmodels.
+"""KF throughput: the compiled structured core against filterpy and statsmodels, and the
+GMWM state model's core (model source 'gmwm') against statsmodels.
 
-720,000 samples (2 h at 100 Hz), time-varying R, the paper's ARIMA(3,1,0) model. All three
-filters start from the same state, are checked to agree, and are timed in one run.
+720,000 samples (2 h at 100 Hz), time-varying R, the paper's ARIMA(3,1,0) model; then a
+GMWM model of six states (rate, drift, two GMs, QN). The filters start from the same state,
+are checked to agree, and are timed in one run.
 Run: python benchmarks/kf_bench.py [n_samples]
 """
 import sys
@@ -11,8 +13,11 @@ import numpy as np
 from filterpy.kalman import KalmanFilter as FilterpyKF
 from statsmodels.tsa.statespace.kalman_filter import KalmanFilter as StatsmodelsKF
 
-from gyroakf import kalman, paper
+from gyroakf import gmwm_kf, kalman, paper
 from gyroakf import timeseries as ts
+
+GMWM = [("WN", "sigma2", 4e-3), ("QN", "q2", 2e-3), ("GM1", "sigma2", 1e-3), ("GM1", "tau_s", 0.5),
+        ("GM2", "sigma2", 3e-4), ("GM2", "tau_s", 20.0), ("DR", "omega", 1e-6)]
 
 
 def best_of(fn, repeat):
@@ -50,18 +55,9 @@ def main(n=720_000):
 
     t_fp, est_fp = best_of(filterpy_run, 1)
 
-    def statsmodels_run():
-        Q = np.zeros((m, m))
-        Q[0, 0] = q
-        f = StatsmodelsKF(k_endog=1, k_states=m)
-        f.bind(z)
-        f["design"], f["transition"], f["selection"], f["state_cov"] = np.eye(1, m), phi, np.eye(m), Q
-        f["obs_cov"] = r.reshape(1, 1, n)
-        # statsmodels starts from the predicted state at t = 0: Phi X_{-1}, Phi P Phi' + Q.
-        f.initialize_known(phi @ x0, phi @ P0 @ phi.T + Q)
-        return f.filter().filtered_state[0]
-
-    t_sm, est_sm = best_of(statsmodels_run, 3)
+    Q = np.zeros((m, m))
+    Q[0, 0] = q
+    t_sm, est_sm = best_of(lambda: statsmodels_filter(z, phi, Q, np.eye(1, m)[0], x0, P0, r), 3)
 
     for name, est in (("filterpy", est_fp), ("statsmodels", est_sm)):
         err = np.abs(est - est_core).max()
@@ -74,6 +70,31 @@ def main(n=720_000):
           f"{rate['core'] / rate['fp']:.0f}x filterpy, {rate['core'] / rate['sm']:.0f}x statsmodels")
     print(f"filterpy KalmanFilter: {rate['fp'] / 1e3:.1f} k samples/s")
     print(f"statsmodels KalmanFilter: {rate['sm'] / 1e6:.2f} M samples/s")
+
+    g = gmwm_kf.state_model(GMWM, 100.0, 1e-4)
+    gx0, gP0 = np.r_[z[0], np.zeros(g["H"].size - 1)], np.diag(np.r_[p0, g["p0"][1:]])
+    gmwm_kf.run_gmwm_filter(z[:100], g, p0, r=r[:100])  # compile / load the cache
+    t_g, (est_g, _) = best_of(lambda: gmwm_kf.run_gmwm_filter(z, g, p0, r=r), 5)
+    t_gsm, est_gsm = best_of(lambda: statsmodels_filter(z, g["Phi"], g["Q"], g["H"], gx0, gP0, r), 3)
+    err = np.abs(est_gsm - est_g).max()
+    if err > 1e-8:
+        raise SystemExit(f"statsmodels disagrees with the GMWM core by {err:.3g} deg/s")
+    print(f"GMWM state model ({', '.join(g['states'])}), time-varying R; max |difference| {err:.2e} deg/s")
+    print(f"GMWM core: {n / t_g / 1e6:.1f} M samples/s, {t_gsm / t_g:.0f}x statsmodels "
+          f"({n / t_gsm / 1e6:.2f} M samples/s)")
+
+
+def statsmodels_filter(z, phi, Q, H, x0, P0, r):
+    """statsmodels' filter of z for state model (phi, Q, H), R_k = r, from X_{-1}, P_{-1}:
+    the filtered first state."""
+    m, n = phi.shape[0], z.size
+    f = StatsmodelsKF(k_endog=1, k_states=m)
+    f.bind(z)
+    f["design"], f["transition"], f["selection"], f["state_cov"] = H[None, :], phi, np.eye(m), Q
+    f["obs_cov"] = r.reshape(1, 1, n)
+    # statsmodels starts from the predicted state at t = 0: Phi X_{-1}, Phi P Phi' + Q.
+    f.initialize_known(phi @ x0, phi @ P0 @ phi.T + Q)
+    return f.filter().filtered_state[0]
 
 
 if __name__ == "__main__":

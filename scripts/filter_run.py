@@ -27,7 +27,8 @@ def filter_log(path, log, model, source, cfg, rate_dps, out):
 def main(smk):
     cfg = smk.params.filter
     models = filter_models(smk)
-    jit.ensure_compiled(kalman.companion_sizes(models.values()), kalman.kf_and_akf, gmwm_kf.gmwm_filter_core)
+    jit.ensure_compiled(kalman.companion_sizes(models.values()), kalman.kf_and_akf,
+                        *([gmwm_kf.gmwm_filter_core] if "gmwm" in models else []))
     logs = {}
     for r, out in zip(smk.params.runs, smk.output, strict=True):
         path = getattr(smk.input, r["run"])

@@ -106,6 +106,7 @@ def main(smk):
     extra += reproduction.logs_section({
         k: pd.read_csv(getattr(inp, f"{k}_summary")).to_dict("records")
         for k in ("changing", "long") if has(f"{k}_summary")}, smk.params.logs)
+    extra += reproduction.sources_section(r)
     if has("baselines"):
         extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"),
                                               MS_PER_S * smk.params.max_lag_s)

@@ -15,7 +15,8 @@ def main(smk):
     models = filter_models(smk)
     jit.ensure_compiled(kalman.companion_sizes(models.values()), kalman.kf_and_akf, rts.rts_smoother,
                         sage_husa.sage_husa, iae.innovation_adaptive, vb.vb_adaptive,
-                        lowpass.first_order_lowpass, gmwm_kf.gmwm_filter_core)
+                        lowpass.first_order_lowpass,
+                        *([gmwm_kf.gmwm_filter_core] if "gmwm" in models else []))
     runs = {"constant": read_npz(inp.constant)["rate_dps"], "changing": None, "long": None}
     if hasattr(inp, "changing"):
         c = read_npz(inp.changing)

@@ -75,6 +75,11 @@ def _gzip_bomb(d):
     (d / "tiny-sim.yaml").write_text(yaml.safe_dump(m))
 
 
+def _gmwm_alone(d):
+    """The baselines, the R/q sweep and the Monte Carlo need an ARIMA source."""
+    (d / "config.yaml").write_text(yaml.safe_dump(CONFIG | {"filter": {"model_sources": ["gmwm"]}}))
+
+
 CASES = {
     "not a number": (_nan_setting, "tiny-sim.yaml: despike_sigma: nan is not a finite number"),
     "too short for the stages": (_short_log, "data/a.csv: 100 samples, at least 200 needed (min_samples "
@@ -88,6 +93,8 @@ CASES = {
     "unknown root": (_unknown_root, "tiny-sim.yaml: data_dir '{realdata}/gyro': unknown root {realdata} "
                      "(defined in the config's data_roots: {real}"),
     "enum": (_enum, "tiny-sim.yaml: gyro_unit: 'rpm' is not one of 'dps', 'rps'"),
+    "gmwm alone": (_gmwm_alone, "config.yaml: filter.model_sources ['gmwm'] has no ARIMA source (fitted "
+                   "or paper)"),
 }
 
 

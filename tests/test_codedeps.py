@@ -1,6 +1,7 @@
 """Code inputs are computed: each rule depends on exactly the package files its script imports,
 editing a module reruns exactly the jobs that import it, moving the project reruns nothing,
 and compiled code follows an edit of a function inlined from another module."""
+import functools
 import os
 import re
 import shutil
@@ -21,7 +22,8 @@ PKG = SRC / "gyroakf"
 SCRIPTS = sorted((ROOT / "scripts").glob("*.py"))
 
 
-def imported_by(script: Path, src: Path = SRC) -> set[str]:
+@functools.cache  # a rule's script is scanned once, not once per output of its jobs
+def imported_by(script: Path, src: Path = SRC) -> frozenset[str]:
     """Package files a script (or notebook) imports, by an independent method: modulefinder
     scans the bytecode (function-local imports included); only the package is on its path."""
     finder = ModuleFinder(path=[str(src)])
@@ -35,7 +37,7 @@ def imported_by(script: Path, src: Path = SRC) -> set[str]:
     # Data files are read, not imported: the module that names one depends on it.
     data = {f for f in (src / "gyroakf").rglob("*.yaml")}
     files |= {d for d in data for f in list(files) if d.name in f.read_text()}
-    return {str(f.relative_to(src.parent)) for f in files}
+    return frozenset(str(f.relative_to(src.parent)) for f in files)
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.stem)

@@ -29,10 +29,14 @@ def test_state_model_matrices_of_every_process():
 
 
 @pytest.mark.parametrize("bad,message", [
-    ([("WN", "sigma2", 1e-3), ("XX", "a", 1.0)], "unknown process 'XX'"),
+    ([("WN", "sigma2", 1e-3), ("XX", "a", 1.0)], "XX a: not a parameter"),
     ([("WN", "sigma2", -1e-3)], "not a variance"),
     ([("GM1", "sigma2", 1e-3), ("GM1", "tau_s", 0.0)], "correlation time must be > 0"),
     ([("WN", "sigma2", np.nan)], "not a variance"),
+    ([("WN", "gamma2", 1e-3)], "WN gamma2: not a parameter"),
+    ([("GM1", "sigma2", 1e-3)], "GM1 has no tau_s"),
+    ([("WN", "sigma2", 1e-3), ("WN", "sigma2", 2e-3)], "WN sigma2 is given twice"),
+    ([("GMx", "sigma2", 1e-3)], "GMx sigma2: not a parameter"),
 ])
 def test_state_model_refuses_bad_terms(bad, message):
     with pytest.raises(ValueError, match=message):
@@ -63,13 +67,15 @@ def test_white_noise_alone_is_the_random_walk_kf_of_the_companion_core():
 
 
 def test_the_held_gain_is_the_full_recursion():
-    """Fixed R: the gain is held once P converges (no DR: with it P never does)."""
+    """Fixed R: the gain is held once P converges (with a drift state too: its variance falls
+    as 1/k^3, below the test's tolerance within the record)."""
     rng = np.random.default_rng(8)
-    z = 40 + rng.normal(0, 0.07, 30_000)
-    m = gmwm_kf.state_model(FULL[:6], FS, 1e-4)
-    held, _ = gmwm_kf.run_gmwm_filter(z, m, 0.004, r=0.004)
-    full, _ = gmwm_kf.run_gmwm_filter(z, m, 0.004, r=np.full(z.size, 0.004))  # per sample: never held
-    np.testing.assert_allclose(held, full, atol=1e-11, rtol=0)
+    z = 40 + rng.normal(0, 0.07, 40_000)
+    for terms, atol in ((FULL[:6], 1e-11), (FULL, 1e-9)):
+        m = gmwm_kf.state_model(terms, FS, 1e-4)
+        held, _ = gmwm_kf.run_gmwm_filter(z, m, 0.004, r=0.004)
+        full, _ = gmwm_kf.run_gmwm_filter(z, m, 0.004, r=np.full(z.size, 0.004))  # per sample: never held
+        np.testing.assert_allclose(held, full, atol=atol, rtol=0)
 
 
 def test_error_variance_on_records_of_its_own_model_is_the_riccati_value():
@@ -102,11 +108,20 @@ def test_error_variance_on_records_of_its_own_model_is_the_riccati_value():
 def test_filter_model_gmwm_takes_the_variance_model_on_the_white_noise():
     arima = {"arima": [1.0], "q": 2e-4, "paper": {"arima": [1.0], "q": 1e-3}}
     variance = {"var_coef_rps": [0.02, 0.0, 0.05], "floor_dps2": 1e-4}
-    spec = {"terms": FULL[:4], "fs_hz": FS, "rate_q_dps2": "fitted_q"}
+    spec = {"terms": FULL[:4], "fs_hz": FS, "rate_q_dps2": "fitted_q", "rate_dps": 0.0}
     m = kalman.filter_model(arima, variance, "gmwm", "model_at_zero", spec)
     assert m["kind"] == "gmwm" and m["r_static"] == pytest.approx(4e-3)  # R(0) = the WN
-    assert m["Q"][0, 0] == pytest.approx(2e-4)  # the fitted ARIMA's q
+    assert m["Q"][0, 0] == pytest.approx(2e-4) and not m["r_floored"]  # the fitted ARIMA's q
     np.testing.assert_allclose(m["var_coef_rps"], [4e-3, 0.0, 0.05])  # R(w) = WN + V(w) - V(0)
+    # Fitted on a log at 40 deg/s, the WN holds V(40) - V(0) already: R(40) is the WN.
+    at40 = kalman.filter_model(arima, variance | {"var_coef_rps": [0.02, 0.0, 0.005]}, "gmwm",
+                               "model_at_zero", spec | {"rate_dps": 40.0})
+    w40 = 40.0 * RPS_PER_DPS
+    assert at40["r_static"] == pytest.approx(4e-3 - 0.005 * w40**2)
+    assert float(np.polynomial.polynomial.polyval(w40, at40["var_coef_rps"])) == pytest.approx(4e-3)
+    tiny = kalman.filter_model(arima, variance, "gmwm", "model_at_zero",
+                               spec | {"terms": [("WN", "sigma2", 1e-6)]})
+    assert tiny["r_floored"] and tiny["r_static"] == 1e-4
     assert kalman.filter_model(arima, variance, "gmwm", 0.01, spec | {"rate_q_dps2": 3e-5})["q"] == 3e-5
     with pytest.raises(ValueError, match="needs the GMWM terms"):
         kalman.filter_model(arima, variance, "gmwm")
@@ -118,10 +133,14 @@ def test_filter_model_gmwm_takes_the_variance_model_on_the_white_noise():
     assert np.var(kf[500:]) < np.var(z[500:])
 
 
-def test_gmwm_spec_reads_one_axis():
+def test_gmwm_spec_reads_one_axis_and_checks_units():
     table = {"axis": np.array(["x", "z", "z"]), "process": np.array(["WN", "WN", "GM1"]),
-             "parameter": np.array(["sigma2", "sigma2", "sigma2"]), "value": np.array([1.0, 2.0, 3.0])}
-    spec = gmwm_kf.gmwm_spec(table, "z", FS, "fitted_q")
+             "parameter": np.array(["sigma2", "sigma2", "sigma2"]), "value": np.array([1.0, 2.0, 3.0]),
+             "unit": np.array(["(deg/s)^2"] * 3)}
+    spec = gmwm_kf.gmwm_spec(table, "z", FS, "fitted_q", 0.0)
     assert spec["terms"] == [("WN", "sigma2", 2.0), ("GM1", "sigma2", 3.0)]
     with pytest.raises(ValueError, match="no GMWM terms for axis 'y'"):
-        gmwm_kf.gmwm_spec(table, "y", FS, "fitted_q")
+        gmwm_kf.gmwm_spec(table, "y", FS, "fitted_q", 0.0)
+    with pytest.raises(ValueError, match=r"axis z WN sigma2: unit '\(rad/s\)\^2', not '\(deg/s\)\^2'"):
+        gmwm_kf.gmwm_spec(table | {"unit": np.array(["(deg/s)^2", "(rad/s)^2", "(deg/s)^2"])}, "z", FS,
+                          "fitted_q", 0.0)

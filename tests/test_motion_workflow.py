@@ -134,3 +134,16 @@ def test_manifest_matrix_end_to_end(tmp_path, case):
     vm = yaml.safe_load((r / "models/variance_model.json").read_text())
     residual = kinds.get("changing") and not kinds.get("constant")
     assert vm["source"] == ("residual" if residual else "rate_table")
+
+
+def test_gmwm_source_is_skipped_with_a_note_on_a_motion_only_rig(tmp_path):
+    """The default model sources on a rig with motion runs only: no log to fit GMWM on, so
+    the start-up says gmwm is not run and the others are."""
+    write_rig(tmp_path / "data", np.random.default_rng(3), duration_s=30.0)
+    cfg = {"datasets": ["motion.yaml"], **CFG, "filter": {"model_sources": ["fitted", "gmwm"]}}
+    d = workdir(tmp_path / "wf", {"motion": manifest(tmp_path / "data", changing=True)}, cfg)
+    p = smk(d, "-n")
+    assert "motion.yaml: no long or constant-rate log to fit GMWM on: model source gmwm not run for " \
+           "motion (runs fitted)" in p.stderr
+    out = p.stdout + p.stderr
+    assert "filtered/fitted/changing_0.npz" in out and "filtered/gmwm" not in out

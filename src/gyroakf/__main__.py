@@ -205,7 +205,8 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--output", required=True, help="CSV to write: t_s, raw_dps, kf_dps, akf_dps, "
                    "akf_r_dps2 (must not be an input)")
     f.add_argument("--source", choices=["fitted", "paper"], default="fitted",
-                   help="model source: this dataset's fitted model, or the paper's Eq. 1 and 10")
+                   help="model source: this dataset's fitted model, or the paper's Eq. 1 and 10 (the "
+                   "pipeline's gmwm source needs its IMU stage's tables: not offered here)")
     f.add_argument("--rate-source", choices=["estimate", "measurement"], default="estimate",
                    help="where the A-KF takes w_k for R_k = V(w_k)")
     add_reader_arguments(f)

@@ -38,10 +38,14 @@ each state, R_static for s). With R fixed the gain is held once P has converged,
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
+from .gmwm import PARAMETERS
 from .jit import numba
-from .kalman import at_steady_state, r_at
+from .kalman import at_steady_state, r_array, r_at
+from .wavelet import UNITS
 
 
 def state_model(terms, fs_hz: float, rate_q_dps2: float) -> dict:
@@ -56,12 +60,19 @@ def state_model(terms, fs_hz: float, rate_q_dps2: float) -> dict:
         raise ValueError(f"sample rate must be > 0, not {fs_hz}")
     vals: dict = {}
     for process, parameter, value in terms:
+        kind = "GM" if re.fullmatch(r"GM[1-9][0-9]*", process) else process
+        if parameter not in PARAMETERS.get(kind, ()):
+            raise ValueError(f"{process} {parameter}: not a parameter of a GMWM process "
+                             f"({', '.join(f'{p} {k}' for p, ks in PARAMETERS.items() for k in ks)})")
         if not np.isfinite(value) or value < 0:
             raise ValueError(f"{process} {parameter} = {value}: not a variance, time or slope")
+        if parameter in vals.get(process, {}):
+            raise ValueError(f"{process} {parameter} is given twice")
         vals.setdefault(process, {})[parameter] = float(value)
-    known = {"WN", "QN", "RW", "DR"} | {p for p in vals if p.startswith("GM")}
-    if set(vals) - known:
-        raise ValueError(f"unknown process {sorted(set(vals) - known)[0]!r} in the GMWM terms")
+    for process, given in vals.items():
+        missing = [k for k in PARAMETERS["GM" if process.startswith("GM") else process] if k not in given]
+        if missing:
+            raise ValueError(f"{process} has no {missing[0]}")
     q_s = float(rate_q_dps2) + vals.get("RW", {}).get("gamma2", 0.0)
     rows = [("rate", 1.0, q_s, np.nan, 1.0)]  # (state, phi, process noise, P0, H)
     if "DR" in vals:
@@ -159,8 +170,6 @@ def run_gmwm_filter(z, model: dict, p0_rate: float, r=None, var_coef_rps=None, f
     dict) and P_{-1} = diag(p0_rate, the model's p0). Give ``r`` (scalar or per sample) or
     ``var_coef_rps`` (R(w) ascending, w in rad/s, at the previous estimate). Returns
     (estimate, R_k used or None if not ``store_r``)."""
-    from .kalman import r_array
-
     z = np.ascontiguousarray(z, dtype=float)
     if z.ndim != 1 or z.size == 0:
         raise ValueError("z must be a non-empty 1-d array")
@@ -183,13 +192,21 @@ def run_gmwm_filter(z, model: dict, p0_rate: float, r=None, var_coef_rps=None, f
     return est, (r_out if store_r else None)
 
 
-def gmwm_spec(table: dict, axis, fs_hz: float, rate_q_dps2) -> dict:
+def gmwm_spec(table: dict, axis, fs_hz: float, rate_q_dps2, rate_dps: float) -> dict:
     """What :func:`gyroakf.kalman.filter_model` needs for source 'gmwm' from a gmwm_terms
-    table (columns axis, process, parameter, value, as :func:`gyroakf.io.read_csv` reads
-    it): the terms of ``axis``, the sample rate and the rate's process noise (a number, or
-    'fitted_q'). Raises ValueError when the axis has no terms."""
-    terms = [(p, k, float(v)) for a, p, k, v in zip(table["axis"], table["process"], table["parameter"],
-                                                    table["value"], strict=True) if str(a) == str(axis)]
+    table (columns axis, process, parameter, value, unit, as :func:`gyroakf.io.read_csv`
+    reads it): the terms of ``axis``, the sample rate, the rate's process noise (a number,
+    or 'fitted_q') and the rate of the log GMWM was fitted on (deg/s). Raises ValueError
+    when the axis has no terms or a unit is not the one :mod:`gyroakf.wavelet` fits in."""
+    terms = []
+    for a, p, k, v, unit in zip(table["axis"], table["process"], table["parameter"], table["value"],
+                                table["unit"], strict=True):
+        if str(a) != str(axis):
+            continue
+        want = UNITS.get(("GM" if str(p).startswith("GM") else p, k))
+        if want is not None and unit != want:
+            raise ValueError(f"axis {axis} {p} {k}: unit {str(unit)!r}, not {want!r}")
+        terms.append((p, k, float(v)))
     if not terms:
         raise ValueError(f"no GMWM terms for axis {axis!r}")
-    return {"terms": terms, "fs_hz": float(fs_hz), "rate_q_dps2": rate_q_dps2}
+    return {"terms": terms, "fs_hz": float(fs_hz), "rate_q_dps2": rate_q_dps2, "rate_dps": float(rate_dps)}

@@ -370,9 +370,11 @@ def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_ze
 
     'fitted': this dataset's ARIMA, q and V(w). 'paper': Eq. 10, q = 0.0019 and Eq. 1
     exactly as published. 'gmwm': :func:`gyroakf.gmwm_kf.state_model` of ``gmwm`` ({terms,
-    fs_hz, rate_q_dps2: a number or 'fitted_q', the fitted ARIMA's q}), R(w) = WN + V(w) -
-    V(0) of the fitted variance model. R_static (the KF's R) is R(0) of that source's
-    variance model (for 'gmwm' the fitted WN) unless a number is given.
+    fs_hz, rate_q_dps2: a number or 'fitted_q', the fitted ARIMA's q; rate_dps: the rate of
+    the log GMWM was fitted on}), R(w) = WN + V(w) - V(rate_dps) of the fitted variance
+    model (the WN was measured at rate_dps), with ``r_floored`` true when the floor, not the
+    fitted WN, sets R there. R_static (the KF's R) is R(0) of that source's variance model
+    unless a number is given.
     """
     from . import paper
     from . import variance as V
@@ -386,9 +388,10 @@ def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_ze
         rate_q = arima["q"] if gmwm["rate_q_dps2"] == "fitted_q" else gmwm["rate_q_dps2"]
         sm = state_model(gmwm["terms"], gmwm["fs_hz"], float(rate_q))
         poly = np.array(variance["var_coef_rps"], dtype=float)
-        poly[0] = sm["r_wn"]  # R(w) = WN + V(w) - V(0)
+        poly[0] += sm["r_wn"] - float(V.evaluate(poly, gmwm["rate_dps"], -np.inf))
         r0 = float(V.evaluate(poly, 0.0, floor)) if r_static == "model_at_zero" else float(r_static)
-        return sm | {"kind": "gmwm", "var_coef_rps": poly, "floor_dps2": float(floor), "r_static": r0}
+        return sm | {"kind": "gmwm", "var_coef_rps": poly, "floor_dps2": float(floor), "r_static": r0,
+                     "r_floored": bool(V.evaluate(poly, gmwm["rate_dps"], -np.inf) < floor)}
     if source == "paper":
         p = arima["paper"]
         coeffs, q, poly = p["arima"], p["q"], paper.EQ1_RPS

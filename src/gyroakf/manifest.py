@@ -135,6 +135,18 @@ def log_table(m: dict) -> list[dict]:
     return logs
 
 
+def imu_log(logs: list[dict]) -> dict | None:
+    """The log the IMU stage characterises, and the gmwm model source is fitted on, among
+    :func:`log_table`'s: the first long log, else the constant-rate log nearest 0 deg/s (the
+    first listed among equals: a rate table's noise at a constant rate is the sensor's noise
+    there); None for a rig with motion runs only."""
+    longs = [log for log in logs if log["kind"] == "long"]
+    if longs:
+        return longs[0]
+    const = [log for log in logs if log["kind"] == "constant"]
+    return min(const, key=lambda log: abs(log["rate_dps"])) if const else None
+
+
 def _window(entry: dict) -> dict:
     return {"t_start_s": entry.get("t_start_s"), "t_end_s": entry.get("t_end_s")}
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import yaml
 
 from .io import DataError, read_npz
-from .manifest import log_table
+from .manifest import imu_log, log_table
 
 
 @dataclass
@@ -52,9 +52,9 @@ class Dataset:
 
     @property
     def model_sources(self) -> list[str]:
-        """The configured model sources the pipeline ran on this dataset: 'gmwm' needs a
-        long or constant-rate log for the IMU stage (as the workflow's ``model_sources``)."""
-        static = any(log["kind"] in ("long", "constant") for log in self.logs)
+        """The configured model sources the pipeline ran on this dataset: 'gmwm' needs the
+        IMU stage's log (:func:`gyroakf.manifest.imu_log`, as the workflow's ``model_sources``)."""
+        static = imu_log(self.logs) is not None
         return [s for s in self.config["filter"]["model_sources"] if s != "gmwm" or static]
 
     def filter_model(self, source: str, variance: dict | None = None) -> dict:
@@ -73,7 +73,7 @@ class Dataset:
         if source == "gmwm":
             axis = self.manifest.get("axis", schemas.top_default("axis"))
             gmwm = gmwm_kf.gmwm_spec(read_csv(self.path("tables/gmwm_terms.csv")), axis, self.fs_hz,
-                                     fcfg["gmwm_rate_q_dps2"])
+                                     fcfg["gmwm_rate_q_dps2"], imu_log(self.logs)["rate_dps"])
         return kalman.filter_model(arima, variance, source, fcfg["r_static"], gmwm)
 
 

@@ -602,6 +602,25 @@ def tradeoff_section(verdicts: list[dict], budgets: list[dict], intervals: list[
     return out
 
 
+def sources_section(r: dict) -> list[str]:
+    """Markdown lines: KF/raw, A-KF/raw and A-KF/KF of every model source on each experiment
+    the dataset has (``r``'s table2, changing, long: {source: {raw, kf, akf}}), so that a
+    source the comparison tables above do not show (gmwm) stands beside fitted and paper."""
+    experiments = (("table2", "constant rate (variance)"), ("changing", "changing rate (error variance)"),
+                   ("long", "long term (variance)"))
+    pairs = (("kf", "raw"), ("akf", "raw"), ("akf", "kf"))
+    rows = [[label, source, *(f"{v[a] / v[b]:.4g}" for a, b in pairs)]
+            for key, label in experiments for source, v in (r.get(key) or {}).items()]
+    if not rows:
+        return []
+    out = ["", "## Every model source on each experiment", "",
+           "The tables above set the fitted model beside the paper's; here every configured state "
+           "model, gmwm (the IMU stage's GMWM noise model with a random-walk rate, docs: the method "
+           "page) included, on the first log of each experiment:", ""]
+    return out + markdown.table(rows, ["experiment", "model source", "KF / raw", "A-KF / raw", "A-KF / KF"],
+                                "llrrr")
+
+
 def render_markdown(rows: list[dict], title: str, inconsistencies: list[str],
                     extra: list[str] | None = None, lead: list[str] | None = None) -> str:
     """The comparison as a Markdown document; ``lead`` paragraphs come first (the summary of

@@ -50,7 +50,8 @@ def run(main, smk) -> None:
 def filter_models(smk) -> dict:
     """{model source: :func:`gyroakf.kalman.filter_model` dict} of a filtering job: the
     sources ``smk.params.sources`` (else those of ``smk.params.runs``) from its inputs arima,
-    variance and, for 'gmwm', gmwm_terms (read for ``smk.params.axis``)."""
+    variance and, for 'gmwm', gmwm_terms (read for ``smk.params.axis``, fitted on a log at
+    ``smk.params.imu_rate_dps``; a warning when the floor sets R)."""
     from . import gmwm_kf, kalman
     from .io import read_csv, read_json
 
@@ -58,13 +59,16 @@ def filter_models(smk) -> dict:
                or list(dict.fromkeys(r["source"] for r in smk.params.runs)))
     arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
     cfg = smk.params.filter
-    gmwm = None
+    models = {s: kalman.filter_model(arima, variance, s, cfg["r_static"]) for s in sources if s != "gmwm"}
     if "gmwm" in sources:
-        path = smk.input.gmwm_terms
+        path, fs_hz, rate_q = smk.input.gmwm_terms, arima["sample_rate_hz"], cfg["gmwm_rate_q_dps2"]
         try:
-            gmwm = gmwm_kf.gmwm_spec(read_csv(path), smk.params.axis, arima["sample_rate_hz"],
-                                     cfg["gmwm_rate_q_dps2"])
-            return {s: kalman.filter_model(arima, variance, s, cfg["r_static"], gmwm) for s in sources}
+            spec = gmwm_kf.gmwm_spec(read_csv(path), smk.params.axis, fs_hz, rate_q, smk.params.imu_rate_dps)
+            models["gmwm"] = kalman.filter_model(arima, variance, "gmwm", cfg["r_static"], spec)
         except (KeyError, ValueError) as e:
             raise DataError(f"{path}: {e}") from None
-    return {s: kalman.filter_model(arima, variance, s, cfg["r_static"]) for s in sources}
+        if models["gmwm"]["r_floored"]:
+            logging.warning("%s: axis %s: the fitted white noise %.3g (deg/s)^2 is below "
+                            "variance_model.floor_dps2 = %.3g: the gmwm filters' R is the floor", path,
+                            smk.params.axis, models["gmwm"]["r_wn"], models["gmwm"]["floor_dps2"])
+    return {s: models[s] for s in sources}

@@ -11,6 +11,7 @@ from gyroakf import paper
 from gyroakf.experiments import table2_rate
 from gyroakf.codedeps import code_inputs
 from gyroakf.io import DataError, clear_incomplete, mark_incomplete, remove_orphaned_temporaries
+from gyroakf.manifest import imu_log as manifest_imu_log
 from gyroakf.manifest import log_table
 from gyroakf.preflight import FactCache, check_dataset
 from gyroakf.preflight import cache_path as preflight_cache
@@ -277,24 +278,28 @@ def hypotheses_outputs():
 
 
 def imu_log(ds):
-    """The log characterised: the long log, else the constant-rate log nearest 0 deg/s (the
-    first listed among equals; a rate table's noise at a constant rate is the sensor's
-    noise there, and the report names the log)."""
-    longs = log_ids(ds, "long")
-    if longs:
-        return longs[0]
-    const = log_ids(ds, "constant")
-    return min(const, key=lambda i: abs(LOGS[ds][i]["rate_dps"])) if const else None
+    """The id of the log the IMU stage characterises (gyroakf.manifest.imu_log; the report
+    names it), None when the dataset has none."""
+    log = manifest_imu_log(list(LOGS[ds].values()))
+    return log["id"] if log else None
+
+
+def imu_rate(ds):
+    """The rate of the IMU stage's log (deg/s), None when there is none: the rate the gmwm
+    source's white noise was measured at."""
+    return LOGS[ds][imu_log(ds)]["rate_dps"] if imu_log(ds) else None
 
 
 def _check_model_sources():
-    """'gmwm' is fitted on the IMU stage's log: a dataset without one runs the other sources,
-    said here; one left with no source at all stops the run."""
+    """An ARIMA source is needed (the adaptive-R baselines, the R/q sweep and the Monte Carlo
+    run with them); 'gmwm' is fitted on the IMU stage's log: a dataset without one runs the
+    other sources, said here."""
+    sources = config["filter"]["model_sources"]
+    if not set(sources) & {"fitted", "paper"}:
+        raise DataError(f"{CONFIG_SOURCE}: filter.model_sources {sources} has no ARIMA source (fitted or "
+                        "paper), which the baselines, the R/q sweep and the Monte Carlo run with")
     for ds, m in MANIFESTS.items():
-        if "gmwm" in config["filter"]["model_sources"] and not imu_log(ds):
-            if not model_sources(ds):
-                raise DataError(f"{m['manifest_path']}: filter.model_sources is [gmwm], which needs a "
-                                "long or constant-rate log to fit GMWM on, and this dataset has none")
+        if "gmwm" in sources and not imu_log(ds):
             print(f"{m['manifest_path']}: no long or constant-rate log to fit GMWM on: model source "
                   f"gmwm not run for {ds} (runs {', '.join(model_sources(ds))})", file=sys.stderr)
 

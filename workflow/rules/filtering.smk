@@ -32,6 +32,7 @@ for _ds in [ds for ds in MANIFESTS if available_experiments(ds)]:
         params:
             filter=config["filter"],
             axis=MANIFESTS[_ds]["axis"],
+            imu_rate_dps=imu_rate(_ds),
             runs=[{"source": s, "run": r, "rate_dps": LOGS[_ds][run_log(_ds, r)]["rate_dps"]}
                   for s, r in filter_runs(_ds)],
         threads: 1

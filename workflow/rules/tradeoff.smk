@@ -48,6 +48,7 @@ rule tradeoff:
         sources=lambda wc: model_sources(wc.ds),
         filter=config["filter"],
         axis=lambda wc: MANIFESTS[wc.ds]["axis"],
+        imu_rate_dps=lambda wc: imu_rate(wc.ds),
         runs=lambda wc: tradeoff_runs(wc.ds),
     threads: 1
     priority: PRIORITY["analyses"]
