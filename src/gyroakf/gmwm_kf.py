@@ -28,11 +28,12 @@ textbook filter::
     S  = H P- H^T + R_k            K  = P- H^T / S
     X_k = X- + K (z_k - H X-)      P_k = P- - K S K^T
 
-KF: R_k = R. A-KF: R_k = max(floor, R + V(w_k) - V(0)), the WN plus what the dynamic
+KF: R_k = R. A-KF: R_k = max(floor, R + V(w_k) - V(w_fit)), the WN plus what the dynamic
 variance model adds at the rate w_k (the previous estimate, the raw sample or the
-reference, as for the paper's A-KF): the increase of output variance with rate that V(w)
-was fitted to is put on the white noise. X_{-1} = [z_0, 0, ..., 0], P_{-1} = diag(P0 of
-each state, R_static for s). With R fixed the gain is held once P has converged, as
+reference, as for the paper's A-KF) over the rate w_fit of the log GMWM was fitted on,
+where the WN was measured: the increase of output variance with rate that V(w) was fitted
+to is put on the white noise (:func:`gyroakf.kalman.filter_model`). X_{-1} = [z_0, 0, ...,
+0], P_{-1} = diag(P0 of each state, R_static for s). With R fixed the gain is held once P has converged, as
 :func:`gyroakf.kalman.kf_core` does (tests compare with the full recursion).
 """
 

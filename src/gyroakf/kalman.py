@@ -390,8 +390,9 @@ def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_ze
         poly = np.array(variance["var_coef_rps"], dtype=float)
         poly[0] += sm["r_wn"] - float(V.evaluate(poly, gmwm["rate_dps"], -np.inf))
         r0 = float(V.evaluate(poly, 0.0, floor)) if r_static == "model_at_zero" else float(r_static)
+        # R(rate_dps) is the fitted WN by construction.
         return sm | {"kind": "gmwm", "var_coef_rps": poly, "floor_dps2": float(floor), "r_static": r0,
-                     "r_floored": bool(V.evaluate(poly, gmwm["rate_dps"], -np.inf) < floor)}
+                     "r_floored": bool(sm["r_wn"] < floor)}
     if source == "paper":
         p = arima["paper"]
         coeffs, q, poly = p["arima"], p["q"], paper.EQ1_RPS

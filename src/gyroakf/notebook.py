@@ -61,20 +61,19 @@ class Dataset:
         """:func:`gyroakf.kalman.filter_model` of a model source from the pipeline's model
         files (and, for 'gmwm', its GMWM terms of the manifest's axis); ``variance``: another
         variance model's contents in place of the pipeline's."""
-        import json
+        from . import schemas
+        from .io import read_json
+        from .rulekit import models_of
 
-        from . import gmwm_kf, kalman, schemas
-        from .io import read_csv
-
-        arima = json.loads(self.path("models/arima_model.json").read_text())
+        arima = read_json(self.path("models/arima_model.json"))
         if variance is None:
-            variance = json.loads(self.path("models/variance_model.json").read_text())
-        fcfg, gmwm = self.config["filter"], None
+            variance = read_json(self.path("models/variance_model.json"))
+        gmwm = {}
         if source == "gmwm":
-            axis = self.manifest.get("axis", schemas.top_default("axis"))
-            gmwm = gmwm_kf.gmwm_spec(read_csv(self.path("tables/gmwm_terms.csv")), axis, self.fs_hz,
-                                     fcfg["gmwm_rate_q_dps2"], imu_log(self.logs)["rate_dps"])
-        return kalman.filter_model(arima, variance, source, fcfg["r_static"], gmwm)
+            gmwm = {"terms_path": self.path("tables/gmwm_terms.csv"),
+                    "imu_rate_dps": imu_log(self.logs)["rate_dps"],
+                    "axis": self.manifest.get("axis", schemas.top_default("axis"))}
+        return models_of(arima, variance, [source], self.config["filter"], **gmwm)[source]
 
 
 def find_root(start: Path) -> Path:

@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .names import FILTER_NAMES  # noqa: E402
+from .names import FILTER_NAMES, paper_point_name  # noqa: E402
 from .units import DPH_PER_DPS  # noqa: E402
 
 STYLE = {
@@ -268,9 +268,7 @@ def tradeoff(df, printed: dict):
         for r in df[df.paper_point.astype(bool)].itertuples():
             ax.plot(r.added_lag_ms, r.var_ratio, "*", ms=13, color=COLORS.get(r.filter, "k"), mec="k",
                     mew=0.5,
-                    label=(f"{LABELS.get(r.filter, r.filter)} in the paper's configuration (gmwm)"
-                           if r.model_source == "gmwm" else
-                           f"paper's {LABELS.get(r.filter, r.filter)} ({r.model_source})"))
+                    label=paper_point_name(LABELS.get(r.filter, r.filter), r.model_source))
         ax.set_xscale("symlog", linthresh=1.0)
         # The offline smoother can lead by seconds at a large R/q: the axis keeps to the causal lags.
         causal = df.added_lag_ms[df.causal.astype(bool)]

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import markdown
 from .metrics import filter_status
-from .names import FILTER_NAMES
+from .names import FILTER_NAMES, paper_point_name
 from .paper import printed
 from .units import S_PER_H
 from .variance import evaluate
@@ -527,11 +527,7 @@ def tradeoff_section(verdicts: list[dict], budgets: list[dict], intervals: list[
     out = ["", "## Beyond the paper: noise against lag (every filter family)", ""]
     pc = f"{100 * level:.0f} %"
     for v in verdicts:
-        # The paper's configuration of its filter (R = R_static, s = 1) with another state model
-        # is not the paper's filter.
-        f, source = names[v["filter"]], v["model_source"]
-        who = (f"The {f} in the paper's configuration (gmwm state model)" if source == "gmwm"
-               else f"The paper's {f} ({source} model)")
+        who = "The " + paper_point_name(names[v["filter"]], v["model_source"])
         if not np.isfinite(v["added_lag_ms"]):
             kept = _iv(v["var_ratio"], v["var_ratio_lo"], v["var_ratio_hi"])
             out.append(f"- {who} keeps {kept} of the raw "

@@ -48,27 +48,38 @@ def run(main, smk) -> None:
 
 
 def filter_models(smk) -> dict:
-    """{model source: :func:`gyroakf.kalman.filter_model` dict} of a filtering job: the
-    sources ``smk.params.sources`` (else those of ``smk.params.runs``) from its inputs arima,
-    variance and, for 'gmwm', gmwm_terms (read for ``smk.params.axis``, fitted on a log at
-    ``smk.params.imu_rate_dps``; a warning when the floor sets R)."""
-    from . import gmwm_kf, kalman
-    from .io import read_csv, read_json
+    """:func:`models_of` for a filtering job: the sources ``smk.params.sources`` (else those of
+    ``smk.params.runs``) from its inputs arima, variance and, for 'gmwm', gmwm_terms (read for
+    ``smk.params.axis``, fitted on a log at ``smk.params.imu_rate_dps``)."""
+    from .io import read_json
 
     sources = (getattr(smk.params, "sources", None)
                or list(dict.fromkeys(r["source"] for r in smk.params.runs)))
-    arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
-    cfg = smk.params.filter
+    gmwm = {"terms_path": smk.input.gmwm_terms, "axis": smk.params.axis,
+            "imu_rate_dps": smk.params.imu_rate_dps} if "gmwm" in sources else {}
+    return models_of(read_json(smk.input.arima), read_json(smk.input.variance), sources, smk.params.filter,
+                     **gmwm)
+
+
+def models_of(arima: dict, variance: dict, sources, cfg: dict, terms_path=None, axis=None,
+              imu_rate_dps=None) -> dict:
+    """{model source: :func:`gyroakf.kalman.filter_model` dict} from the model files' contents
+    and the ``filter`` config; for 'gmwm' the GMWM terms of ``axis`` in the table
+    ``terms_path``, fitted on a log at ``imu_rate_dps``. A bad table is a DataError naming
+    it; a warning says when the floor, not the fitted WN, sets the gmwm filters' R."""
+    from . import gmwm_kf, kalman
+    from .io import read_csv
+
     models = {s: kalman.filter_model(arima, variance, s, cfg["r_static"]) for s in sources if s != "gmwm"}
     if "gmwm" in sources:
-        path, fs_hz, rate_q = smk.input.gmwm_terms, arima["sample_rate_hz"], cfg["gmwm_rate_q_dps2"]
+        fs_hz, rate_q = arima["sample_rate_hz"], cfg["gmwm_rate_q_dps2"]
         try:
-            spec = gmwm_kf.gmwm_spec(read_csv(path), smk.params.axis, fs_hz, rate_q, smk.params.imu_rate_dps)
+            spec = gmwm_kf.gmwm_spec(read_csv(terms_path), axis, fs_hz, rate_q, imu_rate_dps)
             models["gmwm"] = kalman.filter_model(arima, variance, "gmwm", cfg["r_static"], spec)
         except (KeyError, ValueError) as e:
-            raise DataError(f"{path}: {e}") from None
+            raise DataError(f"{terms_path}: {e}") from None
         if models["gmwm"]["r_floored"]:
             logging.warning("%s: axis %s: the fitted white noise %.3g (deg/s)^2 is below "
-                            "variance_model.floor_dps2 = %.3g: the gmwm filters' R is the floor", path,
-                            smk.params.axis, models["gmwm"]["r_wn"], models["gmwm"]["floor_dps2"])
+                            "variance_model.floor_dps2 = %.3g: the gmwm filters' R is the floor", terms_path,
+                            axis, models["gmwm"]["r_wn"], models["gmwm"]["floor_dps2"])
     return {s: models[s] for s in sources}

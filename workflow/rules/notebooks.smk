@@ -35,6 +35,8 @@ def filtering_notebook_inputs(ds):
                 "changing": experiment_output(ds, "changing")}
     if "long" in exps:
         inp["long"] = experiment_output(ds, "long")
+    if "gmwm" in model_sources(ds):
+        inp["gmwm_terms"] = output_of("imu_noise", ds, "gmwm_terms")
     return inp
 
 
