@@ -5,7 +5,7 @@ AVAR-domain bootstrap (the default) against the time-domain one (main before iss
     python benchmarks/allan_coverage.py --records 40 --time-replicas 200
     python benchmarks/allan_coverage.py --truth "N=0.26,B=5.1,K=20"
 
-Each record is synthesised with exactly the IEEE 952 terms given (``allan.synthesize``, 2 h at
+Each record is synthesised with exactly the IEEE 952 terms given (``allan_fit.synthesize``, 2 h at
 100 Hz as the default dataset's long log) and characterised by the Allan stage's function
 (``characterize.series_noise``) once per bootstrap domain, the other ``allan:`` keys at their
 defaults. Printed per term: how many records' 95 % intervals hold the true value, their median
@@ -22,10 +22,14 @@ from multiprocessing import Pool
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")  # two worker processes share the two cores
 import numpy as np  # noqa: E402
 
-from gyroakf import allan, characterize  # noqa: E402
+from gyroakf.experiments import characterize
+from gyroakf.noise import (
+    allan_fit,
+    ieee952,  # noqa: E402
+)
 
 FS_HZ, N_SAMPLES = 100.0, 720_000
-CASES = {  # units of allan.UNITS
+CASES = {  # units of ieee952.UNITS
     # the joint fit of adis16488-sim's raw long log (its drift read as K and R); B near the
     # datasheet's 5.1 deg/h, which that fit, with the drift beside it, sets to 0
     "ramp and random walk": {"Q": 4.0, "N": 0.263, "B": 5.0, "K": 192.0, "R": 2900.0},
@@ -36,7 +40,7 @@ CASES = {  # units of allan.UNITS
 
 def one_record(args):
     truth, seed, methods = args
-    y = allan.synthesize(N_SAMPLES, FS_HZ, truth, np.random.default_rng([20181114, seed]))
+    y = allan_fit.synthesize(N_SAMPLES, FS_HZ, truth, np.random.default_rng([20181114, seed]))
     out = {}
     for domain, replicas in methods:
         cfg = {"bootstrap_domain": domain, "bootstrap_replicas": replicas, "seed": seed}
@@ -68,13 +72,13 @@ def main() -> None:
     ap.add_argument("--time-replicas", type=int, default=30, help="the baseline's 30")
     ap.add_argument("--avar-replicas", type=int, default=characterize.ALLAN_DEFAULTS["bootstrap_replicas"],
                     help="the config's default")
-    ap.add_argument("--truth", help="terms as Q=..,N=..,B=..,K=..,R=.. (units of allan.UNITS)")
+    ap.add_argument("--truth", help="terms as Q=..,N=..,B=..,K=..,R=.. (units of ieee952.UNITS)")
     args = ap.parse_args()
     cases = CASES if args.truth is None else {"given": {
         k.strip(): float(v) for k, v in (p.split("=") for p in args.truth.split(","))}}
     for truth in cases.values():
-        if unknown := set(truth) - set(allan.UNITS):
-            ap.error(f"--truth: unknown terms {sorted(unknown)}; the terms are {', '.join(allan.UNITS)}")
+        if unknown := set(truth) - set(ieee952.UNITS):
+            ap.error(f"--truth: unknown terms {sorted(unknown)}; the terms are {', '.join(ieee952.UNITS)}")
     methods = [("avar", args.avar_replicas), ("time", args.time_replicas)]
     print(f"{args.records} records of {N_SAMPLES} samples at {FS_HZ:g} Hz per case; 95 % intervals")
     with Pool(2) as pool:

@@ -22,7 +22,7 @@ from multiprocessing import Pool
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")  # two worker processes share the two cores
 import numpy as np  # noqa: E402
 
-from gyroakf import gmwm, wavelet  # noqa: E402
+from gyroakf.noise import gmwm, wavelet  # noqa: E402
 
 FS_HZ, N_SAMPLES = 100.0, 720_000
 CASES = {  # model: natural parameters in its order, GM as (sigma2 (deg/s)^2, tau_s)

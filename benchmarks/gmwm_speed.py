@@ -16,7 +16,8 @@ import time
 
 import numpy as np
 
-from gyroakf import allan, gmwm, jit, wavelet
+from gyroakf.common import jit
+from gyroakf.noise import allan, gmwm, wavelet
 
 
 def main() -> None:

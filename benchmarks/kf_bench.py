@@ -13,8 +13,9 @@ import numpy as np
 from filterpy.kalman import KalmanFilter as FilterpyKF
 from statsmodels.tsa.statespace.kalman_filter import KalmanFilter as StatsmodelsKF
 
-from gyroakf import gmwm_kf, kalman, paper
-from gyroakf import timeseries as ts
+from gyroakf.common import paper
+from gyroakf.filters import gmwm_kf, kalman, steps
+from gyroakf.noise import timeseries as ts
 
 GMWM = [("WN", "sigma2", 4e-3), ("QN", "q2", 2e-3), ("GM1", "sigma2", 1e-3), ("GM1", "tau_s", 0.5),
         ("GM2", "sigma2", 3e-4), ("GM2", "tau_s", 20.0), ("DR", "omega", 1e-6)]
@@ -35,7 +36,7 @@ def main(n=720_000):
     phi, m, q, p0 = ts.companion(coeffs), coeffs.size, 0.0019, 0.0267
     z = 40.0 + rng.normal(0, 0.16, n)
     r = 0.0267 + 0.02 * rng.random(n)  # time-varying R
-    x0, P0 = kalman.initial_state(z[0], m, p0)
+    x0, P0 = steps.initial_state(z[0], m, p0)
 
     kalman.run_filter(z[:100], coeffs, q, p0, r=r[:100])  # compile / load the cache
     t_core, (est_core, _) = best_of(lambda: kalman.run_filter(z, coeffs, q, p0, r=r), 5)

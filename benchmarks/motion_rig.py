@@ -19,7 +19,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from motion_rig import BIAS, DELAY_S, FS, SCALE, motion_log, profiles, true_var_dps2  # noqa: E402
 
-from gyroakf import calibration, variance  # noqa: E402
+from gyroakf.io import calibration
+from gyroakf.noise import variance  # noqa: E402
 
 
 def main():

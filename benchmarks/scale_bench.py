@@ -19,10 +19,13 @@ from pathlib import Path
 
 import numpy as np
 
-from gyroakf import allan, kalman, paper, simulate
-from gyroakf import timeseries as ts
-from gyroakf import variance as V
-from gyroakf.readers import read_log
+from gyroakf.common import paper
+from gyroakf.filters import kalman
+from gyroakf.io import simulate
+from gyroakf.io.readers import read_log
+from gyroakf.noise import allan
+from gyroakf.noise import timeseries as ts
+from gyroakf.noise import variance as V
 
 FS = 1000.0
 

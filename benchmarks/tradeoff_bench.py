@@ -4,7 +4,7 @@
     python benchmarks/tradeoff_bench.py turntable-xinli --config config/real.yaml
 
 Printed: the seconds of the imports, of loading the compiled filters, of reading the logs, of
-the sweep (:func:`gyroakf.tradeoff.sweep`), of the intervals of every filtered run and of the
+the sweep (:func:`gyroakf.experiments.tradeoff.sweep`), of the intervals of every filtered run and of the
 figure, each once in one process (the filters already compiled by the pipeline). Figures
 only; nothing is asserted.
 """
@@ -18,8 +18,11 @@ from pathlib import Path
 T0 = time.perf_counter()
 import pandas as pd  # noqa: E402
 
-from gyroakf import iae, jit, kalman, lowpass, notebook, paper, plotting, rts, sage_husa, tradeoff, vb  # noqa: E402
-from gyroakf.io import read_json, read_npz  # noqa: E402
+from gyroakf.common import jit, paper  # noqa: E402
+from gyroakf.experiments import plotting, tradeoff  # noqa: E402
+from gyroakf.filters import iae, kalman, lowpass, rts, sage_husa, vb  # noqa: E402
+from gyroakf.io.results import read_json, read_npz  # noqa: E402
+from gyroakf.pipeline import notebook  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,9 +1,9 @@
 """A changing-rate log's aligned residual (gyro minus the calibrated, delayed reference): the
 noise series the time-series stages fit where a rig has no constant-rate or long log."""
-from gyroakf import calibration
-from gyroakf.io import read_npz, write_npz
-from gyroakf.rulekit import run
-from gyroakf.units import MS_PER_S
+from gyroakf.common.units import MS_PER_S
+from gyroakf.io import calibration
+from gyroakf.io.results import read_npz, write_npz
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

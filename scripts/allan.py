@@ -1,14 +1,17 @@
 """Allan deviation of each series of every long log with IEEE 952 terms (reading and fit);
 Fig. 9 (first long log), and for every long log the ADEV table, the noise terms and the
-paper's A-KF/KF ADEV ratios (:func:`gyroakf.experiments.allan_analysis`)."""
+paper's A-KF/KF ADEV ratios (:func:`gyroakf.experiments.paper_runs.allan_analysis`)."""
 import logging
 
 import pandas as pd
 
-from gyroakf import allan, characterize, experiments, jit, plotting
-from gyroakf.io import DataError, read_json, read_npz, save_figure, write_csv, write_json
-from gyroakf.rulekit import run
-from gyroakf.units import samples
+from gyroakf.common import jit
+from gyroakf.common.errors import DataError
+from gyroakf.common.units import samples
+from gyroakf.experiments import characterize, paper_runs, plotting
+from gyroakf.io.results import read_json, read_npz, save_figure, write_csv, write_json
+from gyroakf.noise import allan
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):
@@ -26,7 +29,7 @@ def main(smk):
                   for name, (_, column) in smk.params.series.items()}
         known = {"raw": read_json(smk.input.imu_raw)} if log == smk.params.imu_log else {}
         try:
-            a = experiments.allan_analysis(series, fs, cfg, known)
+            a = paper_runs.allan_analysis(series, fs, cfg, known)
         except ValueError as e:  # the record is too short: every series of a log alike
             raise DataError(f"{user_file}: {e}") from None
         for name, r in a["series"].items():

@@ -1,10 +1,11 @@
 """AIC and BIC of AR(1..N) on the differenced constant-rate logs, per log and pooled."""
 import numpy as np
 
-from gyroakf import timeseries as ts
-from gyroakf.io import DataError, read_csv, read_npz, write_csv
-from gyroakf.preflight import SAMPLES_PER_AR_ORDER
-from gyroakf.rulekit import run
+from gyroakf.common.errors import DataError
+from gyroakf.io.preflight import SAMPLES_PER_AR_ORDER
+from gyroakf.io.results import read_csv, read_npz, write_csv
+from gyroakf.noise import timeseries as ts
+from gyroakf.pipeline.rulekit import run
 
 
 def resolve_d(cfg, stationarity_csv):

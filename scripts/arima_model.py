@@ -3,9 +3,9 @@ import logging
 
 import numpy as np
 
-from gyroakf import timeseries as ts
-from gyroakf.io import read_csv, read_npz, write_csv, write_json
-from gyroakf.rulekit import run
+from gyroakf.io.results import read_csv, read_npz, write_csv, write_json
+from gyroakf.noise import timeseries as ts
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

@@ -3,10 +3,12 @@ way as KF and A-KF; low-pass filters at the A-KF's lag."""
 import numpy as np
 import pandas as pd
 
-from gyroakf import iae, jit, kalman, lowpass, metrics, plotting, rts, sage_husa, vb
-from gyroakf.io import read_json, read_npz, save_figure, write_csv
-from gyroakf.rulekit import run
-from gyroakf.units import MS_PER_S, samples
+from gyroakf.common import jit
+from gyroakf.common.units import MS_PER_S, samples
+from gyroakf.experiments import metrics, plotting
+from gyroakf.filters import iae, kalman, lowpass, rts, sage_husa, vb
+from gyroakf.io.results import read_json, read_npz, save_figure, write_csv
+from gyroakf.pipeline.rulekit import run
 
 
 def baseline_series(z, model, bl, mle):

@@ -1,7 +1,7 @@
 """Per dataset: the data-quality table (effective update rate, quantisation, spikes, gaps,
 samples dropped by windows) and the calibration of the gyro against each reference."""
-from gyroakf.io import read_npz, write_csv
-from gyroakf.rulekit import run
+from gyroakf.io.results import read_npz, write_csv
+from gyroakf.pipeline.rulekit import run
 
 
 def fields(npz: dict, prefix: str) -> dict:

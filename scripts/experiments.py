@@ -1,15 +1,17 @@
 """The filtered experiments' tables and figures, every log of each (the figures show the
 first): Table 2 (constant rate, Fig. 5) and the long-term runs (Fig. 8) by
-:func:`gyroakf.experiments.constant_rate`, the changing-rate runs (Figs. 6 and 7) by
-:func:`gyroakf.experiments.changing_rate`, the last two with their summary over the logs;
+:func:`gyroakf.experiments.paper_runs.constant_rate`, the changing-rate runs (Figs. 6 and 7) by
+:func:`gyroakf.experiments.paper_runs.changing_rate`, the last two with their summary over the logs;
 and the KF variance ratio at the constant rate against R/q with the R/q each of the paper's
 Table 2 ratios would need, for the ARIMA model sources (the paper's question of its own model)."""
 import numpy as np
 
-from gyroakf import experiments, jit, kalman, paper, plotting
-from gyroakf.io import read_json, read_npz, save_figure, write_csv
-from gyroakf.rulekit import run
-from gyroakf.units import samples
+from gyroakf.common import jit, paper
+from gyroakf.common.units import samples
+from gyroakf.experiments import paper_runs, plotting
+from gyroakf.filters import kalman
+from gyroakf.io.results import read_json, read_npz, save_figure, write_csv
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):
@@ -24,7 +26,7 @@ def main(smk):
 
 
 def table2(smk):
-    runs = filtered_runs(smk, "constant", experiments.constant_rate, "movmean_window_s")
+    runs = filtered_runs(smk, "constant", paper_runs.constant_rate, "movmean_window_s")
     write_csv(smk.output.table2, runs["rows"])
     title = first_title(smk.params.exp["constant"], "Fig. 5  Constant rate")
     save_figure(plotting.filtered_series(runs["first"], title), smk.output.fig5)
@@ -32,9 +34,9 @@ def table2(smk):
 
 def long_term(smk):
     out = smk.output
-    runs = filtered_runs(smk, "long", experiments.constant_rate, "movmean_window_s")
+    runs = filtered_runs(smk, "long", paper_runs.constant_rate, "movmean_window_s")
     write_csv(out.long, runs["rows"])
-    write_csv(out.long_summary, experiments.summary(runs["rows"]))
+    write_csv(out.long_summary, paper_runs.summary(runs["rows"]))
     title = first_title(smk.params.exp["long"], "Fig. 8  Long term")
     save_figure(plotting.filtered_series(runs["first"], title), out.fig8)
     save_figure(plotting.per_log(runs["by_log"], f"Every long log ({smk.params.sources[0]} model)",
@@ -43,9 +45,9 @@ def long_term(smk):
 
 def changing(smk):
     out = smk.output
-    runs = filtered_runs(smk, "changing", experiments.changing_rate, "max_lag_s")
+    runs = filtered_runs(smk, "changing", paper_runs.changing_rate, "max_lag_s")
     write_csv(out.changing, runs["rows"])
-    write_csv(out.changing_summary, experiments.summary(runs["rows"]))
+    write_csv(out.changing_summary, paper_runs.summary(runs["rows"]))
     zoom_s = smk.params.exp["changing"]["changing_zoom_s"]
     save_figure(plotting.changing_rate(runs["first"], zoom_s), out.fig6)
     save_figure(plotting.changing_rate_error(runs["first"]), out.fig7)

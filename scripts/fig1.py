@@ -1,9 +1,11 @@
 """Fig. 1: measured variances, the fitted V(w) and the paper's Eq. 1."""
 import numpy as np
 
-from gyroakf import paper, plotting, variance
-from gyroakf.io import read_csv, read_json, save_figure
-from gyroakf.rulekit import run
+from gyroakf.common import paper
+from gyroakf.experiments import plotting
+from gyroakf.io.results import read_csv, read_json, save_figure
+from gyroakf.noise import variance
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

@@ -1,7 +1,8 @@
 """Fig. 4: ARIMA residual variance against rate, next to the raw variance of Table 1."""
-from gyroakf import paper, plotting
-from gyroakf.io import read_csv, read_json, save_figure
-from gyroakf.rulekit import run
+from gyroakf.common import paper
+from gyroakf.experiments import plotting
+from gyroakf.io.results import read_csv, read_json, save_figure
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

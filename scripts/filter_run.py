@@ -3,9 +3,11 @@ import logging
 
 import numpy as np
 
-from gyroakf import gmwm_kf, jit, kalman
-from gyroakf.io import DataError, read_npz, write_npz
-from gyroakf.rulekit import filter_models, run
+from gyroakf.common import jit
+from gyroakf.common.errors import DataError
+from gyroakf.filters import gmwm_kf, kalman
+from gyroakf.io.results import read_npz, write_npz
+from gyroakf.pipeline.rulekit import filter_models, run
 
 
 def filter_log(path, log, model, source, cfg, rate_dps, out):

@@ -2,9 +2,12 @@
 written, the parameter that reproduces it and the metric definitions that do."""
 import numpy as np
 
-from gyroakf import allan, forensic, jit, kalman, paper
-from gyroakf.io import read_json, read_npz, write_csv
-from gyroakf.rulekit import run
+from gyroakf.common import jit, paper
+from gyroakf.filters import kalman
+from gyroakf.io.results import read_json, read_npz, write_csv
+from gyroakf.noise import allan
+from gyroakf.pipeline.rulekit import run
+from gyroakf.report import forensic
 
 
 def main(smk):

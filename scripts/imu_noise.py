@@ -1,10 +1,13 @@
 """Noise terms of every axis of the static or long log (Allan and GMWM), and Kalibr's imu.yaml."""
 import logging
 
-from gyroakf import allan, characterize, jit, wavelet
-from gyroakf.io import DataError, read_npz, save_figure, write_csv, write_json, write_text
-from gyroakf.rulekit import run
-from gyroakf.units import samples
+from gyroakf.common import jit
+from gyroakf.common.errors import DataError
+from gyroakf.common.units import samples
+from gyroakf.experiments import characterize
+from gyroakf.io.results import read_npz, save_figure, write_csv, write_json, write_text
+from gyroakf.noise import allan, wavelet
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

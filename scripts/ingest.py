@@ -5,12 +5,13 @@ import logging
 
 import numpy as np
 
-from gyroakf import calibration, ingest, quality, segments
-from gyroakf.io import DataError, write_npz
-from gyroakf.manifest import check_commanded_rate, noise_level_warning
-from gyroakf.readers import read_log, sample_place
-from gyroakf.rulekit import run
-from gyroakf.units import MS_PER_S
+from gyroakf.common.errors import DataError
+from gyroakf.common.units import MS_PER_S
+from gyroakf.io import calibration, ingest, quality, segments
+from gyroakf.io.manifest import check_commanded_rate, noise_level_warning
+from gyroakf.io.readers import read_log, sample_place
+from gyroakf.io.results import write_npz
+from gyroakf.pipeline.rulekit import run
 
 
 def ingest_log(path: str, p: dict, out: str) -> None:

@@ -3,9 +3,10 @@ import logging
 
 import numpy as np
 
-from gyroakf import jit, mle
-from gyroakf.io import read_json, read_npz, write_csv, write_json
-from gyroakf.rulekit import run
+from gyroakf.common import jit
+from gyroakf.filters import mle
+from gyroakf.io.results import read_json, read_npz, write_csv, write_json
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

@@ -1,8 +1,9 @@
 """Replicates of the simulated dataset with new seeds, gathered from their batch jobs: the
 spread of every reported ratio."""
-from gyroakf import montecarlo, paper, plotting
-from gyroakf.io import read_json, save_figure, write_csv
-from gyroakf.rulekit import run
+from gyroakf.common import paper
+from gyroakf.experiments import montecarlo, plotting
+from gyroakf.io.results import read_json, save_figure, write_csv
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

@@ -2,9 +2,9 @@
 import logging
 import time
 
-from gyroakf import montecarlo
-from gyroakf.io import read_json, write_json
-from gyroakf.rulekit import run
+from gyroakf.experiments import montecarlo
+from gyroakf.io.results import read_json, write_json
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

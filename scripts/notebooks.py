@@ -2,14 +2,14 @@
 outputs. Before each notebook a cell (dropped from the saved copy) clears the previous
 notebook's variables, restarts the cell numbering and names the job: an object
 `snakemake` with the dataset (wildcards.ds) and the run's config, which
-gyroakf.notebook.locate reads. A failing cell stops the job with the cell's error; the
+gyroakf.pipeline.notebook.locate reads. A failing cell stops the job with the cell's error; the
 notebook as far as it ran is kept beside the job's log."""
 import json
 import logging
 import time
 from pathlib import Path
 
-from gyroakf.validation import without_iri_grammars
+from gyroakf.io.validation import without_iri_grammars
 
 without_iri_grammars()  # before nbformat imports jsonschema
 import nbformat  # noqa: E402
@@ -17,8 +17,9 @@ from jupyter_client.manager import KernelManager  # noqa: E402
 from nbclient import NotebookClient  # noqa: E402
 from nbclient.exceptions import CellExecutionError  # noqa: E402
 
-from gyroakf.io import DataError, write_text  # noqa: E402
-from gyroakf.rulekit import run  # noqa: E402
+from gyroakf.common.errors import DataError  # noqa: E402
+from gyroakf.io.results import write_text  # noqa: E402
+from gyroakf.pipeline.rulekit import run  # noqa: E402
 
 # nbclient numbers each notebook's cells from 1 (this cell) while the kernel numbers their
 # outputs: its counter, counted up before a cell runs, is set as a fresh kernel has it here.

@@ -2,10 +2,13 @@
 import numpy as np
 import pandas as pd
 
-from gyroakf import experiments, paper, reproduction, variance
-from gyroakf.io import read_json, write_csv, write_text
-from gyroakf.rulekit import run
-from gyroakf.units import FLICKER_ADEV, MS_PER_S
+from gyroakf.common import paper
+from gyroakf.common.units import FLICKER_ADEV, MS_PER_S
+from gyroakf.experiments import paper_runs
+from gyroakf.io.results import read_json, write_csv, write_text
+from gyroakf.noise import variance
+from gyroakf.pipeline.rulekit import run
+from gyroakf.report import reproduction, sections
 
 
 def first_log(df):
@@ -62,7 +65,7 @@ def main(smk):
     if has("table2"):
         r["table2"] = three(inp.table2, "metric")
         r["table2_rate_dps"] = float(pd.read_csv(inp.table2).rate_dps.iloc[0])
-        r["table2_note"] = experiments.table2_rate([r["table2_rate_dps"]], smk.params.table2_want_dps)["note"]
+        r["table2_note"] = paper_runs.table2_rate([r["table2_rate_dps"]], smk.params.table2_want_dps)["note"]
         nd = pd.read_csv(inp.needed)
         r["needed"] = {s: dict(zip(g.paper_filter, g.r_over_q_needed)) for s, g in nd.groupby("model_source")}
     if has("changing"):
@@ -99,19 +102,19 @@ def main(smk):
     write_csv(smk.output.csv, pd.DataFrame(rows))
     title = f"Reproduction of Zhang et al. (2018) on `{smk.wildcards.ds}`"
     extra = []
-    extra += reproduction.data_section(
+    extra += sections.data_section(
         pd.read_csv(inp.data_quality).to_dict("records"), pd.read_csv(inp.calibration).to_dict("records"),
         pd.read_csv(inp.residual).to_dict("records") if has("residual") else None,
         smk.params.scale_tolerance)
-    extra += reproduction.logs_section({
+    extra += sections.logs_section({
         k: pd.read_csv(getattr(inp, f"{k}_summary")).to_dict("records")
         for k in ("changing", "long") if has(f"{k}_summary")}, smk.params.logs)
-    extra += reproduction.sources_section(r)
+    extra += sections.sources_section(r)
     if has("baselines"):
-        extra += reproduction.baselines_section(pd.read_csv(inp.baselines).to_dict("records"),
+        extra += sections.baselines_section(pd.read_csv(inp.baselines).to_dict("records"),
                                               MS_PER_S * smk.params.max_lag_s)
     if has("tradeoff_verdicts"):
-        extra += reproduction.tradeoff_section(
+        extra += sections.tradeoff_section(
             pd.read_csv(inp.tradeoff_verdicts).to_dict("records"),
             pd.read_csv(inp.lag_budget).to_dict("records"),
             pd.read_csv(inp.intervals).to_dict("records"), smk.params.tradeoff_level)
@@ -119,10 +122,10 @@ def main(smk):
         records = {k: pd.read_csv(getattr(inp, k)).to_dict("records")
                    for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection")}
         n_scales = pd.read_csv(inp.wavelet_variance).groupby("axis").size().to_dict()
-        extra += reproduction.noise_model_section(records["noise_model_comparison"], records["gmwm_terms"],
+        extra += sections.noise_model_section(records["noise_model_comparison"], records["gmwm_terms"],
                                                   records["gmwm_selection"], n_scales, smk.params.imu_log)
     if has("monte_carlo"):
-        extra += reproduction.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
+        extra += sections.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     elif has("simulation"):
         extra += ["", "## Replication noise", "", "No Monte Carlo replicates for this dataset "
                   f"({smk.params.monte_carlo_off}); the numbers above are one simulated record."]

@@ -3,10 +3,10 @@ reference) of every changing-rate log, binned by reference rate, with the unalig
 and the rate-of-change terms; beside it the rate-table Table 1 where it covers the rate."""
 import numpy as np
 
-from gyroakf import variance
-from gyroakf.io import read_csv, read_npz, write_csv
-from gyroakf.rulekit import run
-from gyroakf.units import MS_PER_S
+from gyroakf.common.units import MS_PER_S
+from gyroakf.io.results import read_csv, read_npz, write_csv
+from gyroakf.noise import variance
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

@@ -4,9 +4,9 @@ import logging
 
 import numpy as np
 
-from gyroakf import simulate
-from gyroakf.io import write_columns_csv, write_json
-from gyroakf.rulekit import run
+from gyroakf.io import simulate
+from gyroakf.io.results import write_columns_csv, write_json
+from gyroakf.pipeline.rulekit import run
 
 
 def calibration(p: dict) -> dict:

@@ -1,7 +1,7 @@
 """ADF and KPSS on each constant-rate log (mean removed) and its 1st and 2nd differences."""
-from gyroakf import timeseries as ts
-from gyroakf.io import read_npz, write_csv
-from gyroakf.rulekit import run
+from gyroakf.io.results import read_npz, write_csv
+from gyroakf.noise import timeseries as ts
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

@@ -1,8 +1,9 @@
 """Table 1: variance of the raw output at each constant rate (files of one rate pooled); a rig
 without rate-table logs takes the binned aligned residual (table1_residual.csv)."""
-from gyroakf import markdown, variance
-from gyroakf.io import read_csv, read_npz, write_csv, write_text
-from gyroakf.rulekit import run
+from gyroakf.io.results import read_csv, read_npz, write_csv, write_text
+from gyroakf.noise import variance
+from gyroakf.pipeline.rulekit import run
+from gyroakf.report import markdown
 
 
 def main(smk):

@@ -1,13 +1,15 @@
 """The noise-versus-lag trade-off of every filter family on one dataset
-(:func:`gyroakf.tradeoff.stage`): the sweep, the lag budgets, the paper's points against the
+(:func:`gyroakf.experiments.tradeoff.stage`): the sweep, the lag budgets, the paper's points against the
 frontier, the bootstrap intervals of every filtered run's ratios, and the figure."""
 import logging
 
 import pandas as pd
 
-from gyroakf import gmwm_kf, iae, jit, kalman, lowpass, paper, plotting, rts, sage_husa, tradeoff, vb
-from gyroakf.io import read_npz, save_figure, write_csv
-from gyroakf.rulekit import filter_models, run
+from gyroakf.common import jit, paper
+from gyroakf.experiments import plotting, tradeoff
+from gyroakf.filters import gmwm_kf, iae, kalman, lowpass, rts, sage_husa, vb
+from gyroakf.io.results import read_npz, save_figure, write_csv
+from gyroakf.pipeline.rulekit import filter_models, run
 
 
 def main(smk):

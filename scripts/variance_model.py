@@ -1,9 +1,10 @@
 """Eq. 1: fit V(w) to Table 1 (w in rad/s), check the order, store both unit forms."""
 import logging
 
-from gyroakf import paper, variance
-from gyroakf.io import read_csv, write_csv, write_json
-from gyroakf.rulekit import run
+from gyroakf.common import paper
+from gyroakf.io.results import read_csv, write_csv, write_json
+from gyroakf.noise import variance
+from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):

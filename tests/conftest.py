@@ -9,9 +9,9 @@ matplotlib.use("Agg")
 
 import pytest  # noqa: E402
 
-from gyroakf import paper  # noqa: E402
-from gyroakf import timeseries as ts  # noqa: E402
-from gyroakf.io import write_json  # noqa: E402
+from gyroakf.common import paper  # noqa: E402
+from gyroakf.io.results import write_json  # noqa: E402
+from gyroakf.noise import timeseries as ts  # noqa: E402
 
 
 @pytest.fixture()

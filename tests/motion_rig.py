@@ -3,7 +3,7 @@ simulator): sinusoids and a ramp, an encoder logged in rpm turning opposite to t
 gyro that lags the encoder by tens of ms, a scale error and rate-dependent white noise."""
 import numpy as np
 
-from gyroakf.units import RPS_PER_DPS
+from gyroakf.common.units import RPS_PER_DPS
 
 FS = 100.0
 DELAY_S = 0.0237  # the gyro lags the encoder

@@ -1,14 +1,14 @@
 """Plain generic-matrix forms of the package's compiled filters: the definitions the tests
 compare the fast, structured code with (not part of the package: nothing else uses them).
 
-State model as in :mod:`gyroakf.kalman`: X_k = Phi X_{k-1} + w_k, z_k = H X_k + v_k.
+State model as in :mod:`gyroakf.filters.kalman`: X_k = Phi X_{k-1} + w_k, z_k = H X_k + v_k.
 """
 
 import numpy as np
 
-from gyroakf import timeseries as ts
-from gyroakf.kalman import initial_state
-from gyroakf.units import RPS_PER_DPS
+from gyroakf.common.units import RPS_PER_DPS
+from gyroakf.filters.steps import initial_state
+from gyroakf.noise import timeseries as ts
 
 
 def kf_reference(z, phi, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0):

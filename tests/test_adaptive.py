@@ -1,4 +1,4 @@
-"""Adaptive filters, RTS smoother, low-pass baselines and the noise MLE (gyroakf.sage_husa,
+"""Adaptive filters, RTS smoother, low-pass baselines and the noise MLE (gyroakf.filters.sage_husa,
 iae, vb, rts, lowpass, mle), against the plain references in tests/reference.py."""
 import numpy as np
 import pytest
@@ -7,8 +7,10 @@ from numpy.polynomial import polynomial as Pn
 from scipy.signal import lfilter
 from statsmodels.tsa.statespace.kalman_filter import KalmanFilter
 
-from gyroakf import iae, kalman, lowpass, mle, paper, rts, sage_husa, vb
-from gyroakf import timeseries as ts
+from gyroakf.common import paper
+from gyroakf.common.units import RPS_PER_DPS
+from gyroakf.filters import iae, kalman, lowpass, mle, rts, sage_husa, steps, vb
+from gyroakf.noise import timeseries as ts
 
 ADAPTIVE = [
     (sage_husa.sage_husa, ref_impl.sage_husa_reference, {"b": 0.97}),
@@ -174,7 +176,7 @@ def test_loglik_matches_statsmodels(burn_in):
     kf.bind(z.reshape(-1, 1))
     kf.design, kf.transition, kf.selection = H, phi, H.T
     kf.state_cov, kf.obs_cov = np.array([[q]]), np.array([[r]])
-    x0, P0 = kalman.initial_state(z[0], m, p0)
+    x0, P0 = steps.initial_state(z[0], m, p0)
     kf.initialize_known(phi @ x0, phi @ P0 @ phi.T + q * H.T @ H)
     kf.loglikelihood_burn = burn_in
     assert mle.kf_loglik(z, coeffs, q, r, p0=p0, burn_in=burn_in) == pytest.approx(kf.loglike(),
@@ -185,7 +187,7 @@ def _rate_logs(seed, coeffs, q, c_true, rates_dps, n):
     rng = np.random.default_rng(seed)
     out = []
     for w in rates_dps:
-        r = Pn.polyval(w * kalman.RPS_PER_DPS, c_true)
+        r = Pn.polyval(w * RPS_PER_DPS, c_true)
         out.append(simulate(rng, coeffs, q, r, n, level=w)[1])
     return out
 
@@ -201,7 +203,7 @@ def test_mle_noise_recovers_q_and_rate_dependent_r():
     assert np.all(np.abs(fit["var_coef_rps"] - c_true) < 3 * fit["var_coef_se"])
     assert fit["q_se"] < 0.05 * q  # and the errors are small enough to mean something
     # Exactly order+1 rates: R at the rates is the per-rate ML variance.
-    r_true = Pn.polyval(np.array(rates) * kalman.RPS_PER_DPS, c_true)
+    r_true = Pn.polyval(np.array(rates) * RPS_PER_DPS, c_true)
     np.testing.assert_allclose(fit["anchor_r_dps2"], r_true, rtol=0.05)
     # The optimum beats the truth in likelihood.
     ll_true = sum(mle.kf_loglik(z, coeffs, q, r, p0=r, burn_in=100) for z, r in zip(zs, r_true))

@@ -5,7 +5,7 @@ import allantools
 import numpy as np
 import pytest
 
-from gyroakf import allan
+from gyroakf.noise import allan, allan_fit, ieee952
 
 TRUTH = {"Q": 0.0, "N": 0.26, "B": 5.1, "K": 20.0}  # arcsec, deg/sqrt(h), deg/h, deg/h/sqrt(h)
 FS, SECONDS, SEEDS = 10.0, 2e4, range(8)
@@ -15,9 +15,9 @@ FS, SECONDS, SEEDS = 10.0, 2e4, range(8)
 def runs():
     out = []
     for seed in SEEDS:
-        y = allan.synthesize(int(SECONDS * FS), FS, TRUTH, np.random.default_rng(seed))
+        y = allan_fit.synthesize(int(SECONDS * FS), FS, TRUTH, np.random.default_rng(seed))
         a = allan.adev(y, FS, allan.log_taus(y.size, FS))
-        out.append((a, allan.fit_noise_terms(a, y.size, FS, "NBK", seed=seed), allan.noise_terms(a)))
+        out.append((a, allan_fit.fit_noise_terms(a, y.size, FS, "NBK", seed=seed), ieee952.noise_terms(a)))
     return out
 
 
@@ -110,9 +110,9 @@ def test_ieee_graphical_reading_is_biased_where_terms_overlap(runs):
 
 
 def test_ieee_reading_on_white_noise_alone():
-    y = allan.synthesize(400_000, 100.0, {"Q": 0.0, "N": 0.26, "B": 0.0, "K": 0.0},
+    y = allan_fit.synthesize(400_000, 100.0, {"Q": 0.0, "N": 0.26, "B": 0.0, "K": 0.0},
                          np.random.default_rng(5))
-    g = allan.noise_terms(allan.adev(y, 100.0, allan.log_taus(y.size, 100.0)))
+    g = ieee952.noise_terms(allan.adev(y, 100.0, allan.log_taus(y.size, 100.0)))
     assert g["N"]["lo"] <= 0.26 <= g["N"]["hi"] and g["N"]["value"] == pytest.approx(0.26, rel=0.02)
     assert np.isnan(g["K"]["value"]) and np.isnan(g["Q"]["value"])
 
@@ -127,7 +127,7 @@ def test_mean_ratio_over_covered_range():
 
 def test_thinned_oadev_agrees_with_exact():
     rng = np.random.default_rng(9)
-    y = rng.normal(0, 0.1, 400_000) + allan.synthesize(400_000, 100.0, {"B": 5.1}, rng)
+    y = rng.normal(0, 0.1, 400_000) + allan_fit.synthesize(400_000, 100.0, {"B": 5.1}, rng)
     taus = allan.log_taus(y.size, 100.0)
     t, exact = allan.oadev(y, 100.0, taus)
     _, thin = allan.oadev(y, 100.0, taus, max_terms=20_000)
@@ -142,8 +142,9 @@ def test_psd_model_gives_the_ieee_allan_variance(term, value):
     fs, size = 10.0, 1 << 22
     f = np.arange(1, size // 2 + 1) * fs / size
     ms = np.array([30, 1000])
-    avar = (allan.psd_model(f, fs, {term: value}) * allan.allan_response(f, fs, ms)).sum(1) * fs / size
-    expected = allan.BASIS[term](ms / fs) * (value * allan.TO_SI[term]) ** 2
+    avar = ((allan_fit.psd_model(f, fs, {term: value}) * allan_fit.allan_response(f, fs, ms)).sum(1)
+            * fs / size)
+    expected = allan_fit.BASIS[term](ms / fs) * (value * ieee952.TO_SI[term]) ** 2
     np.testing.assert_allclose(avar, expected, rtol=0.01)
 
 
@@ -152,8 +153,8 @@ def test_avar_correlation_matches_resimulated_records():
     n, truth = 50_000, {"N": 0.26, "B": 5.1, "K": 20.0}
     taus = allan.log_taus(n, FS)
     rng = np.random.default_rng(3)
-    avar = np.array(allan._time_domain_replicas(taus, n, FS, truth, 60, rng)) ** 2
-    corr = allan.avar_correlation(taus, n, FS, truth)
+    avar = np.array(allan_fit._time_domain_replicas(taus, n, FS, truth, 60, rng)) ** 2
+    corr = allan_fit.avar_correlation(taus, n, FS, truth)
     emp = np.corrcoef(avar.T)
     for lag in (1, 3, 8):
         # 60 records: the sampling error of a correlation r is about (1 - r^2) / sqrt(60)
@@ -168,8 +169,8 @@ def test_avar_domain_intervals_match_time_domain_bootstrap(runs):
     # intervals agree within the percentile noise of 200 time-domain replicas.
     a, _, _ = runs[0]
     n = int(SECONDS * FS)
-    ref = allan.fit_noise_terms(a, n, FS, "NBK", replicas=200, seed=11, domain="time")
-    new = allan.fit_noise_terms(a, n, FS, "NBK", replicas=2000, seed=11)
+    ref = allan_fit.fit_noise_terms(a, n, FS, "NBK", replicas=200, seed=11, domain="time")
+    new = allan_fit.fit_noise_terms(a, n, FS, "NBK", replicas=2000, seed=11)
     for k in "NBK":
         assert new[k]["value"] == ref[k]["value"]
         w_ref, w_new = ref[k]["hi"] - ref[k]["lo"], new[k]["hi"] - new[k]["lo"]
@@ -192,12 +193,12 @@ def test_mean_increment_covariance_matches_the_exact_weights():
     w = np.array([(after[i](j - 2 * m) - 2 * after[i](j - m) + after[i](j)) / (fs * big_m[i])
                   for i, m in enumerate(ms)])
     truth = {"N": 0.26, "Q": 4.0, "K": 200.0}
-    si = {k: v * allan.TO_SI[k] for k, v in truth.items()}
+    si = {k: v * ieee952.TO_SI[k] for k, v in truth.items()}
     dw, rev = np.diff(w, prepend=0.0, append=0.0, axis=1), np.cumsum(w[:, ::-1], axis=1)
     exact = {"N": si["N"] ** 2 * fs * w @ w.T, "Q": (fs * si["Q"]) ** 2 * dw @ dw.T,
              "K": si["K"] ** 2 / fs * rev @ rev.T}
     for k, cov in exact.items():
-        formula = allan.mean_increment_covariance(taus, n, fs, {k: truth[k]})
+        formula = allan_fit.mean_increment_covariance(taus, n, fs, {k: truth[k]})
         np.testing.assert_allclose(np.diag(formula), np.diag(cov), rtol=1e-2, err_msg=k)
         d, de = np.sqrt(np.diag(formula)), np.sqrt(np.diag(cov))
         np.testing.assert_allclose(formula / np.outer(d, d), cov / np.outer(de, de), atol=1e-2, err_msg=k)
@@ -212,10 +213,10 @@ def test_avar_domain_intervals_with_a_ramp_match_time_domain_bootstrap():
     truth, n, fs = {"Q": 4.0, "N": 0.263, "B": 5.0, "K": 192.0, "R": 2900.0}, 720_000, 100.0
     width = {"avar": [], "time": []}
     for seed in range(6):
-        y = allan.synthesize(n, fs, truth, np.random.default_rng([5, seed]))
+        y = allan_fit.synthesize(n, fs, truth, np.random.default_rng([5, seed]))
         a = allan.adev(y, fs, allan.log_taus(n, fs))
         for domain, replicas in (("avar", 1000), ("time", 30)):
-            f = allan.fit_noise_terms(a, n, fs, "QNBKR", replicas=replicas, seed=seed, domain=domain)
+            f = allan_fit.fit_noise_terms(a, n, fs, "QNBKR", replicas=replicas, seed=seed, domain=domain)
             width[domain].append([f[k]["hi"] - f[k]["lo"] for k in "QNBKR"])
             if domain == "avar":
                 assert sum(f[k]["lo"] <= truth[k] <= f[k]["hi"] for k in "QNBKR") >= 4, (seed, f)

@@ -17,10 +17,10 @@ import pytest
 import yaml
 from guards import hang_guard
 
-from gyroakf.__main__ import main
-from gyroakf.io import DataError, write_json
-from gyroakf.messages import short_repr, shorten
-from gyroakf.validation import check_no_shared_values, check_schema, load_dataset_manifest
+from gyroakf.cli.main import main
+from gyroakf.common.errors import DataError, short_repr, shorten
+from gyroakf.io.results import write_json
+from gyroakf.io.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMAS = ROOT / "workflow" / "schemas"
@@ -315,7 +315,7 @@ def test_euroc_header_suggests_the_euroc_format(tmp_path, models, capsys):
 
 
 def test_every_option_has_help_and_its_default(capsys):
-    from gyroakf.__main__ import build_parser
+    from gyroakf.cli.main import build_parser
 
     with pytest.raises(SystemExit):
         main(["filter", "--help"])
@@ -341,10 +341,10 @@ def test_temporary_of_a_killed_writer_is_removed(tmp_path):
     import subprocess
     import sys
 
-    from gyroakf.io import atomic_path, remove_orphaned_temporaries, write_text
+    from gyroakf.io.results import atomic_path, remove_orphaned_temporaries, write_text
 
     out = tmp_path / "tables" / "t.csv"
-    code = ("import sys, time\nfrom gyroakf.io import atomic_path\n"
+    code = ("import sys, time\nfrom gyroakf.io.results import atomic_path\n"
             f"with atomic_path({str(out)!r}, '.csv') as tmp:\n"
             "    open(tmp, 'w').write('partial')\n    print('ready', flush=True)\n    time.sleep(60)\n")
     for sweep in (False, True):
@@ -384,7 +384,7 @@ def rows(n=1500, rate=40.0, fs=100.0, seed=2):
 
 
 def read(path, reader=READER, **kw):
-    from gyroakf.readers import read_log
+    from gyroakf.io.readers import read_log
 
     return read_log(path, reader, kw.pop("fs_hz", 100.0), kw.pop("gyro_unit", "dps"), 100, **kw)
 
@@ -519,7 +519,7 @@ def test_pickled_npy_and_text_named_bag(tmp_path):
 
 
 def test_noise_level_tells_a_unit_mix_up_at_zero_rate():
-    from gyroakf.manifest import noise_level_warning
+    from gyroakf.io.manifest import noise_level_warning
 
     rng = np.random.default_rng(3)
     dps = rng.normal(0.0, 0.14, 6000)  # a static log, deg/s: ARW 0.84 deg/sqrt(h) at 100 Hz
@@ -565,7 +565,8 @@ def test_simulated_log_must_be_csv(tmp_path):
 def test_code_without_the_pipeline_takes_the_schemas_defaults():
     """What the command line and notebooks use when no config is given is what validating a
     config fills in (one written default each)."""
-    from gyroakf import characterize, schemas
+    from gyroakf.common import schemas
+    from gyroakf.experiments import characterize
 
     config = {"datasets": ["a.yaml"]}
     check_schema(config, CONFIG_SCHEMA, "config.yaml")

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from guards import hang_guard
 
-from gyroakf.io import DataError
-from gyroakf.readers import read_log
+from gyroakf.common.errors import DataError
+from gyroakf.io.readers import read_log
 
 FS = 100.0
 N = 300

@@ -5,9 +5,10 @@ import pytest
 import yaml
 from test_io import write_imu_bag
 
-from gyroakf import characterize, kalibr
-from gyroakf.__main__ import main
-from gyroakf.io import DataError
+from gyroakf.cli.main import main
+from gyroakf.common.errors import DataError
+from gyroakf.experiments import characterize
+from gyroakf.noise import kalibr
 
 
 @pytest.mark.parametrize("n_deg_rth,expected", [
@@ -129,7 +130,7 @@ def test_characterize_euroc_three_axes_rate_from_the_stamps(tmp_path, capsys):
 
 
 def test_stamp_rate_is_the_median_step_with_its_jitter():
-    from gyroakf.readers import stamp_rate
+    from gyroakf.io.readers import stamp_rate
 
     # 100 Hz, 20 steps 1 ms off and one 30 ms gap: the median step ignores both
     dt = np.r_[np.full(80, 0.010), np.full(10, 0.009), np.full(10, 0.011), 0.030]

@@ -6,9 +6,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gyroakf import paper, progress
-from gyroakf import variance as V
-from gyroakf.__main__ import main
+from gyroakf.cli import progress
+from gyroakf.cli.main import main
+from gyroakf.common import paper
+from gyroakf.noise import variance as V
 
 
 def log(tmp_path, scale=1.0):
@@ -54,7 +55,7 @@ def test_missing_models(tmp_path, capsys):
 
 
 def test_command_line_columns_are_names_or_indices():
-    from gyroakf.readers import column_spec
+    from gyroakf.io.readers import column_spec
 
     assert column_spec("3") == 3 and column_spec("gz") == "gz" and column_spec(None) is None
 

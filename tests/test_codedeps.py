@@ -14,7 +14,7 @@ import pytest
 import yaml
 from test_workflow import CONFIG, TINY, copy_workflow
 
-from gyroakf import codedeps
+from gyroakf.pipeline import codedeps
 
 ROOT = Path(__file__).resolve().parents[1]
 SRC = ROOT / "src"
@@ -46,12 +46,16 @@ def test_code_inputs_are_the_import_closure(script):
 
 
 def test_every_module_is_in_the_graph_and_paths_are_relative():
-    assert set(codedeps.graph()) == {f.stem for f in PKG.glob("*.py")}
+    files = [f for f in PKG.rglob("*.py") if "__pycache__" not in f.parts]
+    assert {codedeps.module_file(m) for m in codedeps.graph()} == set(files)
     files = codedeps.code_inputs(ROOT / "scripts/filter_run.py", start=ROOT)
     assert all(not os.path.isabs(f) for f in files)
-    # What the hand-written lists missed: kalman imports variance and paper, mle timeseries.
-    assert "src/gyroakf/variance.py" in files and "src/gyroakf/paper.py" in files
-    assert "src/gyroakf/timeseries.py" in codedeps.code_inputs(ROOT / "scripts/mle_noise.py", start=ROOT)
+    # What the hand-written lists missed: kalman imports variance and paper, mle timeseries;
+    # and Python runs each subpackage's __init__ before its modules.
+    assert "src/gyroakf/noise/variance.py" in files and "src/gyroakf/common/paper.py" in files
+    assert {"src/gyroakf/__init__.py", "src/gyroakf/filters/__init__.py"} <= set(files)
+    assert "src/gyroakf/noise/timeseries.py" in codedeps.code_inputs(ROOT / "scripts/mle_noise.py",
+                                                                       start=ROOT)
 
 
 def copy_project(dst: Path) -> Path:
@@ -142,7 +146,7 @@ def test_editing_each_module_reruns_exactly_its_importers(faked, tmp_path):
     scripts = rule_scripts(moved)
     imports = {o: job_imports(j, scripts, moved) for o, j in jobs.items()}
     pkg = moved / "src/gyroakf"
-    for f in sorted(pkg.glob("*.py")) + [pkg / "data/reported_numbers.yaml"]:
+    for f in sorted(pkg.rglob("*.py")) + [pkg / "data/reported_numbers.yaml"]:
         name = str(f.relative_to(moved))
         expected = {o for o in jobs if name in imports[o]}
         while True:  # and everything downstream
@@ -162,7 +166,7 @@ def test_editing_each_module_reruns_exactly_its_importers(faked, tmp_path):
 
 
 def run_loglik(src: Path) -> float:
-    code = ("import numpy as np; from gyroakf import mle; "
+    code = ("import numpy as np; from gyroakf.filters import mle; "
             "z = np.sin(np.arange(500) / 7.0) + np.cos(np.arange(500) / 3.0); "
             "print(repr(mle.kf_loglik(z, [1.2, -0.3], 0.01, 0.02, p0=0.05)), "
             "repr(mle.kf_loglik(z, [1.2, -0.3], 0.02, 0.02, p0=0.05)))")
@@ -174,30 +178,53 @@ def run_loglik(src: Path) -> float:
 
 @pytest.mark.slow
 def test_compiled_code_follows_an_edit_of_an_inlined_function(tmp_path):
-    """mle's compiled likelihood inlines kalman.predict_step. Doubling q inside predict_step
+    """mle's compiled likelihood inlines steps.predict_step. Doubling q inside predict_step
     must give, from the on-disk cache, the likelihood of the original code at 2 q."""
     shutil.copytree(SRC, tmp_path / "src", ignore=shutil.ignore_patterns("__pycache__"))
     ll_q, ll_2q = run_loglik(tmp_path / "src")
-    kalman = tmp_path / "src/gyroakf/kalman.py"
-    text = kalman.read_text()
+    steps = tmp_path / "src/gyroakf/filters/steps.py"
+    text = steps.read_text()
     assert text.count("    p00 = q\n") == 1
-    kalman.write_text(text.replace("    p00 = q\n", "    p00 = 2.0 * q\n"))
+    steps.write_text(text.replace("    p00 = q\n", "    p00 = 2.0 * q\n"))
     assert run_loglik(tmp_path / "src")[0] == ll_2q != ll_q
 
 
 def test_the_kept_graph_follows_an_edit(tmp_path, monkeypatch):
     pkg = tmp_path / "gyroakf"
     (pkg / "data").mkdir(parents=True)
+    (pkg / "s").mkdir()
     (pkg / "data" / "numbers.yaml").write_text("x: 1\n")
-    (pkg / "a.py").write_text("from . import b\n")
-    (pkg / "b.py").write_text("X = 1\n")
+    (pkg / "s" / "__init__.py").write_text("")
+    (pkg / "s" / "a.py").write_text("from . import b\n")
+    (pkg / "s" / "b.py").write_text("X = 1\n")
+    (pkg / "c.py").write_text("def f():\n    from gyroakf.s.a import X\n")
     monkeypatch.setattr(codedeps, "PKG_DIR", pkg)
-    for expected in ({"a": {"b", "__init__"}, "b": {"__init__"}},  # parsed, then kept
-                     {"a": {"b", "__init__"}, "b": {"__init__"}}):  # read back
+    graph = {"s": {"__init__"}, "s.a": {"s.b", "s", "__init__"}, "s.b": {"s", "__init__"},
+             "c": {"s.a", "s", "__init__"}}
+    for expected in (graph, graph):  # parsed, then kept
         codedeps.graph.cache_clear()
         assert codedeps.graph() == expected
     assert len(list((pkg / "__pycache__").glob("codedeps-*.json"))) == 1
-    (pkg / "b.py").write_text('PATH = "numbers.yaml"\n')
+    (pkg / "s" / "b.py").write_text('PATH = "numbers.yaml"\n')
     codedeps.graph.cache_clear()
-    assert codedeps.graph()["b"] == {"__init__", "data/numbers.yaml"}
+    assert codedeps.graph()["s.b"] == {"s", "__init__", "data/numbers.yaml"}
+    codedeps.graph.cache_clear()
+
+
+def test_an_import_of_no_module_stops_naming_the_script(tmp_path, monkeypatch):
+    pkg = tmp_path / "gyroakf"
+    (pkg / "s").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "s" / "__init__.py").write_text("")
+    (pkg / "s" / "a.py").write_text("def f():\n    from gyroakf.kalman import x\n")
+    script = tmp_path / "job.py"
+    script.write_text("import gyroakf\nfrom gyroakf.s import a\n")
+    monkeypatch.setattr(codedeps, "PKG_DIR", pkg)
+    codedeps.graph.cache_clear()
+    with pytest.raises(ValueError, match=r"job.py: imports gyroakf.kalman, which is no module"):
+        codedeps.code_inputs(script, start=tmp_path)
+    (pkg / "s" / "a.py").write_text("X = 1\n")
+    codedeps.graph.cache_clear()
+    assert codedeps.code_inputs(script, start=tmp_path) == [
+        "gyroakf/__init__.py", "gyroakf/s/__init__.py", "gyroakf/s/a.py"]
     codedeps.graph.cache_clear()

@@ -49,8 +49,8 @@ def test_the_example_manifests_are_valid():
     """The manifests a newcomer copies from the README and the docs pass the schema."""
     import re
 
-    from gyroakf.schemas import SCHEMA_DIR
-    from gyroakf.validation import check_schema
+    from gyroakf.common.schemas import SCHEMA_DIR
+    from gyroakf.io.validation import check_schema
 
     for page in ("README.md", "docs/own-gyroscope.md"):
         (example,) = re.findall(r"```yaml\n(name: my-gyro.*?)```", (ROOT / page).read_text(), re.S)
@@ -58,7 +58,7 @@ def test_the_example_manifests_are_valid():
 
 
 def test_cli_reference_lists_every_option():
-    from gyroakf.__main__ import build_parser
+    from gyroakf.cli.main import build_parser
 
     text = gyroakf_docs.cli_reference()
     sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))

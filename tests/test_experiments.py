@@ -1,9 +1,10 @@
-"""The experiments' stage functions (gyroakf.experiments) on cases with known answers."""
+"""The experiments' stage functions (gyroakf.experiments.paper_runs) on cases with known answers."""
 import numpy as np
 import pytest
 
-from gyroakf import characterize, experiments, kalman, metrics
-from gyroakf.units import DPH_PER_DPS
+from gyroakf.common.units import DPH_PER_DPS
+from gyroakf.experiments import characterize, metrics, paper_runs
+from gyroakf.filters import kalman
 
 FS = 100.0
 
@@ -25,7 +26,7 @@ def test_constant_rate_gives_the_analytic_kf_ratio_on_white_noise():
     kf, akf, r_akf = kalman.kf_and_akf(z, kalman.model_dict([1.0], q, [r], 1e-4, r))
     run = {"log": "c40", "model_source": "fitted", "rate_dps": 40.0, "raw": z, "kf": kf, "akf": akf,
            "r_static": r, "r_akf": r_akf, "rate_source": "estimate"}
-    rows = experiments.constant_rate(run, FS, burn_in_s=10.0, movmean_window_s=10.0)
+    rows = paper_runs.constant_rate(run, FS, burn_in_s=10.0, movmean_window_s=10.0)
     assert [x["metric"] for x in rows] == ["var", "var_detrended", "var_movmean"]
     var = rows[0]
     assert var["n"] == z.size - 1000 and var["burn_in_s"] == 10.0 and var["log"] == "c40"
@@ -41,7 +42,7 @@ def test_constant_rate_drops_the_burn_in_and_scales_exactly():
     raw[:100] = 1e6  # the transient: must not reach any number
     run = {"log": "a", "model_source": "paper", "rate_dps": 0.0, "raw": raw, "kf": 0.5 * raw,
            "akf": 0.25 * raw, "r_static": 1.0, "r_akf": np.ones(5000), "rate_source": "estimate"}
-    for row in experiments.constant_rate(run, FS, 1.0, 2.0):  # every definition is linear in y
+    for row in paper_runs.constant_rate(run, FS, 1.0, 2.0):  # every definition is linear in y
         assert row["kf_over_raw"] == pytest.approx(0.25, rel=1e-12)
         assert row["akf_over_raw"] == pytest.approx(0.0625, rel=1e-12)
         assert row["akf_over_kf"] == pytest.approx(0.25, rel=1e-12)
@@ -54,7 +55,7 @@ def test_changing_rate_separates_lag_bias_and_noise():
     noise = np.random.default_rng(7).normal(0, 0.1, t.size)
     run = {"log": "ch", "model_source": "fitted", "ref": ref, "raw": ref + noise,
            "kf": metrics.shift(ref, 5.0), "akf": ref + 0.5}
-    rows = {x["series"]: x for x in experiments.changing_rate(run, FS, 1.0, max_lag_s=0.3)}
+    rows = {x["series"]: x for x in paper_runs.changing_rate(run, FS, 1.0, max_lag_s=0.3)}
     assert rows["raw"]["err_var"] == pytest.approx(0.01, rel=0.1) and rows["raw"]["err_var_over_raw"] == 1
     assert rows["kf"]["lag_samples"] == pytest.approx(5.0, abs=0.05)
     assert rows["kf"]["lag_ms"] == pytest.approx(50.0, abs=0.5)
@@ -63,24 +64,24 @@ def test_changing_rate_separates_lag_bias_and_noise():
     assert {x["status"] for x in rows.values()} == {"ok"}
     # a delay beyond the 30-sample search window, on a noisier gyro (not 100x the raw error)
     slow = dict(run, raw=ref + 10 * noise, kf=metrics.shift(ref, 40.0))
-    kf = next(x for x in experiments.changing_rate(slow, FS, 1.0, 0.3) if x["series"] == "kf")
+    kf = next(x for x in paper_runs.changing_rate(slow, FS, 1.0, 0.3) if x["series"] == "kf")
     assert kf["status"] == "lag at search limit"
 
 
 def test_summary_over_logs():
     rows = [{"model_source": "fitted", "metric": "var", "kf_over_raw": v, "akf_over_raw": v / 2,
              "akf_over_kf": 0.5} for v in (0.2, 0.4)]
-    s = {x["ratio"]: x for x in experiments.summary(rows)}
+    s = {x["ratio"]: x for x in paper_runs.summary(rows)}
     assert s["kf_over_raw"] == {"model_source": "fitted", "metric": "var", "ratio": "kf_over_raw",
                                 "logs": 2, "mean": pytest.approx(0.3), "min": 0.2, "max": 0.4}
     changing = [{"model_source": "fitted", "series": s, "err_var_over_raw": v, "lag_ms": 10.0}
                 for s, v in (("raw", 1.0), ("kf", 0.5), ("akf", 0.25))]
-    assert [x["series"] for x in experiments.summary(changing)] == ["kf", "kf", "akf", "akf"]
+    assert [x["series"] for x in paper_runs.summary(changing)] == ["kf", "kf", "akf", "akf"]
 
 
 def test_adev_ratios_over_each_range():
     tau = np.array([0.01, 0.1, 1.0, 10.0, 100.0])
-    rows = experiments.adev_ratios(tau, np.ones(5), np.array([0.5, 0.5, 0.5, 2.0, 2.0]),
+    rows = paper_runs.adev_ratios(tau, np.ones(5), np.array([0.5, 0.5, 0.5, 2.0, 2.0]),
                                    [[0.01, 1.0], [10.0, 1000.0], [2000.0, 3000.0]])
     assert rows[0] == {"tau_lo_s": 0.01, "tau_hi_s": 1.0, "covered_lo_s": 0.01, "covered_hi_s": 1.0,
                        "akf_over_kf_adev": 0.5}
@@ -95,7 +96,7 @@ def test_allan_analysis_of_white_noise():
     y = np.random.default_rng(8).normal(0, sigma, 100_000)
     kf = np.random.default_rng(9).normal(0, sigma, y.size)
     cfg = characterize.ALLAN_DEFAULTS | {"bootstrap_replicas": 20}
-    a = experiments.allan_analysis({"raw": y, "fitted_kf": kf, "fitted_akf": 0.5 * kf}, FS, cfg)
+    a = paper_runs.allan_analysis({"raw": y, "fitted_kf": kf, "fitted_akf": 0.5 * kf}, FS, cfg)
     assert list(a["series"]) == ["raw", "fitted_kf", "fitted_akf"]
     n = a["series"]["raw"]["fit"]["N"]["value"]
     assert n == pytest.approx(60 * sigma / np.sqrt(FS), rel=0.05)
@@ -103,16 +104,16 @@ def test_allan_analysis_of_white_noise():
     assert first["model_source"] == "fitted" and first["akf_over_kf_adev"] == pytest.approx(0.5, rel=1e-12)
     assert first["covered_lo_s"] == pytest.approx(0.01) and first["covered_hi_s"] == pytest.approx(1.0)
     with pytest.raises(ValueError, match="Allan taus"):
-        experiments.allan_analysis({"raw": y[:20]}, FS, cfg)
+        paper_runs.allan_analysis({"raw": y[:20]}, FS, cfg)
     # A result given for a series is used as it is, the others computed as before; one of
     # other samples (here the KF's) is refused.
-    given = experiments.allan_analysis({"raw": y, "fitted_kf": kf, "fitted_akf": 0.5 * kf}, FS, cfg,
+    given = paper_runs.allan_analysis({"raw": y, "fitted_kf": kf, "fitted_akf": 0.5 * kf}, FS, cfg,
                                        {"raw": a["series"]["raw"]})
     assert given["series"]["raw"] is a["series"]["raw"]
     np.testing.assert_equal(given["ratios"], a["ratios"])
     for other in (a["series"]["fitted_kf"], a["series"]["raw"] | {"n": y.size - 1}):
         with pytest.raises(ValueError, match="raw result given is not of these 100000 samples"):
-            experiments.allan_analysis({"raw": y, "fitted_kf": kf, "fitted_akf": 0.5 * kf}, FS, cfg,
+            paper_runs.allan_analysis({"raw": y, "fitted_kf": kf, "fitted_akf": 0.5 * kf}, FS, cfg,
                                        {"raw": other})
 
 

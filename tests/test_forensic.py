@@ -4,7 +4,10 @@ import copy
 import numpy as np
 import pytest
 
-from gyroakf import forensic, kalman, paper, timeseries, variance
+from gyroakf.common import paper
+from gyroakf.filters import kalman
+from gyroakf.noise import timeseries, variance
+from gyroakf.report import forensic, forensic_summary
 
 PAPER = paper.numbers()
 FS = 100
@@ -124,7 +127,7 @@ def test_verdicts_and_summary(model, data):
                    "continuous_changing_rate.kf_error_variance"):
         assert status[number] == "as written"
     assert status["long_term_40dps_2h.tau_100_to_1000_s"] == "none"
-    table, sentences, md = forensic.hypotheses({"toy": rows}, {"toy": "toy"}, paper, 0.1, [],
+    table, sentences, md = forensic_summary.hypotheses({"toy": rows}, {"toy": "toy"}, paper, 0.1, [],
                                                {"toy": {"kf": model["r_static"]}})
     n_written = sum(s == "as written" for s in status.values())
     assert f"reproduces {n_written} of the {len(vs)}" in sentences[0]
@@ -135,6 +138,6 @@ def test_verdicts_and_summary(model, data):
 
 def test_a_number_no_parameter_moves_is_flagged():
     flat = {"reach": (0.9995, 1.0), "target": 0.99}
-    assert "does not discriminate" in forensic._flat_text(flat, 0.1)
-    assert forensic._flat_text(dict(flat, reach=(0.5, 1.0)), 0.1) == ""
-    assert forensic._flat_text(dict(flat, reach=None), 0.1) == ""
+    assert "does not discriminate" in forensic_summary._flat_text(flat, 0.1)
+    assert forensic_summary._flat_text(dict(flat, reach=(0.5, 1.0)), 0.1) == ""
+    assert forensic_summary._flat_text(dict(flat, reach=None), 0.1) == ""

@@ -5,7 +5,8 @@ nothing (a GM is not an IEEE 952 term)."""
 import numpy as np
 import pytest
 
-from gyroakf import characterize, gmwm, wavelet
+from gyroakf.experiments import characterize
+from gyroakf.noise import gmwm, wavelet
 
 FS, N = 100.0, 200_000
 N_LONG = 720_000  # 2 h, the default dataset's long log: a 50 s GM needs it

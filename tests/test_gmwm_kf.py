@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 from reference import statespace_reference
 
-from gyroakf import gmwm, gmwm_kf, kalman
-from gyroakf.units import RPS_PER_DPS
+from gyroakf.common.units import RPS_PER_DPS
+from gyroakf.filters import gmwm_kf, kalman
+from gyroakf.noise import gmwm
 
 FS = 100.0
 FULL = [("WN", "sigma2", 4e-3), ("QN", "q2", 2e-3), ("GM1", "sigma2", 1e-3), ("GM1", "tau_s", 0.5),

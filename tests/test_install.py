@@ -77,5 +77,5 @@ def test_wheel_installs_a_working_command(installed, tmp_path):
     assert doc["update_rate"] == fs
     assert doc["gyroscope_noise_density"] == pytest.approx(truth, rel=0.1)
     # the schemas' defaults come from the package data
-    run([str(installed / "python"), "-c", "from gyroakf import schemas; schemas.defaults('allan')"],
+    run([str(installed / "python"), "-c", "from gyroakf.common import schemas; schemas.defaults('allan')"],
         cwd=tmp_path, env=env)

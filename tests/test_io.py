@@ -5,9 +5,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gyroakf.io import DataError, read_csv, write_columns_csv, write_csv
-from gyroakf.manifest import check_manifest, log_table
-from gyroakf.readers import read_log
+from gyroakf.common.errors import DataError
+from gyroakf.io.manifest import check_manifest, log_table
+from gyroakf.io.readers import read_log
+from gyroakf.io.results import read_csv, write_columns_csv, write_csv
 
 READER = {"delimiter": ",", "header": True, "gyro_column": "rate_dps", "time_column": "t_s",
           "time_tick_s": 1.0, "time_tolerance": 0.2}
@@ -204,7 +205,7 @@ def test_euroc_layout(tmp_path):
 
 
 def test_commanded_rate_and_unit_disagreement():
-    from gyroakf.manifest import check_commanded_rate
+    from gyroakf.io.manifest import check_commanded_rate
 
     check_commanded_rate("a.csv", 40.3, 40.0, 1.0, "dps")  # within tolerance
     with pytest.raises(DataError, match=r"a.csv: mean rate 35 deg/s is far from the commanded 40"):
@@ -299,7 +300,7 @@ def test_write_csv_of_no_rows_is_the_header(tmp_path):
     assert {k: v.size for k, v in read_csv(tmp_path / "rows.csv").items()} == {"a": 0, "b": 0}
 
 
-# The rule scripts that read and write their tables with gyroakf.io alone.
+# The rule scripts that read and write their tables with gyroakf.io.results alone.
 LIGHT_SCRIPTS = ("table1", "data_quality", "variance_model", "residual_variance", "ar_order_selection",
                  "arima_model", "fig1", "fig4", "mle_noise", "experiments", "forensic", "monte_carlo",
                  "stationarity")
@@ -327,8 +328,9 @@ def test_light_jobs_import_neither_pandas_nor_statsmodels():
 RUN_JOB = """
 import atexit, logging, os, sys, threading, time
 from types import SimpleNamespace
-from gyroakf.io import DataError, write_text
-from gyroakf.rulekit import run
+from gyroakf.common.errors import DataError
+from gyroakf.io.results import write_text
+from gyroakf.pipeline.rulekit import run
 out, case = sys.argv[1], sys.argv[2]
 atexit.register(lambda: print("exit handlers ran"))
 _exit = os._exit

@@ -6,7 +6,8 @@ import subprocess
 import sys
 
 JOB = """
-from gyroakf import jit, rts, sage_husa
+from gyroakf.common import jit
+from gyroakf.filters import rts, sage_husa
 jit.ensure_compiled([3], rts.rts_smoother)
 jit.ensure_compiled([3, 5], sage_husa.sage_husa)
 fs = [rts.rts_core(3), sage_husa._sage_husa_core]
@@ -30,7 +31,9 @@ def test_two_jobs_on_a_cold_cache_compile_each_kernel_once(tmp_path):
 BLAS_JOB = """
 import sys
 import numpy as np
-from gyroakf import allan, jit, kalman
+from gyroakf.common import jit
+from gyroakf.filters import kalman
+from gyroakf.noise import allan
 jit.ensure_compiled([4], kalman.kf_and_akf, allan.oadev)
 print("scipy.linalg" in sys.modules)
 @jit.numba.njit
@@ -42,7 +45,7 @@ print(dot(np.ones(3), np.arange(3.0)), "scipy.linalg" in sys.modules)
 
 def test_kernels_run_without_scipy_linalg_and_blas_still_works():
     """numba's BLAS probe (an import of scipy.linalg, a third of a second) is skipped when the
-    package's kernels run (:mod:`gyroakf.jit`), and a kernel that calls BLAS still gets it."""
+    package's kernels run (:mod:`gyroakf.common.jit`), and a kernel that calls BLAS still gets it."""
     out = subprocess.run([sys.executable, "-c", BLAS_JOB], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "3.0", "True"], out.stdout
 
@@ -59,10 +62,10 @@ def test_no_kernel_calls_what_the_blas_probe_decides():
     from numba.core.dispatcher import Dispatcher
 
     import gyroakf
-    from gyroakf import kalman, mle, rts
+    from gyroakf.filters import kalman, mle, rts
 
-    mods = [importlib.import_module(f"gyroakf.{m.name}") for m in pkgutil.iter_modules(gyroakf.__path__)
-            if m.name not in ("__main__", "cli_characterize")]
+    mods = [importlib.import_module(m.name) for m in pkgutil.walk_packages(gyroakf.__path__, "gyroakf.")
+            if not m.name.startswith(("gyroakf.__main__", "gyroakf.cli"))]
     kernels = {f for mod in mods for f in vars(mod).values() if isinstance(f, Dispatcher)}
     kernels |= {kalman.kf_core(3), rts.rts_core(3), mle.loglik_core(3)}
     calls = [f.py_func.__name__ for f in kernels

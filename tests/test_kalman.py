@@ -4,8 +4,9 @@ import pytest
 from reference import kf_reference
 from scipy.linalg import solve_discrete_are
 
-from gyroakf import kalman, paper
-from gyroakf import timeseries as ts
+from gyroakf.common import paper
+from gyroakf.filters import kalman
+from gyroakf.noise import timeseries as ts
 
 
 def random_stable_model(rng, n, d):
@@ -57,7 +58,7 @@ def test_long_input_stays_finite_and_matches():
 
 @pytest.mark.parametrize("seed,n,d", [(20, 3, 1), (21, 10, 1), (22, 2, 2)])
 def test_fixed_r_holds_the_steady_state_gain_without_changing_the_filter(seed, n, d):
-    """With R fixed the core holds the gain once P stops changing (kalman.STEADY_RTOL):
+    """With R fixed the core holds the gain once P stops changing (steps.STEADY_RTOL):
     the estimate and the held P must stay the plain-matrix recursion's."""
     rng = np.random.default_rng(seed)
     coeffs = random_stable_model(rng, n, d)

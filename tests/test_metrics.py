@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from gyroakf import ingest, metrics
+from gyroakf.experiments import metrics
+from gyroakf.io import ingest
 
 
 def test_lag_of_a_delayed_ramp_profile():

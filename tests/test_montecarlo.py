@@ -2,7 +2,9 @@
 import numpy as np
 import pytest
 
-from gyroakf import montecarlo, paper, simulate
+from gyroakf.common import paper
+from gyroakf.experiments import montecarlo
+from gyroakf.io import simulate
 
 RATES = [-150, -40, -5, 5, 40, 150]
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from motion_rig import BIAS, DELAY_S, FS, SCALE, motion_log, profiles, true_var_dps2
 
-from gyroakf import calibration as C
-from gyroakf import variance as V
+from gyroakf.io import calibration as C
+from gyroakf.noise import variance as V
 
 
 @pytest.fixture(scope="module")
@@ -122,7 +122,7 @@ def test_delay_consistency():
 
 
 def test_report_states_one_delay_or_several():
-    from gyroakf.reproduction import delay_lines
+    from gyroakf.report.sections import delay_lines
     cal = [{"log": f"changing_{i}", "delay_ms": d, "delay_se_ms": 0.1, "hold_delay_ms": 10.0}
            for i, d in enumerate((23.7, 23.8))]
     text = " ".join(delay_lines(cal))
@@ -135,15 +135,15 @@ def test_report_states_one_delay_or_several():
 def test_causes_come_from_the_decomposition():
     """A filter that smooths the noise but lags: the lag is named, and the lag-removed error
     shows the noise reduction apart from it."""
-    from gyroakf import experiments
-    from gyroakf.reproduction import cause_note
+    from gyroakf.experiments import paper_runs
+    from gyroakf.report.reproduction import cause_note
     rng = np.random.default_rng(8)
     t = np.arange(3000) / FS
     ref = 100 * np.sin(2 * np.pi * 0.5 * t)
     raw = ref + rng.normal(0, 1.0, t.size)
     lagged = np.interp(t - 0.05, t, ref) + rng.normal(0, 0.2, t.size)  # 50 ms late, 5x less noise
     run = {"log": "c", "model_source": "fitted", "raw": raw, "kf": lagged, "akf": lagged, "ref": ref}
-    rows = {r["series"]: r for r in experiments.changing_rate(run, FS, 0.0, 0.2)}
+    rows = {r["series"]: r for r in paper_runs.changing_rate(run, FS, 0.0, 0.2)}
     kf = rows["kf"]
     assert kf["lag_ms"] == pytest.approx(50, abs=1) and kf["err_var_over_raw"] > 1
     assert kf["lag_removed_over_raw"] == pytest.approx(0.04, rel=0.2)
@@ -157,7 +157,7 @@ def test_causes_come_from_the_decomposition():
 def test_quantisation_is_set_against_the_residual_not_the_motion():
     """A motion log quantised at 0.5 deg/s with 0.2 deg/s of noise: against the motion's spread
     the step looks negligible; against the residual it is 2.5 noise standard deviations."""
-    from gyroakf import quality as Q
+    from gyroakf.io import quality as Q
     rng = np.random.default_rng(9)
     t, gyro, enc, _ = motion_log(profiles()[0], rng, bias=0.0)
     ref = -6 * enc

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from gyroakf import notebook
+from gyroakf.pipeline import notebook
 
 ROOT = Path(__file__).resolve().parents[1]
 

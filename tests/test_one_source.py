@@ -1,15 +1,16 @@
-"""One home each: no paper number outside gyroakf.paper (and its data file), no unit factor
-outside gyroakf.units. Docstrings and comments may quote them; code and output text may not."""
+"""One home each: no paper number outside gyroakf.common.paper (and its data file), no unit factor
+outside gyroakf.common.units. Docstrings and comments may quote them; code and output text may not."""
 import ast
 import re
 from pathlib import Path
 
 import pytest
 
-from gyroakf import codedeps, paper
+from gyroakf.common import paper
+from gyroakf.pipeline import codedeps
 
 ROOT = Path(__file__).resolve().parents[1]
-CODE = sorted([*ROOT.glob("src/gyroakf/*.py"), *ROOT.glob("scripts/*.py"),
+CODE = sorted([*ROOT.glob("src/gyroakf/**/*.py"), *ROOT.glob("scripts/*.py"),
                *ROOT.glob("workflow/rules/*.smk"), *ROOT.glob("notebooks/*.ipynb")])
 
 
@@ -64,7 +65,8 @@ def code_constants(path: Path):
             yield n.lineno, n.value
 
 
-@pytest.mark.parametrize("path", [p for p in CODE if p.name != "paper.py"], ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [p for p in CODE if p.name != "paper.py"],
+                         ids=lambda p: str(p.relative_to(ROOT)))
 def test_no_paper_number_outside_its_home(path):
     bad = []
     for line, v in code_constants(path):
@@ -84,7 +86,7 @@ NOT_UNITS = {"mle.py": {1000.0}}  # the likelihood's penalty weight outside the 
 
 
 @pytest.mark.parametrize("path", [p for p in CODE if p.name != "units.py" and p.suffix != ".smk"],
-                         ids=lambda p: p.name)
+                         ids=lambda p: str(p.relative_to(ROOT)))
 def test_no_unit_factor_outside_units(path):
     tree = ast.parse(python_source(path))
     bad = [n.lineno for n in ast.walk(tree) if isinstance(n, ast.Constant)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from gyroakf.plotting import envelope
+from gyroakf.experiments.plotting import envelope
 
 
 @pytest.mark.parametrize("n", [2_001, 2_999, 20_001, 720_000])

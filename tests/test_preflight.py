@@ -1,4 +1,4 @@
-"""Issue 31: the up-front check (gyroakf.preflight), outliers, short records, bounded memory,
+"""Issue 31: the up-front check (gyroakf.io.preflight), outliers, short records, bounded memory,
 content tracking, and the one-line errors that replaced tracebacks."""
 import gzip
 import os
@@ -13,11 +13,14 @@ import pandas as pd
 import pytest
 import yaml
 
-from gyroakf import allan, characterize, preflight, quality, schemas
-from gyroakf.__main__ import main
-from gyroakf.io import DataError
-from gyroakf.readers import read_log, sample_place
-from gyroakf.validation import check_finite, load_dataset_manifest, resolve_data_dir
+from gyroakf.cli.main import main
+from gyroakf.common import schemas
+from gyroakf.common.errors import DataError
+from gyroakf.experiments import characterize
+from gyroakf.io import preflight, quality
+from gyroakf.io.readers import read_log, sample_place
+from gyroakf.io.validation import check_finite, load_dataset_manifest, resolve_data_dir
+from gyroakf.noise import allan_fit, ieee952
 
 CFG = {"timeseries": {"d": 1, "max_ar_order": 10}, "experiments": {"burn_in_s": 1.0, "max_lag_s": 2.0},
        "allan": {"max_tau_fraction": 0.1}}
@@ -60,8 +63,8 @@ def test_a_gzip_bomb_is_refused_within_seconds_and_little_memory(tmp_path):
     assert bomb.stat().st_size < 20e6
     code = textwrap.dedent(f"""
         import resource, sys, time
-        from gyroakf.io import DataError
-        from gyroakf.readers import read_log
+        from gyroakf.common.errors import DataError
+        from gyroakf.io.readers import read_log
         base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         t = time.time()
         try:
@@ -126,7 +129,7 @@ def test_a_time_window_counts_its_own_samples(tmp_path):
 
 
 def test_window_counts_agree_with_ingest():
-    from gyroakf.segments import window_mask
+    from gyroakf.io.segments import window_mask
 
     n, fs = 250, 100.0
     for a in np.round(np.arange(0, 3, 0.03), 2):
@@ -218,7 +221,7 @@ def test_a_units_row_after_the_header_is_skipped_and_lines_still_count(tmp_path)
     assert read_log(p, reader, 100.0, "dps", 100)["rate_dps"].size == 200
     assert sample_place(reader, 0) == "line 3" and sample_place({"format": "npy"}, 5) == "sample 5"
     assert preflight.data_rows(preflight.scan_text(p, 1)["rows"], reader) == 200
-    from gyroakf.manifest import check_manifest
+    from gyroakf.io.manifest import check_manifest
 
     with pytest.raises(DataError, match=r"m.yaml: reader.skip_rows_after_header needs a header"):
         check_manifest({"constant_rate_logs": [{"rate_dps": 0, "files": ["a.csv"]}],
@@ -290,7 +293,7 @@ def test_a_vibration_hump_is_no_floor():
 
 def test_a_record_that_shows_the_floor_reads_b():
     fs, n = 100.0, 360_000
-    y = allan.synthesize(n, fs, {"N": 0.1, "B": 20.0, "K": 2.0}, np.random.default_rng(2))  # flat 1-700 s
+    y = allan_fit.synthesize(n, fs, {"N": 0.1, "B": 20.0, "K": 2.0}, np.random.default_rng(2))  # flat 1-700 s
     r = characterize.series_noise(y, fs, {"bootstrap_replicas": 5})
     assert r["ieee952"]["B"]["status"] == "read" and r["ieee952"]["N"]["status"] == "read"
     assert not [s for s in characterize.short_record_notes(r, fs) if s.startswith("B")]
@@ -300,10 +303,10 @@ def test_a_slope_region_below_min_points_is_not_a_reading():
     taus = np.geomspace(0.01, 100, 61)
     dev = np.where(taus < 0.1, 0.001 / taus, 0.01 / np.sqrt(taus / 0.1))  # Q, then white noise
     a = {"tau_s": taus, "adev_dps": dev, "lo_dps": dev * 0.9, "hi_dps": dev * 1.1, "edf": np.full(61, 100.0)}
-    p = allan.noise_terms(a, min_points=1)["Q"]["points"]
+    p = ieee952.noise_terms(a, min_points=1)["Q"]["points"]
     assert p >= 2
-    assert allan.noise_terms(a, min_points=p)["Q"]["status"] == "read"
-    q = allan.noise_terms(a, min_points=p + 1)["Q"]
+    assert ieee952.noise_terms(a, min_points=p)["Q"]["status"] == "read"
+    q = ieee952.noise_terms(a, min_points=p + 1)["Q"]
     assert q["status"] == "not resolved" and np.isnan(q["value"])
 
 
@@ -346,7 +349,7 @@ def test_characterize_into_a_folder_that_cannot_be_made(tmp_path, capsys):
 
 
 def test_characterize_into_a_read_only_folder(tmp_path, capsys, monkeypatch):
-    import gyroakf.cli_characterize as cli
+    import gyroakf.cli.characterize as cli
 
     rng = np.random.default_rng(1)
     p = tmp_path / "log.csv"
@@ -386,7 +389,7 @@ def test_characterize_warns_that_a_short_record_bounds_b(tmp_path, capsys):
      "reference must be a column of its own"),
 ])
 def test_columns_that_contradict_each_other(reader, changing, message):
-    from gyroakf.manifest import check_manifest
+    from gyroakf.io.manifest import check_manifest
 
     m = {"constant_rate_logs": [{"rate_dps": 0, "files": ["a.csv"]}], "reader": reader,
          "changing_rate_logs": changing,

@@ -43,7 +43,7 @@ def test_adis16405_allan_matches_datasheet_class(run):
 
 
 def test_adis16405_imu_yaml_three_axes_agrees_with_its_noise_terms(run):
-    from gyroakf import kalibr
+    from gyroakf.noise import kalibr
 
     r = run / "adis16405-static"
     doc = yaml.safe_load((r / "models/imu.yaml").read_text())

@@ -3,8 +3,11 @@ import mdtable
 import pytest
 from mdtable import has_cells
 
-from gyroakf import markdown, metrics, paper, variance
-from gyroakf import reproduction as rep
+from gyroakf.common import paper
+from gyroakf.experiments import metrics
+from gyroakf.noise import variance
+from gyroakf.report import markdown, sections
+from gyroakf.report import reproduction as rep
 
 
 @pytest.fixture()
@@ -67,7 +70,7 @@ def test_baselines_section_compares_with_lowpass_at_equal_lag():
     rows = [{"model_source": "paper", "filter": f, "constant_var_ratio": v, "changing_lag_ms": lag,
              "changing_err_var_ratio": 0.9}
             for f, v, lag in (("kf", 0.05, 28.0), ("akf", 0.05, 31.0), ("lowpass_iir", 0.04, 30.0))]
-    text = "\n".join(rep.baselines_section(rows))
+    text = "\n".join(sections.baselines_section(rows))
     assert has_cells(text, "paper", "IIR low-pass at the A-KF's lag", "0.04", "0.9", "30")
     assert "a first-order low-pass leaves 0.04" in text and "the A-KF is worse" in text
 
@@ -77,7 +80,7 @@ def test_replication_section_says_whether_akf_differs():
                 "lo": 0.995, "hi": 0.997, "akf_differs_from_kf": True},
                {"quantity": "constant_fitted_akf_over_kf", "replicates": 50, "mean": 0.997,
                 "lo": 0.98, "hi": 1.01, "akf_differs_from_kf": False}]
-    text = "\n".join(rep.replication_section(summary))
+    text = "\n".join(sections.replication_section(summary))
     assert has_cells(text, "constant rate (Table 2)", "paper", "0.996000", "0.995000 - 0.997000", "yes")
     assert has_cells(text, "constant rate (Table 2)", "fitted", "0.997000", "0.980000 - 1.010000", "no")
     assert "50 replicates" in text
@@ -120,7 +123,7 @@ def test_diverged_and_lag_limited_filters_are_flagged():
     rows = [{"model_source": "fitted", "filter": f, "constant_var_ratio": v, "changing_lag_ms": lag,
              "changing_err_var_ratio": e}
             for f, v, lag, e in (("akf", 0.05, 31.0, 0.9), ("sage_husa", 0.5, 2000.0, 9.7e3))]
-    text = "\n".join(rep.baselines_section(rows, 2000.0))
+    text = "\n".join(sections.baselines_section(rows, 2000.0))
     assert "9.7e+03" not in text and "9700" not in text
     assert has_cells(text, "**diverged**")
     assert "Sage-Husa" in text.split("Not given as ratios:")[1]

@@ -6,11 +6,11 @@ import pytest
 from mdtable import has_cells
 from scipy.signal import lfilter
 
-from gyroakf import calibration as C
-from gyroakf import quality as Q
-from gyroakf import segments as S
-from gyroakf import variance as V
-from gyroakf.units import RPS_PER_DPS
+from gyroakf.common.units import RPS_PER_DPS
+from gyroakf.io import calibration as C
+from gyroakf.io import quality as Q
+from gyroakf.io import segments as S
+from gyroakf.noise import variance as V
 
 FS = 100.0
 
@@ -205,8 +205,8 @@ def platform_file(path, n=300, bad_cell_at=None):
 
 
 def test_skip_rows_reads_a_file_with_a_bad_first_row(tmp_path):
-    from gyroakf.io import DataError
-    from gyroakf.readers import read_log
+    from gyroakf.common.errors import DataError
+    from gyroakf.io.readers import read_log
     f = platform_file(tmp_path / "p.csv")
     log = read_log(f, READER, FS, "dps", 100, {"column": "enc_rpm"})
     assert log["rate_dps"].size == 300 and log["t_s"][0] == 0.0
@@ -220,8 +220,8 @@ def test_skip_rows_reads_a_file_with_a_bad_first_row(tmp_path):
 
 
 def test_segments_of_one_file_are_separate_logs():
-    from gyroakf.io import DataError
-    from gyroakf.manifest import check_manifest, log_table
+    from gyroakf.common.errors import DataError
+    from gyroakf.io.manifest import check_manifest, log_table
     m = {"reader": {"gyro_column": "g"}, "constant_rate_logs": [
         {"rate_dps": 20, "files": [{"file": "steps.csv", "t_start_s": 11, "t_end_s": 19}]},
         {"rate_dps": -50, "files": [{"file": "steps.csv", "t_start_s": 21, "t_end_s": 29}, "x.csv"]}],
@@ -239,15 +239,15 @@ def test_segments_of_one_file_are_separate_logs():
 
 # ---------------------------------------------------------------- report text from the data
 def test_data_section_states_the_quirks_and_the_calibration():
-    from gyroakf import reproduction as rep
+    from gyroakf.report import sections
     q = Q.quality_row(np.arange(3000) / FS, np.repeat(np.random.default_rng(1).normal(0, 1, 1000), 3), FS)
     quality = [{"log": "long_0", "kind": "long", **q, "spikes": 3, "spikes_removed": 2,
                 "dropped_by_window": 100}]
     cal = [{"log": "changing_0", "bias_dps": 0.4, "bias_se_dps": 0.01, "scale": 6.09, "scale_se": 0.002,
             "sign": -1, "delay_ms": 12.3, "delay_se_ms": 0.4, "hold_delay_ms": 0.0, "applied": False}]
-    text = "\n".join(rep.data_section(quality, cal, [], 0.1))
+    text = "\n".join(sections.data_section(quality, cal, [], 0.1))
     assert "no reference-rate bin holds enough samples" in text
-    assert "from the residual" not in "\n".join(rep.data_section(quality, cal, None, 0.1))
+    assert "from the residual" not in "\n".join(sections.data_section(quality, cal, None, 0.1))
     assert has_cells(text, "long_0", "long", "3000", "30 s", "100", "33.33", "continuous", "3", "2", "0",
                      "100")
     assert "Sample-and-hold in 1 log(s) (long_0): the sensor updates every 3 logged samples" in text
@@ -259,8 +259,8 @@ def test_data_section_states_the_quirks_and_the_calibration():
 
 def test_one_rate_dataset_report():
     """A one-rate dataset (a single 0 deg/s): Table 1 shows it, the order is a constant."""
-    from gyroakf import paper as P
-    from gyroakf import reproduction as rep
+    from gyroakf.common import paper as P
+    from gyroakf.report import reproduction as rep
     paper = P.numbers()
     r = {"table1": {0.0: 0.03}, "variance": {"var_coef_rps": [0.03], "v0": 0.03, "v40": 0.03,
                                              "order": 0, "order_reason": "x"}}

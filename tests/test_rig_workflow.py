@@ -12,8 +12,8 @@ from mdtable import has_cells
 from scipy.signal import lfilter
 from test_workflow import smk, workdir
 
-from gyroakf import segments
-from gyroakf.units import RPS_PER_DPS
+from gyroakf.common.units import RPS_PER_DPS
+from gyroakf.io import segments
 
 # About 35 jobs: minutes on a loaded 2-core machine; the default suite covers the same wiring
 # with test_workflow's tiny dataset and the unit tests in test_rig.py.

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import yaml
 
-from gyroakf import paper
-from gyroakf import simulate as sim
+from gyroakf.common import paper
+from gyroakf.io import simulate as sim
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -6,8 +6,8 @@ import pytest
 from scipy.signal import lfilter
 from statsmodels.tsa.ar_model import AutoReg
 
-from gyroakf import paper
-from gyroakf import timeseries as ts
+from gyroakf.common import paper
+from gyroakf.noise import timeseries as ts
 
 
 def test_paper_expansion_eq10():

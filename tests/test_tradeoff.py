@@ -1,11 +1,13 @@
-"""The noise-versus-lag trade-off (gyroakf.tradeoff) and its bootstrap intervals
-(gyroakf.bootstrap): known answers on white noise, monotone curves, the frontier, the lag
+"""The noise-versus-lag trade-off (gyroakf.experiments.tradeoff) and its bootstrap intervals
+(gyroakf.experiments.bootstrap): known answers on white noise, monotone curves, the frontier, the lag
 budgets, a dataset without a changing-rate run, and the bootstrap's coverage."""
 import numpy as np
 import pytest
 
-from gyroakf import bootstrap, lowpass, paper, schemas, tradeoff
-from gyroakf import timeseries as ts
+from gyroakf.common import paper, schemas
+from gyroakf.experiments import bootstrap, tradeoff
+from gyroakf.filters import lowpass
+from gyroakf.noise import timeseries as ts
 
 FS = 100.0
 SIGMA = 0.2

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from gyroakf import chisquare, paper
-from gyroakf import variance as V
+from gyroakf.common import chisquare, paper
+from gyroakf.noise import variance as V
 
 
 def table1():
@@ -65,7 +65,7 @@ def test_order_selection_prefers_true_order():
 def test_variance_interval_by_hand():
     from scipy.stats import chi2
 
-    from gyroakf.variance import variance_interval
+    from gyroakf.noise.variance import variance_interval
 
     lo, hi = variance_interval(2.0, 10, ci=0.9)
     assert lo == pytest.approx(20 / chi2.ppf(0.95, 10)) and lo == pytest.approx(20 / 18.307, rel=1e-4)
@@ -79,7 +79,7 @@ def test_variance_interval_by_hand():
 
 
 def test_variance_interval_covers_at_its_level():
-    from gyroakf.variance import effective_dof, variance_interval
+    from gyroakf.noise.variance import effective_dof, variance_interval
 
     rng = np.random.default_rng(0)
     x = rng.standard_normal((2000, 50))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.signal import lfilter
 
-from gyroakf import wavelet
+from gyroakf.noise import wavelet
 
 TAU = np.array([2, 4, 8, 16, 64, 256, 1024])
 ADIS = (Path(__file__).resolve().parents[2] / "shared/data/real/adis16405-static"

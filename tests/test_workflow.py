@@ -145,7 +145,8 @@ def test_monte_carlo_replicate_of_the_dataset_seed_is_the_pipeline(tiny):
 
 
 def test_hypotheses_table_covers_every_printed_filtered_number(tiny):
-    from gyroakf import forensic, paper
+    from gyroakf.common import paper
+    from gyroakf.report import forensic
 
     h = pd.read_csv(tiny / "results/hypotheses.csv")
     numbers = {t["number"] for t in forensic.printed_targets(paper.numbers())}
@@ -246,7 +247,7 @@ def test_too_few_samples_for_the_ar_orders_stop_the_dry_run(tmp_path):
 
 
 def test_imu_yaml_agrees_with_the_noise_terms(tiny):
-    from gyroakf import kalibr
+    from gyroakf.noise import kalibr
 
     r = tiny / "results/tiny-sim"
     doc = yaml.safe_load((r / "models/imu.yaml").read_text())
@@ -271,8 +272,9 @@ def test_imu_yaml_agrees_with_the_noise_terms(tiny):
 
 
 def test_imu_stage_writes_the_wavelet_variance_and_gmwm_tables(tiny):
-    from gyroakf import schemas, wavelet
-    from gyroakf.units import samples
+    from gyroakf.common import schemas
+    from gyroakf.common.units import samples
+    from gyroakf.noise import wavelet
 
     r = tiny / "results/tiny-sim"
     wv = pd.read_csv(r / "tables/wavelet_variance.csv")
@@ -295,9 +297,10 @@ def test_the_allan_stage_raw_series_from_the_imu_stage_is_what_it_would_compute(
     """The Allan stage reads the long log's raw series from the IMU stage instead of
     computing it: the same function of its own input (the filtered file's raw column after
     the burn-in) gives the same file, byte for byte."""
-    from gyroakf import characterize, schemas
-    from gyroakf.io import read_npz, write_json
-    from gyroakf.units import samples
+    from gyroakf.common import schemas
+    from gyroakf.common.units import samples
+    from gyroakf.experiments import characterize
+    from gyroakf.io.results import read_npz, write_json
 
     r = tiny / "results/tiny-sim"
     burn = samples(schemas.defaults("experiments")["burn_in_s"], TINY["sample_rate_hz"])

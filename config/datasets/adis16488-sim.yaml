@@ -1,6 +1,6 @@
 # Simulated ADIS16488 Z axis on a rate table: the default dataset.
 # The files are written by the pipeline's simulate rule (workflow/rules/simulate.smk),
-# (under results/<dataset>/raw) from the parameters under 'simulate' (see gyroakf/simulate.py for every source).
+# (under results/<dataset>/raw) from the parameters under 'simulate' (see gyroakf/io/simulate.py for every source).
 name: adis16488-sim
 sensor: ADIS16488 Z axis (simulated)
 axis: z

@@ -3,9 +3,10 @@ starts, so that they cannot drift from what they describe:
 
 - the manifest and config references, from ``workflow/schemas/*.schema.yaml`` (every key
   with its type, default, whether required, and description);
-- the command-line reference, from the argparse parsers of ``gyroakf.__main__``;
-- the API reference, one page per module (autodoc), grouped by the layers of
-  ``docs/layers.yaml`` (the same mapping ``tests/test_layers.py`` checks the imports by);
+- the command-line reference, from the argparse parsers of ``gyroakf.cli.main``;
+- the API reference, one page per module (autodoc), grouped by subpackage in the order of
+  ``gyroakf.SUBPACKAGES`` (the order ``tests/test_layers.py`` checks the imports by), and
+  the architecture page's folder tree;
 - the notebooks, from their executed copies in ``results/<dataset>/notebooks/`` when the
   pipeline has run, else the unexecuted ones in ``notebooks/`` (MyST-NB renders them as
   they are: it executes nothing).
@@ -14,7 +15,9 @@ starts, so that they cannot drift from what they describe:
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -93,7 +96,7 @@ def schema_reference(schema_file: Path) -> str:
 
 # ------------------------------------------------------------------ CLI reference
 def cli_reference() -> str:
-    from gyroakf.__main__ import build_parser
+    from gyroakf.cli.main import build_parser
 
     parser = build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
@@ -123,27 +126,67 @@ def cli_reference() -> str:
 
 
 # ------------------------------------------------------------------ API reference
-def api_reference() -> str:
-    """The layers' page body (a table per layer) and one autodoc page per module."""
-    import importlib
+def _plain(text: str) -> str:
+    """A docstring's reST roles (:func:`x`, :mod:`~a.b`) as Markdown code, for a table cell."""
+    return re.sub(r":(?:func|mod|data|class|meth):`~?([^`]+)`", r"`\1`", text)
 
-    layers = yaml.safe_load((DOCS / "layers.yaml").read_text(encoding="utf-8"))["layers"]
+
+def _first_paragraph(doc: str | None) -> str:
+    """A docstring's first paragraph on one line; one that opens a literal block ends in '.'."""
+    first = " ".join((doc or "").strip().split("\n\n")[0].split())
+    return first[:-2] + "." if first.endswith("::") else first
+
+
+def _modules(sub: str) -> list[str]:
+    pkg = Path(importlib.import_module("gyroakf").__file__).parent
+    return sorted(f.stem for f in (pkg / sub).glob("*.py") if f.name != "__init__.py")
+
+
+def _summary(sub: str) -> tuple[str, str, str]:
+    """A subpackage's title, its one-line summary and its second paragraph (what it is for)."""
+    doc = (importlib.import_module(f"gyroakf.{sub}").__doc__ or "").strip().split("\n\n")
+    title, _, summary = doc[0].partition(": ")
+    return title, summary.rstrip("."), " ".join(doc[1].split()) if len(doc) > 1 else ""
+
+
+def api_reference() -> str:
+    """The API page's body (a section per subpackage: what it is for and a table of its
+    modules) and one autodoc page per module."""
+    import gyroakf
+
     pages = OUT / "api"
     pages.mkdir(parents=True, exist_ok=True)
     out = []
-    for i, layer in enumerate(layers):
-        out += [f"## {i}. {layer['title']}", "", layer["description"].strip(), "",
-                "| module | what |", "|---|---|"]
-        for mod in layer["modules"]:
-            doc = (importlib.import_module(f"gyroakf.{mod}").__doc__ or "").strip()
-            first = " ".join(doc.split("\n\n")[0].split())
-            out.append(f"| [`gyroakf.{mod}`](_generated/api/gyroakf.{mod}) | {_cell(first)} |")
-            _write(pages / f"gyroakf.{mod}.md",
-                   f"# `gyroakf.{mod}`\n\nLayer {i}: {layer['title']}.\n\n"
-                   f"```{{eval-rst}}\n.. automodule:: gyroakf.{mod}\n   :members:\n```\n")
-        out += ["", "```{toctree}", ":hidden:", ""]
-        out += [f"_generated/api/gyroakf.{m}" for m in layer["modules"]] + ["```", ""]
+    for sub in gyroakf.SUBPACKAGES:
+        title, summary, what = _summary(sub)
+        out += [f"## `gyroakf.{sub}`: {title.lower()}", "", _plain(what), "",
+                "| module | what it does |", "|---|---|"]
+        mods = [f"gyroakf.{sub}.{m}" for m in _modules(sub)]
+        for mod in mods:
+            first = _first_paragraph(importlib.import_module(mod).__doc__)
+            out.append(f"| [`{mod}`](_generated/api/{mod}) | {_cell(_plain(first))} |")
+            _write(pages / f"{mod}.md",
+                   f"# `{mod}`\n\nIn `gyroakf.{sub}`: {summary}.\n\n"
+                   f"```{{eval-rst}}\n.. automodule:: {mod}\n   :members:\n```\n")
+        out += ["", "```{toctree}", ":hidden:", ""] + [f"_generated/api/{m}" for m in mods] + ["```", ""]
     return "\n".join(out)
+
+
+def package_tree() -> str:
+    """The package's folder tree, one line per subpackage (modules and lines counted)."""
+    import gyroakf
+
+    pkg = Path(gyroakf.__file__).parent
+    rows = []
+    for sub in gyroakf.SUBPACKAGES:
+        files = list((pkg / sub).glob("*.py"))
+        lines = sum(len(f.read_text(encoding="utf-8").splitlines()) for f in files)
+        what = _summary(sub)[1].replace("``", "")
+        rows.append((f"{sub}/", f"{len(files) - 1} modules, {lines:,} lines", what))
+    w0, w1 = (max(len(r[i]) for r in rows) for i in (0, 1))
+    out = ["```text", "src/gyroakf/", "  __init__.py  __main__.py"]
+    out += [f"  {a:<{w0}}  {b:<{w1}}  {c}" for a, b, c in rows]
+    return "\n".join(out + ["```", ""])
 
 
 # ------------------------------------------------------------------ outputs
@@ -237,7 +280,8 @@ def generate(app=None) -> None:
         schema = ROOT / "workflow" / "schemas" / f"{name}.schema.yaml"
         _write(OUT / f"{name}-reference.md", schema_reference(schema))
     _write(OUT / "cli-reference.md", cli_reference())
-    _write(OUT / "api-layers.md", api_reference())
+    _write(OUT / "api-subpackages.md", api_reference())
+    _write(OUT / "package-tree.md", package_tree())
     _write(OUT / "outputs-reference.md", outputs_reference())
     _write(OUT / "outputs-unreported.md", outputs_unreported())
     _write(OUT / "notebooks-source.md", notebooks() + "\n")

@@ -1,11 +1,10 @@
 """gyroakf: the dynamic-variance adaptive Kalman filter for MEMS gyros (Zhang et al. 2018).
 
-Modules, in the order of the paper: :mod:`simulate` (the default dataset),
-:mod:`variance` (Table 1, Eq. 1), :mod:`timeseries` (Eq. 2-4, 9-10), :mod:`kalman`
-(Eq. 5-8), :mod:`experiments` (Table 2, the changing-rate and long runs, Fig. 9) with the
-measures of :mod:`metrics`; baselines in :mod:`sage_husa`,
-:mod:`iae`, :mod:`vb`, :mod:`rts`, :mod:`lowpass` and :mod:`mle`; the paper's numbers in
-:mod:`paper`. File I/O: :mod:`io` (results), :mod:`readers` (logs), :mod:`manifest`.
+One subpackage per job, lowest first: a module imports only from its own subpackage or one
+listed before it in :data:`SUBPACKAGES` (``tests/test_layers.py`` checks it). The first
+line of each subpackage's docstring says what it is for; the rest names its modules and
+their public functions. The documentation's Architecture page shows how a log flows
+through them.
 
 Compiled code is cached per version of the package's source: numba's own cache key (one
 function's file and its timestamp) misses edits to the functions it inlines from other
@@ -19,12 +18,15 @@ from pathlib import Path
 
 __version__ = "0.1.0"
 
+SUBPACKAGES = ("common", "io", "noise", "filters", "experiments", "report", "pipeline", "cli")
+
 
 def _numba_cache_dir() -> str:
     pkg = Path(__file__).resolve().parent
     h = hashlib.sha256()
-    for f in sorted(pkg.glob("*.py")):
-        h.update(f.name.encode() + b"\0" + f.read_bytes())
+    for f in sorted(pkg.rglob("*.py")):
+        if "__pycache__" not in f.parts:
+            h.update(str(f.relative_to(pkg)).encode() + b"\0" + f.read_bytes())
     # A user's NUMBA_CACHE_DIR stays the base; remembered so that worker processes, which
     # inherit the environment, do not nest one hash directory inside another.
     base = os.environ.setdefault("GYROAKF_NUMBA_CACHE_BASE",

@@ -1,4 +1,4 @@
-# What every stage needs: the config and manifests (checked up front, gyroakf.preflight), the
+# What every stage needs: the config and manifests (checked up front, gyroakf.io.preflight), the
 # logs and their paths, the experiments a dataset has, and the targets. An input function
 # that one stage uses lives in that stage's rule file, beside its rule.
 import math
@@ -7,15 +7,16 @@ import sys
 from datetime import datetime
 from pathlib import Path
 
-from gyroakf import paper
-from gyroakf.experiments import table2_rate
-from gyroakf.codedeps import code_inputs
-from gyroakf.io import DataError, clear_incomplete, mark_incomplete, remove_orphaned_temporaries
-from gyroakf.manifest import imu_log as manifest_imu_log
-from gyroakf.manifest import log_table
-from gyroakf.preflight import FactCache, check_dataset
-from gyroakf.preflight import cache_path as preflight_cache
-from gyroakf.validation import check_no_shared_values, check_schema, load_dataset_manifest
+from gyroakf.common import paper
+from gyroakf.experiments.paper_runs import table2_rate
+from gyroakf.pipeline.codedeps import code_inputs
+from gyroakf.common.errors import DataError
+from gyroakf.io.results import clear_incomplete, mark_incomplete, remove_orphaned_temporaries
+from gyroakf.io.manifest import imu_log as manifest_imu_log
+from gyroakf.io.manifest import log_table
+from gyroakf.io.preflight import FactCache, check_dataset
+from gyroakf.io.preflight import cache_path as preflight_cache
+from gyroakf.io.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
 SCHEMAS = Path(workflow.basedir) / "workflow" / "schemas"
 CONFIG_SOURCE = ", ".join(map(str, workflow.configfiles)) or "config"
@@ -40,7 +41,7 @@ MANIFESTS = _by_name(config["datasets"])
 
 def _preflight():
     """{dataset: {log id: sha256}} of the measured datasets, after the up-front check of
-    every log (gyroakf.preflight): bad input stops here, before any job starts."""
+    every log (gyroakf.io.preflight): bad input stops here, before any job starts."""
     cache = FactCache(preflight_cache())
     try:
         return {ds: check_dataset(m, config, cache) for ds, m in MANIFESTS.items()
@@ -130,7 +131,7 @@ def ingested(ds, kind):
 def constant_rate_log(ds):
     """The constant-rate log of the Table 2 experiment (first file at the configured rate;
     a manifest may name its own rate under experiments.constant_rate_dps; without a log at
-    the configured rate, the nearest rate stands in: experiments.table2_rate)."""
+    the configured rate, the nearest rate stands in: paper_runs.table2_rate)."""
     ids = log_ids(ds, "constant")
     rate = table2_rate([LOGS[ds][i]["rate_dps"] for i in ids], MANIFESTS[ds].get("experiments", {}).get(
         "constant_rate_dps", config["experiments"]["constant_rate_dps"]))["rate_dps"]
@@ -278,7 +279,7 @@ def hypotheses_outputs():
 
 
 def imu_log(ds):
-    """The id of the log the IMU stage characterises (gyroakf.manifest.imu_log; the report
+    """The id of the log the IMU stage characterises (gyroakf.io.manifest.imu_log; the report
     names it), None when the dataset has none."""
     log = manifest_imu_log(list(LOGS[ds].values()))
     return log["id"] if log else None

@@ -1,4 +1,4 @@
-# Stage 4c: the noise-versus-lag trade-off of every filter family (gyroakf.tradeoff), the
+# Stage 4c: the noise-versus-lag trade-off of every filter family (gyroakf.experiments.tradeoff), the
 # lag budgets, and bootstrap intervals of every filtered ratio. One job per dataset with a
 # constant-rate run (the changing-rate and long runs are used when the dataset has them).
 

@@ -55,7 +55,7 @@ properties:
         type: array
         description: >-
           state models of the KF and A-KF: fitted (this dataset's ARIMA), paper (Eq. 10),
-          gmwm (the IMU stage's GMWM noise model and a random-walk rate, gyroakf.gmwm_kf)
+          gmwm (the IMU stage's GMWM noise model and a random-walk rate, gyroakf.filters.gmwm_kf)
         items: {enum: [fitted, paper, gmwm]}
         minItems: 1
         uniqueItems: true
@@ -120,7 +120,7 @@ properties:
           r_over_q_max: {type: number, exclusiveMinimum: 0, default: 10000.0, description: "largest R/q of the sweep"}
           points: {type: integer, minimum: 3, default: 49, description: "R/q values of the sweep, evenly spaced in log"}
   tradeoff:
-    description: the noise-versus-lag trade-off of every filter family (gyroakf.tradeoff, docs/tradeoff.md)
+    description: the noise-versus-lag trade-off of every filter family (gyroakf.experiments.tradeoff, docs/tradeoff.md)
     type: object
     additionalProperties: false
     default: {}
@@ -139,7 +139,7 @@ properties:
       level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "coverage of the intervals"}
       seed: {type: integer, default: 1}
   hypotheses:
-    description: the forensic table of the paper's filtered numbers under each simulated sensor hypothesis (gyroakf.forensic)
+    description: the forensic table of the paper's filtered numbers under each simulated sensor hypothesis (gyroakf.report.forensic)
     type: object
     additionalProperties: false
     default: {}

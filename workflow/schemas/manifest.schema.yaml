@@ -140,7 +140,7 @@ properties:
         t_start_s: {$ref: "#/definitions/t_start_s"}
         t_end_s: {$ref: "#/definitions/t_end_s"}
   simulate:
-    description: present only for a simulated dataset; every parameter is documented in gyroakf.simulate
+    description: present only for a simulated dataset; every parameter is documented in gyroakf.io.simulate
     type: object
     additionalProperties: false
     properties:
@@ -150,7 +150,7 @@ properties:
       excess_colour:
         enum: [blue, white]
         default: blue
-        description: "colour of the per-sample variance above the ARW white part (gyroakf.simulate): blue = no power at DC, white = independent samples (the ARW then follows Table 1)"
+        description: "colour of the per-sample variance above the ARW white part (gyroakf.io.simulate): blue = no power at DC, white = independent samples (the ARW then follows Table 1)"
       monte_carlo:
         type: boolean
         default: true

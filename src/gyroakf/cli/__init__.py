@@ -1,0 +1,25 @@
+"""Command line: ``gyroakf filter`` and ``gyroakf characterize``.
+
+The parser of ``gyroakf`` (``python -m gyroakf``), one module per command (``gyroakf
+filter``, ``gyroakf characterize``), and the progress display of their long work.
+
+Modules, each with its public functions:
+
+characterize
+    ``gyroakf characterize``: noise terms and Kalibr imu.yaml of a static log, no manifest.
+    Public: add_parser, has_stamps, read_axes, check_output_dir, run
+filter
+    ``gyroakf filter``: the KF and A-KF of a pipeline run's calibrated models applied to a
+    new log, without the pipeline.
+    Public: check_noise_level, read_models, check_output, filter_command
+main
+    Command line: apply a calibrated KF / A-KF to a new log, or characterise a static one,
+    without the pipeline.
+    Public: add_reader_arguments, build_parser, main
+progress
+    Progress of the command line's long work, on stderr: a bar over a command's stages
+    (tqdm) for logs of :data:`MIN_SAMPLES` samples or more, and a line before a large file
+    is read. Shown only when stderr is a terminal (a pipe, a log file, CI and the tests stay
+    quiet) and never with ``--quiet``; the results on stdout are the same either way.
+    Public: wanted, reading, Stages
+"""

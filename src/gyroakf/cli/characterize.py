@@ -1,0 +1,153 @@
+"""``gyroakf characterize``: noise terms and Kalibr imu.yaml of a static log, no manifest.
+
+    gyroakf characterize --input imu0/data.csv --format euroc --output-dir out
+    gyroakf characterize --input bag/ --format rosbag --topic /imu0 --output-dir out
+    gyroakf characterize --input log.csv --gyro-column gx,gy,gz --fs 100 --output-dir out
+
+A log with time stamps (EuRoC, a ROS bag, a --time-column) gives its own sample rate, the
+median time step (the jitter is printed); --fs is then optional and, given, checked
+against the stamps. Without stamps --fs is required.
+
+Writes to the output directory: allan_deviation.png (ADEV per axis with the IEEE 952 lines),
+noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, imu.yaml
+(Kalibr) and imu_intervals.csv; and the wavelet variance and GMWM noise model
+(docs/gmwm.md): wavelet_variance.csv/.png, gmwm_terms.csv, gmwm_selection.csv,
+noise_model_comparison.csv. The log is read with the manifest readers, so a bad log
+stops with the same one-line error; nothing is written then.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+from gyroakf.common.errors import DataError
+from gyroakf.common.units import MS_PER_S, S_PER_H, US_PER_S
+from gyroakf.experiments import characterize
+from gyroakf.io.readers import column_spec, read_log
+from gyroakf.io.results import save_figure, write_csv, write_text
+from gyroakf.noise import gmwm
+
+from . import progress
+
+AXES = ("x", "y", "z")
+
+
+def add_parser(sub, formatter_class):
+    """The subcommand's own options; the reader options are added by the caller (the same
+    as ``filter``'s)."""
+    c = sub.add_parser("characterize", help="Allan noise terms and Kalibr imu.yaml of a static log",
+                       description=__doc__.splitlines()[0], formatter_class=formatter_class)
+    c.add_argument("--input", required=True,
+                   help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy")
+    c.add_argument("--output-dir", required=True, help="folder for the figure, tables and imu.yaml")
+    c.add_argument("--axes", default=None,
+                   help="comma-separated axes; EuRoC and bags: x,y,z unless --axis names one; "
+                   "delimited/npy: one name per --gyro-column (z for one column, x,y,z for three)")
+    c.add_argument("--sensor", default="", help="sensor name for the figure and imu.yaml")
+    c.add_argument("--bootstrap-replicas", type=int,
+                   default=characterize.ALLAN_DEFAULTS["bootstrap_replicas"],
+                   help="records synthesised for the joint fit's intervals")
+    c.add_argument("--noise-model", default="auto",
+                   help='GMWM noise model: "auto" (selected by WVIC) or a sum such as "WN+GM+RW" '
+                   "(processes WN, QN, RW, DR, GM; GM may repeat: 2GM)")
+    c.add_argument("--gmwm-replicas", type=int, default=characterize.GMWM_DEFAULTS["bootstrap_replicas"],
+                   help="records resimulated for the GMWM parameters' intervals")
+    return c
+
+
+def has_stamps(a) -> bool:
+    """Whether the log's samples carry time stamps (the rate can then be read from them)."""
+    return a.format in ("euroc", "rosbag") or a.time_column is not None
+
+
+def read_axes(a) -> tuple[dict, float]:
+    """({axis: rate_dps}, sample rate in Hz), every axis read in one pass by the manifest
+    readers; the rate is --fs, or the time stamps' when --fs is not given (printed)."""
+    if a.fs is None and not has_stamps(a):
+        raise DataError(f"{a.input}: --fs is required (the sample rate; checked against the time stamps)")
+    if a.format == "rosbag" and a.topic is None:
+        raise DataError(f"{a.input}: --topic is required for ROS bags")
+    columns = [column_spec(c) for c in a.gyro_column.split(",")]
+    per_column = a.format in ("delimited", "npy")
+    if a.axes and a.axis:
+        raise DataError(f"{a.input}: give --axes or --axis, not both")
+    if a.axes or a.axis:
+        axes = (a.axes or a.axis).split(",")
+    elif per_column:
+        axes = {1: ["z"], 3: list(AXES)}.get(len(columns), [str(c) for c in columns])
+    else:
+        axes = list(AXES)
+    if not per_column and not set(axes) <= set(AXES):
+        raise DataError(f"{a.input}: --axes must name x, y or z for the {a.format} reader (got {a.axes})")
+    if len(set(axes)) != len(axes):
+        raise DataError(f"{a.input}: an axis is named twice in --axes ({a.axes})")
+    reader = {"format": a.format, "delimiter": a.delimiter, "header": not a.no_header,
+              "gyro_column": columns if len(columns) > 1 else columns[0],
+              "time_column": column_spec(a.time_column) if a.time_column else None,
+              "time_tick_s": a.time_tick, "topic": a.topic}
+    progress.reading(a.input, a.quiet)
+    log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
+    if a.fs is None:
+        print(f"{a.input}: {log['fs_hz']:.6g} Hz from the time stamps (median step "
+              f"{log['time_step_s'] * MS_PER_S:.6g} ms; jitter {log['jitter_s'] * US_PER_S:.3g} us RMS, "
+              f"{log['max_jitter_s'] * US_PER_S:.3g} us at most)")
+    rates = {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
+    return rates, a.fs or log["fs_hz"]
+
+
+def check_output_dir(out: Path) -> None:
+    """DataError unless ``out`` is a writable folder or can be made as one (its nearest
+    existing parent a writable folder); nothing is created."""
+    if out.exists() and not out.is_dir():
+        raise DataError(f"{out}: --output-dir is a file, not a folder")
+    parent = next(p for p in [out, *out.parents] if p.exists())
+    if not parent.is_dir():
+        raise DataError(f"{out}: cannot create the output folder (Not a directory)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise DataError(f"{out}: the output folder is not writable" if parent == out else
+                        f"{out}: cannot create the output folder ({parent} is not writable)")
+
+
+def run(a) -> None:
+    if a.noise_model != "auto":
+        try:
+            gmwm.parse_model(a.noise_model)
+        except ValueError as e:
+            raise DataError(f"--noise-model: {e}") from None
+    rates, fs = read_axes(a)
+    out = Path(a.output_dir)
+    check_output_dir(out)  # before the work, which can take minutes
+    n = next(iter(rates.values())).size
+    cfg = {"bootstrap_replicas": a.bootstrap_replicas}
+    gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas}
+    with progress.Stages(2 * len(rates) + 2, n, a.quiet) as stages:
+        results, gm = {}, {}
+        for axis, y in rates.items():  # characterize.characterize, one axis a stage
+            stages.step(f"characterize: axis {axis}, Allan deviation and noise terms ({n} samples)")
+            try:
+                results[axis] = characterize.characterize({axis: y}, fs, cfg)[axis]
+                stages.step(f"characterize: axis {axis}, wavelet variance and GMWM")
+                gm[axis] = characterize.series_gmwm(y, fs, gm_cfg)
+            except ValueError as e:
+                raise DataError(f"{a.input}: {e}") from None
+        stages.step("characterize: tables, imu.yaml and figure")
+        files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None, gm)
+        stages.step(f"characterize: writing {out}")
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise DataError(f"{out}: cannot create the output folder ({e.strerror})") from None
+        for name, obj in files.items():
+            if name.endswith(".csv"):
+                write_csv(out / name, obj)
+            elif name.endswith(".png"):
+                save_figure(obj, out / name)
+            else:
+                write_text(out / name, obj)
+    for axis, r in results.items():
+        for note in characterize.short_record_notes(r, fs):
+            print(f"warning: {a.input}: axis {axis}: {note}", file=sys.stderr)
+    print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
+    print(files["imu.yaml"].split("\n\n", 1)[1], end="")

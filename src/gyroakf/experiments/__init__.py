@@ -1,0 +1,43 @@
+"""Experiments: the paper's (Table 2, Figs. 5-9), the trade-off, Monte Carlo, the figures.
+
+The paper's experiments as stage functions (Table 2, Figs. 5-9), the measures shared by raw
+and filtered series, the noise-versus-lag trade-off, bootstrap intervals, Monte Carlo
+replicates, the noise characterisation of a static log, and the figures.
+
+Modules, each with its public functions:
+
+bootstrap
+    Moving-block bootstrap intervals for variance ratios of measured series.
+    Public: flat_top, autocovariance, block_length, variances, ratio_intervals, percentile
+characterize
+    Noise characterisation of a static (or constant-rate) log, one or three axes, as
+    allan_variance_ros / imu_utils do it: overlapping ADEV with EDF intervals, the IEEE 952
+    graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers; beside
+    them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.noise.gmwm`).
+    Public: series_noise, characterize, short_record_notes, series_gmwm, terms_table,
+    adev_table, wavelet_table, gmwm_terms_table, gmwm_selection_table, comparison_table,
+    slope_line, outputs
+metrics
+    Metrics shared by raw and filtered series, so both are measured the same way.
+    Public: error_variance, variance_variants, estimate_lag, lag_costs, shift,
+    error_decomposition, filter_status, across_logs
+montecarlo
+    Monte Carlo replicates of the simulated dataset: are the reported ratios more than
+    noise?
+    Public: replicate, summarise
+paper_runs
+    The paper's experiments as stage functions: constant rate and long term (Table 2, Figs.
+    5 and 8), changing rate (Figs. 6-7) and the Allan analysis of the long runs (Fig. 9).
+    Public: ratios, table2_rate, constant_rate, changing_rate, summary, adev_ratios,
+    allan_analysis
+plotting
+    One figure style for every figure, and the paper's figures as functions.
+    Public: figure, fig1_variance_model, fig4_residual_variance, envelope, filtered_series,
+    changing_rate, changing_rate_error, per_log, sensitivity, fig9_allan, baselines,
+    tradeoff, monte_carlo, allan_slopes, wavelet_variance
+tradeoff
+    The noise-versus-lag trade-off: every filter family swept over its own knob.
+    Public: log_grid, knob_grid, setting_label, apply, prepare_runs, measure, sweep,
+    eligible, delay, curves, at_equal_lag, frontier_at, mark_frontier, best_within,
+    paper_points, lag_budget, verdicts, experiment_intervals, stage
+"""

@@ -1,0 +1,213 @@
+"""Noise characterisation of a static (or constant-rate) log, one or three axes, as
+allan_variance_ros / imu_utils do it: overlapping ADEV with EDF intervals, the IEEE 952
+graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers; beside
+them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.noise.gmwm`).
+
+:func:`series_noise` is the Allan stage's one function (pipeline rule, ``characterize``
+CLI, notebooks and tests call it); :func:`characterize` runs it per axis, and
+:func:`series_gmwm` the GMWM.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from gyroakf.common import schemas
+from gyroakf.common.units import DPH_PER_DPS, FLICKER_ADEV
+from gyroakf.noise import allan, allan_fit, gmwm, ieee952
+
+if TYPE_CHECKING:  # imported by the tables only: the Monte Carlo jobs write none
+    import pandas as pd
+
+ALLAN_DEFAULTS = schemas.defaults("allan")  # the config's allan: keys, for runs without it
+GMWM_DEFAULTS = schemas.defaults("gmwm")
+
+
+def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+    """ADEV (deg/s, :func:`allan.adev`) of rate samples with the IEEE 952 reading
+    (``ieee952``, :func:`ieee952.noise_terms`) and the joint fit (``fit``,
+    :func:`allan_fit.fit_noise_terms`); ``cfg`` holds the config's ``allan`` keys.
+    Raises ValueError when the record gives fewer than 3 taus."""
+    cfg = {**ALLAN_DEFAULTS, **(cfg or {})}
+    y = np.asarray(y_dps, dtype=float)
+    taus = allan.log_taus(y.size, fs_hz, cfg["taus_per_decade"], cfg["max_tau_fraction"])
+    if taus.size < 3:
+        raise ValueError(f"{y.size} samples give {taus.size} Allan taus, at least 3 needed")
+    a = allan.adev(y, fs_hz, taus)
+    ieee = ieee952.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"], min_points=cfg["min_points"])
+    fit = allan_fit.fit_noise_terms(a, y.size, fs_hz, ieee952.fit_terms_for(ieee),
+                                cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"],
+                                domain=cfg["bootstrap_domain"])
+    return {**a, "n": y.size, "ieee952": ieee, "fit": fit}
+
+
+def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | None = None) -> dict:
+    """:func:`series_noise` of each axis: {axis: result}. ValueError for a constant axis
+    (nothing to characterise; an Allan deviation of 0 has no slopes)."""
+    for axis, y in rates_dps.items():
+        if not np.ptp(y) > 0:
+            raise ValueError(f"axis {axis} is constant ({y[0]:g} deg/s in all {y.size} samples): "
+                             "no noise to characterise; is the gyro column right?")
+    return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
+
+
+def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> list[str]:
+    """Sentences for the terms of Kalibr's imu.yaml (N, K) and B that one :func:`series_noise`
+    result does not resolve, with the record each would need: a term is read from
+    ``min_points`` taus of its slope, taus run up to ``max_tau_fraction`` of the record, so
+    seeing the ADEV floor past the longest tau read, or K's rise past the minimum, takes a
+    record of (that tau) x 10^(min_points / taus_per_decade) / max_tau_fraction."""
+    cfg = {**ALLAN_DEFAULTS, **(cfg or {})}
+    frac, t_s = cfg["max_tau_fraction"], result["n"] / fs_hz
+    span = 10 ** (cfg["min_points"] / cfg["taus_per_decade"])  # min_points taus on the log grid
+    tau = np.asarray(result["tau_s"])
+    i_min = int(np.argmin(result["adev_dps"]))
+    out = []
+    b = result["ieee952"]["B"]
+    if b["status"] == "upper bound":
+        if i_min == tau.size - 1:
+            why = (f"the ADEV still falls at the longest tau read, {tau[-1]:.3g} s: its floor needs a "
+                   f"record of at least {tau[-1] * span / frac:.3g} s")
+        else:
+            why = "the record shows no flat region of the ADEV that holds its minimum"
+        out.append(f"B <= {b['value']:.3g} deg/h is an upper bound ({why}; the record is {t_s:.4g} s)")
+    if result["ieee952"]["N"]["status"] == "not resolved":
+        out.append(f"N not resolved ({result['ieee952']['N']['points']} tau(s) of slope -1/2: other "
+                   "noise dominates the short taus; imu.yaml takes N from the joint fit)")
+    if result["ieee952"]["K"]["status"] == "not resolved":
+        out.append(f"K not resolved ({result['ieee952']['K']['points']} tau(s) of slope +1/2 past the "
+                   f"ADEV minimum at {tau[i_min]:.3g} s): reading it needs a record of at least "
+                   f"{tau[i_min] * span / frac:.3g} s (the record is {t_s:.4g} s); imu.yaml takes K "
+                   "from the joint fit or its upper bound")
+    return out
+
+
+def series_gmwm(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+    """Haar WV and GMWM of rate samples (:func:`gmwm.series_gmwm`) with the config's
+    ``gmwm`` keys. Raises ValueError for a bad model name or too short a record."""
+    cfg = {**GMWM_DEFAULTS, **(cfg or {})}
+    y = np.asarray(y_dps, dtype=float)
+    if y.size < 64:
+        raise ValueError(f"{y.size} samples give too few wavelet scales for a GMWM fit (64 samples needed)")
+    return gmwm.series_gmwm(y, fs_hz, cfg["model"], cfg["max_gm"], cfg["starts"], cfg["bootstrap_replicas"],
+                            cfg["weights"], cfg["seed"], interval_kind=cfg["interval"])
+
+
+def _labels(key, by: tuple[str, ...]) -> dict:
+    return dict(zip(by, key if isinstance(key, tuple) else (key,), strict=True))
+
+
+def terms_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
+    """Noise terms of every result and method, one row each: the result's labels ``by``
+    (its key, or the parts of a tuple key: ("log", "series") in the Allan stage), method,
+    term, value, lo, hi, unit (ieee952 rows also points and the tau range read)."""
+    rows = [{**_labels(key, by), "method": method, "term": term, **v}
+            for key, r in results.items() for method in ("ieee952", "fit")
+            for term, v in r[method].items()]
+    import pandas as pd
+
+    return pd.DataFrame(rows)
+
+
+def adev_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
+    """The ADEV curves in deg/h with their intervals: the labels ``by`` (as in
+    :func:`terms_table`), tau_s, adev_dph, lo_dph, hi_dph, edf."""
+    import pandas as pd
+
+    cols = ("adev", "lo", "hi")
+    frames = [pd.DataFrame({**_labels(key, by), "tau_s": r["tau_s"],
+                            **{f"{k}_dph": np.asarray(r[f"{k}_dps"]) * DPH_PER_DPS for k in cols},
+                            "edf": r["edf"]}) for key, r in results.items()]
+    return pd.concat(frames, ignore_index=True)
+
+
+def wavelet_table(gm: dict) -> pd.DataFrame:
+    """Haar WV per axis: axis, scale (level j; tau = 2^j samples), tau_s, wv_dps2, lo_dps2,
+    hi_dps2, n_coef (coefficients without boundary, M_j)."""
+    import pandas as pd
+
+    return pd.concat([pd.DataFrame({"axis": axis, "scale": r["wv"]["level"],
+                                    "tau_s": r["wv"]["tau"] / r["fs_hz"], "wv_dps2": r["wv"]["wv"],
+                                    "lo_dps2": r["wv"]["lo"], "hi_dps2": r["wv"]["hi"],
+                                    "n_coef": r["wv"]["n_coef"]}) for axis, r in gm.items()],
+                     ignore_index=True)
+
+
+def gmwm_terms_table(gm: dict) -> pd.DataFrame:
+    """The selected model's parameters per axis: axis, process, parameter, value, lo, hi, unit,
+    max_share (the largest share of the model's WV the process has at any scale)."""
+    import pandas as pd
+
+    return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r["terms"]],
+                        columns=["axis", "process", "parameter", "value", "lo", "hi", "unit", "max_share"])
+
+
+def gmwm_selection_table(gm: dict) -> pd.DataFrame:
+    """Every candidate per axis: axis, model, n_params, objective, optimism, wvic, delta_wvic, selected."""
+    import pandas as pd
+
+    return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r["selection"]])
+
+
+def comparison_table(results: dict, gm: dict) -> pd.DataFrame:
+    """Per axis and IEEE 952 term, the graphical reading, the Allan joint fit and the terms the
+    GMWM model implies (:func:`gmwm.ieee952_equivalents`, with bootstrap intervals), side by
+    side: axis, term, unit, then value, lo, hi of each estimator (NaN where it has none). B
+    has no GMWM value (a GM is not flicker noise); the GMs are in gmwm_terms.csv."""
+    import pandas as pd
+
+    rows = []
+    for axis, r in results.items():
+        g = gm.get(axis)
+        eq = g["ieee952"] if g is not None else {}
+        for term in "QNBKR":
+            row = {"axis": axis, "term": term, "unit": ieee952.UNITS[term]}
+            for method in ("ieee952", "fit"):
+                v = r[method].get(term, {})
+                row |= {f"{method}_{b}": v.get(b, np.nan) for b in ("value", "lo", "hi")}
+            row |= {f"gmwm_{b}": eq.get(term, {}).get(b, np.nan) for b in ("value", "lo", "hi")}
+            row["gmwm_model"] = g["model"] if g is not None else ""
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def slope_line(term: dict, name: str, n_points: int = 20) -> tuple[np.ndarray, np.ndarray]:
+    """The IEEE 952 fixed-slope line of one read term over the taus it was read on, as
+    (tau_s, adev_dph): sigma(tau) = sigma(tau0) (tau / tau0)^slope with sigma(tau0) the
+    term's value in deg/s units (B: the flat line at FLICKER_ADEV B). Empty where not read."""
+    if not np.isfinite(term["value"]) or not np.isfinite(term.get("tau_lo_s", np.nan)):
+        return np.empty(0), np.empty(0)
+    tau = np.geomspace(term["tau_lo_s"], max(term["tau_hi_s"], term["tau_lo_s"] * 1.01), n_points)
+    if name == "B":
+        return tau, np.full(tau.size, term["value"] * FLICKER_ADEV)
+    slope, tau0, _, factor, _ = ieee952.TERMS[name]
+    return tau, term["value"] / factor * (tau / tau0) ** slope * DPH_PER_DPS
+
+
+def outputs(results: dict[str, dict], fs_hz: float, sensor: str = "",
+            rostopic: str | None = None, gm: dict | None = None) -> dict:
+    """Everything a characterisation writes, by file name: the noise-term and ADEV tables,
+    Kalibr's imu.yaml and its per-axis intervals, the ADEV figure with slope lines; with
+    ``gm`` ({axis: :func:`series_gmwm`}) also the wavelet-variance, GMWM term, selection and
+    comparison tables and the WV figure."""
+    from gyroakf.noise import kalibr
+
+    from . import plotting
+
+    gm = {axis: {**r, "fs_hz": fs_hz} for axis, r in (gm or {}).items()}
+    table = kalibr.kalibr_table(results, gm)
+    lines = {axis: {name: slope_line(v, name) for name, v in r["ieee952"].items() if name in "QNBKR"}
+             for axis, r in results.items()}
+    title = f"Allan deviation{f', {sensor}' if sensor else ''}: IEEE 952 lines where each term was read"
+    files = {"noise_terms.csv": terms_table(results), "allan_deviation.csv": adev_table(results),
+             "imu.yaml": kalibr.imu_yaml(table, fs_hz, sensor, rostopic), "imu_intervals.csv": table,
+             "allan_deviation.png": plotting.allan_slopes(results, lines, title)}
+    if gm:
+        files |= {"wavelet_variance.csv": wavelet_table(gm), "gmwm_terms.csv": gmwm_terms_table(gm),
+                  "gmwm_selection.csv": gmwm_selection_table(gm),
+                  "noise_model_comparison.csv": comparison_table(results, gm),
+                  "wavelet_variance.png": plotting.wavelet_variance(
+                      gm, f"Haar wavelet variance{f', {sensor}' if sensor else ''} and the GMWM model")}
+    return files

@@ -1,0 +1,55 @@
+"""Noise models: V(w) (Table 1, Eq. 1), ARIMA (Eq. 2-4, 9-10), Allan/IEEE 952, GMWM, Kalibr.
+
+Noise models of the gyro's random error: the per-rate variance and the dynamic variance
+model V(w) (Table 1, Eq. 1), the ARIMA state model (Eq. 2-4, 9-10), the Allan deviation with
+the IEEE 952 terms and their joint fit, the wavelet variance and GMWM, and Kalibr's numbers
+from them.
+
+Modules, each with its public functions:
+
+allan
+    Overlapping Allan deviation of rate data, with Greenhall's equivalent degrees of freedom
+    and its confidence intervals.
+    Public: log_taus, local_slope, alpha_from_slope, oadev, edf_greenhall,
+    deviation_interval, adev, tau_mask, taus_in_ranges, mean_ratio
+allan_fit
+    The joint fit of the IEEE 952 Allan-variance model to a whole ADEV curve, with bootstrap
+    intervals.
+    Public: synthesize, psd_model, allan_response, avar_correlation, avar_draws,
+    normal_draws, mean_increment_covariance, fit_noise_terms
+gmwm
+    Generalized Method of Wavelet Moments (Guerrier, Skaloud, Stebler, Victoria-Feser, JASA
+    2013): the parameters theta of a sum of processes (WN, QN, RW, DR and one or more GM)
+    are those whose closed-form Haar WV (:mod:`gyroakf.noise.wavelet`) is nearest the
+    empirical one.
+    Public: parse_model, model_name, candidates, components, model_wv, natural, guess,
+    fast_weights, fit, jacobian, optimism, select, simulate, replicate_wv, wv_covariance,
+    bootstrap, ieee952_equivalents, interval, terms_rows, series_gmwm
+ieee952
+    The IEEE Std 952 noise terms read off an Allan deviation curve, one fixed-slope line
+    each.
+    Public: noise_terms, fit_terms_for
+kalibr
+    Kalibr / allan_variance_ros ``imu.yaml`` from the IEEE 952 noise terms.
+    Public: noise_density_rps_rthz, random_walk_rps2_rthz, upper_bound, pick_term,
+    gmwm_term, kalibr_table, imu_yaml
+timeseries
+    Differencing, stationarity tests, AR order selection and the ARIMA state model.
+    Public: adf_test, mackinnon_p, kpss_test, stationarity_tests, choose_d, overall_d,
+    resolve_d, resolve_order, time_series_model, paper_model, lagged, ols_nested,
+    pooled_design, fit_ar, select_order, expand_arima, companion, ar_roots, residuals,
+    autocorrelation, lag1_autocorrelation, partial_autocorrelation, best_order, implied,
+    arima_model
+variance
+    Per-rate output variance (Table 1) and the dynamic variance model (Eq. 1 / Eq. 8).
+    Public: log_stats, pooled_stats, table1, variance_model, fit_variance_model,
+    coefficients_per_dps, evaluate, negative_ranges, order_selection, warn_if_floored,
+    choose_order, binned_residual_variance, motion_residual_variance, resolve_order,
+    variance_interval, effective_dof
+wavelet
+    Haar wavelet variance (MODWT) of rate samples and the closed-form Haar WV of the
+    processes of a MEMS gyro's error (Percival & Walden 2000, ch. 8; Guerrier et al., JASA
+    2013).
+    Public: default_levels, haar_wv, wn_wv, qn_wv, rw_wv, dr_wv, gm_wv,
+    wv_from_autocovariance
+"""

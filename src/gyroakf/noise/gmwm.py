@@ -1,0 +1,424 @@
+"""Generalized Method of Wavelet Moments (Guerrier, Skaloud, Stebler, Victoria-Feser, JASA
+2013): the parameters theta of a sum of processes (WN, QN, RW, DR and one or more GM) are
+those whose closed-form Haar WV (:mod:`gyroakf.noise.wavelet`) is nearest the empirical one::
+
+    theta_hat = argmin (nu_hat - nu(theta))' Omega (nu_hat - nu(theta))
+
+``weights="fast"``: Omega = diag(1 / s_j^2), s_j the half width of the WV's (1 - alpha)
+interval over z_{1-alpha/2} (the ``gmwm`` package's "fast" diagonal weights); ``"bootstrap"``:
+Omega = V^-1, V the covariance of the WV over records resimulated from the fast fit (two-step).
+
+The search runs on transformed parameters (log of each variance, log omega^2 for the drift,
+logit phi for each GM, phi = exp(-1 / (fs tau_s))), from a guess read off the WV and
+randomly perturbed copies of it (the objective has local minima); GMs are ordered by
+correlation time. Model selection (:func:`select`) ranks candidate sums by the wavelet
+variance information criterion of ``gmwm``/``simts``, the objective plus its optimism::
+
+    WVIC = Q(theta_hat) + 2 tr(Omega A dtheta/dnu_hat V),   dtheta/dnu_hat = (A' Omega A)^+ A' Omega
+
+A = dnu/dtheta at the fit, V the WV's covariance; this uses the Gauss-Newton form of
+dtheta/dnu_hat (gmwm's D term, the residuals' curvature, dropped). With the fast weights and
+V = Omega^-1 the optimism is twice the number of parameters the WV resolves (rank of A).
+
+Intervals (:func:`bootstrap`): percentiles of the estimates on records resimulated from the
+fitted model (parametric bootstrap), each refitted as the data were.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+
+import numpy as np
+
+from . import wavelet
+
+BASIC = ("WN", "QN", "RW", "DR")
+ORDER = ("WN", "QN", "GM", "RW", "DR")  # how a model's name lists its processes
+PARAMETERS = {"WN": ("sigma2",), "QN": ("q2",), "RW": ("gamma2",), "DR": ("omega",),
+              "GM": ("sigma2", "tau_s")}
+
+
+def parse_model(spec: str) -> tuple[str, ...]:
+    """'WN+GM+RW', '2GM+WN' or 'WN+GM+GM' -> processes in :data:`ORDER` (GM repeated).
+    Raises ValueError naming what is not a process."""
+    out = []
+    for part in re.split(r"\s*\+\s*", spec.strip().upper()):
+        m = re.fullmatch(r"(\d*)\s*\*?\s*(WN|QN|RW|DR|GM|AR1)", part)
+        if not m:
+            raise ValueError(f"'{part}' in noise model '{spec}' is not one of WN, QN, RW, DR, GM")
+        name = "GM" if m.group(2) == "AR1" else m.group(2)
+        count = int(m.group(1) or 1)
+        if name != "GM" and (count > 1 or name in out):
+            raise ValueError(f"noise model '{spec}' has {name} more than once (only GM may repeat)")
+        out += [name] * count
+    return tuple(sorted(out, key=ORDER.index))
+
+
+def model_name(model) -> str:
+    """The canonical name of a model, e.g. 'WN+GM+GM+RW'."""
+    return "+".join(sorted(model, key=ORDER.index))
+
+
+def candidates(max_gm: int = 3, always: tuple[str, ...] = ("WN",)) -> list[tuple[str, ...]]:
+    """Every sum of WN, QN, RW, DR with 0 .. max_gm GMs that contains the processes
+    ``always`` (default: white noise, which every gyro has): 8 x 4 = 32 models by default."""
+    free = [p for p in BASIC if p not in always]
+    out = []
+    for k in range(len(free) + 1):
+        for basic in itertools.combinations(free, k):
+            for n_gm in range(max_gm + 1):
+                model = tuple(sorted((*always, *basic, *["GM"] * n_gm), key=ORDER.index))
+                if model:
+                    out.append(model)
+    return out
+
+
+def _split(model, x):
+    i = 0
+    for p in model:
+        n = 2 if p == "GM" else 1
+        yield p, x[i:i + n]
+        i += n
+
+
+def _gm_a(logit_phi):
+    """a = -log(phi) with phi = 1 / (1 + exp(-x)): log1p(exp(-x)), exact for phi near 1."""
+    return np.logaddexp(0.0, -logit_phi)
+
+
+def components(model, x: np.ndarray, tau) -> list[np.ndarray]:
+    """The Haar WV of each process of ``model`` at transformed parameters ``x`` (held within
+    +-200, e^200 = 7e86: a search's wild step stays finite)."""
+    out = []
+    for p, v in _split(model, np.clip(x, -200.0, 200.0)):
+        if p == "GM":
+            out.append(wavelet.gm_wv(np.exp(v[0]), float(_gm_a(v[1])), tau))
+        elif p == "DR":
+            out.append(wavelet.dr_wv(np.exp(0.5 * v[0]), tau))
+        else:
+            out.append({"WN": wavelet.wn_wv, "QN": wavelet.qn_wv, "RW": wavelet.rw_wv}[p](np.exp(v[0]), tau))
+    return out
+
+
+def model_wv(model, x: np.ndarray, tau) -> np.ndarray:
+    """The Haar WV of the sum: the sum of its processes' (they are independent)."""
+    return np.sum(components(model, x, tau), axis=0)
+
+
+def natural(model, x: np.ndarray, fs_hz: float) -> list[tuple[str, str, float]]:
+    """(process, parameter, value) in the units of :data:`gyroakf.noise.wavelet.UNITS`; GMs named
+    GM1, GM2, ... in the order of ``model`` (the fits keep them by correlation time)."""
+    rows, k = [], 0
+    for p, v in _split(model, x):
+        if p == "GM":
+            k += 1
+            rows += [(f"GM{k}", "sigma2", float(np.exp(v[0]))),
+                     (f"GM{k}", "tau_s", float(1.0 / (fs_hz * _gm_a(v[1]))))]
+        elif p == "DR":
+            rows.append((p, "omega", float(np.exp(0.5 * v[0]))))
+        else:
+            rows.append((p, PARAMETERS[p][0], float(np.exp(v[0]))))
+    return rows
+
+
+def _sort_gms(model, x):
+    """Order the GMs (a contiguous block in a model sorted by :data:`ORDER`) by correlation
+    time, shortest first (largest a, smallest logit phi): one labelling per fit."""
+    x = np.array(x, dtype=float)
+    first = sum(2 if p == "GM" else 1 for p in model[:model.index("GM")]) if "GM" in model else 0
+    gms = x[first:first + 2 * model.count("GM")].reshape(-1, 2)
+    x[first:first + gms.size] = gms[np.argsort(gms[:, 1])].ravel()
+    return x
+
+
+def guess(model, wv: dict) -> np.ndarray:
+    """A starting point read off the WV: white noise from the first scale (nu = sigma2 / 2),
+    quantisation a tenth of what the first scale allows, random walk and drift from the last
+    scale, GMs with correlation times spread over the scales (tau_gm = tau_j / 2) and
+    variances of the WV there (a GM's WV peaks near 0.3 of its variance)."""
+    tau, nu = np.asarray(wv["tau"], float), np.asarray(wv["wv"], float)
+    n_gm = model.count("GM")
+    gm_levels = np.linspace(2, max(2, tau.size - 3), n_gm + 2)[1:-1] if n_gm else []
+    gms = iter(np.clip(np.round(gm_levels).astype(int), 0, tau.size - 1))
+    x = []
+    for p in model:
+        if p == "WN":
+            x.append(np.log(tau[0] * nu[0]))
+        elif p == "QN":
+            x.append(np.log(0.1 * nu[0] * tau[0] ** 2 / 6.0))
+        elif p == "RW":
+            x.append(np.log(0.5 * 12.0 * nu[-1] / tau[-1]))
+        elif p == "DR":
+            x.append(np.log(0.1 * 16.0 * nu[-1] / tau[-1] ** 2))
+        else:
+            j = next(gms)
+            a = 2.0 / tau[j]
+            x += [np.log(3.0 * nu[j]), -np.log(np.expm1(a))]  # logit phi for phi = exp(-a)
+    return np.array(x, dtype=float)
+
+
+def _phi_mask(model) -> np.ndarray:
+    """True at each GM's logit phi in the transformed parameters."""
+    return np.array([k == 1 for p in model for k in range(2 if p == "GM" else 1)])
+
+
+def fast_weights(wv: dict) -> np.ndarray:
+    """The WV's standard errors s_j from its intervals: (hi - lo) / (2 z_{1-alpha/2})."""
+    from scipy.special import ndtri
+
+    return (np.asarray(wv["hi"]) - np.asarray(wv["lo"])) / (2.0 * ndtri(1.0 - wv["alpha"] / 2.0))
+
+
+def _whitener(wv: dict, cov: np.ndarray | None) -> np.ndarray:
+    """L' with L L' = Omega, so that the objective is |L' (nu_hat - nu)|^2."""
+    if cov is None:
+        return np.diag(1.0 / fast_weights(wv))
+    scale = np.sqrt(np.diag(cov))
+    corr = cov / np.outer(scale, scale) + 1e-9 * np.eye(scale.size)  # a ridge: V is estimated
+    chol = np.linalg.cholesky(np.linalg.inv(corr))
+    return (chol / scale[:, None]).T
+
+
+def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None = None,
+        x0: np.ndarray | None = None) -> dict:
+    """GMWM fit of ``model`` (processes, :func:`parse_model`) to a WV (:func:`wavelet.haar_wv`).
+    ``cov`` the WV's covariance for Omega = V^-1 (None: the fast diagonal weights).
+    ``starts`` points: the guess and perturbed copies of it (normal, sd 1.5 in the transformed
+    parameters), and ``x0`` when given. Returns x (transformed), objective, model, whitening."""
+    from scipy.optimize import least_squares
+
+    model = tuple(sorted(model, key=ORDER.index))
+    tau, nu = np.asarray(wv["tau"], float), np.asarray(wv["wv"], float)
+    white = _whitener(wv, cov)
+
+    def resid(x):
+        return white @ (nu - model_wv(model, x, tau))
+
+    def jac(x):
+        return -white @ jacobian(model, x, tau)
+
+    base = guess(model, wv)
+    rng = np.random.default_rng(seed)
+    points = [base] + [base + rng.normal(0.0, 1.5, base.size) for _ in range(max(0, starts - 1))]
+    if x0 is not None:
+        points.append(np.asarray(x0, float))
+    # Bounds 40 e-folds either side of the guess (a variance 4e-18 of it is no process) and
+    # logit phi in [-10, 30] (tau from 1e-4 to 1e13 samples): a collapsing process stops there
+    # instead of drifting to -inf, which took most of the search's time.
+    lo, hi = base - 40.0, base + 40.0
+    is_phi = _phi_mask(model)
+    lo[is_phi], hi[is_phi] = -10.0, 30.0
+    best = None
+    for p0 in points:
+        r = least_squares(resid, np.clip(p0, lo + 1e-9, hi - 1e-9), jac=jac, bounds=(lo, hi), method="trf",
+                          ftol=1e-6, xtol=1e-6, max_nfev=50 * base.size)
+        if best is None or r.cost < best.cost:
+            best = r
+    x = _sort_gms(model, best.x)
+    return {"model": model, "x": x, "objective": float(2.0 * best.cost), "white": white}
+
+
+def jacobian(model, x: np.ndarray, tau, step: float = 1e-6) -> np.ndarray:
+    """A = d nu / d x (J x p). Each log-variance's column is its process' WV (nu is linear in
+    the variance); a GM's logit phi column by central differences of that process alone."""
+    model = tuple(model)
+    cols = []
+    for (p, v), comp in zip(_split(model, x), components(model, x, tau)):
+        cols.append(comp)
+        if p == "GM":
+            var = np.exp(v[0])
+            up, down = (wavelet.gm_wv(var, float(_gm_a(v[1] + d)), tau) for d in (step, -step))
+            cols.append((up - down) / (2 * step))
+    return np.column_stack(cols)
+
+
+def optimism(fitted: dict, wv: dict, cov: np.ndarray | None = None) -> float:
+    """2 tr(Omega A (A' Omega A)^+ A' Omega V), V = ``cov`` or the fast weights' diagonal."""
+    a = jacobian(fitted["model"], fitted["x"], np.asarray(wv["tau"], float))
+    w = fitted["white"]
+    omega = w.T @ w
+    v = np.diag(fast_weights(wv) ** 2) if cov is None else cov
+    gain = np.linalg.pinv(a.T @ omega @ a, rcond=1e-10) @ a.T @ omega
+    return float(2.0 * np.trace(omega @ a @ gain @ v))
+
+
+def select(wv: dict, models=None, starts: int = 6, seed: int = 0, cov: np.ndarray | None = None,
+           tie: float = 1e-4) -> dict:
+    """Fit every candidate (default :func:`candidates`) and rank by WVIC. Returns ``best``
+    (the fit) and ``table`` rows (model, n_params, objective, optimism, wvic, delta_wvic,
+    selected), sorted by WVIC. Models within ``tie`` (relative) of the least WVIC fit the WV
+    equally (a GM whose correlation time outgrows the record is a random walk there); of
+    those the one with fewest parameters is selected."""
+    models = candidates() if models is None else [tuple(sorted(m, key=ORDER.index)) for m in models]
+    fits, rows = {}, []
+    for m in models:
+        f = fit(wv, m, starts, seed, cov)
+        pen = optimism(f, wv, cov)
+        fits[m] = f
+        rows.append({"model": model_name(m), "n_params": int(f["x"].size), "objective": f["objective"],
+                     "optimism": pen, "wvic": f["objective"] + pen})
+    rows.sort(key=lambda r: r["wvic"])
+    least = rows[0]["wvic"]
+    tied = [r for r in rows if r["wvic"] <= least + tie * max(1.0, abs(least))]
+    chosen = min(tied, key=lambda r: r["n_params"])
+    for r in rows:
+        r["delta_wvic"] = r["wvic"] - least
+        r["selected"] = r is chosen
+    return {"best": fits[parse_model(chosen["model"])], "table": rows}
+
+
+def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generator) -> np.ndarray:
+    """A record of n samples of the sum: WN normal, QN e_t - e_{t-1} (e normal), RW a
+    cumulative sum, DR omega t, GM an AR(1) started in its stationary law."""
+    from scipy.signal import lfilter
+
+    y = np.zeros(n)
+    for p, v in _split(tuple(model), x):
+        if p == "WN":
+            y += rng.standard_normal(n) * np.sqrt(np.exp(v[0]))
+        elif p == "QN":
+            y += np.diff(rng.standard_normal(n + 1)) * np.sqrt(np.exp(v[0]))
+        elif p == "RW":
+            y += np.cumsum(rng.standard_normal(n)) * np.sqrt(np.exp(v[0]))
+        elif p == "DR":
+            y += np.exp(0.5 * v[0]) * np.arange(n)
+        else:
+            var, phi = np.exp(v[0]), np.exp(-_gm_a(v[1]))
+            e = rng.standard_normal(n) * np.sqrt(var * -np.expm1(-2.0 * _gm_a(v[1])))
+            e[0] = rng.standard_normal() * np.sqrt(var)
+            y += lfilter([1.0], [1.0, -phi], e)
+    return y
+
+
+def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int):
+    """The WV of ``replicas`` records resimulated from the model: list of WV dicts."""
+    rng = np.random.default_rng(seed)
+    return [wavelet.haar_wv(simulate(model, x, n, fs_hz, rng), levels) for _ in range(replicas)]
+
+
+def wv_covariance(replicated: list[dict]) -> np.ndarray:
+    """V: the covariance of the WV over replicated records."""
+    return np.cov(np.array([r["wv"] for r in replicated]), rowvar=False)
+
+
+def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 100, seed: int = 0,
+              level: float = 0.95, cov: np.ndarray | None = None, starts: int = 6,
+              kind: str = "basic") -> dict:
+    """Parametric bootstrap of a fit: ``replicas`` records of n samples from the fitted model,
+    each refitted as the data were (the same weights and ``starts``, and the estimate as one
+    more start). Intervals at ``level`` from the estimates' (1 -+ level) / 2 quantiles q_lo,
+    q_hi: ``kind="percentile"`` [q_lo, q_hi]; ``"basic"`` reflected about the estimate on a
+    log scale, [v^2 / q_hi, v^2 / q_lo] (every parameter is positive), which corrects the
+    estimator's bias where the percentile interval inherits it. Returns ``intervals``
+    {(process, parameter): (lo, hi)}, ``estimates`` (replicas x parameters) and ``replicas``
+    (the replicated WVs)."""
+    if kind not in ("basic", "percentile"):
+        raise ValueError(f"interval kind must be 'basic' or 'percentile', not '{kind}'")
+    model, x = fitted["model"], fitted["x"]
+    reps = replicate_wv(model, x, n, levels, fs_hz, replicas, seed)
+    est = np.array([[v for _, _, v in natural(model, fit(r, model, starts, seed + i, cov, x0=x)["x"], fs_hz)]
+                    for i, r in enumerate(reps)])
+    rows = natural(model, x, fs_hz)
+    return {"intervals": {(p, k): interval(v, est[:, i], level, kind) for i, (p, k, v) in enumerate(rows)},
+            "estimates": est, "replicas": reps}
+
+
+def ieee952_equivalents(rows: list[tuple[str, str, float]], fs_hz: float) -> dict:
+    """The IEEE 952 terms a fit implies (units of :data:`gyroakf.noise.ieee952.UNITS`): N from the
+    white noise (N^2 = sigma2 / fs), Q from QN (Q = sqrt(q2) / fs), K from RW (K^2 = gamma2
+    fs), R from DR (R = omega fs). A GM faster than the sampling (tau_s < 1 / fs, phi < 1/e)
+    is white at every scale the WV has: its long-run variance sigma2 (1 + phi) / (1 - phi)
+    counts as white noise in N (measured sensors' internal filters correlate neighbouring
+    samples so; the WN itself may then vanish). Other GMs have no IEEE 952 term (the Allan
+    model's B is not a GM)."""
+    from .ieee952 import FACTOR
+
+    v = {(p, k): val for p, k, val in rows}
+    white, has_white = v.get(("WN", "sigma2"), 0.0), ("WN", "sigma2") in v
+    for p, k in list(v):
+        if k == "tau_s" and v[p, k] * fs_hz < 1.0:
+            phi = np.exp(-1.0 / (v[p, k] * fs_hz))
+            white += v[p, "sigma2"] * (1.0 + phi) / (1.0 - phi)
+            has_white = True
+    out = {}
+    if has_white:
+        out["N"] = np.sqrt(white / fs_hz) * FACTOR["N"]
+    if ("QN", "q2") in v:
+        out["Q"] = np.sqrt(v["QN", "q2"]) / fs_hz * FACTOR["Q"]
+    if ("RW", "gamma2") in v:
+        out["K"] = np.sqrt(v["RW", "gamma2"] * fs_hz) * FACTOR["K"]
+    if ("DR", "omega") in v:
+        out["R"] = v["DR", "omega"] * fs_hz * FACTOR["R"]
+    return out
+
+
+def interval(value: float, draws: np.ndarray, level: float = 0.95, kind: str = "basic") -> tuple:
+    """The bootstrap interval of a positive quantity from its replicas' values (:func:`bootstrap`)."""
+    q_lo, q_hi = np.percentile(draws, [50 * (1 - level), 50 * (1 + level)])
+    return (float(q_lo), float(q_hi)) if kind == "percentile" else (value**2 / q_hi, value**2 / q_lo)
+
+
+def terms_rows(fitted: dict, fs_hz: float, intervals: dict) -> list[dict]:
+    """The fit's parameters as rows: process, parameter, value, lo, hi, unit."""
+    rows = []
+    for p, k, v in natural(fitted["model"], fitted["x"], fs_hz):
+        lo, hi = intervals.get((p, k), (np.nan, np.nan))
+        unit = wavelet.UNITS[("GM" if p.startswith("GM") else p, k)]
+        rows.append({"process": p, "parameter": k, "value": v, "lo": lo, "hi": hi, "unit": unit})
+    return rows
+
+
+def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: int = 3, starts: int = 6,
+                replicas: int = 100, weights: str = "fast", seed: int = 0, levels: int | None = None,
+                interval_kind: str = "basic") -> dict:
+    """Wavelet variance and GMWM of one axis' rate samples: ``model`` a sum such as
+    'WN+GM+RW', or 'auto' (:func:`select` over :func:`candidates` with up to ``max_gm``
+    GMs); ``weights`` 'fast' or 'bootstrap' (V from ``replicas`` records resimulated from the
+    fast fit, then refitted and reselected with Omega = V^-1). Intervals from ``replicas``
+    parametric-bootstrap records (none when 0), of ``interval_kind`` (:func:`bootstrap`), for
+    the parameters and for the IEEE 952 terms they imply (from each replica's estimates).
+
+    Returns wv (:func:`wavelet.haar_wv`), fit, model (its name), selection (rows of
+    :func:`select`; the one model when given), terms (:func:`terms_rows` with max_share, the
+    largest share of the model's WV the process has at any scale: near 0, the data hold no
+    such process beside the others), ieee952
+    ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
+    the scales)."""
+    y = np.asarray(y_dps, dtype=float)
+    wv = wavelet.haar_wv(y, levels)
+    levels = int(wv["level"][-1])
+    models = candidates(max_gm) if model == "auto" else [parse_model(model)]
+    if weights not in ("fast", "bootstrap"):
+        raise ValueError(f"weights must be 'fast' or 'bootstrap', not '{weights}'")
+    sel = select(wv, models, starts, seed)
+    cov = None
+    if weights == "bootstrap":
+        first = sel["best"]
+        cov = wv_covariance(replicate_wv(first["model"], first["x"], y.size, levels, fs_hz,
+                                         max(replicas, 2 * levels), seed + 1))
+        sel = select(wv, models, starts, seed, cov)
+    best = sel["best"]
+    rows = natural(best["model"], best["x"], fs_hz)
+    ieee = {k: {"value": float(v), "lo": np.nan, "hi": np.nan}
+            for k, v in ieee952_equivalents(rows, fs_hz).items()}
+    boot = {}
+    if replicas:
+        b = bootstrap(best, y.size, fs_hz, levels, replicas, seed + 2, cov=cov, starts=starts,
+                      kind=interval_kind)
+        boot = b["intervals"]
+        keys = [(p, k) for p, k, _ in rows]
+        eq = [ieee952_equivalents([(*key, v) for key, v in zip(keys, e)], fs_hz) for e in b["estimates"]]
+        for term, t in ieee.items():
+            t["lo"], t["hi"] = interval(t["value"], np.array([e[term] for e in eq]), kind=interval_kind)
+    comps = components(best["model"], best["x"], np.asarray(wv["tau"], float))
+    labels, k = [], 0
+    for p in best["model"]:
+        k += p == "GM"
+        labels.append(f"GM{k}" if p == "GM" else p)
+    total = np.sum(comps, axis=0)
+    share = {name: float(np.max(c / total)) for name, c in zip(labels, comps)}
+    terms = [{**t, "max_share": share[t["process"]]} for t in terms_rows(best, fs_hz, boot)]
+    return {"wv": wv, "fit": best, "model": model_name(best["model"]), "selection": sel["table"],
+            "terms": terms, "ieee952": ieee,
+            "components": dict(zip(labels, comps)), "weights": weights}
