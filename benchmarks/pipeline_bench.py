@@ -38,14 +38,17 @@ REAL = ROOT.parent / "shared" / "data" / "real"
 
 
 def unpack_worktree(dest: Path) -> None:
-    """The checkout's tracked and untracked (not ignored) files, as they are on disk."""
+    """The checkout's tracked and untracked (not ignored) files, as they are on disk (links as links)."""
     files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
                            cwd=ROOT, capture_output=True, check=True).stdout.split(b"\0")
     for f in filter(None, files):
-        src = ROOT / f.decode()
-        if src.is_file():
-            (dest / f.decode()).parent.mkdir(parents=True, exist_ok=True)
-            (dest / f.decode()).write_bytes(src.read_bytes())
+        src, out = ROOT / f.decode(), dest / f.decode()
+        if src.is_symlink():  # src/gyroakf/data/schemas, a link to workflow/schemas, as git keeps it
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.symlink_to(os.readlink(src))
+        elif src.is_file():
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_bytes(src.read_bytes())
 
 
 def unpack_commit(commit: str, dest: Path) -> None:
