@@ -65,7 +65,7 @@ def test_no_kernel_calls_what_the_blas_probe_decides():
     from gyroakf.filters import kalman, mle, rts
 
     mods = [importlib.import_module(m.name) for m in pkgutil.walk_packages(gyroakf.__path__, "gyroakf.")
-            if not m.name.startswith(("gyroakf.__main__", "gyroakf.cli"))]
+            if m.name != "gyroakf.__main__"]
     kernels = {f for mod in mods for f in vars(mod).values() if isinstance(f, Dispatcher)}
     kernels |= {kalman.kf_core(3), rts.rts_core(3), mle.loglik_core(3)}
     calls = [f.py_func.__name__ for f in kernels

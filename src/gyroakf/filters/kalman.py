@@ -55,6 +55,7 @@ import numpy as np
 
 from gyroakf.common.jit import numba
 
+from .gmwm_kf import run_gmwm_filter, state_model
 from .steps import (
     at_steady_state,
     initial_state,
@@ -165,8 +166,6 @@ def run_model(z, model: dict, r=None, var_coef_rps=None, floor_dps2=0.0, store_r
     with P0 = R_static. Give ``r`` (scalar or per sample) or ``var_coef_rps`` (R_k = max(floor,
     R(previous estimate))). Returns (estimate, R_k used or None if not ``store_r``)."""
     if model.get("kind") == "gmwm":
-        from .gmwm_kf import run_gmwm_filter
-
         return run_gmwm_filter(z, model, model["r_static"], r=r, var_coef_rps=var_coef_rps,
                                floor_dps2=floor_dps2, store_r=store_r)
     return run_filter(z, model["coeffs"], model["q"], model["r_static"], r=r, var_coef_rps=var_coef_rps,
@@ -245,8 +244,6 @@ def filter_model(arima: dict, variance: dict, source: str, r_static="model_at_ze
 
     floor = variance["floor_dps2"]
     if source == "gmwm":
-        from .gmwm_kf import state_model
-
         if gmwm is None:
             raise ValueError("model source 'gmwm' needs the GMWM terms")
         rate_q = arima["q"] if gmwm["rate_q_dps2"] == "fitted_q" else gmwm["rate_q_dps2"]
