@@ -10,13 +10,14 @@ is unpacked into its own temporary directory and run there: a fresh
 ``snakemake --cores N`` (no results, no ``.snakemake``, an empty numba cache), then a
 no-op run. The tree's own ``src`` goes ahead of the editable install on PYTHONPATH, and the
 ``gyroakf`` each run imports is printed, so the baseline runs the baseline's package.
-Printed: the walls, the speed-up ratios, the ten slowest jobs of each run from their
-Snakemake benchmark files, and every number of the reproduction tables (``reproduction.csv``)
-that differs between the two runs, with the Monte Carlo and bootstrap intervals that bear
-on it. With ``--paired``, two more fresh copies then run at the same time with one core
-each, so that both see the same machine: on a shared machine whose speed drifts during a
-run, their CPU times compare where consecutive runs do not (for two trees of similar cost;
-once the faster one ends, the other runs alone). Figures only; nothing is asserted.
+Printed: the walls, the speed-up ratios, every job of each run with its wall and CPU time
+(from the rules' Snakemake benchmark files), sorted, and every number of the reproduction
+tables (``reproduction.csv``) that differs between the two runs, with the Monte Carlo and
+bootstrap intervals that bear on it. With ``--paired``, two more fresh copies then run at
+the same time with one core each, so that both see the same machine: on a shared machine
+whose speed drifts during a run, their CPU times compare where consecutive runs do not
+(for two trees of similar cost; once the faster one ends, the other runs alone). Figures
+only; nothing is asserted.
 """
 from __future__ import annotations
 
@@ -132,14 +133,16 @@ def speed_reference() -> tuple[float, float]:
     return time.process_time() - t, time.perf_counter() - w
 
 
-def slowest_jobs(tree: Path, k: int = 10) -> list[tuple[float, str]]:
-    """(seconds, job) from every Snakemake benchmark file of the run."""
+def job_times(tree: Path) -> list[tuple[float, float, str]]:
+    """(wall s, CPU s, job) of every job of the run, from the rules' Snakemake benchmark
+    files, slowest first. The CPU of a job under about a second reads 0: Snakemake samples it."""
     rows = []
     for f in (tree / "benchmarks" / "results").rglob("*.tsv"):
         with open(f) as fh:
             for rec in csv.DictReader(fh, delimiter="\t"):
-                rows.append((float(rec["s"]), str(f.relative_to(tree / "benchmarks" / "results"))))
-    return sorted(rows, reverse=True)[:k]
+                rows.append((float(rec["s"]), float(rec["cpu_time"]),
+                             str(f.relative_to(tree / "benchmarks" / "results").with_suffix(""))))
+    return sorted(rows, reverse=True)
 
 
 def read_table(path: Path) -> list[dict]:
@@ -248,9 +251,12 @@ def main() -> None:
                 a, b = walls[cur, label][i][j], walls[bl, label][i][j]
                 print(f"{label + ' ' + kind + ' ' + what:30s} {a:12.2f} s {b:8.2f} s {b / a:8.1f}x")
     for name, tree in trees.items():
-        print(f"\nten slowest jobs, {name} (benchmark files, s):")
-        for s, job in slowest_jobs(tree):
-            print(f"  {s:7.1f}  {job}")
+        jobs = job_times(tree)
+        print(f"\nevery job, {name} (benchmark files of the last fresh run: {len(jobs)} jobs, "
+              f"{sum(j[0] for j in jobs):.1f} s wall, {sum(j[1] for j in jobs):.1f} s CPU in all)")
+        print(f"  {'wall s':>7s} {'CPU s':>7s}  job")
+        for wall, cpu, job in jobs:
+            print(f"  {wall:7.2f} {cpu:7.2f}  {job}")
     compare_reports(cur_tree, bl_tree)
     if args.paired:
         for k, (label, extra) in enumerate(runs):

@@ -4,7 +4,7 @@ import pandas as pd
 
 from gyroakf.common import paper
 from gyroakf.common.units import FLICKER_ADEV, MS_PER_S
-from gyroakf.experiments import paper_runs
+from gyroakf.io import manifest
 from gyroakf.io.results import read_json, write_csv, write_text
 from gyroakf.noise import variance
 from gyroakf.pipeline.rulekit import run
@@ -65,7 +65,7 @@ def main(smk):
     if has("table2"):
         r["table2"] = three(inp.table2, "metric")
         r["table2_rate_dps"] = float(pd.read_csv(inp.table2).rate_dps.iloc[0])
-        r["table2_note"] = paper_runs.table2_rate([r["table2_rate_dps"]], smk.params.table2_want_dps)["note"]
+        r["table2_note"] = manifest.table2_rate([r["table2_rate_dps"]], smk.params.table2_want_dps)["note"]
         nd = pd.read_csv(inp.needed)
         r["needed"] = {s: dict(zip(g.paper_filter, g.r_over_q_needed)) for s, g in nd.groupby("model_source")}
     if has("changing"):

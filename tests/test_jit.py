@@ -71,3 +71,23 @@ def test_no_kernel_calls_what_the_blas_probe_decides():
     calls = [f.py_func.__name__ for f in kernels
              if re.search(r"\.(correlate|convolve)\b", inspect.getsource(f.py_func))]
     assert len(kernels) >= 15 and not calls, (len(kernels), calls)
+
+
+def test_the_cache_follows_the_compiled_layers_only(tmp_path):
+    """An edit below the experiments (where the kernels and what they inline live) names a
+    new cache; an edit of the experiments, the report or the command line does not."""
+    import shutil
+    from pathlib import Path
+
+    import gyroakf
+
+    pkg = tmp_path / "gyroakf"
+    shutil.copytree(Path(gyroakf.__file__).parent, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    before = gyroakf.compiled_source_hash(pkg)
+    for edited in ("experiments/montecarlo.py", "report/markdown.py", "cli/main.py"):
+        (pkg / edited).write_text((pkg / edited).read_text() + "\n# edited\n")
+    assert gyroakf.compiled_source_hash(pkg) == before
+    for edited in ("filters/steps.py", "common/units.py", "noise/allan.py"):
+        (pkg / edited).write_text((pkg / edited).read_text() + "\n# edited\n")
+        assert gyroakf.compiled_source_hash(pkg) != before, edited
+        before = gyroakf.compiled_source_hash(pkg)

@@ -6,9 +6,12 @@ line of each subpackage's docstring says what it is for; the rest names its modu
 their public functions. The documentation's Architecture page shows how a log flows
 through them.
 
-Compiled code is cached per version of the package's source: numba's own cache key (one
-function's file and its timestamp) misses edits to the functions it inlines from other
-modules, so the cache directory is named after a hash of every module.
+Compiled code is cached per version of the source it is compiled from: numba's own cache
+key (one function's file and its timestamp) misses edits to the functions it inlines from
+other modules, so the cache directory is named after a hash of every module of the
+subpackages up to ``filters``. The compiled functions live in ``noise`` and ``filters``, and
+imports go one way, so nothing they can inline is outside those; an edit of the experiments,
+the report, the pipeline's kit or the command line compiles nothing again.
 """
 
 import hashlib
@@ -21,17 +24,24 @@ __version__ = "0.1.0"
 SUBPACKAGES = ("common", "io", "noise", "filters", "experiments", "report", "pipeline", "cli")
 
 
+def compiled_source_hash(pkg: Path) -> str:
+    """A hash of the package source that compiled code can depend on (module docstring):
+    the top ``__init__`` and every module of the subpackages up to ``filters``."""
+    h = hashlib.sha256()
+    compiled_from = [pkg / "__init__.py"] + [f for sub in SUBPACKAGES[:SUBPACKAGES.index("filters") + 1]
+                                             for f in sorted((pkg / sub).glob("*.py"))]
+    for f in compiled_from:
+        h.update(str(f.relative_to(pkg)).encode() + b"\0" + f.read_bytes())
+    return h.hexdigest()[:16]
+
+
 def _numba_cache_dir() -> str:
     pkg = Path(__file__).resolve().parent
-    h = hashlib.sha256()
-    for f in sorted(pkg.rglob("*.py")):
-        if "__pycache__" not in f.parts:
-            h.update(str(f.relative_to(pkg)).encode() + b"\0" + f.read_bytes())
     # A user's NUMBA_CACHE_DIR stays the base; remembered so that worker processes, which
     # inherit the environment, do not nest one hash directory inside another.
     base = os.environ.setdefault("GYROAKF_NUMBA_CACHE_BASE",
                                  os.environ.get("NUMBA_CACHE_DIR") or str(pkg / "__pycache__"))
-    return os.path.join(base, f"numba-{h.hexdigest()[:16]}")
+    return os.path.join(base, f"numba-{compiled_source_hash(pkg)}")
 
 
 os.environ["NUMBA_CACHE_DIR"] = _numba_cache_dir()

@@ -70,6 +70,8 @@ rule baselines:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/baselines.log",
+    benchmark:
+        "benchmarks/results/{ds}/baselines.tsv"
     script:
         "../../scripts/baselines.py"
 
@@ -144,5 +146,7 @@ rule monte_carlo:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/monte_carlo.log",
+    benchmark:
+        "benchmarks/results/{ds}/monte_carlo.tsv"
     script:
         "../../scripts/monte_carlo.py"

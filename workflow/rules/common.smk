@@ -8,7 +8,7 @@ from datetime import datetime
 from pathlib import Path
 
 from gyroakf.common import paper
-from gyroakf.experiments.paper_runs import table2_rate
+from gyroakf.io.manifest import table2_rate
 from gyroakf.pipeline.codedeps import code_inputs
 from gyroakf.common.errors import DataError
 from gyroakf.io.results import clear_incomplete, mark_incomplete, remove_orphaned_temporaries
@@ -131,7 +131,7 @@ def ingested(ds, kind):
 def constant_rate_log(ds):
     """The constant-rate log of the Table 2 experiment (first file at the configured rate;
     a manifest may name its own rate under experiments.constant_rate_dps; without a log at
-    the configured rate, the nearest rate stands in: paper_runs.table2_rate)."""
+    the configured rate, the nearest rate stands in: gyroakf.io.manifest.table2_rate)."""
     ids = log_ids(ds, "constant")
     rate = table2_rate([LOGS[ds][i]["rate_dps"] for i in ids], MANIFESTS[ds].get("experiments", {}).get(
         "constant_rate_dps", config["experiments"]["constant_rate_dps"]))["rate_dps"]

@@ -68,5 +68,7 @@ rule hypotheses:
         "../envs/gyroakf.yaml"
     log:
         "logs/hypotheses.log",
+    benchmark:
+        "benchmarks/results/hypotheses.tsv"
     script:
         "../../scripts/hypotheses.py"

@@ -39,5 +39,7 @@ rule imu_noise:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/imu_noise.log",
+    benchmark:
+        "benchmarks/results/{ds}/imu_noise.tsv"
     script:
         "../../scripts/imu_noise.py"

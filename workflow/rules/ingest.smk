@@ -66,5 +66,7 @@ rule data_quality:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/data_quality.log",
+    benchmark:
+        "benchmarks/results/{ds}/data_quality.tsv"
     script:
         "../../scripts/data_quality.py"

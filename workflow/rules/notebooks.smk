@@ -92,5 +92,7 @@ for _ds in MANIFESTS:
             "../envs/gyroakf.yaml"
         log:
             f"logs/{_ds}/notebooks.log",
+        benchmark:
+            f"benchmarks/results/{_ds}/notebooks.tsv"
         script:
             "../../scripts/notebooks.py"

@@ -67,6 +67,8 @@ rule reproduction:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/reproduction.log",
+    benchmark:
+        "benchmarks/results/{ds}/reproduction.tsv"
     localrule: True
     script:
         "../../scripts/reproduction.py"

@@ -59,6 +59,8 @@ rule ar_order_selection:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/ar_order_selection.log",
+    benchmark:
+        "benchmarks/results/{ds}/ar_order_selection.tsv"
     script:
         "../../scripts/ar_order_selection.py"
 
@@ -85,6 +87,8 @@ rule arima_model:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/arima_model.log",
+    benchmark:
+        "benchmarks/results/{ds}/arima_model.tsv"
     script:
         "../../scripts/arima_model.py"
 
@@ -105,5 +109,7 @@ rule fig4:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/fig4.log",
+    benchmark:
+        "benchmarks/results/{ds}/fig4.tsv"
     script:
         "../../scripts/fig4.py"

@@ -26,6 +26,8 @@ rule table1:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/table1.log",
+    benchmark:
+        "benchmarks/results/{ds}/table1.tsv"
     script:
         "../../scripts/table1.py"
 
@@ -60,6 +62,8 @@ rule variance_model:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/variance_model.log",
+    benchmark:
+        "benchmarks/results/{ds}/variance_model.tsv"
     localrule: True
     script:
         "../../scripts/variance_model.py"
@@ -81,6 +85,8 @@ rule fig1:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/fig1.log",
+    benchmark:
+        "benchmarks/results/{ds}/fig1.tsv"
     script:
         "../../scripts/fig1.py"
 
@@ -111,6 +117,8 @@ rule residual_variance:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/residual_variance.log",
+    benchmark:
+        "benchmarks/results/{ds}/residual_variance.tsv"
     script:
         "../../scripts/residual_variance.py"
 
@@ -134,5 +142,7 @@ rule aligned_residual:
         "../envs/gyroakf.yaml"
     log:
         "logs/{ds}/aligned_residual_{log}.log",
+    benchmark:
+        "benchmarks/results/{ds}/aligned_residual_{log}.tsv"
     script:
         "../../scripts/aligned_residual.py"

@@ -28,7 +28,7 @@ montecarlo
 paper_runs
     The paper's experiments as stage functions: constant rate and long term (Table 2, Figs.
     5 and 8), changing rate (Figs. 6-7) and the Allan analysis of the long runs (Fig. 9).
-    Public: ratios, table2_rate, constant_rate, changing_rate, summary, adev_ratios,
+    Public: ratios, constant_rate, changing_rate, summary, adev_ratios,
     allan_analysis
 plotting
     One figure style for every figure, and the paper's figures as functions.

@@ -29,20 +29,6 @@ def ratios(m: dict) -> dict:
             "akf_over_kf": m["akf"] / m["kf"]}
 
 
-def table2_rate(rates_dps: list[float], want_dps: float) -> dict:
-    """The constant rate of Table 2: ``want_dps`` when a log has it, else the nearest rate
-    available (the larger on a tie), with a note; None without constant-rate logs.
-    Returns {rate_dps, note}."""
-    if not rates_dps:
-        return {"rate_dps": None, "note": "no constant-rate log: Table 2 not available"}
-    rates = sorted(set(map(float, rates_dps)))
-    if any(np.isclose(r, want_dps) for r in rates):
-        return {"rate_dps": float(want_dps), "note": ""}
-    best = min(rates, key=lambda r: (abs(r - want_dps), -r))
-    return {"rate_dps": best, "note": f"no constant-rate log at {want_dps:g} deg/s: the nearest rate, "
-                                      f"{best:g} deg/s, stands in for Table 2"}
-
-
 def constant_rate(run: dict, fs_hz: float, burn_in_s: float, movmean_window_s: float) -> list[dict]:
     """Stage Table 2 (constant rate) and long term, one run: for each variance definition of
     :func:`metrics.variance_variants` (about the mean, a fitted line, a centred moving mean

@@ -18,7 +18,7 @@ ingest
 manifest
     What a dataset manifest lists (its logs) and the checks its JSON schema cannot express.
     Public: check_manifest, list_files, check_one_place, log_table, imu_log,
-    check_commanded_rate, noise_level_warning
+    check_commanded_rate, noise_level_warning, table2_rate
 preflight
     The up-front check of a measured dataset, run while Snakemake builds its DAG: everything
     a later stage will need from each log, so that bad input stops ``snakemake -n`` and

@@ -201,3 +201,17 @@ def noise_level_warning(path, rate_dps: np.ndarray, fs_hz: float, unit: str) -> 
     return (f"{path}: white noise {sigma:.3g} deg/s per sample at {fs_hz:g} Hz (angle random walk "
             f"{arw:.3g} deg/sqrt(h)) is {'above' if arw > hi else 'below'} the range of MEMS gyros "
             f"({lo:g} to {hi:g} deg/sqrt(h)); {hint}")
+
+
+def table2_rate(rates_dps: list[float], want_dps: float) -> dict:
+    """The constant rate of Table 2: ``want_dps`` when a log has it, else the nearest rate
+    available (the larger on a tie), with a note; None without constant-rate logs.
+    Returns {rate_dps, note}."""
+    if not rates_dps:
+        return {"rate_dps": None, "note": "no constant-rate log: Table 2 not available"}
+    rates = sorted(set(map(float, rates_dps)))
+    if any(np.isclose(r, want_dps) for r in rates):
+        return {"rate_dps": float(want_dps), "note": ""}
+    best = min(rates, key=lambda r: (abs(r - want_dps), -r))
+    return {"rate_dps": best, "note": f"no constant-rate log at {want_dps:g} deg/s: the nearest rate, "
+                                      f"{best:g} deg/s, stands in for Table 2"}

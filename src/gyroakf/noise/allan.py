@@ -49,19 +49,25 @@ def alpha_from_slope(slope: np.ndarray) -> np.ndarray:
 
 # reassoc: the sums may be reordered, so that they vectorise (half the time). The last bits
 # then depend on the CPU's vector width; both orders are within 1e-13 of the exact sum (tested).
+# The three terms are read through views that start at 0, 2m and m: with x[i + 2m] the
+# index is a signed sum numba must check for wrap-around, which keeps LLVM from vectorising
+# the loop (5x slower, measured).
 @numba.njit(cache=True, parallel=True, nogil=True, fastmath={"reassoc"})
 def _oavar_sums(x, ms, strides):
     out = np.empty(ms.size)
     for j in numba.prange(ms.size):
         m, st = ms[j], strides[j]
+        n = x.size - 2 * m
         s = 0.0
         if st == 1:  # a constant unit step compiles to faster code
-            for i in range(x.size - 2 * m):
-                d = x[i + 2 * m] - 2.0 * x[i + m] + x[i]
+            a, b = x[2 * m:], x[m:]
+            for i in range(n):
+                d = a[i] - 2.0 * b[i] + x[i]
                 s += d * d
         else:
-            for i in range(0, x.size - 2 * m, st):
-                d = x[i + 2 * m] - 2.0 * x[i + m] + x[i]
+            a, b, c = x[2 * m::st], x[m::st], x[:n:st]
+            for i in range(c.size):
+                d = a[i] - 2.0 * b[i] + c[i]
                 s += d * d
         out[j] = s
     return out

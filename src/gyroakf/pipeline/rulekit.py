@@ -34,7 +34,7 @@ def run(main, smk) -> None:
     logging.captureWarnings(True)
     warnings.simplefilter("default")
     try:
-        main(smk)
+        _profiled(main, smk) if os.environ.get("GYROAKF_PROFILE_DIR") else main(smk)
     except DataError as e:
         logging.error("%s", e)
         sys.exit(1)
@@ -45,6 +45,23 @@ def run(main, smk) -> None:
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(0)
+
+
+def _profiled(main, smk) -> None:
+    """``main(smk)`` under cProfile, the statistics written to ``$GYROAKF_PROFILE_DIR/<rule>
+    [-<wildcards>].prof`` (for ``python -m pstats`` or snakeviz): a job's own profile, without
+    the work of re-creating its inputs by hand."""
+    import cProfile
+    from pathlib import Path
+
+    name = "-".join([smk.rule, *map(str, smk.wildcards)])
+    out = Path(os.environ["GYROAKF_PROFILE_DIR"])
+    out.mkdir(parents=True, exist_ok=True)
+    prof = cProfile.Profile()
+    try:
+        prof.runcall(main, smk)
+    finally:
+        prof.dump_stats(out / f"{name}.prof")
 
 
 def filter_models(smk) -> dict:
