@@ -7,26 +7,22 @@ import numpy as np
 
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import MS_PER_S
-from gyroakf.io import calibration, ingest, quality, segments
-from gyroakf.io.manifest import check_commanded_rate, noise_level_warning
+from gyroakf.io import calibration, checks, ingest, quality
+from gyroakf.io.manifest import check_commanded_rate
 from gyroakf.io.readers import read_log, sample_place
 from gyroakf.io.results import write_npz
 from gyroakf.pipeline.rulekit import run
 
 
 def ingest_log(path: str, p: dict, out: str) -> None:
+    # the window is cut as the log is read: its time stamps are judged inside it only
     log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
-                   p["reference"], p["axis"], p["axes"])
-    keep = segments.window_mask(log["t_s"], *p["window"])
-    dropped = int(keep.size - keep.sum())
-    first = int(np.argmax(keep)) if dropped else 0  # samples before the window, for line numbers
-    if dropped:  # every statistic below is of the window only
-        if keep.sum() < p["min_samples"]:
-            raise DataError(f"{path}: {int(keep.sum())} samples in t_start_s..t_end_s = "
-                            f"{p['window'][0]}..{p['window'][1]} s, at least {p['min_samples']} needed")
-        log = {k: v[keep] for k, v in log.items()}
+                   p["reference"], p["axis"], p["axes"], window=tuple(p["window"]))
+    first, n_file = log.pop("first_sample"), log.pop("file_samples")
+    dropped = n_file - log["rate_dps"].size  # every statistic below is of the window only
+    if dropped:
         logging.info("%s: window %s..%s s keeps %d of %d samples", path, *p["window"],
-                     keep.sum(), keep.size)
+                     log["rate_dps"].size, n_file)
     if not np.ptp(log["rate_dps"]) > 0:
         raise DataError(f"{path}: the gyro column is constant ({log['rate_dps'][0]:g} deg/s in all "
                         f"{log['rate_dps'].size} samples): no noise to model; is gyro_column the right "
@@ -44,31 +40,17 @@ def ingest_log(path: str, p: dict, out: str) -> None:
     # A motion log's noise is its residual against the reference: the checks of unit, noise
     # level, quantisation and spikes run on it, not on the motion.
     cal, resid = fit_reference(path, log, p) if "ref_dps" in log else ({}, None)
-    noise = log["rate_dps"] if resid is None else resid
-    # Spikes are looked for on every log (a motion log's on its residual) and set aside for
-    # the checks that follow, so that a glitch is named as one, not blamed on quantisation,
-    # the unit or the mean.
+    # Every data check (spikes set aside for the others, so that a glitch is named as one,
+    # not blamed on quantisation, the unit or the mean), as characterize and filter run them.
     # a rebuilt profile's corners are sharper than the table's: no spike is looked for there
     corners = quality.near_corners(log["ref_dps"]) if p["profile"] is not None else None
-    glitches = quality.spike_indices(noise, keep_out=corners)
-    checked = quality.set_aside(noise, glitches)
-    q = quality.quality_row(log["t_s"], quality.set_aside(log["rate_dps"], glitches), p["fs_hz"],
-                            noise_dps=checked)
+    found = checks.check_log(path, log["rate_dps"], log["t_s"], p["fs_hz"], p["gyro_unit"], p["kind"],
+                             lambda k: sample_place(p["reader"], first + k), noise_dps=resid,
+                             keep_out=corners, despike_sigma=p["despike_sigma"] or 0.0)
+    glitches, q = found["spikes"], found["quality"]
     q["dropped_by_window"] = dropped
-    q["spikes"] = int(glitches.size)
-    for msg in quality.quality_warnings(q, path):
+    for msg in found["warnings"]:
         logging.warning("%s", msg)
-    if glitches.size and not p["despike_sigma"]:
-        k = int(glitches[0])
-        where = "in this log" if resid is None else "in its residual against the reference"
-        logging.warning("%s: %s: %.6g deg/s (%.3g from its neighbours) is a spike (%d sample(s) far "
-                        "from both neighbours %s): spikes enter Table 1's variance and every model "
-                        "fitted to the log; set despike_sigma in the manifest (e.g. %g) to replace them",
-                        path, sample_place(p["reader"], first + k), log["rate_dps"][k],
-                        noise[k] - np.median(noise[max(0, k - 3):k + 4]), glitches.size, where,
-                        quality.SPIKE_SIGMA)
-    if warning := noise_level_warning(path, checked, p["fs_hz"], p["gyro_unit"]):
-        logging.warning("%s", warning)
     q["spikes_removed"] = 0
     if p["despike_sigma"] and resid is not None:
         clean, spikes = ingest.despike(resid, p["despike_sigma"], keep_out=corners)
@@ -103,7 +85,8 @@ def ingest_log(path: str, p: dict, out: str) -> None:
             log["ref_dps"] = calibration.delay_reference(log["ref_dps"],
                                                          cal["delay_ms"] * p["fs_hz"] / MS_PER_S)
     logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1] - log["t_s"][0])
-    write_npz(out, **log, **{f"quality_{k}": np.asarray(v) for k, v in q.items()},
+    write_npz(out, **log, check_warnings=np.array(found["warnings"], dtype=str),
+              **{f"quality_{k}": np.asarray(v) for k, v in q.items()},
               **{f"calibration_{k}": np.asarray(v) for k, v in cal.items()})
 
 

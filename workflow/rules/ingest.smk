@@ -15,7 +15,7 @@ def ingest_params(ds, log_id):
             "window": [log["t_start_s"], log["t_end_s"]], "calibration": m["calibration"],
             "min_samples": m["min_samples"], "reference": ref, "profile": profile,
             "axis": m["axis"], "axes": m.get("axes", [m["axis"]]), "despike_sigma": m.get("despike_sigma"),
-            "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
+            "kind": log["kind"], "rate_dps": log["rate_dps"] if log["kind"] == "constant" else None,
             "rate_tolerance_dps": m["constant_rate_tolerance_dps"],
             # the log's content: a new one reruns the job whatever its mtime (params trigger)
             "sha256": CHECKSUMS.get(ds, {}).get(log_id)}

@@ -13,7 +13,9 @@ noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, im
 (Kalibr) and imu_intervals.csv; and the wavelet variance and GMWM noise model
 (docs/gmwm.md): wavelet_variance.csv/.png, gmwm_terms.csv, gmwm_selection.csv,
 noise_model_comparison.csv. The log is read with the manifest readers, so a bad log
-stops with the same one-line error; nothing is written then.
+stops with the same one-line error; nothing is written then. Each axis gets the pipeline's
+data checks (:func:`gyroakf.io.checks.check_log`; units, spikes, bursts, stuck values, bias
+steps, a changing noise level), their warnings printed as the ingest job logs them.
 """
 
 from __future__ import annotations
@@ -25,7 +27,8 @@ from pathlib import Path
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import MS_PER_S, S_PER_H, US_PER_S
 from gyroakf.experiments import characterize
-from gyroakf.io.readers import column_spec, read_log
+from gyroakf.io import checks
+from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
 from gyroakf.noise import gmwm
 
@@ -94,7 +97,13 @@ def read_axes(a) -> tuple[dict, float]:
               f"{log['time_step_s'] * MS_PER_S:.6g} ms; jitter {log['jitter_s'] * US_PER_S:.3g} us RMS, "
               f"{log['max_jitter_s'] * US_PER_S:.3g} us at most)")
     rates = {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
-    return rates, a.fs or log["fs_hz"]
+    fs = a.fs or log["fs_hz"]
+    for y in rates.values():  # the pipeline's data checks, on a static record
+        found = checks.check_log(a.input, y, log["t_s"], fs, a.unit, "long",
+                                 lambda k: sample_place(reader, k))
+        for msg in found["warnings"]:
+            print(f"warning: {msg}", file=sys.stderr)
+    return rates, fs
 
 
 def check_output_dir(out: Path) -> None:

@@ -1,8 +1,10 @@
 """``gyroakf filter``: the KF and A-KF of a pipeline run's calibrated models applied to a new
 log, without the pipeline.
 
-The log is read with the same reader as the pipeline's manifests; the sample rate and the
-noise level must match the model's (a wrong unit shows as a variance off by (180/pi)^2).
+The log is read with the same reader as the pipeline's manifests and gets the pipeline's data
+checks (:func:`gyroakf.io.checks.check_log`, those that hold for a log in motion); the sample
+rate must match the model's and the noise level be within 30x of its R(0) (a wrong unit shows
+as a variance off by (180/pi)^2), with a warning beyond 4x.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 import gzip
 import json
 import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,8 +21,9 @@ import pandas as pd
 from gyroakf.common.errors import DataError, shorten
 from gyroakf.common.units import RPS_PER_DPS
 from gyroakf.filters import kalman
+from gyroakf.io import checks
 from gyroakf.io.quality import white_noise_sd
-from gyroakf.io.readers import column_spec, read_log
+from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import read_json, write_csv
 
 from . import progress
@@ -27,8 +31,19 @@ from . import progress
 UNIT_RATIO = RPS_PER_DPS**-2
 
 
-def check_noise_level(path, z: np.ndarray, r0_dps2: float, limit: float = 300.0) -> None:
-    """Raise if the log's sample-to-sample noise is far from the model's R(0).
+# The log's white-noise variance against the model's R(0). A log of the model's sensor sits
+# within V(w) / V(0) of it at any rate the model covers (1.5-3x over Table 1's +-150 deg/s)
+# and the estimate's own error (a few % in 1000 samples): beyond 4x it is worth a warning.
+# Another sensor grade differs by more than 5x in noise sd (MEMS ARW spans 0.02-15
+# deg/sqrt(h)), a unit mix-up by (180/pi)^2 = 3283x: at 30x in variance the model cannot be
+# the log's, and R would be wrong by more than an order of magnitude.
+NOISE_WARN_RATIO, NOISE_LIMIT_RATIO = 4.0, 30.0
+
+
+def check_noise_level(path, z: np.ndarray, r0_dps2: float, limit: float = NOISE_LIMIT_RATIO,
+                      warn: float = NOISE_WARN_RATIO) -> str | None:
+    """Raise if the log's sample-to-sample noise is ``limit`` times or more from the model's
+    R(0) either way; the warning beyond ``warn`` times, else None.
 
     The white part of the noise (:func:`quality.white_noise_sd`) ignores slow motion.
     """
@@ -36,11 +51,18 @@ def check_noise_level(path, z: np.ndarray, r0_dps2: float, limit: float = 300.0)
     if not noise > 0:
         raise DataError(f"{path}: the gyro column is constant: no noise to filter; is it the right column?")
     ratio = noise / r0_dps2
-    if not 1.0 / limit < ratio < limit:
-        hint = (" (about (180/pi)^2: rad/s and deg/s mixed up?)"
-                if abs(np.log(max(ratio, 1 / ratio) / UNIT_RATIO)) < np.log(10) else "")
-        raise DataError(f"{path}: noise variance {noise:.3g} (deg/s)^2 is {ratio:.3g} times the "
-                        f"model's R(0) = {r0_dps2:.3g}: units or sensor do not match the model{hint}")
+    off = max(ratio, 1 / ratio)
+    unit_mixup = abs(np.log(off / UNIT_RATIO)) < np.log(10)
+    hint = " (about (180/pi)^2: rad/s and deg/s mixed up?)" if unit_mixup else ""
+    what = (f"{path}: noise variance {noise:.3g} (deg/s)^2 is {ratio:.3g} times the model's R(0) = "
+            f"{r0_dps2:.3g}")
+    if off >= limit:
+        raise DataError(f"{what}: units or sensor do not match the model (refused beyond {limit:g}x)"
+                        f"{hint}; filter with models calibrated on this sensor")
+    if off > warn:
+        return (f"{what}: beyond the {warn:g}x a log of the model's sensor shows; the filter's R "
+                "is the model's, not this log's: are the models of this sensor?")
+    return None
 
 
 def read_models(models) -> tuple[dict, dict]:
@@ -122,7 +144,10 @@ def filter_command(a) -> None:
     z = log["rate_dps"]
     with progress.Stages(3, z.size, a.quiet) as stages:
         stages.step("filter: noise level against the model")
-        check_noise_level(a.input, z, model["r_static"])
+        found = checks.check_log(a.input, z, log["t_s"], fs, a.unit, "any", lambda k: sample_place(reader, k))
+        for msg in [*found["warnings"], check_noise_level(a.input, z, model["r_static"])]:
+            if msg:
+                print(f"warning: {msg}", file=sys.stderr)
         stages.step(f"filter: KF and A-KF over {z.size} samples")
         kf, akf, r_akf = kalman.kf_and_akf(z, model, a.rate_source)
         stages.step(f"filter: writing {a.output}")

@@ -11,6 +11,12 @@ calibration
     Public: dps_per_unit, reference_to_dps, newey_west_lags, hac_covariance,
     fit_calibration, delay_reference, fit_calibration_delay, aligned_residual, residual_log,
     delay_consistency, hold_delay_ms, apply_calibration, calibration_warnings, unit_ratios
+checks
+    The data checks of one log, the same at every entry point: the pipeline's ingest,
+    ``gyroakf characterize``, ``gyroakf filter`` and (re-told from the ingested file) the
+    notebooks.
+    Public: z_level, t_level, bursts, stuck_runs, bias_steps, noise_change, drift, material,
+    check_log
 ingest
     Ingest-time cleaning and references of raw logs: despiking, and the turntable rate of a
     run known only by its commanded rate and total angle.

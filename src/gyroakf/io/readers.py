@@ -21,13 +21,15 @@ from gyroakf.common.errors import DataError, shorten
 from gyroakf.common.units import RPS_PER_DPS
 
 from .quality import white_noise_sd
+from .segments import window_mask
 
 EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns]",
                 "time_tick_s": 1e-9}
 
 
 def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
-             reference: dict | None = None, axis: str = "z", axes: list[str] | None = None) -> dict:
+             reference: dict | None = None, axis: str = "z", axes: list[str] | None = None,
+             window: tuple | None = None) -> dict:
     """Read one log into {'t_s', 'rate_dps'[, 'ref_dps', 'rate_<a>_dps']}; raise DataError on
     bad input.
 
@@ -52,6 +54,10 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     returned as ``fs_hz`` with ``time_step_s`` and ``jitter_s``); a log without stamps
     then raises DataError.
     ``reference``: {'column': ...} for a reference-rate column in deg/s.
+    ``window``: (t_start_s, t_end_s), either None: only the samples with t_start_s <= t <
+    t_end_s are returned, and the time stamps, gaps and jitter are judged on them alone (a
+    gap outside a log's window is none of its business); ``first_sample`` is then the index
+    in the file of the first sample kept, ``file_samples`` the file's count.
     """
     path = Path(path)
     fmt = reader.get("format", "delimited")
@@ -65,16 +71,28 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     if n < min_samples:
         raise DataError(f"{path}: {n} samples, at least {min_samples} needed")
     stamps = {}
-    if t is None:
+    stamped = t is not None
+    if not stamped:
         if fs_hz is None:
             raise DataError(f"{path}: the {fmt} log has no time stamps, so the sample rate must be given")
         t = np.arange(n) / fs_hz
-    else:
+    first = 0
+    if window is not None and window != (None, None):
+        keep = window_mask(t, *window)
+        first = int(np.argmax(keep)) if keep.any() else 0
+        t, gyro = t[keep], gyro[keep]
+        ref = None if ref is None else ref[keep]
+        if gyro.shape[0] < min_samples:
+            raise DataError(f"{path}: {gyro.shape[0]} samples in t_start_s..t_end_s = "
+                            f"{window[0]}..{window[1]} s, at least {min_samples} needed")
+    if stamped:
         if fs_hz is None:
             stamps = stamp_rate(t, path)
             fs_hz = stamps["fs_hz"]
-        _check_time(t, path, fs_hz, float(reader.get("time_tolerance", 0.2)), first_line)
+        _check_time(t, path, fs_hz, float(reader.get("time_tolerance", 0.2)), first_line + first)
     out = {"t_s": t, "rate_dps": gyro[:, axes.index(axis)]} | stamps
+    if window is not None:
+        out |= {"first_sample": first, "file_samples": n}
     out |= {f"rate_{a}_dps": gyro[:, i] for i, a in enumerate(axes) if a != axis}
     if ref is not None:
         out["ref_dps"] = ref

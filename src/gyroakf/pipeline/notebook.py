@@ -11,6 +11,7 @@ reads the same manifest and config the pipeline read.
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -48,8 +49,13 @@ class Dataset:
         return [log for log in self.logs if log["kind"] == kind]
 
     def ingested(self, log_id: str) -> dict:
-        """An ingested log (t_s, rate_dps[, ref_dps, rate_<axis>_dps]) as the stages read it."""
-        return read_npz(self.path(f"ingest/{log_id}.npz"))
+        """An ingested log (t_s, rate_dps[, ref_dps, rate_<axis>_dps]) as the stages read it;
+        the data checks' warnings of its ingest job (:func:`gyroakf.io.checks.check_log`)
+        are told again, word for word, so that a notebook never shows a faulty log silently."""
+        log = read_npz(self.path(f"ingest/{log_id}.npz"))
+        for msg in log.get("check_warnings", []):
+            warnings.warn(str(msg), stacklevel=2)
+        return log
 
     @property
     def model_sources(self) -> list[str]:
