@@ -75,6 +75,15 @@ def _gzip_bomb(d):
     (d / "tiny-sim.yaml").write_text(yaml.safe_dump(m))
 
 
+def _bad_stamp(d):
+    """Issue 42: a stamp that only reading the content finds stops the dry run, not the job."""
+    m = _measured_here(d)
+    rows = [f"{k / 100:.2f},40.0\n" for k in range(300)]
+    rows[150] = rows[149]
+    (d / "data/a.csv").write_text("t_s,rate_dps\n" + "".join(rows))
+    (d / "tiny-sim.yaml").write_text(yaml.safe_dump(m))
+
+
 def _gmwm_alone(d):
     """The baselines, the R/q sweep and the Monte Carlo need an ARIMA source."""
     (d / "config.yaml").write_text(yaml.safe_dump(CONFIG | {"filter": {"model_sources": ["gmwm"]}}))
@@ -93,6 +102,7 @@ CASES = {
     "unknown root": (_unknown_root, "tiny-sim.yaml: data_dir '{realdata}/gyro': unknown root {realdata} "
                      "(defined in the config's data_roots: {real}"),
     "enum": (_enum, "tiny-sim.yaml: gyro_unit: 'rpm' is not one of 'dps', 'rps'"),
+    "bad stamp": (_bad_stamp, "data/a.csv: line 152: duplicate timestamp (listed in tiny-sim.yaml)"),
     "gmwm alone": (_gmwm_alone, "config.yaml: filter.model_sources ['gmwm'] has no ARIMA source (fitted "
                    "or paper)"),
 }

@@ -15,6 +15,7 @@ from gyroakf.io.results import clear_incomplete, mark_incomplete, remove_orphane
 from gyroakf.io.manifest import imu_log as manifest_imu_log
 from gyroakf.io.manifest import log_table
 from gyroakf.io.preflight import FactCache, check_dataset
+from gyroakf.io.readers import read_log
 from gyroakf.io.preflight import cache_path as preflight_cache
 from gyroakf.io.validation import check_no_shared_values, check_schema, load_dataset_manifest
 
@@ -44,7 +45,7 @@ def _preflight():
     every log (gyroakf.io.preflight): bad input stops here, before any job starts."""
     cache = FactCache(preflight_cache())
     try:
-        return {ds: check_dataset(m, config, cache) for ds, m in MANIFESTS.items()
+        return {ds: check_dataset(m, config, cache, read_log) for ds, m in MANIFESTS.items()
                 if "simulate" not in m}
     finally:
         cache.save()

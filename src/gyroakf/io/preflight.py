@@ -216,12 +216,16 @@ def _window_samples(n: int, log: dict, fs_hz: float) -> int:
     return max(0, (n if b is None else first_at_or_after(b)) - (0 if a is None else first_at_or_after(a)))
 
 
-def check_dataset(m: dict, cfg: dict, cache: FactCache) -> dict[str, str]:
+def check_dataset(m: dict, cfg: dict, cache: FactCache, read_log=None) -> dict[str, str]:
     """The up-front check of a measured dataset's logs; returns {log id: sha256}.
 
     Raises DataError naming the file (and the manifest that lists it) for a log that cannot
     serve its stages: too large as text, a line of no log, or fewer samples than
-    :func:`required_samples` (within its time window, where it has one).
+    :func:`required_samples` (within its time window, where it has one). With ``read_log``
+    (:func:`gyroakf.io.readers.read_log`, passed in: the readers use this module) each log's
+    content is read as its ingest job will read it, inside its window: columns, encoding,
+    numbers and time stamps, so that a bad stamp in any dataset stops ``snakemake -n``; the
+    cache remembers a log that passed, with the settings it passed under.
     """
     source = m["manifest_path"]
     reader = m["reader"]
@@ -242,7 +246,27 @@ def check_dataset(m: dict, cfg: dict, cache: FactCache) -> dict[str, str]:
             raise DataError(f"{path}: half-precision (float16) array: store it as float32 or "
                             f"float64 (3 significant digits cannot hold a gyro's noise; listed in "
                             f"{source})")
+        if read_log is not None and _check_content(path, m, log, facts, read_log):
+            cache.changed = True
     return out
+
+
+def _check_content(path: Path, m: dict, log: dict, facts: dict, read_log) -> bool:
+    """Read one log as ingest will (gyro axes and time; the reference columns are the ingest
+    job's), unless it passed under the same settings before; whether it was read."""
+    axes = m.get("axes", [m["axis"]])
+    settings = json.dumps([m["sample_rate_hz"], m["gyro_unit"], m["min_samples"], m["axis"], axes,
+                           log["t_start_s"], log["t_end_s"]])
+    passed = facts.setdefault("content_ok", [])
+    if settings in passed:
+        return False
+    try:
+        read_log(path, m["reader"], float(m["sample_rate_hz"]), m["gyro_unit"], int(m["min_samples"]),
+                 axis=m["axis"], axes=axes, window=(log["t_start_s"], log["t_end_s"]))
+    except DataError as e:
+        raise DataError(f"{e} (listed in {m['manifest_path']})") from None
+    passed.append(settings)
+    return True
 
 
 def cache_path(workdir=".") -> Path:
