@@ -19,7 +19,7 @@ import sys
 import numpy as np
 
 from gyroakf import __version__
-from gyroakf.common.errors import DataError, shorten
+from gyroakf.common.errors import DataError, shorten, storage_error
 
 from . import characterize, progress
 from .filter import filter_command
@@ -109,6 +109,11 @@ def main(argv=None) -> int:
         (characterize.run if a.command == "characterize" else filter_command)(a)
     except DataError as e:
         print(f"error: {e}", file=sys.stderr)
+        return 1
+    except OSError as e:
+        if (msg := storage_error(e)) is None:
+            raise
+        print(f"error: {msg}", file=sys.stderr)
         return 1
     return 0
 

@@ -13,8 +13,8 @@ chisquare
     stage's code is an input of the other's jobs.
     Public: quantile
 errors
-    The package's one error type for bad input, and the values its messages quote.
-    Public: DataError, shorten, short_repr
+    The package's one error type for bad input, the values its messages quote, and a full disk.
+    Public: DataError, shorten, short_repr, storage_error
 jit
     Compile the package's compiled functions once per version of the source, not once per
     job.

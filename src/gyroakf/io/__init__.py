@@ -59,5 +59,5 @@ validation
     Config and manifest files: safe YAML loading and schema errors that say where and what.
     Public: load_manifest, check_no_shared_values, without_iri_grammars, check_schema,
     check_finite, load_dataset_manifest, key_path, describe_error, allowed,
-    resolve_data_dir, expand_roots
+    why_missing, resolve_data_dir, expand_roots
 """

@@ -22,6 +22,7 @@ from gyroakf.common.units import RPS_PER_DPS
 
 from .quality import white_noise_sd
 from .segments import window_mask
+from .validation import why_missing
 
 EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns]",
                 "time_tick_s": 1e-9}
@@ -214,7 +215,7 @@ def _check_file(path: Path) -> None:
     if path.is_dir():
         raise DataError(f"{path}: is a directory, not a log file")
     if not path.is_file():
-        raise DataError(f"{path}: file not found")
+        raise DataError(f"{path}: {why_missing(path)}")
     if path.stat().st_size == 0:
         raise DataError(f"{path}: file is empty")
 
@@ -231,14 +232,16 @@ def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
         df = pd.read_csv(path, sep=r"\s+" if delim == "whitespace" else delim,
                          header=0 if header else None, compression="infer",
                          skip_blank_lines=True, comment=reader.get("comment"),
+                         # ', ' separators: the spaces belong to no column name or value
+                         skipinitialspace=delim != "whitespace",
                          decimal=reader.get("decimal", "."),
                          skiprows=list(range(skip)) + list(range(skip + 1, skip + 1 + after)))
     except pd.errors.EmptyDataError:
         raise DataError(f"{path}: file is empty") from None
     except (zlib.error, EOFError, gzip.BadGzipFile) as e:
         raise DataError(f"{path}: damaged or truncated compressed file ({shorten(e, 100)})") from None
-    except UnicodeDecodeError as e:
-        raise DataError(f"{path}: not text in UTF-8 (byte {e.start}): a binary file?") from None
+    except UnicodeDecodeError:
+        raise DataError(f"{path}: {_not_utf8(path)}") from None
     except (ValueError, OSError) as e:  # pandas' ParserError is a ValueError
         first = str(e).strip().splitlines()[-1] if str(e).strip() else type(e).__name__
         raise DataError(f"{path}: cannot parse as delimited text ({shorten(first, 100)})") from None
@@ -249,6 +252,20 @@ def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
         raise DataError(f"{path}: line {2 + skip + after}: "
                         f"{_extra_fields(path, delim, df.shape[1], skip + after)}")
     return df, (2 if header else 1) + skip + after
+
+
+def _not_utf8(path: Path) -> str:
+    """Where a text log stops being UTF-8 (pandas' byte offset is within its own buffer)."""
+    with (gzip.open if path.suffix == ".gz" else open)(path, "rb") as f:
+        for line_no, raw in enumerate(f, 1):
+            try:
+                raw.decode("utf-8")
+            except UnicodeDecodeError as e:
+                byte = raw[e.start]
+                latin = " (Windows-1252 or Latin-1 text?)" if byte >= 0x80 else ""
+                return (f"line {line_no}, byte {e.start + 1} (0x{byte:02x}): not UTF-8 text{latin}; "
+                        "save the file as UTF-8")
+    return "not UTF-8 text: save the file as UTF-8"
 
 
 def _extra_fields(path: Path, delim: str, n_header: int, skip_rows: int = 0) -> str:

@@ -8,6 +8,7 @@ shortened (:mod:`gyroakf.common.errors`).
 from __future__ import annotations
 
 import copy
+import errno
 import math
 import os
 import string
@@ -172,12 +173,13 @@ def load_dataset_manifest(path, data_roots: dict, schema_path) -> dict:
         if "data_dir" not in m:
             raise DataError(f"{path}: 'data_dir' is required for a measured dataset")
         m["data_dir"] = resolve_data_dir(m["data_dir"], data_roots, path)
+        _check_folder(Path(m["data_dir"]), path)
         for log in log_table(m):
             f = Path(m["data_dir"]) / log["file"]
             if f.is_dir() and m["reader"].get("format") != "rosbag":
                 raise DataError(f"{f}: is a directory, not a log file (listed in {path})")
             if not f.exists():
-                raise DataError(f"{f}: file not found (listed in {path})")
+                raise DataError(f"{f}: {why_missing(f)} (listed in {path})")
         for kind in ("constant_rate_logs", "changing_rate_logs", "long_logs"):  # links included
             check_one_place(list_files(m, kind), path, lambda f: _inode(Path(m["data_dir"]) / f))
     m["manifest_path"] = path
@@ -267,6 +269,30 @@ def allowed(schema: dict) -> str:
 
 def _len(x) -> int:
     return len(x) if hasattr(x, "__len__") else 0
+
+
+def why_missing(f: Path) -> str:
+    """Why a path that does not exist cannot be opened: a link loop, a link to nothing, or
+    nothing there (the message after the path)."""
+    if not os.path.islink(f):
+        return "file not found"
+    try:
+        os.stat(f)
+    except OSError as e:
+        if e.errno == errno.ELOOP:
+            return "a symbolic link loop (the link leads back to itself): point it at the log"
+    return f"a symbolic link to {os.readlink(f)}, which does not exist: point it at the log"
+
+
+def _check_folder(d: Path, manifest_path) -> None:
+    """data_dir must be a folder: not a file, nor a link loop."""
+    if d.is_dir():
+        return
+    if d.exists():
+        raise DataError(f"{manifest_path}: data_dir {d} is a file, not a folder: give the folder "
+                        "that holds the logs")
+    if d.is_symlink():
+        raise DataError(f"{manifest_path}: data_dir {d}: {why_missing(d)}")
 
 
 def _inode(path: Path) -> tuple[int, int]:

@@ -9,7 +9,7 @@ import sys
 import threading
 import warnings
 
-from gyroakf.common.errors import DataError
+from gyroakf.common.errors import DataError, storage_error
 
 
 def run(main, smk) -> None:
@@ -37,6 +37,11 @@ def run(main, smk) -> None:
         main(smk)
     except DataError as e:
         logging.error("%s", e)
+        sys.exit(1)
+    except OSError as e:
+        if (msg := storage_error(e)) is None:
+            raise
+        logging.error("%s", msg)
         sys.exit(1)
     if any(t.is_alive() and not t.daemon for t in threading.enumerate()
            if t is not threading.main_thread()):
