@@ -49,6 +49,7 @@ def ingest_log(path: str, p: dict, out: str) -> None:
                              keep_out=corners, despike_sigma=p["despike_sigma"] or 0.0)
     glitches, q = found["spikes"], found["quality"]
     q["dropped_by_window"] = dropped
+    q["spikes"] = int(glitches.size)
     for msg in found["warnings"]:
         logging.warning("%s", msg)
     q["spikes_removed"] = 0

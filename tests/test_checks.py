@@ -182,19 +182,24 @@ def test_a_full_disk_is_one_line():
 
 @pytest.mark.slow
 @pytest.mark.skipif(not REAL.is_dir(), reason="measured datasets not present")
-@pytest.mark.parametrize("name, kind", [("adis16405-static", "long"), ("turntable-xinli", "constant")])
-def test_no_warning_on_the_measured_datasets(name, kind):
+@pytest.mark.parametrize("name", ["adis16405-static", "turntable-xinli"])
+def test_no_warning_on_the_measured_datasets(name):
     root = Path(__file__).resolve().parents[1]
     m = load_dataset_manifest(str(root / f"config/datasets/{name}.yaml"), {"real": str(REAL)},
                               root / "workflow/schemas/manifest.schema.yaml")
     axes = m.get("axes", [m["axis"]])
-    for f in sorted({log["file"] for log in log_table(m) if log["kind"] == "constant"}):
+    kinds = {}  # every constant-rate and long log, as the kinds the pipeline reads it as
+    for log in log_table(m):
+        if log["kind"] != "changing":
+            kinds.setdefault(log["file"], []).append(log["kind"])
+    for f, file_kinds in kinds.items():
         log = read_log(Path(m["data_dir"]) / f, m["reader"], m["sample_rate_hz"], m["gyro_unit"], 10,
                        axis=m["axis"], axes=axes)
-        for y in [v for k, v in log.items() if k.startswith("rate_")]:
-            assert checks.check_log(f, y, log["t_s"], m["sample_rate_hz"], m["gyro_unit"], kind,
-                                    lambda k: f"sample {k}",
-                                    despike_sigma=m.get("despike_sigma") or 0.0)["warnings"] == []
+        for kind in file_kinds:
+            for y in [v for k, v in log.items() if k.startswith("rate_")]:
+                assert checks.check_log(f, y, log["t_s"], m["sample_rate_hz"], m["gyro_unit"], kind,
+                                        lambda k: f"sample {k}",
+                                        despike_sigma=m.get("despike_sigma") or 0.0)["warnings"] == []
 
 
 def test_the_tiny_runs_clean_logs_warn_of_nothing(tiny):

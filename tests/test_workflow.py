@@ -182,8 +182,10 @@ def test_bad_input_stops_with_one_line_and_no_output(tmp_path):
     d = workdir(tmp_path / "wf", {"bad": m}, {"datasets": ["bad.yaml"]})
     p = smk(d, "results/bad/tables/table1_variance.csv", check=False)
     assert p.returncode != 0
-    assert f"ERROR {data / 'b.csv'}: line 152: non-numeric value 'oops' in gyro column" in p.stderr
-    assert not (d / "results/bad/ingest/const_p40_0.npz").exists()
+    # read up front (issue 42), so no job starts
+    assert (f"{data / 'b.csv'}: line 152: non-numeric value 'oops' in gyro column (1 bad cell in all) "
+            "(listed in bad.yaml)") in p.stderr
+    assert not (d / "results/bad/ingest").exists()
     assert not (d / "results/bad/tables").exists()
     assert digest == {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data.iterdir()}
 

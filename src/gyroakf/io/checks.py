@@ -268,7 +268,6 @@ def check_log(source, rate_dps: np.ndarray, t_s: np.ndarray, fs_hz: float, unit:
     glitches = qy.spike_indices(noise, keep_out=keep_out)
     checked = set_aside(noise, glitches)
     q = qy.quality_row(t_s, set_aside(y, glitches), fs_hz, noise_dps=checked)
-    q["spikes"] = int(glitches.size)
     warn += qy.quality_warnings(q, source)
     if glitches.size and not despike_sigma:
         k = int(glitches[0])
