@@ -21,13 +21,16 @@ from gyroakf.common.errors import DataError, shorten
 from gyroakf.common.units import RPS_PER_DPS
 
 from .quality import white_noise_sd
+from .segments import window_mask
+from .validation import why_missing
 
 EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns]",
                 "time_tick_s": 1e-9}
 
 
 def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
-             reference: dict | None = None, axis: str = "z", axes: list[str] | None = None) -> dict:
+             reference: dict | None = None, axis: str = "z", axes: list[str] | None = None,
+             window: tuple | None = None) -> dict:
     """Read one log into {'t_s', 'rate_dps'[, 'ref_dps', 'rate_<a>_dps']}; raise DataError on
     bad input.
 
@@ -52,6 +55,10 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     returned as ``fs_hz`` with ``time_step_s`` and ``jitter_s``); a log without stamps
     then raises DataError.
     ``reference``: {'column': ...} for a reference-rate column in deg/s.
+    ``window``: (t_start_s, t_end_s), either None: only the samples with t_start_s <= t <
+    t_end_s are returned, and the time stamps, gaps and jitter are judged on them alone (a
+    gap outside a log's window is none of its business); ``first_sample`` is then the index
+    in the file of the first sample kept, ``file_samples`` the file's count.
     """
     path = Path(path)
     fmt = reader.get("format", "delimited")
@@ -65,16 +72,28 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     if n < min_samples:
         raise DataError(f"{path}: {n} samples, at least {min_samples} needed")
     stamps = {}
-    if t is None:
+    stamped = t is not None
+    if not stamped:
         if fs_hz is None:
             raise DataError(f"{path}: the {fmt} log has no time stamps, so the sample rate must be given")
         t = np.arange(n) / fs_hz
-    else:
+    first = 0
+    if window is not None and window != (None, None):
+        keep = window_mask(t, *window)
+        first = int(np.argmax(keep)) if keep.any() else 0
+        t, gyro = t[keep], gyro[keep]
+        ref = None if ref is None else ref[keep]
+        if gyro.shape[0] < min_samples:
+            raise DataError(f"{path}: {gyro.shape[0]} samples in t_start_s..t_end_s = "
+                            f"{window[0]}..{window[1]} s, at least {min_samples} needed")
+    if stamped:
         if fs_hz is None:
             stamps = stamp_rate(t, path)
             fs_hz = stamps["fs_hz"]
-        _check_time(t, path, fs_hz, float(reader.get("time_tolerance", 0.2)), first_line)
+        _check_time(t, path, fs_hz, float(reader.get("time_tolerance", 0.2)), first_line + first)
     out = {"t_s": t, "rate_dps": gyro[:, axes.index(axis)]} | stamps
+    if window is not None:
+        out |= {"first_sample": first, "file_samples": n}
     out |= {f"rate_{a}_dps": gyro[:, i] for i, a in enumerate(axes) if a != axis}
     if ref is not None:
         out["ref_dps"] = ref
@@ -196,7 +215,7 @@ def _check_file(path: Path) -> None:
     if path.is_dir():
         raise DataError(f"{path}: is a directory, not a log file")
     if not path.is_file():
-        raise DataError(f"{path}: file not found")
+        raise DataError(f"{path}: {why_missing(path)}")
     if path.stat().st_size == 0:
         raise DataError(f"{path}: file is empty")
 
@@ -213,14 +232,16 @@ def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
         df = pd.read_csv(path, sep=r"\s+" if delim == "whitespace" else delim,
                          header=0 if header else None, compression="infer",
                          skip_blank_lines=True, comment=reader.get("comment"),
+                         # ', ' separators: the spaces belong to no column name or value
+                         skipinitialspace=delim != "whitespace",
                          decimal=reader.get("decimal", "."),
                          skiprows=list(range(skip)) + list(range(skip + 1, skip + 1 + after)))
     except pd.errors.EmptyDataError:
         raise DataError(f"{path}: file is empty") from None
     except (zlib.error, EOFError, gzip.BadGzipFile) as e:
         raise DataError(f"{path}: damaged or truncated compressed file ({shorten(e, 100)})") from None
-    except UnicodeDecodeError as e:
-        raise DataError(f"{path}: not text in UTF-8 (byte {e.start}): a binary file?") from None
+    except UnicodeDecodeError:
+        raise DataError(f"{path}: {_not_utf8(path)}") from None
     except (ValueError, OSError) as e:  # pandas' ParserError is a ValueError
         first = str(e).strip().splitlines()[-1] if str(e).strip() else type(e).__name__
         raise DataError(f"{path}: cannot parse as delimited text ({shorten(first, 100)})") from None
@@ -231,6 +252,20 @@ def _read_table(path: Path, reader: dict) -> tuple[pd.DataFrame, int]:
         raise DataError(f"{path}: line {2 + skip + after}: "
                         f"{_extra_fields(path, delim, df.shape[1], skip + after)}")
     return df, (2 if header else 1) + skip + after
+
+
+def _not_utf8(path: Path) -> str:
+    """Where a text log stops being UTF-8 (pandas' byte offset is within its own buffer)."""
+    with (gzip.open if path.suffix == ".gz" else open)(path, "rb") as f:
+        for line_no, raw in enumerate(f, 1):
+            try:
+                raw.decode("utf-8")
+            except UnicodeDecodeError as e:
+                byte = raw[e.start]
+                latin = " (Windows-1252 or Latin-1 text?)" if byte >= 0x80 else ""
+                return (f"line {line_no}, byte {e.start + 1} (0x{byte:02x}): not UTF-8 text{latin}; "
+                        "save the file as UTF-8")
+    return "not UTF-8 text: save the file as UTF-8"
 
 
 def _extra_fields(path: Path, delim: str, n_header: int, skip_rows: int = 0) -> str:
