@@ -1,14 +1,17 @@
-"""reproduction.md: every number of the paper next to this dataset's, with the reasons."""
+"""reproduction.md: every number of the paper next to this dataset's, with the reasons; the
+report's front-page sentences and figure, and its pages of the tables."""
+import html
+
 import numpy as np
 import pandas as pd
 
 from gyroakf.common import paper
 from gyroakf.common.units import FLICKER_ADEV, MS_PER_S
-from gyroakf.experiments import paper_runs
-from gyroakf.io.results import read_json, write_csv, write_text
+from gyroakf.experiments import paper_runs, plotting
+from gyroakf.io.results import read_json, save_figure, write_csv, write_text
 from gyroakf.noise import variance
 from gyroakf.pipeline.rulekit import run
-from gyroakf.report import reproduction, sections
+from gyroakf.report import pages, reproduction, sections
 
 
 def first_log(df):
@@ -138,6 +141,50 @@ def main(smk):
     md = reproduction.render_markdown(rows, title, reproduction.inconsistencies(
         r["paper_variance"]["v40"] / r["paper_variance"]["v0"], reported, len(t1)), extra, lead)
     write_text(smk.output.md, md)
+    write_pages(smk, rows)
+
+
+def caption(smk, key):
+    with open(getattr(smk.input, f"caption_{key}"), encoding="utf-8") as f:
+        return " ".join(f.read().split())
+
+
+def write_pages(smk, rows):
+    """The front page's sentences and figure, and the report's pages of the tables."""
+    inp, out = smk.input, smk.output
+    has = lambda k: hasattr(inp, k)  # noqa: E731
+    intervals = pd.read_csv(inp.intervals).to_dict("records") if has("intervals") else None
+    save_figure(plotting.paper_against_ours(
+        pages.ratio_points(rows, intervals), smk.params.tradeoff_level if intervals else None,
+        f"The paper's filtered ratios against ours ({smk.wildcards.ds})"), out.figure)
+    with open(out.figure, "rb") as f:
+        write_text(out.findings, pages.findings_html(
+            pages.findings(rows, smk.params.tolerance), f.read(),
+            "The paper's filtered ratios against ours, with intervals"))
+    absent = {"table2": "no constant-rate log", "lag_budget": "no constant-rate log",
+              "noise_terms": "no static or long log", "imu_yaml": "no static or long log"}
+    titles = {"table1": "Table 1: raw variance at each constant rate",
+              "table2": "Table 2: raw, KF and A-KF variance at the constant rate",
+              "reproduction": "Every number of the paper, paper vs ours",
+              "noise_terms": "Noise terms of every axis (IEEE 952 and the joint fit)",
+              "lag_budget": "The best filter within each lag budget",
+              "imu_yaml": "Kalibr's imu.yaml"}
+    sources = {"table1": "table1", "table2": "table2", "noise_terms": "terms", "lag_budget": "lag_budget"}
+    for key, title in titles.items():
+        if key == "reproduction":
+            blocks = pages.reproduction_blocks(rows)
+        elif key == "imu_yaml" and has("yaml"):
+            with open(inp.yaml, encoding="utf-8") as f:
+                blocks = [f"<pre>{html.escape(f.read())}</pre>"]
+        elif key in sources and has(sources[key]):
+            records = pd.read_csv(getattr(inp, sources[key])).to_dict("records")
+            first = "log" if key == "table2" else "axis" if key == "noise_terms" else None
+            blocks = (pages.section_tables(records, first) if first and records and first in records[0]
+                      else [pages.html_table(records)])
+        else:
+            blocks = [f"<p>Not measured on {html.escape(smk.wildcards.ds)}: {absent[key]}.</p>"]
+        write_text(getattr(out, key), pages.html_page(f"{title} ({smk.wildcards.ds})",
+                                                      caption(smk, key), blocks))
 
 
 run(main, snakemake)  # noqa: F821

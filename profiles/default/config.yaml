@@ -4,3 +4,5 @@
 # every scheduling round, CPU time the jobs need on a small machine; with one thread per
 # job, the choice it optimises is only which ready jobs start first.
 scheduler: greedy
+# The report's stylesheet: the front page starts at the top of the window (see the file).
+report-stylesheet: workflow/report/report.css

@@ -34,7 +34,7 @@ plotting
     One figure style for every figure, and the paper's figures as functions.
     Public: figure, fig1_variance_model, fig4_residual_variance, envelope, filtered_series,
     changing_rate, changing_rate_error, per_log, sensitivity, fig9_allan, baselines,
-    tradeoff, monte_carlo, allan_slopes, wavelet_variance
+    tradeoff, monte_carlo, paper_against_ours, allan_slopes, wavelet_variance
 tradeoff
     The noise-versus-lag trade-off: every filter family swept over its own knob.
     Public: log_grid, knob_grid, setting_label, apply, prepare_runs, measure, sweep,

@@ -319,6 +319,47 @@ def monte_carlo(rows: list[dict], paper: dict):
     return fig
 
 
+SOURCE_NAMES = {"fitted": "ours, fitted model", "paper": "ours, paper's model",
+                "gmwm": "ours, GMWM state model"}
+SOURCE_COLORS = {"fitted": COLORS["akf"], "paper": COLORS["kf"], "gmwm": "tab:purple"}
+
+
+def paper_against_ours(points: list[dict], level: float | None, title: str):
+    """A dot plot of the paper's printed ratios against ours: a row per ratio, the paper's
+    value a star, ours a dot per model source with its bootstrap interval (``level``, a
+    fraction; None: no interval). ``points``: ``{"label", "paper", "ours": {source:
+    (estimate, lo, hi)}}`` (:func:`gyroakf.report.pages.ratio_points`).
+
+    >>> fig = paper_against_ours([{"label": "Table 2: KF / raw", "paper": 0.315,
+    ...                            "ours": {"fitted": (0.34, 0.33, 0.35)}}], 0.9, "Table 2")
+    >>> [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    ['Table 2: KF / raw']
+    """
+    fig, ax = figure(figsize=(7.0, 1.2 + 0.36 * max(len(points), 1)))
+    sources = [s for s in SOURCE_NAMES if any(s in p["ours"] for p in points)]
+    y = np.arange(len(points))[::-1]
+    for k, source in enumerate(sources):
+        dy = 0.18 * (k - (len(sources) - 1) / 2)
+        pts = [(yi - dy, p["ours"][source]) for yi, p in zip(y, points) if source in p["ours"]]
+        est = np.array([v[0] for _, v in pts])
+        lo, hi = (np.array([v[i] for _, v in pts]) for i in (1, 2))
+        err = np.abs(np.vstack([est - lo, hi - est]))
+        ax.errorbar(est, [yi for yi, _ in pts], xerr=None if level is None else np.nan_to_num(err),
+                    fmt="o", ms=4, color=SOURCE_COLORS[source], capsize=2, label=SOURCE_NAMES[source])
+    ax.plot([p["paper"] for p in points], y, "*", color=COLORS["paper"], ms=10, label="paper (printed)")
+    ax.set_yticks(y, [p["label"] for p in points])
+    ax.set_xscale("log")
+    ax.set_ylim(-0.7, len(points) - 0.3)
+    bars = "" if level is None else f"; bars: {100 * level:g} % bootstrap intervals"
+    ax.set_xlabel("variance ratio (filtered / raw, or A-KF / KF)" + bars)
+    ax.set_title(title)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    if not points:
+        ax.text(0.5, 0.5, "no filter experiment on this dataset", ha="center", transform=ax.transAxes)
+    fig.tight_layout()
+    return fig
+
+
 def allan_slopes(results: dict, lines: dict, title: str):
     """ADEV of each axis (deg/h, EDF band) with the IEEE 952 fixed-slope lines drawn over
     the taus where each term was read. ``lines``: {axis: {term: (tau_s, adev_dph)}}."""

@@ -2,7 +2,7 @@
 
 The paper against the pipeline, number by number, with the reason for each difference; the
 report's other sections; the forensics of the paper's filtered numbers under each sensor
-hypothesis; Markdown tables.
+hypothesis; Markdown tables; the front page and the tables as HTML pages.
 
 Modules, each with its public functions:
 
@@ -20,6 +20,11 @@ markdown
     Markdown tables of the reports, by tabulate's ``pipe`` format (what pandas'
     ``DataFrame.to_markdown`` calls), without importing pandas.
     Public: table
+pages
+    The report's front page and its tables as pages a browser shows: what the run found in
+    three sentences, the paper's filtered ratios beside ours, self-contained HTML tables.
+    Public: ratio_points, findings, html_table, findings_html, html_page, section_tables,
+    reproduction_blocks
 reproduction
     Paper-versus-pipeline comparison: every number of the paper, ours, and why they differ.
     Public: pct, comparison, cause_note, duration_text, drift_statement, render_markdown,
