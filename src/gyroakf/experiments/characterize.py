@@ -45,7 +45,20 @@ def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> di
 
 def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | None = None) -> dict:
     """:func:`series_noise` of each axis: {axis: result}. ValueError for a constant axis
-    (nothing to characterise; an Allan deviation of 0 has no slopes)."""
+    (nothing to characterise; an Allan deviation of 0 has no slopes).
+
+
+    Examples
+    --------
+    The angle random walk N of 10 minutes of white noise, 0.1 deg/s at 100 Hz (0.1 /
+    sqrt(100) x 60 = 0.6 deg/sqrt(h)), by the IEEE 952 reading:
+
+    >>> import numpy as np
+    >>> y = 0.1 * np.random.default_rng(0).standard_normal(60_000)
+    >>> terms = characterize({"z": y}, 100.0, {"bootstrap_replicas": 0})["z"]["ieee952"]
+    >>> round(terms["N"]["value"], 1), terms["N"]["unit"]
+    (0.6, 'deg/sqrt(h)')
+    """
     for axis, y in rates_dps.items():
         if not np.ptp(y) > 0:
             raise ValueError(f"axis {axis} is constant ({y[0]:g} deg/s in all {y.size} samples): "

@@ -179,6 +179,21 @@ def kf_and_akf(z, model: dict, rate_source="estimate", ref_dps=None):
     KF: R_k = R_static. A-KF: R_k = max(floor, V(w_k)) with w_k the previous estimate
     (``rate_source='estimate'``), the raw z_k ('measurement') or ``ref_dps`` ('reference').
     Returns (kf estimate, A-KF estimate, R_k used by the A-KF).
+
+
+
+    Examples
+    --------
+    Both filters with the paper's ARIMA(3,1,0), q and Eq. 1 on 60 s of white noise at
+    40 deg/s and 100 Hz:
+
+    >>> import numpy as np
+    >>> from gyroakf.noise import timeseries
+    >>> z = 40 + 0.16 * np.random.default_rng(0).standard_normal(6000)
+    >>> model = filter_model({"paper": timeseries.paper_model()}, {"floor_dps2": 1e-4}, "paper")
+    >>> kf, akf, r_k = kf_and_akf(z, model)
+    >>> round(float(np.var(kf[100:]) / np.var(z)), 2), round(float(r_k[-1]), 4)
+    (0.15, 0.0268)
     """
     poly, floor = model["var_coef_rps"], model["floor_dps2"]
     kf, _ = run_model(z, model, r=model["r_static"], store_r=False)

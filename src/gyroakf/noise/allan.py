@@ -201,7 +201,19 @@ def deviation_interval(dev: np.ndarray, edf: np.ndarray, ci: float) -> tuple[np.
 
 def adev(y: np.ndarray, fs_hz: float, taus: np.ndarray, ci: float = 0.683) -> dict:
     """Overlapping ADEV (deg/s) with a confidence interval from Greenhall's EDF, the noise
-    type at each tau taken from the local slope."""
+    type at each tau taken from the local slope.
+
+
+    Examples
+    --------
+    White rate noise of 0.1 deg/s at 100 Hz: ADEV(tau) = 0.1 / sqrt(100 tau) deg/s.
+
+    >>> import numpy as np
+    >>> y = 0.1 * np.random.default_rng(0).standard_normal(100_000)
+    >>> a = adev(y, 100.0, np.array([0.01, 1.0]))
+    >>> np.round(a["adev_dps"], 2).tolist()
+    [0.1, 0.01]
+    """
     t, dev = oadev(y, fs_hz, taus)
     alpha = alpha_from_slope(local_slope(t, dev)) if t.size > 1 else np.zeros(t.size, int)
     edf = np.array([edf_greenhall(a, round(tau * fs_hz), y.size + 1) for a, tau in zip(alpha, t)])

@@ -320,7 +320,20 @@ def implied(ar: np.ndarray, z_list: list[np.ndarray]) -> dict:
 def arima_model(x_list: list[np.ndarray], d: int, n: int) -> dict:
     """Sec. 4.3.1 as the paper does it: AR(n) pooled over the d-th differences of the
     constant-rate logs, expanded to ARIMA(n,d,0); each log's residual variance, and the
-    process noise q = their mean (the paper's 0.0019)."""
+    process noise q = their mean (the paper's 0.0019).
+
+
+    Examples
+    --------
+    ARIMA(3,1,0) of a random walk in white noise:
+
+    >>> import numpy as np
+    >>> rng = np.random.default_rng(0)
+    >>> x = 0.01 * np.cumsum(rng.standard_normal(20000)) + 0.1 * rng.standard_normal(20000)
+    >>> m = arima_model([x], d=1, n=3)
+    >>> m["arima"].size, round(m["q"], 3)
+    (4, 0.013)
+    """
     z = [np.diff(x, n=d) for x in x_list]
     f = fit_ar(z, n)
     arima = expand_arima(f["ar"], d)

@@ -78,7 +78,20 @@ def variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int | str,
 
 
 def fit_variance_model(rate_dps: np.ndarray, var_dps2: np.ndarray, order: int) -> np.ndarray:
-    """Least-squares polynomial of variance against rate in rad/s, ascending coefficients."""
+    """Least-squares polynomial of variance against rate in rad/s, ascending coefficients.
+
+    Examples
+    --------
+    Eq. 1 fitted to the paper's Table 1, and V(w) at 40 deg/s:
+
+    >>> import numpy as np
+    >>> from gyroakf.common import paper
+    >>> t1 = paper.numbers()["table1_variance"]
+    >>> rate = np.array([r["rate_dps"] for r in t1], float)
+    >>> coef = fit_variance_model(rate, np.array([r["variance"] for r in t1], float), 4)
+    >>> np.round(coef, 4).tolist(), round(float(evaluate(coef, 40.0)), 4)
+    ([0.0268, -0.0003, 0.0005, 0.0, 0.0003], 0.0269)
+    """
     if rate_dps.size <= order:
         raise ValueError(f"{rate_dps.size} rates cannot determine a polynomial of order {order}")
     return P.polyfit(rate_dps * RPS_PER_DPS, var_dps2, order)
