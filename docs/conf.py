@@ -16,7 +16,9 @@ extensions = [
     "myst_nb",  # Markdown pages (MyST) and the notebooks
     "sphinx.ext.autodoc",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # MathJax from the package, not a CDN: math renders offline
     "sphinx.ext.napoleon",  # numpy-style sections; plain docstrings pass through as written
+    "sphinx.ext.viewcode",  # each function's source, linked from the API pages
     "gyroakf_docs",  # writes _generated/: schema, CLI and API references, the notebooks
 ]
 exclude_patterns = ["_build", "_generated/*.md", "**/.ipynb_checkpoints"]
@@ -35,4 +37,11 @@ html_theme = "pydata_sphinx_theme"
 html_title = f"gyroakf {release}"
 html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2,
                       "secondary_sidebar_items": ["page-toc"]}
-html_static_path = []
+html_static_path = ["_static"]
+html_css_files = ["gyroakf.css"]
+# Typed as written: "--fs" stays two hyphens (smart quotes would make it an en dash that a
+# pasted command line rejects), quotes stay straight.
+smartquotes = False
+# No "Section Navigation" sidebar on a page with nothing under it: only the API reference
+# has pages below it.
+html_sidebars = {p.stem: [] for p in DOCS.glob("*.md") if p.stem != "api"}

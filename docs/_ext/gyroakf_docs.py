@@ -62,7 +62,9 @@ def _type(node: dict, root: dict) -> str:
 
 
 def _cell(text) -> str:
-    return str(text).replace("|", "\\|").replace("\n", " ")
+    """Text for a Markdown table cell: one line, its pipes and angle brackets escaped (a
+    ``<name>`` would be taken for an HTML tag and vanish)."""
+    return str(text).replace("|", "\\|").replace("<", "\\<").replace("\n", " ")
 
 
 def schema_rows(node: dict, root: dict, path: str = "", required: bool = False):
@@ -83,14 +85,47 @@ def schema_rows(node: dict, root: dict, path: str = "", required: bool = False):
             yield from schema_rows(child, root, f"{path}.{key}" if path else key, key in need)
 
 
+# The references' groups, as a reader looks a key up: (title, the top-level keys).
+SCHEMA_GROUPS = {
+    "manifest": [("The dataset", ["name", "sensor", "axis", "axes", "sample_rate_hz", "gyro_unit",
+                                  "data_dir"]),
+                 ("Readers", ["reader", "min_samples", "despike_sigma"]),
+                 ("Logs", ["constant_rate_logs", "changing_rate_logs", "long_logs",
+                           "constant_rate_tolerance_dps"]),
+                 ("Calibration", ["calibration", "residual_variance"]),
+                 ("Stages", ["experiments", "simulate"])],
+    "config": [("Datasets", ["datasets", "data_roots"]),
+               ("Stages", ["variance_model", "timeseries", "filter", "baselines", "monte_carlo",
+                           "experiments", "tradeoff", "hypotheses", "allan", "gmwm"])],
+}
+
+
+def schema_groups(name: str, root: dict) -> list[tuple[str, list[tuple]]]:
+    """The schema's rows (:func:`schema_rows`) in the reference's groups; a top-level key no
+    group names falls in a last group, "Other"."""
+    rows = list(schema_rows(root, root))
+    top = lambda p: re.split(r"[.\[]", p)[0]  # noqa: E731
+    groups = SCHEMA_GROUPS.get(name, [])
+    named = {k for _, keys in groups for k in keys}
+    out = [(title, [r for k in keys for r in rows if top(r[0]) == k]) for title, keys in groups]
+    rest = [r for r in rows if top(r[0]) not in named]
+    return [(t, g) for t, g in out + [("Other", rest)] if g]
+
+
 def schema_reference(schema_file: Path) -> str:
+    """A group's keys in a two-column table: the key, and its description with its type,
+    default and whether it is required."""
     root = yaml.safe_load(schema_file.read_text(encoding="utf-8"))
     lines = [f"Generated from `{schema_file.relative_to(ROOT)}` ({root.get('description', '')}). "
              "A key of a list's items is written `key[].sub`; defaults are filled in by the "
-             "validation, and a key that is not listed is an error.", "",
-             "| key | type | default | required | description |", "|---|---|---|---|---|"]
-    lines += [f"| `{p}` | {_cell(t)} | {_cell(d)} | {r} | {_cell(desc)} |"
-              for p, t, d, r, desc in schema_rows(root, root)]
+             "validation, and a key that is not listed is an error.", ""]
+    for title, rows in schema_groups(schema_file.name.split(".")[0], root):
+        lines += [f"### {title}", "", "| key | description |", "|---|---|"]
+        for p, t, d, r, desc in rows:
+            facts = "; ".join(x for x in (t, f"default {d}" if d else "", "required" if r else "") if x)
+            text = f"{desc} " if desc else ""
+            lines.append(f"| `{p}` | {_cell(text)}*{_cell(facts)}* |")
+        lines.append("")
     return "\n".join(lines) + "\n"
 
 
@@ -216,6 +251,23 @@ def report_entries() -> list[tuple[str, str, str]]:
     return out
 
 
+def caption_text(caption: str) -> str:
+    """A report caption as the report of the default config shows it: its template
+    rendered with the config's defaults and the default datasets' names."""
+    from types import SimpleNamespace
+
+    import jinja2
+
+    from gyroakf.common.schemas import defaults
+
+    config = yaml.safe_load((ROOT / "config.yaml").read_text(encoding="utf-8"))
+    names = [yaml.safe_load((ROOT / m).read_text(encoding="utf-8"))["name"] for m in config["datasets"]]
+    params = SimpleNamespace(datasets=names, **defaults("hypotheses"))
+    text = (ROOT / "workflow" / "report" / caption).read_text(encoding="utf-8")
+    smk = SimpleNamespace(params=params, config=config)
+    return " ".join(jinja2.Template(text).render(snakemake=smk).split())
+
+
 def outputs_reference() -> str:
     columns = yaml.safe_load((DOCS / "columns.yaml").read_text(encoding="utf-8"))
     entries = sorted(report_entries(), key=lambda e: (e[2], e[0]))
@@ -225,7 +277,7 @@ def outputs_reference() -> str:
             category = cat
             out += [f"## {cat.split('. ', 1)[-1].capitalize()}", ""]
         where = path if path.startswith("hypotheses") else f"<dataset>/{path}"
-        text = " ".join((ROOT / "workflow" / "report" / caption).read_text(encoding="utf-8").split())
+        text = caption_text(caption)
         out += [f"### `results/{where}`", "", text, ""]
         name = Path(path).name
         if name in columns:
@@ -268,6 +320,29 @@ def notebooks() -> str:
             "then `make docs`, to see them executed.")
 
 
+def landing_figure(path: Path) -> None:
+    """The landing page's figure: the paper's Table 1 with an order-4 fit and Eq. 1,
+    drawn from the paper's numbers (no pipeline run needed; the same numbers give the same
+    picture, so one drawn already is kept)."""
+    if path.exists():
+        return
+    import numpy as np
+
+    from gyroakf.common import paper
+    from gyroakf.experiments import plotting
+    from gyroakf.io.results import save_figure
+    from gyroakf.noise import variance
+
+    t1 = paper.numbers()["table1_variance"]
+    rate = np.array([float(r["rate_dps"]) for r in t1])
+    var = np.array([float(r["variance"]) for r in t1])
+    w = np.linspace(rate.min(), rate.max(), 301)
+    coef = variance.fit_variance_model(rate, var, 4)
+    fig = plotting.fig1_variance_model(rate, var, w, variance.evaluate(coef, w),
+                                       variance.evaluate(paper.EQ1_RPS, w), 4)
+    save_figure(fig, path)
+
+
 def _write(path: Path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.exists() or path.read_text(encoding="utf-8") != text:  # unchanged: not rebuilt
@@ -285,6 +360,7 @@ def generate(app=None) -> None:
     _write(OUT / "outputs-reference.md", outputs_reference())
     _write(OUT / "outputs-unreported.md", outputs_unreported())
     _write(OUT / "notebooks-source.md", notebooks() + "\n")
+    landing_figure(OUT / "landing-variance-model.png")
 
 
 def setup(app):

@@ -16,6 +16,7 @@ properties:
     additionalProperties: {type: string}
     default: {real: ../shared/data/real}
   variance_model:
+    description: "the dynamic variance model V(w) of Eq. 1 (gyroakf.noise.variance)"
     type: object
     additionalProperties: false
     default: {}
@@ -31,6 +32,7 @@ properties:
         default: auto
       floor_dps2: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "V(w) is never below this"}
   timeseries:
+    description: "the ARIMA state model of Eq. 2-4, 9-10: differencing, stationarity tests, AR order (gyroakf.noise.timeseries)"
     type: object
     additionalProperties: false
     default: {}
@@ -47,6 +49,7 @@ properties:
         oneOf: [{type: integer, minimum: 1, maximum: 30}, {enum: [aic, bic]}]
         default: bic
   filter:
+    description: "the KF and the A-KF of Eq. 5-8 (gyroakf.filters.kalman)"
     type: object
     additionalProperties: false
     default: {}
@@ -75,7 +78,7 @@ properties:
         enum: [estimate, measurement, reference]
         default: estimate
   baselines:
-    description: the adaptive filters a reviewer would compare A-KF with (issue 8)
+    description: the adaptive filters a reviewer would compare A-KF with
     type: object
     additionalProperties: false
     default: {}
@@ -96,6 +99,7 @@ properties:
       first_seed: {type: integer, default: 1, description: "simulator seed of the first replicate; the others follow it"}
       replicates_per_job: {type: integer, minimum: 1, default: 25, description: "replicates are run in batches of this many, one job each, so that the scheduler can fit them between the other jobs"}
   experiments:
+    description: "the paper's experiments: Table 2 and Figs. 5-9 (gyroakf.experiments.paper_runs)"
     type: object
     additionalProperties: false
     default: {}
@@ -112,6 +116,7 @@ properties:
         default: [20.0, 40.0]
         description: "time window (s) of the changing-rate run drawn in Fig. 6's zoom"
       sensitivity:
+        description: "the R/q sweep of the KF and the A-KF on the constant-rate log (tables/sensitivity.csv)"
         type: object
         additionalProperties: false
         default: {}
@@ -137,7 +142,7 @@ properties:
       max_samples: {type: integer, minimum: 1000, default: 30000, description: "the sweep uses the first this many samples of the constant-rate and the long log (bounds the stage's time; the changing-rate log is used whole, and the intervals table uses every log whole)"}
       bootstrap_replicas: {type: integer, minimum: 0, default: 200, description: "moving-block bootstrap replicas of every interval (0: none)"}
       level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: "coverage of the intervals"}
-      seed: {type: integer, default: 1}
+      seed: {type: integer, default: 1, description: "seed of the bootstrap's random generator"}
   hypotheses:
     description: the forensic table of the paper's filtered numbers under each simulated sensor hypothesis (gyroakf.report.forensic)
     type: object
@@ -147,27 +152,28 @@ properties:
       tolerance: {type: number, exclusiveMinimum: 0, default: 0.1, description: "a value matches a printed number within this relative difference"}
       points: {type: integer, minimum: 3, default: 13, description: "log grid of the parameter search (range: experiments.sensitivity r_over_q_min..max times q), refined by Brent's method"}
   allan:
+    description: "Allan deviation and the IEEE 952 noise terms (gyroakf.noise.allan, gyroakf.noise.allan_fit)"
     type: object
     additionalProperties: false
     default: {}
     properties:
-      taus_per_decade: {type: integer, minimum: 3, maximum: 50, default: 15}
-      max_tau_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.1}
+      taus_per_decade: {type: integer, minimum: 3, maximum: 50, default: 15, description: "averaging times tau per decade, log-spaced"}
+      max_tau_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.1, description: "the largest tau is this fraction of the record's length"}
       min_edf: {type: number, minimum: 1, default: 10, description: "taus read for noise terms need this many degrees of freedom"}
-      slope_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1}
+      slope_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1, description: "a tau belongs to a term's slope region when the local log-log slope is within this of the term's slope"}
       min_points: {type: integer, minimum: 2, default: 4, description: "an IEEE 952 term is read from a slope region of at least this many taus (fewer: 'not resolved'; B and the ADEV minimum without such a flat region: 'upper bound'). On 10 s of white noise a spurious quantisation term is read in 9 of 200 records with 3, 4 with 4"}
       bootstrap_replicas: {type: integer, minimum: 0, default: 1000, description: "replicas of the noise-term fit's parametric bootstrap"}
       bootstrap_domain:
         description: '"avar": replicas drawn as AVAR curves (EDF and PSD correlations; milliseconds); "time": resimulated records (exact, ~0.3 s each per 720,000 samples)'
         enum: [avar, time]
         default: avar
-      seed: {type: integer, default: 1}
+      seed: {type: integer, default: 1, description: "seed of the noise-term bootstrap"}
       ratio_ranges_s:
         description: tau ranges of the paper's mean A-KF/KF ADEV ratios
         type: array
         items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         default: [[0.01, 1.0], [100.0, 1000.0]]
-      zoom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.01, 1.0]}
+      zoom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.01, 1.0], description: "tau range (s) of Fig. 9's zoom"}
   gmwm:
     description: wavelet variance and GMWM noise model of the IMU stage and `characterize` (docs/gmwm.md)
     type: object
@@ -190,4 +196,4 @@ properties:
         description: '"basic": bootstrap quantiles reflected about the estimate on a log scale; "percentile": the quantiles'
         enum: [basic, percentile]
         default: basic
-      seed: {type: integer, default: 1}
+      seed: {type: integer, default: 1, description: "seed of the GMWM fits' perturbed starts and of the bootstrap"}

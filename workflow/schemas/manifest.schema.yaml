@@ -144,9 +144,9 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      seed: {type: integer, default: 20181114}
-      constant_duration_s: {type: number, exclusiveMinimum: 0, default: 60}
-      arw_dpsh: {type: number, minimum: 0, default: 0.26}
+      seed: {type: integer, default: 20181114, description: "seed of the random generator: the same seed gives the same records"}
+      constant_duration_s: {type: number, exclusiveMinimum: 0, default: 60, description: "length of each constant-rate log (one per Table 1 rate), s"}
+      arw_dpsh: {type: number, minimum: 0, default: 0.26, description: "angle random walk N of the white rate noise, deg/sqrt(h) (ADIS16488 datasheet: 0.26)"}
       excess_colour:
         enum: [blue, white]
         default: blue
@@ -155,34 +155,36 @@ properties:
         type: boolean
         default: true
         description: "run the config's monte_carlo replicates on this dataset"
-      bias_dps: {type: number, default: 0.1}
-      bias_instability_dph: {type: number, minimum: 0, default: 5.1}
-      rrw_dphsh: {type: number, minimum: 0, default: 0.0}
-      quantization_lsb_dps: {type: number, minimum: 0, default: 0.0}
-      drift_warmup_s: {type: number, exclusiveMinimum: 0, default: 1200}
+      bias_dps: {type: number, default: 0.1, description: "constant bias b0 added to every log, deg/s"}
+      bias_instability_dph: {type: number, minimum: 0, default: 5.1, description: "bias instability B of the flicker noise (Allan floor 0.664 B), deg/h (datasheet: 5.1)"}
+      rrw_dphsh: {type: number, minimum: 0, default: 0.0, description: "rate random walk K, deg/h/sqrt(h) (not on the datasheet: 0)"}
+      quantization_lsb_dps: {type: number, minimum: 0, default: 0.0, description: "output quantisation step (one LSB), deg/s; 0: not quantised"}
+      drift_warmup_s: {type: number, exclusiveMinimum: 0, default: 1200, description: "time constant T_w of the long log's thermal drift A (1 - exp(-t/T_w)), s"}
       changing_rate:
+        description: "the changing-rate run (Sec. 4.3.3): ramp from start to peak at constant acceleration, hold, ramp down to 0, rest"
         type: object
         additionalProperties: false
         default: {}
         properties:
-          start_dps: {type: number, default: 3}
-          peak_dps: {type: number, default: 150}
-          ramp_s: {type: number, exclusiveMinimum: 0, default: 30}
-          hold_s: {type: number, minimum: 0, default: 3}
-          static_s: {type: number, minimum: 0, default: 12}
+          start_dps: {type: number, default: 3, description: "rate at the start of the ramp, deg/s"}
+          peak_dps: {type: number, default: 150, description: "rate at the top of the ramp, deg/s"}
+          ramp_s: {type: number, exclusiveMinimum: 0, default: 30, description: "duration of the ramp up (and of the ramp down), s"}
+          hold_s: {type: number, minimum: 0, default: 3, description: "time held at the peak rate, s"}
+          static_s: {type: number, minimum: 0, default: 12, description: "time at rest after the ramp down, s"}
       long:
+        description: "the long constant-rate log (Sec. 4.3.2, Fig. 8-9)"
         type: object
         additionalProperties: false
         default: {}
         properties:
-          rate_dps: {type: number, default: 40}
-          duration_s: {type: number, exclusiveMinimum: 0, default: 7200}
+          rate_dps: {type: number, default: 40, description: "constant rate of the long log, deg/s"}
+          duration_s: {type: number, exclusiveMinimum: 0, default: 7200, description: "length of the long log, s (the paper's 2 h)"}
       targets:
         description: raw statistics the simulator is calibrated to (paper values by default)
         type: object
         additionalProperties: false
         default: {}
         properties:
-          table1: {enum: [paper], default: paper}
-          changing_error_var_dps2: {type: number, minimum: 0, default: 0.2686}
-          long_var_dps2: {type: number, minimum: 0, default: 0.0985}
+          table1: {enum: [paper], default: paper, description: "per-rate raw variances the simulator matches: the paper's Table 1"}
+          changing_error_var_dps2: {type: number, minimum: 0, default: 0.2686, description: "raw error variance of the changing-rate run, (deg/s)^2; the scale-factor error is calibrated to it"}
+          long_var_dps2: {type: number, minimum: 0, default: 0.0985, description: "raw variance of the long log, (deg/s)^2; the drift amplitude is calibrated to it"}

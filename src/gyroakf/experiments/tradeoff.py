@@ -6,7 +6,7 @@ as the paper's experiments measure KF and A-KF (first ``burn_in_s`` dropped)::
 
     var_ratio      = var(y) / var(z)                 constant-rate run (raw = 1)
     lag_ms         = lag of y behind the reference     changing-rate run, from
-    added_lag_ms   = lag_ms - the raw record's lag      :func:`metrics.error_decomposition`
+    added_lag_ms   = lag_ms - the raw record's lag      metrics.error_decomposition
     err_var_ratio  = var(y - ref) / var(z - ref)
     long_var_ratio = var(y) / var(z)                 long run
 

@@ -10,7 +10,7 @@ takes it from the processes :mod:`gyroakf.noise.gmwm` fitted to the wavelet vari
     d_k = d_{k-1}                     DR: a slope per sample,  P0 = omega^2
     g_ik = phi_i g_i,k-1 + u_ik       GM i: phi_i = exp(-1 / (fs tau_i)),
                                       var u = sigma2_i (1 - phi_i^2), P0 = sigma2_i
-    e_k ~ N(0, q2), e_{k-1} kept      QN: the differenced white noise of :mod:`gyroakf.noise.wavelet`
+    e_k ~ N(0, q2), e_{k-1} kept      QN: the differenced white noise of gyroakf.noise.wavelet
 
 and R = the fitted WN's sigma2. A state enters only when the fitted model has its process.
 The rate is a random walk of increment variance ``q_rate`` (deg/s)^2 per sample: a
