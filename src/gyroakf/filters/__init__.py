@@ -3,7 +3,7 @@
 The KF and A-KF of the paper (Eq. 5-8), the same filters with a GMWM noise model as state
 model, and the baselines run on the same experiments (Sage-Husa, IAE, variational Bayes, the
 RTS smoother, low-pass filters, the A-KF with maximum-likelihood noise). Every compiled
-filter inlines the per-sample steps of ``steps``.
+filter calls the per-sample steps of ``steps``.
 
 Modules, each with its public functions:
 
@@ -39,7 +39,7 @@ sage_husa
     per-sample steps in :mod:`gyroakf.filters.steps`); units deg/s and (deg/s)^2.
     Public: sage_husa
 steps
-    The per-sample steps that every compiled filter of the package inlines, and the arrays
+    The per-sample steps that every compiled filter of the package calls, and the arrays
     they start from: the predict and update of the companion-form state (the recursion of
     :mod:`gyroakf.filters.kalman`), the step at a held gain once P is at its steady state,
     and R_k (fixed, per sample, or V(w) at the previous estimate, floored).

@@ -78,8 +78,9 @@ def kf_core(m: int):
     ``r``: R_k per sample, or one value for all (used when ``poly_rps`` is empty). ``poly_rps``: ascending
     coefficients of V(w), w in rad/s, evaluated at the previous estimate when non-empty.
     ``p_out``: (n, m, m) array to store P_k in, or shape (0, m, m) to skip; ``r_out``: (n,)
-    array to store R_k in, or empty. With one R for all samples the gain is held once P has
-    converged (module docstring), and the held P_k is what is stored.
+    array to store R_k in, or empty (:func:`run_filter` gives one only for V(w)). With one R
+    for all samples the gain is held once P has converged (module docstring), and the held
+    P_k is what is stored.
 
     With u = P_{k-1} Phi_1^T (P symmetric, so u_j = sum_i Phi_i P_ij) and
     p = Phi_1 u + q = P-_00, the predict and update steps collapse to::
@@ -121,8 +122,6 @@ def kf_core(m: int):
         for j in range(held, n):
             steady_step(coeffs, x, u, p00, s_inv, z[j], m)
             est[j] = x[0]
-            if store_r:
-                r_out[j] = rk
             if store:
                 store_matrix(p_out, j, P)
         return est
@@ -154,9 +153,11 @@ def run_filter(z, coeffs, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0, stor
         r_arr = np.empty(0)
         poly = np.ascontiguousarray(var_coef_rps, dtype=float)
     p_out = p_history(z.size, m, store_cov)
-    r_out = np.empty(z.size if store_r else 0)
+    # The loop records R_k only where it computes it (V(w)): a store per sample of a given R
+    # cost a quarter of the loop's time (measured); the given R is returned as a read-only view.
+    r_out = np.empty(z.size if store_r and poly.size else 0)
     est = kf_core(m)(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out, r_out)
-    r_used = r_out if store_r else None
+    r_used = None if not store_r else r_out if poly.size else np.broadcast_to(r_arr, z.shape)
     return (est, r_used, p_out) if store_cov else (est, r_used)
 
 

@@ -1,10 +1,14 @@
-"""The per-sample steps that every compiled filter of the package inlines, and the arrays
+"""The per-sample steps that every compiled filter of the package calls, and the arrays
 they start from: the predict and update of the companion-form state (the recursion of
 :mod:`gyroakf.filters.kalman`), the step at a held gain once P is at its steady state, and
 R_k (fixed, per sample, or V(w) at the previous estimate, floored).
 
-They are ``numba.njit(inline='always')``: each filter that calls them compiles them into
-its own loop, so a change here reaches every filter of :mod:`gyroakf.filters`.
+They are plain ``numba.njit`` functions, which a process compiles once for every filter
+that calls them, and which LLVM inlines into each caller's loop (with the caller's constant
+state size m, so the loops unroll). numba's own inlining (``inline='always'``) copied them
+into each filter before typing: the six filters of the trade-off then took 8.3 s of CPU to
+compile against 4.9 s, and the KF core ran at 18 M samples/s against 32 M (the R_k of
+:func:`r_at` was no longer hoisted out of the loop), measured on the 2-core machine.
 """
 
 from __future__ import annotations
@@ -15,7 +19,7 @@ from gyroakf.common.jit import numba
 from gyroakf.common.units import RPS_PER_DPS
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def predict_step(coeffs, q, x, P, u, m):
     """Return (H X-, H P- H^T) from X_{k-1}, P_{k-1} and fill u = P_{k-1} Phi_1^T: the rest of
     X-, P- is a shift of X_{k-1}, P_{k-1}, so nothing else is formed. ``m`` is the state
@@ -35,7 +39,7 @@ def predict_step(coeffs, q, x, P, u, m):
     return xp, p00
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def state_update(x, u, xp, p00, g, m):
     """X_k = [H X- + p00 g, X_{k-1,0..m-2} + u g] with g = innovation / S: overwrites x."""
     for i in range(m - 1, 0, -1):  # downwards: x[i-1] is still X_{k-1} when x[i] is written
@@ -43,7 +47,7 @@ def state_update(x, u, xp, p00, g, m):
     x[0] = xp + p00 * g
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
     """Posterior for R = rk: X_k overwrites x, P_k is written to Pn (P is only read), its
     upper triangle computed and mirrored, so that P_k is exactly symmetric."""
@@ -66,7 +70,7 @@ def update_step(x, P, Pn, u, xp, p00, zk, rk, m):
 STEADY_RTOL = 1e-14
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def at_steady_state(P, Pn):
     """True when P_k (``Pn``) differs from P_{k-1} (``P``) by at most STEADY_RTOL max|P_k|
     in every element, and P_00 by at most STEADY_RTOL P_00 (checked first: a filter far
@@ -82,7 +86,7 @@ def at_steady_state(P, Pn):
     return diff <= STEADY_RTOL * scale
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def steady_step(coeffs, x, u, p00, s_inv, zk, m):
     """One step at the held gain (u, p00 and 1/S of the converged P): X_k overwrites x.
     Returns the innovation z_k - H X-."""
@@ -94,7 +98,7 @@ def steady_step(coeffs, x, u, p00, s_inv, zk, m):
     return e
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def r_at(k, estimate, r, poly_rps, floor_dps2):
     """R_k: max(floor, R(w)) at w = the estimate of step k-1 (the A-KF, causal) when the
     ascending coefficients ``poly_rps`` (w in rad/s) are given, else the given R_k (``r``:
@@ -109,13 +113,13 @@ def r_at(k, estimate, r, poly_rps, floor_dps2):
     return r[k] if r.size > 1 else r[0]
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def loop_state(x0, P0, n):
     """Working X, P, spare P, u of a filter loop over n samples, and its outputs (estimate, R_k)."""
     return x0.copy(), P0.copy(), np.empty_like(P0), np.empty(x0.size), np.empty(n), np.empty(n)
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def store_matrix(out, k, M):
     """out[k] = M, element by element: numpy's broadcasting assignment carries error-message
     code whose compilation costs every compiling process about 3.5 s."""
@@ -124,7 +128,7 @@ def store_matrix(out, k, M):
             out[k, i, j] = M[i, j]
 
 
-@numba.njit(inline="always", nogil=True)
+@numba.njit(nogil=True)
 def update_and_record(k, x, P, Pn, u, xp, p00, zk, rk, m, est, r_out, p_out):
     """:func:`update_step` with R = rk, then record X_k[0] and R_k, and P_k when ``p_out`` has a
     row per sample. Returns (P_k, spare matrix) for the next step."""
