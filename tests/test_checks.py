@@ -207,3 +207,14 @@ def test_the_tiny_runs_clean_logs_warn_of_nothing(tiny):
 
     for p in sorted((tiny / "results/tiny-sim/ingest").glob("*.npz")):
         assert list(read_npz(p)["check_warnings"]) == [], p.name
+
+
+def test_t_level_is_students_quantile():
+    """The step test's level is Student's t quantile, as scipy.stats gives it."""
+    from scipy.stats import t
+
+    from gyroakf.io.checks import MAD_EFFICIENCY, t_level
+
+    for alpha, tests, n in ((1e-4, 200, 200), (1e-4, 1, 3), (0.05, 10, 5000)):
+        want = t.isf(alpha / (2 * tests), max(1.0, MAD_EFFICIENCY * n))
+        assert abs(t_level(alpha, tests, n) - want) < 1e-9 * want

@@ -64,10 +64,12 @@ def t_level(alpha: float, tests: int, n_scale: int) -> float:
     """As :func:`z_level` for a statistic divided by a scale that :func:`quality.robust_sd`
     estimated from ``n_scale`` values of the same log: Student's t with the MAD's
     equivalent degrees of freedom (its Gaussian efficiency, 37 %, times n), so that the
-    scale's own error (8 % for 200 blocks) does not raise the false-alarm rate."""
-    from scipy.stats import t
+    scale's own error (8 % for 200 blocks) does not raise the false-alarm rate. The quantile
+    is scipy.special's inverse of the t distribution (what ``scipy.stats.t.isf`` returns,
+    tested), without scipy.stats' import: 1.4 s of every ingest job."""
+    from scipy.special import stdtrit
 
-    return float(t.isf(alpha / (2.0 * max(tests, 1)), max(1.0, MAD_EFFICIENCY * n_scale)))
+    return -float(stdtrit(max(1.0, MAD_EFFICIENCY * n_scale), alpha / (2.0 * max(tests, 1))))
 
 
 def _blocks(y: np.ndarray, n_blocks: int) -> tuple[np.ndarray, int]:
@@ -138,8 +140,9 @@ def stuck_runs(rate_dps: np.ndarray, hold: int = 1, alpha: float = ALPHA) -> lis
     if p >= 1:
         return []
     limit = 1.0 + math.log(alpha / starts.size) / math.log(p)
-    return [{"start": int(s), "stop": int(s + n), "value": float(y[s]), "limit": limit * hold}
-            for s, n, u in zip(starts, lengths, updates) if u > limit]
+    long_runs = np.flatnonzero(updates > limit)  # a few among up to a million runs
+    return [{"start": int(starts[i]), "stop": int(starts[i] + lengths[i]), "value": float(y[starts[i]]),
+             "limit": limit * hold} for i in long_runs]
 
 
 def bias_steps(rate_dps: np.ndarray, alpha: float = ALPHA, n_blocks: int = N_BLOCKS,

@@ -94,7 +94,9 @@ def set_aside(y: np.ndarray, idx: np.ndarray) -> np.ndarray:
     their good neighbours (so that the checks after it see the sensor, not the glitch)."""
     if idx.size == 0:
         return y
-    good = np.setdiff1d(np.arange(y.size), idx)
+    keep = np.ones(y.size, dtype=bool)  # a mask, not setdiff1d: no sort of every index
+    keep[idx] = False
+    good = np.flatnonzero(keep)
     out = np.array(y, dtype=float)
     out[idx] = np.interp(idx, good, out[good])
     return out
