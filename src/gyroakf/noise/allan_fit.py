@@ -86,14 +86,16 @@ def avar_correlation(tau_s: np.ndarray, n: int, fs_hz: float, terms: dict,
                             = 2 min(M_i, M_j) / (M_i M_j) int S^2 |H_i|^2 |H_j|^2 df
 
     with C_ij the cross-covariance of the two Allan-increment sequences and M_i = N - 2 m_i
-    their lengths (N = n + 1 angle samples). The integral is the Riemann sum on the
-    uniform grid of L >= 4 (m_max + 1) frequencies, which is the lag sum exactly because
-    C_ij vanishes beyond 2 (m_i + m_j) lags (for Q, N and K; flicker's slowly decaying
-    tail is folded back). Neighbouring taus share most of their data, hence correlations
-    near 1; ignoring them (a least-squares covariance) would make the intervals too narrow.
+    their lengths (N = n + 1 angle samples). The integral is the Riemann sum on the uniform
+    grid of L = 4 (m_max + 1) frequencies, which is the lag sum exactly because C_ij
+    vanishes beyond 2 (m_i + m_j) lags (for Q, N and K; flicker's slowly decaying tail is
+    folded back, which moves a correlation by about 1e-4 from one L to another). No FFT is
+    taken, so L need not be a power of two (the next one is up to twice the work).
+    Neighbouring taus share most of their data, hence correlations near 1; ignoring them (a
+    least-squares covariance) would make the intervals too narrow.
     """
     ms = np.round(np.asarray(tau_s) * fs_hz).astype(np.int64)
-    size = 1 << int(np.ceil(np.log2(4 * (ms.max() + 1))))
+    size = 4 * (int(ms.max()) + 1)
     f = (np.arange(1, size // 2 + 1)) * fs_hz / size  # 0 < f <= fs/2; f = 0 carries no weight
     gram = np.zeros((ms.size, ms.size))
     for start in range(0, f.size, block):
