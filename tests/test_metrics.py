@@ -60,3 +60,12 @@ def test_lag_costs_equal_shifted_variances():
     assert np.argmin(metrics.lag_costs(y, ref, 50)) - 50 == -5
     short = metrics.lag_costs(y[:20], ref[:20], 40)  # capped at n - 1 lags either way
     assert short.size == 2 * 19 + 1
+
+
+def test_detrended_variance_is_polyfits_line():
+    """The closed-form line is numpy's least-squares line (polyfit, degree 1)."""
+    rng = np.random.default_rng(3)
+    y = np.cumsum(rng.normal(size=5001)) * 0.01 + 0.3 * np.arange(5001) / 5000 + rng.normal(size=5001)
+    k = np.arange(y.size)
+    want = np.var(y - np.polyval(np.polyfit(k, y, 1), k), ddof=1)
+    assert metrics.variance_variants(y, 50)["var_detrended"] == pytest.approx(want, rel=1e-12)

@@ -21,11 +21,14 @@ def variance_variants(y: np.ndarray, window: int) -> dict:
     mean of ``window`` samples (the last isolates noise from slow drift)."""
     from scipy.ndimage import uniform_filter1d  # a quarter second to import: here only
 
-    k = np.arange(y.size)
-    line = np.polyval(np.polyfit(k, y, 1), k)
+    # The least-squares line in closed form, about the centre of the record: polyfit's SVD
+    # of the (n, 2) Vandermonde matrix took 40 ms of a 2-hour log, this 3 ms.
+    k = np.arange(y.size) - (y.size - 1) / 2.0
+    yc = y - np.mean(y)
+    slope = np.dot(k, yc) / np.dot(k, k) if y.size > 1 else 0.0
     mov = uniform_filter1d(y, size=max(1, window), mode="nearest")
     return {"var": error_variance(y),
-            "var_detrended": float(np.var(y - line, ddof=1)),
+            "var_detrended": float(np.var(yc - slope * k, ddof=1)),
             "var_movmean": float(np.var(y - mov, ddof=1))}
 
 
