@@ -24,6 +24,8 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import MS_PER_S, S_PER_H, US_PER_S
 from gyroakf.experiments import characterize
@@ -35,6 +37,10 @@ from gyroakf.noise import gmwm
 from . import progress
 
 AXES = ("x", "y", "z")
+# Default top of the Kalibr band: a VIO estimator's bias states are re-observed within seconds
+# to a minute or two; slower error is the estimator's bias random walk's job, not the band's.
+KALIBR_BAND_HI_S = 100.0
+SENSORS = ("gyro", "accel")
 
 
 def add_parser(sub, formatter_class):
@@ -57,6 +63,19 @@ def add_parser(sub, formatter_class):
                    "(processes WN, QN, RW, DR, GM; GM may repeat: 2GM)")
     c.add_argument("--gmwm-replicas", type=int, default=characterize.GMWM_DEFAULTS["bootstrap_replicas"],
                    help="records resimulated for the GMWM parameters' intervals")
+    c.add_argument("--sensors", default=None,
+                   help="comma-separated sensors to analyse, of gyro and accel; default: every sensor "
+                   "the log carries (EuRoC and bags: both; delimited/npy: accel with --accel-column)")
+    c.add_argument("--accel-column", default=None,
+                   help="accelerometer columns of a delimited or npy log, one per axis (names or "
+                   "0-based indices, comma-separated; the axes as for --gyro-column)")
+    c.add_argument("--accel-unit", choices=["auto", "ms2", "g"], default="auto",
+                   help="unit of the accelerometer columns: m/s^2 or g; auto decides from the static "
+                   "magnitude of gravity (9.81 or 1), and a declared unit the data contradict is an error "
+                   "(EuRoC and ROS bags are always m/s^2)")
+    c.add_argument("--kalibr-band-s", default=None, metavar="LO:HI",
+                   help="averaging times (s) over which the inflated Kalibr values bound the ADEV; "
+                   f"default: the sample period to {KALIBR_BAND_HI_S:g} s")
     return c
 
 
@@ -66,8 +85,45 @@ def has_stamps(a) -> bool:
 
 
 def read_axes(a) -> tuple[dict, float]:
-    """({axis: rate_dps}, sample rate in Hz), every axis read in one pass by the manifest
-    readers; the rate is --fs, or the time stamps' when --fs is not given (printed)."""
+    """({axis: rate_dps}, sample rate in Hz): the gyro of :func:`read_sensors`."""
+    rates, _, fs = read_sensors(a)
+    return rates, fs
+
+
+def chosen_sensors(a) -> tuple[str, ...]:
+    """The sensors to analyse: --sensors, else every one the log carries (EuRoC and bags
+    carry both; a delimited or npy log an accelerometer when --accel-column names it)."""
+    if a.sensors is None:
+        carried = a.format in ("euroc", "rosbag") or getattr(a, "accel_column", None) is not None
+        return SENSORS if carried else ("gyro",)
+    chosen = tuple(s.strip() for s in a.sensors.split(","))
+    if "gyro" not in chosen or not set(chosen) <= set(SENSORS) or len(set(chosen)) != len(chosen):
+        raise DataError(f"{a.input}: --sensors takes gyro or gyro,accel (the gyro is always analysed; "
+                        f"got {a.sensors})")
+    if "accel" in chosen and a.format in ("delimited", "npy") and a.accel_column is None:
+        raise DataError(f"{a.input}: --sensors accel needs --accel-column for a {a.format} log")
+    return chosen
+
+
+def band(a, fs_hz: float) -> tuple[float, float]:
+    """The Kalibr band (lo, hi) in s: --kalibr-band-s LO:HI, else the sample period to
+    :data:`KALIBR_BAND_HI_S`."""
+    if getattr(a, "kalibr_band_s", None) is None:
+        return 1.0 / fs_hz, KALIBR_BAND_HI_S
+    try:
+        lo, hi = (float(x) for x in a.kalibr_band_s.split(":"))
+    except ValueError:
+        raise DataError(f"--kalibr-band-s: expected LO:HI in seconds, not {a.kalibr_band_s!r}") from None
+    if not 0 < lo < hi:
+        raise DataError(f"--kalibr-band-s: need 0 < LO < HI (got {a.kalibr_band_s})")
+    return lo, hi
+
+
+def read_sensors(a) -> tuple[dict, dict, float]:
+    """({axis: rate_dps}, {axis: accel_ms2}, sample rate in Hz), every axis of both sensors read
+    in one pass by the manifest readers; the rate is --fs, or the time stamps' when --fs is not
+    given (printed). The accelerometer's unit is --accel-unit checked against gravity
+    (:func:`checks.accel_unit`); each axis gets the data checks."""
     if a.fs is None and not has_stamps(a):
         raise DataError(f"{a.input}: --fs is required (the sample rate; checked against the time stamps)")
     if a.format == "rosbag" and a.topic is None:
@@ -86,10 +142,18 @@ def read_axes(a) -> tuple[dict, float]:
         raise DataError(f"{a.input}: --axes must name x, y or z for the {a.format} reader (got {a.axes})")
     if len(set(axes)) != len(axes):
         raise DataError(f"{a.input}: an axis is named twice in --axes ({a.axes})")
+    which = chosen_sensors(a)
+    accel_axes, accel_cols = [], None
+    if "accel" in which and per_column:
+        accel_cols = [column_spec(c) for c in a.accel_column.split(",")]
+        accel_axes = {1: ["z"], 3: list(AXES)}.get(len(accel_cols), [str(c) for c in accel_cols])
+    elif "accel" in which:
+        accel_axes = list(axes)
     reader = {"format": a.format, "delimiter": a.delimiter, "header": not a.no_header,
               "gyro_column": columns if len(columns) > 1 else columns[0],
               "time_column": column_spec(a.time_column) if a.time_column else None,
-              "time_tick_s": a.time_tick, "topic": a.topic}
+              "time_tick_s": a.time_tick, "topic": a.topic, "accel_axes": accel_axes,
+              "accel_column": accel_cols, "accel_unit": getattr(a, "accel_unit", "auto")}
     progress.reading(a.input, a.quiet)
     log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
     if a.fs is None:
@@ -98,12 +162,26 @@ def read_axes(a) -> tuple[dict, float]:
               f"{log['max_jitter_s'] * US_PER_S:.3g} us at most)")
     rates = {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
     fs = a.fs or log["fs_hz"]
-    for y in rates.values():  # the pipeline's data checks, on a static record
-        found = checks.check_log(a.input, y, log["t_s"], fs, a.unit, "long",
+    accels = {}
+    if accel_axes:
+        names = dict(zip(accel_axes, accel_cols or [f"a_RS_S_{ax}" if a.format == "euroc" else
+                                                    f"linear_acceleration.{ax}" for ax in accel_axes]))
+        raw = {ax: log[f"accel_{ax}"] for ax in accel_axes}
+        if a.sensors is None and not any(np.ptp(v) > 0 for v in raw.values()):
+            # a gyro-only driver fills sensor_msgs/Imu's linear_acceleration with zeros
+            print(f"{a.input}: the accelerometer is constant on every axis: analysing the gyro only")
+            raw, accel_axes = {}, []
+    if accel_axes:
+        unit = checks.accel_unit(a.input, {ax: float(np.mean(v)) for ax, v in raw.items()},
+                                 log["accel_unit"], names)
+        scale = checks.GRAVITY["ms2"] / checks.GRAVITY[unit]  # to m/s^2
+        accels = {ax: np.asarray(v, float) * scale for ax, v in raw.items()}
+    for y, unit in [(y, a.unit) for y in rates.values()] + [(y, "ms2") for y in accels.values()]:
+        found = checks.check_log(a.input, y, log["t_s"], fs, unit, "long",  # the pipeline's checks
                                  lambda k: sample_place(reader, k))
         for msg in found["warnings"]:
             print(f"warning: {msg}", file=sys.stderr)
-    return rates, fs
+    return rates, accels, fs
 
 
 def check_output_dir(out: Path) -> None:
@@ -125,14 +203,15 @@ def run(a) -> None:
             gmwm.parse_model(a.noise_model)
         except ValueError as e:
             raise DataError(f"--noise-model: {e}") from None
-    rates, fs = read_axes(a)
+    rates, accels, fs = read_sensors(a)
+    band_s = band(a, fs)
     out = Path(a.output_dir)
     check_output_dir(out)  # before the work, which can take minutes
     n = next(iter(rates.values())).size
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas}
-    with progress.Stages(2 * len(rates) + 2, n, a.quiet) as stages:
-        results, gm = {}, {}
+    with progress.Stages(2 * len(rates) + 2 * len(accels) + 2, n, a.quiet) as stages:
+        results, gm, acc, acc_gm = {}, {}, {}, {}
         for axis, y in rates.items():  # characterize.characterize, one axis a stage
             stages.step(f"characterize: axis {axis}, Allan deviation and noise terms ({n} samples)")
             try:
@@ -141,8 +220,20 @@ def run(a) -> None:
                 gm[axis] = characterize.series_gmwm(y, fs, gm_cfg)
             except ValueError as e:
                 raise DataError(f"{a.input}: {e}") from None
+        for axis, y in accels.items():
+            stages.step(f"characterize: accelerometer axis {axis}, Allan deviation and noise terms")
+            try:
+                acc[axis] = characterize.accel_noise(y, fs, cfg)
+                stages.step(f"characterize: accelerometer axis {axis}, wavelet variance and GMWM")
+                acc_gm[axis] = characterize.accel_gmwm(y, fs, gm_cfg)
+            except ValueError as e:
+                raise DataError(f"{a.input}: accelerometer axis {axis}: {e}") from None
         stages.step("characterize: tables, imu.yaml and figure")
-        files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None, gm)
+        try:
+            files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None,
+                                         gm, acc, acc_gm, band_s)
+        except ValueError as e:  # the Kalibr band holds no Allan tau
+            raise DataError(f"{a.input}: --kalibr-band-s {band_s[0]:g}:{band_s[1]:g}: {e}") from None
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)
@@ -155,8 +246,9 @@ def run(a) -> None:
                 save_figure(obj, out / name)
             else:
                 write_text(out / name, obj)
-    for axis, r in results.items():
-        for note in characterize.short_record_notes(r, fs):
-            print(f"warning: {a.input}: axis {axis}: {note}", file=sys.stderr)
+    for name, res in (("axis", results), ("accelerometer axis", acc)):
+        for axis, r in res.items():
+            for note in characterize.short_record_notes(r, fs):
+                print(f"warning: {a.input}: {name} {axis}: {note}", file=sys.stderr)
     print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

@@ -11,6 +11,8 @@ ARCSEC_PER_DEG = 3600.0
 SQRT_S_PER_SQRT_H = 60.0  # ARW: deg/sqrt(h) = 60 deg/sqrt(s)
 DPS_PER_RPM = 6.0  # 360 deg per revolution, 60 s per minute
 MS_PER_S = 1000.0
+STANDARD_GRAVITY_MS2 = 9.80665  # 1 g (CGPM 1901): accelerometers in g, bias instability in micro-g
+UG_PER_MS2 = 1e6 / STANDARD_GRAVITY_MS2
 US_PER_S = 1e6
 # IEEE 952: AVAR of flicker noise = (2 ln 2 / pi) B^2, so the ADEV floor is FLICKER_ADEV B = 0.664 B.
 FLICKER_AVAR = 2.0 * np.log(2.0) / np.pi

@@ -14,9 +14,9 @@ characterize
     allan_variance_ros / imu_utils do it: overlapping ADEV with EDF intervals, the IEEE 952
     graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers; beside
     them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.noise.gmwm`).
-    Public: series_noise, characterize, short_record_notes, series_gmwm, terms_table,
-    adev_table, wavelet_table, gmwm_terms_table, gmwm_selection_table, comparison_table,
-    slope_line, outputs
+    Public: series_noise, characterize, accel_noise, accel_gmwm, short_record_notes,
+    series_gmwm, terms_table, adev_table, wavelet_table, gmwm_terms_table,
+    gmwm_selection_table, comparison_table, slope_line, outputs
 metrics
     Metrics shared by raw and filtered series, so both are measured the same way.
     Public: error_variance, variance_variants, estimate_lag, lag_costs, shift,

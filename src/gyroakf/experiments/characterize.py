@@ -5,7 +5,9 @@ them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.noise.gmw
 
 :func:`series_noise` is the Allan stage's one function (pipeline rule, ``characterize``
 CLI, notebooks and tests call it); :func:`characterize` runs it per axis, and
-:func:`series_gmwm` the GMWM.
+:func:`series_gmwm` the GMWM. An accelerometer axis gets the same analysis in m/s^2
+(:func:`accel_noise`, :func:`accel_gmwm`; gravity, a constant, changes no Allan or wavelet
+variance), its terms reported in its own units (:mod:`gyroakf.noise.sensors`).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import numpy as np
 
 from gyroakf.common import schemas
 from gyroakf.common.units import DPH_PER_DPS, FLICKER_ADEV
-from gyroakf.noise import allan, allan_fit, gmwm, ieee952
+from gyroakf.noise import allan, allan_fit, gmwm, ieee952, sensors
 
 if TYPE_CHECKING:  # imported by the tables only: the Monte Carlo jobs write none
     import pandas as pd
@@ -66,6 +68,28 @@ def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | Non
     return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
 
 
+def accel_noise(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+    """:func:`series_noise` of accelerometer samples in m/s^2: arrays named ``*_ms2``, terms in
+    the accelerometer's units (:func:`sensors.relabel`: VRW in m/s/sqrt(h) with its density in
+    m/s^2/sqrt(Hz), B in m/s^2 and micro-g, K in m/s^3/sqrt(Hz)). Gravity on the axis is a
+    constant and changes nothing. ValueError for a constant axis."""
+    y = np.asarray(y_ms2, dtype=float)
+    if not np.ptp(y) > 0:
+        raise ValueError(f"accelerometer axis constant ({y[0]:g} m/s^2 in all {y.size} samples): "
+                         "no noise to characterise; is the accelerometer column right?")
+    r = sensors.rename_arrays(series_noise(y, fs_hz, cfg), "accel")
+    return {**r, "ieee952": sensors.relabel(r["ieee952"], "accel"),
+            "fit": sensors.relabel(r["fit"], "accel"), "sensor": "accel"}
+
+
+def accel_gmwm(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+    """:func:`series_gmwm` of accelerometer samples in m/s^2, the implied terms and the
+    parameters' units the accelerometer's."""
+    g = series_gmwm(y_ms2, fs_hz, cfg)
+    terms = [{**t, "unit": t["unit"].replace("deg/s", "m/s^2")} for t in g["terms"]]
+    return {**g, "ieee952": sensors.relabel(g["ieee952"], "accel"), "terms": terms, "sensor": "accel"}
+
+
 def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> list[str]:
     """Sentences for the terms of Kalibr's imu.yaml (N, K) and B that one :func:`series_noise`
     result does not resolve, with the record each would need: a term is read from
@@ -76,7 +100,7 @@ def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> l
     frac, t_s = cfg["max_tau_fraction"], result["n"] / fs_hz
     span = 10 ** (cfg["min_points"] / cfg["taus_per_decade"])  # min_points taus on the log grid
     tau = np.asarray(result["tau_s"])
-    i_min = int(np.argmin(result["adev_dps"]))
+    i_min = int(np.argmin(result[f"adev_{sensors.SUFFIX[result.get('sensor', 'gyro')]}"]))
     out = []
     b = result["ieee952"]["B"]
     if b["status"] == "upper bound":
@@ -85,7 +109,7 @@ def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> l
                    f"record of at least {tau[-1] * span / frac:.3g} s")
         else:
             why = "the record shows no flat region of the ADEV that holds its minimum"
-        out.append(f"B <= {b['value']:.3g} deg/h is an upper bound ({why}; the record is {t_s:.4g} s)")
+        out.append(f"B <= {b['value']:.3g} {b['unit']} is an upper bound ({why}; the record is {t_s:.4g} s)")
     if result["ieee952"]["N"]["status"] == "not resolved":
         out.append(f"N not resolved ({result['ieee952']['N']['points']} tau(s) of slope -1/2: other "
                    "noise dominates the short taus; imu.yaml takes N from the joint fit)")
@@ -124,26 +148,32 @@ def terms_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def adev_table(results: dict, by: tuple[str, ...] = ("axis",)) -> pd.DataFrame:
-    """The ADEV curves in deg/h with their intervals: the labels ``by`` (as in
-    :func:`terms_table`), tau_s, adev_dph, lo_dph, hi_dph, edf."""
+def adev_table(results: dict, by: tuple[str, ...] = ("axis",), sensor: str = "gyro") -> pd.DataFrame:
+    """The ADEV curves in deg/h (an accelerometer's in m/s^2) with their intervals: the labels
+    ``by`` (as in :func:`terms_table`), tau_s, adev_dph, lo_dph, hi_dph (adev_ms2 ...), edf."""
     import pandas as pd
 
     cols = ("adev", "lo", "hi")
+    out, scale = ("dph", DPH_PER_DPS) if sensor == "gyro" else ("ms2", 1.0)
+    src = sensors.SUFFIX[sensor]
     frames = [pd.DataFrame({**_labels(key, by), "tau_s": r["tau_s"],
-                            **{f"{k}_dph": np.asarray(r[f"{k}_dps"]) * DPH_PER_DPS for k in cols},
+                            **{f"{k}_{out}": np.asarray(r[f"{k}_{src}"]) * scale for k in cols},
                             "edf": r["edf"]}) for key, r in results.items()]
     return pd.concat(frames, ignore_index=True)
 
 
-def wavelet_table(gm: dict) -> pd.DataFrame:
+WV_SUFFIX = {"gyro": "dps2", "accel": "m2ps4"}  # (deg/s)^2, (m/s^2)^2
+
+
+def wavelet_table(gm: dict, sensor: str = "gyro") -> pd.DataFrame:
     """Haar WV per axis: axis, scale (level j; tau = 2^j samples), tau_s, wv_dps2, lo_dps2,
-    hi_dps2, n_coef (coefficients without boundary, M_j)."""
+    hi_dps2 (an accelerometer's wv_m2ps4 ...), n_coef (coefficients without boundary, M_j)."""
     import pandas as pd
 
+    u = WV_SUFFIX[sensor]
     return pd.concat([pd.DataFrame({"axis": axis, "scale": r["wv"]["level"],
-                                    "tau_s": r["wv"]["tau"] / r["fs_hz"], "wv_dps2": r["wv"]["wv"],
-                                    "lo_dps2": r["wv"]["lo"], "hi_dps2": r["wv"]["hi"],
+                                    "tau_s": r["wv"]["tau"] / r["fs_hz"], f"wv_{u}": r["wv"]["wv"],
+                                    f"lo_{u}": r["wv"]["lo"], f"hi_{u}": r["wv"]["hi"],
                                     "n_coef": r["wv"]["n_coef"]}) for axis, r in gm.items()],
                      ignore_index=True)
 
@@ -164,7 +194,7 @@ def gmwm_selection_table(gm: dict) -> pd.DataFrame:
     return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r["selection"]])
 
 
-def comparison_table(results: dict, gm: dict) -> pd.DataFrame:
+def comparison_table(results: dict, gm: dict, sensor: str = "gyro") -> pd.DataFrame:
     """Per axis and IEEE 952 term, the graphical reading, the Allan joint fit and the terms the
     GMWM model implies (:func:`gmwm.ieee952_equivalents`, with bootstrap intervals), side by
     side: axis, term, unit, then value, lo, hi of each estimator (NaN where it has none). B
@@ -176,7 +206,7 @@ def comparison_table(results: dict, gm: dict) -> pd.DataFrame:
         g = gm.get(axis)
         eq = g["ieee952"] if g is not None else {}
         for term in "QNBKR":
-            row = {"axis": axis, "term": term, "unit": ieee952.UNITS[term]}
+            row = {"axis": axis, "term": term, "unit": sensors.UNITS[sensor][term]}
             for method in ("ieee952", "fit"):
                 v = r[method].get(term, {})
                 row |= {f"{method}_{b}": v.get(b, np.nan) for b in ("value", "lo", "hi")}
@@ -186,41 +216,68 @@ def comparison_table(results: dict, gm: dict) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def slope_line(term: dict, name: str, n_points: int = 20) -> tuple[np.ndarray, np.ndarray]:
+def slope_line(term: dict, name: str, n_points: int = 20,
+               sensor: str = "gyro") -> tuple[np.ndarray, np.ndarray]:
     """The IEEE 952 fixed-slope line of one read term over the taus it was read on, as
-    (tau_s, adev_dph): sigma(tau) = sigma(tau0) (tau / tau0)^slope with sigma(tau0) the
-    term's value in deg/s units (B: the flat line at FLICKER_ADEV B). Empty where not read."""
+    (tau_s, adev_dph) (an accelerometer's adev in m/s^2): sigma(tau) = sigma(tau0) (tau /
+    tau0)^slope with sigma(tau0) the term's value in base units (B: the flat line at
+    FLICKER_ADEV B). Empty where not read."""
     if not np.isfinite(term["value"]) or not np.isfinite(term.get("tau_lo_s", np.nan)):
         return np.empty(0), np.empty(0)
     tau = np.geomspace(term["tau_lo_s"], max(term["tau_hi_s"], term["tau_lo_s"] * 1.01), n_points)
     if name == "B":
         return tau, np.full(tau.size, term["value"] * FLICKER_ADEV)
-    slope, tau0, _, factor, _ = ieee952.TERMS[name]
-    return tau, term["value"] / factor * (tau / tau0) ** slope * DPH_PER_DPS
+    slope, tau0, _, _, _ = ieee952.TERMS[name]
+    plotted = DPH_PER_DPS if sensor == "gyro" else 1.0
+    return tau, term["value"] / sensors.FACTOR[sensor][name] * (tau / tau0) ** slope * plotted
 
 
 def outputs(results: dict[str, dict], fs_hz: float, sensor: str = "",
-            rostopic: str | None = None, gm: dict | None = None) -> dict:
+            rostopic: str | None = None, gm: dict | None = None, accel: dict | None = None,
+            accel_gm: dict | None = None, band_s: tuple[float, float] | None = None) -> dict:
     """Everything a characterisation writes, by file name: the noise-term and ADEV tables,
     Kalibr's imu.yaml and its per-axis intervals, the ADEV figure with slope lines; with
     ``gm`` ({axis: :func:`series_gmwm`}) also the wavelet-variance, GMWM term, selection and
-    comparison tables and the WV figure."""
+    comparison tables and the WV figure. ``accel`` ({axis: :func:`accel_noise`}) and
+    ``accel_gm`` ({axis: :func:`accel_gmwm`}) add the accelerometer's tables (``accel_*``),
+    its keys in imu.yaml and its panels in the figures; ``band_s`` (lo, hi in s) the
+    Kalibr pair that bounds each ADEV over that band (:func:`kalibr.bounding_model`)."""
+    import pandas as pd
+
     from gyroakf.noise import kalibr
 
     from . import plotting
 
     gm = {axis: {**r, "fs_hz": fs_hz} for axis, r in (gm or {}).items()}
-    table = kalibr.kalibr_table(results, gm)
-    lines = {axis: {name: slope_line(v, name) for name, v in r["ieee952"].items() if name in "QNBKR"}
-             for axis, r in results.items()}
+    accel = accel or {}
+    accel_gm = {axis: {**r, "fs_hz": fs_hz} for axis, r in (accel_gm or {}).items()}
+    tables = [kalibr.kalibr_table(results, gm, "gyro", band_s)]
+    if accel:
+        tables.append(kalibr.kalibr_table(accel, accel_gm, "accel", band_s))
+    table = pd.concat(tables, ignore_index=True)
+
+    def lines(res, kind):
+        return {axis: {name: slope_line(v, name, sensor=kind) for name, v in r["ieee952"].items()
+                       if name in "QNBKR"} for axis, r in res.items()}
+
     title = f"Allan deviation{f', {sensor}' if sensor else ''}: IEEE 952 lines where each term was read"
     files = {"noise_terms.csv": terms_table(results), "allan_deviation.csv": adev_table(results),
              "imu.yaml": kalibr.imu_yaml(table, fs_hz, sensor, rostopic), "imu_intervals.csv": table,
-             "allan_deviation.png": plotting.allan_slopes(results, lines, title)}
+             "allan_deviation.png": plotting.allan_slopes(results, lines(results, "gyro"), title,
+                                                          accel, lines(accel, "accel"))}
+    if accel:
+        files |= {"accel_noise_terms.csv": terms_table(accel),
+                  "accel_allan_deviation.csv": adev_table(accel, sensor="accel")}
     if gm:
         files |= {"wavelet_variance.csv": wavelet_table(gm), "gmwm_terms.csv": gmwm_terms_table(gm),
                   "gmwm_selection.csv": gmwm_selection_table(gm),
                   "noise_model_comparison.csv": comparison_table(results, gm),
                   "wavelet_variance.png": plotting.wavelet_variance(
-                      gm, f"Haar wavelet variance{f', {sensor}' if sensor else ''} and the GMWM model")}
+                      gm, f"Haar wavelet variance{f', {sensor}' if sensor else ''} and the GMWM model",
+                      accel_gm)}
+    if accel_gm:
+        files |= {"accel_wavelet_variance.csv": wavelet_table(accel_gm, "accel"),
+                  "accel_gmwm_terms.csv": gmwm_terms_table(accel_gm),
+                  "accel_gmwm_selection.csv": gmwm_selection_table(accel_gm),
+                  "accel_noise_model_comparison.csv": comparison_table(accel, accel_gm, "accel")}
     return files

@@ -360,18 +360,34 @@ def paper_against_ours(points: list[dict], level: float | None, title: str):
     return fig
 
 
-def allan_slopes(results: dict, lines: dict, title: str):
+def allan_slopes(results: dict, lines: dict, title: str, accel: dict | None = None,
+                 accel_lines: dict | None = None):
     """ADEV of each axis (deg/h, EDF band) with the IEEE 952 fixed-slope lines drawn over
-    the taus where each term was read. ``lines``: {axis: {term: (tau_s, adev_dph)}}."""
-    fig, ax = figure()
+    the taus where each term was read. ``lines``: {axis: {term: (tau_s, adev_dph)}}. With
+    ``accel`` (accelerometer results, arrays ``*_ms2``) and its ``accel_lines`` (m/s^2), a
+    second panel beside the gyro's."""
+    panels = [(results, lines, "dps", DPH_PER_DPS, "Allan deviation (deg/h)", "gyroscope")]
+    if accel:
+        panels.append((accel, accel_lines, "ms2", 1.0, "Allan deviation (m/s$^2$)", "accelerometer"))
+    fig, axes = figure(1, len(panels), figsize=(6.4 * len(panels), 4.8), squeeze=False)
+    for ax, (res, lns, suffix, scale, ylabel, name) in zip(axes[0], panels):
+        _allan_panel(ax, res, lns, suffix, scale, ylabel)
+        if accel:
+            ax.set_title(name, fontsize=9)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _allan_panel(ax, results: dict, lines: dict, suffix: str, scale: float, ylabel: str) -> None:
     axis_colors = {"x": "tab:blue", "y": "tab:green", "z": "tab:red"}
     term_style = {"Q": ":", "N": "--", "B": "-", "K": "-.", "R": (0, (5, 1, 1, 1))}
     labelled = set()
     for i, (axis, a) in enumerate(results.items()):
         c = axis_colors.get(axis, f"C{i}")
         t = np.asarray(a["tau_s"])
-        ax.loglog(t, np.asarray(a["adev_dps"]) * DPH_PER_DPS, color=c, label=f"axis {axis}")
-        ax.fill_between(t, np.asarray(a["lo_dps"]) * DPH_PER_DPS, np.asarray(a["hi_dps"]) * DPH_PER_DPS,
+        ax.loglog(t, np.asarray(a[f"adev_{suffix}"]) * scale, color=c, label=f"axis {axis}")
+        ax.fill_between(t, np.asarray(a[f"lo_{suffix}"]) * scale, np.asarray(a[f"hi_{suffix}"]) * scale,
                         color=c, alpha=0.2, lw=0)
         for term, (lt, ld) in lines[axis].items():
             if lt.size:
@@ -379,31 +395,34 @@ def allan_slopes(results: dict, lines: dict, title: str):
                           label=None if term in labelled else f"IEEE 952 {term} line")
                 labelled.add(term)
     ax.set_xlabel("averaging time tau (s)")
-    ax.set_ylabel("Allan deviation (deg/h)")
+    ax.set_ylabel(ylabel)
     ax.legend(ncol=2)
-    ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    return fig
 
 
-def wavelet_variance(gm: dict, title: str):
+def wavelet_variance(gm: dict, title: str, accel: dict | None = None):
     """Per axis: the Haar WV with its intervals, the GMWM model's WV and each process' share
-    (dashed). ``gm``: {axis: series_gmwm result with fs_hz}."""
-    fig, axes = figure(1, len(gm), figsize=(4.2 * len(gm), 3.8), squeeze=False)
-    for ax, (axis, r) in zip(axes[0], gm.items()):
-        w = r["wv"]
-        t = np.asarray(w["tau"]) / r["fs_hz"]
-        ax.fill_between(t, w["lo"], w["hi"], color="0.8", lw=0, label="95 % interval")
-        ax.loglog(t, w["wv"], "ko", ms=3, label="empirical WV")
-        ax.loglog(t, np.sum(list(r["components"].values()), axis=0), "tab:red", lw=1.6,
-                  label=f"GMWM {r['model']}")
-        for i, (name, comp) in enumerate(r["components"].items()):
-            ax.loglog(t, comp, ls="--", lw=1.0, color=f"C{i}", label=name)
-        ax.set_xlabel("scale tau (s)")
-        ax.set_ylabel("wavelet variance ((deg/s)^2)")
-        ax.set_title(f"axis {axis}", fontsize=9)
-        ax.set_ylim(np.min(w["lo"]) / 10, np.max(w["hi"]) * 3)
-        ax.legend(fontsize=7)
+    (dashed). ``gm``: {axis: series_gmwm result with fs_hz}; ``accel`` the same of the
+    accelerometer's axes, a second row."""
+    rows = [(gm, "gyro ", "(deg/s)^2")] + ([(accel, "accelerometer ", "(m/s$^2$)$^2$")] if accel else [])
+    ncols = max(len(g) for g, _, _ in rows)
+    fig, axes = figure(len(rows), ncols, figsize=(4.2 * ncols, 3.8 * len(rows)), squeeze=False)
+    for row_axes, (g, name, unit) in zip(axes, rows):
+        for ax in row_axes[len(g):]:
+            ax.set_visible(False)
+        for ax, (axis, r) in zip(row_axes, g.items()):
+            w = r["wv"]
+            t = np.asarray(w["tau"]) / r["fs_hz"]
+            ax.fill_between(t, w["lo"], w["hi"], color="0.8", lw=0, label="95 % interval")
+            ax.loglog(t, w["wv"], "ko", ms=3, label="empirical WV")
+            ax.loglog(t, np.sum(list(r["components"].values()), axis=0), "tab:red", lw=1.6,
+                      label=f"GMWM {r['model']}")
+            for i, (process, comp) in enumerate(r["components"].items()):
+                ax.loglog(t, comp, ls="--", lw=1.0, color=f"C{i}", label=process)
+            ax.set_xlabel("scale tau (s)")
+            ax.set_ylabel(f"wavelet variance ({unit})")
+            ax.set_title(f"{name if accel else ''}axis {axis}", fontsize=9)
+            ax.set_ylim(np.min(w["lo"]) / 10, np.max(w["hi"]) * 3)
+            ax.legend(fontsize=7)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     return fig

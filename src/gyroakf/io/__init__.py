@@ -16,7 +16,7 @@ checks
     ``gyroakf characterize``, ``gyroakf filter`` and (re-told from the ingested file) the
     notebooks.
     Public: z_level, t_level, bursts, stuck_runs, bias_steps, noise_change, drift, material,
-    check_log
+    check_log, accel_unit
 ingest
     Ingest-time cleaning and references of raw logs: despiking, and the turntable rate of a
     run known only by its commanded rate and total angle.
@@ -38,8 +38,8 @@ quality
     change_indices, hold_period, quantisation_step, time_gaps, quality_row, quality_warnings
 readers
     Gyro log readers, one per file format, behind :func:`read_log`.
-    Public: read_log, sample_place, stamp_rate, gyro_columns, read_delimited, read_euroc,
-    read_npy, read_rosbag, column_spec
+    Public: read_log, sample_place, stamp_rate, gyro_columns, accel_columns, read_delimited,
+    read_euroc, read_npy, read_rosbag, column_spec
 results
     Result files, written atomically (a killed writer leaves no half-written file), and read
     back.

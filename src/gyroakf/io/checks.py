@@ -37,6 +37,9 @@ from statistics import NormalDist
 
 import numpy as np
 
+from gyroakf.common.errors import DataError
+from gyroakf.common.units import STANDARD_GRAVITY_MS2
+
 from . import quality as qy
 from .calibration import hac_covariance, newey_west_lags
 from .ingest import despike
@@ -53,6 +56,9 @@ MIN_BLOCK = 5
 # samples such a change is significant, but no fault.
 NOISE_CHANGE_MIN = 0.1
 MAD_EFFICIENCY = 0.37  # the MAD's variance efficiency for Gaussian samples
+GYRO_UNITS = ("dps", "rps")
+SENSOR_UNIT_LABEL = {"dps": "deg/s", "rps": "rad/s", "ms2": "m/s^2", "g": "g"}
+GRAVITY = {"ms2": STANDARD_GRAVITY_MS2, "g": 1.0}  # 1 g in each accelerometer unit
 
 
 def z_level(alpha: float, tests: int = 1) -> float:
@@ -277,8 +283,8 @@ def check_log(source, rate_dps: np.ndarray, t_s: np.ndarray, fs_hz: float, unit:
                     f"spike ({glitches.size} sample(s) far from both neighbours {where}): spikes enter "
                     "Table 1's variance and every model fitted to the log; set despike_sigma in the "
                     f"manifest (e.g. {qy.SPIKE_SIGMA:g}) to replace them")
-    if msg := noise_level_warning(source, checked, fs_hz, unit):
-        warn.append(msg)
+    if unit in GYRO_UNITS and (msg := noise_level_warning(source, checked, fs_hz, unit)):
+        warn.append(msg)  # the range of MEMS gyros' noise says nothing of an accelerometer's
     seen = despike(noise, despike_sigma, keep_out=keep_out)[0] if despike_sigma else checked
     # bursts are judged against a level: a constant rate's, or a motion log's residual (a
     # motion log without its reference, in ``filter``, has none)
@@ -339,4 +345,28 @@ def check_log(source, rate_dps: np.ndarray, t_s: np.ndarray, fs_hz: float, unit:
                         f"({dr['total_dps']:+.3g} deg/s over the log's {y.size / fs_hz:.4g} s): the "
                         f"variance is {dr['var_dps2']:.4g} (deg/s)^2 with it, {dr['var_detrended_dps2']:.4g} "
                         "without; record after the sensor's warm-up, or cut the log (time window)")
+    if unit not in GYRO_UNITS:  # an accelerometer axis: the same detectors, in its unit
+        warn = [w.replace("deg/s", SENSOR_UNIT_LABEL[unit]) for w in warn]
     return {"warnings": warn, "spikes": glitches, "quality": q}
+
+
+def accel_unit(source, means: dict[str, float], declared: str, columns: dict[str, str]) -> str:
+    """The accelerometer's unit, 'ms2' or 'g', from the static log's gravity: the magnitude
+    |mean| of the three axes' means (``means``, {axis: mean in the file's unit}) is g whatever
+    the orientation, 9.80665 in m/s^2 and 1 in g; the nearer of the two on a log scale decides
+    when it is nearer than their geometric midpoint. A magnitude off both by more (a
+    gravity-compensated log) or fewer than three axes (their magnitude only bounds g from
+    below) decide nothing: the declared unit holds ('auto': m/s^2, REP 145's). ``declared``
+    'ms2', 'g' or 'auto'; a declared unit the magnitude contradicts is a DataError naming the
+    file and the columns (``columns``: {axis: column name})."""
+    mag = float(np.sqrt(sum(m**2 for m in means.values())))
+    dist = {u: abs(math.log(mag / g)) if mag > 0 else math.inf for u, g in GRAVITY.items()}
+    found = min(dist, key=dist.get)
+    if len(means) < 3 or dist[found] >= math.log(STANDARD_GRAVITY_MS2) / 2:
+        return "ms2" if declared == "auto" else declared
+    if declared not in ("auto", found):
+        cols = ", ".join(map(str, columns.values()))
+        raise DataError(f"{source}: accelerometer column(s) {cols} declared {SENSOR_UNIT_LABEL[declared]} "
+                        f"but the static magnitude of gravity is {mag:.4g}, which is 1 g in "
+                        f"{SENSOR_UNIT_LABEL[found]}: check the accelerometer unit")
+    return found

@@ -1,8 +1,9 @@
 """Gyro log readers, one per file format, behind :func:`read_log`.
 
 Each reader turns a file into (time in s or None, gyro samples, reference or None, unit of
-the gyro samples, file line of the first sample); :func:`read_log` converts to deg/s and
-checks length and timing the same way for every format. A new format is one more entry in
+the gyro samples, file line of the first sample), the accelerometer's columns (when the
+reader names ``accel_axes``) after the gyro's; :func:`read_log` converts the gyro to deg/s
+and checks length and timing the same way for every format. A new format is one more entry in
 :data:`READERS`. Every error is a :class:`gyroakf.common.errors.DataError` naming the file.
 """
 
@@ -24,6 +25,7 @@ from .quality import white_noise_sd
 from .segments import window_mask
 from .validation import why_missing
 
+ACCEL_UNIT = {"euroc": "ms2", "rosbag": "ms2"}  # formats whose accelerometer unit is fixed
 EUROC_READER = {"delimiter": ",", "header": True, "time_column": "#timestamp [ns]",
                 "time_tick_s": 1e-9}
 
@@ -55,6 +57,12 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     returned as ``fs_hz`` with ``time_step_s`` and ``jitter_s``); a log without stamps
     then raises DataError.
     ``reference``: {'column': ...} for a reference-rate column in deg/s.
+    ``reader['accel_axes']`` (e.g. ['x', 'y', 'z']): the accelerometer axes to read as well,
+    each returned as ``accel_<a>`` in the file's unit (``accel_unit``: 'ms2' for EuRoC and
+    bags, else ``reader['accel_unit']``, default 'auto': decided from gravity by
+    :func:`gyroakf.io.checks.accel_unit`); delimited and npy logs name one
+    ``reader['accel_column']`` per axis, EuRoC reads ``a_RS_S_<a>``, bags
+    ``linear_acceleration.<a>``.
     ``window``: (t_start_s, t_end_s), either None: only the samples with t_start_s <= t <
     t_end_s are returned, and the time stamps, gaps and jitter are judged on them alone (a
     gap outside a log's window is none of its business); ``first_sample`` is then the index
@@ -65,7 +73,9 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     axes = list(axes or [axis])
     if axis not in axes:
         raise DataError(f"{path}: axis {axis} is not among the axes read ({', '.join(axes)})")
+    accel_axes = list(reader.get("accel_axes") or [])
     t, gyro, ref, unit, first_line = READERS[fmt](path, reader, gyro_unit, reference, axes)
+    accel, gyro = gyro[:, len(axes):], gyro[:, :len(axes)]  # readers append the accel columns
     if unit == "rps":
         gyro = gyro / RPS_PER_DPS
     n = gyro.shape[0]
@@ -81,7 +91,7 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     if window is not None and window != (None, None):
         keep = window_mask(t, *window)
         first = int(np.argmax(keep)) if keep.any() else 0
-        t, gyro = t[keep], gyro[keep]
+        t, gyro, accel = t[keep], gyro[keep], accel[keep]
         ref = None if ref is None else ref[keep]
         if gyro.shape[0] < min_samples:
             raise DataError(f"{path}: {gyro.shape[0]} samples in t_start_s..t_end_s = "
@@ -95,6 +105,9 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     if window is not None:
         out |= {"first_sample": first, "file_samples": n}
     out |= {f"rate_{a}_dps": gyro[:, i] for i, a in enumerate(axes) if a != axis}
+    if accel_axes:
+        out |= {f"accel_{a}": accel[:, i] for i, a in enumerate(accel_axes)}
+        out["accel_unit"] = ACCEL_UNIT.get(fmt, reader.get("accel_unit", "auto"))
     if ref is not None:
         out["ref_dps"] = ref
     return out
@@ -132,10 +145,24 @@ def gyro_columns(path, spec, axes: list[str]) -> list:
     return specs
 
 
+def accel_columns(path, reader: dict, accel_axes: list[str]) -> list:
+    """The accelerometer column of each of ``accel_axes`` (``reader['accel_column']``, a list
+    as long); none when no accelerometer axis is asked for."""
+    if not accel_axes:
+        return []
+    specs = reader.get("accel_column")
+    specs = specs if isinstance(specs, list) else [] if specs is None else [specs]
+    if len(specs) != len(accel_axes):
+        raise DataError(f"{path}: {len(specs)} accelerometer column(s) for {len(accel_axes)} "
+                        f"accelerometer axes ({', '.join(accel_axes)})")
+    return specs
+
+
 def read_delimited(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """Delimited text (CSV, TSV, whitespace; optionally gzipped)."""
-    specs = gyro_columns(path, reader["gyro_column"], axes)
-    roles = ["gyro"] if len(axes) == 1 else [f"gyro {a}" for a in axes]
+    accel_axes = list(reader.get("accel_axes") or [])
+    specs = gyro_columns(path, reader["gyro_column"], axes) + accel_columns(path, reader, accel_axes)
+    roles = (["gyro"] if len(axes) == 1 else [f"gyro {a}" for a in axes]) + [f"accel {a}" for a in accel_axes]
     df, first_line = _read_table(path, reader)
     header = reader.get("header", True)
     used = list(zip(specs, roles)) + (
@@ -163,13 +190,15 @@ def read_delimited(path: Path, reader: dict, gyro_unit: str, reference: dict | N
 
 def read_euroc(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """EuRoC / ASL imu0/data.csv: a delimited layout with rates in rad/s."""
-    reader = {**reader, **EUROC_READER, "gyro_column": [f"w_RS_S_{a} [rad s^-1]" for a in axes]}
+    reader = {**reader, **EUROC_READER, "gyro_column": [f"w_RS_S_{a} [rad s^-1]" for a in axes],
+              "accel_column": [f"a_RS_S_{a} [m s^-2]" for a in reader.get("accel_axes") or []]}
     return read_delimited(path, reader, "rps", reference, axes)
 
 
 def read_npy(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """NumPy .npy array, memory-mapped; time implied by the sample rate."""
     cols = gyro_columns(path, reader.get("gyro_column", 0), axes)
+    cols += accel_columns(path, reader, list(reader.get("accel_axes") or []))
     parts = [_read_npy(path, {**reader, "gyro_column": c}) for c in cols]
     gyro = parts[0][:, None] if len(parts) == 1 else np.column_stack(parts)  # one axis: still mapped
     return None, gyro, None, gyro_unit, 1
@@ -177,7 +206,7 @@ def read_npy(path: Path, reader: dict, gyro_unit: str, reference: dict | None, a
 
 def read_rosbag(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """ROS 1 bag or ROS 2 bag folder of sensor_msgs/Imu; rates in rad/s."""
-    t, gyro = _read_rosbag(path, reader.get("topic"), axes)
+    t, gyro = _read_rosbag(path, reader.get("topic"), axes, list(reader.get("accel_axes") or []))
     return t, gyro, None, "rps", 1
 
 
@@ -337,9 +366,10 @@ def _pick(df: pd.DataFrame, spec, role: str, path, header: bool) -> pd.Series:
     return df[spec]
 
 
-def _read_rosbag(path: Path, topic: str | None, axes: list[str]) -> tuple[np.ndarray, np.ndarray]:
+def _read_rosbag(path: Path, topic: str | None, axes: list[str],
+                 accel_axes: list[str]) -> tuple[np.ndarray, np.ndarray]:
     """Header stamps (s, from the first) and angular_velocity.<axis> (rad/s, a column per
-    axis) of Imu messages, in one pass."""
+    axis), then linear_acceleration.<axis> (m/s^2) of ``accel_axes``, of Imu messages, in one pass."""
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
@@ -358,7 +388,8 @@ def _read_rosbag(path: Path, topic: str | None, axes: list[str]) -> tuple[np.nda
             for conn, _, raw in bag.messages(connections=conns):
                 msg = bag.deserialize(raw, conn.msgtype)
                 stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
-                rates.append([getattr(msg.angular_velocity, a) for a in axes])
+                rates.append([getattr(msg.angular_velocity, a) for a in axes]
+                             + [getattr(msg.linear_acceleration, a) for a in accel_axes])
     except DataError:
         raise
     except Exception as e:  # rosbags raises several types for unreadable bags
@@ -366,7 +397,8 @@ def _read_rosbag(path: Path, topic: str | None, axes: list[str]) -> tuple[np.nda
     if not stamps:
         raise DataError(f"{path}: topic '{topic}' has no messages")
     ns = np.asarray(stamps, dtype=np.int64)
-    return (ns - ns[0]).astype(float) * 1e-9, np.asarray(rates, dtype=float).reshape(len(rates), len(axes))
+    width = len(axes) + len(accel_axes)
+    return (ns - ns[0]).astype(float) * 1e-9, np.asarray(rates, dtype=float).reshape(len(rates), width)
 
 
 def _numeric(s: pd.Series, path, role: str, first_line: int) -> np.ndarray:

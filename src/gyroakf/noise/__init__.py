@@ -31,8 +31,12 @@ ieee952
     Public: noise_terms, fit_terms_for
 kalibr
     Kalibr / allan_variance_ros ``imu.yaml`` from the IEEE 952 noise terms.
-    Public: noise_density_rps_rthz, random_walk_rps2_rthz, upper_bound, pick_term,
-    gmwm_term, kalibr_table, imu_yaml
+    Public: noise_density_rps_rthz, random_walk_rps2_rthz, to_kalibr, upper_bound,
+    pick_term, bounding_model, band_taus, gmwm_term, kalibr_table, imu_yaml
+sensors
+    The sensors of an IMU (gyroscope, accelerometer) and the units their IEEE 952 terms are
+    reported in.
+    Public: relabel, rename_arrays
 timeseries
     Differencing, stationarity tests, AR order selection and the ARIMA state model.
     Public: adf_test, mackinnon_p, kpss_test, stationarity_tests, choose_d, overall_d,
