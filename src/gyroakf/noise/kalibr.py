@@ -218,7 +218,7 @@ def imu_yaml(table: pd.DataFrame, update_rate_hz: float, sensor: str = "",
         lo_s, hi_s = bound["band_lo_s"].iloc[0], bound["band_hi_s"].iloc[0]
         lines += ["", "# Option: inflated for Kalibr/VIO: the smallest white noise and random walk whose",
                   f"# Kalibr-model ADEV bounds the measured one from {lo_s:.3g} s to {hi_s:.3g} s (bias",
-                  "# instability and Gauss-Markov terms included), largest axis; x factor over the value above."]
+                  "# instability and Gauss-Markov terms included), largest axis; xF: F times the value"]
         for key, (_, unit) in keys.items():
             r = bound.loc[bound[bound["key"] == key]["value"].idxmax()]
             lines.append(f"# {key}: {r['value']:.6e}  # {unit}; x{r['factor']:.3g}, axis {r['axis']}")
