@@ -352,7 +352,7 @@ def check_log(source, rate_dps: np.ndarray, t_s: np.ndarray, fs_hz: float, unit:
 
 def accel_unit(source, means: dict[str, float], declared: str, columns: dict[str, str]) -> str:
     """The accelerometer's unit, 'ms2' or 'g', from the static log's gravity: the magnitude
-    |mean| of the three axes' means (``means``, {axis: mean in the file's unit}) is g whatever
+    norm of the three axes' means (``means``, {axis: mean in the file's unit}) is g whatever
     the orientation, 9.80665 in m/s^2 and 1 in g; the nearer of the two on a log scale decides
     when it is nearer than their geometric midpoint. A magnitude off both by more (a
     gravity-compensated log) or fewer than three axes (their magnitude only bounds g from
