@@ -22,10 +22,12 @@ def main(smk):
     for axis, y in rates.items():
         try:
             results[axis] = characterize.series_noise(y, p.fs_hz, p.allan)
-            gm[axis] = characterize.series_gmwm(y, p.fs_hz, p.gmwm)
+            gm[axis] = characterize.series_gmwm(y, p.fs_hz, p.gmwm, results[axis]["ieee952"])
+            gm[axis]["comparison"] = characterize.robust_comparison(y, p.fs_hz, gm[axis], p.gmwm)
         except ValueError as e:
             raise DataError(f"{p.source}: axis {axis}: {e}") from None
-        for note in characterize.short_record_notes(results[axis], p.fs_hz, p.allan):
+        for note in (characterize.short_record_notes(results[axis], p.fs_hz, p.allan)
+                     + characterize.gmwm_notes(gm[axis])):
             logging.warning("%s: axis %s: %s", p.source, axis, note)
         logging.info("axis %s: GMWM selected %s of %d candidates", axis, gm[axis]["model"],
                      len(gm[axis]["selection"]))
@@ -37,7 +39,8 @@ def main(smk):
     write_csv(smk.output.intervals, files["imu_intervals.csv"])
     write_text(smk.output.yaml, files["imu.yaml"])
     save_figure(files["allan_deviation.png"], smk.output.fig)
-    for name in ("wavelet_variance", "gmwm_terms", "gmwm_selection", "noise_model_comparison"):
+    for name in ("wavelet_variance", "gmwm_terms", "gmwm_selection", "noise_model_comparison",
+                 "gmwm_robust_comparison"):
         write_csv(getattr(smk.output, name), files[f"{name}.csv"])
     save_figure(files["wavelet_variance.png"], smk.output.wv_fig)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():

@@ -119,3 +119,48 @@ def test_a_gm_faster_than_the_sampling_counts_as_white_noise_in_n():
     slow = [("WN", "sigma2", 0.0025), ("GM1", "sigma2", sigma2), ("GM1", "tau_s", 5.0)]
     slow = gmwm.ieee952_equivalents(slow, FS)
     assert slow["N"] == pytest.approx(np.sqrt(0.0025 / FS) * 60)  # a slow GM is not white noise
+
+
+def test_bootstrapped_optimism_is_below_the_asymptotic_two_per_parameter():
+    # the fast weights' chi-square intervals are wider than the WV's scatter, so under the WV's
+    # own covariance each resolved parameter costs less than 2 (the asymptotic value assumes V =
+    # Omega^-1); both are computed by the same trace
+    model, x, y = _record("WN+GM+RW", 3)
+    wv = wavelet.haar_wv(y)
+    f = gmwm.fit(wv, model, starts=2)
+    v = gmwm.wv_covariance(gmwm.replicate_wv(model, f["x"], y.size, int(wv["level"][-1]), FS, 40, 1))
+    assert gmwm.optimism(f, wv) == pytest.approx(2 * x.size, rel=1e-6)
+    assert 0 < gmwm.optimism(f, wv, v) < 2 * x.size
+    assert gmwm.delta_sd(f, f, wv, v) == 0.0
+
+
+def test_near_ties_are_reported_and_a_resolved_process_is_kept_or_named():
+    model, x, y = _record("WN+GM+RW", 4)
+    wv = wavelet.haar_wv(y)
+    models = [("WN", "GM"), ("WN", "GM", "RW"), ("WN", "GM", "DR")]
+    plain = gmwm.select(wv, models, starts=2, fs_hz=FS)
+    cols = {"delta_sd", "tie", "values", "selected"}
+    assert all(cols <= set(r) for r in plain["table"])
+    kept = gmwm.select(wv, models, starts=2, fs_hz=FS, prefer=("RW",))
+    tied_rw = [r for r in plain["table"] if r["tie"] and "RW" in r["model"]]
+    if tied_rw:  # among near ties the process the ADEV shows wins
+        assert "RW" in kept["best"]["model"]
+    missing = gmwm.missing_processes(kept, ("WN", "RW", "QN"), FS)
+    assert [m["process"] for m in missing] == ([] if "RW" in kept["best"]["model"] else ["RW"]) + ["QN"]
+    assert missing[-1]["model"] is None  # no candidate has QN
+
+
+@pytest.mark.slow
+def test_composite_of_the_issue_keeps_its_random_walk():
+    # issue 40: WN 0.12 deg/s, GM 0.02 deg/s of 25 s, RW 4e-5 deg/s per sample, 2^21 samples at
+    # 100 Hz; on this record the ADEV shows the +1/2 slope (2 taus) and the fast-weight
+    # asymptotic optimism selected WN+GM+DR (benchmarks/gmwm_coverage.py --composite: rates)
+    model = ("WN", "GM", "RW")
+    x = _x(model, (0.12**2, (0.02**2, 25.0), (4e-5) ** 2))
+    y = gmwm.simulate(model, x, 2**21, FS, np.random.default_rng(5))
+    r = characterize.series_noise(y, FS, {"bootstrap_replicas": 0})
+    g = characterize.series_gmwm(y, FS, {}, r["ieee952"])
+    assert "RW" in characterize.resolved_processes(r["ieee952"])
+    assert g["model"] == "WN+GM+RW"
+    for (p, k, true), row in zip(gmwm.natural(model, x, FS), g["terms"]):
+        assert row["lo"] <= true <= row["hi"], (p, k, true, row)

@@ -19,6 +19,7 @@ rule imu_noise:
         wavelet_variance="results/{ds}/tables/wavelet_variance.csv",
         gmwm_terms=report("results/{ds}/tables/gmwm_terms.csv", caption="../report/gmwm_terms.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "GMWM noise model"}),
         gmwm_selection="results/{ds}/tables/gmwm_selection.csv",
+        gmwm_robust_comparison="results/{ds}/tables/gmwm_robust_comparison.csv",
         noise_model_comparison=report("results/{ds}/tables/noise_model_comparison.csv", caption="../report/noise_model_comparison.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Allan vs GMWM"}),
         wv_fig=report("results/{ds}/figures/imu_wavelet_variance.png", caption="../report/gmwm_fig.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "wavelet variance and GMWM"}),
     params:

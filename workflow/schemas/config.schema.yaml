@@ -197,3 +197,6 @@ properties:
         enum: [basic, percentile]
         default: basic
       seed: {type: integer, default: 1, description: "seed of the GMWM fits' perturbed starts and of the bootstrap"}
+      robust: {type: boolean, default: false, description: "fit the GMWM to the robust wavelet variance (Huber-type M-estimate per scale, docs/gmwm.md) instead of the classical one; either way the other WV's fit of the selected model is written beside it (gmwm_robust_comparison.csv)"}
+      robust_efficiency: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6, description: "asymptotic efficiency at the Gaussian of the robust WV (the gmwm R package's default 0.6); lower resists more outliers"}
+      tie_level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.05, description: "candidates whose WVIC exceeds the least by less than z_(1 - tie_level) standard deviations of the difference (the WV's noise) are reported as a near tie; of them the selection keeps those with the processes the IEEE 952 reading resolves"}

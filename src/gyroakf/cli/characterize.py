@@ -12,7 +12,8 @@ Writes to the output directory: allan_deviation.png (ADEV per axis with the IEEE
 noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, imu.yaml
 (Kalibr) and imu_intervals.csv; and the wavelet variance and GMWM noise model
 (docs/gmwm.md): wavelet_variance.csv/.png, gmwm_terms.csv, gmwm_selection.csv,
-noise_model_comparison.csv. The log is read with the manifest readers, so a bad log
+noise_model_comparison.csv, gmwm_robust_comparison.csv (the classical and robust WV's fits
+side by side). The log is read with the manifest readers, so a bad log
 stops with the same one-line error; nothing is written then. Each axis gets the pipeline's
 data checks (:func:`gyroakf.io.checks.check_log`; units, spikes, bursts, stuck values, bias
 steps, a changing noise level), their warnings printed as the ingest job logs them.
@@ -57,6 +58,9 @@ def add_parser(sub, formatter_class):
                    "(processes WN, QN, RW, DR, GM; GM may repeat: 2GM)")
     c.add_argument("--gmwm-replicas", type=int, default=characterize.GMWM_DEFAULTS["bootstrap_replicas"],
                    help="records resimulated for the GMWM parameters' intervals")
+    c.add_argument("--robust", action="store_true",
+                   help="fit the GMWM to the robust wavelet variance (outlier bursts); the classical "
+                   "fit is written beside it either way (gmwm_robust_comparison.csv)")
     return c
 
 
@@ -130,7 +134,7 @@ def run(a) -> None:
     check_output_dir(out)  # before the work, which can take minutes
     n = next(iter(rates.values())).size
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
-    gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas}
+    gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
     with progress.Stages(2 * len(rates) + 2, n, a.quiet) as stages:
         results, gm = {}, {}
         for axis, y in rates.items():  # characterize.characterize, one axis a stage
@@ -138,7 +142,8 @@ def run(a) -> None:
             try:
                 results[axis] = characterize.characterize({axis: y}, fs, cfg)[axis]
                 stages.step(f"characterize: axis {axis}, wavelet variance and GMWM")
-                gm[axis] = characterize.series_gmwm(y, fs, gm_cfg)
+                gm[axis] = characterize.series_gmwm(y, fs, gm_cfg, results[axis]["ieee952"])
+                gm[axis]["comparison"] = characterize.robust_comparison(y, fs, gm[axis], gm_cfg)
             except ValueError as e:
                 raise DataError(f"{a.input}: {e}") from None
         stages.step("characterize: tables, imu.yaml and figure")
@@ -156,7 +161,7 @@ def run(a) -> None:
             else:
                 write_text(out / name, obj)
     for axis, r in results.items():
-        for note in characterize.short_record_notes(r, fs):
+        for note in characterize.short_record_notes(r, fs) + characterize.gmwm_notes(gm[axis]):
             print(f"warning: {a.input}: axis {axis}: {note}", file=sys.stderr)
     print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

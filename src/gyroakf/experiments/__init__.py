@@ -14,7 +14,8 @@ characterize
     allan_variance_ros / imu_utils do it: overlapping ADEV with EDF intervals, the IEEE 952
     graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers; beside
     them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.noise.gmwm`).
-    Public: series_noise, characterize, short_record_notes, series_gmwm, terms_table,
+    Public: series_noise, characterize, short_record_notes, resolved_processes, series_gmwm,
+    robust_comparison, gmwm_notes, robust_table, terms_table,
     adev_table, wavelet_table, gmwm_terms_table, gmwm_selection_table, comparison_table,
     slope_line, outputs
 metrics

@@ -97,15 +97,89 @@ def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> l
     return out
 
 
-def series_gmwm(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+# The IEEE 952 term of each GMWM process (B, flicker noise, has none: a GM is not flicker).
+PROCESS_OF_TERM = {"Q": "QN", "N": "WN", "K": "RW", "R": "DR"}
+MIN_RESOLVED_TAUS = 2  # a slope region of two taus: the fewest that show a slope at all
+
+
+def resolved_processes(ieee: dict) -> tuple[str, ...]:
+    """The GMWM processes whose IEEE 952 slope the ADEV shows over at least
+    MIN_RESOLVED_TAUS taus (:func:`ieee952.noise_terms`' ``points``)."""
+    return tuple(p for t, p in PROCESS_OF_TERM.items()
+                 if ieee.get(t, {}).get("points", 0) >= MIN_RESOLVED_TAUS)
+
+
+def series_gmwm(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None, ieee: dict | None = None) -> dict:
     """Haar WV and GMWM of rate samples (:func:`gmwm.series_gmwm`) with the config's
-    ``gmwm`` keys. Raises ValueError for a bad model name or too short a record."""
+    ``gmwm`` keys; ``ieee`` the record's IEEE 952 reading, whose resolved processes
+    (:func:`resolved_processes`) are kept among near ties and reported when absent
+    (:func:`gmwm_notes`). Raises ValueError for a bad model name or too short a record."""
     cfg = {**GMWM_DEFAULTS, **(cfg or {})}
     y = np.asarray(y_dps, dtype=float)
     if y.size < 64:
         raise ValueError(f"{y.size} samples give too few wavelet scales for a GMWM fit (64 samples needed)")
     return gmwm.series_gmwm(y, fs_hz, cfg["model"], cfg["max_gm"], cfg["starts"], cfg["bootstrap_replicas"],
-                            cfg["weights"], cfg["seed"], interval_kind=cfg["interval"])
+                            cfg["weights"], cfg["seed"], interval_kind=cfg["interval"],
+                            resolved=resolved_processes(ieee or {}), tie_level=cfg["tie_level"],
+                            robust_efficiency=cfg["robust_efficiency"] if cfg["robust"] else None)
+
+
+def robust_comparison(y_dps: np.ndarray, fs_hz: float, gm: dict, cfg: dict | None = None) -> list[dict]:
+    """The other WV's fit beside a :func:`series_gmwm` result: its selected model fitted to the
+    robust WV (:mod:`gyroakf.noise.robust_wv`, the config's ``robust_efficiency``) when the result
+    is classical, to the classical one when it is robust (started from its estimate; one fit,
+    no selection or bootstrap, so it costs a fraction of the GMWM). Rows: process, parameter,
+    value (the result's), lo, hi, other (the other fit's), ratio (other / value), within (other
+    inside [lo, hi]), other_wv ('robust' or 'classical')."""
+    cfg = {**GMWM_DEFAULTS, **(cfg or {})}
+    robust = gm.get("robust_efficiency") is None
+    wv = gmwm.wv_of(np.asarray(y_dps, dtype=float), int(gm["wv"]["level"][-1]),
+                    cfg["robust_efficiency"] if robust else None)
+    other = gmwm.fit(wv, gm["fit"]["model"], cfg["starts"], cfg["seed"], x0=gm["fit"]["x"])
+    rows = []
+    for t, (_, _, v) in zip(gm["terms"], gmwm.natural(other["model"], other["x"], fs_hz)):
+        rows.append({"process": t["process"], "parameter": t["parameter"], "value": t["value"],
+                     "lo": t["lo"], "hi": t["hi"], "other": v, "ratio": v / t["value"],
+                     "within": bool(t["lo"] <= v <= t["hi"]),
+                     "other_wv": "robust" if robust else "classical"})
+    return rows
+
+
+def gmwm_notes(gm: dict) -> list[str]:
+    """Sentences for one :func:`series_gmwm` result: the near ties of its selection (values
+    side by side), and each process the IEEE 952 reading resolves that the selected model
+    lacks, with the values of the best candidate that has it."""
+    out = []
+    ties = [r for r in gm["selection"] if r["tie"]]
+    if len(ties) > 1:
+        out.append("GMWM selection: near tie (WVIC within the noise of the difference, "
+                   f"one-sided at {gm['tie_level']:g}) of " + "; ".join(
+            f"{r['model']}{' (selected)' if r['selected'] else ''}: dWVIC {r['delta_wvic']:.3g} "
+            f"+- {r['delta_sd']:.2g} [{r['values']}]" for r in ties))
+    for m in gm.get("missing", []):
+        term = next(t for t, p in PROCESS_OF_TERM.items() if p == m["process"])
+        has = (f"the best candidate with it, {m['model']} (dWVIC {m['delta_wvic']:.3g} +- "
+               f"{m['delta_sd']:.2g}): {m['values']}" if m["model"] else "no candidate has it")
+        out.append(f"the ADEV shows the {term} slope but the selected GMWM model {gm['model']} has no "
+                   f"{m['process']}; {has}")
+    rows = gm.get("comparison", [])
+    apart = [r for r in rows if not r["within"] and np.isfinite(r["lo"])]
+    if apart:
+        kind = rows[0]["other_wv"]
+        out.append(f"the {kind} WV's fit of {gm['model']} differs from this one outside its intervals: "
+                   + "; ".join(
+            f"{r['process']} {r['parameter']} {r['other']:.4g} vs {r['value']:.4g} (x{r['ratio']:.3g})"
+            for r in apart) + (" -- the log has outliers (bursts) the spike check passes; --robust fits "
+                               "the robust WV" if kind == "robust" else ""))
+    return out
+
+
+def robust_table(gm: dict) -> pd.DataFrame:
+    """The classical and robust fits side by side per axis (:func:`robust_comparison`): axis,
+    process, parameter, value, lo, hi, other, ratio, within, other_wv."""
+    import pandas as pd
+
+    return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r.get("comparison", [])])
 
 
 def _labels(key, by: tuple[str, ...]) -> dict:
@@ -221,6 +295,7 @@ def outputs(results: dict[str, dict], fs_hz: float, sensor: str = "",
         files |= {"wavelet_variance.csv": wavelet_table(gm), "gmwm_terms.csv": gmwm_terms_table(gm),
                   "gmwm_selection.csv": gmwm_selection_table(gm),
                   "noise_model_comparison.csv": comparison_table(results, gm),
+                  "gmwm_robust_comparison.csv": robust_table(gm),
                   "wavelet_variance.png": plotting.wavelet_variance(
                       gm, f"Haar wavelet variance{f', {sensor}' if sensor else ''} and the GMWM model")}
     return files

@@ -2,7 +2,7 @@
 
 Noise models of the gyro's random error: the per-rate variance and the dynamic variance
 model V(w) (Table 1, Eq. 1), the ARIMA state model (Eq. 2-4, 9-10), the Allan deviation with
-the IEEE 952 terms and their joint fit, the wavelet variance and GMWM, and Kalibr's numbers
+the IEEE 952 terms and their joint fit, the wavelet variance (classical and robust) and GMWM, and Kalibr's numbers
 from them.
 
 Modules, each with its public functions:
@@ -23,8 +23,9 @@ gmwm
     are those whose closed-form Haar WV (:mod:`gyroakf.noise.wavelet`) is nearest the
     empirical one.
     Public: parse_model, model_name, candidates, components, model_wv, natural, guess,
-    fast_weights, fit, jacobian, optimism, select, simulate, replicate_wv, wv_covariance,
-    bootstrap, ieee952_equivalents, interval, terms_rows, series_gmwm
+    fast_weights, fit, jacobian, optimism, delta_sd, describe, rank, select,
+    missing_processes, simulate, wv_of, replicate_wv, wv_covariance, bootstrap,
+    ieee952_equivalents, interval, terms_rows, series_gmwm
 ieee952
     The IEEE Std 952 noise terms read off an Allan deviation curve, one fixed-slope line
     each.
@@ -33,6 +34,11 @@ kalibr
     Kalibr / allan_variance_ros ``imu.yaml`` from the IEEE 952 noise terms.
     Public: noise_density_rps_rthz, random_walk_rps2_rthz, upper_bound, pick_term,
     gmwm_term, kalibr_table, imu_yaml
+robust_wv
+    Robust Haar wavelet variance: a Huber-type M-estimator of each scale's variance from the
+    wavelet coefficients (the robust GMWM of Guerrier, Molinari, Victoria-Feser and
+    co-authors; the ``gmwm`` package's ``robust = TRUE``, efficiency 0.6 by default).
+    Public: efficiency_of, tuning_constant, robust_haar_wv
 timeseries
     Differencing, stationarity tests, AR order selection and the ARIMA state model.
     Public: adf_test, mackinnon_p, kpss_test, stationarity_tests, choose_d, overall_d,

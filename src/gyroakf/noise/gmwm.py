@@ -31,7 +31,7 @@ import re
 
 import numpy as np
 
-from . import wavelet
+from . import robust_wv, wavelet
 
 BASIC = ("WN", "QN", "RW", "DR")
 ORDER = ("WN", "QN", "GM", "RW", "DR")  # how a model's name lists its processes
@@ -233,39 +233,114 @@ def jacobian(model, x: np.ndarray, tau, step: float = 1e-6) -> np.ndarray:
     return np.column_stack(cols)
 
 
-def optimism(fitted: dict, wv: dict, cov: np.ndarray | None = None) -> float:
-    """2 tr(Omega A (A' Omega A)^+ A' Omega V), V = ``cov`` or the fast weights' diagonal."""
+def _hat(fitted: dict, wv: dict) -> np.ndarray:
+    """The fit's hat matrix on the whitened WV, P = L' A (A' Omega A)^+ A' L (Omega = L L'):
+    to first order the whitened residual is (I - P) times the whitened error of the WV."""
     a = jacobian(fitted["model"], fitted["x"], np.asarray(wv["tau"], float))
     w = fitted["white"]
-    omega = w.T @ w
+    wa = w @ a
+    return wa @ np.linalg.pinv(wa.T @ wa, rcond=1e-10) @ wa.T
+
+
+def _whitened_cov(fitted: dict, wv: dict, cov: np.ndarray | None) -> np.ndarray:
+    """S = L' V L, the whitened WV's covariance (V = ``cov`` or the fast weights' diagonal)."""
+    w = fitted["white"]
     v = np.diag(fast_weights(wv) ** 2) if cov is None else cov
-    gain = np.linalg.pinv(a.T @ omega @ a, rcond=1e-10) @ a.T @ omega
-    return float(2.0 * np.trace(omega @ a @ gain @ v))
+    return w @ v @ w.T
+
+
+def optimism(fitted: dict, wv: dict, cov: np.ndarray | None = None) -> float:
+    """2 tr(Omega A (A' Omega A)^+ A' Omega V) = 2 tr(P S) (:func:`_hat`, :func:`_whitened_cov`),
+    V = ``cov`` or the fast weights' diagonal."""
+    return float(2.0 * np.trace(_hat(fitted, wv) @ _whitened_cov(fitted, wv, cov)))
+
+
+def delta_sd(first: dict, other: dict, wv: dict, cov: np.ndarray | None = None) -> float:
+    """Standard deviation of the difference of two fits' objectives from the WV's noise alone,
+    where both models hold the truth: Q_other - Q_first = r' (P_first - P_other) r to first
+    order, r the whitened WV error (covariance S), so (Gaussian r)::
+
+        sd = sqrt(2 tr(((P_first - P_other) S)^2))
+
+    The same weights are assumed for both (those of ``first``)."""
+    d = (_hat(first, wv) - _hat({**other, "white": first["white"]}, wv)) @ _whitened_cov(first, wv, cov)
+    return float(np.sqrt(2.0 * np.trace(d @ d)))
+
+
+def describe(fitted: dict, fs_hz: float) -> str:
+    """A fit's parameters on one line, e.g. 'WN sigma2=0.0144; GM1 sigma2=0.0004, tau_s=25.6'."""
+    by_process: dict[str, list[str]] = {}
+    for p, k, v in natural(fitted["model"], fitted["x"], fs_hz):
+        by_process.setdefault(p, []).append(f"{k}={v:.4g}")
+    return "; ".join(f"{p} {', '.join(v)}" for p, v in by_process.items())
+
+
+def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4, prefer=(),
+         fs_hz: float = 1.0, tie_level: float = 0.05) -> dict:
+    """Rank fits ({model: :func:`fit`}) by WVIC = objective + :func:`optimism` under V = ``cov``
+    (None: the fast weights' diagonal). Near ties, candidates whose WVIC exceeds the least by at
+    most z_(1 - tie_level) standard deviations of the difference (:func:`delta_sd`; a one-sided
+    test of the difference at ``tie_level``), are marked ``tie``: the record cannot tell them
+    apart. Of those, the ones with the most processes of
+    ``prefer`` (what another reading of the record resolves, e.g. the IEEE 952 slopes) are kept;
+    of these the least WVIC is selected, and of fits within ``tie`` (relative) of it (a process
+    collapsed to nothing) the one with fewest parameters. Returns ``best`` (the fit) and
+    ``table`` rows (model, n_params, objective, optimism, wvic, delta_wvic, delta_sd, tie,
+    values (:func:`describe` at ``fs_hz``), selected), sorted by WVIC, and ``fits``."""
+    rows = []
+    for m, f in fits.items():
+        pen = optimism(f, wv, cov)
+        rows.append({"model": model_name(m), "n_params": int(f["x"].size), "objective": f["objective"],
+                     "optimism": pen, "wvic": f["objective"] + pen, "fit": f})
+    from scipy.special import ndtri
+
+    rows.sort(key=lambda r: r["wvic"])
+    first, z = rows[0], float(ndtri(1.0 - tie_level))
+    for r in rows:
+        r["delta_wvic"] = r["wvic"] - first["wvic"]
+        r["delta_sd"] = delta_sd(first["fit"], r["fit"], wv, cov) if r is not first else 0.0
+        r["tie"] = r["delta_wvic"] <= z * r["delta_sd"]
+    near = [r for r in rows if r["tie"]]
+    most = max(sum(p in r["fit"]["model"] for p in set(prefer)) for r in near)
+    near = [r for r in near if sum(p in r["fit"]["model"] for p in set(prefer)) == most]
+    least = near[0]["wvic"]
+    chosen = min((r for r in near if r["wvic"] <= least + tie * max(1.0, abs(least))),
+                 key=lambda r: r["n_params"])
+    for i, r in enumerate(rows):  # a fit equal to a smaller one (a process collapsed) is no rival
+        r["tie"] = r["tie"] and not any(q["n_params"] < r["n_params"] and r["wvic"] <= q["wvic"] + tie
+                                        * max(1.0, abs(q["wvic"])) for q in rows[:i + 1] + [chosen])
+    if sum(r["tie"] for r in rows) == 1:
+        for r in rows:
+            r["tie"] = False  # a tie needs two
+    table = []
+    for r in rows:
+        f = r.pop("fit")
+        table.append({**r, "values": describe(f, fs_hz), "selected": r is chosen})
+    return {"best": fits[parse_model(chosen["model"])], "table": table, "fits": fits}
 
 
 def select(wv: dict, models=None, starts: int = 6, seed: int = 0, cov: np.ndarray | None = None,
-           tie: float = 1e-4) -> dict:
-    """Fit every candidate (default :func:`candidates`) and rank by WVIC. Returns ``best``
-    (the fit) and ``table`` rows (model, n_params, objective, optimism, wvic, delta_wvic,
-    selected), sorted by WVIC. Models within ``tie`` (relative) of the least WVIC fit the WV
-    equally (a GM whose correlation time outgrows the record is a random walk there); of
-    those the one with fewest parameters is selected."""
+           tie: float = 1e-4, prefer=(), fs_hz: float = 1.0, tie_level: float = 0.05) -> dict:
+    """Fit every candidate (default :func:`candidates`; weights from ``cov`` as in :func:`fit`)
+    and :func:`rank` them, the optimism under V = ``cov``."""
     models = candidates() if models is None else [tuple(sorted(m, key=ORDER.index)) for m in models]
-    fits, rows = {}, []
-    for m in models:
-        f = fit(wv, m, starts, seed, cov)
-        pen = optimism(f, wv, cov)
-        fits[m] = f
-        rows.append({"model": model_name(m), "n_params": int(f["x"].size), "objective": f["objective"],
-                     "optimism": pen, "wvic": f["objective"] + pen})
-    rows.sort(key=lambda r: r["wvic"])
-    least = rows[0]["wvic"]
-    tied = [r for r in rows if r["wvic"] <= least + tie * max(1.0, abs(least))]
-    chosen = min(tied, key=lambda r: r["n_params"])
-    for r in rows:
-        r["delta_wvic"] = r["wvic"] - least
-        r["selected"] = r is chosen
-    return {"best": fits[parse_model(chosen["model"])], "table": rows}
+    return rank({m: fit(wv, m, starts, seed, cov) for m in models}, wv, cov, tie, prefer, fs_hz, tie_level)
+
+
+def missing_processes(sel: dict, wanted, fs_hz: float) -> list[dict]:
+    """For each process of ``wanted`` the selected model lacks: the best-ranked candidate that
+    has it (process, model, delta_wvic, delta_sd, values) -- or None as model when no
+    candidate has it."""
+    best = sel["best"]["model"]
+    out = []
+    for p in dict.fromkeys(wanted):
+        if p in best:
+            continue
+        row = next((r for r in sel["table"] if p in parse_model(r["model"])), None)
+        out.append({"process": p, "model": row and row["model"],
+                    "delta_wvic": row and row["delta_wvic"], "delta_sd": row and row["delta_sd"],
+                    "values": row and row["values"]})
+    return out
 
 
 def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generator) -> np.ndarray:
@@ -291,10 +366,18 @@ def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generato
     return y
 
 
-def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int):
-    """The WV of ``replicas`` records resimulated from the model: list of WV dicts."""
+def wv_of(y: np.ndarray, levels: int | None = None, efficiency: float | None = None) -> dict:
+    """The classical Haar WV, or with an ``efficiency`` the robust one (:mod:`robust_wv`)."""
+    if efficiency is None:
+        return wavelet.haar_wv(y, levels)
+    return robust_wv.robust_haar_wv(y, levels, efficiency=efficiency)
+
+
+def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int,
+                 efficiency: float | None = None):
+    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV dicts."""
     rng = np.random.default_rng(seed)
-    return [wavelet.haar_wv(simulate(model, x, n, fs_hz, rng), levels) for _ in range(replicas)]
+    return [wv_of(simulate(model, x, n, fs_hz, rng), levels, efficiency) for _ in range(replicas)]
 
 
 def wv_covariance(replicated: list[dict]) -> np.ndarray:
@@ -304,7 +387,7 @@ def wv_covariance(replicated: list[dict]) -> np.ndarray:
 
 def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 100, seed: int = 0,
               level: float = 0.95, cov: np.ndarray | None = None, starts: int = 6,
-              kind: str = "basic") -> dict:
+              kind: str = "basic", efficiency: float | None = None) -> dict:
     """Parametric bootstrap of a fit: ``replicas`` records of n samples from the fitted model,
     each refitted as the data were (the same weights and ``starts``, and the estimate as one
     more start). Intervals at ``level`` from the estimates' (1 -+ level) / 2 quantiles q_lo,
@@ -312,11 +395,11 @@ def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 1
     log scale, [v^2 / q_hi, v^2 / q_lo] (every parameter is positive), which corrects the
     estimator's bias where the percentile interval inherits it. Returns ``intervals``
     {(process, parameter): (lo, hi)}, ``estimates`` (replicas x parameters) and ``replicas``
-    (the replicated WVs)."""
+    (the replicated WVs; robust ones with an ``efficiency``, :func:`wv_of`)."""
     if kind not in ("basic", "percentile"):
         raise ValueError(f"interval kind must be 'basic' or 'percentile', not '{kind}'")
     model, x = fitted["model"], fitted["x"]
-    reps = replicate_wv(model, x, n, levels, fs_hz, replicas, seed)
+    reps = replicate_wv(model, x, n, levels, fs_hz, replicas, seed, efficiency)
     est = np.array([[v for _, _, v in natural(model, fit(r, model, starts, seed + i, cov, x0=x)["x"], fs_hz)]
                     for i, r in enumerate(reps)])
     rows = natural(model, x, fs_hz)
@@ -371,33 +454,51 @@ def terms_rows(fitted: dict, fs_hz: float, intervals: dict) -> list[dict]:
 
 def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: int = 3, starts: int = 6,
                 replicas: int = 100, weights: str = "fast", seed: int = 0, levels: int | None = None,
-                interval_kind: str = "basic") -> dict:
+                interval_kind: str = "basic", resolved=(), tie_level: float = 0.05,
+                robust_efficiency: float | None = None) -> dict:
     """Wavelet variance and GMWM of one axis' rate samples: ``model`` a sum such as
     'WN+GM+RW', or 'auto' (:func:`select` over :func:`candidates` with up to ``max_gm``
-    GMs); ``weights`` 'fast' or 'bootstrap' (V from ``replicas`` records resimulated from the
-    fast fit, then refitted and reselected with Omega = V^-1). Intervals from ``replicas``
-    parametric-bootstrap records (none when 0), of ``interval_kind`` (:func:`bootstrap`), for
-    the parameters and for the IEEE 952 terms they imply (from each replica's estimates).
+    GMs); ``weights`` 'fast' or 'bootstrap'. Selection: the candidates are fitted with the
+    fast weights, V is the WV's covariance over max(``replicas``, 2 J) records resimulated
+    from the model so selected (``simts``' bootstrapped optimism: with the fast weights the
+    asymptotic 2 x rank(A) assumes V = Omega^-1, while the chi-square intervals behind them are
+    2-3 times wider than the WV's scatter, which overcharges every process), and they are
+    ranked again under it (:func:`rank` at ``tie_level``; ``prefer`` = ``resolved``, the processes another
+    reading of the record resolves); with 'bootstrap' weights refitted and reselected with
+    Omega = V^-1. Intervals from ``replicas`` parametric-bootstrap records (none when 0), of
+    ``interval_kind`` (:func:`bootstrap`), for the parameters and for the IEEE 952 terms they
+    imply (from each replica's estimates). With ``robust_efficiency`` every WV, the record's
+    and the replicas', is the robust one of that efficiency (:func:`wv_of`): the robust GMWM.
 
     Returns wv (:func:`wavelet.haar_wv`), fit, model (its name), selection (rows of
-    :func:`select`; the one model when given), terms (:func:`terms_rows` with max_share, the
+    :func:`rank`; the one model when given), missing (:func:`missing_processes` of
+    ``resolved``), terms (:func:`terms_rows` with max_share, the
     largest share of the model's WV the process has at any scale: near 0, the data hold no
     such process beside the others), ieee952
     ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
     the scales)."""
     y = np.asarray(y_dps, dtype=float)
-    wv = wavelet.haar_wv(y, levels)
+    wv = wv_of(y, levels, robust_efficiency)
     levels = int(wv["level"][-1])
     models = candidates(max_gm) if model == "auto" else [parse_model(model)]
     if weights not in ("fast", "bootstrap"):
         raise ValueError(f"weights must be 'fast' or 'bootstrap', not '{weights}'")
-    sel = select(wv, models, starts, seed)
+    sel = select(wv, models, starts, seed, prefer=resolved, fs_hz=fs_hz, tie_level=tie_level)
     cov = None
-    if weights == "bootstrap":
-        first = sel["best"]
-        cov = wv_covariance(replicate_wv(first["model"], first["x"], y.size, levels, fs_hz,
-                                         max(replicas, 2 * levels), seed + 1))
-        sel = select(wv, models, starts, seed, cov)
+    if len(models) > 1 or weights == "bootstrap":
+        # V under the best candidate holding what the record shows to either reading: the
+        # optimism and the ties' noise are then those of a model that has the resolved
+        # processes (a drift, deterministic, would give a random walk's scales no scatter)
+        name = next((r["model"] for r in sel["table"] if set(resolved) <= set(parse_model(r["model"]))),
+                    model_name(sel["best"]["model"]))
+        first = sel["fits"][parse_model(name)]
+        v = wv_covariance(replicate_wv(first["model"], first["x"], y.size, levels, fs_hz,
+                                       max(replicas, 2 * levels), seed + 1, robust_efficiency))
+        if weights == "bootstrap":
+            cov = v
+            sel = select(wv, models, starts, seed, cov, prefer=resolved, fs_hz=fs_hz, tie_level=tie_level)
+        else:
+            sel = rank(sel["fits"], wv, v, prefer=resolved, fs_hz=fs_hz, tie_level=tie_level)
     best = sel["best"]
     rows = natural(best["model"], best["x"], fs_hz)
     ieee = {k: {"value": float(v), "lo": np.nan, "hi": np.nan}
@@ -405,7 +506,7 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     boot = {}
     if replicas:
         b = bootstrap(best, y.size, fs_hz, levels, replicas, seed + 2, cov=cov, starts=starts,
-                      kind=interval_kind)
+                      kind=interval_kind, efficiency=robust_efficiency)
         boot = b["intervals"]
         keys = [(p, k) for p, k, _ in rows]
         eq = [ieee952_equivalents([(*key, v) for key, v in zip(keys, e)], fs_hz) for e in b["estimates"]]
@@ -420,5 +521,7 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     share = {name: float(np.max(c / total)) for name, c in zip(labels, comps)}
     terms = [{**t, "max_share": share[t["process"]]} for t in terms_rows(best, fs_hz, boot)]
     return {"wv": wv, "fit": best, "model": model_name(best["model"]), "selection": sel["table"],
+            "missing": missing_processes(sel, resolved, fs_hz),
             "terms": terms, "ieee952": ieee,
-            "components": dict(zip(labels, comps)), "weights": weights}
+            "components": dict(zip(labels, comps)), "weights": weights, "tie_level": tie_level,
+            "robust_efficiency": robust_efficiency}

@@ -1,0 +1,103 @@
+"""Robust Haar wavelet variance: a Huber-type M-estimator of each scale's variance from the
+wavelet coefficients (the robust GMWM of Guerrier, Molinari, Victoria-Feser and co-authors;
+the ``gmwm`` package's ``robust = TRUE``, efficiency 0.6 by default).
+
+At scale tau_j the coefficients W_t (:mod:`gyroakf.noise.wavelet`, mean zero) give the
+M-estimate nu^2 = s^2 that solves::
+
+    (1 / M_j) sum_t rho_c(W_t / s) = b_c,   rho_c(u) = min(u^2, c^2),   b_c = E rho_c(Z), Z ~ N(0, 1)
+
+(Huber's bounded rho for scale; b_c makes it consistent at the Gaussian, c = inf is the
+classical WV). A burst of outliers then moves each scale's estimate by at most the share of
+coefficients it touches times c^2 / b_c, where it moves the classical one without bound. c is
+set by the estimator's asymptotic efficiency at the Gaussian against the classical one::
+
+    efficiency = (1 / 2) / (Var rho_c(Z) / (E Z rho_c'(Z))^2)
+
+The interval is the classical chi-square interval with efficiency x eta_j degrees of
+freedom: the estimator's variance is the classical one's over the efficiency (the
+coefficients' dependence scaling both alike, an approximation).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from gyroakf.common import chisquare
+from gyroakf.common.jit import numba
+
+from . import wavelet
+
+
+def _moments(c: float) -> tuple[float, float, float]:
+    """(E rho_c(Z), Var rho_c(Z), E Z rho_c'(Z)) at the standard normal, in closed form."""
+    phi = math.exp(-c * c / 2.0) / math.sqrt(2.0 * math.pi)
+    inside = math.erf(c / math.sqrt(2.0))  # P(|Z| < c)
+    m2 = inside - 2.0 * c * phi  # E Z^2 1(|Z| < c)
+    m4 = 3.0 * inside - 2.0 * (c**3 + 3.0 * c) * phi
+    tail = 1.0 - inside
+    b = m2 + c * c * tail
+    return b, m4 + c**4 * tail - b * b, 2.0 * m2
+
+
+def efficiency_of(c: float) -> float:
+    """The M-estimator's asymptotic efficiency at the Gaussian for the constant c."""
+    _, var, slope = _moments(c)
+    return 0.5 / (var / slope**2)
+
+
+def tuning_constant(efficiency: float) -> float:
+    """The c of a given efficiency in (0, 1) (:func:`efficiency_of`, increasing in c)."""
+    from scipy.optimize import brentq
+
+    if not 0.0 < efficiency < 1.0:
+        raise ValueError(f"the robust WV's efficiency must be in (0, 1), not {efficiency}")
+    return float(brentq(lambda c: efficiency_of(c) - efficiency, 1e-3, 40.0, xtol=1e-12))
+
+
+@numba.njit(cache=True, nogil=True)
+def _rho_mean(x, m, inv_s2, c2):
+    # mean of min(W^2 / s^2, c^2) over the coefficients W = (x[t+2m] - 2 x[t+m] + x[t]) / (2m)
+    n = x.size - 2 * m
+    tot = 0.0
+    scale = inv_s2 / (4.0 * m * m)
+    for t in range(n):
+        d = x[t + 2 * m] - 2.0 * x[t + m] + x[t]
+        tot += min(d * d * scale, c2)
+    return tot / n
+
+
+def robust_haar_wv(y: np.ndarray, levels: int | None = None, alpha: float = 0.05,
+                   efficiency: float = 0.6, rtol: float = 1e-7) -> dict:
+    """Robust Haar WV of rate samples (the M-estimate of the module docstring) at the scales of
+    :func:`wavelet.haar_wv`, with (1 - alpha) chi-square intervals of efficiency x eta_j
+    degrees of freedom. Solved per scale by the fixed point s^2 <- s^2 mean(rho_c(W / s)) / b_c
+    from the classical WV (it decreases to the solution: mean rho_c(W / s) falls in s) to a
+    relative ``rtol``. Returns the keys of :func:`wavelet.haar_wv` plus efficiency, c and
+    breakdown (b_c / c^2: the share of coefficients that can carry the estimate away)."""
+    classical = wavelet.haar_wv(y, levels, alpha)
+    c = tuning_constant(efficiency)
+    b = _moments(c)[0]
+    y = np.asarray(y, dtype=float)
+    x = np.empty(y.size + 1)
+    x[0] = 0.0
+    np.cumsum(y - y.mean(), out=x[1:])
+    wv = np.array(classical["wv"], dtype=float)
+    for j, tau in enumerate(classical["tau"]):
+        s2 = wv[j]
+        for _ in range(1000):
+            if not s2 > 0:
+                break
+            new = s2 * _rho_mean(x, int(tau // 2), 1.0 / s2, c * c) / b
+            done = abs(new - s2) <= rtol * s2
+            s2 = new
+            if done:
+                break
+        wv[j] = s2
+    eta = efficiency * classical["eta"]
+    lo = eta * wv / chisquare.quantile(1.0 - alpha / 2.0, eta)
+    hi = eta * wv / chisquare.quantile(alpha / 2.0, eta)
+    return {**classical, "wv": wv, "lo": lo, "hi": hi, "eta": eta, "efficiency": efficiency, "c": c,
+            "breakdown": b / (c * c)}

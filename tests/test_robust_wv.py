@@ -1,0 +1,51 @@
+"""The robust wavelet variance (Huber-type M-estimate per scale) and the robust GMWM: the
+tuning constant gives the stated efficiency, clean logs give the classical WV within its
+intervals, and 50-sample outlier bursts move the classical white noise but not the robust one."""
+import numpy as np
+import pytest
+
+from gyroakf.experiments import characterize
+from gyroakf.noise import robust_wv, wavelet
+
+FS, N, SIGMA2 = 100.0, 360_000, 0.12**2  # 1 h at 100 Hz
+
+
+def _bursts(y, rng, count=20, length=50, sd=1.0):
+    out = y.copy()
+    for s in rng.choice(y.size - length, count, replace=False):
+        out[s:s + length] += sd * rng.standard_normal(length)
+    return out
+
+
+def test_tuning_constant_gives_the_efficiency():
+    for eff in (0.3, 0.6, 0.9):
+        assert robust_wv.efficiency_of(robust_wv.tuning_constant(eff)) == pytest.approx(eff, abs=1e-9)
+    assert robust_wv.efficiency_of(30.0) == pytest.approx(1.0, abs=1e-9)  # c -> inf: the classical WV
+    with pytest.raises(ValueError, match="efficiency"):
+        robust_wv.tuning_constant(1.0)
+
+
+def test_robust_wv_of_clean_white_noise_is_the_classical_within_intervals():
+    y = np.sqrt(SIGMA2) * np.random.default_rng(0).standard_normal(2**17)
+    r, c = robust_wv.robust_haar_wv(y, 12), wavelet.haar_wv(y, 12)
+    assert np.all((r["lo"] <= c["wv"]) & (c["wv"] <= r["hi"]))
+    assert np.all(r["hi"] - r["lo"] > c["hi"] - c["lo"])  # fewer effective degrees of freedom
+    np.testing.assert_allclose(r["wv"][:4], SIGMA2 / r["tau"][:4], rtol=0.02)
+
+
+def test_robust_gmwm_white_noise_survives_outlier_bursts():
+    rng = np.random.default_rng(3)
+    y = np.sqrt(SIGMA2) * rng.standard_normal(N)
+    dirty = _bursts(y, rng)
+    cfg = {"model": "WN", "bootstrap_replicas": 10}
+    clean = characterize.series_gmwm(y, FS, cfg)
+    clean_rows = characterize.robust_comparison(y, FS, clean, cfg)[0]
+    assert clean_rows["within"]  # clean: the two fits agree within the interval
+    g = characterize.series_gmwm(dirty, FS, cfg)
+    g["comparison"] = characterize.robust_comparison(dirty, FS, g, cfg)
+    row = g["comparison"][0]
+    assert abs(row["other"] / clean["terms"][0]["value"] - 1) < 0.05  # robust within 5 % of clean
+    assert abs(row["value"] / clean["terms"][0]["value"] - 1) > 0.05  # classical is not
+    assert any("outliers" in n for n in characterize.gmwm_notes(g))
+    rob = characterize.series_gmwm(dirty, FS, {**cfg, "robust": True})
+    assert abs(rob["terms"][0]["value"] / clean["terms"][0]["value"] - 1) < 0.05
