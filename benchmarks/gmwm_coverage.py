@@ -10,7 +10,11 @@ the parametric bootstrap (``gmwm.bootstrap``) gives both interval kinds from the
 replicas. Printed per parameter: how many records' 95 % intervals hold the true value (basic
 and percentile), the median estimate over the truth and the estimates' scatter (sd of log).
 ``--select`` also runs the model selection (every candidate) on each record and counts how
-often it picks the true sum. Figures only; nothing is asserted.
+often it picks the true sum. ``--hit-rates`` runs the characterisation's selection (the
+IEEE 952 reading, the bootstrapped optimism, near ties) on the composite of issue 40 (WN 0.12
+deg/s, GM 0.02 deg/s of 25 s, RW 4e-5 deg/s per sample, at 100 Hz) per record length, and
+counts the true sum, the records whose sum holds the RW, and those whose ADEV shows the RW's
+slope. Figures only; nothing is asserted.
 """
 from __future__ import annotations
 
@@ -62,13 +66,45 @@ def one_record(args):
     return out
 
 
+COMPOSITE = ("WN+GM+RW", (0.12**2, (0.02**2, 25.0), (4e-5) ** 2))
+
+
+def one_composite(args):
+    from gyroakf.experiments import characterize
+
+    n, seed = args
+    model = gmwm.parse_model(COMPOSITE[0])
+    y = gmwm.simulate(model, transformed(model, COMPOSITE[1]), n, FS_HZ, np.random.default_rng([40, n, seed]))
+    r = characterize.series_noise(y, FS_HZ, {"bootstrap_replicas": 0})
+    g = characterize.series_gmwm(y, FS_HZ, {"bootstrap_replicas": 0}, r["ieee952"])
+    return g["model"], "RW" in characterize.resolved_processes(r["ieee952"])
+
+
+def hit_rates(records: int, pool) -> None:
+    print(f"\ncomposite {COMPOSITE[0]} of issue 40, {records} records per length; selected sums")
+    for log2n in (19, 20, 21):
+        res = pool.map(one_composite, [(2**log2n, s) for s in range(records)])
+        picked = sorted({m for m, _ in res})
+        hits = sum(m == COMPOSITE[0] for m, _ in res)
+        print(f"  2^{log2n} samples ({2**log2n / FS_HZ / 3600:.2f} h): true sum {hits} / {records}, "
+              f"RW in the sum {sum('RW' in m for m, _ in res)}, ADEV shows the RW slope "
+              f"{sum(k for _, k in res)} (RW kept there: {sum(k and 'RW' in m for m, k in res)}); "
+              f"picked: {', '.join(picked)}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--records", type=int, default=20)
     ap.add_argument("--replicas", type=int, default=50)
     ap.add_argument("--select", action="store_true", help="also run the model selection")
     ap.add_argument("--case", choices=list(CASES), action="append")
+    ap.add_argument("--hit-rates", type=int, default=0, metavar="RECORDS",
+                    help="only the composite's selection hit rates, RECORDS per record length")
     args = ap.parse_args()
+    if args.hit_rates:
+        with Pool(2) as pool:
+            hit_rates(args.hit_rates, pool)
+        return
     print(f"{args.records} records of {N_SAMPLES} samples at {FS_HZ:g} Hz per case; "
           f"{args.replicas} bootstrap replicas; 95 % intervals")
     with Pool(2) as pool:

@@ -2,7 +2,8 @@
 
 Noise models of the gyro's random error: the per-rate variance and the dynamic variance
 model V(w) (Table 1, Eq. 1), the ARIMA state model (Eq. 2-4, 9-10), the Allan deviation with
-the IEEE 952 terms and their joint fit, the wavelet variance (classical and robust) and GMWM, and Kalibr's numbers
+the IEEE 952 terms and their joint fit, the wavelet variance (classical and robust) and GMWM,
+and Kalibr's numbers
 from them.
 
 Modules, each with its public functions:
