@@ -15,8 +15,9 @@ characterize
     graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers; beside
     them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.noise.gmwm`).
     Public: series_noise, characterize, accel_noise, accel_gmwm, short_record_notes,
-    series_gmwm, terms_table, adev_table, wavelet_table, gmwm_terms_table,
-    gmwm_selection_table, comparison_table, slope_line, outputs
+    resolved_processes, series_gmwm, robust_comparison, gmwm_notes, robust_table, terms_table,
+    adev_table, wavelet_table, gmwm_terms_table, gmwm_selection_table, comparison_table,
+    slope_line, outputs
 metrics
     Metrics shared by raw and filtered series, so both are measured the same way.
     Public: error_variance, variance_variants, estimate_lag, lag_costs, shift,
