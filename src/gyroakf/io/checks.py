@@ -11,19 +11,19 @@ over the places it looks at. Scales are taken from the log itself, robustly (the
 block-to-block differences), so that flicker noise and a rate random walk, which are the
 sensor, widen the thresholds and a fault (one step, one stuck run) does not.
 
-What each detector looks for (``kind`` is the word its warning carries):
+What each detector looks for (``kind`` is the word its warning carries)::
 
-burst      outliers beyond the Bonferroni level of the samples around a slow local level,
-           which the spike detector (glitches of at most 2 values) leaves: clusters of them.
-           When ``despike_sigma`` is set, on the log as despiking leaves it.
-stuck      a run of one value longer than the log's own chance of repeating a value (from
-           its quantisation and sample-and-hold) explains at ``ALPHA``: geometric run lengths.
-saturat    a stuck run at the log's extreme value: the sensor's range.
-step       a bias step: a jump of the block means beyond the log's block-to-block spread.
-noise      the white-noise level changing part-way: a CUSUM of the per-block log-variance of
-           the first differences, against the Kolmogorov bound of a Brownian bridge.
-drift      a trend over a constant-rate log, significant against the block means' spread
-           (Newey-West) and moving the log's variance beyond its own sampling error.
+    burst      outliers beyond the Bonferroni level of the samples around a slow local level,
+               which the spike detector (glitches of at most 2 values) leaves: clusters of them.
+               When ``despike_sigma`` is set, on the log as despiking leaves it.
+    stuck      a run of one value longer than the log's own chance of repeating a value (from
+               its quantisation and sample-and-hold) explains at ``ALPHA``: geometric run lengths.
+    saturat    a stuck run at the log's extreme value: the sensor's range.
+    step       a bias step: a jump of the block means beyond the log's block-to-block spread.
+    noise      the white-noise level changing part-way: a CUSUM of the per-block log-variance of
+               the first differences, against the Kolmogorov bound of a Brownian bridge.
+    drift      a trend over a constant-rate log, significant against the block means' spread
+               (Newey-West) and moving the log's variance beyond its own sampling error.
 
 Steps, the noise level and drifts presuppose a constant rate (``kind`` 'constant' or 'long';
 a drift only 'constant': over a long static log it is the rate-ramp term the Allan analysis
