@@ -343,26 +343,36 @@ def missing_processes(sel: dict, wanted, fs_hz: float) -> list[dict]:
     return out
 
 
-def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generator) -> np.ndarray:
+def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generator,
+             out: np.ndarray | None = None) -> np.ndarray:
     """A record of n samples of the sum: WN normal, QN e_t - e_{t-1} (e normal), RW a
-    cumulative sum, DR omega t, GM an AR(1) started in its stationary law."""
+    cumulative sum, DR omega t, GM an AR(1) started in its stationary law. Written into
+    ``out`` when given (a record of the same n to reuse: a replicate's arrays are tens of
+    megabytes, and a fresh one costs as much in page faults as the arithmetic on it)."""
     from scipy.signal import lfilter
 
-    y = np.zeros(n)
+    y = np.zeros(n) if out is None else out
+    y[:] = 0.0
+    e = np.empty(n + 1)  # the normal draws, in place: the same stream as rng.standard_normal(n)
+    w = e[:n]
     for p, v in _split(tuple(model), x):
-        if p == "WN":
-            y += rng.standard_normal(n) * np.sqrt(np.exp(v[0]))
-        elif p == "QN":
-            y += np.diff(rng.standard_normal(n + 1)) * np.sqrt(np.exp(v[0]))
-        elif p == "RW":
-            y += np.cumsum(rng.standard_normal(n)) * np.sqrt(np.exp(v[0]))
+        if p == "QN":
+            rng.standard_normal(out=e)
+            y += np.sqrt(np.exp(v[0])) * np.diff(e)
         elif p == "DR":
             y += np.exp(0.5 * v[0]) * np.arange(n)
-        else:
+        elif p == "GM":
             var, phi = np.exp(v[0]), np.exp(-_gm_a(v[1]))
-            e = rng.standard_normal(n) * np.sqrt(var * -np.expm1(-2.0 * _gm_a(v[1])))
-            e[0] = rng.standard_normal() * np.sqrt(var)
-            y += lfilter([1.0], [1.0, -phi], e)
+            rng.standard_normal(out=w)
+            w *= np.sqrt(var * -np.expm1(-2.0 * _gm_a(v[1])))
+            w[0] = rng.standard_normal() * np.sqrt(var)
+            y += lfilter([1.0], [1.0, -phi], w)
+        else:  # WN, or RW its cumulative sum
+            rng.standard_normal(out=w)
+            if p == "RW":
+                np.cumsum(w, out=w)
+            w *= np.sqrt(np.exp(v[0]))
+            y += w
     return y
 
 
@@ -377,7 +387,8 @@ def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, see
                  efficiency: float | None = None):
     """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV dicts."""
     rng = np.random.default_rng(seed)
-    return [wv_of(simulate(model, x, n, fs_hz, rng), levels, efficiency) for _ in range(replicas)]
+    y = np.empty(n)
+    return [wv_of(simulate(model, x, n, fs_hz, rng, out=y), levels, efficiency) for _ in range(replicas)]
 
 
 def wv_covariance(replicated: list[dict]) -> np.ndarray:
@@ -387,7 +398,7 @@ def wv_covariance(replicated: list[dict]) -> np.ndarray:
 
 def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 100, seed: int = 0,
               level: float = 0.95, cov: np.ndarray | None = None, starts: int = 6,
-              kind: str = "basic", efficiency: float | None = None) -> dict:
+              kind: str = "basic", efficiency: float | None = None, replicated: list | None = None) -> dict:
     """Parametric bootstrap of a fit: ``replicas`` records of n samples from the fitted model,
     each refitted as the data were (the same weights and ``starts``, and the estimate as one
     more start). Intervals at ``level`` from the estimates' (1 -+ level) / 2 quantiles q_lo,
@@ -395,11 +406,14 @@ def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 1
     log scale, [v^2 / q_hi, v^2 / q_lo] (every parameter is positive), which corrects the
     estimator's bias where the percentile interval inherits it. Returns ``intervals``
     {(process, parameter): (lo, hi)}, ``estimates`` (replicas x parameters) and ``replicas``
-    (the replicated WVs; robust ones with an ``efficiency``, :func:`wv_of`)."""
+    (the replicated WVs; robust ones with an ``efficiency``, :func:`wv_of`). ``replicated``:
+    the WVs of at least ``replicas`` records already resimulated from this fit, to refit
+    instead of simulating new ones."""
     if kind not in ("basic", "percentile"):
         raise ValueError(f"interval kind must be 'basic' or 'percentile', not '{kind}'")
     model, x = fitted["model"], fitted["x"]
-    reps = replicate_wv(model, x, n, levels, fs_hz, replicas, seed, efficiency)
+    reps = (replicate_wv(model, x, n, levels, fs_hz, replicas, seed, efficiency) if replicated is None
+            else replicated[:replicas])
     est = np.array([[v for _, _, v in natural(model, fit(r, model, starts, seed + i, cov, x0=x)["x"], fs_hz)]
                     for i, r in enumerate(reps)])
     rows = natural(model, x, fs_hz)
@@ -484,7 +498,7 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     if weights not in ("fast", "bootstrap"):
         raise ValueError(f"weights must be 'fast' or 'bootstrap', not '{weights}'")
     sel = select(wv, models, starts, seed, prefer=resolved, fs_hz=fs_hz, tie_level=tie_level)
-    cov = None
+    cov = first = v_reps = None
     if len(models) > 1 or weights == "bootstrap":
         # V under the best candidate holding what the record shows to either reading: the
         # optimism and the ties' noise are then those of a model that has the resolved
@@ -492,8 +506,9 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
         name = next((r["model"] for r in sel["table"] if set(resolved) <= set(parse_model(r["model"]))),
                     model_name(sel["best"]["model"]))
         first = sel["fits"][parse_model(name)]
-        v = wv_covariance(replicate_wv(first["model"], first["x"], y.size, levels, fs_hz,
-                                       max(replicas, 2 * levels), seed + 1, robust_efficiency))
+        v_reps = replicate_wv(first["model"], first["x"], y.size, levels, fs_hz,
+                              max(replicas, 2 * levels), seed + 1, robust_efficiency)
+        v = wv_covariance(v_reps)
         if weights == "bootstrap":
             cov = v
             sel = select(wv, models, starts, seed, cov, prefer=resolved, fs_hz=fs_hz, tie_level=tie_level)
@@ -505,8 +520,12 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
             for k, v in ieee952_equivalents(rows, fs_hz).items()}
     boot = {}
     if replicas:
+        # The fast weights' bootstrap refits records of the selected fit: those V came from
+        # when it is that fit (the resimulation is most of the stage's time). With bootstrap
+        # weights they made the weights, so new records are drawn.
+        same = cov is None and first is not None and best is first
         b = bootstrap(best, y.size, fs_hz, levels, replicas, seed + 2, cov=cov, starts=starts,
-                      kind=interval_kind, efficiency=robust_efficiency)
+                      kind=interval_kind, efficiency=robust_efficiency, replicated=v_reps if same else None)
         boot = b["intervals"]
         keys = [(p, k) for p, k, _ in rows]
         eq = [ieee952_equivalents([(*key, v) for key, v in zip(keys, e)], fs_hz) for e in b["estimates"]]
