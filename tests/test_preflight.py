@@ -414,3 +414,24 @@ def test_the_corners_of_a_rebuilt_profile_are_no_spikes():
     found = quality.spike_indices(gyro - ref)
     assert 200 in found and (corners[found]).any()  # the corners read as spikes ...
     assert list(quality.spike_indices(gyro - ref, keep_out=corners)) == [200]  # ... unless kept out
+
+
+def test_a_bags_content_is_checked_up_front(tmp_path):
+    """A ROS bag has no sample count without reading it: its content check (stamps against
+    the manifest's rate, length) is its up-front check, so a bad bag stops the dry run."""
+    from test_io import write_imu_bag
+
+    from gyroakf.io.readers import read_log
+
+    data = tmp_path / "data"
+    data.mkdir()
+    write_imu_bag(data / "imu_ros2", ros1=False, n=4000, fs=50.0)
+    m = {"name": "m", "sensor": "x", "sample_rate_hz": 100, "gyro_unit": "rps", "data_dir": str(data),
+         "reader": {"format": "rosbag", "topic": "/imu/data"}, "axis": "z",
+         "long_logs": [{"rate_dps": 0, "file": "imu_ros2"}]}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(m))
+    m = load_dataset_manifest(tmp_path / "m.yaml", {}, schemas.SCHEMA_DIR / "manifest.schema.yaml")
+    with pytest.raises(DataError, match=r"imu_ros2.*listed in"):
+        preflight.check_dataset(m, _cfg(), preflight.FactCache(tmp_path / "cache.json"), read_log)
+    m["sample_rate_hz"] = 50
+    preflight.check_dataset(m, _cfg(), preflight.FactCache(tmp_path / "cache.json"), read_log)

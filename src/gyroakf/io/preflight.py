@@ -234,11 +234,11 @@ def check_dataset(m: dict, cfg: dict, cache: FactCache, read_log=None) -> dict[s
         path = Path(m["data_dir"]) / log["file"]
         facts = cache.facts(path, reader)
         out[log["id"]] = facts["sha256"]
-        if facts["samples"] is None:
-            continue
-        n = _window_samples(facts["samples"], log, float(m["sample_rate_hz"]))
+        # A ROS bag's sample count is not known without reading it: its content check
+        # (below) is the whole up-front check.
+        n = facts["samples"] and _window_samples(facts["samples"], log, float(m["sample_rate_hz"]))
         need, why = max(required_samples(log["kind"], m, cfg))
-        if n < need:
+        if n is not None and n < need:
             where = " in its time window" if n < facts["samples"] else ""
             raise DataError(f"{path}: {n} samples{where}, at least {need} needed ({why}; "
                             f"listed in {source})")
