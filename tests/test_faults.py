@@ -69,7 +69,16 @@ def interrupted_run(d: Path, rule: str, script: str, outputs: tuple[str, ...]) -
             time.sleep(0.02)
         assert p.poll() is None, f"run ended (rc {p.returncode}) before its {rule} job ran:\n" \
                                  f"{out.read_text()[-3000:]}"
-        os.killpg(p.pid, signal.SIGINT)
+        # Again every 0.2 s until the run ends: a SIGINT that reaches the job after its
+        # outputs are written (its exit handlers ignore it) and Snakemake between two
+        # scheduling rounds lets the run go on (seen on a cold cache in CI), the next one stops it.
+        for _ in range(50):
+            os.killpg(p.pid, signal.SIGINT)
+            try:
+                p.wait(timeout=0.2)
+                break
+            except subprocess.TimeoutExpired:
+                continue
         assert p.wait(timeout=120) != 0, f"run finished despite the signal:\n{out.read_text()[-3000:]}"
     smk(d, "--rerun-incomplete")
 
