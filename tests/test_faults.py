@@ -62,23 +62,18 @@ def interrupted_run(d: Path, rule: str, script: str, outputs: tuple[str, ...]) -
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
     out = d / "interrupted_run.log"
     with open(out, "w") as log:
-        p = subprocess.Popen(SNAKEMAKE + ["--forcerun", rule], cwd=d, env=env,
-                             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        # SIGINT as a terminal delivers it: a suite started in the background by a script
+        # (`make test &`, a CI runner) inherits SIGINT ignored, and so would the run, which
+        # then finished despite the signal.
+        p = subprocess.Popen(SNAKEMAKE + ["--forcerun", rule], cwd=d, env=env, stdout=log,
+                             stderr=subprocess.STDOUT, start_new_session=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
         deadline = time.time() + 120
         while not running_script(p.pid, script) and p.poll() is None and time.time() < deadline:
             time.sleep(0.02)
         assert p.poll() is None, f"run ended (rc {p.returncode}) before its {rule} job ran:\n" \
                                  f"{out.read_text()[-3000:]}"
-        # Again every 0.2 s until the run ends: a SIGINT that reaches the job after its
-        # outputs are written (its exit handlers ignore it) and Snakemake between two
-        # scheduling rounds lets the run go on (seen on a cold cache in CI), the next one stops it.
-        for _ in range(50):
-            os.killpg(p.pid, signal.SIGINT)
-            try:
-                p.wait(timeout=0.2)
-                break
-            except subprocess.TimeoutExpired:
-                continue
+        os.killpg(p.pid, signal.SIGINT)
         assert p.wait(timeout=120) != 0, f"run finished despite the signal:\n{out.read_text()[-3000:]}"
     smk(d, "--rerun-incomplete")
 
