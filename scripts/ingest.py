@@ -50,6 +50,12 @@ def ingest_log(path: str, p: dict, out: str) -> None:
     glitches, q = found["spikes"], found["quality"]
     q["dropped_by_window"] = dropped
     q["spikes"] = int(glitches.size)
+    # The other axes of a static log, which the IMU stage characterises too, named by axis
+    for key in sorted(k for k in log if k.startswith("rate_") and k != "rate_dps") if resid is None else []:
+        found["warnings"] += checks.check_log(
+            f"{path}: axis {key.removeprefix('rate_').removesuffix('_dps')}", log[key], log["t_s"],
+            p["fs_hz"], p["gyro_unit"], p["kind"], lambda k: sample_place(p["reader"], first + k),
+            despike_sigma=p["despike_sigma"] or 0.0)["warnings"]
     for msg in found["warnings"]:
         logging.warning("%s", msg)
     q["spikes_removed"] = 0

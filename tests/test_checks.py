@@ -218,3 +218,18 @@ def test_t_level_is_students_quantile():
     for alpha, tests, n in ((1e-4, 200, 200), (1e-4, 1, 3), (0.05, 10, 5000)):
         want = t.isf(alpha / (2 * tests), max(1.0, MAD_EFFICIENCY * n))
         assert abs(t_level(alpha, tests, n) - want) < 1e-9 * want
+
+
+def test_characterize_checks_every_axis_and_names_it(tmp_path, capsys):
+    """A stuck run on one axis of three is named with its axis (the others stay quiet)."""
+    x = clean(8000, 0.0)
+    x[1000:1500] = x[1000]
+    p = tmp_path / "xyz.csv"
+    pd.DataFrame({"t": np.arange(8000) / 100.0, "gx": x, "gy": clean(8000, 0.0), "gz": clean(8000, 0.0)}
+                 ).to_csv(p, index=False)
+    args = build_parser().parse_args(["characterize", "--input", str(p), "--gyro-column", "gx,gy,gz",
+                                      "--time-column", "t", "--output-dir", str(tmp_path / "out"), "--quiet"])
+    read_axes(args)
+    told = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("warning: ")]
+    assert any(f"{p}: axis x:" in w and "stuck" in w for w in told), told
+    assert not any("axis y:" in w or "axis z:" in w for w in told), told

@@ -145,7 +145,7 @@ def test_near_ties_are_reported_and_a_resolved_process_is_kept_or_named():
     tied_rw = [r for r in plain["table"] if r["tie"] and "RW" in r["model"]]
     if tied_rw:  # among near ties the process the ADEV shows wins
         assert "RW" in kept["best"]["model"]
-    missing = gmwm.missing_processes(kept, ("WN", "RW", "QN"), FS)
+    missing = gmwm.missing_processes(kept, ("WN", "RW", "QN"))
     assert [m["process"] for m in missing] == ([] if "RW" in kept["best"]["model"] else ["RW"]) + ["QN"]
     assert missing[-1]["model"] is None  # no candidate has QN
 

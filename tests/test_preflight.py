@@ -435,3 +435,27 @@ def test_a_bags_content_is_checked_up_front(tmp_path):
         preflight.check_dataset(m, _cfg(), preflight.FactCache(tmp_path / "cache.json"), read_log)
     m["sample_rate_hz"] = 50
     preflight.check_dataset(m, _cfg(), preflight.FactCache(tmp_path / "cache.json"), read_log)
+
+
+def test_a_bag_too_short_for_its_stages_is_refused_up_front(tmp_path):
+    """A bag's length, known once its content is read, meets its stages' need up front."""
+    from test_io import write_imu_bag
+
+    from gyroakf.io.readers import read_log
+
+    data = tmp_path / "data"
+    data.mkdir()
+    write_imu_bag(data / "imu_ros2", ros1=False, n=150, fs=100.0)
+    m = {"name": "m", "sensor": "x", "sample_rate_hz": 100, "gyro_unit": "rps", "data_dir": str(data),
+         "reader": {"format": "rosbag", "topic": "/imu/data"}, "axis": "z", "min_samples": 100,
+         "long_logs": [{"rate_dps": 0, "file": "imu_ros2"}]}
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump(m))
+    m = load_dataset_manifest(tmp_path / "m.yaml", {}, schemas.SCHEMA_DIR / "manifest.schema.yaml")
+    cache = preflight.FactCache(tmp_path / "cache.json")
+    for _ in range(2):  # read, then its count remembered in the cache: refused both times
+        try:
+            with pytest.raises(DataError, match=r"imu_ros2: 150 samples, at least \d+ needed .*listed in"):
+                preflight.check_dataset(m, _cfg(), cache, read_log)
+        finally:
+            cache.save()
+        cache = preflight.FactCache(tmp_path / "cache.json")

@@ -136,3 +136,19 @@ def test_markdown_tables_keep_the_cells_as_formatted():
                                       ["ratio", "1e-05", "**diverged**"]]
     assert lines[1].startswith("|:-") and lines[1].endswith("-:|")
     assert len({len(line) for line in lines}) == 1  # padded into columns
+
+
+def test_findings_when_each_ratio_has_another_model_source():
+    """The front page's sentences when no model source has every ratio of Table 2: each ratio
+    with its own source (it raised IndexError)."""
+    from gyroakf.report import pages
+
+    rows = [{"section": "Table 1", "quantity": "v", "ratio": 1.01, "paper_value": 1.0, "ours": 1.0,
+             "ours_paper_model": None},
+            {"section": "Table 2 (40 deg/s)", "quantity": "KF / raw", "paper_value": 0.315, "ours": 0.34,
+             "ours_paper_model": None, "ratio": None},
+            {"section": "Table 2 (40 deg/s)", "quantity": "A-KF / raw", "paper_value": 0.15, "ours": None,
+             "ours_paper_model": 0.05, "ratio": None}]
+    first, second, third = pages.findings(rows, 0.1)
+    assert "34 % (KF / raw, fitted model) and 5 % (A-KF / raw, paper model)" in second
+    assert third.startswith("1 of the paper's 2 printed filtered ratios")

@@ -180,9 +180,11 @@ def read_sensors(a) -> tuple[dict, dict, float]:
                                  log["accel_unit"], names)
         scale = checks.GRAVITY["ms2"] / checks.GRAVITY[unit]  # to m/s^2
         accels = {ax: np.asarray(v, float) * scale for ax, v in raw.items()}
-    for y, unit in [(y, a.unit) for y in rates.values()] + [(y, "ms2") for y in accels.values()]:
-        found = checks.check_log(a.input, y, log["t_s"], fs, unit, "long",  # the pipeline's checks
-                                 lambda k: sample_place(reader, k))
+    series = [(f"axis {ax}", y, a.unit) for ax, y in rates.items()] + [
+        (f"accelerometer axis {ax}", y, "ms2") for ax, y in accels.items()]
+    for name, y, unit in series:  # the pipeline's checks; the axis named where there are several
+        found = checks.check_log(a.input if len(series) == 1 else f"{a.input}: {name}", y, log["t_s"], fs,
+                                 unit, "long", lambda k: sample_place(reader, k))
         for msg in found["warnings"]:
             print(f"warning: {msg}", file=sys.stderr)
     return rates, accels, fs

@@ -154,10 +154,10 @@ def run_filter(z, coeffs, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0, stor
         poly = np.ascontiguousarray(var_coef_rps, dtype=float)
     p_out = p_history(z.size, m, store_cov)
     # The loop records R_k only where it computes it (V(w)): a store per sample of a given R
-    # cost a quarter of the loop's time (measured); the given R is returned as a read-only view.
+    # cost a quarter of the loop's time (measured); the given R is copied after it instead.
     r_out = np.empty(z.size if store_r and poly.size else 0)
     est = kf_core(m)(z, coeffs, float(q), r_arr, x0, P0, poly, float(floor_dps2), p_out, r_out)
-    r_used = None if not store_r else r_out if poly.size else np.broadcast_to(r_arr, z.shape)
+    r_used = None if not store_r else r_out if poly.size else np.broadcast_to(r_arr, z.shape).copy()
     return (est, r_used, p_out) if store_cov else (est, r_used)
 
 

@@ -246,27 +246,34 @@ def check_dataset(m: dict, cfg: dict, cache: FactCache, read_log=None) -> dict[s
             raise DataError(f"{path}: half-precision (float16) array: store it as float32 or "
                             f"float64 (3 significant digits cannot hold a gyro's noise; listed in "
                             f"{source})")
-        if read_log is not None and _check_content(path, m, log, facts, read_log):
-            cache.changed = True
+        if read_log is not None:
+            read, n_read = _check_content(path, m, log, facts, read_log)
+            cache.changed |= read
+            if n is None and n_read < need:  # a bag: its length is known once it is read
+                raise DataError(f"{path}: {n_read} samples, at least {need} needed ({why}; "
+                                f"listed in {source})")
     return out
 
 
-def _check_content(path: Path, m: dict, log: dict, facts: dict, read_log) -> bool:
+def _check_content(path: Path, m: dict, log: dict, facts: dict, read_log) -> tuple[bool, int]:
     """Read one log as ingest will (gyro axes and time; the reference columns are the ingest
-    job's), unless it passed under the same settings before; whether it was read."""
+    job's), unless it passed under the same settings before. Returns (whether it was read,
+    its samples in the window)."""
     axes = m.get("axes", [m["axis"]])
     settings = json.dumps([m["sample_rate_hz"], m["gyro_unit"], m["min_samples"], m["axis"], axes,
                            log["t_start_s"], log["t_end_s"]])
-    passed = facts.setdefault("content_ok", [])
+    passed = facts.setdefault("content_ok", {})
+    if not isinstance(passed, dict):  # a cache written before the counts were kept
+        passed = facts["content_ok"] = {}
     if settings in passed:
-        return False
+        return False, passed[settings]
     try:
-        read_log(path, m["reader"], float(m["sample_rate_hz"]), m["gyro_unit"], int(m["min_samples"]),
-                 axis=m["axis"], axes=axes, window=(log["t_start_s"], log["t_end_s"]))
+        read = read_log(path, m["reader"], float(m["sample_rate_hz"]), m["gyro_unit"], int(m["min_samples"]),
+                        axis=m["axis"], axes=axes, window=(log["t_start_s"], log["t_end_s"]))
     except DataError as e:
         raise DataError(f"{e} (listed in {m['manifest_path']})") from None
-    passed.append(settings)
-    return True
+    passed[settings] = int(read["rate_dps"].size)
+    return True, passed[settings]
 
 
 def cache_path(workdir=".") -> Path:

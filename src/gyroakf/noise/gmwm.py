@@ -327,7 +327,7 @@ def select(wv: dict, models=None, starts: int = 6, seed: int = 0, cov: np.ndarra
     return rank({m: fit(wv, m, starts, seed, cov) for m in models}, wv, cov, tie, prefer, fs_hz, tie_level)
 
 
-def missing_processes(sel: dict, wanted, fs_hz: float) -> list[dict]:
+def missing_processes(sel: dict, wanted) -> list[dict]:
     """For each process of ``wanted`` the selected model lacks: the best-ranked candidate that
     has it (process, model, delta_wvic, delta_sd, values) -- or None as model when no
     candidate has it."""
@@ -540,7 +540,7 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     share = {name: float(np.max(c / total)) for name, c in zip(labels, comps)}
     terms = [{**t, "max_share": share[t["process"]]} for t in terms_rows(best, fs_hz, boot)]
     return {"wv": wv, "fit": best, "model": model_name(best["model"]), "selection": sel["table"],
-            "missing": missing_processes(sel, resolved, fs_hz),
+            "missing": missing_processes(sel, resolved),
             "terms": terms, "ieee952": ieee,
             "components": dict(zip(labels, comps)), "weights": weights, "tie_level": tie_level,
             "robust_efficiency": robust_efficiency}

@@ -21,8 +21,6 @@ from gyroakf.common.units import DPH_PER_DPS, SQRT_S_PER_SQRT_H, UG_PER_MS2
 
 from . import ieee952
 
-SENSORS = ("gyro", "accel")
-BASE_UNIT = {"gyro": "deg/s", "accel": "m/s^2"}
 SUFFIX = {"gyro": "dps", "accel": "ms2"}  # of the sample arrays' names: adev_dps, adev_ms2
 UNITS = {"gyro": {**ieee952.UNITS, "ADEV_min": "deg/h"},
          "accel": {"Q": "m/s", "N": "m/s/sqrt(h)", "B": "m/s^2", "K": "m/s^3/sqrt(Hz)", "R": "m/s^3",
@@ -32,7 +30,6 @@ FACTOR = {"gyro": {**ieee952.FACTOR, "ADEV_min": DPH_PER_DPS},  # reported unit 
 # A second unit users ask for: noise density per sqrt(Hz) (Kalibr's, datasheets') and micro-g.
 ALT_UNITS = {"gyro": {}, "accel": {"N": ("m/s^2/sqrt(Hz)", 1.0), "B": ("micro-g", UG_PER_MS2),
                                    "ADEV_min": ("micro-g", UG_PER_MS2)}}
-WV_UNIT = {"gyro": "(deg/s)^2", "accel": "(m/s^2)^2"}
 
 
 def relabel(terms: dict, sensor: str) -> dict:

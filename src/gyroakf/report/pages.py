@@ -98,13 +98,17 @@ def findings(rows: list[dict], tolerance: float) -> list[str]:
         full = next(r["section"] for r in rows if r["section"].startswith(section))
         group = [p for p in points if p["label"].startswith(section) and "/ raw" in p["label"]]
         names = [p["label"].split(": ")[1].split(" /")[0] for p in group]
-        paper = _and([_pct(p["paper"]) for p in group])
+        paper = _and([_pct(p["paper"]) for p in group]) if group else ""
         verb = "leaves" if len(group) == 1 else "leave"
-        ours = _and([f"{_and([_pct(p['ours'][s][0]) for p in group])} ({what})"
-                     for s, what in (("fitted", "fitted model"), ("paper", "paper's model"))
-                     if all(s in p["ours"] for p in group)])
+        # each model source that has every ratio of the group; else each ratio by its own
+        ours = [f"{_and([_pct(p['ours'][s][0]) for p in group])} ({what})"
+                for s, what in (("fitted", "fitted model"), ("paper", "paper's model"))
+                if group and all(s in p["ours"] for p in group)] or [
+            f"{_pct(v[0])} ({p['label'].split(': ')[1]}, {s} model)"
+            for p in group for s, v in p["ours"].items()]
         second = (f"{full}: the paper's {_and(names)} {verb} {paper} of the raw variance; ours "
-                  f"{verb} {ours}.")
+                  f"{verb} {_and(ours)}." if group and ours else
+                  f"{full}: the paper prints no filtered-to-raw ratio this run measures.")
         hits = [p["label"] for p in points
                 if any(abs(v[0] / p["paper"] - 1) <= tolerance for v in p["ours"].values())]
         third = (f"{len(hits)} of the paper's {len(points)} printed filtered ratios "
