@@ -157,3 +157,18 @@ def test_allan_taus_reach_the_kalibr_band():
     taus = allan.log_taus(100_000, 100.0, 15, 0.1)
     t, _ = kalibr.band_taus({"tau_s": taus, "adev_ms2": taus}, (0.01, 100.0), "accel")
     assert t[0] == pytest.approx(0.01) and t[-1] <= 100.0
+
+
+def test_a_kalibr_band_without_taus_is_named(tmp_path, capsys):
+    """A --kalibr-band-s that holds no Allan tau stops with one line naming the option."""
+    from gyroakf.cli.main import main
+
+    rng = np.random.default_rng(0)
+    p = tmp_path / "g.csv"
+    np.savetxt(p, np.c_[np.arange(20000) / 100.0, rng.normal(0.0, 0.1, 20000)], delimiter=",",
+               header="t,gz", comments="")
+    rc = main(["characterize", "--input", str(p), "--gyro-column", "gz", "--time-column", "t",
+               "--output-dir", str(tmp_path / "out"), "--quiet", "--bootstrap-replicas", "0",
+               "--gmwm-replicas", "0", "--kalibr-band-s", "5000:9000"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc != 0 and "--kalibr-band-s 5000:9000: no Allan tau of axis z in the band" in err[-1]

@@ -33,7 +33,7 @@ from gyroakf.experiments import characterize
 from gyroakf.io import checks
 from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
-from gyroakf.noise import gmwm
+from gyroakf.noise import gmwm, kalibr
 
 from . import progress
 
@@ -236,11 +236,14 @@ def run(a) -> None:
             except ValueError as e:
                 raise DataError(f"{a.input}: accelerometer axis {axis}: {e}") from None
         stages.step("characterize: tables, imu.yaml and figure")
-        try:
-            files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None,
-                                         gm, acc, acc_gm, band_s)
-        except ValueError as e:  # the Kalibr band holds no Allan tau
-            raise DataError(f"{a.input}: --kalibr-band-s {band_s[0]:g}:{band_s[1]:g}: {e}") from None
+        for name, res, sensor in (("axis", results, "gyro"), ("accelerometer axis", acc, "accel")):
+            for axis, r in res.items():  # before the tables, so that no other error is blamed on it
+                if kalibr.band_taus(r, band_s, sensor)[0].size == 0:
+                    raise DataError(f"{a.input}: --kalibr-band-s {band_s[0]:g}:{band_s[1]:g}: no Allan tau "
+                                    f"of {name} {axis} in the band (its taus: {r['tau_s'][0]:.3g} to "
+                                    f"{r['tau_s'][-1]:.3g} s)")
+        files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None,
+                                     gm, acc, acc_gm, band_s)
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)
