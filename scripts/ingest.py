@@ -51,16 +51,19 @@ def ingest_log(path: str, p: dict, out: str) -> None:
     q["dropped_by_window"] = dropped
     q["spikes"] = int(glitches.size)
     # The other axes of a static log, which the IMU stage characterises too, named by axis
+    by_axis = {"rate_dps": found}
     for key in sorted(k for k in log if k.startswith("rate_") and k != "rate_dps") if resid is None else []:
-        found["warnings"] += checks.check_log(
+        by_axis[key] = checks.check_log(
             f"{path}: axis {key.removeprefix('rate_').removesuffix('_dps')}", log[key], log["t_s"],
             p["fs_hz"], p["gyro_unit"], p["kind"], lambda k: sample_place(p["reader"], first + k),
-            despike_sigma=p["despike_sigma"] or 0.0)["warnings"]
+            despike_sigma=p["despike_sigma"] or 0.0)
+        found["warnings"] += by_axis[key]["warnings"]
     for msg in found["warnings"]:
         logging.warning("%s", msg)
     q["spikes_removed"] = 0
+    # despiking as the checks did it (check_log's "despiked"), not a second time
     if p["despike_sigma"] and resid is not None:
-        clean, spikes = ingest.despike(resid, p["despike_sigma"], keep_out=corners)
+        clean, spikes = found["despiked"]
         q["spikes_removed"] = int(spikes.size)
         if spikes.size:
             logging.warning("%s: %d samples beyond %g robust sigmas of the residual against the "
@@ -68,8 +71,8 @@ def ingest_log(path: str, p: dict, out: str) -> None:
                             spikes.size, p["despike_sigma"], log["t_s"][spikes[0]])
             log["rate_dps"] = log["rate_dps"] + (clean - resid)
             cal, resid = fit_reference(path, log, p)
-    for key in [k for k in log if k.startswith("rate_")] if p["despike_sigma"] and resid is None else []:
-        log[key], spikes = ingest.despike(log[key], p["despike_sigma"])  # every axis read
+    for key in by_axis if p["despike_sigma"] and resid is None else []:
+        log[key], spikes = by_axis[key]["despiked"]  # every axis read
         q["spikes_removed"] += int(spikes.size)
         if spikes.size:
             logging.warning("%s: %s: %d samples beyond %g robust sigmas replaced by interpolation "

@@ -262,7 +262,8 @@ def check_log(source, rate_dps: np.ndarray, t_s: np.ndarray, fs_hz: float, unit:
               place, noise_dps: np.ndarray | None = None, keep_out: np.ndarray | None = None,
               despike_sigma: float = 0.0) -> dict:
     """Every data check of one log; {'warnings': [one line each], 'spikes': indices,
-    'quality': :func:`quality.quality_row`}.
+    'quality': :func:`quality.quality_row`, 'despiked': :func:`ingest.despike` of the noise
+    with ``despike_sigma`` (cleaned copy, indices; None without), for the caller to keep}.
 
     ``rate_dps`` the gyro as read (inside its window); ``noise_dps`` a motion log's residual
     against its reference (else the rate itself is the noise); ``kind`` 'constant', 'long'
@@ -276,7 +277,8 @@ def check_log(source, rate_dps: np.ndarray, t_s: np.ndarray, fs_hz: float, unit:
     warn = []
     glitches = qy.spike_indices(noise, keep_out=keep_out)
     checked = set_aside(noise, glitches)
-    q = qy.quality_row(t_s, set_aside(y, glitches), fs_hz, noise_dps=checked)
+    q = qy.quality_row(t_s, checked if noise_dps is None else set_aside(y, glitches), fs_hz,
+                       noise_dps=checked)
     warn += qy.quality_warnings(q, source)
     if glitches.size and not despike_sigma:
         k = int(glitches[0])
@@ -288,7 +290,8 @@ def check_log(source, rate_dps: np.ndarray, t_s: np.ndarray, fs_hz: float, unit:
                     f"manifest (e.g. {qy.SPIKE_SIGMA:g}) to replace them")
     if unit in GYRO_UNITS and (msg := noise_level_warning(source, checked, fs_hz, unit)):
         warn.append(msg)  # the range of MEMS gyros' noise says nothing of an accelerometer's
-    seen = despike(noise, despike_sigma, keep_out=keep_out)[0] if despike_sigma else checked
+    despiked = despike(noise, despike_sigma, keep_out=keep_out) if despike_sigma else None
+    seen = despiked[0] if despiked else checked
     # bursts are judged against a level: a constant rate's, or a motion log's residual (a
     # motion log without its reference, in ``filter``, has none)
     for bu in bursts(seen) if kind in STATIONARY or noise_dps is not None else []:
@@ -350,7 +353,7 @@ def check_log(source, rate_dps: np.ndarray, t_s: np.ndarray, fs_hz: float, unit:
                         "without; record after the sensor's warm-up, or cut the log (time window)")
     if unit not in GYRO_UNITS:  # an accelerometer axis: the same detectors, in its unit
         warn = [w.replace("deg/s", SENSOR_UNIT_LABEL[unit]) for w in warn]
-    return {"warnings": warn, "spikes": glitches, "quality": q}
+    return {"warnings": warn, "spikes": glitches, "quality": q, "despiked": despiked}
 
 
 def accel_unit(source, means: dict[str, float], declared: str, columns: dict[str, str]) -> str:

@@ -344,16 +344,20 @@ def missing_processes(sel: dict, wanted) -> list[dict]:
 
 
 def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generator,
-             out: np.ndarray | None = None) -> np.ndarray:
+             out: np.ndarray | None = None, work: np.ndarray | None = None) -> np.ndarray:
     """A record of n samples of the sum: WN normal, QN e_t - e_{t-1} (e normal), RW a
     cumulative sum, DR omega t, GM an AR(1) started in its stationary law. Written into
-    ``out`` when given (a record of the same n to reuse: a replicate's arrays are tens of
-    megabytes, and a fresh one costs as much in page faults as the arithmetic on it)."""
+    ``out`` (n values) with the draws in ``work`` (n + 1) when given, to reuse across
+    records: a replicate's arrays are tens of megabytes, and a fresh one costs as much in page
+    faults as the arithmetic on it."""
     from scipy.signal import lfilter
 
-    y = np.zeros(n) if out is None else out
-    y[:] = 0.0
-    e = np.empty(n + 1)  # the normal draws, in place: the same stream as rng.standard_normal(n)
+    if out is None:
+        y = np.zeros(n)
+    else:
+        y = out
+        y.fill(0.0)
+    e = np.empty(n + 1) if work is None else work  # the same stream as rng.standard_normal(n)
     w = e[:n]
     for p, v in _split(tuple(model), x):
         if p == "QN":
@@ -387,8 +391,9 @@ def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, see
                  efficiency: float | None = None):
     """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV dicts."""
     rng = np.random.default_rng(seed)
-    y = np.empty(n)
-    return [wv_of(simulate(model, x, n, fs_hz, rng, out=y), levels, efficiency) for _ in range(replicas)]
+    y, work = np.empty(n), np.empty(n + 1)
+    return [wv_of(simulate(model, x, n, fs_hz, rng, out=y, work=work), levels, efficiency)
+            for _ in range(replicas)]
 
 
 def wv_covariance(replicated: list[dict]) -> np.ndarray:
