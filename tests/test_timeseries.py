@@ -69,6 +69,15 @@ def test_nested_order_fits_match_statsmodels_ols():
         assert f["sigma2"] == pytest.approx(ref.ssr / ref.nobs, rel=1e-12) and f["nobs"] == ref.nobs
 
 
+def test_blocked_r_factor_is_lapacks_up_to_row_signs():
+    # 3 full blocks and a remainder, and a matrix too short to block.
+    for rows in (3 * 2048 + 37, 900):
+        a = np.random.default_rng(rows).standard_normal((rows, 7)) @ np.triu(np.ones((7, 7)))
+        ours, ref = ts._r_factor(a), np.linalg.qr(a, mode="r")
+        signs = np.sign(np.diag(ours)) * np.sign(np.diag(ref))
+        np.testing.assert_allclose(signs[:, None] * ours, ref, rtol=1e-10, atol=1e-10 * np.abs(ref).max())
+
+
 def test_pooled_fit_does_not_cross_series():
     a = simulate_ar([0.6], 4000, 1)
     b = simulate_ar([0.6], 4000, 2) + 50.0  # a level jump between series must not matter

@@ -90,11 +90,17 @@ def delay_reference(ref: np.ndarray, delay_samples: float) -> np.ndarray:
     shift in the frequency domain: W(f) exp(-2 pi i f d). The record is mirrored first
     (x, reversed x), so that it is continuous around the circle and the ends do not ring;
     within d of either end the result is the mirror image, not data (fit on the interior)."""
+    return _delayer(ref)(delay_samples)
+
+
+def _delayer(ref: np.ndarray):
+    """d -> :func:`delay_reference` (ref, d), the mirrored record's spectrum computed once
+    (the delay search evaluates a dozen d)."""
     x = np.asarray(ref, dtype=float)
-    n = x.size
-    ext = np.r_[x, x[::-1]]
-    f = np.fft.rfftfreq(ext.size)
-    return np.fft.irfft(np.fft.rfft(ext) * np.exp(-2j * np.pi * f * delay_samples), ext.size)[:n]
+    n, size = x.size, 2 * x.size
+    spectrum = np.fft.rfft(np.r_[x, x[::-1]])
+    phase = -2j * np.pi * np.fft.rfftfreq(size)
+    return lambda d: np.fft.irfft(spectrum * np.exp(phase * d), size)[:n]
 
 
 def _ols_rss(y: np.ndarray, w: np.ndarray) -> float:
@@ -140,7 +146,8 @@ def fit_calibration_delay(gyro_dps: np.ndarray, ref_dps: np.ndarray, fs_hz: floa
     i = int(np.argmin(rss))
     lo, hi = float(lags[max(i - 1, 0)]), float(lags[min(i + 1, lags.size - 1)])
     if hi > lo:
-        best = minimize_scalar(lambda d: _ols_rss(yi, delay_reference(w, d)[inner]), bounds=(lo, hi),
+        delayed = _delayer(w)
+        best = minimize_scalar(lambda d: _ols_rss(yi, delayed(d)[inner]), bounds=(lo, hi),
                                method="bounded", options={"xatol": 1e-4})
         d = float(best.x) if best.fun <= rss[i] else float(lags[i])
     else:
