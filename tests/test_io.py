@@ -147,8 +147,11 @@ def test_atomic_write_leaves_nothing_on_failure(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def write_imu_bag(path, ros1: bool, n=300, fs=100.0, wz=0.5, w_rps=None, topic="/imu/data"):
-    """Imu messages; angular velocity (0.01, -0.02, wz + 1e-4 k) rad/s, or the rows of w_rps."""
+def write_imu_bag(path, ros1: bool, n=300, fs=100.0, wz=0.5, w_rps=None, topic="/imu/data",
+                  temperature=None):
+    """Imu messages; angular velocity (0.01, -0.02, wz + 1e-4 k) rad/s, or the rows of w_rps;
+    ``temperature`` [(s from the first Imu stamp, degC), ...]: Temperature messages on
+    /imu/temperature."""
     from rosbags.typesys import Stores, get_typestore
 
     store = get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_HUMBLE)
@@ -179,6 +182,16 @@ def write_imu_bag(path, ros1: bool, n=300, fs=100.0, wz=0.5, w_rps=None, topic="
                       angular_velocity_covariance=cov, linear_acceleration=Vec(x=0.0, y=0.0, z=9.81),
                       linear_acceleration_covariance=cov)
             writer.write(conn, ns, serialize(msg, Imu.__msgtype__))
+        if temperature is not None:
+            Temp = store.types["sensor_msgs/msg/Temperature"]
+            tconn = writer.add_connection("/imu/temperature", Temp.__msgtype__, typestore=store)
+            for k, (s, deg) in enumerate(temperature):
+                ns = t0 + int(s * 1e9)
+                stamp = Time(sec=ns // 10**9, nanosec=ns % 10**9)
+                header = (Header(seq=k, stamp=stamp, frame_id="imu") if ros1
+                          else Header(stamp=stamp, frame_id="imu"))
+                msg = Temp(header=header, temperature=float(deg), variance=0.0)
+                writer.write(tconn, ns, serialize(msg, Temp.__msgtype__))
 
 
 @pytest.mark.parametrize("ros1", [True, False])

@@ -45,6 +45,9 @@ properties:
       time_column: {$ref: "#/definitions/column", description: "time column (name or index); without it the samples are taken as evenly spaced at sample_rate_hz"}
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0, description: "seconds per unit of the time column (0.001 for ms, 1e-9 for ns)"}
       time_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2, description: "allowed relative deviation of a time step from 1 / sample_rate_hz"}
+      temperature_column: {$ref: "#/definitions/column", description: "the sensor's temperature column (name or index) of a delimited, EuRoC-layout or npy log, in temperature_unit (gyroakf characterize --temperature-column fits each axis's bias against it; the pipeline reads it into its ingest intermediate, and no stage of the pipeline fits it yet)"}
+      temperature_topic: {type: string, description: "rosbag: a sensor_msgs/Temperature topic, interpolated onto the Imu stamps"}
+      temperature_unit: {enum: [auto, degC, K], default: auto, description: "unit of the temperature: degC or K; auto decides from the values (a sensor's -60..150 degC is 213..423 K: the ranges do not overlap), and a declared unit the values contradict is an error"}
   min_samples: {type: integer, minimum: 2, default: 100, description: "a log with fewer samples is an error"}
   despike_sigma:
     type: number

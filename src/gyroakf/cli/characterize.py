@@ -29,11 +29,11 @@ import numpy as np
 
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import MS_PER_S, S_PER_H, US_PER_S
-from gyroakf.experiments import characterize
+from gyroakf.experiments import characterize, planning, thermal
 from gyroakf.io import checks
 from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
-from gyroakf.noise import gmwm, kalibr
+from gyroakf.noise import gmwm, kalibr, sensors, temperature
 
 from . import progress
 
@@ -80,6 +80,23 @@ def add_parser(sub, formatter_class):
     c.add_argument("--robust", action="store_true",
                    help="fit the GMWM to the robust wavelet variance (outlier bursts); the classical "
                    "fit is written beside it either way (gmwm_robust_comparison.csv)")
+    t = c.add_argument_group("temperature and record plan")
+    t.add_argument("--temperature-column", default=None,
+                   help="temperature column of a delimited, EuRoC-layout or npy log (name or 0-based index): "
+                   "each axis's bias is fitted against it (temperature_model.csv/.png)")
+    t.add_argument("--temperature-topic", default=None,
+                   help="ROS bag: a sensor_msgs/Temperature topic, interpolated onto the Imu stamps")
+    t.add_argument("--temperature-unit", choices=["auto", "degC", "K"], default="auto",
+                   help="unit of the temperature; auto decides from the values, and a declared unit the "
+                   "values contradict is an error")
+    t.add_argument("--temperature-compensate", action="store_true",
+                   help="remove each axis's fitted bias(T) before the noise analysis, and write how the "
+                   "terms and Kalibr values change (temperature_compensation.csv)")
+    t.add_argument("--plan", action="store_true",
+                   help="print the record plan of every term (record_plan.csv is always written; without "
+                   "--plan only the terms this record does not resolve are printed)")
+    t.add_argument("--plan-precision", type=float, default=0.1,
+                   help="relative half-width (68 %% interval) the record plan reads each term to")
     return c
 
 
@@ -90,7 +107,7 @@ def has_stamps(a) -> bool:
 
 def read_axes(a) -> tuple[dict, float]:
     """({axis: rate_dps}, sample rate in Hz): the gyro of :func:`read_sensors`."""
-    rates, _, fs = read_sensors(a)
+    rates, _, fs, _ = read_sensors(a)
     return rates, fs
 
 
@@ -123,11 +140,13 @@ def band(a, fs_hz: float) -> tuple[float, float]:
     return lo, hi
 
 
-def read_sensors(a) -> tuple[dict, dict, float]:
-    """({axis: rate_dps}, {axis: accel_ms2}, sample rate in Hz), every axis of both sensors read
-    in one pass by the manifest readers; the rate is --fs, or the time stamps' when --fs is not
-    given (printed). The accelerometer's unit is --accel-unit checked against gravity
-    (:func:`checks.accel_unit`); each axis gets the data checks."""
+def read_sensors(a) -> tuple[dict, dict, float, np.ndarray | None]:
+    """({axis: rate_dps}, {axis: accel_ms2}, sample rate in Hz, temperature in degC or None),
+    every axis of both sensors read in one pass by the manifest readers; the rate is --fs, or
+    the time stamps' when --fs is not given (printed). The accelerometer's unit is
+    --accel-unit checked against gravity (:func:`checks.accel_unit`), the temperature's
+    --temperature-unit against its values (:func:`read_temperature`); each axis gets the data
+    checks."""
     if a.fs is None and not has_stamps(a):
         raise DataError(f"{a.input}: --fs is required (the sample rate; checked against the time stamps)")
     if a.format == "rosbag" and a.topic is None:
@@ -157,7 +176,8 @@ def read_sensors(a) -> tuple[dict, dict, float]:
               "gyro_column": columns if len(columns) > 1 else columns[0],
               "time_column": column_spec(a.time_column) if a.time_column else None,
               "time_tick_s": a.time_tick, "topic": a.topic, "accel_axes": accel_axes,
-              "accel_column": accel_cols, "accel_unit": getattr(a, "accel_unit", "auto")}
+              "accel_column": accel_cols, "accel_unit": getattr(a, "accel_unit", "auto"),
+              **temperature_reader(a)}
     progress.reading(a.input, a.quiet)
     log = read_log(a.input, reader, a.fs, a.unit, min_samples=100, axis=axes[0], axes=axes)
     if a.fs is None:
@@ -187,7 +207,83 @@ def read_sensors(a) -> tuple[dict, dict, float]:
                                  unit, "long", lambda k: sample_place(reader, k))
         for msg in found["warnings"]:
             print(f"warning: {msg}", file=sys.stderr)
-    return rates, accels, fs
+    return rates, accels, fs, read_temperature(a, log)
+
+
+def temperature_reader(a) -> dict:
+    """The reader keys of --temperature-column / --temperature-topic (a bag's is a topic, any
+    other log's a column); DataError for the one the format has not."""
+    col, topic = getattr(a, "temperature_column", None), getattr(a, "temperature_topic", None)
+    if col is not None and a.format == "rosbag":
+        raise DataError(f"{a.input}: a ROS bag's temperature is a topic: give --temperature-topic, "
+                        "not --temperature-column")
+    if topic is not None and a.format != "rosbag":
+        raise DataError(f"{a.input}: --temperature-topic is for ROS bags; a {a.format} log's temperature is "
+                        "a --temperature-column")
+    if getattr(a, "temperature_compensate", False) and col is None and topic is None:
+        raise DataError(f"{a.input}: --temperature-compensate needs --temperature-column (or, for a bag, "
+                        "--temperature-topic)")
+    return {"temperature_column": column_spec(col), "temperature_topic": topic}
+
+
+def read_temperature(a, log: dict) -> np.ndarray | None:
+    """The log's temperature in degC (None without one): its unit --temperature-unit checked
+    against the values (:func:`temperature.temperature_unit`); a DataError names the file and
+    the column or topic."""
+    if "temperature" not in log:
+        return None
+    where = (f"temperature topic {a.temperature_topic}" if a.format == "rosbag"
+             else f"temperature column {a.temperature_column}")
+    try:
+        unit = temperature.temperature_unit(log["temperature"], a.temperature_unit)
+    except ValueError as e:
+        raise DataError(f"{a.input}: {where}: {e}") from None
+    t = temperature.to_degc(log["temperature"], unit)
+    print(f"{a.input}: {where}: {unit}, {t.min():.4g} to {t.max():.4g} degC")
+    return t
+
+
+def thermal_stage(a, rates: dict, accels: dict, temp_degc: np.ndarray, fs: float, cfg: dict, stages):
+    """Each axis's bias against temperature (:func:`thermal.fit_axes`; its table and figure by
+    file name) and, with --temperature-compensate, the axes with it removed and the Allan
+    analysis of the axes as read (for temperature_compensation.csv). Returns (rates, accels,
+    files, before: {(sensor, axis): result}, empty without compensation)."""
+    series = {("gyro", ax): y for ax, y in rates.items()} | {("accel", ax): y for ax, y in accels.items()}
+    try:
+        fits = thermal.fit_axes(series, temp_degc, fs)
+    except ValueError as e:
+        raise DataError(f"{a.input}: temperature fit: {e}") from None
+    for (sensor, axis), f in fits.items():
+        to_b, unit = sensors.FACTOR[sensor]["B"], sensors.UNITS[sensor]["B"]
+        print(f"{a.input}: {'gyro' if sensor == 'gyro' else 'accelerometer'} axis {axis}: bias against "
+              f"temperature, order {f['order']}: {f['change'] * to_b:+.4g} {unit} from "
+              f"{f['t_min_degc']:.4g} to {f['t_max_degc']:.4g} degC "
+              f"[{f['change_lo'] * to_b:+.4g}, {f['change_hi'] * to_b:+.4g}]")
+    files = {"temperature_model.csv": thermal.temperature_table(fits),
+             "temperature_model.png": thermal.temperature_figure(
+                 series, temp_degc, fits, f"Bias against temperature{f', {a.sensor}' if a.sensor else ''}")}
+    if not a.temperature_compensate:
+        return rates, accels, files, {}
+    before = {}
+    for (sensor, axis), y in series.items():
+        stages.step(f"characterize: {sensor} axis {axis}, Allan analysis before the thermal compensation")
+        try:
+            before[(sensor, axis)] = (characterize.characterize({axis: y}, fs, cfg)[axis] if sensor == "gyro"
+                                      else characterize.accel_noise(y, fs, cfg))
+        except ValueError as e:
+            raise DataError(f"{a.input}: {sensor} axis {axis}: {e}") from None
+    comp = thermal.compensated(series, temp_degc, fits)
+    return ({ax: comp[("gyro", ax)] for ax in rates}, {ax: comp[("accel", ax)] for ax in accels}, files,
+            before)
+
+
+def print_compensation(table) -> None:
+    """The bias instability and Kalibr's values before and after the thermal compensation."""
+    kalibr_keys = table["quantity"].str.contains("scope_|meter_")
+    keep = ((table["method"] == "ieee952") & (table["quantity"] == "B")) | kalibr_keys
+    for _, r in table[keep].iterrows():
+        print(f"temperature compensation: {r['sensor']} axis {r['axis']}: {r['quantity']} ({r['method']}) "
+              f"{r['value_before']:.4g} -> {r['value_after']:.4g} {r['unit']} (x{r['ratio']:.3g})")
 
 
 def check_output_dir(out: Path) -> None:
@@ -209,14 +305,21 @@ def run(a) -> None:
             gmwm.parse_model(a.noise_model)
         except ValueError as e:
             raise DataError(f"--noise-model: {e}") from None
-    rates, accels, fs = read_sensors(a)
+    rates, accels, fs, temp_degc = read_sensors(a)
     band_s = band(a, fs)
+    if not 0 < a.plan_precision < 1:
+        raise DataError(f"--plan-precision: a relative half-width between 0 and 1, not {a.plan_precision:g}")
     out = Path(a.output_dir)
     check_output_dir(out)  # before the work, which can take minutes
     n = next(iter(rates.values())).size
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
-    with progress.Stages(2 * len(rates) + 2 * len(accels) + 2, n, a.quiet) as stages:
+    thermal_steps = (1 + (len(rates) + len(accels)) * a.temperature_compensate) * (temp_degc is not None)
+    with progress.Stages(2 * len(rates) + 2 * len(accels) + 2 + thermal_steps, n, a.quiet) as stages:
+        thermal_files, before = {}, {}
+        if temp_degc is not None:
+            stages.step("characterize: bias against temperature")
+            rates, accels, thermal_files, before = thermal_stage(a, rates, accels, temp_degc, fs, cfg, stages)
         results, gm, acc, acc_gm = {}, {}, {}, {}
         for axis, y in rates.items():  # characterize.characterize, one axis a stage
             stages.step(f"characterize: axis {axis}, Allan deviation and noise terms ({n} samples)")
@@ -244,6 +347,13 @@ def run(a) -> None:
                                     f"{r['tau_s'][-1]:.3g} s)")
         files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None,
                                      gm, acc, acc_gm, band_s)
+        by_sensor = {("gyro", ax): r for ax, r in results.items()} | {("accel", ax): r
+                                                                      for ax, r in acc.items()}
+        plan = planning.plan_table(by_sensor, fs, a.plan_precision,
+                                   characterize.ALLAN_DEFAULTS["max_tau_fraction"])
+        files |= thermal_files | {"record_plan.csv": plan}
+        if before:
+            files["temperature_compensation.csv"] = thermal.compensation_table(before, by_sensor, fs, band_s)
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)
@@ -261,5 +371,9 @@ def run(a) -> None:
             gm_notes = characterize.gmwm_notes(fits[axis]) if axis in fits else []
             for note in characterize.short_record_notes(r, fs) + gm_notes:
                 print(f"warning: {a.input}: {name} {axis}: {note}", file=sys.stderr)
+    for line in planning.plan_lines(plan, a.plan):
+        print(f"plan: {line}")
+    if before:
+        print_compensation(files["temperature_compensation.csv"])
     print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

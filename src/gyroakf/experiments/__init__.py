@@ -31,11 +31,22 @@ paper_runs
     5 and 8), changing rate (Figs. 6-7) and the Allan analysis of the long runs (Fig. 9).
     Public: ratios, constant_rate, changing_rate, summary, adev_ratios,
     allan_analysis
+planning
+    How long to record, from a short log: for each axis the record length at which its noise
+    density N, bias instability B and random walk K (Kalibr's two keys among them) are read
+    to a stated precision (:mod:`gyroakf.noise.record_plan`), planned from the terms the log
+    shows.
+    Public: model_terms, plan_table, plan_lines
 plotting
     One figure style for every figure, and the paper's figures as functions.
     Public: figure, fig1_variance_model, fig4_residual_variance, envelope, filtered_series,
     changing_rate, changing_rate_error, per_log, sensitivity, fig9_allan, baselines,
     tradeoff, monte_carlo, paper_against_ours, allan_slopes, wavelet_variance
+thermal
+    The thermal bias of a static log: each axis's bias against the sensor's temperature
+    (:mod:`gyroakf.noise.temperature`), its table and figure, and how removing it changes
+    the noise terms and Kalibr's values.
+    Public: fit_axes, compensated, temperature_table, temperature_figure, compensation_table
 tradeoff
     The noise-versus-lag trade-off: every filter family swept over its own knob.
     Public: log_grid, knob_grid, setting_label, apply, prepare_runs, measure, sweep,

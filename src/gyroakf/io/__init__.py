@@ -38,8 +38,8 @@ quality
     change_indices, hold_period, quantisation_step, time_gaps, quality_row, quality_warnings
 readers
     Gyro log readers, one per file format, behind :func:`read_log`.
-    Public: read_log, sample_place, stamp_rate, gyro_columns, accel_columns, read_delimited,
-    read_euroc, read_npy, read_rosbag, column_spec
+    Public: read_log, has_temperature, sample_place, stamp_rate, gyro_columns, accel_columns,
+    read_delimited, read_euroc, read_npy, read_rosbag, column_spec
 results
     Result files, written atomically (a killed writer leaves no half-written file), and read
     back.

@@ -63,6 +63,9 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     :func:`gyroakf.io.checks.accel_unit`); delimited and npy logs name one
     ``reader['accel_column']`` per axis, EuRoC reads ``a_RS_S_<a>``, bags
     ``linear_acceleration.<a>``.
+    ``reader['temperature_column']`` (delimited, EuRoC-layout and npy logs) or
+    ``reader['temperature_topic']`` (bags: ``sensor_msgs/Temperature``, interpolated onto the
+    IMU's stamps): the sensor's temperature, returned as ``temperature`` in the file's unit.
     ``window``: (t_start_s, t_end_s), either None: only the samples with t_start_s <= t <
     t_end_s are returned, and the time stamps, gaps and jitter are judged on them alone (a
     gap outside a log's window is none of its business); ``first_sample`` is then the index
@@ -75,7 +78,9 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
         raise DataError(f"{path}: axis {axis} is not among the axes read ({', '.join(axes)})")
     accel_axes = list(reader.get("accel_axes") or [])
     t, gyro, ref, unit, first_line = READERS[fmt](path, reader, gyro_unit, reference, axes)
-    accel, gyro = gyro[:, len(axes):], gyro[:, :len(axes)]  # readers append the accel columns
+    if has_temperature(reader):  # readers append the accel columns, then the temperature
+        temperature, gyro = gyro[:, -1], gyro[:, :-1]
+    accel, gyro = gyro[:, len(axes):], gyro[:, :len(axes)]
     if unit == "rps":
         gyro = gyro / RPS_PER_DPS
     n = gyro.shape[0]
@@ -92,6 +97,7 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
         keep = window_mask(t, *window)
         first = int(np.argmax(keep)) if keep.any() else 0
         t, gyro, accel = t[keep], gyro[keep], accel[keep]
+        temperature = temperature[keep] if has_temperature(reader) else None
         ref = None if ref is None else ref[keep]
         if gyro.shape[0] < min_samples:
             raise DataError(f"{path}: {gyro.shape[0]} samples in t_start_s..t_end_s = "
@@ -108,9 +114,17 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     if accel_axes:
         out |= {f"accel_{a}": accel[:, i] for i, a in enumerate(accel_axes)}
         out["accel_unit"] = ACCEL_UNIT.get(fmt, reader.get("accel_unit", "auto"))
+    if has_temperature(reader):
+        out["temperature"] = temperature
     if ref is not None:
         out["ref_dps"] = ref
     return out
+
+
+def has_temperature(reader: dict) -> bool:
+    """Whether the reader names a temperature column (or, for a bag, topic)."""
+    key = "temperature_topic" if reader.get("format") == "rosbag" else "temperature_column"
+    return reader.get(key) is not None
 
 
 def sample_place(reader: dict, index: int) -> str:
@@ -163,6 +177,8 @@ def read_delimited(path: Path, reader: dict, gyro_unit: str, reference: dict | N
     accel_axes = list(reader.get("accel_axes") or [])
     specs = gyro_columns(path, reader["gyro_column"], axes) + accel_columns(path, reader, accel_axes)
     roles = (["gyro"] if len(axes) == 1 else [f"gyro {a}" for a in axes]) + [f"accel {a}" for a in accel_axes]
+    if has_temperature(reader):
+        specs, roles = specs + [reader["temperature_column"]], roles + ["temperature"]
     df, first_line = _read_table(path, reader)
     header = reader.get("header", True)
     used = list(zip(specs, roles)) + (
@@ -199,6 +215,7 @@ def read_npy(path: Path, reader: dict, gyro_unit: str, reference: dict | None, a
     """NumPy .npy array, memory-mapped; time implied by the sample rate."""
     cols = gyro_columns(path, reader.get("gyro_column", 0), axes)
     cols += accel_columns(path, reader, list(reader.get("accel_axes") or []))
+    cols += [reader["temperature_column"]] if has_temperature(reader) else []
     parts = [_read_npy(path, {**reader, "gyro_column": c}) for c in cols]
     gyro = parts[0][:, None] if len(parts) == 1 else np.column_stack(parts)  # one axis: still mapped
     return None, gyro, None, gyro_unit, 1
@@ -206,7 +223,8 @@ def read_npy(path: Path, reader: dict, gyro_unit: str, reference: dict | None, a
 
 def read_rosbag(path: Path, reader: dict, gyro_unit: str, reference: dict | None, axes: list[str]):
     """ROS 1 bag or ROS 2 bag folder of sensor_msgs/Imu; rates in rad/s."""
-    t, gyro = _read_rosbag(path, reader.get("topic"), axes, list(reader.get("accel_axes") or []))
+    t, gyro = _read_rosbag(path, reader.get("topic"), axes, list(reader.get("accel_axes") or []),
+                           reader.get("temperature_topic"))
     return t, gyro, None, "rps", 1
 
 
@@ -366,10 +384,13 @@ def _pick(df: pd.DataFrame, spec, role: str, path, header: bool) -> pd.Series:
     return df[spec]
 
 
-def _read_rosbag(path: Path, topic: str | None, axes: list[str],
-                 accel_axes: list[str]) -> tuple[np.ndarray, np.ndarray]:
+def _read_rosbag(path: Path, topic: str | None, axes: list[str], accel_axes: list[str],
+                 temperature_topic: str | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Header stamps (s, from the first) and angular_velocity.<axis> (rad/s, a column per
-    axis), then linear_acceleration.<axis> (m/s^2) of ``accel_axes``, of Imu messages, in one pass."""
+    axis), then linear_acceleration.<axis> (m/s^2) of ``accel_axes``, of Imu messages, in one
+    pass; with ``temperature_topic`` a last column, its sensor_msgs/Temperature messages'
+    temperature linearly interpolated at the Imu stamps (held at the first and last reading
+    outside them)."""
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
@@ -384,10 +405,22 @@ def _read_rosbag(path: Path, topic: str | None, axes: list[str],
             if not conns[0].msgtype.endswith("Imu"):
                 raise DataError(f"{path}: topic '{topic}' has type {conns[0].msgtype}, "
                                 "not sensor_msgs/Imu")
-            stamps, rates = [], []
-            for conn, _, raw in bag.messages(connections=conns):
+            temp_conns = [c for c in bag.connections if c.topic == temperature_topic]
+            if temperature_topic is not None and not temp_conns:
+                topics = ", ".join(sorted({c.topic for c in bag.connections}))
+                raise DataError(f"{path}: no temperature topic '{temperature_topic}' (topics: {topics})")
+            if temp_conns and not temp_conns[0].msgtype.endswith("Temperature"):
+                raise DataError(f"{path}: topic '{temperature_topic}' has type {temp_conns[0].msgtype}, "
+                                "not sensor_msgs/Temperature")
+            stamps, rates, temp_stamps, temps = [], [], [], []
+            for conn, _, raw in bag.messages(connections=conns + temp_conns):
                 msg = bag.deserialize(raw, conn.msgtype)
-                stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
+                ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+                if conn.topic == temperature_topic:
+                    temp_stamps.append(ns)
+                    temps.append(msg.temperature)
+                    continue
+                stamps.append(ns)
                 rates.append([getattr(msg.angular_velocity, a) for a in axes]
                              + [getattr(msg.linear_acceleration, a) for a in accel_axes])
     except DataError:
@@ -398,7 +431,17 @@ def _read_rosbag(path: Path, topic: str | None, axes: list[str],
         raise DataError(f"{path}: topic '{topic}' has no messages")
     ns = np.asarray(stamps, dtype=np.int64)
     width = len(axes) + len(accel_axes)
-    return (ns - ns[0]).astype(float) * 1e-9, np.asarray(rates, dtype=float).reshape(len(rates), width)
+    values = np.asarray(rates, dtype=float).reshape(len(rates), width)
+    if temperature_topic is not None:
+        if len(temps) < 2:
+            raise DataError(f"{path}: temperature topic '{temperature_topic}' has {len(temps)} message(s): "
+                            "at least 2 are needed to interpolate it onto the Imu stamps")
+        order = np.argsort(temp_stamps, kind="stable")
+        t_ns = np.asarray(temp_stamps, dtype=np.int64)[order]
+        values = np.column_stack([values, np.interp((ns - ns[0]).astype(float),
+                                                    (t_ns - ns[0]).astype(float),
+                                                    np.asarray(temps, dtype=float)[order])])
+    return (ns - ns[0]).astype(float) * 1e-9, values
 
 
 def _numeric(s: pd.Series, path, role: str, first_line: int) -> np.ndarray:

@@ -35,6 +35,10 @@ kalibr
     Kalibr / allan_variance_ros ``imu.yaml`` from the IEEE 952 noise terms.
     Public: noise_density_rps_rthz, random_walk_rps2_rthz, to_kalibr, upper_bound,
     pick_term, bounding_model, band_taus, gmwm_term, kalibr_table, imu_yaml
+record_plan
+    How long to record: the record length at which each IEEE 952 term is read to a stated
+    precision, from the terms a shorter record shows.
+    Public: shares, reading_tau, relative_half_width, edf_needed, record_samples, plan_term
 robust_wv
     Robust Haar wavelet variance: a Huber-type M-estimator of each scale's variance from the
     wavelet coefficients (the robust GMWM of Guerrier, Molinari, Victoria-Feser and
@@ -44,6 +48,12 @@ sensors
     The sensors of an IMU (gyroscope, accelerometer) and the units their IEEE 952 terms are
     reported in.
     Public: relabel, rename_arrays
+temperature
+    The bias of a static log against its temperature: a polynomial fit whose intervals
+    respect the sensor's coloured noise, the choice of its order, and its removal.
+    Public: temperature_unit, to_degc, block_means, design, noise_draws, residual_basis,
+    noise_model, coefficient_draws, select_order, fit_bias_temperature, thermal_bias,
+    compensate
 timeseries
     Differencing, stationarity tests, AR order selection and the ARIMA state model.
     Public: adf_test, mackinnon_p, kpss_test, stationarity_tests, choose_d, overall_d,
