@@ -20,8 +20,10 @@ the record needed is the shortest n with::
 
 A random walk read at taus several times its crossover with the flicker floor, with the few
 degrees of freedom a random walk's ADEV has at long taus (edf ~ r / 1.08 for r = record /
-tau), needs a record tens of times longer than those taus. The plan is for one tau: the IEEE
-952 reading fits a line through several, and reads a little better than planned.
+tau), needs a record tens of times longer than those taus. The plan is for the ADEV at one
+tau: N's IEEE 952 reading fits a line through many and reads better than planned; B's
+reading is the curve's minimum over noisy taus, which spreads about twice as much as the ADEV
+at the planned tau (benchmarks/temperature_plan_bench.py).
 """
 
 from __future__ import annotations
