@@ -5,6 +5,7 @@ The report's heading and first figure are inside the first window at 1400x1000 a
 (``{{``), an unrendered role (``:func:``), an eaten ``results/<name>/`` (``results/ /``)
 or an option typeset with an en dash; every image loads; nothing is fetched from the
 network. Without a browser the checks fail, saying how to install one."""
+import os
 import shutil
 import subprocess
 import sys
@@ -82,7 +83,9 @@ def docs_html(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def report_html():
-    path = ROOT / "results" / "report.html"
+    """``results/report.html`` of this tree, or the report GYROAKF_REPORT names (a run of
+    another clone: only read)."""
+    path = Path(os.environ.get("GYROAKF_REPORT") or ROOT / "results" / "report.html")
     if not path.exists():
         pytest.fail(f"no finished run's report ({path}): run `make` first", pytrace=False)
     return path

@@ -88,3 +88,21 @@ def test_docs_build_without_warnings(tmp_path):
     assert "time_tick_s" in ref and "bootstrap_replicas" in ref
     assert "without outputs" in (html / "notebooks.html").read_text()  # no results/ in the copy
     assert len(list((html / "_generated" / "api").glob("gyroakf.*.html"))) > 40
+
+
+def test_api_pages_show_the_entry_points_first_and_each_function_before_its_helpers():
+    """A module's API page: the subpackage's "Start here" functions first, then every
+    function before the functions of its module it calls (tests/test_doctests.py checks
+    that those functions have examples)."""
+    order = [name for name, _ in gyroakf_docs.page_order("gyroakf.filters.kalman", ["kf_and_akf"])]
+    assert order[0] == "kf_and_akf"
+    assert order.index("run_filter") < order.index("kf_core")  # run_filter calls kf_core
+    steps = [name for name, _ in gyroakf_docs.page_order("gyroakf.filters.steps", [])]
+    assert steps.index("update_and_record") < steps.index("store_matrix")
+    from gyroakf.filters import kalman
+
+    assert sorted(order) == sorted(n for n in vars(kalman) if not n.startswith("_")
+                                   and getattr(getattr(kalman, n), "__module__", "") == kalman.__name__)
+    page = gyroakf_docs.module_page("gyroakf.filters.kalman", "filters", "filters", ["kf_and_akf"])
+    assert page.index(".. autofunction:: gyroakf.filters.kalman.kf_and_akf") < \
+        page.index(".. autofunction:: gyroakf.filters.kalman.kf_core")

@@ -5,9 +5,13 @@ import importlib
 
 import pytest
 
-MODULES = ["gyroakf.noise.variance", "gyroakf.noise.timeseries", "gyroakf.noise.allan",
-           "gyroakf.filters.kalman", "gyroakf.experiments.characterize", "gyroakf.experiments.plotting",
-           "gyroakf.report.pages"]
+MODULES = ["gyroakf.common.paper", "gyroakf.common.schemas", "gyroakf.io.readers",
+           "gyroakf.io.calibration", "gyroakf.noise.variance", "gyroakf.noise.timeseries",
+           "gyroakf.noise.allan", "gyroakf.noise.ieee952", "gyroakf.noise.wavelet",
+           "gyroakf.filters.kalman", "gyroakf.filters.sage_husa", "gyroakf.filters.lowpass",
+           "gyroakf.experiments.characterize", "gyroakf.experiments.metrics",
+           "gyroakf.experiments.plotting", "gyroakf.report.pages", "gyroakf.report.markdown",
+           "gyroakf.pipeline.codedeps", "gyroakf.cli.main"]
 
 
 @pytest.mark.parametrize("name", MODULES)
@@ -27,3 +31,22 @@ def test_every_module_with_examples_is_run():
     found = {"gyroakf." + ".".join(f.relative_to(pkg).with_suffix("").parts)
              for f in pkg.rglob("*.py") if ">>> " in f.read_text(encoding="utf-8")}
     assert found <= set(MODULES), sorted(found - set(MODULES))
+
+
+@pytest.mark.parametrize("sub", __import__("gyroakf").SUBPACKAGES)
+def test_each_subpackage_names_where_to_start_and_each_has_an_example(sub):
+    """The functions a subpackage's docstring lists under "Start here:" (the first on their
+    API pages, docs/_ext/gyroakf_docs.py) exist and have an Examples section that runs."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "docs" / "_ext"))
+    from gyroakf_docs import entry_points
+
+    starts = entry_points(sub)
+    assert starts, f"gyroakf.{sub} lists no function under 'Start here:'"
+    for name, _ in starts:
+        module, _, func = name.rpartition(".")
+        doc = getattr(importlib.import_module(module), func).__doc__ or ""
+        assert "Examples\n    --------" in doc and ">>> " in doc, f"{name}: no Examples section"
+        assert module in MODULES, f"{module} (of {name}) is not in MODULES"

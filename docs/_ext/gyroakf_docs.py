@@ -15,6 +15,7 @@ starts, so that they cannot drift from what they describe:
 from __future__ import annotations
 
 import argparse
+import ast
 import importlib
 import json
 import re
@@ -124,7 +125,7 @@ def schema_reference(schema_file: Path) -> str:
         for p, t, d, r, desc in rows:
             facts = "; ".join(x for x in (t, f"default {d}" if d else "", "required" if r else "") if x)
             text = f"{desc} " if desc else ""
-            lines.append(f"| `{p}` | {_cell(text)}*{_cell(facts)}* |")
+            lines.append(f"| `{p}` | {_cell(text)}*({_cell(facts)})* |")
         lines.append("")
     return "\n".join(lines) + "\n"
 
@@ -184,9 +185,67 @@ def _summary(sub: str) -> tuple[str, str, str]:
     return title, summary.rstrip("."), " ".join(doc[1].split()) if len(doc) > 1 else ""
 
 
+def entry_points(sub: str) -> list[tuple[str, str]]:
+    """(dotted name, what it does) of the functions a subpackage's docstring lists under
+    "Start here:", one ``- :func:`gyroakf.x.y.f`: what`` item each (which may wrap)."""
+    doc = importlib.import_module(f"gyroakf.{sub}").__doc__ or ""
+    _, found, rest = doc.partition("\nStart here:\n")
+    if not found:
+        return []
+    items = rest.strip().split("\n\n")[0].split("\n- ")
+    out = []
+    for item in items:
+        m = re.fullmatch(r"-?\s*:func:`~?([\w.]+)`: (.*)", " ".join(item.split()))
+        if m is None:
+            raise ValueError(f"gyroakf.{sub}'s 'Start here:' item is not '- :func:`name`: what': {item!r}")
+        out.append((m[1], m[2]))
+    return out
+
+
+def page_order(module: str, first: list[str]) -> list[tuple[str, str]]:
+    """(name, "function" or "class") of a module's public functions and classes as its page
+    shows them: the listed entry points ``first``, then every other one before the
+    functions of the module it calls (by the longest chain of calls from a function no
+    other calls), ties in the order of the source."""
+    source = Path(importlib.import_module(module).__file__).read_text(encoding="utf-8")
+    defs = [n for n in ast.parse(source).body
+            if isinstance(n, ast.FunctionDef | ast.ClassDef) and not n.name.startswith("_")]
+    names = [n.name for n in defs]
+    callers = {f: [] for f in names}
+    for n in defs:
+        for used in {x.id for x in ast.walk(n) if isinstance(x, ast.Name)} & set(names) - {n.name}:
+            callers[used].append(n.name)
+    depth: dict[str, int] = {}
+
+    def level(f: str, seen: frozenset = frozenset()) -> int:
+        if f not in depth:  # a call cycle (recursion through two functions) counts once
+            depth[f] = 1 + max((level(c, seen | {f}) for c in callers[f] if c not in seen | {f}),
+                               default=-1)
+        return depth[f]
+
+    rest = sorted((f for f in names if f not in first), key=lambda f: (level(f), names.index(f)))
+    kinds = {n.name: "class" if isinstance(n, ast.ClassDef) else "function" for n in defs}
+    return [(f, kinds[f]) for f in [f for f in first if f in kinds] + rest]
+
+
+def module_page(mod: str, sub: str, summary: str, first: list[str]) -> str:
+    """One module's API page: its docstring, then its functions in :func:`page_order`."""
+    out = [f"# `{mod}`", "", f"In `gyroakf.{sub}`: {summary}.", "", "```{eval-rst}",
+           f".. automodule:: {mod}", "", "```", ""]
+    order = page_order(mod, first)
+    if order:
+        lead = "The functions to start with first, then" if first else "Each function comes"
+        out += ["## Functions", "",
+                f"{lead} each function before the ones of this module it calls.", "", "```{eval-rst}"]
+        for name, kind in order:
+            out += [f".. auto{kind}:: {mod}.{name}"] + (["   :members:"] if kind == "class" else []) + [""]
+        out += ["```", ""]
+    return "\n".join(out)
+
+
 def api_reference() -> str:
-    """The API page's body (a section per subpackage: what it is for and a table of its
-    modules) and one autodoc page per module."""
+    """The API page's body (a section per subpackage: what it is for, the functions to
+    start with, and a table of its modules) and one autodoc page per module."""
     import gyroakf
 
     pages = OUT / "api"
@@ -194,15 +253,19 @@ def api_reference() -> str:
     out = []
     for sub in gyroakf.SUBPACKAGES:
         title, summary, what = _summary(sub)
-        out += [f"## `gyroakf.{sub}`: {title.lower()}", "", _plain(what), "",
-                "| module | what it does |", "|---|---|"]
+        starts = entry_points(sub)
+        out += [f"## `gyroakf.{sub}`: {title.lower()}", "", _plain(what), ""]
+        if starts:
+            items = [f"- {{py:func}}`{name.split('.', 2)[2]} <{name}>`: {_plain(text).replace('``', '`')}"
+                     for name, text in starts]
+            out += ["Start here:", ""] + items + [""]
+        out += ["| module | what it does |", "|---|---|"]
         mods = [f"gyroakf.{sub}.{m}" for m in _modules(sub)]
         for mod in mods:
             first = _first_paragraph(importlib.import_module(mod).__doc__)
             out.append(f"| [`{mod}`](_generated/api/{mod}) | {_cell(_plain(first))} |")
-            _write(pages / f"{mod}.md",
-                   f"# `{mod}`\n\nIn `gyroakf.{sub}`: {summary}.\n\n"
-                   f"```{{eval-rst}}\n.. automodule:: {mod}\n   :members:\n```\n")
+            mine = [n.rpartition(".")[2] for n, _ in starts if n.rpartition(".")[0] == mod]
+            _write(pages / f"{mod}.md", module_page(mod, sub, summary, mine))
         out += ["", "```{toctree}", ":hidden:", ""] + [f"_generated/api/{m}" for m in mods] + ["```", ""]
     return "\n".join(out)
 

@@ -3,6 +3,10 @@
 The parser of ``gyroakf`` (``python -m gyroakf``), one module per command (``gyroakf
 filter``, ``gyroakf characterize``), and the progress display of their long work.
 
+Start here:
+
+- :func:`gyroakf.cli.main.main`: the ``gyroakf`` command, called from Python.
+
 Modules, each with its public functions:
 
 characterize

@@ -104,6 +104,22 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """``gyroakf`` with the arguments ``argv`` (default: the command line's): 0 on success;
+    on bad input one line ``error: ...`` on stderr and 1, with no output written.
+
+    Examples
+    --------
+    ``gyroakf characterize`` of a file that is not there:
+
+    >>> import contextlib, sys, tempfile
+    >>> out = tempfile.mkdtemp()
+    >>> with contextlib.redirect_stderr(sys.stdout):
+    ...     status = main(["characterize", "--input", "no_such.csv", "--fs", "100",
+    ...                    "--output-dir", f"{out}/imu"])
+    error: no_such.csv: file not found
+    >>> status
+    1
+    """
     a = build_parser().parse_args(argv)
     try:
         (characterize.run if a.command == "characterize" else filter_command)(a)

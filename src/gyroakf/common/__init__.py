@@ -4,6 +4,12 @@ What every other subpackage stands on: units, the one error type for bad input, 
 report names each filter, the schemas' defaults, the paper's printed numbers, the
 compiled-code cache and the chi-square quantile of the confidence intervals.
 
+Start here:
+
+- :func:`gyroakf.common.paper.numbers`: every number the paper prints, as data.
+- :func:`gyroakf.common.schemas.defaults`: the defaults of a config section, as the pipeline
+  fills them in.
+
 Modules, each with its public functions:
 
 chisquare

@@ -57,7 +57,19 @@ def printed(x) -> str:
 
 
 def numbers() -> dict:
-    """Every number the paper reports (a fresh copy: callers may modify it)."""
+    """Every number the paper reports (a fresh copy: callers may modify it).
+
+    Examples
+    --------
+    Table 1's first rows, and the paper's KF / raw variance ratio at 40 deg/s (Table 2):
+
+    >>> n = numbers()
+    >>> n["table1_variance"][:2]
+    [{'rate_dps': -150, 'variance': 0.0456}, {'rate_dps': -120, 'variance': 0.0359}]
+    >>> t2 = n["constant_rate_40dps"]
+    >>> t2["raw_variance"], t2["kf_variance"], t2["printed_percent"]["kf_over_raw"]
+    (0.0267, 0.0084, '31.5%')
+    """
     return copy.deepcopy(_load())
 
 

@@ -26,7 +26,13 @@ def _load(name: str) -> dict:
 
 
 def defaults(section: str, schema: str = "config.schema.yaml") -> dict:
-    """{key: default} of the properties of one top-level ``section`` of a schema."""
+    """{key: default} of the properties of one top-level ``section`` of a schema.
+
+    Examples
+    --------
+    >>> defaults("filter")["model_sources"]
+    ['fitted', 'paper', 'gmwm']
+    """
     props = _load(schema)["properties"][section]["properties"]
     return {k: v["default"] for k, v in props.items() if "default" in v}
 

@@ -4,6 +4,15 @@ The paper's experiments as stage functions (Table 2, Figs. 5-9), the measures sh
 and filtered series, the noise-versus-lag trade-off, bootstrap intervals, Monte Carlo
 replicates, the noise characterisation of a static log, and the figures.
 
+Start here:
+
+- :func:`gyroakf.experiments.characterize.characterize`: the noise terms and Kalibr values of a
+  static log, every axis.
+- :func:`gyroakf.experiments.metrics.estimate_lag`: the delay of a filtered series behind its
+  reference.
+- :func:`gyroakf.experiments.plotting.paper_against_ours`: the paper's ratios beside the run's,
+  with intervals.
+
 Modules, each with its public functions:
 
 bootstrap

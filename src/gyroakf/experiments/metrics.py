@@ -35,7 +35,15 @@ def variance_variants(y: np.ndarray, window: int) -> dict:
 def estimate_lag(y: np.ndarray, ref: np.ndarray, max_lag: int) -> float:
     """Delay of y behind ref in samples: the integer lag L in [-max_lag, max_lag] that
     minimises var(y - ref delayed by L) (the peak of their cross-covariance, without the
-    shrinking-overlap bias of a raw correlation sum), refined by a parabola."""
+    shrinking-overlap bias of a raw correlation sum), refined by a parabola.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ref = np.sin(np.arange(2000) / 50.0)
+    >>> round(estimate_lag(np.roll(ref, 7), ref, max_lag=20), 2)
+    7.01
+    """
     max_lag = min(int(max_lag), y.size - 1)
     lags = np.arange(-max_lag, max_lag + 1)
     cost = lag_costs(y, ref, max_lag)

@@ -330,6 +330,8 @@ def paper_against_ours(points: list[dict], level: float | None, title: str):
     fraction; None: no interval). ``points``: ``{"label", "paper", "ours": {source:
     (estimate, lo, hi)}}`` (:func:`gyroakf.report.pages.ratio_points`).
 
+    Examples
+    --------
     >>> fig = paper_against_ours([{"label": "Table 2: KF / raw", "paper": 0.315,
     ...                            "ours": {"fitted": (0.34, 0.33, 0.35)}}], 0.9, "Table 2")
     >>> [t.get_text() for t in fig.axes[0].get_yticklabels()]

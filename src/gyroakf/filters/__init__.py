@@ -5,6 +5,12 @@ model, and the baselines run on the same experiments (Sage-Husa, IAE, variationa
 RTS smoother, low-pass filters, the A-KF with maximum-likelihood noise). Every compiled
 filter calls the per-sample steps of ``steps``.
 
+Start here:
+
+- :func:`gyroakf.filters.kalman.kf_and_akf`: the paper's KF and A-KF (Eq. 5-8) on a log.
+- :func:`gyroakf.filters.sage_husa.sage_husa`: an adaptive-R baseline on the same state model.
+- :func:`gyroakf.filters.lowpass.first_order_lowpass`: the plain low-pass filter of a given lag.
+
 Modules, each with its public functions:
 
 gmwm_kf

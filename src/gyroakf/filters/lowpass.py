@@ -14,6 +14,16 @@ def first_order_lowpass(z, alpha):
         y_0 = z_0,    y_k = y_{k-1} + alpha (z_k - y_{k-1}),   0 < alpha <= 1
 
     On a ramp it lags by (1 - alpha) / alpha samples in steady state.
+
+    Examples
+    --------
+    The filter of a 20-sample lag (:func:`lowpass_alpha_for_lag`) on a ramp:
+
+    >>> import numpy as np
+    >>> alpha = lowpass_alpha_for_lag(20.0)
+    >>> ramp = np.arange(1000.0)
+    >>> round(alpha, 4), round(float(ramp[-1] - first_order_lowpass(ramp, alpha)[-1]), 2)
+    (0.0476, 20.0)
     """
     if not 0.0 < alpha <= 1.0:
         raise ValueError("alpha must be in (0, 1]")

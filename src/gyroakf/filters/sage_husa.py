@@ -43,6 +43,19 @@ def sage_husa(z, coeffs, q, r0, p0, b=0.97, r_min_dps2=1e-8, store_cov=False):
 
     Parameters: z (deg/s), coeffs Phi_1..Phi_m, q (deg/s)^2, r0 (deg/s)^2, p0 (P_{-1} = p0 I),
     0 < b < 1. Returns (estimate_dps, r_dps2[, P history (n, m, m) if ``store_cov``]).
+
+    Examples
+    --------
+    The paper's ARIMA(3,1,0) state model on 60 s of white noise of variance 0.0256
+    (deg/s)^2 at 40 deg/s and 100 Hz:
+
+    >>> import numpy as np
+    >>> from gyroakf.noise import timeseries
+    >>> m = timeseries.paper_model()
+    >>> z = 40 + 0.16 * np.random.default_rng(0).standard_normal(6000)
+    >>> estimate, r_k = sage_husa(z, m["arima"], m["q"], 0.0256, 0.0256)
+    >>> round(float(np.var(estimate[100:]) / np.var(z)), 2), round(float(r_k[-1]), 4)
+    (0.17, 0.0133)
     """
     if not 0.0 < b < 1.0:
         raise ValueError("forgetting factor b must be in (0, 1)")

@@ -4,6 +4,12 @@ Reading, checking and cleaning the gyro logs, the dataset manifests and config f
 up-front check of every log, calibration against a reference rate, the simulated default
 dataset, and the result files every stage writes.
 
+Start here:
+
+- :func:`gyroakf.io.readers.read_log`: one gyro log (CSV, EuRoC, ROS bag, npy) into arrays, in
+  deg/s.
+- :func:`gyroakf.io.calibration.fit_calibration`: bias and scale of a gyro against a reference rate.
+
 Modules, each with its public functions:
 
 calibration

@@ -66,6 +66,17 @@ def fit_calibration(gyro_dps: np.ndarray, ref_dps: np.ndarray, hac_lags: int | N
     beta = (X'X)^-1 X'y with X = [1, w];  Cov(beta) from :func:`hac_covariance` (Newey-West).
     Returns bias_dps, scale, sign, their standard errors (bias_se_dps, scale_se),
     residual_var_dps2, n, hac_lags and ref_span_dps (max - min of the reference).
+
+    Examples
+    --------
+    A gyro with a bias of 0.3 deg/s and a scale of 1.01 on four rate-table plateaus:
+
+    >>> import numpy as np
+    >>> ref = np.repeat([-40.0, -20.0, 20.0, 40.0], 500)
+    >>> gyro = 0.3 + 1.01 * ref + 0.1 * np.random.default_rng(2).standard_normal(ref.size)
+    >>> c = fit_calibration(gyro, ref)
+    >>> round(c["bias_dps"], 2), round(c["scale"], 3), c["sign"]
+    (0.29, 1.01, 1)
     """
     y = np.asarray(gyro_dps, dtype=float)
     w = np.asarray(ref_dps, dtype=float)

@@ -4,7 +4,7 @@ updates slower than it is logged), quantisation, gaps in time.
 Sample-and-hold: a sensor that updates every h-th logged sample repeats each value h times,
 so value changes happen only on a grid of period h. Coarse quantisation also repeats values,
 but its changes fall anywhere; requiring (almost) every change on one grid separates the two.
-An AR model fitted to held data sees lags only at multiples of h (the issue's 3, 6, 9).
+An AR model fitted to held data sees lags only at multiples of h (3, 6, 9 for h = 3).
 """
 
 from __future__ import annotations

@@ -67,6 +67,25 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
     t_end_s are returned, and the time stamps, gaps and jitter are judged on them alone (a
     gap outside a log's window is none of its business); ``first_sample`` is then the index
     in the file of the first sample kept, ``file_samples`` the file's count.
+
+    Examples
+    --------
+    A CSV log of 20 s at 100 Hz with a header, its time column in seconds:
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> path = Path(tempfile.mkdtemp()) / "log.csv"
+    >>> _ = path.write_text("t_s,rate_dps\\n" + "".join(f"{k / 100:.2f},{40 + 0.1 * (-1) ** k}\\n"
+    ...                                               for k in range(2000)))
+    >>> reader = {"delimiter": ",", "header": True, "gyro_column": "rate_dps",
+    ...           "time_column": "t_s", "time_tick_s": 1.0}
+    >>> log = read_log(path, reader, fs_hz=100.0, gyro_unit="dps", min_samples=1000)
+    >>> sorted(log), log["rate_dps"][:3].tolist(), float(log["t_s"][-1])
+    (['rate_dps', 't_s'], [40.1, 39.9, 40.1], 19.99)
+    >>> read_log(path, reader, fs_hz=100.0, gyro_unit="dps", min_samples=5000)
+    Traceback (most recent call last):
+    ...
+    gyroakf.common.errors.DataError: ...log.csv: ...
     """
     path = Path(path)
     fmt = reader.get("format", "delimited")

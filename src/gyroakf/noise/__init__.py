@@ -6,6 +6,16 @@ the IEEE 952 terms and their joint fit, the wavelet variance (classical and robu
 and Kalibr's numbers
 from them.
 
+Start here:
+
+- :func:`gyroakf.noise.variance.fit_variance_model`: the dynamic variance model V(w) (Eq. 1)
+  from Table 1's variances.
+- :func:`gyroakf.noise.timeseries.arima_model`: the ARIMA state model (Eq. 2-4) of a static log.
+- :func:`gyroakf.noise.allan.adev`: the Allan deviation with its confidence intervals.
+- :func:`gyroakf.noise.ieee952.noise_terms`: the IEEE 952 noise terms (N, K, B, ...) read off an
+  Allan deviation.
+- :func:`gyroakf.noise.wavelet.haar_wv`: the Haar wavelet variance that the GMWM fits.
+
 Modules, each with its public functions:
 
 allan

@@ -57,6 +57,20 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
     slope holds ``min_points`` taus (the ADEV still falling at the longest tau, or a sharp
     turn): the flicker floor 0.664 B lies below the ADEV at every tau, so B <= min ADEV /
     0.664 holds, but the record does not show the floor itself (lo is then 0).
+
+    Examples
+    --------
+    White noise of 0.05 deg/s at 100 Hz has N = 0.05 / sqrt(100) deg/sqrt(s) = 0.3
+    deg/sqrt(h); 1000 s of it resolve no other term:
+
+    >>> import numpy as np
+    >>> from gyroakf.noise import allan
+    >>> y = 0.05 * np.random.default_rng(1).standard_normal(100_000)
+    >>> terms = noise_terms(allan.adev(y, 100.0, allan.log_taus(y.size, 100.0)))
+    >>> round(terms["N"]["value"], 2), terms["N"]["unit"], terms["N"]["status"]
+    (0.3, 'deg/sqrt(h)', 'read')
+    >>> terms["K"]["status"], terms["B"]["status"]
+    ('not resolved', 'upper bound')
     """
     ok = a["edf"] >= min_edf
     t, d, lo, hi = (a[k][ok] for k in ("tau_s", "adev_dps", "lo_dps", "hi_dps"))

@@ -49,6 +49,18 @@ def haar_wv(y: np.ndarray, levels: int | None = None, alpha: float = 0.05) -> di
 
     Returns arrays level, tau (samples), wv, lo, hi (units of y squared), n_coef (M_j), eta;
     and alpha.
+
+    Examples
+    --------
+    White noise of variance sigma^2 has nu^2(tau) = sigma^2 / tau (:func:`wn_wv`):
+
+    >>> import numpy as np
+    >>> y = 0.05 * np.random.default_rng(1).standard_normal(100_000)
+    >>> wv = haar_wv(y, levels=4)
+    >>> wv["tau"].tolist()
+    [2, 4, 8, 16]
+    >>> np.round(wv["wv"] / wn_wv(0.05**2, wv["tau"]), 2).tolist()
+    [1.0, 1.0, 0.98, 0.98]
     """
     y = np.asarray(y, dtype=float)
     levels = default_levels(y.size) if levels is None else int(levels)

@@ -3,6 +3,11 @@
 The rule scripts' kit, the code dependencies of each rule (so that editing a module reruns
 exactly its importers' jobs), and the notebooks' dataset finder.
 
+Start here:
+
+- :func:`gyroakf.pipeline.codedeps.code_inputs`: the package files a rule script runs (its code
+  inputs).
+
 Modules, each with its public functions:
 
 codedeps

@@ -149,7 +149,25 @@ def script_modules(path) -> set[str]:
 def code_inputs(path, start=None) -> list[str]:
     """The package files that running ``path`` imports, relative to ``start`` (default: the
     current directory, i.e. the workflow's). An import of no module of the package (an old
-    path, a typo in a lazy import) stops here, naming the script, not as a missing input."""
+    path, a typo in a lazy import) stops here, naming the script, not as a missing input.
+
+    Examples
+    --------
+    A rule script that imports the Allan deviation depends on these files of the package:
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> script = Path(tempfile.mkdtemp()) / "allan_job.py"
+    >>> _ = script.write_text("from gyroakf.noise import allan\\n")
+    >>> import gyroakf
+    >>> print("\\n".join(code_inputs(script, start=Path(gyroakf.__file__).parents[1])))
+    gyroakf/__init__.py
+    gyroakf/common/__init__.py
+    gyroakf/common/chisquare.py
+    gyroakf/common/jit.py
+    gyroakf/noise/__init__.py
+    gyroakf/noise/allan.py
+    """
     modules = graph()
     needed = closure(script_modules(path))
     unknown = sorted(m for m in needed if m not in modules and not (PKG_DIR / m).is_file())

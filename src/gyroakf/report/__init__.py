@@ -4,6 +4,11 @@ The paper against the pipeline, number by number, with the reason for each diffe
 report's other sections; the forensics of the paper's filtered numbers under each sensor
 hypothesis; Markdown tables; the front page and the tables as HTML pages.
 
+Start here:
+
+- :func:`gyroakf.report.pages.findings`: what a run found, in three sentences.
+- :func:`gyroakf.report.markdown.table`: a Markdown table of the report's rows.
+
 Modules, each with its public functions:
 
 forensic

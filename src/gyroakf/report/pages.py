@@ -39,6 +39,8 @@ def ratio_points(rows: list[dict], intervals: list[dict] | None = None) -> list[
     comparison rows; ``intervals``: the trade-off stage's bootstrap rows (the first log of
     each experiment), else the comparison's fitted and paper-model values without interval.
 
+    Examples
+    --------
     >>> rows = [{"section": "Table 2 (40 deg/s)", "quantity": "KF / raw", "paper_value": 0.315,
     ...          "ours": 0.34, "ours_paper_model": 0.05}]
     >>> (point,) = ratio_points(rows)
@@ -69,6 +71,8 @@ def findings(rows: list[dict], tolerance: float) -> list[str]:
     against what it prints, and how many of the printed filtered ratios either model source
     reproduces within ``tolerance`` (a fraction).
 
+    Examples
+    --------
     >>> rows = [{"section": "Table 1", "quantity": "variance at 5 deg/s", "ratio": 1.02},
     ...         {"section": "Table 1", "quantity": "variance at 10 deg/s", "ratio": 0.97},
     ...         {"section": "Table 2 (40 deg/s)", "quantity": "KF / raw", "paper_value": 0.315,
@@ -150,6 +154,8 @@ def html_table(records: list[dict], columns: list[str] | None = None) -> str:
     """An HTML table of ``records`` (dicts of one row each), with ``columns`` (default: the
     first record's keys) as its header.
 
+    Examples
+    --------
     >>> print(html_table([{"rate_dps": 40, "var_dps2": 0.02688}]))
     <table><thead><tr><th>rate_dps</th><th>var_dps2</th></tr></thead>
     <tbody><tr><td class="num">40</td><td class="num">0.02688</td></tr></tbody></table>
@@ -167,6 +173,8 @@ def findings_html(sentences: list[str], png: bytes, alt: str) -> str:
     """The front page's fragment: the sentences as paragraphs and the figure (PNG bytes)
     embedded as a data URI, so that the report needs no file beside it.
 
+    Examples
+    --------
     >>> findings_html(["One.", "Two."], b"", "a figure").splitlines()[:2]
     ['<p>One.</p>', '<p>Two.</p>']
     """
