@@ -42,7 +42,7 @@ def read_log(path, reader: dict, fs_hz: float, gyro_unit: str, min_samples: int,
 
     ``reader['format']`` (a key of :data:`READERS`):
 
-    - ``delimited`` (default): delimiter (',', '\t' or 'whitespace'), header (bool),
+    - ``delimited`` (default): delimiter (',', '\\t' or 'whitespace'), header (bool),
       gyro_column (name or 0-based index), optional time_column and time_tick_s (seconds
       per tick); ``.gz`` files are decompressed on the fly;
     - ``euroc``: the EuRoC / ASL ``imu0/data.csv`` layout (timestamp in ns, rates in rad/s),
