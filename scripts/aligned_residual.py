@@ -9,9 +9,9 @@ from gyroakf.pipeline.rulekit import run
 def main(smk):
     f = read_npz(smk.input.log)
     log = calibration.residual_log(f["t_s"], f.get("raw_rate_dps", f["rate_dps"]),  # as read
-                                   f.get("raw_ref_dps", f["ref_dps"]), smk.params.fs_hz,
+                                   f.get("raw_ref_dps", f["ref_dps"]), float(f["fs_hz"]),
                                    smk.params.max_delay_ms / MS_PER_S)
-    write_npz(smk.output[0], **log)
+    write_npz(smk.output[0], **log, fs_hz=f["fs_hz"])
 
 
 run(main, snakemake)  # noqa: F821

@@ -9,14 +9,14 @@ from gyroakf.common import jit
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import samples
 from gyroakf.experiments import characterize, paper_runs, plotting
+from gyroakf.io.ingest import modelled_rate_hz
 from gyroakf.io.results import read_json, read_npz, save_figure, write_csv, write_json
 from gyroakf.noise import allan
 from gyroakf.pipeline.rulekit import run
 
 
 def main(smk):
-    cfg, fs = smk.params.allan, smk.params.fs_hz
-    burn = samples(smk.params.burn_in_s, fs)
+    cfg = smk.params.allan
     jit.ensure_compiled([], allan.oadev)
     outs = iter(smk.output.series)
     files, results, ratio_rows, first = {}, {}, [], None
@@ -25,6 +25,8 @@ def main(smk):
                  for name, (source, _) in smk.params.series.items()}
         for path in paths.values():
             files.setdefault(path, read_npz(path))
+        fs = modelled_rate_hz({p: files[p] for p in paths.values()})  # a held log: its sensor's
+        burn = samples(smk.params.burn_in_s, fs)
         series = {name: files[paths[name]][column][burn:]
                   for name, (_, column) in smk.params.series.items()}
         known = {"raw": read_json(smk.input.imu_raw)} if log == smk.params.imu_log else {}

@@ -3,6 +3,7 @@ import logging
 
 import numpy as np
 
+from gyroakf.io.ingest import modelled_rate_hz
 from gyroakf.io.results import read_csv, read_npz, write_csv, write_json
 from gyroakf.noise import timeseries as ts
 from gyroakf.pipeline.rulekit import run
@@ -23,7 +24,8 @@ def main(smk):
     fits = [{"n": int(n), "aic": float(a), "bic": float(b)}
             for n, a, b in zip(orders["n"][pooled], orders["aic"][pooled], orders["bic"][pooled])]
     n, criterion = ts.resolve_order(cfg["ar_order"], fits)
-    x = [read_npz(p)["rate_dps"] for p in smk.input.logs]
+    logs = {p: read_npz(p) for p in smk.input.logs}
+    x = [log["rate_dps"] for log in logs.values()]
     z = [np.diff(xi, n=d) for xi in x]
     ids, rates = smk.params.logs["ids"], smk.params.logs["rates"]
 
@@ -41,7 +43,7 @@ def main(smk):
     logging.info("AR(%d) on d=%d differences (%s): %s; q = %.5g", n, d, criterion,
                  np.round(model["ar"], 4), model["q"])
     write_json(smk.output.model, {
-        "sample_rate_hz": smk.params.fs_hz, "d": d, "d_reason": d_reason, "n": n,
+        "sample_rate_hz": modelled_rate_hz(logs), "d": d, "d_reason": d_reason, "n": n,
         "criterion": criterion,
         "ar": model["ar"], "ar_se": model["ar_se"], "arima": model["arima"],
         "phi": ts.companion(model["arima"]), "q": model["q"],

@@ -7,6 +7,7 @@ from gyroakf.common import jit
 from gyroakf.common.units import MS_PER_S, samples
 from gyroakf.experiments import metrics, plotting
 from gyroakf.filters import iae, kalman, lowpass, rts, sage_husa, vb
+from gyroakf.io.ingest import modelled_rate_hz
 from gyroakf.io.results import read_json, read_npz, save_figure, write_csv
 from gyroakf.pipeline.rulekit import run
 
@@ -29,8 +30,6 @@ def baseline_series(z, model, bl, mle):
 
 def main(smk):
     exp = smk.params.exp
-    fs = exp["fs_hz"]
-    b, max_lag = samples(exp["burn_in_s"], fs), samples(exp["max_lag_s"], fs)
     arima, variance = read_json(smk.input.arima), read_json(smk.input.variance)
     jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf, rts.rts_smoother, sage_husa.sage_husa,
                         iae.innovation_adaptive, vb.vb_adaptive, lowpass.first_order_lowpass)
@@ -40,6 +39,8 @@ def main(smk):
         mle = read_json(smk.input.mle) if source == "fitted" and hasattr(smk.input, "mle") else None
         runs = {e: read_npz(getattr(smk.input, f"{source}_{e}"))
                 for e in ("constant", "changing", "long") if hasattr(smk.input, f"{source}_{e}")}
+        fs = modelled_rate_hz({smk.params.logs[e]: r for e, r in runs.items()})
+        b, max_lag = samples(exp["burn_in_s"], fs), samples(exp["max_lag_s"], fs)
         series = {e: {"raw": r["raw"], "kf": r["kf"], "akf": r["akf"],
                       **baseline_series(r["raw"], model, smk.params.baselines, mle)}
                   for e, r in runs.items()}

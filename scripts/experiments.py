@@ -64,7 +64,7 @@ def filtered_runs(smk, experiment, measure, key):
         for log, rate, path in zip(exp["logs"], exp["rates_dps"], smk.input[f"{experiment}__{source}"],
                                    strict=True):
             r = {"log": log, "model_source": source, "rate_dps": rate, **read_npz(path)}
-            rows += measure(r, exp["fs_hz"], exp["burn_in_s"], exp[key])
+            rows += measure(r, float(r["fs_hz"]), exp["burn_in_s"], exp[key])
             first.setdefault(source, r)
             if source == sources[0]:
                 by_log[log] = r
@@ -77,8 +77,8 @@ def first_title(exp, title):
 
 def sensitivity(smk, exp):
     sw = exp["sensitivity"]
-    b = samples(exp["burn_in_s"], exp["fs_hz"])
-    z = read_npz(smk.input.constant_log)["rate_dps"]
+    log = read_npz(smk.input.constant_log)
+    b, z = samples(exp["burn_in_s"], float(log["fs_hz"])), log["rate_dps"]
     arima = read_json(smk.input.arima)
     jit.ensure_compiled(kalman.state_sizes(arima), kalman.kf_and_akf)
     ratios = np.logspace(np.log10(sw["r_over_q_min"]), np.log10(sw["r_over_q_max"]), sw["points"])

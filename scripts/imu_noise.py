@@ -13,7 +13,8 @@ from gyroakf.pipeline.rulekit import run
 def main(smk):
     p = smk.params
     log = read_npz(smk.input.log)
-    skip = samples(p.burn_in_s, p.fs_hz)
+    fs_hz = float(log["fs_hz"])  # a held log: its sensor's rate (ingest)
+    skip = samples(p.burn_in_s, fs_hz)
     jit.ensure_compiled([], allan.oadev, wavelet.gm_wv)
     rates = {p.axis: log["rate_dps"][skip:]} | {
         k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
@@ -21,18 +22,18 @@ def main(smk):
     results, gm = {}, {}
     for axis, y in rates.items():
         try:
-            results[axis] = characterize.series_noise(y, p.fs_hz, p.allan)
-            gm[axis] = characterize.series_gmwm(y, p.fs_hz, p.gmwm, results[axis]["ieee952"])
-            gm[axis]["comparison"] = characterize.robust_comparison(y, p.fs_hz, gm[axis], p.gmwm)
+            results[axis] = characterize.series_noise(y, fs_hz, p.allan)
+            gm[axis] = characterize.series_gmwm(y, fs_hz, p.gmwm, results[axis]["ieee952"])
+            gm[axis]["comparison"] = characterize.robust_comparison(y, fs_hz, gm[axis], p.gmwm)
         except ValueError as e:
             raise DataError(f"{p.source}: axis {axis}: {e}") from None
-        for note in (characterize.short_record_notes(results[axis], p.fs_hz, p.allan)
+        for note in (characterize.short_record_notes(results[axis], fs_hz, p.allan)
                      + characterize.gmwm_notes(gm[axis])):
             logging.warning("%s: axis %s: %s", p.source, axis, note)
         logging.info("axis %s: GMWM selected %s of %d candidates", axis, gm[axis]["model"],
                      len(gm[axis]["selection"]))
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of this log
-    files = characterize.outputs(dict(sorted(results.items())), p.fs_hz, p.sensor, p.rostopic,
+    files = characterize.outputs(dict(sorted(results.items())), fs_hz, p.sensor, p.rostopic,
                                  dict(sorted(gm.items())))
     write_csv(smk.output.terms, files["noise_terms.csv"])
     write_csv(smk.output.adev, files["allan_deviation.csv"])

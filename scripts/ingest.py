@@ -1,6 +1,8 @@
 """Read and validate one raw log; cut its time window, put the reference in deg/s on the
 gyro's sign, calibrate against it (bias, scale, sign, delay); note its quirks and despike (a
-motion log on its residual against the reference); store a binary intermediate."""
+motion log on its residual against the reference); decimate a held log to its sensor's
+samples (reader.decimate_hold); store a binary intermediate with the rate it is modelled at
+(``fs_hz``), which every later stage reads."""
 import logging
 
 import numpy as np
@@ -94,8 +96,18 @@ def ingest_log(path: str, p: dict, out: str) -> None:
             log["rate_dps"] = calibration.apply_calibration(log["rate_dps"], cal)
             log["ref_dps"] = calibration.delay_reference(log["ref_dps"],
                                                          cal["delay_ms"] * p["fs_hz"] / MS_PER_S)
+    fs_hz = p["fs_hz"]  # every later stage reads the rate the log is modelled at from here
+    q["decimated"] = False
+    if q["hold_samples"] > 1 and p["reader"].get("decimate_hold", True):
+        log, fs_hz, msgs = ingest.decimate_hold(log, fs_hz, path)
+        q["decimated"] = fs_hz != p["fs_hz"]
+        logging.info("%s", msgs[0])
+        for msg in msgs[1:]:
+            logging.warning("%s", msg)
+        found["warnings"] += msgs[1:]
+    q["modelled_rate_hz"] = fs_hz
     logging.info("%s: %d samples, %.1f s", path, log["rate_dps"].size, log["t_s"][-1] - log["t_s"][0])
-    write_npz(out, **log, check_warnings=np.array(found["warnings"], dtype=str),
+    write_npz(out, **log, fs_hz=fs_hz, check_warnings=np.array(found["warnings"], dtype=str),
               **{f"quality_{k}": np.asarray(v) for k, v in q.items()},
               **{f"calibration_{k}": np.asarray(v) for k, v in cal.items()})
 

@@ -4,6 +4,7 @@ and the rate-of-change terms; beside it the rate-table Table 1 where it covers t
 import numpy as np
 
 from gyroakf.common.units import MS_PER_S
+from gyroakf.io.ingest import modelled_rate_hz
 from gyroakf.io.results import read_csv, read_npz, write_csv
 from gyroakf.noise import variance
 from gyroakf.pipeline.rulekit import run
@@ -13,9 +14,10 @@ def main(smk):
     cfg = smk.params.cfg
     width = float(cfg["bin_width_dps"])
     # the log as read where ingest calibrated it (calibration: {apply: true})
+    files = {p: read_npz(p) for p in smk.input.logs}
     logs = [(f.get("raw_rate_dps", f["rate_dps"]), f.get("raw_ref_dps", f["ref_dps"]))
-            for f in map(read_npz, smk.input.logs)]
-    out = variance.motion_residual_variance(logs, smk.params.fs_hz, width, int(cfg["min_samples"]),
+            for f in files.values()]
+    out = variance.motion_residual_variance(logs, modelled_rate_hz(files), width, int(cfg["min_samples"]),
                                             smk.params.max_delay_ms / MS_PER_S)
     rows = out["rows"]
     delays = ", ".join(f"{log} {f['delay_ms']:.2f} +- {f['delay_se_ms']:.2f} ms"

@@ -8,6 +8,7 @@ import pandas as pd
 from gyroakf.common import jit, paper
 from gyroakf.experiments import plotting, tradeoff
 from gyroakf.filters import gmwm_kf, iae, kalman, lowpass, rts, sage_husa, vb
+from gyroakf.io.ingest import modelled_rate_hz
 from gyroakf.io.results import read_npz, save_figure, write_csv
 from gyroakf.pipeline.rulekit import filter_models, run
 
@@ -19,14 +20,15 @@ def main(smk):
                         sage_husa.sage_husa, iae.innovation_adaptive, vb.vb_adaptive,
                         lowpass.first_order_lowpass,
                         *([gmwm_kf.gmwm_filter_core] if "gmwm" in models else []))
-    runs = {"constant": read_npz(inp.constant)["rate_dps"], "changing": None, "long": None}
-    if hasattr(inp, "changing"):
-        c = read_npz(inp.changing)
-        runs["changing"] = (c["rate_dps"], c["ref_dps"])
-    if hasattr(inp, "long"):
-        runs["long"] = read_npz(inp.long)["rate_dps"]
+    logs = {e: read_npz(getattr(inp, e)) for e in ("constant", "changing", "long") if hasattr(inp, e)}
+    runs = {"constant": logs["constant"]["rate_dps"], "changing": None, "long": None}
+    if "changing" in logs:
+        runs["changing"] = (logs["changing"]["rate_dps"], logs["changing"]["ref_dps"])
+    if "long" in logs:
+        runs["long"] = logs["long"]["rate_dps"]
+    fs_hz = modelled_rate_hz({getattr(inp, e): log for e, log in logs.items()})
     filtered = [{**r, **read_npz(getattr(inp, r["key"]))} for r in smk.params.runs]
-    out = tradeoff.stage(runs, models, filtered, smk.params.fs_hz, cfg)
+    out = tradeoff.stage(runs, models, filtered, fs_hz, cfg)
     for v in out["verdicts"]:
         logging.info("%s (%s): added lag %.4g ms, var ratio %.4g, %.3gx the frontier (%s), %.3gx a "
                      "first-order low-pass of equal lag", v["filter"], v["model_source"], v["added_lag_ms"],

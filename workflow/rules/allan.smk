@@ -36,7 +36,6 @@ for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
             fig=report(f"results/{_ds}/figures/fig9_allan_deviation.png", caption="../report/fig9.rst", category="4. Allan deviation", subcategory=_ds, labels={"dataset": _ds, "item": "Fig. 9"}),
         params:
             allan=config["allan"],
-            fs_hz=fs(_ds),
             burn_in_s=config["experiments"]["burn_in_s"],
             logs=log_ids(_ds, "long"),
             sources=[raw_path(_ds, i) for i in log_ids(_ds, "long")],  # the user's files, for messages

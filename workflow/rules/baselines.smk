@@ -56,7 +56,7 @@ rule baselines:
         table=report("results/{ds}/tables/baselines.csv", caption="../report/baselines.rst", category="6. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "baselines"}),
         fig=report("results/{ds}/figures/baselines_lag.png", caption="../report/baselines_fig.rst", category="6. Beyond the paper", subcategory="{ds}", labels={"dataset": "{ds}", "item": "variance against lag"}),
     params:
-        exp=lambda wc: {"fs_hz": fs(wc.ds), **config["experiments"]},
+        exp=config["experiments"],
         sources=lambda wc: arima_sources(wc.ds),
         logs=lambda wc: {e: experiment_log(wc.ds, e) for e in available_experiments(wc.ds)},
         filter=config["filter"],

@@ -91,7 +91,7 @@ def experiment_inputs(ds):
 def experiment_params(ds, experiment):
     runs = experiment_runs(ds, experiment)
     logs = [run_log(ds, r) for r in runs]
-    return {"fs_hz": fs(ds), "rate_dps": LOGS[ds][logs[0]]["rate_dps"], "logs": logs,
+    return {"rate_dps": LOGS[ds][logs[0]]["rate_dps"], "logs": logs,
             "rates_dps": [LOGS[ds][i]["rate_dps"] for i in logs], **config["experiments"]}
 
 

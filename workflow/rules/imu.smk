@@ -25,7 +25,6 @@ rule imu_noise:
     params:
         allan=config["allan"],
         gmwm=config["gmwm"],
-        fs_hz=lambda wc: fs(wc.ds),
         burn_in_s=config["experiments"]["burn_in_s"],
         axis=lambda wc: MANIFESTS[wc.ds]["axis"],
         sensor=lambda wc: MANIFESTS[wc.ds]["sensor"],

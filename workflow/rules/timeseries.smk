@@ -77,7 +77,6 @@ rule arima_model:
     params:
         logs=lambda wc: model_meta(wc.ds),
         cfg=config["timeseries"],
-        fs_hz=lambda wc: fs(wc.ds),
     threads: 1
     priority: PRIORITY["models"]
     resources:

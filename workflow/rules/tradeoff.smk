@@ -41,7 +41,6 @@ rule tradeoff:
         intervals=_tradeoff_report("tables/intervals.csv", "intervals.rst", "bootstrap intervals"),
         fig=_tradeoff_report("figures/tradeoff.png", "tradeoff_fig.rst", "noise-lag trade-off figure"),
     params:
-        fs_hz=lambda wc: fs(wc.ds),
         cfg=lambda wc: config["tradeoff"] | {"burn_in_s": config["experiments"]["burn_in_s"],
                                              "max_lag_s": config["experiments"]["max_lag_s"],
                                              "vb_iterations": config["baselines"]["vb_iterations"]},

@@ -106,7 +106,6 @@ rule residual_variance:
     params:
         cfg=lambda wc: MANIFESTS[wc.ds]["residual_variance"],
         logs=lambda wc: log_ids(wc.ds, "changing"),
-        fs_hz=lambda wc: fs(wc.ds),
         max_delay_ms=lambda wc: MANIFESTS[wc.ds]["calibration"]["max_delay_ms"],
     threads: 1
     resources:
@@ -130,7 +129,6 @@ rule aligned_residual:
     output:
         "results/{ds}/residual/{log}.npz",
     params:
-        fs_hz=lambda wc: fs(wc.ds),
         max_delay_ms=lambda wc: MANIFESTS[wc.ds]["calibration"]["max_delay_ms"],
     threads: 1
     priority: PRIORITY["models"]

@@ -45,6 +45,7 @@ properties:
       time_column: {$ref: "#/definitions/column", description: "time column (name or index); without it the samples are taken as evenly spaced at sample_rate_hz"}
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0, description: "seconds per unit of the time column (0.001 for ms, 1e-9 for ns)"}
       time_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2, description: "allowed relative deviation of a time step from 1 / sample_rate_hz"}
+      decimate_hold: {type: boolean, default: true, description: "a log whose sensor updates every h-th logged sample (sample-and-hold, found by the data-quality checks) is modelled at its sensor's rate, sample_rate_hz / h: one sample per hold run, the first (the held values are the sensor's samples), and every stage uses that rate; false keeps every logged sample at sample_rate_hz"}
   min_samples: {type: integer, minimum: 2, default: 100, description: "a log with fewer samples is an error"}
   despike_sigma:
     type: number

@@ -8,7 +8,7 @@ Modules, each with its public functions:
 characterize
     ``gyroakf characterize``: noise terms and Kalibr imu.yaml of a static log, no manifest.
     Public: add_parser, has_stamps, read_axes, chosen_sensors, band, read_sensors,
-    check_output_dir, run
+    read_records, check_output_dir, run
 filter
     ``gyroakf filter``: the KF and A-KF of a pipeline run's calibrated models applied to a
     new log, without the pipeline.

@@ -21,6 +21,7 @@ steps, a changing noise level), their warnings printed as the ingest job logs th
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from pathlib import Path
@@ -30,7 +31,7 @@ import numpy as np
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import MS_PER_S, S_PER_H, US_PER_S
 from gyroakf.experiments import characterize
-from gyroakf.io import checks
+from gyroakf.io import checks, ingest
 from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
 from gyroakf.noise import gmwm, kalibr
@@ -49,8 +50,10 @@ def add_parser(sub, formatter_class):
     as ``filter``'s)."""
     c = sub.add_parser("characterize", help="Allan noise terms and Kalibr imu.yaml of a static log",
                        description=__doc__.splitlines()[0], formatter_class=formatter_class)
-    c.add_argument("--input", required=True,
-                   help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy")
+    c.add_argument("--input", required=True, action="append",
+                   help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy; given "
+                   "several times, records of one sensor fitted as one (pooled wavelet and Allan "
+                   "variance, the records' agreement in records_agreement.csv)")
     c.add_argument("--output-dir", required=True, help="folder for the figure, tables and imu.yaml")
     c.add_argument("--axes", default=None,
                    help="comma-separated axes; EuRoC and bags: x,y,z unless --axis names one; "
@@ -77,6 +80,9 @@ def add_parser(sub, formatter_class):
     c.add_argument("--kalibr-band-s", default=None, metavar="LO:HI",
                    help="averaging times (s) over which the inflated Kalibr values bound the ADEV; "
                    f"default: the sample period to {KALIBR_BAND_HI_S:g} s")
+    c.add_argument("--keep-hold", action="store_true",
+                   help="analyse every logged sample of a held log (a sensor updating every h-th "
+                   "logged sample); by default it is decimated to the sensor's samples, one per hold")
     c.add_argument("--robust", action="store_true",
                    help="fit the GMWM to the robust wavelet variance (outlier bursts); the classical "
                    "fit is written beside it either way (gmwm_robust_comparison.csv)")
@@ -89,8 +95,8 @@ def has_stamps(a) -> bool:
 
 
 def read_axes(a) -> tuple[dict, float]:
-    """({axis: rate_dps}, sample rate in Hz): the gyro of :func:`read_sensors`."""
-    rates, _, fs = read_sensors(a)
+    """({axis: rate_dps}, sample rate in Hz): the gyro of :func:`read_records`."""
+    rates, _, fs = read_records(a)
     return rates, fs
 
 
@@ -187,7 +193,33 @@ def read_sensors(a) -> tuple[dict, dict, float]:
                                  unit, "long", lambda k: sample_place(reader, k))
         for msg in found["warnings"]:
             print(f"warning: {msg}", file=sys.stderr)
+    if not getattr(a, "keep_hold", False):
+        rates, accels, fs, msgs = ingest.decimate_sensors(a.input, fs, log["t_s"], rates, accels)
+        for k, msg in enumerate(msgs):
+            print(f"warning: {msg}" if k else msg, file=sys.stderr if k else sys.stdout)
     return rates, accels, fs
+
+
+RATE_TOLERANCE = 1e-3  # records' rates from their stamps agree to their jitter, far inside this
+
+
+def read_records(a) -> tuple[dict, dict, float]:
+    """:func:`read_sensors` of each --input: one log as it gives, several records of one
+    sensor as {axis: [samples of each record]} for both sensors. DataError naming the files
+    when their rates (after any decimation) differ by more than RATE_TOLERANCE or their axes
+    differ."""
+    reads = {p: read_sensors(argparse.Namespace(**{**vars(a), "input": p})) for p in a.input}
+    if len(reads) == 1:
+        return next(iter(reads.values()))
+    (first, (g0, acc0, fs)), *rest = reads.items()
+    for p, (g, acc, f) in rest:
+        if abs(f - fs) > RATE_TOLERANCE * fs:
+            raise DataError(f"{first}, {p}: records of one sensor at different rates ({fs:.6g} and "
+                            f"{f:.6g} Hz): characterise them apart")
+        if list(g) != list(g0) or list(acc) != list(acc0):
+            raise DataError(f"{first}, {p}: records with different axes ({', '.join(g0)} and {', '.join(g)})")
+    return ({ax: [r[0][ax] for r in reads.values()] for ax in g0},
+            {ax: [r[1][ax] for r in reads.values()] for ax in acc0}, fs)
 
 
 def check_output_dir(out: Path) -> None:
@@ -209,11 +241,13 @@ def run(a) -> None:
             gmwm.parse_model(a.noise_model)
         except ValueError as e:
             raise DataError(f"--noise-model: {e}") from None
-    rates, accels, fs = read_sensors(a)
+    rates, accels, fs = read_records(a)
+    source = ", ".join(a.input)
     band_s = band(a, fs)
     out = Path(a.output_dir)
     check_output_dir(out)  # before the work, which can take minutes
-    n = next(iter(rates.values())).size
+    first = next(iter(rates.values()))
+    n = sum(r.size for r in first) if isinstance(first, list) else first.size
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
     with progress.Stages(2 * len(rates) + 2 * len(accels) + 2, n, a.quiet) as stages:
@@ -226,7 +260,7 @@ def run(a) -> None:
                 gm[axis] = characterize.series_gmwm(y, fs, gm_cfg, results[axis]["ieee952"])
                 gm[axis]["comparison"] = characterize.robust_comparison(y, fs, gm[axis], gm_cfg)
             except ValueError as e:
-                raise DataError(f"{a.input}: {e}") from None
+                raise DataError(f"{source}: {e}") from None
         for axis, y in accels.items():
             stages.step(f"characterize: accelerometer axis {axis}, Allan deviation and noise terms")
             try:
@@ -234,16 +268,20 @@ def run(a) -> None:
                 stages.step(f"characterize: accelerometer axis {axis}, wavelet variance and GMWM")
                 acc_gm[axis] = characterize.accel_gmwm(y, fs, gm_cfg)
             except ValueError as e:
-                raise DataError(f"{a.input}: accelerometer axis {axis}: {e}") from None
+                raise DataError(f"{source}: accelerometer axis {axis}: {e}") from None
         stages.step("characterize: tables, imu.yaml and figure")
         for name, res, sensor in (("axis", results, "gyro"), ("accelerometer axis", acc, "accel")):
             for axis, r in res.items():  # before the tables, so that no other error is blamed on it
                 if kalibr.band_taus(r, band_s, sensor)[0].size == 0:
-                    raise DataError(f"{a.input}: --kalibr-band-s {band_s[0]:g}:{band_s[1]:g}: no Allan tau "
+                    raise DataError(f"{source}: --kalibr-band-s {band_s[0]:g}:{band_s[1]:g}: no Allan tau "
                                     f"of {name} {axis} in the band (its taus: {r['tau_s'][0]:.3g} to "
                                     f"{r['tau_s'][-1]:.3g} s)")
         files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None,
                                      gm, acc, acc_gm, band_s)
+        if len(a.input) > 1:  # the records' own fits and their agreement, beside the pooled one
+            files |= characterize.records_tables(gm, fs, a.input, gm_cfg)
+            for note in characterize.records_notes(files["records_agreement.csv"]):
+                print(f"warning: {source}: {note}", file=sys.stderr)
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)
@@ -260,6 +298,6 @@ def run(a) -> None:
         for axis, r in res.items():
             gm_notes = characterize.gmwm_notes(fits[axis]) if axis in fits else []
             for note in characterize.short_record_notes(r, fs) + gm_notes:
-                print(f"warning: {a.input}: {name} {axis}: {note}", file=sys.stderr)
+                print(f"warning: {source}: {name} {axis}: {note}", file=sys.stderr)
     print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

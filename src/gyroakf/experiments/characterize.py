@@ -18,7 +18,7 @@ import numpy as np
 
 from gyroakf.common import schemas
 from gyroakf.common.units import DPH_PER_DPS, FLICKER_ADEV
-from gyroakf.noise import allan, allan_fit, gmwm, ieee952, sensors
+from gyroakf.noise import allan, allan_fit, gmwm, ieee952, records, sensors
 
 if TYPE_CHECKING:  # imported by the tables only: the Monte Carlo jobs write none
     import pandas as pd
@@ -27,22 +27,32 @@ ALLAN_DEFAULTS = schemas.defaults("allan")  # the config's allan: keys, for runs
 GMWM_DEFAULTS = schemas.defaults("gmwm")
 
 
-def series_noise(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+def series_noise(y_dps: np.ndarray | list, fs_hz: float, cfg: dict | None = None) -> dict:
     """ADEV (deg/s, :func:`allan.adev`) of rate samples with the IEEE 952 reading
     (``ieee952``, :func:`ieee952.noise_terms`) and the joint fit (``fit``,
-    :func:`allan_fit.fit_noise_terms`); ``cfg`` holds the config's ``allan`` keys.
-    Raises ValueError when the record gives fewer than 3 taus."""
+    :func:`allan_fit.fit_noise_terms`); ``cfg`` holds the config's ``allan`` keys. A list of
+    records of one sensor: the taus of the longest, each record's ADEV up to its own
+    ``max_tau_fraction``, pooled by terms (:func:`records.pool_adev`); the joint fit's
+    draws then take the pooled EDFs and the records' total length. Raises ValueError when the
+    record gives fewer than 3 taus."""
     cfg = {**ALLAN_DEFAULTS, **(cfg or {})}
-    y = np.asarray(y_dps, dtype=float)
-    taus = allan.log_taus(y.size, fs_hz, cfg["taus_per_decade"], cfg["max_tau_fraction"])
+    ys = [np.asarray(r, float) for r in y_dps] if isinstance(y_dps, list) else [np.asarray(y_dps, float)]
+    n_max = max(r.size for r in ys)
+    taus = allan.log_taus(n_max, fs_hz, cfg["taus_per_decade"], cfg["max_tau_fraction"])
     if taus.size < 3:
-        raise ValueError(f"{y.size} samples give {taus.size} Allan taus, at least 3 needed")
-    a = allan.adev(y, fs_hz, taus)
+        raise ValueError(f"{n_max} samples give {taus.size} Allan taus, at least 3 needed")
+    n = sum(r.size for r in ys)
+    if len(ys) == 1:
+        a = allan.adev(ys[0], fs_hz, taus)
+    else:
+        top = [max(1.0, cfg["max_tau_fraction"] * r.size) / fs_hz for r in ys]
+        a = records.pool_adev([allan.adev(r, fs_hz, taus[taus <= t]) for r, t in zip(ys, top)],
+                              [r.size for r in ys], fs_hz)
     ieee = ieee952.noise_terms(a, cfg["slope_tolerance"], cfg["min_edf"], min_points=cfg["min_points"])
-    fit = allan_fit.fit_noise_terms(a, y.size, fs_hz, ieee952.fit_terms_for(ieee),
+    fit = allan_fit.fit_noise_terms(a, n, fs_hz, ieee952.fit_terms_for(ieee),
                                 cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"],
                                 domain=cfg["bootstrap_domain"])
-    return {**a, "n": y.size, "ieee952": ieee, "fit": fit}
+    return {**a, "n": n, "ieee952": ieee, "fit": fit}
 
 
 def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | None = None) -> dict:
@@ -61,9 +71,10 @@ def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | Non
     >>> round(terms["N"]["value"], 1), terms["N"]["unit"]
     (0.6, 'deg/sqrt(h)')
     """
-    for axis, y in rates_dps.items():
-        if not np.ptp(y) > 0:
-            raise ValueError(f"axis {axis} is constant ({y[0]:g} deg/s in all {y.size} samples): "
+    for axis, ys in rates_dps.items():
+        for y in ys if isinstance(ys, list) else [ys]:  # each record of one sensor
+            if not np.ptp(y) > 0:
+                raise ValueError(f"axis {axis} is constant ({y[0]:g} deg/s in all {y.size} samples): "
                              "no noise to characterise; is the gyro column right?")
     return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
 
@@ -73,11 +84,12 @@ def accel_noise(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dic
     the accelerometer's units (:func:`sensors.relabel`: VRW in m/s/sqrt(h) with its density in
     m/s^2/sqrt(Hz), B in m/s^2 and micro-g, K in m/s^3/sqrt(Hz)). Gravity on the axis is a
     constant and changes nothing. ValueError for a constant axis."""
-    y = np.asarray(y_ms2, dtype=float)
-    if not np.ptp(y) > 0:
-        raise ValueError(f"accelerometer axis constant ({y[0]:g} m/s^2 in all {y.size} samples): "
-                         "no noise to characterise; is the accelerometer column right?")
-    r = sensors.rename_arrays(series_noise(y, fs_hz, cfg), "accel")
+    ys = [np.asarray(r, float) for r in y_ms2] if isinstance(y_ms2, list) else [np.asarray(y_ms2, float)]
+    for y in ys:
+        if not np.ptp(y) > 0:
+            raise ValueError(f"accelerometer axis constant ({y[0]:g} m/s^2 in all {y.size} samples): "
+                             "no noise to characterise; is the accelerometer column right?")
+    r = sensors.rename_arrays(series_noise(ys if isinstance(y_ms2, list) else ys[0], fs_hz, cfg), "accel")
     return {**r, "ieee952": sensors.relabel(r["ieee952"], "accel"),
             "fit": sensors.relabel(r["fit"], "accel"), "sensor": "accel"}
 
@@ -139,9 +151,10 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None, ieee: 
     (:func:`resolved_processes`) are kept among near ties and reported when absent
     (:func:`gmwm_notes`). Raises ValueError for a bad model name or too short a record."""
     cfg = {**GMWM_DEFAULTS, **(cfg or {})}
-    y = np.asarray(y_dps, dtype=float)
-    if y.size < 64:
-        raise ValueError(f"{y.size} samples give too few wavelet scales for a GMWM fit (64 samples needed)")
+    y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
+    n = max(r.size for r in y) if isinstance(y, list) else y.size
+    if n < 64:
+        raise ValueError(f"{n} samples give too few wavelet scales for a GMWM fit (64 samples needed)")
     return gmwm.series_gmwm(y, fs_hz, cfg["model"], cfg["max_gm"], cfg["starts"], cfg["bootstrap_replicas"],
                             cfg["weights"], cfg["seed"], interval_kind=cfg["interval"],
                             resolved=resolved_processes(ieee or {}), tie_level=cfg["tie_level"],
@@ -157,7 +170,8 @@ def robust_comparison(y_dps: np.ndarray, fs_hz: float, gm: dict, cfg: dict | Non
     inside [lo, hi]), other_wv ('robust' or 'classical')."""
     cfg = {**GMWM_DEFAULTS, **(cfg or {})}
     robust = gm.get("robust_efficiency") is None
-    wv = gmwm.wv_of(np.asarray(y_dps, dtype=float), int(gm["wv"]["level"][-1]),
+    y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
+    wv = gmwm.wv_of(y, int(gm["wv"]["level"][-1]),
                     cfg["robust_efficiency"] if robust else None)
     other = gmwm.fit(wv, gm["fit"]["model"], cfg["starts"], cfg["seed"], x0=gm["fit"]["x"])
     rows = []
@@ -167,6 +181,72 @@ def robust_comparison(y_dps: np.ndarray, fs_hz: float, gm: dict, cfg: dict | Non
                      "within": bool(t["lo"] <= v <= t["hi"]),
                      "other_wv": "robust" if robust else "classical"})
     return rows
+
+
+def records_fits(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = None,
+                 level: float = 0.01) -> dict:
+    """Beside a :func:`series_gmwm` of several records (a list): each record's WV fitted with
+    the pooled model (started from the pooled estimate), its intervals from the same fit of
+    that record's WV in the replicas resimulated from the pooled model (the selection's, so
+    no record is simulated again), their scatter about the pooled value v0 moved to the
+    record's value v (draws x v / v0); and the records' agreement (:func:`records.agreement`, the
+    degrees of freedom from those replicas, :func:`records.replica_edf`, else the intervals'
+    eta). Returns ``fits`` (rows record, process, parameter, value, lo, hi, unit; the pooled
+    fit's rows as record 'pooled') and ``agreement`` (:func:`records.agreement`)."""
+    cfg = {**GMWM_DEFAULTS, **(cfg or {})}
+    pooled, model, x = gm["wv"], gm["fit"]["model"], gm["fit"]["x"]
+    reps = gm.get("replicas") or []
+    edf = records.replica_edf(reps) if len(reps) > 2 else None
+    rows = [{"record": "pooled", **t} for t in gm["terms"]]
+    v0 = np.array([v for _, _, v in gmwm.natural(model, x, fs_hz)])
+    for i, name in enumerate(names):
+        own = gmwm.fit(records.record_wv(pooled, i), model, cfg["starts"], cfg["seed"], x0=x)
+        refits = [gmwm.fit(records.record_wv(r, i), model, 1, cfg["seed"], x0=x)["x"] for r in reps]
+        draws = np.array([[v for _, _, v in gmwm.natural(model, xr, fs_hz)] for xr in refits])
+        for k, (p, par, v) in enumerate(gmwm.natural(model, own["x"], fs_hz)):
+            # the replicas scatter about the pooled value v0: moved to the record's own on a log
+            # scale (the error of log v taken as the same there), then the interval's kind
+            lo, hi = (gmwm.interval(v, draws[:, k] * v / v0[k], kind=cfg["interval"]) if reps
+                      else (np.nan, np.nan))
+            rows.append({"record": name, "process": p, "parameter": par, "value": v, "lo": lo, "hi": hi,
+                         "unit": gm["terms"][k]["unit"]})
+    return {"fits": rows, "agreement": records.agreement(pooled, edf, names, level)}
+
+
+def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = None) -> dict:
+    """The records' files of a characterisation of several records, {axis: :func:`series_gmwm`
+    of a list}: ``gmwm_records.csv`` (axis, record, process, parameter, value, lo, hi, unit;
+    record 'pooled' the one model) and ``records_agreement.csv`` (axis, scale, tau_s, records,
+    statistic, dof, p_value, p_adjusted, the records' WV, ratio to the pooled one and interval,
+    and a row scale 'overall' with the Holm-Bonferroni p-value; :func:`records_fits`)."""
+    import pandas as pd
+
+    fits, agree = [], []
+    for axis, g in gm.items():
+        r = records_fits(g, fs_hz, [str(x) for x in names], cfg)
+        fits += [{"axis": axis, **row} for row in r["fits"]]
+        ov = r["agreement"]["overall"]
+        agree += [{"axis": axis, **row, "tau_s": row["tau"] / fs_hz} for row in r["agreement"]["scales"]]
+        agree.append({"axis": axis, "scale": "overall", "records": len(names), "p_value": ov["p_value"],
+                      "p_adjusted": ov["p_value"], "statistic": np.nan,
+                      "dof": ov["scales_tested"]})
+    return {"gmwm_records.csv": pd.DataFrame(fits), "records_agreement.csv": pd.DataFrame(agree).drop(
+        columns="tau")}
+
+
+def records_notes(table: pd.DataFrame, level: float = 0.01) -> list[str]:
+    """A sentence per axis whose records disagree (:func:`records_tables`' agreement table):
+    the scales (tau) where they do, after the Holm-Bonferroni adjustment at ``level``."""
+    out = []
+    for axis, t in table.groupby("axis", sort=False):
+        rows = t[t.scale != "overall"]
+        bad = rows[rows.p_adjusted < level]
+        if len(bad):
+            p = t[t.scale == "overall"].p_value.iloc[0]
+            out.append(f"axis {axis}: the records disagree (p = {p:.2g}, Holm-Bonferroni over {len(rows)} "
+                       f"scales) at tau {', '.join(f'{v:.3g}' for v in bad.tau_s)} s: the pooled model "
+                       "averages different noise (records_agreement.csv)")
+    return out
 
 
 def gmwm_notes(gm: dict) -> list[str]:

@@ -18,9 +18,10 @@ checks
     Public: z_level, t_level, bursts, stuck_runs, bias_steps, noise_change, drift, material,
     check_log, accel_unit
 ingest
-    Ingest-time cleaning and references of raw logs: despiking, and the turntable rate of a
-    run known only by its commanded rate and total angle.
-    Public: despike, trapezoid_reference
+    Ingest-time cleaning and references of raw logs: despiking, a held log decimated to its
+    sensor's samples, and the turntable rate of a run known only by its commanded rate and
+    total angle.
+    Public: despike, decimate_hold, decimate_sensors, modelled_rate_hz, trapezoid_reference
 manifest
     What a dataset manifest lists (its logs) and the checks its JSON schema cannot express.
     Public: check_manifest, list_files, check_one_place, log_table, imu_log,
@@ -35,7 +36,7 @@ quality
     Sensor and logger quirks that change what a log can tell: sample-and-hold (the sensor
     updates slower than it is logged), quantisation, gaps in time.
     Public: robust_sd, white_noise_sd, spike_indices, near_corners, set_aside,
-    change_indices, hold_period, quantisation_step, time_gaps, quality_row, quality_warnings
+    change_indices, hold_grid, hold_period, quantisation_step, time_gaps, quality_row, quality_warnings
 readers
     Gyro log readers, one per file format, behind :func:`read_log`.
     Public: read_log, sample_place, stamp_rate, gyro_columns, accel_columns, read_delimited,

@@ -1,11 +1,14 @@
-"""Ingest-time cleaning and references of raw logs: despiking, and the turntable rate of a
-run known only by its commanded rate and total angle."""
+"""Ingest-time cleaning and references of raw logs: despiking, a held log decimated to its
+sensor's samples, and the turntable rate of a run known only by its commanded rate and total
+angle."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .quality import robust_sd, set_aside, spike_indices
+from gyroakf.common.errors import DataError
+
+from .quality import change_indices, hold_grid, robust_sd, set_aside, spike_indices
 
 
 def despike(y: np.ndarray, k_sigma: float,
@@ -21,6 +24,84 @@ def despike(y: np.ndarray, k_sigma: float,
     if keep_out is not None:
         bad = bad[~keep_out[bad]]
     return (set_aside(y, bad) if bad.size else y.copy()), bad
+
+
+def decimate_hold(log: dict, fs_hz: float, source, key: str = "rate_dps") -> tuple[dict, float, list[str]]:
+    """A held log at its sensor's rate: with h, phase = :func:`quality.hold_grid` of
+    ``log[key]`` (h > 1), every array of the log's length (time, each axis, a reference) taken
+    at the first sample of each hold run, not averaged (the held values are the sensor's
+    samples)::
+
+        y'_m = y_{phase + m h},   t'_m = t_{phase + m h},   fs' = fs / h
+
+    The ``phase`` samples before the first full run on the grid are a run held from before
+    the log and are dropped. Returns (log, fs', messages): the message saying so, and a
+    warning for each series whose values also change between the grid's samples (a hold not
+    regular enough to decimate exactly: those changes are lost). No hold: (log, fs_hz, []).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> y = np.repeat(np.arange(50.0) % 7, 3)[1:]  # the log starts inside a run
+    >>> out, fs, msgs = decimate_hold({"t_s": np.arange(y.size) / 100.0, "rate_dps": y}, 100.0, "g.csv")
+    >>> round(fs, 2), out["rate_dps"][:4].tolist(), round(float(out["t_s"][1] - out["t_s"][0]), 2)
+    (33.33, [1.0, 2.0, 3.0, 4.0], 0.03)
+    >>> msgs[0]
+    "g.csv: held 3 samples; modelled at 33.33 Hz, the sensor's rate (one logged sample in 3, from sample 2)"
+    """
+    y = np.asarray(log[key])
+    h, phase, _ = hold_grid(y)
+    if h == 1:
+        return log, fs_hz, []
+    n = y.size
+    out = {k: (v[phase::h] if isinstance(v, np.ndarray) and v.ndim >= 1 and v.shape[0] == n else v)
+           for k, v in log.items()}
+    msgs = [f"{source}: held {h} samples; modelled at {fs_hz / h:.4g} Hz, the sensor's rate (one logged "
+            f"sample in {h}, from sample {phase})"]
+    for k in sorted(k for k in log if k.startswith("rate_") and np.shape(log[k]) == (n,)):
+        c = change_indices(log[k])
+        off = c[(c - phase) % h != 0]
+        if off.size:
+            msgs.append(f"{source}: {k}: {off.size} of {c.size} value changes fall between the hold's "
+                        f"updates (first at sample {int(off[0])}): the hold of {h} is not regular there "
+                        "and decimating loses them; set reader.decimate_hold to false to keep every "
+                        "logged sample")
+    return out, fs_hz / h, msgs
+
+
+def decimate_sensors(source, fs_hz: float, t_s: np.ndarray, gyro: dict,
+                     accel: dict) -> tuple[dict, dict, float, list[str]]:
+    """:func:`decimate_hold` of a log read as {axis: gyro samples} and {axis: accelerometer
+    samples}, the hold found on the first gyro axis; every gyro axis and the time decimated
+    alike, the accelerometer too when it is held on the same grid. Returns (gyro, accel, rate,
+    messages); DataError naming ``source`` when the accelerometer is held otherwise than the
+    gyro (the two would then have different sensor rates)."""
+    axes = list(gyro)
+    log = {"t_s": np.asarray(t_s), "rate_dps": gyro[axes[0]]}
+    log |= {f"rate_{ax}_dps": gyro[ax] for ax in axes[1:]}
+    out, fs, msgs = decimate_hold(log, fs_hz, source)
+    if fs == fs_hz:
+        return gyro, accel, fs_hz, []
+    h, phase, _ = hold_grid(log["rate_dps"])
+    for ax, y in accel.items():
+        if hold_grid(y)[:2] != (h, phase):
+            raise DataError(f"{source}: the gyro is held {h} samples and accelerometer axis {ax} is not "
+                            "on its grid: the two sensors' rates differ; --keep-hold analyses the logged "
+                            "samples")
+    return ({axes[0]: out["rate_dps"]} | {ax: out[f"rate_{ax}_dps"] for ax in axes[1:]},
+            {ax: np.asarray(y)[phase::h] for ax, y in accel.items()}, fs, msgs)
+
+
+def modelled_rate_hz(logs: dict) -> float:
+    """The one rate (Hz) that ingested logs ({source: log with ``fs_hz``}, as ingest writes
+    them) are modelled at, for a stage that combines them; DataError naming each log's rate
+    when they differ (a held log decimated beside logs that are not)."""
+    rates = {src: float(log["fs_hz"]) for src, log in logs.items()}
+    if len(set(rates.values())) > 1:
+        raise DataError("logs modelled at different rates cannot be combined: " + ", ".join(
+            f"{src} {r:.6g} Hz" for src, r in rates.items()) + " (a held log is decimated to its "
+            "sensor's rate; reader.decimate_hold false models every log at the logged rate)")
+    return next(iter(rates.values()))
 
 
 def trapezoid_reference(t_s: np.ndarray, y: np.ndarray, rate_dps: float, angle_deg: float,

@@ -107,19 +107,36 @@ def change_indices(y: np.ndarray) -> np.ndarray:
     return np.flatnonzero(np.diff(np.asarray(y)) != 0) + 1
 
 
-def hold_period(y: np.ndarray, max_hold: int = 20, min_changes: int = 20,
-                on_grid: float = 0.99) -> int:
-    """Samples per sensor update h: the largest h <= max_hold such that at least ``on_grid`` of
-    the value changes fall on one residue class k = c (mod h). 1 when there is no hold, or too
-    few changes (< min_changes) to tell."""
+def hold_grid(y: np.ndarray, max_hold: int = 20, min_changes: int = 20,
+              on_grid: float = 0.99) -> tuple[int, int, int]:
+    """(h, phase, off_grid) of a log's sample-and-hold: h samples per sensor update, the
+    largest h <= max_hold such that at least ``on_grid`` of the value changes fall on one
+    residue class k = phase (mod h), and the number of changes off it (the hold's
+    irregularities). (1, 0, 0) when there is no hold, or too few changes (< min_changes) to
+    tell. Each sensor sample is then y[phase + m h], m = 0, 1, ...
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> y = np.repeat(np.random.default_rng(0).standard_normal(100), 3)
+    >>> hold_grid(np.r_[0.5, 0.5, y])  # two samples of a run held from before the log
+    (3, 2, 0)
+    """
     c = change_indices(y)
     if c.size < min_changes:
-        return 1
+        return 1, 0, 0
     for h in range(max_hold, 1, -1):
         counts = np.bincount(c % h, minlength=h)
         if counts.max() >= on_grid * c.size:
-            return h
-    return 1
+            phase = int(np.argmax(counts))
+            return h, phase, int(c.size - counts[phase])
+    return 1, 0, 0
+
+
+def hold_period(y: np.ndarray, max_hold: int = 20, min_changes: int = 20,
+                on_grid: float = 0.99) -> int:
+    """Samples per sensor update h (:func:`hold_grid`'s h)."""
+    return hold_grid(y, max_hold, min_changes, on_grid)[0]
 
 
 def quantisation_step(y: np.ndarray, rel_tol: float = 1e-6, on_grid: float = 0.99) -> float:
@@ -150,16 +167,18 @@ def time_gaps(t_s: np.ndarray, fs_hz: float, factor: float = 1.5) -> tuple[int, 
 
 def quality_row(t_s: np.ndarray, rate_dps: np.ndarray, fs_hz: float,
                 noise_dps: np.ndarray | None = None) -> dict:
-    """Data-quality summary of one log (inside its window, spikes set aside, before despiking). The
+    """Data-quality summary of one log (inside its window, spikes set aside, before despiking;
+    the hold's h, phase and changes off its grid by :func:`hold_grid`). The
     quantisation is set against the standard deviation of ``noise_dps`` (a motion log's
     residual against its reference), else of the output itself (a constant-rate log)."""
-    h = hold_period(rate_dps)
+    h, phase, off = hold_grid(rate_dps)
     q = quantisation_step(rate_dps)
     gaps, missing = time_gaps(t_s, fs_hz)
     noise = rate_dps if noise_dps is None else np.asarray(noise_dps, dtype=float)
     sd = float(np.std(noise, ddof=1)) if noise.size > 1 else np.nan
     return {"n": int(rate_dps.size), "duration_s": float(rate_dps.size / fs_hz),
             "logged_rate_hz": float(fs_hz), "hold_samples": h,
+            "hold_phase": phase, "hold_off_grid": off,
             "effective_rate_hz": float(fs_hz / h), "quantisation_step_dps": q,
             "quantisation_over_sd": q / sd if sd > 0 else np.nan,
             "gaps": gaps, "samples_missing_in_gaps": missing}
@@ -172,7 +191,7 @@ def quality_warnings(row: dict, source: str) -> list[str]:
         h = row["hold_samples"]
         out.append(f"{source}: the sensor updates every {h} logged samples (effective rate "
                    f"{row['effective_rate_hz']:.4g} Hz < logged {row['logged_rate_hz']:.4g} Hz); "
-                   f"an AR model of this log has its lags at multiples of {h}")
+                   f"an AR model of the log as logged has its lags at multiples of {h}")
     if np.isfinite(row["quantisation_over_sd"]) and row["quantisation_over_sd"] > 0.5:
         out.append(f"{source}: values are quantised in steps of {row['quantisation_step_dps']:.4g}"
                    f" deg/s, {row['quantisation_over_sd']:.2g} times the noise's standard "

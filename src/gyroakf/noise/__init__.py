@@ -40,6 +40,10 @@ robust_wv
     wavelet coefficients (the robust GMWM of Guerrier, Molinari, Victoria-Feser and
     co-authors; the ``gmwm`` package's ``robust = TRUE``, efficiency 0.6 by default).
     Public: efficiency_of, tuning_constant, robust_haar_wv
+records
+    Several records of one sensor: one wavelet variance and one Allan variance pooled over
+    them, and whether the records agree.
+    Public: pool_wv, record_wv, pool_adev, replica_edf, agreement
 sensors
     The sensors of an IMU (gyroscope, accelerometer) and the units their IEEE 952 terms are
     reported in.

@@ -31,7 +31,7 @@ import re
 
 import numpy as np
 
-from . import robust_wv, wavelet
+from . import records, robust_wv, wavelet
 
 BASIC = ("WN", "QN", "RW", "DR")
 ORDER = ("WN", "QN", "GM", "RW", "DR")  # how a model's name lists its processes
@@ -380,8 +380,13 @@ def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generato
     return y
 
 
-def wv_of(y: np.ndarray, levels: int | None = None, efficiency: float | None = None) -> dict:
-    """The classical Haar WV, or with an ``efficiency`` the robust one (:mod:`robust_wv`)."""
+def wv_of(y: np.ndarray | list, levels: int | None = None, efficiency: float | None = None) -> dict:
+    """The classical Haar WV, or with an ``efficiency`` the robust one (:mod:`robust_wv`); of
+    a list of records (several records of one sensor) their WVs pooled
+    (:func:`records.pool_wv`) at the levels of the longest (``levels`` default)."""
+    if isinstance(y, list):
+        levels = wavelet.default_levels(max(r.size for r in y)) if levels is None else levels
+        return records.pool_wv([wv_of(r, levels, efficiency) for r in y])
     if efficiency is None:
         return wavelet.haar_wv(y, levels)
     return robust_wv.robust_haar_wv(y, levels, efficiency=efficiency)
@@ -389,8 +394,14 @@ def wv_of(y: np.ndarray, levels: int | None = None, efficiency: float | None = N
 
 def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int,
                  efficiency: float | None = None):
-    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV dicts."""
+    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV
+    dicts. ``n`` a tuple of record lengths: each replica is that many independent records,
+    their WVs pooled (:func:`records.pool_wv`)."""
     rng = np.random.default_rng(seed)
+    if isinstance(n, tuple):
+        bufs = [(np.empty(k), np.empty(k + 1)) for k in n]
+        return [records.pool_wv([wv_of(simulate(model, x, k, fs_hz, rng, out=y, work=w), levels, efficiency)
+                                 for k, (y, w) in zip(n, bufs, strict=True)]) for _ in range(replicas)]
     y, work = np.empty(n), np.empty(n + 1)
     return [wv_of(simulate(model, x, n, fs_hz, rng, out=y, work=work), levels, efficiency)
             for _ in range(replicas)]
@@ -475,7 +486,9 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
                 replicas: int = 100, weights: str = "fast", seed: int = 0, levels: int | None = None,
                 interval_kind: str = "basic", resolved=(), tie_level: float = 0.05,
                 robust_efficiency: float | None = None) -> dict:
-    """Wavelet variance and GMWM of one axis' rate samples: ``model`` a sum such as
+    """Wavelet variance and GMWM of one axis' rate samples (or of a list of records of one
+    sensor: their WVs pooled, :func:`records.pool_wv`, and every replica as many records of
+    the same lengths): ``model`` a sum such as
     'WN+GM+RW', or 'auto' (:func:`select` over :func:`candidates` with up to ``max_gm``
     GMs); ``weights`` 'fast' or 'bootstrap'. Selection: the candidates are fitted with the
     fast weights, V is the WV's covariance over max(``replicas``, 2 J) records resimulated
@@ -496,7 +509,8 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     such process beside the others), ieee952
     ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
     the scales)."""
-    y = np.asarray(y_dps, dtype=float)
+    y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
+    n = tuple(r.size for r in y) if isinstance(y, list) else y.size
     wv = wv_of(y, levels, robust_efficiency)
     levels = int(wv["level"][-1])
     models = candidates(max_gm) if model == "auto" else [parse_model(model)]
@@ -511,7 +525,7 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
         name = next((r["model"] for r in sel["table"] if set(resolved) <= set(parse_model(r["model"]))),
                     model_name(sel["best"]["model"]))
         first = sel["fits"][parse_model(name)]
-        v_reps = replicate_wv(first["model"], first["x"], y.size, levels, fs_hz,
+        v_reps = replicate_wv(first["model"], first["x"], n, levels, fs_hz,
                               max(replicas, 2 * levels), seed + 1, robust_efficiency)
         v = wv_covariance(v_reps)
         if weights == "bootstrap":
@@ -529,7 +543,7 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
         # when it is that fit (the resimulation is most of the stage's time). With bootstrap
         # weights they made the weights, so new records are drawn.
         same = cov is None and first is not None and best is first
-        b = bootstrap(best, y.size, fs_hz, levels, replicas, seed + 2, cov=cov, starts=starts,
+        b = bootstrap(best, n, fs_hz, levels, replicas, seed + 2, cov=cov, starts=starts,
                       kind=interval_kind, efficiency=robust_efficiency, replicated=v_reps if same else None)
         boot = b["intervals"]
         keys = [(p, k) for p, k, _ in rows]
@@ -548,4 +562,4 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
             "missing": missing_processes(sel, resolved),
             "terms": terms, "ieee952": ieee,
             "components": dict(zip(labels, comps)), "weights": weights, "tie_level": tie_level,
-            "robust_efficiency": robust_efficiency}
+            "robust_efficiency": robust_efficiency, "replicas": v_reps}

@@ -37,7 +37,17 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
         out += ["", f"Spikes (lone samples far from both neighbours) were found and kept in "
                 f"{len(spiky)} log(s) ({', '.join(q['log'] for q in spiky)}): they are in every "
                 "variance and model of those logs; `despike_sigma` in the manifest replaces them."]
-    held = [q for q in quality if q["hold_samples"] > 1]
+    held = [q for q in quality if q["hold_samples"] > 1 and q.get("decimated")]
+    for h in sorted({q["hold_samples"] for q in held}):
+        logs = [q for q in held if q["hold_samples"] == h]
+        for rate in sorted({q["modelled_rate_hz"] for q in logs}):
+            ids = [q["log"] for q in logs if q["modelled_rate_hz"] == rate]
+            out += ["", f"Sample-and-hold in {len(ids)} log(s) ({', '.join(ids)}): held {h} samples; "
+                    f"modelled at {rate:.4g} Hz, the sensor's rate (one logged sample per hold, "
+                    f"{logs[0]['logged_rate_hz']:.4g} Hz logged): every stage after ingest, the AR "
+                    "model among them, sees the sensor's samples (`reader: {decimate_hold: false}` keeps "
+                    "the logged ones)."]
+    held = [q for q in quality if q["hold_samples"] > 1 and not q.get("decimated")]
     for h in sorted({q["hold_samples"] for q in held}):
         ids = [q["log"] for q in held if q["hold_samples"] == h]
         out += ["", f"Sample-and-hold in {len(ids)} log(s) ({', '.join(ids)}): the sensor updates "
@@ -45,7 +55,8 @@ def data_section(quality: list[dict], cal: list[dict], residual: list[dict] | No
                 f"below the logged {held[0]['logged_rate_hz']:.4g} Hz. The differenced series is zero "
                 f"except at every {h}th sample, so an AR model of it carries its weight at lags "
                 f"{h}, {2 * h}, {3 * h}, ...: the AR order, coefficients and q describe the logger's hold, "
-                "not the sensor's noise. Log at the sensor's rate, or decimate to it, before modelling."]
+                "not the sensor's noise. Log at the sensor's rate, or let ingest decimate to it (the "
+                "manifest's `reader: {decimate_hold: false}` keeps the logged samples)."]
     coarse = [q for q in quality if np.isfinite(q.get("quantisation_over_sd", np.nan))
               and q["quantisation_over_sd"] > 0.5]
     if coarse:

@@ -1,0 +1,176 @@
+"""Several records of one sensor (nights of static logs of one IMU): one wavelet variance and
+one Allan variance pooled over them, and whether the records agree.
+
+Concatenating the records would put a step at every seam into the coefficients that straddle
+it; pooling averages each record's own estimate, weighted by how many terms it has. At scale
+j, record i has M_ij Haar coefficients (no boundary) and wavelet variance nu_ij::
+
+    nu_j = sum_i M_ij nu_ij / sum_i M_ij
+
+the WV of the records taken as one sample of coefficients. The records being independent,
+the pooled estimate's degrees of freedom are the sum of theirs: with eta_ij = M_ij / 2^j
+(the interval's, :func:`gyroakf.noise.wavelet.haar_wv`), var(nu_ij) = 2 nu_j^2 / eta_ij and
+the weights M_ij give var(nu_j) = 2 nu_j^2 / sum_i eta_ij, so the pooled interval is the
+chi-square one with eta_j = sum_i M_ij / 2^j. The overlapping Allan variance is pooled alike,
+weighted by its number of terms N_i - 2m, and its Greenhall EDFs add.
+
+Agreement (:func:`agreement`): under the hypothesis that every record is the same process,
+k_ij = eta_ij nu_ij / nu_j is chi-square with eta_ij degrees of freedom, and the homogeneity
+of k variances with known degrees of freedom is Bartlett's test::
+
+    T_j = [E_j ln(nu_j) - sum_i eta_ij ln(nu_ij)] / C_j,   E_j = sum_i eta_ij,
+    C_j = 1 + (sum_i 1 / eta_ij - 1 / E_j) / (3 (k_j - 1))
+
+(nu_j here the eta-weighted mean, which is the M-weighted one: eta_ij is M_ij / 2^j), which is
+chi-square on k_j - 1 degrees of freedom. The eta_ij are those of the chi-square intervals,
+``wv``'s "eta3": for white noise the Haar WV's equivalent degrees of freedom are 3 M_j / 2^j
+(the wavelet filter's autocorrelation sums to 2^j / 3), about three times more, so the test
+with eta3 is conservative (p too large where white noise dominates). :func:`agreement` takes
+the degrees of freedom as an argument; :func:`replica_edf` gives them from records
+resimulated from the pooled model, EDF_ij = 2 mean(nu)^2 / var(nu). Overall: the scales'
+statistics are correlated (neighbouring scales share coefficients), so the overall p-value is
+Holm-Bonferroni's smallest adjusted p, min_j (J p_(j)), valid under any dependence.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gyroakf.common import chisquare
+
+
+def pool_wv(wvs: list[dict]) -> dict:
+    """Pooled Haar WV of several records (each :func:`gyroakf.noise.wavelet.haar_wv` or its
+    robust version, one alpha): at each scale any record has, nu_j = sum_i M_ij nu_ij / sum_i M_ij
+    over the records that have it, with the chi-square interval of eta_j = max(sum_i
+    eta_ij, 1). Returns the keys of a WV (level, tau, wv, lo, hi, n_coef, eta, alpha) and
+    ``records``: the per-record wv, n_coef and eta (k x J arrays, NaN / 0 where a record is
+    too short for the scale).
+
+    Examples
+    --------
+    Two records whose WV at one scale are 1 (3 coefficients) and 2 (1 coefficient):
+
+    >>> import numpy as np
+    >>> one = {"level": np.array([1]), "tau": np.array([2]), "wv": np.array([1.0]),
+    ...        "n_coef": np.array([3]), "eta": np.array([1.5]), "alpha": 0.05}
+    >>> two = {**one, "wv": np.array([2.0]), "n_coef": np.array([1]), "eta": np.array([1.0])}
+    >>> pool_wv([one, two])["wv"].tolist()
+    [1.25]
+    """
+    alpha = wvs[0]["alpha"]
+    levels = np.unique(np.concatenate([w["level"] for w in wvs]))
+    k, j = len(wvs), levels.size
+    nu, m, eta = np.full((k, j), np.nan), np.zeros((k, j)), np.zeros((k, j))
+    for i, w in enumerate(wvs):
+        at = np.searchsorted(levels, w["level"])
+        nu[i, at], m[i, at], eta[i, at] = w["wv"], w["n_coef"], w["eta"]
+    total = m.sum(axis=0)
+    pooled = np.nansum(m * np.nan_to_num(nu), axis=0) / total
+    e = np.maximum(eta.sum(axis=0), 1.0)
+    return {"level": levels, "tau": 2**levels, "wv": pooled,
+            "lo": e * pooled / chisquare.quantile(1.0 - alpha / 2.0, e),
+            "hi": e * pooled / chisquare.quantile(alpha / 2.0, e),
+            "n_coef": total.astype(np.int64), "eta": e, "alpha": alpha,
+            "records": {"wv": nu, "n_coef": m, "eta": eta}}
+
+
+def record_wv(pooled: dict, i: int) -> dict:
+    """Record i's own WV out of a :func:`pool_wv` result, at the scales it has."""
+    rec = pooled["records"]
+    ok = np.isfinite(rec["wv"][i])
+    nu, eta, a = rec["wv"][i][ok], rec["eta"][i][ok], pooled["alpha"]
+    return {"level": pooled["level"][ok], "tau": pooled["tau"][ok], "wv": nu,
+            "lo": eta * nu / chisquare.quantile(1.0 - a / 2.0, eta),
+            "hi": eta * nu / chisquare.quantile(a / 2.0, eta),
+            "n_coef": rec["n_coef"][i][ok].astype(np.int64), "eta": eta, "alpha": a}
+
+
+def pool_adev(adevs: list[dict], ns: list[int], fs_hz: float, ci: float = 0.683) -> dict:
+    """Pooled overlapping ADEV of several records (each :func:`gyroakf.noise.allan.adev` of
+    n_i rate samples, taus from one grid): AVAR(tau) = sum_i T_i AVAR_i / sum_i T_i over the
+    records that have the tau, T_i = n_i + 1 - 2m its terms; the EDFs added and the interval
+    :func:`gyroakf.noise.allan.deviation_interval` at ``ci``; alpha (the noise type) that of
+    the record with most terms at each tau."""
+    from .allan import deviation_interval
+
+    taus = np.unique(np.concatenate([a["tau_s"] for a in adevs]))
+    k = len(adevs)
+    avar, terms, edf = np.zeros((k, taus.size)), np.zeros((k, taus.size)), np.zeros((k, taus.size))
+    alpha = np.zeros((k, taus.size), dtype=int)
+    for i, (a, n) in enumerate(zip(adevs, ns, strict=True)):
+        t = np.asarray(a["tau_s"])
+        at = np.searchsorted(taus, t)
+        m = np.rint(t * fs_hz).astype(np.int64)
+        avar[i, at] = np.asarray(a["adev_dps"]) ** 2
+        terms[i, at] = n + 1 - 2 * m
+        edf[i, at], alpha[i, at] = a["edf"], a["alpha"]
+    pooled = np.sqrt((terms * avar).sum(axis=0) / terms.sum(axis=0))
+    e = edf.sum(axis=0)
+    lo, hi = deviation_interval(pooled, e, ci)
+    return {"tau_s": taus, "adev_dps": pooled, "lo_dps": lo, "hi_dps": hi, "edf": e,
+            "alpha": alpha[np.argmax(terms, axis=0), np.arange(taus.size)]}
+
+
+def replica_edf(replicated: list[dict]) -> np.ndarray:
+    """Equivalent degrees of freedom of each record's WV at each scale, 2 mean(nu)^2 /
+    var(nu) over pooled WVs (:func:`pool_wv`) of records resimulated from one model
+    (k x J; NaN where a record lacks the scale)."""
+    nu = np.array([r["records"]["wv"] for r in replicated])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return 2.0 * np.nanmean(nu, axis=0) ** 2 / np.nanvar(nu, axis=0, ddof=1)
+
+
+def agreement(pooled: dict, edf: np.ndarray | None = None, names=None, level: float = 0.01) -> dict:
+    """Whether the records of :func:`pool_wv` show one process (Bartlett's homogeneity test
+    per scale, module docstring). ``edf`` the records' degrees of freedom per scale (k x J;
+    default the intervals' eta); ``level`` the test's level for the verdicts. Returns
+    ``scales``: rows scale, tau (samples), records, statistic, dof, p_value, and per record
+    record_<name>_wv, record_<name>_ratio (its WV over the pooled one), record_<name>_lo,
+    record_<name>_hi (its chi-square interval, ``pooled['alpha']``); ``overall``: p_value
+    (Holm-Bonferroni), scales tested, the scales that disagree at ``level`` after the
+    adjustment, and agree (bool)."""
+    from scipy.special import chdtrc as chi2_sf  # chdtrc(dof, t) = P(chi2_dof > t)
+
+    rec = pooled["records"]
+    nu, eta = rec["wv"], np.asarray(rec["eta"] if edf is None else edf, dtype=float)
+    k, j = nu.shape
+    names = [str(i) for i in range(k)] if names is None else [str(x) for x in names]
+    a = pooled["alpha"]
+    rows, pvals = [], []
+    for s in range(j):
+        ok = np.isfinite(nu[:, s]) & (nu[:, s] > 0) & np.isfinite(eta[:, s]) & (eta[:, s] > 0)
+        row = {"scale": int(pooled["level"][s]), "tau": int(pooled["tau"][s]), "records": int(ok.sum())}
+        if ok.sum() >= 2:
+            e, v = eta[ok, s], nu[ok, s]
+            big = e.sum()
+            mean = float((e * v).sum() / big)
+            c = 1.0 + ((1.0 / e).sum() - 1.0 / big) / (3.0 * (e.size - 1))
+            t = float((big * np.log(mean) - (e * np.log(v)).sum()) / c)
+            p = float(chi2_sf(e.size - 1, t))
+            row |= {"statistic": t, "dof": e.size - 1, "p_value": p}
+            pvals.append(p)
+        else:
+            row |= {"statistic": np.nan, "dof": 0, "p_value": np.nan}
+        for i, name in enumerate(names):
+            v, e = nu[i, s], eta[i, s]
+            lo, hi = ((e * v / chisquare.quantile(1.0 - a / 2.0, e), e * v / chisquare.quantile(a / 2.0, e))
+                      if e > 0 else (np.nan, np.nan))
+            row |= {f"record_{name}_wv": v, f"record_{name}_ratio": v / pooled["wv"][s],
+                    f"record_{name}_lo": lo, f"record_{name}_hi": hi}
+        rows.append(row)
+    p = np.array(pvals)
+    # Holm's step-down adjusted p-values: max over the first r of (J - i) p_(i), capped at 1
+    order = np.argsort(p)
+    adj = np.minimum(1.0, np.maximum.accumulate((p.size - np.arange(p.size)) * p[order]))
+    adjusted = np.empty_like(p)
+    adjusted[order] = adj
+    tested = [r for r in rows if np.isfinite(r["p_value"])]
+    for r, q in zip(tested, adjusted, strict=True):
+        r["p_adjusted"] = float(q)
+    for r in rows:
+        r.setdefault("p_adjusted", np.nan)
+    bad = [r["scale"] for r in tested if r["p_adjusted"] < level]
+    overall = float(adjusted.min()) if adjusted.size else np.nan
+    return {"scales": rows, "overall": {"p_value": overall, "scales_tested": len(tested),
+                                        "disagreeing_scales": bad, "agree": not bad, "level": level}}
