@@ -1,0 +1,154 @@
+"""Held logs decimated to the sensor's samples, and several records of one sensor fitted as one
+(pooled wavelet and Allan variance, the records' agreement), against simulated truths."""
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.signal import lfilter
+
+from gyroakf.cli.main import main
+from gyroakf.common.errors import DataError
+from gyroakf.experiments import characterize as C
+from gyroakf.io import ingest
+from gyroakf.noise import allan, gmwm, records, wavelet
+from gyroakf.noise import timeseries as ts
+
+FS = 100.0
+WN, RW = 0.01, 1e-7  # (deg/s)^2 per sample: white noise, random-walk increments
+MODEL = gmwm.parse_model("WN+RW")
+X = np.log([WN, RW])
+
+
+def sim(n, rng, wn=WN):
+    return gmwm.simulate(MODEL, np.log([wn, RW]), n, FS, rng)
+
+
+# ---------------------------------------------------------------- held logs
+def ar1(n, phi, rng):
+    return lfilter([1.0], [1.0, -phi], rng.standard_normal(n))
+
+
+def test_held_log_gets_the_ar_model_of_its_sensor_rate():
+    """A sensor AR(1), phi 0.6 at 33.3 Hz, logged at 100 Hz with each sample held 3 times (the
+    lab rig): after decimation the AR order and coefficient are those of the same sensor
+    simulated at 33.3 Hz without a hold; fitted to the held log they are the logger's."""
+    rng = np.random.default_rng(11)
+    sensor = ar1(30_000, 0.6, rng)
+    held = np.repeat(sensor, 3)[2:]  # the log starts inside a hold run
+    log = {"t_s": np.arange(held.size) / FS, "rate_dps": held}
+    out, fs, msgs = ingest.decimate_hold(log, FS, "rig.csv")
+    assert fs == pytest.approx(FS / 3)
+    assert msgs == ["rig.csv: held 3 samples; modelled at 33.33 Hz, the sensor's rate (one logged sample "
+                    "in 3, from sample 1)"]
+    assert np.array_equal(out["rate_dps"], sensor[1:])  # one sample per hold, not an average
+    assert np.allclose(np.diff(out["t_s"]), 3 / FS)
+    free = ar1(30_000, 0.6, np.random.default_rng(12))  # the sensor at its rate, no hold
+
+    def order(y):
+        rows = ts.select_order([y], 9)
+        return min(rows, key=lambda r: r["bic"])["n"]
+
+    assert order(out["rate_dps"]) == order(free) == 1
+    dec, ref = ts.fit_ar([out["rate_dps"]], 1), ts.fit_ar([free], 1)
+    assert abs(dec["ar"][0] - ref["ar"][0]) < 3 * np.hypot(dec["se"][0], ref["se"][0])
+    assert abs(dec["ar"][0] - 0.6) < 4 * dec["se"][0]
+    raw = ts.fit_ar([held], 1)
+    assert raw["ar"][0] > 0.8 and order(held) > 1  # lags at multiples of 3: the logger's model
+
+
+def test_irregular_hold_is_named_and_rates_that_differ_are_an_error():
+    rng = np.random.default_rng(2)
+    held = np.repeat(rng.standard_normal(3000), 3)
+    held[3001] += 0.5  # a value change inside a hold run
+    _, _, msgs = ingest.decimate_hold({"rate_dps": held}, FS, "g.csv")
+    assert len(msgs) == 2 and "g.csv: rate_dps: 2 of" in msgs[1] and "not regular" in msgs[1]
+    no_hold = {"rate_dps": rng.standard_normal(900)}
+    assert ingest.decimate_hold(no_hold, FS, "g.csv") == (no_hold, FS, [])
+    with pytest.raises(DataError, match="a.npz 33.3333 Hz, b.npz 100 Hz"):
+        ingest.modelled_rate_hz({"a.npz": {"fs_hz": FS / 3}, "b.npz": {"fs_hz": FS}})
+
+
+# ---------------------------------------------------------------- pooling
+def test_pooled_wv_is_the_coefficients_mean_and_its_dof_add():
+    rng = np.random.default_rng(3)
+    ys = [sim(4000, rng), sim(9000, rng)]
+    w = [wavelet.haar_wv(y, 10) for y in ys]
+    p = records.pool_wv(w)
+    m = np.array([x["n_coef"] for x in w])
+    assert np.allclose(p["wv"], (m * [x["wv"] for x in w]).sum(0) / m.sum(0))
+    assert np.allclose(p["eta"], np.maximum(m.sum(0) / p["tau"], 1.0))
+    assert np.array_equal(records.record_wv(p, 1)["wv"], w[1]["wv"])
+    # The pooled ADEV at tau = m samples: each record's AVAR weighted by its n + 1 - 2m terms
+    taus = allan.log_taus(9000, FS)
+    a = [allan.adev(y, FS, taus[taus <= 0.1 * y.size / FS]) for y in ys]
+    pa = records.pool_adev(a, [y.size for y in ys], FS)
+    k = 3  # a tau both records have
+    mm = round(pa["tau_s"][k] * FS)
+    t = np.array([y.size + 1 - 2 * mm for y in ys])
+    assert pa["adev_dps"][k] ** 2 == pytest.approx((t * [x["adev_dps"][k] ** 2 for x in a]).sum() / t.sum())
+    assert pa["edf"][k] == pytest.approx(a[0]["edf"][k] + a[1]["edf"][k])
+
+
+@pytest.fixture(scope="module")
+def three():
+    rng = np.random.default_rng(20)
+    return [sim(40_000, rng) for _ in range(3)]
+
+
+def test_three_records_of_one_process_agree_and_pool_narrower(three):
+    cfg = {"model": "WN+RW", "bootstrap_replicas": 40, "weights": "bootstrap"}
+    pooled = C.series_gmwm(three, FS, cfg)
+    one = C.series_gmwm(three[0], FS, cfg)
+    r = C.records_fits(pooled, FS, ["a", "b", "c"])
+    assert r["agreement"]["overall"]["p_value"] > 0.05 and r["agreement"]["overall"]["agree"]
+    for name, truth in (("sigma2", WN), ("gamma2", RW)):
+        tp = next(t for t in pooled["terms"] if t["parameter"] == name)
+        t1 = next(t for t in one["terms"] if t["parameter"] == name)
+        assert tp["hi"] / tp["lo"] < t1["hi"] / t1["lo"], (name, tp, t1)
+        # The pooled 95 % intervals covered the truth in 25 (WN) and 26 (RW) of 30 such sets
+        # of three records (40 replicas each): on one set the pooled error is asserted within the
+        # single record's interval half-width (log scale), and the WN within the pooled interval.
+        assert abs(np.log(tp["value"] / truth)) < np.log(t1["hi"] / t1["lo"]) / 2, (name, tp, t1)
+    wn = next(t for t in pooled["terms"] if t["parameter"] == "sigma2")
+    assert wn["lo"] <= WN <= wn["hi"]
+    rec = pd.DataFrame(r["fits"])
+    assert list(rec.record.unique()) == ["pooled", "a", "b", "c"]
+
+
+def test_a_record_with_doubled_white_noise_disagrees_where_white_noise_dominates(three):
+    rng = np.random.default_rng(21)
+    bad = [three[0] + np.sqrt(WN) * rng.standard_normal(three[0].size), three[1], three[2]]
+    pooled = C.series_gmwm(bad, FS, {"model": "WN+RW", "bootstrap_replicas": 40, "weights": "bootstrap"})
+    r = C.records_fits(pooled, FS, ["a", "b", "c"])
+    ov = r["agreement"]["overall"]
+    assert not ov["agree"] and ov["p_value"] < 1e-6
+    # white noise dominates the WV where WN / tau > RW (tau^2 + 2) / (12 tau)
+    tau = pooled["wv"]["tau"]
+    white = WN / tau > RW * (tau**2 + 2) / (12 * tau)
+    flagged = np.isin(pooled["wv"]["level"], ov["disagreeing_scales"])
+    assert flagged[:3].all() and white[flagged].all()
+    rows = {s["scale"]: s for s in r["agreement"]["scales"]}
+    assert rows[1]["record_a_ratio"] == pytest.approx(1.5, rel=0.1)  # 2 WN against the pooled 4/3 WN
+    fits = pd.DataFrame(r["fits"]).set_index(["record", "parameter"])
+    assert fits.loc[("a", "sigma2"), "lo"] <= 2 * WN <= fits.loc[("a", "sigma2"), "hi"]
+    assert fits.loc[("b", "sigma2"), "lo"] <= WN <= fits.loc[("b", "sigma2"), "hi"]
+
+
+def test_characterize_several_inputs(tmp_path, capsys):
+    rng = np.random.default_rng(5)
+    paths = []
+    for k, fs in enumerate((FS, FS, FS / 2)):
+        p = tmp_path / f"r{k}.csv"
+        pd.DataFrame({"t": np.arange(6000) / fs, "gz": sim(6000, rng)}).to_csv(p, index=False)
+        paths.append(str(p))
+    args = ["characterize", "--gyro-column", "gz", "--time-column", "t", "--quiet", "--gmwm-replicas", "0",
+            "--bootstrap-replicas", "0", "--noise-model", "WN+RW"]
+    assert main([*args, "--input", paths[0], "--input", paths[2], "--output-dir", str(tmp_path / "x")]) == 1
+    assert f"{paths[0]}, {paths[2]}: records of one sensor at different rates (100 and 50 Hz)" in \
+        capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+    out = tmp_path / "out"
+    assert main([*args, "--input", paths[0], "--input", paths[1], "--output-dir", str(out)]) == 0
+    rec = pd.read_csv(out / "gmwm_records.csv")
+    assert set(rec.record) == {"pooled", *paths[:2]}
+    agree = pd.read_csv(out / "records_agreement.csv")
+    assert agree.scale.iloc[-1] == "overall" and 0 <= agree.p_value.iloc[-1] <= 1
