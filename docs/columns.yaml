@@ -19,8 +19,8 @@ changing_rate.csv: [log, model_source, series, err_var, err_mse, lag_samples, la
   lag_removed_over_raw, status, burn_in_s, n]
 changing_rate_summary.csv: [model_source, series, ratio, logs, mean, min, max]
 data_quality.csv: [log, kind, file, t_start_s, t_end_s, n, duration_s, logged_rate_hz, hold_samples,
-  effective_rate_hz, quantisation_step_dps, quantisation_over_sd, gaps, samples_missing_in_gaps,
-  dropped_by_window, spikes, spikes_removed]
+  hold_phase, hold_off_grid, effective_rate_hz, quantisation_step_dps, quantisation_over_sd, gaps,
+  samples_missing_in_gaps, dropped_by_window, spikes, spikes_removed, decimated, modelled_rate_hz]
 forensic.csv: [number, label, experiment, filter, printed, target, kind, candidate, value,
   value_over_target, matches, theta, r_mean_dps2, r_method_dps2, r_factor, q_equiv_dps2, plausible,
   reach_lo, reach_hi]
