@@ -66,7 +66,9 @@ def build(tmp_path):
     write(data / "long.csv", np.arange(n) / FS, held, np.zeros(n))
     m = {"name": "rig", "sensor": "synthetic rig", "sample_rate_hz": FS, "gyro_unit": "dps",
          "data_dir": str(data), "min_samples": 50,
-         "reader": {"gyro_column": "gyro_dps", "time_column": "t_s", "skip_rows": 1},
+         # the held long log beside unheld ones: decimated it would be modelled at 16.7 Hz, the
+         # others at 50, which the stages combining them refuse; kept, the report says so
+         "reader": {"gyro_column": "gyro_dps", "time_column": "t_s", "skip_rows": 1, "decimate_hold": False},
          "constant_rate_logs": [
              {"rate_dps": r, "files": [{"file": "steps.csv", "t_start_s": a, "t_end_s": b}]}
              for r, (a, b) in zip(RATES, windows)],
