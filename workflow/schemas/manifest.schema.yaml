@@ -48,6 +48,7 @@ properties:
       temperature_column: {$ref: "#/definitions/column", description: "the sensor's temperature column (name or index) of a delimited, EuRoC-layout or npy log, in temperature_unit (gyroakf characterize --temperature-column fits each axis's bias against it; the pipeline reads it into its ingest intermediate, and no stage of the pipeline fits it yet)"}
       temperature_topic: {type: string, description: "rosbag: a sensor_msgs/Temperature topic, interpolated onto the Imu stamps"}
       temperature_unit: {enum: [auto, degC, K], default: auto, description: "unit of the temperature: degC or K; auto decides from the values (a sensor's -60..150 degC is 213..423 K: the ranges do not overlap), and a declared unit the values contradict is an error"}
+      decimate_hold: {type: boolean, default: true, description: "a log whose sensor updates every h-th logged sample (sample-and-hold, found by the data-quality checks) is modelled at its sensor's rate, sample_rate_hz / h: one sample per hold run, the first (the held values are the sensor's samples), and every stage uses that rate; false keeps every logged sample at sample_rate_hz"}
   min_samples: {type: integer, minimum: 2, default: 100, description: "a log with fewer samples is an error"}
   despike_sigma:
     type: number

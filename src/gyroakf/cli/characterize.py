@@ -21,6 +21,7 @@ steps, a changing noise level), their warnings printed as the ingest job logs th
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from pathlib import Path
@@ -30,7 +31,7 @@ import numpy as np
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import MS_PER_S, S_PER_H, US_PER_S
 from gyroakf.experiments import characterize, planning, thermal
-from gyroakf.io import checks
+from gyroakf.io import checks, ingest, quality
 from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
 from gyroakf.noise import gmwm, kalibr, sensors, temperature
@@ -49,8 +50,10 @@ def add_parser(sub, formatter_class):
     as ``filter``'s)."""
     c = sub.add_parser("characterize", help="Allan noise terms and Kalibr imu.yaml of a static log",
                        description=__doc__.splitlines()[0], formatter_class=formatter_class)
-    c.add_argument("--input", required=True,
-                   help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy")
+    c.add_argument("--input", required=True, action="append",
+                   help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy; given "
+                   "several times, records of one sensor fitted as one (pooled wavelet and Allan "
+                   "variance, the records' agreement in records_agreement.csv)")
     c.add_argument("--output-dir", required=True, help="folder for the figure, tables and imu.yaml")
     c.add_argument("--axes", default=None,
                    help="comma-separated axes; EuRoC and bags: x,y,z unless --axis names one; "
@@ -77,6 +80,9 @@ def add_parser(sub, formatter_class):
     c.add_argument("--kalibr-band-s", default=None, metavar="LO:HI",
                    help="averaging times (s) over which the inflated Kalibr values bound the ADEV; "
                    f"default: the sample period to {KALIBR_BAND_HI_S:g} s")
+    c.add_argument("--keep-hold", action="store_true",
+                   help="analyse every logged sample of a held log (a sensor updating every h-th "
+                   "logged sample); by default it is decimated to the sensor's samples, one per hold")
     c.add_argument("--robust", action="store_true",
                    help="fit the GMWM to the robust wavelet variance (outlier bursts); the classical "
                    "fit is written beside it either way (gmwm_robust_comparison.csv)")
@@ -106,8 +112,8 @@ def has_stamps(a) -> bool:
 
 
 def read_axes(a) -> tuple[dict, float]:
-    """({axis: rate_dps}, sample rate in Hz): the gyro of :func:`read_sensors`."""
-    rates, _, fs, _ = read_sensors(a)
+    """({axis: rate_dps}, sample rate in Hz): the gyro of :func:`read_records`."""
+    rates, _, fs, _ = read_records(a)
     return rates, fs
 
 
@@ -207,7 +213,17 @@ def read_sensors(a) -> tuple[dict, dict, float, np.ndarray | None]:
                                  unit, "long", lambda k: sample_place(reader, k))
         for msg in found["warnings"]:
             print(f"warning: {msg}", file=sys.stderr)
-    return rates, accels, fs, read_temperature(a, log)
+    temp_degc = read_temperature(a, log)
+    if not getattr(a, "keep_hold", False):
+        held = next(iter(rates.values()))
+        rates, accels, fs_modelled, msgs = ingest.decimate_sensors(a.input, fs, log["t_s"], rates, accels)
+        for k, msg in enumerate(msgs):
+            print(f"warning: {msg}" if k else msg, file=sys.stderr if k else sys.stdout)
+        if fs_modelled != fs and temp_degc is not None:  # the temperature sampled with the sensor
+            h, phase, _ = quality.hold_grid(held)
+            temp_degc = temp_degc[phase::h]
+        fs = fs_modelled
+    return rates, accels, fs, temp_degc
 
 
 def temperature_reader(a) -> dict:
@@ -248,14 +264,15 @@ def thermal_stage(a, rates: dict, accels: dict, temp_degc: np.ndarray, fs: float
     file name) and, with --temperature-compensate, the axes with it removed and the Allan
     analysis of the axes as read (for temperature_compensation.csv). Returns (rates, accels,
     files, before: {(sensor, axis): result}, empty without compensation)."""
+    source = ", ".join(a.input)
     series = {("gyro", ax): y for ax, y in rates.items()} | {("accel", ax): y for ax, y in accels.items()}
     try:
         fits = thermal.fit_axes(series, temp_degc, fs)
     except ValueError as e:
-        raise DataError(f"{a.input}: temperature fit: {e}") from None
+        raise DataError(f"{source}: temperature fit: {e}") from None
     for (sensor, axis), f in fits.items():
         to_b, unit = sensors.FACTOR[sensor]["B"], sensors.UNITS[sensor]["B"]
-        print(f"{a.input}: {'gyro' if sensor == 'gyro' else 'accelerometer'} axis {axis}: bias against "
+        print(f"{source}: {'gyro' if sensor == 'gyro' else 'accelerometer'} axis {axis}: bias against "
               f"temperature, order {f['order']}: {f['change'] * to_b:+.4g} {unit} from "
               f"{f['t_min_degc']:.4g} to {f['t_max_degc']:.4g} degC "
               f"[{f['change_lo'] * to_b:+.4g}, {f['change_hi'] * to_b:+.4g}]")
@@ -271,7 +288,7 @@ def thermal_stage(a, rates: dict, accels: dict, temp_degc: np.ndarray, fs: float
             before[(sensor, axis)] = (characterize.characterize({axis: y}, fs, cfg)[axis] if sensor == "gyro"
                                       else characterize.accel_noise(y, fs, cfg))
         except ValueError as e:
-            raise DataError(f"{a.input}: {sensor} axis {axis}: {e}") from None
+            raise DataError(f"{source}: {sensor} axis {axis}: {e}") from None
     comp = thermal.compensated(series, temp_degc, fits)
     return ({ax: comp[("gyro", ax)] for ax in rates}, {ax: comp[("accel", ax)] for ax in accels}, files,
             before)
@@ -284,6 +301,31 @@ def print_compensation(table) -> None:
     for _, r in table[keep].iterrows():
         print(f"temperature compensation: {r['sensor']} axis {r['axis']}: {r['quantity']} ({r['method']}) "
               f"{r['value_before']:.4g} -> {r['value_after']:.4g} {r['unit']} (x{r['ratio']:.3g})")
+
+
+RATE_TOLERANCE = 1e-3  # records' rates from their stamps agree to their jitter, far inside this
+
+
+def read_records(a) -> tuple[dict, dict, float, np.ndarray | None]:
+    """:func:`read_sensors` of each --input: one log as it gives, several records of one
+    sensor as {axis: [samples of each record]} for both sensors. DataError naming the files
+    when their rates (after any decimation) differ by more than RATE_TOLERANCE or their axes
+    differ, and when a temperature is asked of several records (its fit is of one record)."""
+    reads = {p: read_sensors(argparse.Namespace(**{**vars(a), "input": p})) for p in a.input}
+    if len(reads) == 1:
+        return next(iter(reads.values()))
+    if any(r[3] is not None for r in reads.values()):
+        raise DataError(f"{', '.join(reads)}: the bias against temperature is fitted on one record; "
+                        "characterise the records apart for it")
+    (first, (g0, acc0, fs, _)), *rest = reads.items()
+    for p, (g, acc, f, _) in rest:
+        if abs(f - fs) > RATE_TOLERANCE * fs:
+            raise DataError(f"{first}, {p}: records of one sensor at different rates ({fs:.6g} and "
+                            f"{f:.6g} Hz): characterise them apart")
+        if list(g) != list(g0) or list(acc) != list(acc0):
+            raise DataError(f"{first}, {p}: records with different axes ({', '.join(g0)} and {', '.join(g)})")
+    return ({ax: [r[0][ax] for r in reads.values()] for ax in g0},
+            {ax: [r[1][ax] for r in reads.values()] for ax in acc0}, fs, None)
 
 
 def check_output_dir(out: Path) -> None:
@@ -305,13 +347,15 @@ def run(a) -> None:
             gmwm.parse_model(a.noise_model)
         except ValueError as e:
             raise DataError(f"--noise-model: {e}") from None
-    rates, accels, fs, temp_degc = read_sensors(a)
+    rates, accels, fs, temp_degc = read_records(a)
+    source = ", ".join(a.input)
     band_s = band(a, fs)
     if not 0 < a.plan_precision < 1:
         raise DataError(f"--plan-precision: a relative half-width between 0 and 1, not {a.plan_precision:g}")
     out = Path(a.output_dir)
     check_output_dir(out)  # before the work, which can take minutes
-    n = next(iter(rates.values())).size
+    first = next(iter(rates.values()))
+    n = sum(r.size for r in first) if isinstance(first, list) else first.size
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
     thermal_steps = (1 + (len(rates) + len(accels)) * a.temperature_compensate) * (temp_degc is not None)
@@ -329,7 +373,7 @@ def run(a) -> None:
                 gm[axis] = characterize.series_gmwm(y, fs, gm_cfg, results[axis]["ieee952"])
                 gm[axis]["comparison"] = characterize.robust_comparison(y, fs, gm[axis], gm_cfg)
             except ValueError as e:
-                raise DataError(f"{a.input}: {e}") from None
+                raise DataError(f"{source}: {e}") from None
         for axis, y in accels.items():
             stages.step(f"characterize: accelerometer axis {axis}, Allan deviation and noise terms")
             try:
@@ -337,12 +381,12 @@ def run(a) -> None:
                 stages.step(f"characterize: accelerometer axis {axis}, wavelet variance and GMWM")
                 acc_gm[axis] = characterize.accel_gmwm(y, fs, gm_cfg)
             except ValueError as e:
-                raise DataError(f"{a.input}: accelerometer axis {axis}: {e}") from None
+                raise DataError(f"{source}: accelerometer axis {axis}: {e}") from None
         stages.step("characterize: tables, imu.yaml and figure")
         for name, res, sensor in (("axis", results, "gyro"), ("accelerometer axis", acc, "accel")):
             for axis, r in res.items():  # before the tables, so that no other error is blamed on it
                 if kalibr.band_taus(r, band_s, sensor)[0].size == 0:
-                    raise DataError(f"{a.input}: --kalibr-band-s {band_s[0]:g}:{band_s[1]:g}: no Allan tau "
+                    raise DataError(f"{source}: --kalibr-band-s {band_s[0]:g}:{band_s[1]:g}: no Allan tau "
                                     f"of {name} {axis} in the band (its taus: {r['tau_s'][0]:.3g} to "
                                     f"{r['tau_s'][-1]:.3g} s)")
         files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None,
@@ -354,6 +398,10 @@ def run(a) -> None:
         files |= thermal_files | {"record_plan.csv": plan}
         if before:
             files["temperature_compensation.csv"] = thermal.compensation_table(before, by_sensor, fs, band_s)
+        if len(a.input) > 1:  # the records' own fits and their agreement, beside the pooled one
+            files |= characterize.records_tables(gm, fs, a.input, gm_cfg)
+            for note in characterize.records_notes(files["records_agreement.csv"]):
+                print(f"warning: {source}: {note}", file=sys.stderr)
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)
@@ -370,7 +418,7 @@ def run(a) -> None:
         for axis, r in res.items():
             gm_notes = characterize.gmwm_notes(fits[axis]) if axis in fits else []
             for note in characterize.short_record_notes(r, fs) + gm_notes:
-                print(f"warning: {a.input}: {name} {axis}: {note}", file=sys.stderr)
+                print(f"warning: {source}: {name} {axis}: {note}", file=sys.stderr)
     for line in planning.plan_lines(plan, a.plan):
         print(f"plan: {line}")
     if before:
