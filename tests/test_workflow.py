@@ -9,10 +9,11 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import snakerun
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]
+SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2"]  # a process of its own (signals)
 
 TINY = {
     "name": "tiny-sim", "sensor": "simulated", "sample_rate_hz": 100, "gyro_unit": "dps",
@@ -59,7 +60,7 @@ def workdir(tmp_path: Path, manifests: dict, config: dict) -> Path:
 
 def smk(cwd, *args, check=True):
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
-    p = subprocess.run(SNAKEMAKE + list(args), cwd=cwd, capture_output=True, text=True, env=env)
+    p = snakerun.run(SNAKEMAKE[3:] + list(args), cwd, env)
     if check and p.returncode != 0:
         raise AssertionError(p.stdout[-3000:] + p.stderr[-3000:])
     return p
