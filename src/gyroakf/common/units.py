@@ -14,6 +14,7 @@ MS_PER_S = 1000.0
 STANDARD_GRAVITY_MS2 = 9.80665  # 1 g (CGPM 1901): accelerometers in g, bias instability in micro-g
 UG_PER_MS2 = 1e6 / STANDARD_GRAVITY_MS2
 US_PER_S = 1e6
+K_AT_0_DEGC = 273.15  # kelvin at 0 degC: temperatures in K or degC
 # IEEE 952: AVAR of flicker noise = (2 ln 2 / pi) B^2, so the ADEV floor is FLICKER_ADEV B = 0.664 B.
 FLICKER_AVAR = 2.0 * np.log(2.0) / np.pi
 FLICKER_ADEV = float(np.sqrt(FLICKER_AVAR))

@@ -32,6 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from gyroakf.common.units import K_AT_0_DEGC
+
 from .allan import log_taus, oadev
 from .allan_fit import synthesize
 
@@ -40,7 +42,8 @@ NOISE_TERMS = "NBK"  # the terms of the noise model: white, flicker, random walk
 Z_95 = 1.959963984540054  # the standard normal's 97.5 % quantile
 # Temperatures a sensor works at, by unit: degC -60..150 (industrial to automotive ranges
 # with margin) is 213..423 K; the two ranges do not overlap, so the data tell one from the other.
-PLAUSIBLE = {"degC": (-60.0, 150.0), "K": (213.15, 423.15)}
+DEGC_RANGE = (-60, 150)  # degC
+PLAUSIBLE = {"degC": DEGC_RANGE, "K": tuple(t + K_AT_0_DEGC for t in DEGC_RANGE)}
 
 
 def temperature_unit(temp: np.ndarray, declared: str = "auto") -> str:
@@ -74,7 +77,7 @@ def temperature_unit(temp: np.ndarray, declared: str = "auto") -> str:
 
 def to_degc(temp: np.ndarray, unit: str) -> np.ndarray:
     """Temperatures in degC from 'degC' or 'K'."""
-    return np.asarray(temp, dtype=float) - (273.15 if unit == "K" else 0.0)
+    return np.asarray(temp, dtype=float) - (K_AT_0_DEGC if unit == "K" else 0.0)
 
 
 def block_means(x: np.ndarray, n_blocks: int) -> np.ndarray:
