@@ -161,7 +161,7 @@ properties:
       max_tau_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.1, description: "the largest tau is this fraction of the record's length"}
       min_edf: {type: number, minimum: 1, default: 10, description: "taus read for noise terms need this many degrees of freedom"}
       slope_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1, description: "a tau belongs to a term's slope region when the local log-log slope is within this of the term's slope"}
-      min_points: {type: integer, minimum: 2, default: 4, description: "an IEEE 952 term is read from a slope region of at least this many taus (fewer: 'not resolved'; B and the ADEV minimum without such a flat region: 'upper bound'). On 10 s of white noise a spurious quantisation term is read in 9 of 200 records with 3, 4 with 4"}
+      min_points: {type: integer, minimum: 2, default: 4, description: "an IEEE 952 term is read from a slope region of at least this many taus (fewer: 'not resolved'; B and the ADEV minimum without such a flat region: 'upper bound'). A spurious term needs its slope over this many taus by chance; Q's region, confined to the short-tau end where QN shows, gives none in 200 records of 10 s of white noise at 100 Hz with 3 or 4"}
       bootstrap_replicas: {type: integer, minimum: 0, default: 1000, description: "replicas of the noise-term fit's parametric bootstrap"}
       bootstrap_domain:
         description: '"avar": replicas drawn as AVAR curves (EDF and PSD correlations; milliseconds); "time": resimulated records (exact, ~0.3 s each per 720,000 samples)'

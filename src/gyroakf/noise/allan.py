@@ -12,6 +12,8 @@ with ybar_k the mean of m samples from k. The IEEE 952 reading of the curve is
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from gyroakf.common import chisquare
@@ -147,6 +149,8 @@ def _edf_scaled_sum(norm: float, j_terms: float, big_m: float, s: float, f: floa
     return (1.0 / (norm**2 * big_m)) * _edf_basic_sum(j_terms, big_m, s, f, alpha)
 
 
+# cached: a dynamic ADEV asks for the same (alpha, m, n) in every window of a record
+@lru_cache(maxsize=4096)
 def edf_greenhall(alpha: int, m: int, n: int) -> float:
     """Equivalent degrees of freedom of the overlapping Allan variance at m samples of n,
     for power-law noise S_y ~ f^alpha (-2 <= alpha <= 2), Greenhall & Riley (2003)::

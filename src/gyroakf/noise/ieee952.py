@@ -49,7 +49,8 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
     highest upper-bound reading in the region, so it covers both the ADEV confidence
     interval and the spread that neighbouring noise terms cause. NaN where the record
     shows no region of that slope. Only taus with at least ``min_edf`` degrees of freedom
-    are read; slopes are smoothed over +-``half_width_decades``.
+    are read; slopes are smoothed over +-``half_width_decades``. Q's region ends before the
+    first tau whose slope is N's (-1/2) or shallower (:func:`_first_shallow`).
 
     Each term has a ``status``: 'read' (a region of at least ``min_points`` taus), 'not
     resolved' (fewer: value NaN; two or three neighbouring points of a noisy curve can
@@ -66,6 +67,7 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
     out = {}
     regions = {name: ((idx <= i_min) if side == "left" else (idx >= i_min)) & (np.abs(slope - s) < tol)
                for name, (s, _, side, _, _) in TERMS.items()}
+    regions["Q"] &= idx < _first_shallow(t, slope, TERMS["N"][0] - tol, half_width_decades)
     flat = np.zeros(t.size, bool)
     lo_i = hi_i = i_min  # the contiguous run of |slope| < tol that holds the minimum
     while lo_i > 0 and abs(slope[lo_i - 1]) < tol:
@@ -97,6 +99,21 @@ def noise_terms(a: dict, tol: float = 0.1, min_edf: float = 10.0,
                        "tau_lo_s": float(t[i_min]), "tau_hi_s": float(t[i_min]),
                        "status": "read" if floor_seen else "upper bound"}
     return out
+
+
+def _first_shallow(taus: np.ndarray, slope: np.ndarray, limit: float, half_width_decades: float) -> int:
+    """The first tau whose smoothed slope is ``limit`` or shallower (the size where none is),
+    skipping taus with no neighbour within the half width (their slope, 0, is no reading).
+    Quantisation noise shows at the short-tau end only: the log Allan variance of a sum of
+    power-law noises, log sum_i c_i tau^mu_i, is convex in log tau, so its slope only rises;
+    a slope of -1 past a tau where the ADEV already falls as slowly as white noise is the
+    scatter of the curve, not QN (a region of two taus or more of it in 8 of 40 records of
+    60 s of white noise at 100 Hz, 5 of 40 of 10 s). A GM hump does not break this: it ends
+    in a fall of -1/2."""
+    lt = np.log10(taus)
+    alone = np.array([np.sum(np.abs(lt - x) <= half_width_decades) <= 1 for x in lt], bool)
+    shallow = np.flatnonzero((slope >= limit) & ~alone)
+    return int(shallow[0]) if shallow.size else taus.size
 
 
 def _floor_seen(flat: np.ndarray, minimum: float, lo: np.ndarray, hi: np.ndarray,
