@@ -32,8 +32,11 @@ hypotheses.csv: [dataset, hypothesis, number, label, experiment, filter, printed
   candidate, value, value_over_target, matches, theta, r_mean_dps2, r_method_dps2, r_factor,
   q_equiv_dps2, plausible, reach_lo, reach_hi]
 imu_allan_deviation.csv: [axis, tau_s, adev_dph, lo_dph, hi_dph, edf]
+imu_dynamic_allan.csv: [axis, window_start_s, window_end_s, tau_s, adev, lo, hi]
 imu_noise_terms.csv: [axis, method, term, value, lo, hi, points, unit, tau_lo_s, tau_hi_s, status,
   fitted]
+imu_stationarity.csv: [axis, verdict, change_s, statistic, p_value, level, tau_s, avar_ratio,
+  stationary_from_s, stationary_to_s]
 intervals.csv: [log, model_source, experiment, measure, ratio, estimate, lo, hi, level,
   block_samples, raw_block, n, replicas, identical, exceeds_interval]
 lag_budget.csv: [budget_ms, best_filter, best_model_source, best_setting, best_lag_ms,

@@ -1,10 +1,11 @@
-"""Noise terms of every axis of the static or long log (Allan and GMWM), and Kalibr's imu.yaml."""
+"""Noise terms of every axis of the static or long log (Allan and GMWM), Kalibr's imu.yaml, and the
+dynamic Allan deviation with the stationarity verdict of each axis."""
 import logging
 
 from gyroakf.common import jit
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import samples
-from gyroakf.experiments import characterize
+from gyroakf.experiments import characterize, dynamic_allan
 from gyroakf.io.results import read_npz, save_figure, write_csv, write_json, write_text
 from gyroakf.noise import allan, wavelet
 from gyroakf.pipeline.rulekit import run
@@ -18,15 +19,17 @@ def main(smk):
     rates = {p.axis: log["rate_dps"][skip:]} | {
         k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
         if k.startswith("rate_") and k != "rate_dps"}
-    results, gm = {}, {}
+    results, gm, dyn = {}, {}, {}
     for axis, y in rates.items():
         try:
             results[axis] = characterize.series_noise(y, p.fs_hz, p.allan)
             gm[axis] = characterize.series_gmwm(y, p.fs_hz, p.gmwm, results[axis]["ieee952"])
             gm[axis]["comparison"] = characterize.robust_comparison(y, p.fs_hz, gm[axis], p.gmwm)
+            dyn[axis] = dynamic_allan.series_dynamic(y, p.fs_hz, p.dynamic_allan)
         except ValueError as e:
             raise DataError(f"{p.source}: axis {axis}: {e}") from None
-        for note in (characterize.short_record_notes(results[axis], p.fs_hz, p.allan)
+        for note in (dynamic_allan.notes(dyn[axis])
+                     + characterize.short_record_notes(results[axis], p.fs_hz, p.allan)
                      + characterize.gmwm_notes(gm[axis])):
             logging.warning("%s: axis %s: %s", p.source, axis, note)
         logging.info("axis %s: GMWM selected %s of %d candidates", axis, gm[axis]["model"],
@@ -43,6 +46,10 @@ def main(smk):
                  "gmwm_robust_comparison"):
         write_csv(getattr(smk.output, name), files[f"{name}.csv"])
     save_figure(files["wavelet_variance.png"], smk.output.wv_fig)
+    files = dynamic_allan.outputs(dict(sorted(dyn.items())), p.sensor)
+    write_csv(smk.output.dynamic_allan, files["dynamic_allan.csv"])
+    write_csv(smk.output.stationarity, files["stationarity.csv"])
+    save_figure(files["dynamic_allan.png"], smk.output.dynamic_fig)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)
 

@@ -7,7 +7,7 @@ import pytest
 
 MODULES = ["gyroakf.noise.variance", "gyroakf.noise.timeseries", "gyroakf.noise.allan",
            "gyroakf.filters.kalman", "gyroakf.experiments.characterize", "gyroakf.experiments.plotting",
-           "gyroakf.report.pages"]
+           "gyroakf.report.pages", "gyroakf.noise.dynamic_allan", "gyroakf.experiments.dynamic_allan"]
 
 
 @pytest.mark.parametrize("name", MODULES)

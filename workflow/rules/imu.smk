@@ -1,6 +1,6 @@
 # Stage 5a: IMU noise characterisation of the long log (else the constant-rate log nearest
-# 0 deg/s, common.smk imu_log), every axis listed (Allan
-# and GMWM), and Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
+# 0 deg/s, common.smk imu_log), every axis listed (Allan, GMWM, and the dynamic Allan
+# deviation with the stationarity test), and Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
 # ingested log, so it runs early; the Allan stage reads its result for the manifest's axis
 # (``primary``) as the raw series of that log.
 
@@ -22,9 +22,13 @@ rule imu_noise:
         gmwm_robust_comparison="results/{ds}/tables/gmwm_robust_comparison.csv",
         noise_model_comparison=report("results/{ds}/tables/noise_model_comparison.csv", caption="../report/noise_model_comparison.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Allan vs GMWM"}),
         wv_fig=report("results/{ds}/figures/imu_wavelet_variance.png", caption="../report/gmwm_fig.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "wavelet variance and GMWM"}),
+        dynamic_allan="results/{ds}/tables/imu_dynamic_allan.csv",
+        stationarity=report("results/{ds}/tables/imu_stationarity.csv", caption="../report/imu_stationarity.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "stationarity of the noise"}),
+        dynamic_fig=report("results/{ds}/figures/imu_dynamic_allan.png", caption="../report/imu_dynamic_allan.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "dynamic Allan deviation"}),
     params:
         allan=config["allan"],
         gmwm=config["gmwm"],
+        dynamic_allan=config["dynamic_allan"],
         fs_hz=lambda wc: fs(wc.ds),
         burn_in_s=config["experiments"]["burn_in_s"],
         axis=lambda wc: MANIFESTS[wc.ds]["axis"],

@@ -174,6 +174,17 @@ properties:
         items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         default: [[0.01, 1.0], [100.0, 1000.0]]
       zoom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.01, 1.0], description: "tau range (s) of Fig. 9's zoom"}
+  dynamic_allan:
+    description: "dynamic Allan deviation (a sliding-window ADEV) and the stationarity test of each axis in the IMU stage and `characterize` (gyroakf.noise.dynamic_allan, docs/gmwm.md)"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      windows: {type: integer, minimum: 2, default: 16, description: "disjoint windows that tile the record (each floor(n / windows) samples); the test compares them"}
+      overlap: {type: integer, minimum: 1, default: 2, description: "windows per window length in the dynamic ADEV (2: a window every half window; the disjoint ones are every overlap-th)"}
+      level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.01, description: "size of the stationarity test: the chance that a stationary record is called non-stationary is at most this"}
+      min_edf: {type: number, minimum: 10, default: 100, description: "the test reads the taus at which every window's Allan variance has at least this many equivalent degrees of freedom (its log then near Gaussian with variance 2 / EDF)"}
+      min_change: {type: number, minimum: 0, default: 0.1, description: "a significant change of the Allan variance smaller than this share is reported stationary (a real gyro's noise level wanders by a few per cent)"}
   gmwm:
     description: wavelet variance and GMWM noise model of the IMU stage and `characterize` (docs/gmwm.md)
     type: object

@@ -13,7 +13,9 @@ noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, im
 (Kalibr) and imu_intervals.csv; and the wavelet variance and GMWM noise model
 (docs/gmwm.md): wavelet_variance.csv/.png, gmwm_terms.csv, gmwm_selection.csv,
 noise_model_comparison.csv, gmwm_robust_comparison.csv (the classical and robust WV's fits
-side by side). The log is read with the manifest readers, so a bad log
+side by side); and per gyro axis the dynamic Allan deviation (a sliding-window ADEV) and the
+test of whether the noise is stationary: dynamic_allan.csv/.png, stationarity.csv, with a
+warning naming the stationary part when it is not. The log is read with the manifest readers, so a bad log
 stops with the same one-line error; nothing is written then. Each axis gets the pipeline's
 data checks (:func:`gyroakf.io.checks.check_log`; units, spikes, bursts, stuck values, bias
 steps, a changing noise level), their warnings printed as the ingest job logs them.
@@ -29,7 +31,7 @@ import numpy as np
 
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import MS_PER_S, S_PER_H, US_PER_S
-from gyroakf.experiments import characterize
+from gyroakf.experiments import characterize, dynamic_allan
 from gyroakf.io import checks
 from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
@@ -217,11 +219,12 @@ def run(a) -> None:
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
     with progress.Stages(2 * len(rates) + 2 * len(accels) + 2, n, a.quiet) as stages:
-        results, gm, acc, acc_gm = {}, {}, {}, {}
+        results, gm, acc, acc_gm, dyn = {}, {}, {}, {}, {}
         for axis, y in rates.items():  # characterize.characterize, one axis a stage
             stages.step(f"characterize: axis {axis}, Allan deviation and noise terms ({n} samples)")
             try:
                 results[axis] = characterize.characterize({axis: y}, fs, cfg)[axis]
+                dyn[axis] = dynamic_allan.series_dynamic(y, fs)
                 stages.step(f"characterize: axis {axis}, wavelet variance and GMWM")
                 gm[axis] = characterize.series_gmwm(y, fs, gm_cfg, results[axis]["ieee952"])
                 gm[axis]["comparison"] = characterize.robust_comparison(y, fs, gm[axis], gm_cfg)
@@ -244,6 +247,7 @@ def run(a) -> None:
                                     f"{r['tau_s'][-1]:.3g} s)")
         files = characterize.outputs(results, fs, a.sensor, a.topic if a.format == "rosbag" else None,
                                      gm, acc, acc_gm, band_s)
+        files |= dynamic_allan.outputs(dyn, a.sensor)
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)
@@ -259,7 +263,8 @@ def run(a) -> None:
     for name, res, fits in (("axis", results, gm), ("accelerometer axis", acc, {})):
         for axis, r in res.items():
             gm_notes = characterize.gmwm_notes(fits[axis]) if axis in fits else []
-            for note in characterize.short_record_notes(r, fs) + gm_notes:
+            dyn_notes = dynamic_allan.notes(dyn[axis]) if name == "axis" else []
+            for note in dyn_notes + characterize.short_record_notes(r, fs) + gm_notes:
                 print(f"warning: {a.input}: {name} {axis}: {note}", file=sys.stderr)
     print(f"{out}: {', '.join(files)} (axes {', '.join(rates)}; {n} samples, {n / fs / S_PER_H:.2f} h)")
     print(files["imu.yaml"].split("\n\n", 1)[1], end="")

@@ -18,6 +18,12 @@ characterize
     resolved_processes, series_gmwm, robust_comparison, gmwm_notes, robust_table, terms_table,
     adev_table, wavelet_table, gmwm_terms_table, gmwm_selection_table, comparison_table,
     slope_line, outputs
+dynamic_allan
+    The dynamic Allan deviation of each axis of a static log and its stationarity verdict
+    (:mod:`gyroakf.noise.dynamic_allan`), as ``gyroakf characterize`` and the IMU stage write
+    them.
+    Public: series_dynamic, tested, dynamic_table, stationarity_table, stationary_part, notes,
+    outputs
 metrics
     Metrics shared by raw and filtered series, so both are measured the same way.
     Public: error_variance, variance_variants, estimate_lag, lag_costs, shift,
@@ -35,7 +41,8 @@ plotting
     One figure style for every figure, and the paper's figures as functions.
     Public: figure, fig1_variance_model, fig4_residual_variance, envelope, filtered_series,
     changing_rate, changing_rate_error, per_log, sensitivity, fig9_allan, baselines,
-    tradeoff, monte_carlo, paper_against_ours, allan_slopes, wavelet_variance
+    tradeoff, monte_carlo, paper_against_ours, allan_slopes, wavelet_variance,
+    dynamic_allan
 tradeoff
     The noise-versus-lag trade-off: every filter family swept over its own knob.
     Public: log_grid, knob_grid, setting_label, apply, prepare_runs, measure, sweep,

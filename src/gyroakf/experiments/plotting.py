@@ -426,3 +426,48 @@ def wavelet_variance(gm: dict, title: str, accel: dict | None = None):
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def dynamic_allan(dyn: dict, title: str):
+    """Per axis, a heat map of the dynamic ADEV over the whole record's at each tau (time of
+    the window's centre across, tau up; colour log2 of the ratio, white where the window
+    matches the record), the split of the stationarity test dashed and its stationary part
+    bracketed below. ``dyn``: {axis: :func:`gyroakf.experiments.dynamic_allan.series_dynamic`};
+    an axis too short for the windows gets its reason instead."""
+    import textwrap
+
+    from matplotlib.colors import TwoSlopeNorm
+
+    fig, axes = figure(1, len(dyn), figsize=(4.6 * len(dyn) + 1.0, 3.9), squeeze=False, layout="constrained")
+    ratios = {axis: np.log2(r["dynamic"]["adev_dps"] / r["dynamic"]["whole_adev_dps"])
+              for axis, r in dyn.items() if "dynamic" in r}
+    top = max([0.1] + [float(np.nanmax(np.abs(v))) for v in ratios.values()])
+    norm = TwoSlopeNorm(0.0, -top, top)
+    mesh = None
+    for ax, (axis, r) in zip(axes[0], dyn.items()):
+        if axis not in ratios:
+            ax.set_axis_off()
+            ax.text(0.5, 0.5, textwrap.fill(f"axis {axis}: {r['skipped']}", 50), ha="center", va="center",
+                    transform=ax.transAxes, fontsize=8)
+            continue
+        d, s = r["dynamic"], r["stationarity"]
+        centre = 0.5 * (d["window_start_s"] + d["window_end_s"])
+        mesh = ax.pcolormesh(centre, d["tau_s"], ratios[axis].T, shading="nearest", cmap="RdBu_r", norm=norm)
+        ax.set_yscale("log")
+        ax.grid(False)
+        ax.set_xlim(0, r["duration_s"])
+        ax.set_xlabel("time of the window's centre (s)")
+        ax.set_ylabel("averaging time tau (s)")
+        if s["verdict"] == "non-stationary":
+            ax.axvline(s["change_s"], color="k", ls="--", lw=1.2, label=f"change at {s['change_s']:.4g} s")
+        if np.isfinite(s["stationary_from_s"]):
+            ax.annotate("", (s["stationary_from_s"], d["tau_s"][0]), (s["stationary_to_s"], d["tau_s"][0]),
+                        arrowprops={"arrowstyle": "|-|", "color": "k"}, annotation_clip=False)
+        ax.set_title(f"axis {axis}: {s['verdict']} (p = {s['p_value']:.2g}, level {s['level']:g})",
+                     fontsize=9)
+        if s["verdict"] == "non-stationary":
+            ax.legend(loc="upper right")
+    if mesh is not None:
+        fig.colorbar(mesh, ax=axes[0].tolist(), label="log2 ADEV(window) / ADEV(record)")
+    fig.suptitle(title + "; |-| the stationary part", fontsize=9)
+    return fig

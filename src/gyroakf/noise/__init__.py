@@ -2,7 +2,8 @@
 
 Noise models of the gyro's random error: the per-rate variance and the dynamic variance
 model V(w) (Table 1, Eq. 1), the ARIMA state model (Eq. 2-4, 9-10), the Allan deviation with
-the IEEE 952 terms and their joint fit, the wavelet variance (classical and robust) and GMWM,
+the IEEE 952 terms and their joint fit, the dynamic Allan deviation and the stationarity
+of the noise, the wavelet variance (classical and robust) and GMWM,
 and Kalibr's numbers
 from them.
 
@@ -18,6 +19,11 @@ allan_fit
     intervals.
     Public: synthesize, psd_model, allan_response, avar_correlation, avar_draws,
     normal_draws, mean_increment_covariance, fit_noise_terms
+dynamic_allan
+    Dynamic Allan deviation (Galleani and Tavella's DAVAR): the overlapping ADEV of a window
+    that slides over the record, and from it a test of whether the record's noise is
+    stationary.
+    Public: windows, dynamic_adev, kolmogorov_sf, cusum_split, stationarity
 gmwm
     Generalized Method of Wavelet Moments (Guerrier, Skaloud, Stebler, Victoria-Feser, JASA
     2013): the parameters theta of a sum of processes (WN, QN, RW, DR and one or more GM)

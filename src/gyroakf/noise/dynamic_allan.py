@@ -116,13 +116,13 @@ def _test(log_avar: np.ndarray, var_log: np.ndarray, min_change: float) -> dict:
     split, p = min(1, J Q(D)), and the change of the Allan variance at the split (after over
     before, the EDF-weighted means); ``material`` when it is at least 1 + min_change or at most
     1 / (1 + min_change)."""
-    best = max((cusum_split(log_avar[:, j], var_log[:, j]) + (j,) for j in range(log_avar.shape[1])))
-    d, k, j = best
+    d, k, j = max(cusum_split(log_avar[:, j], var_log[:, j]) + (j,) for j in range(log_avar.shape[1]))
     w = 1.0 / var_log[:, j]
     before = np.sum(w[:k] * log_avar[:k, j]) / np.sum(w[:k])
     after = np.sum(w[k:] * log_avar[k:, j]) / np.sum(w[k:])
     ratio = math.exp(after - before)
-    return {"statistic": d, "split": k, "column": j, "p_value": min(1.0, log_avar.shape[1] * kolmogorov_sf(d)),
+    p = min(1.0, log_avar.shape[1] * kolmogorov_sf(d))
+    return {"statistic": d, "split": k, "column": j, "p_value": p,
             "avar_ratio": ratio, "material": abs(math.log(ratio)) >= math.log1p(min_change)}
 
 
@@ -144,7 +144,8 @@ def stationarity(d: dict, level: float = 0.01, min_edf: float = 100.0, min_chang
     none is).
 
     Returns verdict, change_s, statistic, p_value, level, tau_s (the tau of the statistic),
-    avar_ratio (after / before the split), test_taus, stationary_from_s, stationary_to_s.
+    avar_ratio (after / before the split), test_taus, stationary_from_s, stationary_to_s,
+    min_windows.
     ValueError when no tau has ``min_edf`` degrees of freedom in every window.
 
     Examples
@@ -183,4 +184,5 @@ def stationarity(d: dict, level: float = 0.01, min_edf: float = 100.0, min_chang
     return {"verdict": "non-stationary" if flagged else "stationary",
             "change_s": float(starts[t["split"]]), "statistic": t["statistic"], "p_value": t["p_value"],
             "level": level, "tau_s": float(d["tau_s"][cols[t["column"]]]), "avar_ratio": t["avar_ratio"],
-            "test_taus": d["tau_s"][cols], "stationary_from_s": float(lo_s), "stationary_to_s": float(hi_s)}
+            "test_taus": d["tau_s"][cols], "stationary_from_s": float(lo_s), "stationary_to_s": float(hi_s),
+            "min_windows": min_windows}
