@@ -293,6 +293,11 @@ def test_imu_stage_writes_the_wavelet_variance_and_gmwm_tables(tiny):
     assert set(terms.process.str.rstrip("0123456789")) == set(chosen.model.split("+"))
     assert "Noise model: IEEE 952 reading, Allan joint fit and GMWM" in (r / "reproduction.md").read_text()
     assert (r / "figures/imu_wavelet_variance.png").stat().st_size > 0
+    st = pd.read_csv(r / "tables/imu_stationarity.csv")  # the dynamic Allan deviation of every axis
+    assert set(st.axis) == set(terms.axis) and set(st.verdict) <= {"stationary", "non-stationary"}
+    dyn = pd.read_csv(r / "tables/imu_dynamic_allan.csv")
+    assert set(dyn.axis) == set(st.axis) and (dyn.lo <= dyn.adev).all() and (dyn.adev <= dyn.hi).all()
+    assert (r / "figures/imu_dynamic_allan.png").stat().st_size > 0
 
 
 def test_the_allan_stage_raw_series_from_the_imu_stage_is_what_it_would_compute(tiny, tmp_path):
