@@ -438,7 +438,11 @@ def dynamic_allan(dyn: dict, title: str):
 
     from matplotlib.colors import TwoSlopeNorm
 
-    fig, axes = figure(1, len(dyn), figsize=(4.6 * len(dyn) + 1.0, 3.9), squeeze=False, layout="constrained")
+    width_in = 4.6 * len(dyn) + 1.2
+    fig, axes = figure(1, len(dyn), figsize=(width_in, 3.9), squeeze=False)
+    # fixed margins (inches: 0.8 left, 1.2 right for the colour bar): a layout engine takes longer
+    # than the dynamic ADEV itself
+    fig.subplots_adjust(left=0.8 / width_in, right=1 - 1.0 / width_in, bottom=0.13, top=0.85, wspace=0.3)
     ratios = {axis: np.log2(r["dynamic"]["adev_dps"] / r["dynamic"]["whole_adev_dps"])
               for axis, r in dyn.items() if "dynamic" in r}
     top = max([0.1] + [float(np.nanmax(np.abs(v))) for v in ratios.values()])
@@ -468,6 +472,7 @@ def dynamic_allan(dyn: dict, title: str):
         if s["verdict"] == "non-stationary":
             ax.legend(loc="upper right")
     if mesh is not None:
-        fig.colorbar(mesh, ax=axes[0].tolist(), label="log2 ADEV(window) / ADEV(record)")
+        fig.colorbar(mesh, ax=axes[0].tolist(), label="log2 ADEV(window) / ADEV(record)", fraction=0.04,
+                     pad=0.02)
     fig.suptitle(title + "; |-| the stationary part", fontsize=9)
     return fig

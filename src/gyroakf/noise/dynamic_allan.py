@@ -137,27 +137,31 @@ def stationarity(d: dict, level: float = 0.01, min_edf: float = 100.0, min_chang
     Allan variance changes at the split by ``min_change`` or more (a smaller change,
     however significant, moves no noise term by more than half that share).
 
-    change_s is the start of the window after the split (where the windows' CUSUM turns:
-    the noise changes most). The stationary part is the longest run of disjoint windows
+    change_s is where the noise changes most: the split of the same CUSUM over all the
+    sliding windows (every L / overlap samples, a finer grid than the disjoint windows'; not
+    used for the p-value) at the tau of the statistic: halfway between the start of the first
+    window after the split and the end of the last before it (a change between their centres
+    makes the one mostly before and the other mostly after it). The stationary part is the longest run of disjoint windows
     (at least ``min_windows``) from the start or to the end of the record that the same
     test at the same level finds stationary: stationary_from_s, stationary_to_s (NaN where
     none is).
 
     Returns verdict, change_s, statistic, p_value, level, tau_s (the tau of the statistic),
-    avar_ratio (after / before the split), test_taus, stationary_from_s, stationary_to_s,
+    avar_ratio (after / before the disjoint windows' split), test_taus, stationary_from_s, stationary_to_s,
     min_windows.
     ValueError when no tau has ``min_edf`` degrees of freedom in every window.
 
     Examples
     --------
-    White noise whose level doubles at 300 s of 400:
+    White noise whose level doubles at 300 s of 400 (windows of 50 s every 25 s: the change is
+    placed within half a step of it):
 
     >>> import numpy as np
     >>> rng = np.random.default_rng(1)
     >>> y = np.r_[0.1 * rng.standard_normal(30_000), 0.2 * rng.standard_normal(10_000)]
     >>> s = stationarity(dynamic_adev(y, 100.0, n_windows=8))
     >>> s["verdict"], s["change_s"], s["stationary_from_s"], s["stationary_to_s"]
-    ('non-stationary', 300.0, 0.0, 300.0)
+    ('non-stationary', 287.5, 0.0, 300.0)
     """
     idx = d["disjoint"]
     edf = d["edf"][idx]
@@ -170,6 +174,8 @@ def stationarity(d: dict, level: float = 0.01, min_edf: float = 100.0, min_chang
     t = _test(log_avar, var_log, min_change)
     starts, ends = d["window_start_s"][idx], d["window_end_s"][idx]
     flagged = t["p_value"] < level and t["material"]
+    col = cols[t["column"]]
+    split = cusum_split(2.0 * np.log(d["adev_dps"][:, col]), 2.0 / d["edf"][:, col])[1]
 
     def stationary(a: int, b: int) -> bool:
         s = _test(log_avar[a:b], var_log[a:b], min_change)
@@ -182,7 +188,9 @@ def stationarity(d: dict, level: float = 0.01, min_edf: float = 100.0, min_chang
     parts += [(last, starts[0], ends[last - 1])] if last is not None else []
     _, lo_s, hi_s = max(parts, key=lambda p: p[0]) if parts else (0, np.nan, np.nan)
     return {"verdict": "non-stationary" if flagged else "stationary",
-            "change_s": float(starts[t["split"]]), "statistic": t["statistic"], "p_value": t["p_value"],
-            "level": level, "tau_s": float(d["tau_s"][cols[t["column"]]]), "avar_ratio": t["avar_ratio"],
+            "change_s": 0.5 * float(d["window_start_s"][split] + d["window_end_s"][split - 1]),
+            "statistic": t["statistic"],
+            "p_value": t["p_value"], "level": level, "tau_s": float(d["tau_s"][col]),
+            "avar_ratio": t["avar_ratio"],
             "test_taus": d["tau_s"][cols], "stationary_from_s": float(lo_s), "stationary_to_s": float(hi_s),
             "min_windows": min_windows}
