@@ -46,10 +46,10 @@ def main(smk):
                  "gmwm_robust_comparison"):
         write_csv(getattr(smk.output, name), files[f"{name}.csv"])
     save_figure(files["wavelet_variance.png"], smk.output.wv_fig)
-    files = dynamic_allan.outputs(dict(sorted(dyn.items())), p.sensor)
-    write_csv(smk.output.dynamic_allan, files["dynamic_allan.csv"])
-    write_csv(smk.output.stationarity, files["stationarity.csv"])
-    save_figure(files["dynamic_allan.png"], smk.output.dynamic_fig)
+    dyn_files = dynamic_allan.outputs(dict(sorted(dyn.items())), p.sensor)
+    write_csv(smk.output.dynamic_allan, dyn_files["dynamic_allan.csv"])
+    write_csv(smk.output.stationarity, dyn_files["stationarity.csv"])
+    save_figure(dyn_files["dynamic_allan.png"], smk.output.dynamic_fig)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)
 
