@@ -76,7 +76,7 @@ def dynamic_adev(y: np.ndarray, fs_hz: float, n_windows: int = 16, overlap: int 
 
 
 def kolmogorov_sf(d: float, terms: int = 100) -> float:
-    """P(sup |B(t)| > d) of a Brownian bridge B on [0, 1] (Kolmogorov's distribution)::
+    """P(max of abs(B(t)) over [0, 1] > d) of a Brownian bridge B (Kolmogorov's distribution)::
 
         Q(d) = 2 sum_{r>=1} (-1)^(r-1) exp(-2 r^2 d^2)
 
