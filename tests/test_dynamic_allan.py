@@ -81,6 +81,10 @@ def test_a_stationary_coloured_record_and_one_too_short():
     assert r["stationarity"]["stationary_from_s"] == 0.0
     short = dyn_exp.series_dynamic(coloured(1_000, np.random.default_rng(3)), FS)
     assert "skipped" in short and "every window of 62 samples" in dyn_exp.notes(short)[0]
+    several = dyn_exp.series_dynamic([np.zeros(60_000), np.zeros(60_000)], FS)
+    assert "of 2 records pooled" in dyn_exp.notes(several)[0]
+    one = dyn_exp.series_dynamic([coloured(60_000, np.random.default_rng(3))], FS)["stationarity"]
+    assert (one["statistic"], one["change_s"]) == tuple(r["stationarity"][k] for k in ("statistic", "change_s"))
     files = dyn_exp.outputs({"x": r, "y": short})
     assert files["stationarity.csv"]["axis"].tolist() == ["x"]
     assert list(files["dynamic_allan.csv"].columns) == list(dyn_exp.TABLE_COLUMNS)

@@ -22,11 +22,12 @@ if TYPE_CHECKING:
 DEFAULTS = schemas.defaults("dynamic_allan")  # the config's dynamic_allan: keys
 
 
-def series_dynamic(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
+def series_dynamic(y_dps: np.ndarray | list, fs_hz: float, cfg: dict | None = None) -> dict:
     """Dynamic ADEV (:func:`dynamic_allan.dynamic_adev`) and stationarity verdict
     (:func:`dynamic_allan.stationarity`) of rate samples, with the config's ``dynamic_allan``
     keys: {"dynamic": ..., "stationarity": ..., "duration_s": ...}; {"skipped": why} when the
-    record is too short for its windows (it gets no rows and a warning).
+    record is too short for its windows, or ``y_dps`` is a list of several records of one
+    sensor (a list of one is that record): the axis then gets no rows and a warning.
 
     Examples
     --------
@@ -36,6 +37,11 @@ def series_dynamic(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None) -> 
     'stationary'
     """
     cfg = {**DEFAULTS, **(cfg or {})}
+    if isinstance(y_dps, list):  # records of one sensor: one record is a record; several are not one
+        if len(y_dps) > 1:
+            return {"skipped": f"no dynamic Allan deviation or stationarity test of {len(y_dps)} records "
+                    "pooled (it is of one record in time: characterise each record alone for it)"}
+        y_dps = y_dps[0]
     y = np.asarray(y_dps, dtype=float)
     try:
         d = dynamic_allan.dynamic_adev(y, fs_hz, cfg["windows"], cfg["overlap"])

@@ -141,10 +141,10 @@ def stationarity(d: dict, level: float = 0.01, min_edf: float = 100.0, min_chang
     sliding windows (every L / overlap samples, a finer grid than the disjoint windows'; not
     used for the p-value) at the tau of the statistic: halfway between the start of the first
     window after the split and the end of the last before it (a change between their centres
-    makes the one mostly before and the other mostly after it). The stationary part is the longest run of disjoint windows
-    (at least ``min_windows``) from the start or to the end of the record that the same
-    test at the same level finds stationary: stationary_from_s, stationary_to_s (NaN where
-    none is).
+    makes the one mostly before and the other mostly after it). The stationary part is the
+    longest run of disjoint windows (at least ``min_windows``) from the start or to the end of
+    the record that the same test at the same level finds stationary: stationary_from_s,
+    stationary_to_s (NaN where none is).
 
     Returns verdict, change_s, statistic, p_value, level, tau_s (the tau of the statistic),
     avar_ratio (after / before the disjoint windows' split), test_taus, stationary_from_s, stationary_to_s,
