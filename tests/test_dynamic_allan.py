@@ -84,7 +84,8 @@ def test_a_stationary_coloured_record_and_one_too_short():
     several = dyn_exp.series_dynamic([np.zeros(60_000), np.zeros(60_000)], FS)
     assert "of 2 records pooled" in dyn_exp.notes(several)[0]
     one = dyn_exp.series_dynamic([coloured(60_000, np.random.default_rng(3))], FS)["stationarity"]
-    assert (one["statistic"], one["change_s"]) == tuple(r["stationarity"][k] for k in ("statistic", "change_s"))
+    keys = ("statistic", "change_s")
+    assert [one[k] for k in keys] == [r["stationarity"][k] for k in keys]
     files = dyn_exp.outputs({"x": r, "y": short})
     assert files["stationarity.csv"]["axis"].tolist() == ["x"]
     assert list(files["dynamic_allan.csv"].columns) == list(dyn_exp.TABLE_COLUMNS)
