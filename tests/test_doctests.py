@@ -13,7 +13,8 @@ MODULES = ["gyroakf.common.paper", "gyroakf.common.schemas", "gyroakf.io.readers
            "gyroakf.filters.kalman", "gyroakf.filters.sage_husa", "gyroakf.filters.lowpass",
            "gyroakf.experiments.characterize", "gyroakf.experiments.metrics",
            "gyroakf.experiments.plotting", "gyroakf.report.pages", "gyroakf.report.markdown",
-           "gyroakf.pipeline.codedeps", "gyroakf.cli.main"]
+           "gyroakf.noise.dynamic_allan",
+           "gyroakf.experiments.dynamic_allan", "gyroakf.pipeline.codedeps", "gyroakf.cli.main"]
 
 
 @pytest.mark.parametrize("name", MODULES)

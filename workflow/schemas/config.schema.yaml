@@ -161,7 +161,7 @@ properties:
       max_tau_fraction: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.1, description: "the largest tau is this fraction of the record's length"}
       min_edf: {type: number, minimum: 1, default: 10, description: "taus read for noise terms need this many degrees of freedom"}
       slope_tolerance: {type: number, exclusiveMinimum: 0, default: 0.1, description: "a tau belongs to a term's slope region when the local log-log slope is within this of the term's slope"}
-      min_points: {type: integer, minimum: 2, default: 4, description: "an IEEE 952 term is read from a slope region of at least this many taus (fewer: 'not resolved'; B and the ADEV minimum without such a flat region: 'upper bound'). On 10 s of white noise a spurious quantisation term is read in 9 of 200 records with 3, 4 with 4"}
+      min_points: {type: integer, minimum: 2, default: 4, description: "an IEEE 952 term is read from a slope region of at least this many taus (fewer: 'not resolved'; B and the ADEV minimum without such a flat region: 'upper bound'). A spurious term needs its slope over this many taus by chance; Q's region, confined to the short-tau end where QN shows, gives none in 200 records of 10 s of white noise at 100 Hz with 3 or 4"}
       bootstrap_replicas: {type: integer, minimum: 0, default: 1000, description: "replicas of the noise-term fit's parametric bootstrap"}
       bootstrap_domain:
         description: '"avar": replicas drawn as AVAR curves (EDF and PSD correlations; milliseconds); "time": resimulated records (exact, ~0.3 s each per 720,000 samples)'
@@ -174,6 +174,17 @@ properties:
         items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         default: [[0.01, 1.0], [100.0, 1000.0]]
       zoom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.01, 1.0], description: "tau range (s) of Fig. 9's zoom"}
+  dynamic_allan:
+    description: "dynamic Allan deviation (a sliding-window ADEV) and the stationarity test of each axis in the IMU stage and `characterize` (gyroakf.noise.dynamic_allan, docs/gmwm.md)"
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      windows: {type: integer, minimum: 2, default: 16, description: "disjoint windows that tile the record (each floor(n / windows) samples); the test compares them"}
+      overlap: {type: integer, minimum: 1, default: 2, description: "windows per window length in the dynamic ADEV (2: a window every half window; the disjoint ones are every overlap-th)"}
+      level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.01, description: "size of the stationarity test: the chance that a stationary record is called non-stationary is at most this"}
+      min_edf: {type: number, minimum: 10, default: 100, description: "the test reads the taus at which every window's Allan variance has at least this many equivalent degrees of freedom (its log then near Gaussian with variance 2 / EDF)"}
+      min_change: {type: number, minimum: 0, default: 0.1, description: "a significant change of the Allan variance smaller than this share is reported stationary (a real gyro's noise level wanders by a few per cent)"}
   gmwm:
     description: wavelet variance and GMWM noise model of the IMU stage and `characterize` (docs/gmwm.md)
     type: object
