@@ -66,12 +66,12 @@ def test_a_gzip_bomb_is_refused_within_seconds_and_little_memory(tmp_path):
         from gyroakf.common.errors import DataError
         from gyroakf.io.readers import read_log
         base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-        t = time.time()
+        t = time.process_time()  # CPU, not wall: a loaded machine must not fail it
         try:
             read_log({str(bomb)!r}, {{"gyro_column": 1, "header": False}}, 100.0, "dps", 100)
         except DataError as e:
             print(e)
-        print(time.time() - t, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base) / 1024)
+        print(time.process_time() - t, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base) / 1024)
     """)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     msg, figures = out.strip().splitlines()
