@@ -151,4 +151,4 @@ def test_findings_when_each_ratio_has_another_model_source():
              "ours_paper_model": 0.05, "ratio": None}]
     first, second, third = pages.findings(rows, 0.1)
     assert "34 % (KF / raw, fitted model) and 5 % (A-KF / raw, paper model)" in second
-    assert third.startswith("1 of the paper's 2 printed filtered ratios")
+    assert third.startswith("1 of the 2 filtered ratios the paper prints (the figure's rows)")

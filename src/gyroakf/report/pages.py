@@ -68,7 +68,7 @@ def ratio_points(rows: list[dict], intervals: list[dict] | None = None) -> list[
 def findings(rows: list[dict], tolerance: float) -> list[str]:
     """What the run found, in three sentences: how close the raw statistics are (Table 1),
     what the filters leave of the raw variance in the paper's first filtered experiment
-    against what it prints, and how many of the printed filtered ratios either model source
+    against what it prints, and how many of the filtered ratios it prints any model source
     reproduces within ``tolerance`` (a fraction).
 
     Examples
@@ -84,9 +84,9 @@ def findings(rows: list[dict], tolerance: float) -> list[str]:
     (largest difference).
     Table 2 (40 deg/s): the paper's KF leaves 31.5 % of the raw variance; ours leaves 34 %
     (fitted model) and 5 % (paper's model).
-    1 of the paper's 1 printed filtered ratios is reproduced within 10 % by either model
-    source (Table 2: KF / raw); the reproduction table gives the reason for each other
-    difference.
+    1 of the 1 filtered ratios the paper prints (the figure's rows) is reproduced within 10 %
+    by any model source (Table 2: KF / raw); the reproduction table gives the reason for each
+    other difference.
     """
     t1 = [r["ratio"] for r in rows if r["section"] == "Table 1" and _ok(r.get("ratio"))]
     if t1:
@@ -115,8 +115,8 @@ def findings(rows: list[dict], tolerance: float) -> list[str]:
                   f"{full}: the paper prints no filtered-to-raw ratio this run measures.")
         hits = [p["label"] for p in points
                 if any(abs(v[0] / p["paper"] - 1) <= tolerance for v in p["ours"].values())]
-        third = (f"{len(hits)} of the paper's {len(points)} printed filtered ratios "
-                 f"{'is' if len(hits) == 1 else 'are'} reproduced within {_pct(tolerance)} by either "
+        third = (f"{len(hits)} of the {len(points)} filtered ratios the paper prints (the figure's rows) "
+                 f"{'is' if len(hits) == 1 else 'are'} reproduced within {_pct(tolerance)} by any "
                  f"model source{' (' + _and(hits) + ')' if hits else ''}; the reproduction table "
                  "gives the reason for each other difference.")
     else:
