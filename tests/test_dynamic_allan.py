@@ -46,6 +46,14 @@ def test_each_window_is_the_allan_deviation_of_its_samples():
     assert np.allclose(d["whole_adev_dps"], allan.oadev(y, FS, d["tau_s"])[1])
 
 
+@pytest.mark.parametrize("n,overlap", [(16 * 44_937 + 5, 2), (16 * 1001, 3)])
+def test_disjoint_windows_tile_the_record_whatever_its_length(n, overlap):
+    # a window of an odd number of samples once left one "disjoint" window of 16 (a 2 h log)
+    starts, length, step = da.windows(n, 16, overlap)
+    disjoint = starts[starts % length == 0]
+    assert disjoint.size == 16 and step * overlap == length and starts[-1] + length <= n
+
+
 def test_kolmogorov_bound_and_cusum_on_gaussian_sequences():
     # Kolmogorov's distribution at its tabulated points (Smirnov 1948: 1.2238 -> 0.10, 1.6276 -> 0.01)
     assert da.kolmogorov_sf(1.2238) == pytest.approx(0.10, abs=2e-4)

@@ -23,17 +23,25 @@ from . import allan
 
 
 def windows(n: int, n_windows: int = 16, overlap: int = 2) -> tuple[np.ndarray, int, int]:
-    """(first sample of every window, window length L = floor(n / n_windows), step L //
-    overlap): windows of L samples every step, the last ending at or before n. The windows
-    at multiples of L (every ``overlap``-th) are disjoint. ValueError for fewer than 2
-    windows, an overlap below 1, or a window shorter than 8 samples."""
+    """(first sample of every window, window length L, step L / overlap): windows of L
+    samples every step, the last ending at or before n, L = floor(n / n_windows) rounded down
+    to a multiple of ``overlap`` so that the windows at multiples of L (every
+    ``overlap``-th) are disjoint and tile the record. ValueError for fewer than 2 windows, an
+    overlap below 1, or a window shorter than 8 samples.
+
+    Examples
+    --------
+    >>> starts, length, step = windows(1001, 4, 2)
+    >>> length, step, starts.tolist()
+    (250, 125, [0, 125, 250, 375, 500, 625, 750])
+    """
     if n_windows < 2 or overlap < 1:
         raise ValueError(f"need at least 2 windows and an overlap of 1 or more (got {n_windows}, {overlap})")
-    length = n // n_windows
+    length = n // n_windows // overlap * overlap
     if length < 8:
         raise ValueError(f"{n} samples make windows of {length} samples for {n_windows} windows: "
                          "at least 8 needed")
-    step = max(1, length // overlap)
+    step = length // overlap
     return np.arange(0, n - length + 1, step), length, step
 
 
