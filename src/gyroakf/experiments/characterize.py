@@ -273,8 +273,9 @@ def gmwm_notes(gm: dict) -> list[str]:
         out.append(f"the {kind} WV's fit of {gm['model']} differs from this one outside its intervals: "
                    + "; ".join(
             f"{r['process']} {r['parameter']} {r['other']:.4g} vs {r['value']:.4g} (x{r['ratio']:.3g})"
-            for r in apart) + (" -- the log has outliers (bursts) the spike check passes; --robust fits "
-                               "the robust WV" if kind == "robust" else ""))
+            for r in apart) + (" -- the wavelet coefficients are not Gaussian at the scales these parameters "
+                               "rest on: outlier bursts the spike check passes, or a slow drift that is no "
+                               "random process; --robust fits the robust WV" if kind == "robust" else ""))
     return out
 
 
