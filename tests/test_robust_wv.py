@@ -46,6 +46,6 @@ def test_robust_gmwm_white_noise_survives_outlier_bursts():
     row = g["comparison"][0]
     assert abs(row["other"] / clean["terms"][0]["value"] - 1) < 0.05  # robust within 5 % of clean
     assert abs(row["value"] / clean["terms"][0]["value"] - 1) > 0.05  # classical is not
-    assert any("outliers" in n for n in characterize.gmwm_notes(g))
+    assert any("outlier bursts" in n for n in characterize.gmwm_notes(g))
     rob = characterize.series_gmwm(dirty, FS, {**cfg, "robust": True})
     assert abs(rob["terms"][0]["value"] / clean["terms"][0]["value"] - 1) < 0.05
