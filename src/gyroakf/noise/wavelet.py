@@ -68,26 +68,51 @@ def haar_wv(y: np.ndarray, levels: int | None = None, alpha: float = 0.05) -> di
             "alpha": alpha}
 
 
+# The processes' kinds, as the compiled kernels number them (:func:`unit_wv`).
+KINDS = ("WN", "QN", "GM", "RW", "DR")
+
+
+def _tau(tau) -> np.ndarray:
+    return np.atleast_1d(np.asarray(tau, dtype=float))
+
+
 def wn_wv(sigma2: float, tau) -> np.ndarray:
     """White noise: nu^2 = sigma2 / tau."""
-    return sigma2 / np.asarray(tau, dtype=float)
+    t = _tau(tau)
+    return sigma2 * unit_wv(0, 0.0, t).reshape(np.shape(tau))
 
 
 def qn_wv(q2: float, tau) -> np.ndarray:
     """Quantisation noise y_t = e_t - e_{t-1}: W = (e_t - 2 e_{t-m} + e_{t-2m}) / tau, so
     nu^2 = 6 q2 / tau^2."""
-    return 6.0 * q2 / np.asarray(tau, dtype=float) ** 2
+    return q2 * unit_wv(1, 0.0, _tau(tau)).reshape(np.shape(tau))
 
 
 def rw_wv(gamma2: float, tau) -> np.ndarray:
     """Random walk of increment variance gamma2: nu^2 = gamma2 (tau^2 + 2) / (12 tau)."""
-    t = np.asarray(tau, dtype=float)
-    return gamma2 * (t**2 + 2.0) / (12.0 * t)
+    return gamma2 * unit_wv(3, 0.0, _tau(tau)).reshape(np.shape(tau))
 
 
 def dr_wv(omega: float, tau) -> np.ndarray:
     """Drift y_t = omega t: W = omega m^2 / tau = omega tau / 4, so nu^2 = omega^2 tau^2 / 16."""
-    return omega**2 * np.asarray(tau, dtype=float) ** 2 / 16.0
+    return omega**2 * unit_wv(4, 0.0, _tau(tau)).reshape(np.shape(tau))
+
+
+@numba.njit(cache=True, nogil=True)
+def unit_wv(kind, a, tau):
+    """The Haar WV at unit variance (gamma2, q2, omega^2) of the process ``KINDS[kind]``, at
+    tau (samples, an array): WN 1 / tau, QN 6 / tau^2, GM (phi = exp(-a)) :func:`gm_wv`'s
+    bracket, RW (tau^2 + 2) / (12 tau), DR tau^2 / 16. Compiled: the GMWM's search calls it
+    for every process at every step."""
+    if kind == 0:
+        return 1.0 / tau
+    if kind == 1:
+        return 6.0 / tau**2
+    if kind == 2:
+        return _gm_unit_wv(tau / 2.0, a)
+    if kind == 3:
+        return (tau**2 + 2.0) / (12.0 * tau)
+    return tau**2 / 16.0
 
 
 _SERIES_ORDERS = 10  # (2ma)^n / n! < 1e-16 relative beyond, at 2ma <= 0.01
