@@ -169,7 +169,7 @@ def main() -> None:
               f"truth {', '.join(f'{k} {v:.3g}' for k, v in TRUTH.items())}")
         ratios = []
         for i in range(a.repeat):
-            wall, got, covered = ours(d / "data.csv", d / f"out{i}", a.profile if i == 0 else None)
+            wall, got, covered = ours(d / "data.csv", d / f"out{i}", None)
             print(f"run {i + 1}: gyroakf characterize       {wall:7.2f} s wall; against the truth: "
                   f"{errors(got, covered)}")
             if why is None:
@@ -182,6 +182,8 @@ def main() -> None:
         if ratios:
             print(f"ratio over {len(ratios)} run(s): median {statistics.median(ratios):.2f}, "
                   f"range {min(ratios):.2f} .. {max(ratios):.2f}")
+        if a.profile:  # apart from the timed runs: cProfile slows a run down
+            ours(d / "data.csv", d / "profiled", a.profile)
     if a.profile:
         stage_times(a.profile)
 

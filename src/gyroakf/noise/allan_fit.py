@@ -9,9 +9,12 @@ model's PSD) or synthesised in time from the fitted terms.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from gyroakf.common import chisquare
+from gyroakf.common.jit import numba
 from gyroakf.common.units import FLICKER_AVAR
 
 from .allan import oadev
@@ -73,8 +76,38 @@ def allan_response(f_hz: np.ndarray, fs_hz: float, m) -> np.ndarray:
     """
     w2 = np.pi * np.asarray(f_hz, float) / fs_hz
     m = np.asarray(m, float)
-    num = np.square(np.square(np.sin(np.multiply.outer(m, w2))))
-    return 2.0 * num / np.multiply.outer(m**2, np.square(np.sin(w2)))
+    out = _response(np.atleast_1d(m).ravel(), np.atleast_1d(w2).ravel(), np.square(np.sin(w2)).ravel())
+    return out.reshape(m.shape + w2.shape)
+
+
+@numba.njit(cache=True, nogil=True, parallel=True)
+def _response(m, w2, sin2):
+    # compiled: the AVAR correlations evaluate it at ~10^7 (m, f) pairs for a long record
+    out = np.empty((m.size, w2.size))
+    for i in numba.prange(m.size):
+        scale = 2.0 / (m[i] * m[i])
+        for j in range(w2.size):
+            s = math.sin(m[i] * w2[j])
+            s *= s
+            out[i, j] = scale * s * s / sin2[j]
+    return out
+
+
+@numba.njit(cache=True, nogil=True, parallel=True, fastmath={"reassoc"})
+def _gram(g):
+    # g g': compiled rather than BLAS, whose threads, spinning on a busy machine, took 8 s of
+    # wall for what one thread does in 1 s (measured, two cores shared with other jobs)
+    k = g.shape[0]
+    out = np.empty((k, k))
+    for i in numba.prange(k):
+        for j in range(i + 1):
+            a, b = g[i], g[j]
+            s = 0.0
+            for f in range(g.shape[1]):
+                s += a[f] * b[f]
+            out[i, j] = s
+            out[j, i] = s
+    return out
 
 
 def avar_correlation(tau_s: np.ndarray, n: int, fs_hz: float, terms: dict,
@@ -100,8 +133,7 @@ def avar_correlation(tau_s: np.ndarray, n: int, fs_hz: float, terms: dict,
     gram = np.zeros((ms.size, ms.size))
     for start in range(0, f.size, block):
         fb = f[start:start + block]
-        g = psd_model(fb, fs_hz, terms) * allan_response(fb, fs_hz, ms)
-        gram += g @ g.T
+        gram += _gram(psd_model(fb, fs_hz, terms) * allan_response(fb, fs_hz, ms))
     d = np.sqrt(np.diag(gram))
     terms_n = (n + 1 - 2 * ms).astype(float)
     overlap = np.sqrt(np.minimum.outer(terms_n, terms_n) / np.maximum.outer(terms_n, terms_n))
