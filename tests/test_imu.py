@@ -66,6 +66,41 @@ def test_bounding_model_is_one_on_the_kalibr_model_and_bounds_a_bump():
     assert np.all((fn * n) ** 2 / tau + (fk * k) ** 2 * tau / 3 >= bump**2 * (1 - 1e-6))
 
 
+def _gm_logit(tau_s, fs):
+    return -np.log(np.expm1(1.0 / (fs * tau_s)))  # logit phi, phi = exp(-1 / (fs tau))
+
+
+def test_gmwm_bound_is_one_on_white_plus_walk_and_the_long_run_white_of_a_fast_gm():
+    fs, sigma2, gamma2 = 100.0, 1e-4, 1e-12
+    n, k = np.sqrt(sigma2 / fs), np.sqrt(gamma2 * fs)  # N^2 = sigma2 / fs, K^2 = gamma2 fs
+    wn_rw = {"fit": {"model": ("WN", "RW"), "x": np.log([sigma2, gamma2])}, "fs_hz": fs}
+    assert kalibr.gmwm_bound(wn_rw, np.geomspace(0.01, 100.0, 40), n, k) == pytest.approx((1.0, 1.0), abs=1e-6)
+    # a GM of 2 samples is white noise of variance sigma2 (1 + phi) / (1 - phi) at taus of 5000
+    # samples and more: the density grows by sqrt of the total white over the WN's. (Its ADEV
+    # approaches that white from below, short by a share of order tau_gm / tau, which the
+    # bound's least mean excess meets partly with the random walk: its factor just above 1.)
+    phi = np.exp(-1.0 / 2.0)
+    fast = {"fit": {"model": ("WN", "GM", "RW"),
+                    "x": np.array([np.log(sigma2), np.log(sigma2), _gm_logit(0.02, fs), np.log(gamma2)])},
+            "fs_hz": fs}
+    fn, fk = kalibr.gmwm_bound(fast, np.geomspace(50.0, 100.0, 30), n, k)
+    assert fn == pytest.approx(np.sqrt(1 + (1 + phi) / (1 - phi)), rel=1e-3) and fk == pytest.approx(1, abs=0.01)
+
+
+def test_gmwm_bound_of_a_gm_inside_the_band_bounds_the_fitted_adev_tightly():
+    from gyroakf.noise import gmwm
+
+    fs, tau = 200.0, np.geomspace(0.005, 100.0, 60)
+    model, x = ("WN", "GM", "RW"), np.array([np.log(1e-4), np.log(4e-6), _gm_logit(3.0, fs), np.log(1e-13)])
+    n, k = np.sqrt(1e-4 / fs), np.sqrt(1e-13 * fs)
+    fn, fk = kalibr.gmwm_bound({"fit": {"model": model, "x": x}, "fs_hz": fs}, tau, n, k)
+    fitted = gmwm.model_adev(model, x, tau, fs) ** 2
+    kalibr_avar = (fn * n) ** 2 / tau + (fk * k) ** 2 * tau / 3
+    assert fn > 1.05 and fk > 1.05  # the GM's hump needs both
+    assert np.all(kalibr_avar >= fitted * (1 - 1e-6))
+    assert np.min(kalibr_avar / fitted) == pytest.approx(1.0, abs=1e-6)  # the least such pair touches it
+
+
 def euroc(path, n, fs, rng, accel_g=(0.0, 0.0, STANDARD_GRAVITY_MS2)):
     t = 1_403_636_579_758_555_392 + np.arange(n, dtype=np.int64) * int(1e9 / fs)
     cols = {"#timestamp [ns]": t}
@@ -91,6 +126,10 @@ def test_characterize_euroc_writes_all_four_kalibr_keys_and_the_inflated_set(tmp
     bound = iv[iv.method == "bound"]
     assert len(bound) == 12 and (bound.factor >= 1).all() and (bound.band_lo_s == 1 / 200).all()
     assert "# Option: inflated" in (out / "imu.yaml").read_text()
+    gm_bound = iv[iv.method == "bound gmwm WN+RW"]
+    assert len(gm_bound) == 12 and (gm_bound.factor >= 1).all() and (gm_bound.band_hi_s == 100).all()
+    assert "# Option: inflated from the GMWM model" in (out / "imu.yaml").read_text()
+    assert not iv[iv.method.str.startswith("bound")].written.any()
     assert set(pd.read_csv(out / "accel_noise_terms.csv").axis) == set("xyz")
     # a narrower band: still a bound, never below the reading
     assert main(["characterize", "--input", str(p), "--format", "euroc", "--output-dir", str(out),

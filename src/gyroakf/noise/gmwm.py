@@ -137,6 +137,25 @@ def model_wv(model, x: np.ndarray, tau) -> np.ndarray:
     return _wv_and_jacobian(_kinds(model), np.asarray(x, float), np.asarray(tau, float), 1e-6)[0].sum(axis=0)
 
 
+def model_adev(model, x: np.ndarray, tau_s, fs_hz: float) -> np.ndarray:
+    """The overlapping ADEV the model implies at averaging times ``tau_s`` (m = tau fs samples),
+    in the units of the rate: the Haar WV at scale 2m is half the Allan variance at m
+    (:mod:`gyroakf.noise.wavelet`), so::
+
+        AVAR(m) = 2 nu^2(tau = 2m)
+
+    Examples
+    --------
+    White noise of variance sigma2 per sample has AVAR(m) = sigma2 / m:
+
+    >>> import numpy as np
+    >>> x = np.array([np.log(0.04)])
+    >>> model_adev(("WN",), x, np.array([0.01, 1.0]), 100.0).round(4).tolist()
+    [0.2, 0.02]
+    """
+    return np.sqrt(2.0 * model_wv(model, x, 2.0 * np.asarray(tau_s, float) * fs_hz))
+
+
 def natural(model, x: np.ndarray, fs_hz: float) -> list[tuple[str, str, float]]:
     """(process, parameter, value) in the units of :data:`gyroakf.noise.wavelet.UNITS`; GMs named
     GM1, GM2, ... in the order of ``model`` (the fits keep them by correlation time)."""

@@ -19,7 +19,8 @@ region for the term, or the ADEV's upper bound on it where neither resolves it
 model has only white noise and a random walk, a real sensor also bias instability and
 Gauss-Markov terms, so the white-noise reading under-states the ADEV between the two
 slopes; the smallest pair whose model ADEV bounds the measured one over a band of taus is
-the inflation the data call for. The GMWM model's values (noise density from its WN, random walk from
+the inflation the data call for. The same bound of the GMWM model's ADEV (:func:`gmwm_bound`)
+is written beside it: the fitted processes' curve, without the scatter of the long taus. The GMWM model's values (noise density from its WN, random walk from
 its RW, :mod:`gyroakf.noise.gmwm`) are offered beside them as commented alternatives, and listed in
 :func:`kalibr_table` (method ``gmwm``). A gyro-only dataset has no
 accelerometer: the ``accelerometer_*`` keys are left out (not invented), and the file's
@@ -107,9 +108,12 @@ def bounding_model(tau_s: np.ndarray, adev: np.ndarray, density: float,
     tau, avar = np.asarray(tau_s, float), np.asarray(adev, float) ** 2
     if tau.size == 0:
         raise ValueError("no Allan taus in the Kalibr band")
-    white, walk_ = density**2 / tau, walk**2 * tau / 3.0  # each term's AVAR at factor 1
-    res = linprog(c=[np.mean(white / avar), np.mean(walk_ / avar)], A_ub=-np.column_stack([white, walk_]),
-                  b_ub=-avar, bounds=[(1.0, None), (1.0, None)], method="highs")
+    # each term's AVAR at factor 1, over the measured: every constraint reads "at least 1", so
+    # the solver's absolute tolerances (1e-7) mean the same at any unit (an AVAR of 1e-7
+    # (rad/s)^2, unscaled, left the constraints within the tolerance: factors 1.4 % high)
+    white, walk_ = density**2 / tau / avar, walk**2 * tau / 3.0 / avar
+    res = linprog(c=[np.mean(white), np.mean(walk_)], A_ub=-np.column_stack([white, walk_]),
+                  b_ub=-np.ones(tau.size), bounds=[(1.0, None), (1.0, None)], method="highs")
     if not res.success:
         raise ValueError(f"the Kalibr bound has no solution ({res.message})")
     return float(np.sqrt(res.x[0])), float(np.sqrt(res.x[1]))
@@ -134,6 +138,19 @@ def gmwm_term(gm: dict, term: str, sensor: str = "gyro") -> dict | None:
     return None if t is None else {**t, "unit": sensors.UNITS[sensor][term]}
 
 
+def gmwm_bound(gm: dict, tau_s: np.ndarray, density: float, walk: float) -> tuple[float, float]:
+    """:func:`bounding_model` of the ADEV that an axis' GMWM fit implies (:func:`gmwm.model_adev`
+    of ``gm["fit"]`` at ``gm["fs_hz"]``) at the taus ``tau_s``: the factors over ``density`` and
+    ``walk`` (base units) of the smallest Kalibr pair whose model ADEV bounds the fitted model's.
+    Where the measured ADEV's bound follows the curve's scatter, this one follows the fitted
+    processes (the Gauss-Markov and quantisation terms included), free of the long taus' noise."""
+    from . import gmwm
+
+    fitted = gm["fit"]
+    return bounding_model(tau_s, gmwm.model_adev(fitted["model"], fitted["x"], tau_s, gm["fs_hz"]),
+                          density, walk)
+
+
 def kalibr_table(results_by_axis: dict[str, dict], gm: dict | None = None, sensor: str = "gyro",
                  band_s: tuple[float, float] | None = None) -> pd.DataFrame:
     """Kalibr's values per axis with their intervals, from each axis' noise terms
@@ -141,7 +158,8 @@ def kalibr_table(results_by_axis: dict[str, dict], gm: dict | None = None, senso
     :data:`sensors.UNITS` of ``sensor``), and, with ``gm`` ({axis: GMWM result with fs_hz}),
     the GMWM model's as method ``gmwm``; with ``band_s`` (lo, hi in s) the pair that bounds
     the ADEV over the band (:func:`bounding_model`) as method ``bound``, ``factor`` the ratio
-    to the Allan value.
+    to the Allan value, and with ``gm`` too the pair that bounds the GMWM model's ADEV over the
+    band (:func:`gmwm_bound`, on the same Allan values) as method ``bound gmwm <model>``.
 
     Columns: sensor, axis, key, value, lo, hi, unit, term, method, term_value, term_lo,
     term_hi, term_unit, factor, band_lo_s, band_hi_s, written. ``written`` marks the axis
@@ -155,8 +173,8 @@ def kalibr_table(results_by_axis: dict[str, dict], gm: dict | None = None, senso
                      **{k: to_kalibr(t[k], term, sensor) for k in ("value", "lo", "hi")},
                      "unit": unit, "term": term, "method": method, "term_value": t["value"],
                      "term_lo": t["lo"], "term_hi": t["hi"], "term_unit": t["unit"], "factor": factor,
-                     "band_lo_s": band_s[0] if band_s and method == "bound" else np.nan,
-                     "band_hi_s": band_s[1] if band_s and method == "bound" else np.nan})
+                     "band_lo_s": band_s[0] if band_s and method.startswith("bound") else np.nan,
+                     "band_hi_s": band_s[1] if band_s and method.startswith("bound") else np.nan})
 
     for axis, result in results_by_axis.items():
         picked = {term: pick_term(result, term, sensor) for term, _ in keys.values()}
@@ -166,15 +184,18 @@ def kalibr_table(results_by_axis: dict[str, dict], gm: dict | None = None, senso
                 row(axis, key, term, unit, f"gmwm {gm[axis]['model']}", t)
         if band_s is not None:
             base = {term: picked[term][1]["value"] / sensors.FACTOR[sensor][term] for term in "NK"}
-            factors = dict(zip("NK", bounding_model(*band_taus(result, band_s, sensor), base["N"],
-                                                    base["K"])))
-            for key, (term, unit) in keys.items():
-                v = picked[term][1]["value"] * factors[term]
-                row(axis, key, term, unit, "bound", {"value": v, "lo": np.nan, "hi": np.nan,
-                                                      "unit": picked[term][1]["unit"]}, factors[term])
+            tau, adev = band_taus(result, band_s, sensor)
+            bounds = {"bound": bounding_model(tau, adev, base["N"], base["K"])}
+            if gm and axis in gm:
+                bounds[f"bound gmwm {gm[axis]['model']}"] = gmwm_bound(gm[axis], tau, base["N"], base["K"])
+            for method, pair in bounds.items():
+                for key, (term, unit) in keys.items():
+                    f = dict(zip("NK", pair))[term]
+                    row(axis, key, term, unit, method, {"value": picked[term][1]["value"] * f, "lo": np.nan,
+                                                        "hi": np.nan, "unit": picked[term][1]["unit"]}, f)
     df = pd.DataFrame(rows)
     df["written"] = False
-    allan_rows = ~df["method"].str.startswith("gmwm") & (df["method"] != "bound")
+    allan_rows = ~df["method"].str.startswith("gmwm") & ~df["method"].str.startswith("bound")
     for _, g in df[allan_rows].groupby("key", sort=False):
         df.loc[g["value"].idxmax(), "written"] = True
     return df
@@ -222,6 +243,18 @@ def imu_yaml(table: pd.DataFrame, update_rate_hz: float, sensor: str = "",
         for key, (_, unit) in keys.items():
             r = bound.loc[bound[bound["key"] == key]["value"].idxmax()]
             lines.append(f"# {key}: {r['value']:.6e}  # {unit}; x{r['factor']:.3g}, axis {r['axis']}")
+    gm_bound = table[table["method"].str.startswith("bound gmwm")]
+    if len(gm_bound):
+        lines += ["", "# Option: inflated from the GMWM model instead: the smallest pair whose Kalibr-model",
+                  "# ADEV bounds the fitted noise model's ADEV over the same band, largest axis; xF: F times",
+                  "# the value above"]
+        for key, (_, unit) in keys.items():
+            g = gm_bound[gm_bound["key"] == key]
+            if g.empty:  # the other sensor's axes had no GMWM fit
+                continue
+            r = g.loc[g["value"].idxmax()]
+            lines.append(f"# {key}: {r['value']:.6e}  # {unit}; x{r['factor']:.3g}, axis {r['axis']} "
+                         f"({r['method'].removeprefix('bound ')})")
     gm_rows = table[table["method"].str.startswith("gmwm")]
     if len(gm_rows):
         lines += ["", "# Option: the GMWM noise model's values (wavelet variance; gmwm_terms.csv), the",
