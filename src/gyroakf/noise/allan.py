@@ -73,6 +73,18 @@ def _oavar_sums(x, ms, strides):
     return out
 
 
+@numba.njit(cache=True, nogil=True)
+def _angle(y, mean, tau0):
+    # x_0 = 0, x_{i+1} = x_i + tau0 (y_i - mean): one pass, no temporary of the record's size
+    x = np.empty(y.size + 1)
+    x[0] = 0.0
+    s = 0.0
+    for i in range(y.size):
+        s += y[i] - mean
+        x[i + 1] = s * tau0
+    return x
+
+
 def oadev(y: np.ndarray, fs_hz: float, taus: np.ndarray,
           max_terms: int = 10_000_000) -> tuple[np.ndarray, np.ndarray]:
     """Overlapping Allan deviation of rate samples, compiled, one pass per tau::
@@ -88,10 +100,7 @@ def oadev(y: np.ndarray, fs_hz: float, taus: np.ndarray,
     Returns (taus, adev).
     """
     y = np.asarray(y, dtype=float)
-    x = np.empty(y.size + 1)
-    x[0] = 0.0
-    np.cumsum(y - y.mean(), out=x[1:])
-    x /= fs_hz
+    x = _angle(y, y.mean(), 1.0 / fs_hz)
     ms = np.unique(np.round(np.asarray(taus) * fs_hz).astype(np.int64))
     ms = ms[(ms >= 1) & (x.size - 2 * ms >= 1)]
     terms = x.size - 2 * ms

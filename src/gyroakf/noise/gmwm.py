@@ -470,9 +470,7 @@ def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generato
     cumulative sum, DR omega t, GM an AR(1) started in its stationary law. Written into
     ``out`` (n values) with the draws in ``work`` (n + 1) when given, to reuse across
     records: a replicate's arrays are tens of megabytes, and a fresh one costs as much in page
-    faults as the arithmetic on it."""
-    from scipy.signal import lfilter
-
+    faults as the arithmetic on it. Each process is added in one compiled pass over its draws."""
     if out is None:
         y = np.zeros(n)
     else:
@@ -483,22 +481,39 @@ def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generato
     for p, v in _split(tuple(model), x):
         if p == "QN":
             rng.standard_normal(out=e)
-            y += np.sqrt(np.exp(v[0])) * np.diff(e)
+            _add_process(y, e, 1, np.sqrt(np.exp(v[0])), 0.0, 0.0)
         elif p == "DR":
-            y += np.exp(0.5 * v[0]) * np.arange(n)
+            _add_process(y, e, 4, np.exp(0.5 * v[0]), 0.0, 0.0)
         elif p == "GM":
-            var, phi = np.exp(v[0]), np.exp(-_gm_a(v[1]))
+            var, a = np.exp(v[0]), float(_gm_a(v[1]))
             rng.standard_normal(out=w)
-            w *= np.sqrt(var * -np.expm1(-2.0 * _gm_a(v[1])))
-            w[0] = rng.standard_normal() * np.sqrt(var)
-            y += lfilter([1.0], [1.0, -phi], w)
+            first = rng.standard_normal() * np.sqrt(var)
+            _add_process(y, e, 2, np.sqrt(var * -np.expm1(-2.0 * a)), np.exp(-a), first)
         else:  # WN, or RW its cumulative sum
             rng.standard_normal(out=w)
-            if p == "RW":
-                np.cumsum(w, out=w)
-            w *= np.sqrt(np.exp(v[0]))
-            y += w
+            _add_process(y, e, 0 if p == "WN" else 3, np.sqrt(np.exp(v[0])), 0.0, 0.0)
     return y
+
+
+@numba.njit(cache=True, nogil=True)
+def _add_process(y, e, kind, scale, phi, first):
+    # y += one process from its standard normal draws e (kinds of wavelet.KINDS): WN scale e_t;
+    # QN scale (e_{t+1} - e_t); GM s_t = phi s_{t-1} + scale e_t from s_0 = first; RW scale
+    # sum_{k<=t} e_k; DR scale t
+    s = 0.0
+    for t in range(y.size):
+        if kind == 0:
+            y[t] += scale * e[t]
+        elif kind == 1:
+            y[t] += scale * (e[t + 1] - e[t])
+        elif kind == 2:
+            s = first if t == 0 else phi * s + scale * e[t]
+            y[t] += s
+        elif kind == 3:
+            s += e[t]
+            y[t] += scale * s
+        else:
+            y[t] += scale * t
 
 
 def wv_of(y: np.ndarray, levels: int | None = None, efficiency: float | None = None) -> dict:
