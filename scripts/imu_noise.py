@@ -1,13 +1,22 @@
-"""Noise terms of every axis of the static or long log (Allan and GMWM), and Kalibr's imu.yaml."""
+"""Noise terms of every axis of the static or long log (Allan and GMWM), gyro and, when the
+manifest reads it, accelerometer, and Kalibr's imu.yaml."""
 import logging
+
+import pandas as pd
 
 from gyroakf.common import jit
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import samples
 from gyroakf.experiments import characterize
 from gyroakf.io.results import read_npz, save_figure, write_csv, write_json, write_text
-from gyroakf.noise import allan, wavelet
+from gyroakf.noise import allan, kalibr, wavelet
 from gyroakf.pipeline.rulekit import run
+
+# the accelerometer's tables of a dataset without one: the columns, no rows
+ACCEL_EMPTY = {"accel_noise_terms.csv": ["axis", "method", "term", "value", "lo", "hi", "unit"],
+               "accel_allan_deviation.csv": ["axis", "tau_s", "adev_ms2", "lo_ms2", "hi_ms2", "edf"],
+               "accel_gmwm_terms.csv": ["axis", "process", "parameter", "value", "lo", "hi", "unit",
+                                        "max_share"]}
 
 
 def main(smk):
@@ -18,22 +27,23 @@ def main(smk):
     rates = {p.axis: log["rate_dps"][skip:]} | {
         k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
         if k.startswith("rate_") and k != "rate_dps"}
-    results, gm = {}, {}
-    for axis, y in rates.items():
-        try:
-            results[axis] = characterize.series_noise(y, p.fs_hz, p.allan)
-            gm[axis] = characterize.series_gmwm(y, p.fs_hz, p.gmwm, results[axis]["ieee952"])
-            gm[axis]["comparison"] = characterize.robust_comparison(y, p.fs_hz, gm[axis], p.gmwm)
-        except ValueError as e:
-            raise DataError(f"{p.source}: axis {axis}: {e}") from None
-        for note in (characterize.short_record_notes(results[axis], p.fs_hz, p.allan)
-                     + characterize.gmwm_notes(gm[axis])):
-            logging.warning("%s: axis %s: %s", p.source, axis, note)
-        logging.info("axis %s: GMWM selected %s of %d candidates", axis, gm[axis]["model"],
-                     len(gm[axis]["selection"]))
+    accels = {k.removeprefix("accel_").removesuffix("_ms2"): v[skip:] for k, v in sorted(log.items())
+              if k.startswith("accel_") and k.endswith("_ms2")}
+    try:
+        done = characterize.imu_noise(rates, accels, p.fs_hz, p.allan, p.gmwm)
+    except ValueError as e:
+        raise DataError(f"{p.source}: {e}") from None
+    results, gm = done["gyro"], done["gyro_gmwm"]
+    for name, res, fits in (("axis", results, gm), ("accelerometer axis", done["accel"], done["accel_gmwm"])):
+        for axis, r in res.items():
+            for note in characterize.short_record_notes(r, p.fs_hz, p.allan) + characterize.gmwm_notes(fits[axis]):
+                logging.warning("%s: %s %s: %s", p.source, name, axis, note)
+            logging.info("%s %s: GMWM selected %s of %d candidates", name, axis, fits[axis]["model"],
+                         len(fits[axis]["selection"]))
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of this log
     files = characterize.outputs(dict(sorted(results.items())), p.fs_hz, p.sensor, p.rostopic,
-                                 dict(sorted(gm.items())))
+                                 dict(sorted(gm.items())), done["accel"], done["accel_gmwm"],
+                                 kalibr.default_band(p.fs_hz))
     write_csv(smk.output.terms, files["noise_terms.csv"])
     write_csv(smk.output.adev, files["allan_deviation.csv"])
     write_csv(smk.output.intervals, files["imu_intervals.csv"])
@@ -42,6 +52,8 @@ def main(smk):
     for name in ("wavelet_variance", "gmwm_terms", "gmwm_selection", "noise_model_comparison",
                  "gmwm_robust_comparison"):
         write_csv(getattr(smk.output, name), files[f"{name}.csv"])
+    for name, columns in ACCEL_EMPTY.items():
+        write_csv(getattr(smk.output, name.removesuffix(".csv")), files.get(name, pd.DataFrame(columns=columns)))
     save_figure(files["wavelet_variance.png"], smk.output.wv_fig)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)

@@ -16,7 +16,11 @@ from gyroakf.pipeline.rulekit import run
 
 def ingest_log(path: str, p: dict, out: str) -> None:
     # the window is cut as the log is read: its time stamps are judged inside it only
-    log = read_log(path, p["reader"], p["fs_hz"], p["gyro_unit"], p["min_samples"],
+    # a static log's accelerometer, when the manifest asks for it, for the IMU stage (a motion
+    # log's accelerometer sees the motion: not read)
+    accel_axes = p["axes"] if p["reader"].get("accel") and p["kind"] != "changing" else []
+    reader = {**p["reader"], "accel_axes": accel_axes}
+    log = read_log(path, reader, p["fs_hz"], p["gyro_unit"], p["min_samples"],
                    p["reference"], p["axis"], p["axes"], window=tuple(p["window"]))
     first, n_file = log.pop("first_sample"), log.pop("file_samples")
     dropped = n_file - log["rate_dps"].size  # every statistic below is of the window only
@@ -58,6 +62,14 @@ def ingest_log(path: str, p: dict, out: str) -> None:
             p["fs_hz"], p["gyro_unit"], p["kind"], lambda k: sample_place(p["reader"], first + k),
             despike_sigma=p["despike_sigma"] or 0.0)
         found["warnings"] += by_axis[key]["warnings"]
+    if accel_axes:  # in m/s^2, the unit checked against gravity; the same checks per axis
+        for ax, v in checks.accel_ms2(path, log, reader, accel_axes).items():
+            del log[f"accel_{ax}"]
+            log[f"accel_{ax}_ms2"] = v
+            found["warnings"] += checks.check_log(
+                f"{path}: accelerometer axis {ax}", v, log["t_s"], p["fs_hz"], "ms2", p["kind"],
+                lambda k: sample_place(p["reader"], first + k))["warnings"]
+        del log["accel_unit"]
     for msg in found["warnings"]:
         logging.warning("%s", msg)
     q["spikes_removed"] = 0

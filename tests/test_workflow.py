@@ -403,20 +403,24 @@ def test_the_r_q_cell_changes_table2(tiny):
 
 
 def test_manifest_axes_three_axis_euroc_static(tmp_path):
-    """axes: [x, y, z] on a static EuRoC log: every axis characterised, imu.yaml the worst."""
+    """axes: [x, y, z] on a static EuRoC log: every axis characterised, imu.yaml the worst;
+    with reader accel: true the accelerometer's three axes too, and all four Kalibr keys."""
     import numpy as np
     from test_characterize import SD_DPS, noisy_axes
 
     data = tmp_path / "data"
     data.mkdir()
     w = np.deg2rad(noisy_axes(24_000, 200.0, SD_DPS, 4))
+    acc_density = 2.5e-3  # m/s^2/sqrt(Hz): white, sd acc_density sqrt(fs)
+    acc = acc_density * np.sqrt(200.0) * np.random.default_rng(5).standard_normal((24_000, 3)) + [0, 0, 9.81]
     head = ("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
             "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]")
-    rows = [f"{1403636579758555392 + k * 5_000_000},{a:.9f},{b:.9f},{c:.9f},0,0,9.81"
-            for k, (a, b, c) in enumerate(w)]
+    rows = [f"{1403636579758555392 + k * 5_000_000},{a:.9f},{b:.9f},{c:.9f},{ax:.9f},{ay:.9f},{az:.9f}"
+            for k, ((a, b, c), (ax, ay, az)) in enumerate(zip(w, acc))]
     (data / "data.csv").write_text(head + "\n" + "\n".join(rows) + "\n")
     m = {"name": "euroc3", "sensor": "three-axis test IMU", "sample_rate_hz": 200, "gyro_unit": "rps",
-         "axis": "z", "axes": ["x", "y", "z"], "data_dir": str(data), "reader": {"format": "euroc"},
+         "axis": "z", "axes": ["x", "y", "z"], "data_dir": str(data),
+         "reader": {"format": "euroc", "accel": True},
          "constant_rate_logs": [{"rate_dps": 0, "files": ["data.csv"]}]}
     cfg = {"datasets": ["euroc3.yaml"], "allan": {"bootstrap_replicas": 5},
            "gmwm": {"bootstrap_replicas": 5, "model": "WN+RW"}}
@@ -433,6 +437,15 @@ def test_manifest_axes_three_axis_euroc_static(tmp_path):
     doc = yaml.safe_load((r / "models/imu.yaml").read_text())
     z = iv[(iv.axis == "z") & (iv.key == "gyroscope_noise_density")].iloc[0]
     assert z.written and doc["gyroscope_noise_density"] == pytest.approx(z.value, rel=1e-5)
+    # the accelerometer: its axes' terms, all four keys, the inflated sets of both sensors
+    acc_terms = pd.read_csv(r / "tables/imu_accel_noise_terms.csv").query("term == 'N' and method == 'ieee952'")
+    assert set(acc_terms.axis) == set("xyz")
+    assert (acc_terms.lo <= acc_density * 60).all() and (acc_density * 60 <= acc_terms.hi).all()  # VRW, m/s/sqrt(h)
+    assert {"accelerometer_noise_density", "accelerometer_random_walk"} <= set(doc)
+    assert doc["accelerometer_noise_density"] == pytest.approx(acc_density, rel=0.1)
+    assert set(pd.read_csv(r / "tables/imu_accel_gmwm_terms.csv").axis) == set("xyz")
+    assert set(iv[iv.method == "bound"].sensor) == {"gyro", "accel"}
+    assert (iv.method == "bound gmwm WN+RW").sum() == 12
 
 
 def test_manifest_axes_must_hold_axis_and_match_columns(tmp_path):

@@ -1,6 +1,6 @@
 # Stage 5a: IMU noise characterisation of the long log (else the constant-rate log nearest
-# 0 deg/s, common.smk imu_log), every axis listed (Allan
-# and GMWM), and Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
+# 0 deg/s, common.smk imu_log), every axis listed (Allan and GMWM), the accelerometer's too
+# when the manifest's reader has accel: true (its tables empty otherwise), and Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
 # ingested log, so it runs early; the Allan stage reads its result for the manifest's axis
 # (``primary``) as the raw series of that log.
 
@@ -21,6 +21,9 @@ rule imu_noise:
         gmwm_selection="results/{ds}/tables/gmwm_selection.csv",
         gmwm_robust_comparison="results/{ds}/tables/gmwm_robust_comparison.csv",
         noise_model_comparison=report("results/{ds}/tables/noise_model_comparison.csv", caption="../report/noise_model_comparison.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "Allan vs GMWM"}),
+        accel_noise_terms="results/{ds}/tables/imu_accel_noise_terms.csv",
+        accel_allan_deviation="results/{ds}/tables/imu_accel_allan_deviation.csv",
+        accel_gmwm_terms="results/{ds}/tables/imu_accel_gmwm_terms.csv",
         wv_fig=report("results/{ds}/figures/imu_wavelet_variance.png", caption="../report/gmwm_fig.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "wavelet variance and GMWM"}),
     params:
         allan=config["allan"],

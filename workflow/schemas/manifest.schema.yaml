@@ -43,6 +43,13 @@ properties:
         description: "a name or 0-based index; with several axes a list, one per axis"
         oneOf: [{type: string}, {type: integer, minimum: 0}, {type: array, minItems: 1, items: {$ref: "#/definitions/column"}}]
       time_column: {$ref: "#/definitions/column", description: "time column (name or index); without it the samples are taken as evenly spaced at sample_rate_hz"}
+      accel: {type: boolean, default: false, description: "read the accelerometer as well (EuRoC a_RS_S_<axis>, ROS bags linear_acceleration.<axis>, delimited/npy the accel_column list), one axis per entry of axes: the IMU stage then analyses it too and imu.yaml has all four Kalibr keys"}
+      accel_column:
+        description: "delimited/npy with accel: the accelerometer columns (names or 0-based indices), one per entry of axes, in that order"
+        type: array
+        minItems: 1
+        items: {$ref: "#/definitions/column"}
+      accel_unit: {enum: [auto, ms2, g], default: auto, description: "unit of the accelerometer columns: m/s^2 or g; auto decides from the static magnitude of gravity (9.81 or 1), and a declared unit the data contradict is an error (EuRoC and ROS bags are always m/s^2)"}
       time_tick_s: {type: number, exclusiveMinimum: 0, default: 1.0, description: "seconds per unit of the time column (0.001 for ms, 1e-9 for ns)"}
       time_tolerance: {type: number, exclusiveMinimum: 0, default: 0.2, description: "allowed relative deviation of a time step from 1 / sample_rate_hz"}
   min_samples: {type: integer, minimum: 2, default: 100, description: "a log with fewer samples is an error"}

@@ -38,9 +38,6 @@ from gyroakf.noise import gmwm, kalibr
 from . import progress
 
 AXES = ("x", "y", "z")
-# Default top of the Kalibr band: a VIO estimator's bias states are re-observed within seconds
-# to a minute or two; slower error is the estimator's bias random walk's job, not the band's.
-KALIBR_BAND_HI_S = 100.0
 SENSORS = ("gyro", "accel")
 
 
@@ -76,7 +73,7 @@ def add_parser(sub, formatter_class):
                    "(EuRoC and ROS bags are always m/s^2)")
     c.add_argument("--kalibr-band-s", default=None, metavar="LO:HI",
                    help="averaging times (s) over which the inflated Kalibr values bound the ADEV; "
-                   f"default: the sample period to {KALIBR_BAND_HI_S:g} s")
+                   f"default: the sample period to {kalibr.BAND_HI_S:g} s")
     c.add_argument("--robust", action="store_true",
                    help="fit the GMWM to the robust wavelet variance (outlier bursts); the classical "
                    "fit is written beside it either way (gmwm_robust_comparison.csv)")
@@ -111,9 +108,9 @@ def chosen_sensors(a) -> tuple[str, ...]:
 
 def band(a, fs_hz: float) -> tuple[float, float]:
     """The Kalibr band (lo, hi) in s: --kalibr-band-s LO:HI, else the sample period to
-    :data:`KALIBR_BAND_HI_S`."""
+    :data:`kalibr.BAND_HI_S`."""
     if getattr(a, "kalibr_band_s", None) is None:
-        return 1.0 / fs_hz, KALIBR_BAND_HI_S
+        return kalibr.default_band(fs_hz)
     try:
         lo, hi = (float(x) for x in a.kalibr_band_s.split(":"))
     except ValueError:
@@ -167,19 +164,12 @@ def read_sensors(a) -> tuple[dict, dict, float]:
     rates = {axes[0]: log["rate_dps"]} | {ax: log[f"rate_{ax}_dps"] for ax in axes[1:]}
     fs = a.fs or log["fs_hz"]
     accels = {}
+    if accel_axes and a.sensors is None and not any(np.ptp(log[f"accel_{ax}"]) > 0 for ax in accel_axes):
+        # a gyro-only driver fills sensor_msgs/Imu's linear_acceleration with zeros
+        print(f"{a.input}: the accelerometer is constant on every axis: analysing the gyro only")
+        accel_axes = []
     if accel_axes:
-        names = dict(zip(accel_axes, accel_cols or [f"a_RS_S_{ax}" if a.format == "euroc" else
-                                                    f"linear_acceleration.{ax}" for ax in accel_axes]))
-        raw = {ax: log[f"accel_{ax}"] for ax in accel_axes}
-        if a.sensors is None and not any(np.ptp(v) > 0 for v in raw.values()):
-            # a gyro-only driver fills sensor_msgs/Imu's linear_acceleration with zeros
-            print(f"{a.input}: the accelerometer is constant on every axis: analysing the gyro only")
-            raw, accel_axes = {}, []
-    if accel_axes:
-        unit = checks.accel_unit(a.input, {ax: float(np.mean(v)) for ax, v in raw.items()},
-                                 log["accel_unit"], names)
-        scale = checks.GRAVITY["ms2"] / checks.GRAVITY[unit]  # to m/s^2
-        accels = {ax: np.asarray(v, float) * scale for ax, v in raw.items()}
+        accels = checks.accel_ms2(a.input, log, reader, accel_axes)
     series = [(f"axis {ax}", y, a.unit) for ax, y in rates.items()] + [
         (f"accelerometer axis {ax}", y, "ms2") for ax, y in accels.items()]
     for name, y, unit in series:  # the pipeline's checks; the axis named where there are several
@@ -217,24 +207,12 @@ def run(a) -> None:
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
     with progress.Stages(2 * len(rates) + 2 * len(accels) + 2, n, a.quiet) as stages:
-        results, gm, acc, acc_gm = {}, {}, {}, {}
-        for axis, y in rates.items():  # characterize.characterize, one axis a stage
-            stages.step(f"characterize: axis {axis}, Allan deviation and noise terms ({n} samples)")
-            try:
-                results[axis] = characterize.characterize({axis: y}, fs, cfg)[axis]
-                stages.step(f"characterize: axis {axis}, wavelet variance and GMWM")
-                gm[axis] = characterize.series_gmwm(y, fs, gm_cfg, results[axis]["ieee952"])
-                gm[axis]["comparison"] = characterize.robust_comparison(y, fs, gm[axis], gm_cfg)
-            except ValueError as e:
-                raise DataError(f"{a.input}: {e}") from None
-        for axis, y in accels.items():
-            stages.step(f"characterize: accelerometer axis {axis}, Allan deviation and noise terms")
-            try:
-                acc[axis] = characterize.accel_noise(y, fs, cfg)
-                stages.step(f"characterize: accelerometer axis {axis}, wavelet variance and GMWM")
-                acc_gm[axis] = characterize.accel_gmwm(y, fs, gm_cfg)
-            except ValueError as e:
-                raise DataError(f"{a.input}: accelerometer axis {axis}: {e}") from None
+        try:
+            done = characterize.imu_noise(rates, accels, fs, cfg, gm_cfg,
+                                          lambda name: stages.step(f"characterize: {name}"))
+        except ValueError as e:
+            raise DataError(f"{a.input}: {e}") from None
+        results, gm, acc, acc_gm = done["gyro"], done["gyro_gmwm"], done["accel"], done["accel_gmwm"]
         stages.step("characterize: tables, imu.yaml and figure")
         for name, res, sensor in (("axis", results, "gyro"), ("accelerometer axis", acc, "accel")):
             for axis, r in res.items():  # before the tables, so that no other error is blamed on it

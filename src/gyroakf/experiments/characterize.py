@@ -90,6 +90,38 @@ def accel_gmwm(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict
     return {**g, "ieee952": sensors.relabel(g["ieee952"], "accel"), "terms": terms, "sensor": "accel"}
 
 
+def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray], fs_hz: float,
+              allan_cfg: dict | None = None, gmwm_cfg: dict | None = None, step=None) -> dict:
+    """The IMU stage's one function (the pipeline's ``imu_noise`` rule and ``characterize``):
+    per gyro axis the Allan analysis (:func:`characterize`), the GMWM
+    (:func:`series_gmwm`, the IEEE 952 reading's resolved processes kept among ties) and the
+    other WV's fit beside it (:func:`robust_comparison`); per accelerometer axis
+    :func:`accel_noise` and :func:`accel_gmwm`. ``step(name)``, when given, is called as each
+    axis' Allan and GMWM stages start (a progress bar). Returns {"gyro", "gyro_gmwm",
+    "accel", "accel_gmwm"}, each {axis: result}; a ValueError names the axis."""
+    out = {"gyro": {}, "gyro_gmwm": {}, "accel": {}, "accel_gmwm": {}}
+    step = step or (lambda name: None)
+    n = next(iter(rates_dps.values())).size
+    for axis, y in rates_dps.items():
+        step(f"axis {axis}, Allan deviation and noise terms ({n} samples)")
+        try:
+            r = out["gyro"][axis] = characterize({axis: y}, fs_hz, allan_cfg)[axis]
+            step(f"axis {axis}, wavelet variance and GMWM")
+            g = out["gyro_gmwm"][axis] = series_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"])
+            g["comparison"] = robust_comparison(y, fs_hz, g, gmwm_cfg)
+        except ValueError as e:  # named once (characterize's constant-axis error names it)
+            raise ValueError(str(e) if str(e).startswith(f"axis {axis} ") else f"axis {axis}: {e}") from None
+    for axis, y in accels_ms2.items():
+        step(f"accelerometer axis {axis}, Allan deviation and noise terms")
+        try:
+            out["accel"][axis] = accel_noise(y, fs_hz, allan_cfg)
+            step(f"accelerometer axis {axis}, wavelet variance and GMWM")
+            out["accel_gmwm"][axis] = accel_gmwm(y, fs_hz, gmwm_cfg)
+        except ValueError as e:
+            raise ValueError(f"accelerometer axis {axis}: {e}") from None
+    return out
+
+
 def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> list[str]:
     """Sentences for the terms of Kalibr's imu.yaml (N, K) and B that one :func:`series_noise`
     result does not resolve, with the record each would need: a term is read from

@@ -376,3 +376,18 @@ def accel_unit(source, means: dict[str, float], declared: str, columns: dict[str
                         f"but the static magnitude of gravity is {mag:.4g}, which is 1 g in "
                         f"{SENSOR_UNIT_LABEL[found]}: check the accelerometer unit")
     return found
+
+
+def accel_ms2(source, log: dict, reader: dict, accel_axes: list[str]) -> dict[str, np.ndarray]:
+    """The accelerometer axes of a :func:`gyroakf.io.readers.read_log` result (``accel_<a>``,
+    the file's unit ``accel_unit``) in m/s^2, the unit checked against gravity by
+    :func:`accel_unit` (a declared unit the data contradict is a DataError naming the columns:
+    ``reader['accel_column']``, EuRoC's ``a_RS_S_<a>``, a bag's ``linear_acceleration.<a>``)."""
+    fmt = reader.get("format", "delimited")
+    cols = reader.get("accel_column") or [f"a_RS_S_{ax}" if fmt == "euroc" else f"linear_acceleration.{ax}"
+                                          for ax in accel_axes]
+    raw = {ax: np.asarray(log[f"accel_{ax}"], float) for ax in accel_axes}
+    unit = accel_unit(source, {ax: float(np.mean(v)) for ax, v in raw.items()}, log["accel_unit"],
+                      dict(zip(accel_axes, cols)))
+    scale = GRAVITY["ms2"] / GRAVITY[unit]
+    return {ax: v * scale for ax, v in raw.items()}

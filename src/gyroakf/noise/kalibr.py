@@ -47,6 +47,14 @@ ACCEL_KEYS = {
 }
 SENSOR_KEYS = {"gyro": KEYS, "accel": ACCEL_KEYS}
 SI_PER_BASE = {"gyro": RPS_PER_DPS, "accel": 1.0}  # Kalibr's unit per base unit (deg/s, m/s^2)
+# Default top of the Kalibr band: a VIO estimator's bias states are re-observed within seconds
+# to a minute or two; slower error is the estimator's bias random walk's job, not the band's.
+BAND_HI_S = 100.0
+
+
+def default_band(fs_hz: float) -> tuple[float, float]:
+    """The Kalibr band (s) without a user's: the sample period to :data:`BAND_HI_S`."""
+    return 1.0 / fs_hz, BAND_HI_S
 
 
 def noise_density_rps_rthz(n_deg_rth: float) -> float:
