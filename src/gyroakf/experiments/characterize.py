@@ -82,10 +82,11 @@ def accel_noise(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dic
             "fit": sensors.relabel(r["fit"], "accel"), "sensor": "accel"}
 
 
-def accel_gmwm(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
-    """:func:`series_gmwm` of accelerometer samples in m/s^2, the implied terms and the
-    parameters' units the accelerometer's."""
-    g = series_gmwm(y_ms2, fs_hz, cfg)
+def accel_gmwm(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None, ieee: dict | None = None) -> dict:
+    """:func:`series_gmwm` of accelerometer samples in m/s^2 (``ieee`` the axis' IEEE 952
+    reading, :func:`accel_noise`'s), the implied terms and the parameters' units the
+    accelerometer's."""
+    g = series_gmwm(y_ms2, fs_hz, cfg, ieee)
     terms = [{**t, "unit": t["unit"].replace("deg/s", "m/s^2")} for t in g["terms"]]
     return {**g, "ieee952": sensors.relabel(g["ieee952"], "accel"), "terms": terms, "sensor": "accel"}
 
@@ -96,7 +97,7 @@ def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray
     per gyro axis the Allan analysis (:func:`characterize`), the GMWM
     (:func:`series_gmwm`, the IEEE 952 reading's resolved processes kept among ties) and the
     other WV's fit beside it (:func:`robust_comparison`); per accelerometer axis
-    :func:`accel_noise` and :func:`accel_gmwm`. ``step(name)``, when given, is called as each
+    :func:`accel_noise` and :func:`accel_gmwm` (its reading's processes kept likewise). ``step(name)``, when given, is called as each
     axis' Allan and GMWM stages start (a progress bar). Returns {"gyro", "gyro_gmwm",
     "accel", "accel_gmwm"}, each {axis: result}; a ValueError names the axis."""
     out = {"gyro": {}, "gyro_gmwm": {}, "accel": {}, "accel_gmwm": {}}
@@ -114,9 +115,9 @@ def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray
     for axis, y in accels_ms2.items():
         step(f"accelerometer axis {axis}, Allan deviation and noise terms")
         try:
-            out["accel"][axis] = accel_noise(y, fs_hz, allan_cfg)
+            r = out["accel"][axis] = accel_noise(y, fs_hz, allan_cfg)
             step(f"accelerometer axis {axis}, wavelet variance and GMWM")
-            out["accel_gmwm"][axis] = accel_gmwm(y, fs_hz, gmwm_cfg)
+            out["accel_gmwm"][axis] = accel_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"])
         except ValueError as e:
             raise ValueError(f"accelerometer axis {axis}: {e}") from None
     return out
