@@ -525,28 +525,11 @@ def wv_of(y: np.ndarray, levels: int | None = None, efficiency: float | None = N
 
 def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int,
                  efficiency: float | None = None):
-    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV
-    dicts. Record i is drawn from its own stream (SFC64, child i of ``seed``'s SeedSequence), so the
-    records do not depend on how many are drawn at once: they are drawn in numba's number of
-    threads (numpy's generator and the compiled WV release the GIL), each thread reusing its
-    own buffers."""
-    import threading
-    from concurrent.futures import ThreadPoolExecutor
-
-    local = threading.local()
-
-    def one(stream):
-        if not hasattr(local, "y"):
-            local.y, local.work = np.empty(n), np.empty(n + 1)
-        # SFC64: numpy's fastest generator (its normals 30 % faster than PCG64's, measured),
-        # the records' largest cost
-        y = simulate(model, x, n, fs_hz, np.random.Generator(np.random.SFC64(stream)), out=local.y,
-                     work=local.work)
-        return wv_of(y, levels, efficiency)
-
-    streams = np.random.SeedSequence(seed).spawn(replicas)
-    with ThreadPoolExecutor(max(1, min(replicas, numba.config.NUMBA_NUM_THREADS))) as pool:
-        return list(pool.map(one, streams))
+    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV dicts."""
+    rng = np.random.default_rng(seed)
+    y, work = np.empty(n), np.empty(n + 1)
+    return [wv_of(simulate(model, x, n, fs_hz, rng, out=y, work=work), levels, efficiency)
+            for _ in range(replicas)]
 
 
 def wv_covariance(replicated: list[dict]) -> np.ndarray:
