@@ -174,7 +174,8 @@ def main() -> None:
                   f"{errors(got, covered)}")
             if why is None:
                 pw, pgot, times = peer(a.peer_python, d / "data.csv", d / f"peer{i}")
-                print(f"run {i + 1}: allan_variance_analyzer    {pw:7.2f} s wall (import {times['import']:.2f}"
+                print(f"run {i + 1}: allan_variance_analyzer    {pw:7.2f} s wall (import "
+                      f"{times['import']:.2f}"
                       f", loadtxt {times['read']:.2f}, analysis {times['analysis']:.2f}); against the "
                       f"truth: {errors(pgot)}")
                 ratios.append(wall / pw)

@@ -32,6 +32,10 @@ hypotheses.csv: [dataset, hypothesis, number, label, experiment, filter, printed
   candidate, value, value_over_target, matches, theta, r_mean_dps2, r_method_dps2, r_factor,
   q_equiv_dps2, plausible, reach_lo, reach_hi]
 imu_allan_deviation.csv: [axis, tau_s, adev_dph, lo_dph, hi_dph, edf]
+imu_accel_allan_deviation.csv: [axis, tau_s, adev_ms2, lo_ms2, hi_ms2, edf]
+imu_accel_gmwm_terms.csv: [axis, process, parameter, value, lo, hi, unit, max_share]
+imu_accel_noise_terms.csv: [axis, method, term, value, lo, hi, points, unit, tau_lo_s, tau_hi_s, status,
+  alt_value, alt_lo, alt_hi, alt_unit, fitted]
 imu_noise_terms.csv: [axis, method, term, value, lo, hi, points, unit, tau_lo_s, tau_hi_s, status,
   fitted]
 intervals.csv: [log, model_source, experiment, measure, ratio, estimate, lo, hi, level,

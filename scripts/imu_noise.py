@@ -13,7 +13,9 @@ from gyroakf.noise import allan, kalibr, wavelet
 from gyroakf.pipeline.rulekit import run
 
 # the accelerometer's tables of a dataset without one: the columns, no rows
-ACCEL_EMPTY = {"accel_noise_terms.csv": ["axis", "method", "term", "value", "lo", "hi", "unit"],
+ACCEL_EMPTY = {"accel_noise_terms.csv": ["axis", "method", "term", "value", "lo", "hi", "points", "unit",
+                                         "tau_lo_s", "tau_hi_s", "status", "alt_value", "alt_lo", "alt_hi",
+                                         "alt_unit", "fitted"],
                "accel_allan_deviation.csv": ["axis", "tau_s", "adev_ms2", "lo_ms2", "hi_ms2", "edf"],
                "accel_gmwm_terms.csv": ["axis", "process", "parameter", "value", "lo", "hi", "unit",
                                         "max_share"]}
@@ -36,7 +38,8 @@ def main(smk):
     results, gm = done["gyro"], done["gyro_gmwm"]
     for name, res, fits in (("axis", results, gm), ("accelerometer axis", done["accel"], done["accel_gmwm"])):
         for axis, r in res.items():
-            for note in characterize.short_record_notes(r, p.fs_hz, p.allan) + characterize.gmwm_notes(fits[axis]):
+            notes = characterize.short_record_notes(r, p.fs_hz, p.allan) + characterize.gmwm_notes(fits[axis])
+            for note in notes:
                 logging.warning("%s: %s %s: %s", p.source, name, axis, note)
             logging.info("%s %s: GMWM selected %s of %d candidates", name, axis, fits[axis]["model"],
                          len(fits[axis]["selection"]))
@@ -53,7 +56,8 @@ def main(smk):
                  "gmwm_robust_comparison"):
         write_csv(getattr(smk.output, name), files[f"{name}.csv"])
     for name, columns in ACCEL_EMPTY.items():
-        write_csv(getattr(smk.output, name.removesuffix(".csv")), files.get(name, pd.DataFrame(columns=columns)))
+        table = files.get(name, pd.DataFrame(columns=columns))
+        write_csv(getattr(smk.output, name.removesuffix(".csv")), table)
     save_figure(files["wavelet_variance.png"], smk.output.wv_fig)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)

@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["gyroakf.noise.variance", "gyroakf.noise.timeseries", "gyroakf.noise.allan",
+MODULES = ["gyroakf.noise.variance", "gyroakf.noise.timeseries", "gyroakf.noise.allan", "gyroakf.noise.gmwm",
            "gyroakf.filters.kalman", "gyroakf.experiments.characterize", "gyroakf.experiments.plotting",
            "gyroakf.report.pages"]
 

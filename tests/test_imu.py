@@ -74,7 +74,8 @@ def test_gmwm_bound_is_one_on_white_plus_walk_and_the_long_run_white_of_a_fast_g
     fs, sigma2, gamma2 = 100.0, 1e-4, 1e-12
     n, k = np.sqrt(sigma2 / fs), np.sqrt(gamma2 * fs)  # N^2 = sigma2 / fs, K^2 = gamma2 fs
     wn_rw = {"fit": {"model": ("WN", "RW"), "x": np.log([sigma2, gamma2])}, "fs_hz": fs}
-    assert kalibr.gmwm_bound(wn_rw, np.geomspace(0.01, 100.0, 40), n, k) == pytest.approx((1.0, 1.0), abs=1e-6)
+    factors = kalibr.gmwm_bound(wn_rw, np.geomspace(0.01, 100.0, 40), n, k)
+    assert factors == pytest.approx((1.0, 1.0), abs=1e-6)
     # a GM of 2 samples is white noise of variance sigma2 (1 + phi) / (1 - phi) at taus of 5000
     # samples and more: the density grows by sqrt of the total white over the WN's. (Its ADEV
     # approaches that white from below, short by a share of order tau_gm / tau, which the
@@ -84,7 +85,8 @@ def test_gmwm_bound_is_one_on_white_plus_walk_and_the_long_run_white_of_a_fast_g
                     "x": np.array([np.log(sigma2), np.log(sigma2), _gm_logit(0.02, fs), np.log(gamma2)])},
             "fs_hz": fs}
     fn, fk = kalibr.gmwm_bound(fast, np.geomspace(50.0, 100.0, 30), n, k)
-    assert fn == pytest.approx(np.sqrt(1 + (1 + phi) / (1 - phi)), rel=1e-3) and fk == pytest.approx(1, abs=0.01)
+    assert fn == pytest.approx(np.sqrt(1 + (1 + phi) / (1 - phi)), rel=1e-3)
+    assert fk == pytest.approx(1, abs=0.01)
 
 
 def test_gmwm_bound_of_a_gm_inside_the_band_bounds_the_fitted_adev_tightly():

@@ -438,9 +438,9 @@ def test_manifest_axes_three_axis_euroc_static(tmp_path):
     z = iv[(iv.axis == "z") & (iv.key == "gyroscope_noise_density")].iloc[0]
     assert z.written and doc["gyroscope_noise_density"] == pytest.approx(z.value, rel=1e-5)
     # the accelerometer: its axes' terms, all four keys, the inflated sets of both sensors
-    acc_terms = pd.read_csv(r / "tables/imu_accel_noise_terms.csv").query("term == 'N' and method == 'ieee952'")
-    assert set(acc_terms.axis) == set("xyz")
-    assert (acc_terms.lo <= acc_density * 60).all() and (acc_density * 60 <= acc_terms.hi).all()  # VRW, m/s/sqrt(h)
+    acc_terms = pd.read_csv(r / "tables/imu_accel_noise_terms.csv").query("term == 'N' & method == 'ieee952'")
+    vrw = acc_density * 60  # m/s/sqrt(h)
+    assert set(acc_terms.axis) == set("xyz") and (acc_terms.lo <= vrw).all() and (vrw <= acc_terms.hi).all()
     assert {"accelerometer_noise_density", "accelerometer_random_walk"} <= set(doc)
     assert doc["accelerometer_noise_density"] == pytest.approx(acc_density, rel=0.1)
     assert set(pd.read_csv(r / "tables/imu_accel_gmwm_terms.csv").axis) == set("xyz")

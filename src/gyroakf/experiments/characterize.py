@@ -97,8 +97,9 @@ def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray
     per gyro axis the Allan analysis (:func:`characterize`), the GMWM
     (:func:`series_gmwm`, the IEEE 952 reading's resolved processes kept among ties) and the
     other WV's fit beside it (:func:`robust_comparison`); per accelerometer axis
-    :func:`accel_noise` and :func:`accel_gmwm` (its reading's processes kept likewise). ``step(name)``, when given, is called as each
-    axis' Allan and GMWM stages start (a progress bar). Returns {"gyro", "gyro_gmwm",
+    :func:`accel_noise` and :func:`accel_gmwm` (its reading's processes kept likewise).
+    ``step(name)``, when given, is called as each axis' Allan and GMWM stages start (a
+    progress bar). Returns {"gyro", "gyro_gmwm",
     "accel", "accel_gmwm"}, each {axis: result}; a ValueError names the axis."""
     out = {"gyro": {}, "gyro_gmwm": {}, "accel": {}, "accel_gmwm": {}}
     step = step or (lambda name: None)

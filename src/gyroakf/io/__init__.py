@@ -16,7 +16,7 @@ checks
     ``gyroakf characterize``, ``gyroakf filter`` and (re-told from the ingested file) the
     notebooks.
     Public: z_level, t_level, bursts, stuck_runs, bias_steps, noise_change, drift, material,
-    check_log, accel_unit
+    check_log, accel_unit, accel_ms2
 ingest
     Ingest-time cleaning and references of raw logs: despiking, and the turntable rate of a
     run known only by its commanded rate and total angle.

@@ -23,18 +23,23 @@ gmwm
     2013): the parameters theta of a sum of processes (WN, QN, RW, DR and one or more GM)
     are those whose closed-form Haar WV (:mod:`gyroakf.noise.wavelet`) is nearest the
     empirical one.
-    Public: parse_model, model_name, candidates, components, model_wv, natural, guess,
+    Public: parse_model, model_name, candidates, components, model_wv, model_adev, natural, guess,
     fast_weights, fit, jacobian, optimism, delta_sd, describe, rank, select,
     missing_processes, simulate, wv_of, replicate_wv, wv_covariance, bootstrap,
     ieee952_equivalents, interval, terms_rows, series_gmwm
+gmwm_search
+    The GMWM's search, compiled: the processes' Haar WV and its Jacobian in the transformed
+    parameters (:mod:`gyroakf.noise.gmwm`) in one pass, and a bounded Levenberg-Marquardt
+    minimisation of the weighted distance to the empirical WV.
+    Public: kinds_of, wv_and_jacobian, levenberg_marquardt
 ieee952
     The IEEE Std 952 noise terms read off an Allan deviation curve, one fixed-slope line
     each.
     Public: noise_terms, fit_terms_for
 kalibr
     Kalibr / allan_variance_ros ``imu.yaml`` from the IEEE 952 noise terms.
-    Public: noise_density_rps_rthz, random_walk_rps2_rthz, to_kalibr, upper_bound,
-    pick_term, bounding_model, band_taus, gmwm_term, kalibr_table, imu_yaml
+    Public: default_band, noise_density_rps_rthz, random_walk_rps2_rthz, to_kalibr, upper_bound,
+    pick_term, bounding_model, band_taus, gmwm_term, gmwm_bound, kalibr_table, imu_yaml
 robust_wv
     Robust Haar wavelet variance: a Huber-type M-estimator of each scale's variance from the
     wavelet coefficients (the robust GMWM of Guerrier, Molinari, Victoria-Feser and
@@ -61,6 +66,6 @@ wavelet
     Haar wavelet variance (MODWT) of rate samples and the closed-form Haar WV of the
     processes of a MEMS gyro's error (Percival & Walden 2000, ch. 8; Guerrier et al., JASA
     2013).
-    Public: default_levels, haar_wv, wn_wv, qn_wv, rw_wv, dr_wv, gm_wv,
+    Public: default_levels, haar_wv, wn_wv, qn_wv, rw_wv, dr_wv, unit_wv, gm_wv,
     wv_from_autocovariance
 """

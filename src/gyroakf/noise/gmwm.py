@@ -27,14 +27,13 @@ fitted model (parametric bootstrap), each refitted as the data were.
 from __future__ import annotations
 
 import itertools
-import math
 import re
 
 import numpy as np
 
 from gyroakf.common.jit import numba
 
-from . import robust_wv, wavelet
+from . import gmwm_search, robust_wv, wavelet
 
 BASIC = ("WN", "QN", "RW", "DR")
 ORDER = ("WN", "QN", "GM", "RW", "DR")  # how a model's name lists its processes
@@ -90,51 +89,20 @@ def _gm_a(logit_phi):
     return np.logaddexp(0.0, -logit_phi)
 
 
-def _kinds(model) -> np.ndarray:
-    return np.array([wavelet.KINDS.index(p) for p in model], dtype=np.int64)
-
-
-@numba.njit(cache=True, nogil=True)
-def _wv_and_jacobian(kinds, x, tau, step):
-    # Each process' WV (rows of comps) and A = d nu / d x (columns), in one compiled pass: the
-    # search evaluates them some 10^5 times per record, where Python's overhead per process
-    # was most of the fit's time. Each log-variance's column is its process' WV (nu is linear
-    # in the variance); a GM's logit phi column is by central differences of that process.
-    comps = np.empty((kinds.size, tau.size))
-    jac = np.empty((tau.size, x.size))
-    i = 0
-    for k in range(kinds.size):
-        v = min(max(x[i], -200.0), 200.0)  # e^200 = 7e86: a search's wild step stays finite
-        if kinds[k] == 2:
-            z = min(max(x[i + 1], -200.0), 200.0)
-            var = math.exp(v)
-            comps[k] = var * wavelet.unit_wv(2, _softplus(-z), tau)
-            jac[:, i] = comps[k]
-            jac[:, i + 1] = var * (wavelet.unit_wv(2, _softplus(-z - step), tau)
-                                   - wavelet.unit_wv(2, _softplus(-z + step), tau)) / (2.0 * step)
-            i += 2
-        else:
-            comps[k] = math.exp(v) * wavelet.unit_wv(kinds[k], 0.0, tau)
-            jac[:, i] = comps[k]
-            i += 1
-    return comps, jac
-
-
-@numba.njit(cache=True, nogil=True)
-def _softplus(z):
-    # log(1 + e^z) = np.logaddexp(0, z), without overflow
-    return max(z, 0.0) + math.log1p(math.exp(-abs(z)))
+def _evaluate(model, x, tau, step: float = 1e-6):
+    return gmwm_search.wv_and_jacobian(gmwm_search.kinds_of(model), np.asarray(x, float),
+                                       np.asarray(tau, float), step)
 
 
 def components(model, x: np.ndarray, tau) -> list[np.ndarray]:
     """The Haar WV of each process of ``model`` at transformed parameters ``x`` (held within
     +-200, e^200 = 7e86: a search's wild step stays finite)."""
-    return list(_wv_and_jacobian(_kinds(model), np.asarray(x, float), np.asarray(tau, float), 1e-6)[0])
+    return list(_evaluate(model, x, tau)[0])
 
 
 def model_wv(model, x: np.ndarray, tau) -> np.ndarray:
     """The Haar WV of the sum: the sum of its processes' (they are independent)."""
-    return _wv_and_jacobian(_kinds(model), np.asarray(x, float), np.asarray(tau, float), 1e-6)[0].sum(axis=0)
+    return _evaluate(model, x, tau)[0].sum(axis=0)
 
 
 def model_adev(model, x: np.ndarray, tau_s, fs_hz: float) -> np.ndarray:
@@ -230,93 +198,6 @@ def _whitener(wv: dict, cov: np.ndarray | None) -> np.ndarray:
     return (chol / scale[:, None]).T
 
 
-@numba.njit(cache=True, nogil=True)
-def _cost(kinds, x, tau, nu, white):
-    comps, a = _wv_and_jacobian(kinds, x, tau, 1e-6)
-    r = white @ (nu - comps.sum(axis=0))
-    return r, -(white @ a), 0.5 * (r @ r)
-
-
-@numba.njit(cache=True, nogil=True)
-def _solve_spd(h, g):
-    # h d = g for a small symmetric positive definite h (Cholesky): no LAPACK call per step
-    p = g.size
-    low = np.zeros((p, p))
-    for i in range(p):
-        for j in range(i + 1):
-            s = h[i, j]
-            for k in range(j):
-                s -= low[i, k] * low[j, k]
-            low[i, j] = math.sqrt(max(s, 1e-300)) if i == j else s / low[j, j]
-    d = np.empty(p)
-    for i in range(p):  # L z = g
-        s = g[i]
-        for k in range(i):
-            s -= low[i, k] * d[k]
-        d[i] = s / low[i, i]
-    for i in range(p - 1, -1, -1):  # L' d = z
-        s = d[i]
-        for k in range(i + 1, p):
-            s -= low[k, i] * d[k]
-        d[i] = s / low[i, i]
-    return d
-
-
-@numba.njit(cache=True, nogil=True)
-def _levenberg_marquardt(kinds, x0, lo, hi, tau, nu, white, ftol, max_nfev):
-    # min 0.5 |white (nu - nu(x))|^2 over lo <= x <= hi: Levenberg-Marquardt steps
-    # (J'J + lam diag(J'J)) d = -J'r, projected on the box, with the coordinates held at a bound
-    # that the gradient pushes outwards left out of the step (a collapsing process stops at
-    # its bound while the others move). Stops when an accepted step lowers the cost by less
-    # than ftol of it, when no damping gives a lower cost, or after max_nfev evaluations.
-    x = np.minimum(np.maximum(x0, lo), hi)
-    r, jac, cost = _cost(kinds, x, tau, nu, white)
-    lam, nfev = 1e-3, 1
-    while nfev < max_nfev:
-        g = jac.T @ r
-        free = np.ones(x.size, dtype=np.bool_)
-        for i in range(x.size):
-            if (x[i] <= lo[i] and g[i] > 0.0) or (x[i] >= hi[i] and g[i] < 0.0):
-                free[i] = False
-        idx = np.nonzero(free)[0]
-        if idx.size == 0:
-            break
-        jf = jac[:, idx]
-        h = jf.T @ jf
-        diag = np.empty(idx.size)
-        top = 0.0
-        for i in range(idx.size):
-            top = max(top, h[i, i])
-        for i in range(idx.size):
-            diag[i] = max(h[i, i], 1e-12 * top, 1e-300)
-        rhs = np.empty(idx.size)
-        for k in range(idx.size):
-            rhs[k] = -g[idx[k]]
-        accepted, drop = False, 0.0
-        while nfev < max_nfev:
-            hd = h.copy()
-            for i in range(idx.size):
-                hd[i, i] += lam * diag[i]
-            d = _solve_spd(hd, rhs)
-            xn = x.copy()
-            for k in range(idx.size):
-                xn[idx[k]] = min(max(x[idx[k]] + d[k], lo[idx[k]]), hi[idx[k]])
-            rn, jn, cn = _cost(kinds, xn, tau, nu, white)
-            nfev += 1
-            if cn < cost:
-                drop = cost - cn
-                x, r, jac, cost = xn, rn, jn, cn
-                lam = max(lam / 3.0, 1e-12)
-                accepted = True
-                break
-            lam *= 4.0
-            if lam > 1e16:
-                break
-        if not accepted or drop <= ftol * cost:
-            break
-    return x, cost
-
-
 def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None = None,
         x0: np.ndarray | None = None) -> dict:
     """GMWM fit of ``model`` (processes, :func:`parse_model`) to a WV (:func:`wavelet.haar_wv`).
@@ -328,7 +209,7 @@ def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None 
     model = tuple(sorted(model, key=ORDER.index))
     tau, nu = np.asarray(wv["tau"], float), np.asarray(wv["wv"], float)
     white = _whitener(wv, cov)
-    kinds = _kinds(model)
+    kinds = gmwm_search.kinds_of(model)
     base = guess(model, wv)
     rng = np.random.default_rng(seed)
     points = [base] + [base + rng.normal(0.0, 1.5, base.size) for _ in range(max(0, starts - 1))]
@@ -342,7 +223,7 @@ def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None 
     lo[is_phi], hi[is_phi] = -10.0, 30.0
     best = None
     for p0 in points:
-        x, cost = _levenberg_marquardt(kinds, p0, lo, hi, tau, nu, white, 1e-6, 50 * base.size)
+        x, cost = gmwm_search.levenberg_marquardt(kinds, p0, lo, hi, tau, nu, white, 1e-6, 50 * base.size)
         if best is None or cost < best[1]:
             best = (x, cost)
     return {"model": model, "x": _sort_gms(model, best[0]), "objective": float(2.0 * best[1]), "white": white}
@@ -351,7 +232,7 @@ def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None 
 def jacobian(model, x: np.ndarray, tau, step: float = 1e-6) -> np.ndarray:
     """A = d nu / d x (J x p). Each log-variance's column is its process' WV (nu is linear in
     the variance); a GM's logit phi column by central differences of that process alone."""
-    return _wv_and_jacobian(_kinds(model), np.asarray(x, float), np.asarray(tau, float), step)[1]
+    return _evaluate(model, x, tau, step)[1]
 
 
 def _hat(fitted: dict, wv: dict) -> np.ndarray:

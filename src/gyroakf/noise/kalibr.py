@@ -20,8 +20,9 @@ model has only white noise and a random walk, a real sensor also bias instabilit
 Gauss-Markov terms, so the white-noise reading under-states the ADEV between the two
 slopes; the smallest pair whose model ADEV bounds the measured one over a band of taus is
 the inflation the data call for. The same bound of the GMWM model's ADEV (:func:`gmwm_bound`)
-is written beside it: the fitted processes' curve, without the scatter of the long taus. The GMWM model's values (noise density from its WN, random walk from
-its RW, :mod:`gyroakf.noise.gmwm`) are offered beside them as commented alternatives, and listed in
+is written beside it: the fitted processes' curve, without the scatter of the long taus. The
+GMWM model's values (noise density from its WN, random walk from its RW,
+:mod:`gyroakf.noise.gmwm`) are offered beside them as commented alternatives, and listed in
 :func:`kalibr_table` (method ``gmwm``). A gyro-only dataset has no
 accelerometer: the ``accelerometer_*`` keys are left out (not invented), and the file's
 header says so; with an accelerometer all four keys are written.
