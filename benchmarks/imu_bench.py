@@ -107,7 +107,10 @@ def ours(path: Path, out: Path, profile: str | None) -> tuple[float, dict, dict]
     written = table[table["written"]].set_index("key")
     got = {k: v for k, v in yaml.safe_load((out / "imu.yaml").read_text()).items() if k in TRUTH}
     covered = {k: bool(written.loc[k, "lo"] <= TRUTH[k] <= written.loc[k, "hi"]) for k in got}
-    return wall, got, covered
+    allan = table[table["method"].isin(["ieee952", "fit", "upper_bound"])]
+    per_axis = {k: {r.axis: (r.value, r.lo <= TRUTH[k] <= r.hi) for r in allan[allan.key == k].itertuples()}
+                for k in got}
+    return wall, got, covered, per_axis
 
 
 def peer_available(python: str | None) -> str | None:
@@ -169,9 +172,14 @@ def main() -> None:
               f"truth {', '.join(f'{k} {v:.3g}' for k, v in TRUTH.items())}")
         ratios = []
         for i in range(a.repeat):
-            wall, got, covered = ours(d / "data.csv", d / f"out{i}", None)
+            wall, got, covered, per_axis = ours(d / "data.csv", d / f"out{i}", None)
             print(f"run {i + 1}: gyroakf characterize       {wall:7.2f} s wall; against the truth: "
                   f"{errors(got, covered)}")
+            if i == 0:  # imu.yaml takes the largest axis: biased up; each axis scatters about the truth
+                for k, axes in per_axis.items():
+                    print(f"    {k} per axis: " + ", ".join(
+                        f"{ax} {100 * (v / TRUTH[k] - 1):+.1f} %{'' if ok else ' (not covered)'}"
+                        for ax, (v, ok) in axes.items()))
             if why is None:
                 pw, pgot, times = peer(a.peer_python, d / "data.csv", d / f"peer{i}")
                 print(f"run {i + 1}: allan_variance_analyzer    {pw:7.2f} s wall (import "

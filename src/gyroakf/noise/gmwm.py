@@ -406,11 +406,26 @@ def wv_of(y: np.ndarray, levels: int | None = None, efficiency: float | None = N
 
 def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int,
                  efficiency: float | None = None):
-    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV dicts."""
+    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV
+    dicts. The records are drawn in order from one stream; each one's WV is computed in a
+    second thread while the next is drawn (numpy's generator and the compiled WV release the
+    GIL), into two buffers taken in turn."""
+    from concurrent.futures import ThreadPoolExecutor
+
     rng = np.random.default_rng(seed)
-    y, work = np.empty(n), np.empty(n + 1)
-    return [wv_of(simulate(model, x, n, fs_hz, rng, out=y, work=work), levels, efficiency)
-            for _ in range(replicas)]
+    buffers = [np.empty(n), np.empty(n)]
+    work = np.empty(n + 1)
+    pending = [None, None]  # the WV under way on each buffer
+    out = []
+    with ThreadPoolExecutor(1) as pool:
+        for k in range(replicas):
+            b = k % 2
+            if pending[b] is not None:  # the buffer's previous record is done with
+                out.append(pending[b].result())
+            y = simulate(model, x, n, fs_hz, rng, out=buffers[b], work=work)
+            pending[b] = pool.submit(wv_of, y, levels, efficiency)
+        out += [f.result() for f in (pending[replicas % 2], pending[(replicas + 1) % 2]) if f is not None]
+    return out
 
 
 def wv_covariance(replicated: list[dict]) -> np.ndarray:
