@@ -206,7 +206,7 @@ def run(a) -> None:
     n = next(iter(rates.values())).size
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
-    with progress.Stages(2 * len(rates) + 2 * len(accels) + 2, n, a.quiet) as stages:
+    with progress.Stages(len(rates) + len(accels) + 2, n, a.quiet) as stages:
         try:
             done = characterize.imu_noise(rates, accels, fs, cfg, gm_cfg,
                                           lambda name: stages.step(f"characterize: {name}"))

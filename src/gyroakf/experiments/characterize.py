@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from gyroakf.common import schemas
+from gyroakf.common.jit import numba
 from gyroakf.common.units import DPH_PER_DPS, FLICKER_ADEV
 from gyroakf.noise import allan, allan_fit, gmwm, ieee952, sensors
 
@@ -98,29 +99,40 @@ def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray
     (:func:`series_gmwm`, the IEEE 952 reading's resolved processes kept among ties) and the
     other WV's fit beside it (:func:`robust_comparison`); per accelerometer axis
     :func:`accel_noise` and :func:`accel_gmwm` (its reading's processes kept likewise).
-    ``step(name)``, when given, is called as each axis' Allan and GMWM stages start (a
-    progress bar). Returns {"gyro", "gyro_gmwm",
-    "accel", "accel_gmwm"}, each {axis: result}; a ValueError names the axis."""
-    out = {"gyro": {}, "gyro_gmwm": {}, "accel": {}, "accel_gmwm": {}}
+    The axes are analysed in numba's number of threads at once (each axis' random draws its
+    own: the results do not depend on it; the generator and the compiled kernels release the
+    GIL). ``step(name)``, when given, is called as each axis' analysis starts (a progress
+    bar). Returns {"gyro", "gyro_gmwm", "accel", "accel_gmwm"}, each {axis: result}, in the
+    order of the axes given; a ValueError names the axis (the first failing, in that order)."""
+    from concurrent.futures import ThreadPoolExecutor
+
     step = step or (lambda name: None)
     n = next(iter(rates_dps.values())).size
-    for axis, y in rates_dps.items():
-        step(f"axis {axis}, Allan deviation and noise terms ({n} samples)")
+
+    def gyro(axis, y):
+        step(f"axis {axis}, Allan deviation, noise terms and GMWM ({n} samples)")
         try:
-            r = out["gyro"][axis] = characterize({axis: y}, fs_hz, allan_cfg)[axis]
-            step(f"axis {axis}, wavelet variance and GMWM")
-            g = out["gyro_gmwm"][axis] = series_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"])
+            r = characterize({axis: y}, fs_hz, allan_cfg)[axis]
+            g = series_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"])
             g["comparison"] = robust_comparison(y, fs_hz, g, gmwm_cfg)
         except ValueError as e:  # named once (characterize's constant-axis error names it)
             raise ValueError(str(e) if str(e).startswith(f"axis {axis} ") else f"axis {axis}: {e}") from None
-    for axis, y in accels_ms2.items():
-        step(f"accelerometer axis {axis}, Allan deviation and noise terms")
+        return r, g
+
+    def accel(axis, y):
+        step(f"accelerometer axis {axis}, Allan deviation, noise terms and GMWM")
         try:
-            r = out["accel"][axis] = accel_noise(y, fs_hz, allan_cfg)
-            step(f"accelerometer axis {axis}, wavelet variance and GMWM")
-            out["accel_gmwm"][axis] = accel_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"])
+            r = accel_noise(y, fs_hz, allan_cfg)
+            return r, accel_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"])
         except ValueError as e:
             raise ValueError(f"accelerometer axis {axis}: {e}") from None
+
+    with ThreadPoolExecutor(max(1, numba.config.NUMBA_NUM_THREADS)) as pool:
+        jobs = [("gyro", axis, pool.submit(gyro, axis, y)) for axis, y in rates_dps.items()]
+        jobs += [("accel", axis, pool.submit(accel, axis, y)) for axis, y in accels_ms2.items()]
+        out = {"gyro": {}, "gyro_gmwm": {}, "accel": {}, "accel_gmwm": {}}
+        for kind, axis, job in jobs:
+            out[kind][axis], out[f"{kind}_gmwm"][axis] = job.result()
     return out
 
 
