@@ -20,11 +20,14 @@ lives in an environment of its own::
 Without ``--peer-python`` (or where that interpreter cannot import it) the peer is skipped,
 and the script says so. ``--repeat K`` runs the pair K times, alternating, each pair's ratio
 printed (on a shared machine compare the two within a run, not across runs). ``--profile``
-writes our run's cProfile statistics and prints the stages' cumulative times and the top
-functions.
+runs ours once more, not timed, under cProfile on one thread (``NUMBA_NUM_THREADS=1``:
+cProfile sees the main thread only; the records' WV, drawn in a second thread even then, is
+not in its figures), writes its statistics there and prints the stages' cumulative times
+and the top functions.
 """
 import argparse
 import json
+import os
 import pstats
 import statistics
 import subprocess
@@ -96,12 +99,15 @@ def generate(path: Path, hours: float, seed: int = 1) -> dict:
     return {"samples": n}
 
 
-def ours(path: Path, out: Path, profile: str | None) -> tuple[float, dict, dict]:
+def ours(path: Path, out: Path, profile: str | None) -> tuple[float, dict, dict, dict]:
     prof = ["-m", "cProfile", "-o", profile] if profile else []
+    # profiled on one thread: cProfile sees the main thread only (the records' WV, drawn in a
+    # second thread even then, is not in its figures)
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"} if profile else None
     t0 = time.perf_counter()
     subprocess.run([sys.executable, *prof, "-m", "gyroakf", "characterize", "--input", str(path),
                     "--format", "euroc", "--output-dir", str(out), "--quiet"],
-                   check=True, capture_output=True)
+                   check=True, capture_output=True, env=env)
     wall = time.perf_counter() - t0
     table = pd.read_csv(out / "imu_intervals.csv")
     written = table[table["written"]].set_index("key")

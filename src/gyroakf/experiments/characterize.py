@@ -127,12 +127,16 @@ def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray
         except ValueError as e:
             raise ValueError(f"accelerometer axis {axis}: {e}") from None
 
-    with ThreadPoolExecutor(max(1, numba.config.NUMBA_NUM_THREADS)) as pool:
-        jobs = [("gyro", axis, pool.submit(gyro, axis, y)) for axis, y in rates_dps.items()]
-        jobs += [("accel", axis, pool.submit(accel, axis, y)) for axis, y in accels_ms2.items()]
-        out = {"gyro": {}, "gyro_gmwm": {}, "accel": {}, "accel_gmwm": {}}
-        for kind, axis, job in jobs:
-            out[kind][axis], out[f"{kind}_gmwm"][axis] = job.result()
+    tasks = [("gyro", axis, gyro, y) for axis, y in rates_dps.items()]
+    tasks += [("accel", axis, accel, y) for axis, y in accels_ms2.items()]
+    out = {"gyro": {}, "gyro_gmwm": {}, "accel": {}, "accel_gmwm": {}}
+    if numba.config.NUMBA_NUM_THREADS <= 1:  # in this thread, where a profiler sees it
+        done = [f(axis, y) for _, axis, f, y in tasks]
+    else:
+        with ThreadPoolExecutor(numba.config.NUMBA_NUM_THREADS) as pool:
+            done = [job.result() for job in [pool.submit(f, axis, y) for _, axis, f, y in tasks]]
+    for (kind, axis, _, _), (r, g) in zip(tasks, done):
+        out[kind][axis], out[f"{kind}_gmwm"][axis] = r, g
     return out
 
 
