@@ -90,7 +90,7 @@ def _solve_spd(h, g):
 
 @numba.njit(cache=True, nogil=True)
 def levenberg_marquardt(kinds, x0, lo, hi, tau, nu, white, ftol, max_nfev):
-    """(x, cost): min 0.5 |white (nu - nu(x))|^2 over lo <= x <= hi from x0, by
+    """(x, cost): ``min 0.5 |white (nu - nu(x))|^2`` over lo <= x <= hi from x0, by
     Levenberg-Marquardt steps (J'J + lam diag(J'J)) d = -J'r projected on the box, the
     coordinates held at a bound that the gradient pushes outwards left out of the step (a
     collapsing process stops at its bound while the others move). Stops when an accepted step
