@@ -1,14 +1,25 @@
-"""Noise terms of every axis of the static or long log (Allan and GMWM), Kalibr's imu.yaml, and the
-dynamic Allan deviation with the stationarity verdict of each axis."""
+"""Noise terms of every axis of the static or long log (Allan and GMWM), gyro and, when the
+manifest reads it, accelerometer, Kalibr's imu.yaml, and the dynamic Allan deviation with the
+stationarity verdict of each gyro axis."""
 import logging
+
+import pandas as pd
 
 from gyroakf.common import jit
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import samples
 from gyroakf.experiments import characterize, dynamic_allan
 from gyroakf.io.results import read_npz, save_figure, write_csv, write_json, write_text
-from gyroakf.noise import allan, wavelet
+from gyroakf.noise import allan, kalibr, wavelet
 from gyroakf.pipeline.rulekit import run
+
+# the accelerometer's tables of a dataset without one: the columns, no rows
+ACCEL_EMPTY = {"accel_noise_terms.csv": ["axis", "method", "term", "value", "lo", "hi", "points", "unit",
+                                         "tau_lo_s", "tau_hi_s", "status", "alt_value", "alt_lo", "alt_hi",
+                                         "alt_unit", "fitted"],
+               "accel_allan_deviation.csv": ["axis", "tau_s", "adev_ms2", "lo_ms2", "hi_ms2", "edf"],
+               "accel_gmwm_terms.csv": ["axis", "process", "parameter", "value", "lo", "hi", "unit",
+                                        "max_share"]}
 
 
 def main(smk):
@@ -20,24 +31,25 @@ def main(smk):
     rates = {p.axis: log["rate_dps"][skip:]} | {
         k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
         if k.startswith("rate_") and k != "rate_dps"}
-    results, gm, dyn = {}, {}, {}
-    for axis, y in rates.items():
-        try:
-            results[axis] = characterize.series_noise(y, fs_hz, p.allan)
-            gm[axis] = characterize.series_gmwm(y, fs_hz, p.gmwm, results[axis]["ieee952"])
-            gm[axis]["comparison"] = characterize.robust_comparison(y, fs_hz, gm[axis], p.gmwm)
-            dyn[axis] = dynamic_allan.series_dynamic(y, fs_hz, p.dynamic_allan)
-        except ValueError as e:
-            raise DataError(f"{p.source}: axis {axis}: {e}") from None
-        for note in (dynamic_allan.notes(dyn[axis])
-                     + characterize.short_record_notes(results[axis], fs_hz, p.allan)
-                     + characterize.gmwm_notes(gm[axis])):
-            logging.warning("%s: axis %s: %s", p.source, axis, note)
-        logging.info("axis %s: GMWM selected %s of %d candidates", axis, gm[axis]["model"],
-                     len(gm[axis]["selection"]))
+    accels = {k.removeprefix("accel_").removesuffix("_ms2"): v[skip:] for k, v in sorted(log.items())
+              if k.startswith("accel_") and k.endswith("_ms2")}
+    try:
+        done = characterize.imu_noise(rates, accels, fs_hz, p.allan, p.gmwm, p.dynamic_allan)
+    except ValueError as e:
+        raise DataError(f"{p.source}: {e}") from None
+    results, gm, dyn = done["gyro"], done["gyro_gmwm"], done["gyro_dynamic"]
+    for name, res, fits in (("axis", results, gm), ("accelerometer axis", done["accel"], done["accel_gmwm"])):
+        for axis, r in res.items():
+            notes = (dynamic_allan.notes(dyn[axis]) if axis in dyn and name == "axis" else []) + (
+                characterize.short_record_notes(r, fs_hz, p.allan) + characterize.gmwm_notes(fits[axis]))
+            for note in notes:
+                logging.warning("%s: %s %s: %s", p.source, name, axis, note)
+            logging.info("%s %s: GMWM selected %s of %d candidates", name, axis, fits[axis]["model"],
+                         len(fits[axis]["selection"]))
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of this log
     files = characterize.outputs(dict(sorted(results.items())), fs_hz, p.sensor, p.rostopic,
-                                 dict(sorted(gm.items())))
+                                 dict(sorted(gm.items())), done["accel"], done["accel_gmwm"],
+                                 kalibr.default_band(fs_hz))
     write_csv(smk.output.terms, files["noise_terms.csv"])
     write_csv(smk.output.adev, files["allan_deviation.csv"])
     write_csv(smk.output.intervals, files["imu_intervals.csv"])
@@ -46,6 +58,9 @@ def main(smk):
     for name in ("wavelet_variance", "gmwm_terms", "gmwm_selection", "noise_model_comparison",
                  "gmwm_robust_comparison"):
         write_csv(getattr(smk.output, name), files[f"{name}.csv"])
+    for name, columns in ACCEL_EMPTY.items():
+        table = files.get(name, pd.DataFrame(columns=columns))
+        write_csv(getattr(smk.output, name.removesuffix(".csv")), table)
     save_figure(files["wavelet_variance.png"], smk.output.wv_fig)
     dyn_files = dynamic_allan.outputs(dict(sorted(dyn.items())), p.sensor)
     write_csv(smk.output.dynamic_allan, dyn_files["dynamic_allan.csv"])

@@ -17,8 +17,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from gyroakf.common import schemas
+from gyroakf.common.jit import numba
 from gyroakf.common.units import DPH_PER_DPS, FLICKER_ADEV
 from gyroakf.noise import allan, allan_fit, gmwm, ieee952, records, sensors
+
+from . import dynamic_allan
 
 if TYPE_CHECKING:  # imported by the tables only: the Monte Carlo jobs write none
     import pandas as pd
@@ -94,12 +97,69 @@ def accel_noise(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dic
             "fit": sensors.relabel(r["fit"], "accel"), "sensor": "accel"}
 
 
-def accel_gmwm(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dict:
-    """:func:`series_gmwm` of accelerometer samples in m/s^2, the implied terms and the
-    parameters' units the accelerometer's."""
-    g = series_gmwm(y_ms2, fs_hz, cfg)
+def accel_gmwm(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None, ieee: dict | None = None) -> dict:
+    """:func:`series_gmwm` of accelerometer samples in m/s^2 (``ieee`` the axis' IEEE 952
+    reading, :func:`accel_noise`'s), the implied terms and the parameters' units the
+    accelerometer's."""
+    g = series_gmwm(y_ms2, fs_hz, cfg, ieee)
     terms = [{**t, "unit": t["unit"].replace("deg/s", "m/s^2")} for t in g["terms"]]
     return {**g, "ieee952": sensors.relabel(g["ieee952"], "accel"), "terms": terms, "sensor": "accel"}
+
+
+def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray], fs_hz: float,
+              allan_cfg: dict | None = None, gmwm_cfg: dict | None = None, dynamic_cfg: dict | None = None,
+              step=None) -> dict:
+    """The IMU stage's one function (the pipeline's ``imu_noise`` rule and ``characterize``):
+    per gyro axis the Allan analysis (:func:`characterize`), the GMWM
+    (:func:`series_gmwm`, the IEEE 952 reading's resolved processes kept among ties) and the
+    other WV's fit beside it (:func:`robust_comparison`) and the dynamic Allan deviation with
+    the stationarity verdict (:func:`dynamic_allan.series_dynamic`, ``dynamic_cfg``); per
+    accelerometer axis
+    :func:`accel_noise` and :func:`accel_gmwm` (its reading's processes kept likewise).
+    The axes are analysed in numba's number of threads at once (each axis' random draws its
+    own: the results do not depend on it; the generator and the compiled kernels release the
+    GIL). ``step(name)``, when given, is called as each axis' analysis starts (a progress
+    bar). A gyro axis may be a list of records of one sensor (pooled). Returns {"gyro",
+    "gyro_gmwm", "gyro_dynamic", "accel", "accel_gmwm"}, each {axis: result}, in the
+    order of the axes given; a ValueError names the axis (the first failing, in that order)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    step = step or (lambda name: None)
+    first = next(iter(rates_dps.values()))
+    n = sum(r.size for r in first) if isinstance(first, list) else first.size
+
+    def gyro(axis, y):
+        step(f"axis {axis}, Allan deviation, noise terms and GMWM ({n} samples)")
+        try:
+            r = characterize({axis: y}, fs_hz, allan_cfg)[axis]
+            g = series_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"])
+            g["comparison"] = robust_comparison(y, fs_hz, g, gmwm_cfg)
+            d = dynamic_allan.series_dynamic(y, fs_hz, dynamic_cfg)
+        except ValueError as e:  # named once (characterize's constant-axis error names it)
+            raise ValueError(str(e) if str(e).startswith(f"axis {axis} ") else f"axis {axis}: {e}") from None
+        return r, g, d
+
+    def accel(axis, y):
+        step(f"accelerometer axis {axis}, Allan deviation, noise terms and GMWM")
+        try:
+            r = accel_noise(y, fs_hz, allan_cfg)
+            return r, accel_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"]), None
+        except ValueError as e:
+            raise ValueError(f"accelerometer axis {axis}: {e}") from None
+
+    tasks = [("gyro", axis, gyro, y) for axis, y in rates_dps.items()]
+    tasks += [("accel", axis, accel, y) for axis, y in accels_ms2.items()]
+    out = {"gyro": {}, "gyro_gmwm": {}, "gyro_dynamic": {}, "accel": {}, "accel_gmwm": {}}
+    if numba.config.NUMBA_NUM_THREADS <= 1:  # in this thread, where a profiler sees it
+        done = [f(axis, y) for _, axis, f, y in tasks]
+    else:
+        with ThreadPoolExecutor(numba.config.NUMBA_NUM_THREADS) as pool:
+            done = [job.result() for job in [pool.submit(f, axis, y) for _, axis, f, y in tasks]]
+    for (kind, axis, _, _), (r, g, d) in zip(tasks, done):
+        out[kind][axis], out[f"{kind}_gmwm"][axis] = r, g
+        if d is not None:
+            out["gyro_dynamic"][axis] = d
+    return out
 
 
 def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> list[str]:

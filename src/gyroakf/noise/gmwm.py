@@ -31,7 +31,9 @@ import re
 
 import numpy as np
 
-from . import records, robust_wv, wavelet
+from gyroakf.common.jit import numba
+
+from . import gmwm_search, records, robust_wv, wavelet
 
 BASIC = ("WN", "QN", "RW", "DR")
 ORDER = ("WN", "QN", "GM", "RW", "DR")  # how a model's name lists its processes
@@ -87,23 +89,39 @@ def _gm_a(logit_phi):
     return np.logaddexp(0.0, -logit_phi)
 
 
+def _evaluate(model, x, tau, step: float = 1e-6):
+    return gmwm_search.wv_and_jacobian(gmwm_search.kinds_of(model), np.asarray(x, float),
+                                       np.asarray(tau, float), step)
+
+
 def components(model, x: np.ndarray, tau) -> list[np.ndarray]:
     """The Haar WV of each process of ``model`` at transformed parameters ``x`` (held within
     +-200, e^200 = 7e86: a search's wild step stays finite)."""
-    out = []
-    for p, v in _split(model, np.clip(x, -200.0, 200.0)):
-        if p == "GM":
-            out.append(wavelet.gm_wv(np.exp(v[0]), float(_gm_a(v[1])), tau))
-        elif p == "DR":
-            out.append(wavelet.dr_wv(np.exp(0.5 * v[0]), tau))
-        else:
-            out.append({"WN": wavelet.wn_wv, "QN": wavelet.qn_wv, "RW": wavelet.rw_wv}[p](np.exp(v[0]), tau))
-    return out
+    return list(_evaluate(model, x, tau)[0])
 
 
 def model_wv(model, x: np.ndarray, tau) -> np.ndarray:
     """The Haar WV of the sum: the sum of its processes' (they are independent)."""
-    return np.sum(components(model, x, tau), axis=0)
+    return _evaluate(model, x, tau)[0].sum(axis=0)
+
+
+def model_adev(model, x: np.ndarray, tau_s, fs_hz: float) -> np.ndarray:
+    """The overlapping ADEV the model implies at averaging times ``tau_s`` (m = tau fs samples),
+    in the units of the rate: the Haar WV at scale 2m is half the Allan variance at m
+    (:mod:`gyroakf.noise.wavelet`), so::
+
+        AVAR(m) = 2 nu^2(tau = 2m)
+
+    Examples
+    --------
+    White noise of variance sigma2 per sample has AVAR(m) = sigma2 / m:
+
+    >>> import numpy as np
+    >>> x = np.array([np.log(0.04)])
+    >>> model_adev(("WN",), x, np.array([0.01, 1.0]), 100.0).round(4).tolist()
+    [0.2, 0.02]
+    """
+    return np.sqrt(2.0 * model_wv(model, x, 2.0 * np.asarray(tau_s, float) * fs_hz))
 
 
 def natural(model, x: np.ndarray, fs_hz: float) -> list[tuple[str, str, float]]:
@@ -185,19 +203,13 @@ def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None 
     """GMWM fit of ``model`` (processes, :func:`parse_model`) to a WV (:func:`wavelet.haar_wv`).
     ``cov`` the WV's covariance for Omega = V^-1 (None: the fast diagonal weights).
     ``starts`` points: the guess and perturbed copies of it (normal, sd 1.5 in the transformed
-    parameters), and ``x0`` when given. Returns x (transformed), objective, model, whitening."""
-    from scipy.optimize import least_squares
-
+    parameters), and ``x0`` when given; from each a compiled bounded Levenberg-Marquardt
+    search with the analytic Jacobian, the least objective kept. Returns x (transformed),
+    objective, model, whitening."""
     model = tuple(sorted(model, key=ORDER.index))
     tau, nu = np.asarray(wv["tau"], float), np.asarray(wv["wv"], float)
     white = _whitener(wv, cov)
-
-    def resid(x):
-        return white @ (nu - model_wv(model, x, tau))
-
-    def jac(x):
-        return -white @ jacobian(model, x, tau)
-
+    kinds = gmwm_search.kinds_of(model)
     base = guess(model, wv)
     rng = np.random.default_rng(seed)
     points = [base] + [base + rng.normal(0.0, 1.5, base.size) for _ in range(max(0, starts - 1))]
@@ -211,26 +223,16 @@ def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None 
     lo[is_phi], hi[is_phi] = -10.0, 30.0
     best = None
     for p0 in points:
-        r = least_squares(resid, np.clip(p0, lo + 1e-9, hi - 1e-9), jac=jac, bounds=(lo, hi), method="trf",
-                          ftol=1e-6, xtol=1e-6, max_nfev=50 * base.size)
-        if best is None or r.cost < best.cost:
-            best = r
-    x = _sort_gms(model, best.x)
-    return {"model": model, "x": x, "objective": float(2.0 * best.cost), "white": white}
+        x, cost = gmwm_search.levenberg_marquardt(kinds, p0, lo, hi, tau, nu, white, 1e-6, 50 * base.size)
+        if best is None or cost < best[1]:
+            best = (x, cost)
+    return {"model": model, "x": _sort_gms(model, best[0]), "objective": float(2.0 * best[1]), "white": white}
 
 
 def jacobian(model, x: np.ndarray, tau, step: float = 1e-6) -> np.ndarray:
     """A = d nu / d x (J x p). Each log-variance's column is its process' WV (nu is linear in
     the variance); a GM's logit phi column by central differences of that process alone."""
-    model = tuple(model)
-    cols = []
-    for (p, v), comp in zip(_split(model, x), components(model, x, tau)):
-        cols.append(comp)
-        if p == "GM":
-            var = np.exp(v[0])
-            up, down = (wavelet.gm_wv(var, float(_gm_a(v[1] + d)), tau) for d in (step, -step))
-            cols.append((up - down) / (2 * step))
-    return np.column_stack(cols)
+    return _evaluate(model, x, tau, step)[1]
 
 
 def _hat(fitted: dict, wv: dict) -> np.ndarray:
@@ -349,9 +351,7 @@ def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generato
     cumulative sum, DR omega t, GM an AR(1) started in its stationary law. Written into
     ``out`` (n values) with the draws in ``work`` (n + 1) when given, to reuse across
     records: a replicate's arrays are tens of megabytes, and a fresh one costs as much in page
-    faults as the arithmetic on it."""
-    from scipy.signal import lfilter
-
+    faults as the arithmetic on it. Each process is added in one compiled pass over its draws."""
     if out is None:
         y = np.zeros(n)
     else:
@@ -362,22 +362,39 @@ def simulate(model, x: np.ndarray, n: int, fs_hz: float, rng: np.random.Generato
     for p, v in _split(tuple(model), x):
         if p == "QN":
             rng.standard_normal(out=e)
-            y += np.sqrt(np.exp(v[0])) * np.diff(e)
+            _add_process(y, e, 1, np.sqrt(np.exp(v[0])), 0.0, 0.0)
         elif p == "DR":
-            y += np.exp(0.5 * v[0]) * np.arange(n)
+            _add_process(y, e, 4, np.exp(0.5 * v[0]), 0.0, 0.0)
         elif p == "GM":
-            var, phi = np.exp(v[0]), np.exp(-_gm_a(v[1]))
+            var, a = np.exp(v[0]), float(_gm_a(v[1]))
             rng.standard_normal(out=w)
-            w *= np.sqrt(var * -np.expm1(-2.0 * _gm_a(v[1])))
-            w[0] = rng.standard_normal() * np.sqrt(var)
-            y += lfilter([1.0], [1.0, -phi], w)
+            first = rng.standard_normal() * np.sqrt(var)
+            _add_process(y, e, 2, np.sqrt(var * -np.expm1(-2.0 * a)), np.exp(-a), first)
         else:  # WN, or RW its cumulative sum
             rng.standard_normal(out=w)
-            if p == "RW":
-                np.cumsum(w, out=w)
-            w *= np.sqrt(np.exp(v[0]))
-            y += w
+            _add_process(y, e, 0 if p == "WN" else 3, np.sqrt(np.exp(v[0])), 0.0, 0.0)
     return y
+
+
+@numba.njit(cache=True, nogil=True)
+def _add_process(y, e, kind, scale, phi, first):
+    # y += one process from its standard normal draws e (kinds of wavelet.KINDS): WN scale e_t;
+    # QN scale (e_{t+1} - e_t); GM s_t = phi s_{t-1} + scale e_t from s_0 = first; RW scale
+    # sum_{k<=t} e_k; DR scale t
+    s = 0.0
+    for t in range(y.size):
+        if kind == 0:
+            y[t] += scale * e[t]
+        elif kind == 1:
+            y[t] += scale * (e[t + 1] - e[t])
+        elif kind == 2:
+            s = first if t == 0 else phi * s + scale * e[t]
+            y[t] += s
+        elif kind == 3:
+            s += e[t]
+            y[t] += scale * s
+        else:
+            y[t] += scale * t
 
 
 def wv_of(y: np.ndarray | list, levels: int | None = None, efficiency: float | None = None) -> dict:
@@ -396,15 +413,29 @@ def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, see
                  efficiency: float | None = None):
     """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV
     dicts. ``n`` a tuple of record lengths: each replica is that many independent records,
-    their WVs pooled (:func:`records.pool_wv`)."""
+    their WVs pooled (:func:`records.pool_wv`). The records are drawn in order from one stream;
+    with one record a replica, each one's WV is computed in a second thread while the next is
+    drawn (numpy's generator and the compiled WV release the GIL), into two buffers in turn."""
+    from concurrent.futures import ThreadPoolExecutor
+
     rng = np.random.default_rng(seed)
     if isinstance(n, tuple):
         bufs = [(np.empty(k), np.empty(k + 1)) for k in n]
         return [records.pool_wv([wv_of(simulate(model, x, k, fs_hz, rng, out=y, work=w), levels, efficiency)
                                  for k, (y, w) in zip(n, bufs, strict=True)]) for _ in range(replicas)]
-    y, work = np.empty(n), np.empty(n + 1)
-    return [wv_of(simulate(model, x, n, fs_hz, rng, out=y, work=work), levels, efficiency)
-            for _ in range(replicas)]
+    buffers = [np.empty(n), np.empty(n)]
+    work = np.empty(n + 1)
+    pending = [None, None]  # the WV under way on each buffer
+    out = []
+    with ThreadPoolExecutor(1) as pool:
+        for k in range(replicas):
+            b = k % 2
+            if pending[b] is not None:  # the buffer's previous record is done with
+                out.append(pending[b].result())
+            y = simulate(model, x, n, fs_hz, rng, out=buffers[b], work=work)
+            pending[b] = pool.submit(wv_of, y, levels, efficiency)
+        out += [f.result() for f in (pending[replicas % 2], pending[(replicas + 1) % 2]) if f is not None]
+    return out
 
 
 def wv_covariance(replicated: list[dict]) -> np.ndarray:
