@@ -28,6 +28,7 @@ def main(smk):
     fs_hz = float(log["fs_hz"])  # a held log: its sensor's rate (ingest)
     skip = samples(p.burn_in_s, fs_hz)
     jit.ensure_compiled([], allan.oadev, wavelet.gm_wv)
+    jit.warmed("imu_noise", characterize.warm_up)  # one job compiles, the others load
     rates = {p.axis: log["rate_dps"][skip:]} | {
         k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
         if k.startswith("rate_") and k != "rate_dps"}

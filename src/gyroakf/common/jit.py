@@ -96,3 +96,18 @@ def ensure_compiled(state_sizes, *functions) -> list[str]:
                 _CALLS[f.__name__](f, np.full(m or 2, 1.0 / (m or 2)))
         pending = deferred
     return [name for name, _, _ in calls]
+
+
+def warmed(name: str, warm) -> None:
+    """Call ``warm()``, a stage's own kernels run on a small input (those the table above
+    does not list: the GMWM search, the AVAR correlations, the resimulated records), under one
+    exclusive lock ``name`` in the numba cache directory. Of jobs that start together on an
+    empty cache one compiles them (about 11 s of CPU for the IMU stage) while the others
+    wait, then load what it compiled, instead of each compiling the same; on a warm cache
+    ``warm()`` only loads and runs them (a few tenths of a second)."""
+    cache = Path(os.environ["NUMBA_CACHE_DIR"])
+    cache.mkdir(parents=True, exist_ok=True)
+    with open(cache / f"{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        warm()
+

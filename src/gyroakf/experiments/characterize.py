@@ -106,6 +106,15 @@ def accel_gmwm(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None, ieee: d
     return {**g, "ieee952": sensors.relabel(g["ieee952"], "accel"), "terms": terms, "sensor": "accel"}
 
 
+def warm_up() -> None:
+    """:func:`imu_noise` of 60 s of a synthetic gyro axis (white noise and a random walk, at
+    100 Hz) with two bootstrap replicas, its result dropped: it compiles (or loads) every
+    kernel the stage calls on a record, for :func:`gyroakf.common.jit.warmed`."""
+    rng = np.random.default_rng(0)
+    y = 0.1 * rng.standard_normal(6000) + 1e-3 * np.cumsum(rng.standard_normal(6000))
+    imu_noise({"z": y}, {}, 100.0, {"bootstrap_replicas": 2}, {"bootstrap_replicas": 2, "max_gm": 1})
+
+
 def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray], fs_hz: float,
               allan_cfg: dict | None = None, gmwm_cfg: dict | None = None, dynamic_cfg: dict | None = None,
               step=None) -> dict:
