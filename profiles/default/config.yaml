@@ -6,3 +6,8 @@
 scheduler: greedy
 # The report's stylesheet: the front page starts at the top of the window (see the file).
 report-stylesheet: workflow/report/report.css
+# The IMU stage's jobs one at a time (the other core runs other jobs): on an empty numba cache
+# the first compiles the stage's kernels (11-14 s of CPU) and the next loads them, where two
+# at once had one waiting idle on the other's compile (gyroakf.common.jit.warmed).
+resources:
+  imu_kernels: 1

@@ -43,6 +43,7 @@ rule imu_noise:
     resources:
         mem_mb=4000,
         runtime=30,
+        imu_kernels=1,  # one at a time (profiles/default)
     conda:
         "../envs/gyroakf.yaml"
     log:
