@@ -120,9 +120,9 @@ def noise_model(resid: np.ndarray, X: np.ndarray, fs_hz: float, draws: int = 20,
     """The N, B, K (IEEE 952 units) whose noise, passed through the regression, has the
     Allan variance of the residual ``resid`` of the fit with regressors X (samples at fs_hz)::
 
-        AVAR_resid(tau) = sum_t theta_t^2 E AVAR((I - H) e_t)(tau)      (:func:`residual_basis`)
+        AVAR_resid(tau) = sum_t theta_t^2 E AVAR((I - H) e_t)(tau)
 
-    theta^2 >= 0 by non-negative least squares on relative residuals (each tau alike, as
+    (the expectations by :func:`residual_basis`), theta^2 >= 0 by non-negative least squares on relative residuals (each tau alike, as
     :mod:`gyroakf.noise.allan_fit`'s joint fit weighs them)."""
     from scipy.optimize import nnls
 
