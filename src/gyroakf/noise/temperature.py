@@ -122,8 +122,9 @@ def noise_model(resid: np.ndarray, X: np.ndarray, fs_hz: float, draws: int = 20,
 
         AVAR_resid(tau) = sum_t theta_t^2 E AVAR((I - H) e_t)(tau)
 
-    (the expectations by :func:`residual_basis`), theta^2 >= 0 by non-negative least squares on relative residuals (each tau alike, as
-    :mod:`gyroakf.noise.allan_fit`'s joint fit weighs them)."""
+    (the expectations by :func:`residual_basis`), theta^2 >= 0 by non-negative least squares
+    on relative residuals (each tau alike, as :mod:`gyroakf.noise.allan_fit`'s joint fit
+    weighs them)."""
     from scipy.optimize import nnls
 
     taus = log_taus(resid.size, fs_hz)
