@@ -52,7 +52,7 @@ def test_adis16405_imu_yaml_three_axes_agrees_with_its_noise_terms(run):
     assert set(iv.axis) == {"x", "y", "z"} and doc["update_rate"] == 100.0
     for key, term, conv in (("gyroscope_noise_density", "N", kalibr.noise_density_rps_rthz),
                             ("gyroscope_random_walk", "K", kalibr.random_walk_rps2_rthz)):
-        rows = iv[(iv.key == key) & ~iv.method.str.startswith("gmwm")]  # GMWM: offered, not written
+        rows = iv[(iv.key == key) & ~iv.method.str.startswith(("gmwm", "bound"))]  # offered, not written
         written = rows[rows.written].iloc[0]
         assert written.value == rows.value.max()  # the worst axis
         assert doc[key] == pytest.approx(written.value, rel=1e-5)
@@ -60,5 +60,6 @@ def test_adis16405_imu_yaml_three_axes_agrees_with_its_noise_terms(run):
             if row.method != "upper_bound":
                 assert row.value == pytest.approx(conv(terms.loc[(row.axis, row.method, term), "value"]),
                                                   rel=1e-5)
-    n = iv[iv.key == "gyroscope_noise_density"].set_index("axis").term_value
+    # the readings, not the Kalibr bounds (inflated on purpose: z's ADEV bound reads 3.3)
+    n = iv[(iv.key == "gyroscope_noise_density") & ~iv.method.str.startswith("bound")].term_value
     assert ((n > 2.0) & (n < 3.0)).all()  # SOURCE.md: ARW ~2.3 deg/sqrt(h), datasheet class
