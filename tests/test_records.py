@@ -63,6 +63,10 @@ def test_irregular_hold_is_named_and_rates_that_differ_are_an_error():
     assert len(msgs) == 2 and "g.csv: rate_dps: 2 of" in msgs[1] and "not regular" in msgs[1]
     no_hold = {"rate_dps": rng.standard_normal(900)}
     assert ingest.decimate_hold(no_hold, FS, "g.csv") == (no_hold, FS, [])
+    # an accelerometer held on another grid would lose samples: refused, not decimated
+    with pytest.raises(DataError, match="g.csv: the gyro is held 3 samples and accel_x_ms2 is not on"):
+        ingest.decimate_hold({"rate_dps": np.repeat(rng.standard_normal(300), 3),
+                              "accel_x_ms2": rng.standard_normal(900)}, FS, "g.csv")
     with pytest.raises(DataError, match="a.npz 33.3333 Hz, b.npz 100 Hz"):
         ingest.modelled_rate_hz({"a.npz": {"fs_hz": FS / 3}, "b.npz": {"fs_hz": FS}})
 
@@ -152,3 +156,10 @@ def test_characterize_several_inputs(tmp_path, capsys):
     assert set(rec.record) == {"pooled", *paths[:2]}
     agree = pd.read_csv(out / "records_agreement.csv")
     assert agree.scale.iloc[-1] == "overall" and 0 <= agree.p_value.iloc[-1] <= 1
+    # a fixed model has no selection's replicas: the records' own intervals get their own
+    with_reps = [a if a != "0" or args[i - 1] != "--gmwm-replicas" else "4" for i, a in enumerate(args)]
+    assert main([*with_reps, "--input", paths[0], "--input", paths[1], "--output-dir", str(out)]) == 0
+    rec = pd.read_csv(out / "gmwm_records.csv")
+    assert np.isfinite(rec[rec.record != "pooled"][["lo", "hi"]].to_numpy()).all()
+    assert main([*args, "--input", paths[0], "--input", paths[0], "--output-dir", str(tmp_path / "y")]) == 1
+    assert f"{paths[0]}, {paths[0]}: a record is listed twice in --input" in capsys.readouterr().err

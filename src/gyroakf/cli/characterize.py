@@ -52,7 +52,7 @@ def add_parser(sub, formatter_class):
     c.add_argument("--input", required=True, action="append",
                    help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy; given "
                    "several times, records of one sensor fitted as one (pooled wavelet and Allan "
-                   "variance, the records' agreement in records_agreement.csv)")
+                   "variance; the gyro records' agreement in records_agreement.csv)")
     c.add_argument("--output-dir", required=True, help="folder for the figure, tables and imu.yaml")
     c.add_argument("--axes", default=None,
                    help="comma-separated axes; EuRoC and bags: x,y,z unless --axis names one; "
@@ -302,20 +302,29 @@ def read_records(a) -> tuple[dict, dict, float, np.ndarray | None]:
     """:func:`read_sensors` of each --input: one log as it gives, several records of one
     sensor as {axis: [samples of each record]} for both sensors. DataError naming the files
     when their rates (after any decimation) differ by more than RATE_TOLERANCE or their axes
-    differ, and when a temperature is asked of several records (its fit is of one record)."""
+    differ, and, before any is read, when a file is listed twice or a temperature is asked of
+    several records (its fit is of one record)."""
+    source = ", ".join(a.input)
+    if len(set(a.input)) < len(a.input):
+        raise DataError(f"{source}: a record is listed twice in --input")
+    if len(a.input) > 1 and (getattr(a, "temperature_column", None) or getattr(a, "temperature_topic", None)):
+        raise DataError(f"{source}: the bias against temperature is fitted on one record; "
+                        "characterise the records apart for it")
     reads = {p: read_sensors(argparse.Namespace(**{**vars(a), "input": p})) for p in a.input}
     if len(reads) == 1:
         return next(iter(reads.values()))
-    if any(r[3] is not None for r in reads.values()):
-        raise DataError(f"{', '.join(reads)}: the bias against temperature is fitted on one record; "
-                        "characterise the records apart for it")
+
+    def axes(g, acc):
+        return f"gyro {', '.join(g) or 'none'}; accelerometer {', '.join(acc) or 'none'}"
+
     (first, (g0, acc0, fs, _)), *rest = reads.items()
     for p, (g, acc, f, _) in rest:
         if abs(f - fs) > RATE_TOLERANCE * fs:
             raise DataError(f"{first}, {p}: records of one sensor at different rates ({fs:.6g} and "
                             f"{f:.6g} Hz): characterise them apart")
         if list(g) != list(g0) or list(acc) != list(acc0):
-            raise DataError(f"{first}, {p}: records with different axes ({', '.join(g0)} and {', '.join(g)})")
+            raise DataError(f"{first}, {p}: records with different axes ({axes(g0, acc0)} against "
+                            f"{axes(g, acc)})")
     return ({ax: [r[0][ax] for r in reads.values()] for ax in g0},
             {ax: [r[1][ax] for r in reads.values()] for ax in acc0}, fs, None)
 

@@ -38,6 +38,8 @@ def decimate_hold(log: dict, fs_hz: float, source, key: str = "rate_dps") -> tup
     the log and are dropped. Returns (log, fs', messages): the message saying so, and a
     warning for each series whose values also change between the grid's samples (a hold not
     regular enough to decimate exactly: those changes are lost). No hold: (log, fs_hz, []).
+    DataError naming ``source`` when an accelerometer series (``accel_*``) is held otherwise
+    than ``log[key]``: the two sensors' rates then differ, and decimating would drop its samples.
 
     Examples
     --------
@@ -54,6 +56,11 @@ def decimate_hold(log: dict, fs_hz: float, source, key: str = "rate_dps") -> tup
     if h == 1:
         return log, fs_hz, []
     n = y.size
+    for k in sorted(k for k in log if k.startswith("accel_") and np.shape(log[k]) == (n,)):
+        if hold_grid(np.asarray(log[k]))[:2] != (h, phase):  # its samples would be dropped
+            raise DataError(f"{source}: the gyro is held {h} samples and {k} is not on its grid: the "
+                            "two sensors' rates differ; set reader.decimate_hold to false (characterize: "
+                            "--keep-hold) to analyse the logged samples")
     out = {k: (v[phase::h] if isinstance(v, np.ndarray) and v.ndim >= 1 and v.shape[0] == n else v)
            for k, v in log.items()}
     msgs = [f"{source}: held {h} samples; modelled at {fs_hz / h:.4g} Hz, the sensor's rate (one logged "
@@ -72,24 +79,16 @@ def decimate_hold(log: dict, fs_hz: float, source, key: str = "rate_dps") -> tup
 def decimate_sensors(source, fs_hz: float, t_s: np.ndarray, gyro: dict,
                      accel: dict) -> tuple[dict, dict, float, list[str]]:
     """:func:`decimate_hold` of a log read as {axis: gyro samples} and {axis: accelerometer
-    samples}, the hold found on the first gyro axis; every gyro axis and the time decimated
-    alike, the accelerometer too when it is held on the same grid. Returns (gyro, accel, rate,
-    messages); DataError naming ``source`` when the accelerometer is held otherwise than the
-    gyro (the two would then have different sensor rates)."""
+    samples}, the hold found on the first gyro axis; every axis and the time decimated alike.
+    Returns (gyro, accel, rate, messages)."""
     axes = list(gyro)
     log = {"t_s": np.asarray(t_s), "rate_dps": gyro[axes[0]]}
-    log |= {f"rate_{ax}_dps": gyro[ax] for ax in axes[1:]}
+    log |= {f"rate_{ax}_dps": gyro[ax] for ax in axes[1:]} | {f"accel_{ax}_ms2": y for ax, y in accel.items()}
     out, fs, msgs = decimate_hold(log, fs_hz, source)
     if fs == fs_hz:
         return gyro, accel, fs_hz, []
-    h, phase, _ = hold_grid(log["rate_dps"])
-    for ax, y in accel.items():
-        if hold_grid(y)[:2] != (h, phase):
-            raise DataError(f"{source}: the gyro is held {h} samples and accelerometer axis {ax} is not "
-                            "on its grid: the two sensors' rates differ; --keep-hold analyses the logged "
-                            "samples")
     return ({axes[0]: out["rate_dps"]} | {ax: out[f"rate_{ax}_dps"] for ax in axes[1:]},
-            {ax: np.asarray(y)[phase::h] for ax, y in accel.items()}, fs, msgs)
+            {ax: out[f"accel_{ax}_ms2"] for ax in accel}, fs, msgs)
 
 
 def modelled_rate_hz(logs: dict) -> float:

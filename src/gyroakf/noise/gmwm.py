@@ -539,7 +539,8 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     largest share of the model's WV the process has at any scale: near 0, the data hold no
     such process beside the others), ieee952
     ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
-    the scales)."""
+    the scales), replicas (the resimulated WVs of the weights, and of several records' own
+    intervals; None when there are neither)."""
     y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
     n = tuple(r.size for r in y) if isinstance(y, list) else y.size
     wv = wv_of(y, levels, robust_efficiency)
@@ -581,6 +582,10 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
         eq = [ieee952_equivalents([(*key, v) for key, v in zip(keys, e)], fs_hz) for e in b["estimates"]]
         for term, t in ieee.items():
             t["lo"], t["hi"] = interval(t["value"], np.array([e[term] for e in eq]), kind=interval_kind)
+    if v_reps is None and isinstance(n, tuple) and replicas:
+        # several records: each record's own fit gets its interval from these (records_fits)
+        v_reps = replicate_wv(best["model"], best["x"], n, levels, fs_hz, replicas, seed + 1,
+                              robust_efficiency)
     comps = components(best["model"], best["x"], np.asarray(wv["tau"], float))
     labels, k = [], 0
     for p in best["model"]:
