@@ -41,7 +41,7 @@ def main(smk):
     results, gm, dyn = done["gyro"], done["gyro_gmwm"], done["gyro_dynamic"]
     for name, res, fits in (("axis", results, gm), ("accelerometer axis", done["accel"], done["accel_gmwm"])):
         for axis, r in res.items():
-            notes = (dynamic_allan.notes(dyn[axis]) if axis in dyn and name == "axis" else []) + (
+            notes = (dynamic_allan.notes(dyn[axis]) if name == "axis" else []) + (
                 characterize.short_record_notes(r, fs_hz, p.allan) + characterize.gmwm_notes(fits[axis]))
             for note in notes:
                 logging.warning("%s: %s %s: %s", p.source, name, axis, note)

@@ -582,8 +582,7 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
         eq = [ieee952_equivalents([(*key, v) for key, v in zip(keys, e)], fs_hz) for e in b["estimates"]]
         for term, t in ieee.items():
             t["lo"], t["hi"] = interval(t["value"], np.array([e[term] for e in eq]), kind=interval_kind)
-    if v_reps is None and isinstance(n, tuple) and replicas:
-        # several records: each record's own fit gets its interval from these (records_fits)
+    if v_reps is None and isinstance(n, tuple) and replicas:  # for the records' own intervals
         v_reps = replicate_wv(best["model"], best["x"], n, levels, fs_hz, replicas, seed + 1,
                               robust_efficiency)
     comps = components(best["model"], best["x"], np.asarray(wv["tau"], float))
