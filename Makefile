@@ -55,6 +55,7 @@ $(VENV)/.installed: requirements.txt pyproject.toml
 	$(VENV)/bin/pip install -q --upgrade pip
 	$(VENV)/bin/pip install -q -r requirements.txt
 	$(VENV)/bin/pip install -q --no-deps -e .
+	$(VENV)/bin/gyroakf compile --processes $(CORES)
 	touch $@
 
 clean:

@@ -6,10 +6,12 @@
     python benchmarks/pipeline_bench.py --baseline HEAD~3 --paired   # and both at once, a core each
 
 Each tree (the working tree's files as they are now, and ``git archive`` of the baseline)
-is unpacked into its own temporary directory and run there: a fresh
-``snakemake --cores N`` (no results, no ``.snakemake``, an empty numba cache), then a
-no-op run. The tree's own ``src`` goes ahead of the editable install on PYTHONPATH, and the
-``gyroakf`` each run imports is printed, so the baseline runs the baseline's package.
+is unpacked into its own temporary directory and run there with an empty numba cache: a tree
+that has ``gyroakf compile`` first runs it, as ``make``'s install step does (timed on its
+own, and added to the fresh run in a line of its own), then a fresh ``snakemake --cores N``
+(no results, no ``.snakemake``; the kernels it still compiled are counted), then a no-op run.
+The tree's own ``src`` goes ahead of the editable install on PYTHONPATH, and the ``gyroakf``
+each run imports is printed, so the baseline runs the baseline's package.
 Printed: the walls, the speed-up ratios, every job of each run with its wall and CPU time
 (from the rules' Snakemake benchmark files), sorted, and every number of the reproduction
 tables (``reproduction.csv``) that differs between the two runs, with the Monte Carlo and
@@ -87,6 +89,23 @@ def snakemake(tree: Path, env: dict, cores: int, extra: list[str]) -> tuple[floa
     if p.returncode != 0:
         sys.exit(f"snakemake failed in {tree}:\n{p.stderr[-3000:]}")
     return wall, cpu
+
+
+def install_compile(tree: Path, env: dict, cores: int) -> tuple[float, float] | None:
+    """(wall, CPU) of ``gyroakf compile``, as ``make``'s install step runs it, in a tree that
+    has the command (None for one that has not: its kernels compile during the run)."""
+    if not (tree / "src/gyroakf/cli/compile.py").exists():
+        return None
+    t0, c0 = time.perf_counter(), cpu_children()
+    subprocess.run([sys.executable, "-m", "gyroakf", "compile", "--processes", str(cores)],
+                   cwd=tree, env=env, capture_output=True, text=True, check=True)
+    return time.perf_counter() - t0, cpu_children() - c0
+
+
+def cached_kernels(env: dict) -> int:
+    """How many compiled kernels numba's cache holds (index files), to tell whether a run
+    compiled any."""
+    return sum(1 for _ in Path(env["NUMBA_CACHE_DIR"]).rglob("*.nbi"))
 
 
 def paired_runs(copies: dict[str, Path], extra: list[str]) -> dict[str, tuple[float, float]]:
@@ -229,18 +248,24 @@ def main() -> None:
     if args.real:
         runs.append(("config/real.yaml", ["--configfile", "config/real.yaml",
                                           "--config", f"data_roots={{real: {REAL}}}"]))
-    walls = {}
+    walls, compiled = {}, {}
     for name, tree in trees.items():
         env = environment(tree)
         print(f"{name}: {tree}, imports {imported_package(tree, env)}", flush=True)
+        compiled[name] = install_compile(tree, env, args.cores)
+        if compiled[name]:
+            print(f"  gyroakf compile (make's install step): {compiled[name][0]:.1f} s wall "
+                  f"({compiled[name][1]:.1f} s CPU), {cached_kernels(env)} kernels cached", flush=True)
         for label, extra in runs:
             before = speed_reference()
+            kernels = cached_kernels(env)
             fresh = snakemake(tree, env, args.cores, extra)
             after = speed_reference()
             noop = snakemake(tree, env, args.cores, extra)
             walls[name, label] = (fresh, noop)
             print(f"  {label}: fresh {fresh[0]:6.1f} s wall ({fresh[1]:6.1f} s CPU), "
-                  f"no-op {noop[0]:5.2f} s wall ({noop[1]:5.2f} s CPU); speed reference "
+                  f"no-op {noop[0]:5.2f} s wall ({noop[1]:5.2f} s CPU); kernels the run compiled: "
+                  f"{cached_kernels(env) - kernels}; speed reference "
                   f"{before[0]:.2f} s CPU ({before[1]:.2f} s wall) before, {after[0]:.2f} s "
                   f"({after[1]:.2f} s) after (smaller is faster)", flush=True)
     (cur, cur_tree), (bl, bl_tree) = trees.items()
@@ -250,6 +275,10 @@ def main() -> None:
             for j, what in enumerate(("wall", "CPU")):
                 a, b = walls[cur, label][i][j], walls[bl, label][i][j]
                 print(f"{label + ' ' + kind + ' ' + what:30s} {a:12.2f} s {b:8.2f} s {b / a:8.1f}x")
+        if compiled[cur] and not compiled[bl]:  # the install's compile counted in, as a first run pays it
+            for j, what in enumerate(("wall", "CPU")):
+                a, b = compiled[cur][j] + walls[cur, label][0][j], walls[bl, label][0][j]
+                print(f"{label + ' compile+fresh ' + what:30s} {a:12.2f} s {b:8.2f} s {b / a:8.1f}x")
     for name, tree in trees.items():
         jobs = job_times(tree)
         print(f"\nevery job, {name} (benchmark files of the last fresh run: {len(jobs)} jobs, "

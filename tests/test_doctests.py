@@ -14,7 +14,8 @@ MODULES = ["gyroakf.common.paper", "gyroakf.common.schemas", "gyroakf.io.readers
            "gyroakf.experiments.characterize", "gyroakf.experiments.metrics",
            "gyroakf.experiments.plotting", "gyroakf.report.pages", "gyroakf.report.markdown",
            "gyroakf.noise.dynamic_allan",
-           "gyroakf.experiments.dynamic_allan", "gyroakf.pipeline.codedeps", "gyroakf.cli.main"]
+           "gyroakf.experiments.dynamic_allan", "gyroakf.pipeline.codedeps", "gyroakf.cli.main",
+           "gyroakf.cli.compile"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -5,6 +5,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 JOB = """
 from gyroakf.common import jit
 from gyroakf.filters import rts, sage_husa
@@ -91,3 +93,36 @@ def test_the_cache_follows_the_compiled_layers_only(tmp_path):
         (pkg / edited).write_text((pkg / edited).read_text() + "\n# edited\n")
         assert gyroakf.compiled_source_hash(pkg) != before, edited
         before = gyroakf.compiled_source_hash(pkg)
+
+
+def test_compile_covers_every_entry_point_the_stages_call():
+    """``gyroakf compile`` (make's install step) takes every entry point the stages pass to
+    ensure_compiled: one added there and not here would compile during a first run again."""
+    from gyroakf.common import jit
+    from gyroakf.experiments import kernels
+
+    assert {f.__name__ for f in kernels.ENTRY_POINTS} == set(jit._CALLS)
+
+
+def test_compile_state_sizes_are_read_or_refused_in_one_line():
+    from gyroakf.cli import compile as compile_cmd
+    from gyroakf.common.errors import DataError
+
+    assert compile_cmd.state_sizes(" 4, 1-2 ,4") == [1, 2, 4]
+    for bad in ("0-3", "5-2", "four", "1-", ""):
+        with pytest.raises(DataError, match=f"--state-sizes '{bad}'"):
+            compile_cmd.state_sizes(bad)
+
+
+@pytest.mark.slow
+def test_after_compile_a_stage_loads_every_kernel(tmp_path):
+    """On an empty cache, ``gyroakf compile --state-sizes 3`` in two processes, then a job's
+    kernels (the smoother at m = 3 and Sage-Husa) all load: nothing compiles twice."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "GYROAKF_"))}
+    env["NUMBA_CACHE_DIR"] = str(tmp_path)
+    out = subprocess.run([sys.executable, "-m", "gyroakf", "compile", "--state-sizes", "3",
+                          "--processes", "2"], env=env, capture_output=True, text=True, timeout=900)
+    assert out.returncode == 0, out.stderr
+    assert "compiled or loaded 11 kernels" in out.stdout, out.stdout
+    job = subprocess.run([sys.executable, "-c", JOB], env=env, capture_output=True, text=True, check=True)
+    assert tuple(map(int, job.stdout.split())) == (0, KERNELS)

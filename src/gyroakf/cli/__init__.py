@@ -1,4 +1,4 @@
-"""Command line: ``gyroakf filter`` and ``gyroakf characterize``.
+"""Command line: ``gyroakf filter``, ``gyroakf characterize`` and ``gyroakf compile``.
 
 The parser of ``gyroakf`` (``python -m gyroakf``), one module per command (``gyroakf
 filter``, ``gyroakf characterize``), and the progress display of their long work.
@@ -14,6 +14,10 @@ characterize
     Public: add_parser, has_stamps, read_axes, chosen_sensors, band, read_sensors,
     temperature_reader, read_temperature, thermal_stage, print_compensation, read_records,
     check_output_dir, run
+compile
+    ``gyroakf compile``: every compiled kernel into numba's cache before first use, in
+    parallel processes.
+    Public: state_sizes, add_parser, run
 filter
     ``gyroakf filter``: the KF and A-KF of a pipeline run's calibrated models applied to a
     new log, without the pipeline.

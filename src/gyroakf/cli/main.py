@@ -22,6 +22,7 @@ from gyroakf import __version__
 from gyroakf.common.errors import DataError, shorten, storage_error
 
 from . import characterize, progress
+from . import compile as compile_cmd
 from .filter import filter_command
 
 
@@ -97,6 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
     c = characterize.add_parser(sub, _HelpFormatter)
     add_reader_arguments(c)
     c.set_defaults(axis=None)  # characterize: all axes of EuRoC and bags unless one is named
+    compile_cmd.add_parser(sub, _HelpFormatter)
     for s in (f, c):
         s.add_argument("--quiet", action="store_true", help="no progress on stderr (shown only on a "
                        f"terminal, for logs of {progress.MIN_SAMPLES:,} samples or more)")
@@ -122,7 +124,7 @@ def main(argv=None) -> int:
     """
     a = build_parser().parse_args(argv)
     try:
-        (characterize.run if a.command == "characterize" else filter_command)(a)
+        {"characterize": characterize.run, "filter": filter_command, "compile": compile_cmd.run}[a.command](a)
     except DataError as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

@@ -34,6 +34,10 @@ dynamic_allan
     them.
     Public: series_dynamic, tested, dynamic_table, stationarity_table, stationary_part, notes,
     outputs
+kernels
+    Every compiled kernel of the package compiled (or loaded) into numba's cache ahead of
+    use, as ``gyroakf compile`` and ``make``'s install step run it.
+    Public: compile_kernels
 metrics
     Metrics shared by raw and filtered series, so both are measured the same way.
     Public: error_variance, variance_variants, estimate_lag, lag_costs, shift,

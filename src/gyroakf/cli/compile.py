@@ -1,0 +1,66 @@
+"""``gyroakf compile``: every compiled kernel into numba's cache before first use, in parallel
+processes (:func:`gyroakf.experiments.kernels.compile_kernels`). ``make`` runs it when it
+installs; after an edit of the package's numerical code the cache of the new source is
+empty again, and each kernel compiles on first use (or run this again)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+
+from gyroakf.common.errors import DataError
+
+# State sizes p + d of the ARIMA(p, d, 0) models the pipeline fits with its default
+# max_ar_order (10) and d <= 1.
+DEFAULT_STATE_SIZES = "1-11"
+
+
+def state_sizes(text: str) -> list[int]:
+    """``"1-11"``, ``"4"`` or ``"4,11"`` as a sorted list of sizes (each >= 1).
+
+    >>> state_sizes("3-5,11")
+    [3, 4, 5, 11]
+    """
+    sizes = set()
+    for part in text.split(","):
+        lo, dash, hi = part.strip().partition("-")
+        try:
+            a, b = int(lo), int(hi if dash else lo)
+        except ValueError:
+            raise DataError(f"--state-sizes {text!r}: not sizes such as 4, 1-11 or 4,11") from None
+        if a < 1 or b < a:
+            raise DataError(f"--state-sizes {text!r}: sizes are whole numbers >= 1, ranges low-high")
+        sizes.update(range(a, b + 1))
+    return sorted(sizes)
+
+
+def add_parser(sub, formatter) -> argparse.ArgumentParser:
+    c = sub.add_parser("compile", help="compile the package's kernels into numba's cache (make does)",
+                       description=__doc__.split("\n\n")[0].replace("\n", " "), formatter_class=formatter)
+    c.add_argument("--state-sizes", default=DEFAULT_STATE_SIZES, type=str,
+                   help="state sizes p + d of the ARIMA(p, d, 0) filters to compile for: 4, 1-11 or 4,11")
+    c.add_argument("--processes", type=int, default=os.cpu_count() or 1,
+                   help="processes compiling at once (they share the work)")
+    return c
+
+
+def run(a) -> None:
+    sizes = state_sizes(a.state_sizes)
+    if a.processes < 1:
+        raise DataError(f"--processes {a.processes}: at least 1")
+    t0 = time.perf_counter()
+    # spawn: each worker a fresh interpreter (numba's compiler state is not shared by fork)
+    with ProcessPoolExecutor(a.processes, mp_context=get_context("spawn")) as pool:
+        names = list(pool.map(_compile, [(sizes, w) for w in range(a.processes)]))[0]
+    print(f"compiled or loaded {len(names)} kernels (state sizes {a.state_sizes}) in "
+          f"{time.perf_counter() - t0:.1f} s with {a.processes} processes: "
+          f"{os.environ['NUMBA_CACHE_DIR']}")
+
+
+def _compile(job) -> list[str]:
+    from gyroakf.experiments import kernels
+
+    return kernels.compile_kernels(*job)
