@@ -6,10 +6,11 @@ CPU, the same in each of the suite's runs. :func:`run` takes the child from a
 ``forkserver`` that imported them once, sets the child's working directory, environment and
 ``sys.argv``, and calls ``snakemake.cli.main`` with the arguments, its output sent to files:
 Snakemake's own start, what it reads and its exit status are those of ``python -m snakemake``,
-only the import is shared. The package under test is not imported ahead (each run imports it
-as a fresh process would), and a run whose environment changes PYTHONPATH, which decides what
-a fresh process imports, is refused: start a process for it.
+only the import is shared. The package under test is not imported ahead: each run imports it
+as a fresh process would, from the PYTHONPATH of the run's environment (the child's module
+search path is rebuilt with it, as a fresh interpreter builds it).
 """
+import importlib
 import multiprocessing
 import os
 import subprocess
@@ -30,7 +31,22 @@ def _forkserver():
     return _context
 
 
+def _search_path(old: str | None, new: str | None) -> list[str]:
+    """``sys.path`` with the entries of PYTHONPATH ``old`` (the server's) replaced by those of
+    ``new``, in their place: after the script's directory, ahead of the standard library."""
+    def entries(value):
+        return [os.path.abspath(p) for p in (value or "").split(os.pathsep) if p]
+
+    drop = set(entries(old))
+    kept = [p for p in sys.path if not (p and os.path.abspath(p) in drop)]
+    return kept[:1] + entries(new) + kept[1:]
+
+
 def _child(args, cwd, env, out, err):
+    if env.get("PYTHONPATH") != os.environ.get("PYTHONPATH"):
+        assert not any(m == "gyroakf" or m.startswith("gyroakf.") for m in sys.modules)
+        sys.path[:] = _search_path(os.environ.get("PYTHONPATH"), env.get("PYTHONPATH"))
+        importlib.invalidate_caches()
     for fd, path in ((1, out), (2, err)):
         os.dup2(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC), fd)
     os.chdir(cwd)
@@ -58,8 +74,6 @@ def _child(args, cwd, env, out, err):
 def run(args, cwd, env) -> subprocess.CompletedProcess:
     """``python -m snakemake *args`` in ``cwd`` with environment ``env``, as
     ``subprocess.run(..., capture_output=True, text=True)`` returns it."""
-    if env.get("PYTHONPATH") != os.environ.get("PYTHONPATH"):
-        raise ValueError("a run with another PYTHONPATH imports other code: run it in a fresh process")
     with tempfile.TemporaryDirectory() as tmp:
         out, err = Path(tmp, "stdout"), Path(tmp, "stderr")
         p = _forkserver().Process(target=_child, args=(list(args), str(cwd), dict(env), out, err))

@@ -11,6 +11,7 @@ from modulefinder import ModuleFinder
 from pathlib import Path
 
 import pytest
+import snakerun
 import yaml
 from test_workflow import CONFIG, TINY, copy_workflow
 
@@ -68,8 +69,7 @@ def copy_project(dst: Path) -> Path:
 def snakemake(cwd: Path, *args) -> str:
     env = dict(os.environ, PYTHONPATH=str(cwd / "src"),
                PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
-    p = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", *args], cwd=cwd,
-                       capture_output=True, text=True, env=env)
+    p = snakerun.run(["--cores", "1", *args], cwd, env)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     return p.stdout + p.stderr
 
@@ -228,3 +228,18 @@ def test_an_import_of_no_module_stops_naming_the_script(tmp_path, monkeypatch):
     assert codedeps.code_inputs(script, start=tmp_path) == [
         "gyroakf/__init__.py", "gyroakf/s/__init__.py", "gyroakf/s/a.py"]
     codedeps.graph.cache_clear()
+
+
+def test_a_snakemake_run_of_a_copy_imports_the_copys_package(tmp_path):
+    """The forked Snakemake (tests/snakerun.py) of a run whose PYTHONPATH names a copy's src
+    searches it where a fresh interpreter would: after the script's directory, ahead of the
+    standard library, the server's own PYTHONPATH dropped; and the Snakefile of the copy
+    imports the copy's gyroakf."""
+    old, new = str(tmp_path / "old"), f"{tmp_path / 'a'}{os.pathsep}{tmp_path / 'b'}"
+    path = snakerun._search_path(old, new)
+    first = [p for p in sys.path if os.path.abspath(p) != old][:1]
+    assert path[:3] == first + [str(tmp_path / "a"), str(tmp_path / "b")] and old not in path
+    proj = copy_project(tmp_path / "copy")
+    (proj / "Snakefile").write_text("import gyroakf\nprint('package at', gyroakf.__file__)\n"
+                                    "rule all:\n    input: []\n")
+    assert f"package at {proj / 'src/gyroakf/__init__.py'}" in snakemake(proj)
