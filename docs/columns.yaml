@@ -39,6 +39,8 @@ imu_accel_noise_terms.csv: [axis, method, term, value, lo, hi, points, unit, tau
 imu_dynamic_allan.csv: [axis, window_start_s, window_end_s, tau_s, adev, lo, hi]
 imu_noise_terms.csv: [axis, method, term, value, lo, hi, points, unit, tau_lo_s, tau_hi_s, status,
   fitted]
+imu_gmwm_records.csv: [sensor, axis, record, process, parameter, value, lo, hi, unit]
+imu_records_agreement.csv: [sensor, axis, scale, tau_s, records, statistic, dof, p_value, p_adjusted]
 imu_stationarity.csv: [axis, verdict, change_s, statistic, p_value, level, tau_s, avar_ratio,
   stationary_from_s, stationary_to_s]
 intervals.csv: [log, model_source, experiment, measure, ratio, estimate, lo, hi, level,

@@ -1,4 +1,5 @@
-"""Noise terms of every axis of the static or long log (Allan and GMWM), gyro and, when the
+"""Noise terms of every axis of the static or long logs (Allan and GMWM; several records of one
+sensor pooled, their agreement and own fits beside), gyro and, when the
 manifest reads it, accelerometer, Kalibr's imu.yaml, and the dynamic Allan deviation with the
 stationarity verdict of each gyro axis."""
 import logging
@@ -9,8 +10,9 @@ from gyroakf.common import jit
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import samples
 from gyroakf.experiments import characterize, dynamic_allan
+from gyroakf.io.ingest import modelled_rate_hz
 from gyroakf.io.results import read_npz, save_figure, write_csv, write_json, write_text
-from gyroakf.noise import allan, kalibr, wavelet
+from gyroakf.noise import allan, kalibr, records, wavelet
 from gyroakf.pipeline.rulekit import run
 
 # the accelerometer's tables of a dataset without one: the columns, no rows
@@ -22,32 +24,58 @@ ACCEL_EMPTY = {"accel_noise_terms.csv": ["axis", "method", "term", "value", "lo"
                                         "max_share"]}
 
 
+def read_records(smk) -> tuple[dict, dict, float]:
+    """({axis: rate_dps}, {axis: accel_ms2}, modelled rate) of the IMU stage's logs, each with
+    its burn-in removed: one log's arrays, several records of one sensor as lists (records
+    pooled). DataError naming the manifest and the logs when their rates or axes differ."""
+    p = smk.params
+    rates, accels, fs = [], [], {}
+    for path, source in zip(smk.input.logs, p.sources, strict=True):
+        log = read_npz(path)
+        fs[source] = {"fs_hz": float(log["fs_hz"])}  # a held log: its sensor's rate (ingest)
+        skip = samples(p.burn_in_s, fs[source]["fs_hz"])
+        rates.append({p.axis: log["rate_dps"][skip:]} | {
+            k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
+            if k.startswith("rate_") and k != "rate_dps"})
+        accels.append({k.removeprefix("accel_").removesuffix("_ms2"): v[skip:] for k, v in sorted(log.items())
+                       if k.startswith("accel_") and k.endswith("_ms2")})
+    try:
+        fs_hz = modelled_rate_hz(fs)
+    except DataError as e:
+        raise DataError(f"{p.manifest}: the IMU stage's records: {e}") from None
+    for source, g, a in zip(p.sources[1:], rates[1:], accels[1:]):
+        if list(g) != list(rates[0]) or list(a) != list(accels[0]):
+            raise DataError(f"{p.manifest}: the IMU stage's records {p.sources[0]} and {source} have "
+                            f"different axes (gyro {', '.join(rates[0])}, accelerometer "
+                            f"{', '.join(accels[0]) or 'none'} against gyro {', '.join(g)}, accelerometer "
+                            f"{', '.join(a) or 'none'})")
+    return ({ax: records.as_input([r[ax] for r in rates]) for ax in rates[0]},
+            {ax: records.as_input([a[ax] for a in accels]) for ax in accels[0]}, fs_hz)
+
+
 def main(smk):
     p = smk.params
-    log = read_npz(smk.input.log)
-    fs_hz = float(log["fs_hz"])  # a held log: its sensor's rate (ingest)
-    skip = samples(p.burn_in_s, fs_hz)
+    rates, accels, fs_hz = read_records(smk)
+    source = ", ".join(p.sources)
     jit.ensure_compiled([], allan.oadev, wavelet.gm_wv)
     jit.warmed("imu_noise", characterize.warm_up)  # one job compiles, the others load
-    rates = {p.axis: log["rate_dps"][skip:]} | {
-        k.removeprefix("rate_").removesuffix("_dps"): v[skip:] for k, v in log.items()
-        if k.startswith("rate_") and k != "rate_dps"}
-    accels = {k.removeprefix("accel_").removesuffix("_ms2"): v[skip:] for k, v in sorted(log.items())
-              if k.startswith("accel_") and k.endswith("_ms2")}
     try:
         done = characterize.imu_noise(rates, accels, fs_hz, p.allan, p.gmwm, p.dynamic_allan)
     except ValueError as e:
-        raise DataError(f"{p.source}: {e}") from None
+        raise DataError(f"{source}: {e}") from None
     results, gm, dyn = done["gyro"], done["gyro_gmwm"], done["gyro_dynamic"]
     for name, res, fits in (("axis", results, gm), ("accelerometer axis", done["accel"], done["accel_gmwm"])):
         for axis, r in res.items():
             notes = (dynamic_allan.notes(dyn[axis]) if name == "axis" else []) + (
                 characterize.short_record_notes(r, fs_hz, p.allan) + characterize.gmwm_notes(fits[axis]))
             for note in notes:
-                logging.warning("%s: %s %s: %s", p.source, name, axis, note)
+                logging.warning("%s: %s %s: %s", source, name, axis, note)
             logging.info("%s %s: GMWM selected %s of %d candidates", name, axis, fits[axis]["model"],
                          len(fits[axis]["selection"]))
-    write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of this log
+    # the records' own fits beside the pooled one and their agreement (no rows for one record)
+    rec = characterize.records_tables(gm, fs_hz, p.records if len(p.records) > 1 else [], p.gmwm,
+                                      done["accel_gmwm"])
+    write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of a log alone
     files = characterize.outputs(dict(sorted(results.items())), fs_hz, p.sensor, p.rostopic,
                                  dict(sorted(gm.items())), done["accel"], done["accel_gmwm"],
                                  kalibr.default_band(fs_hz))
@@ -67,6 +95,11 @@ def main(smk):
     write_csv(smk.output.dynamic_allan, dyn_files["dynamic_allan.csv"])
     write_csv(smk.output.stationarity, dyn_files["stationarity.csv"])
     save_figure(dyn_files["dynamic_allan.png"], smk.output.dynamic_fig)
+    write_csv(smk.output.records_agreement, rec["records_agreement.csv"])
+    write_csv(smk.output.gmwm_records, rec["gmwm_records.csv"])
+    logging.info("%s: %s", source, characterize.records_summary(rec["records_agreement.csv"], len(p.records)))
+    for note in characterize.records_notes(rec["records_agreement.csv"]):
+        logging.warning("%s: %s", source, note)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)
 

@@ -7,7 +7,7 @@ import pandas as pd
 
 from gyroakf.common import paper
 from gyroakf.common.units import FLICKER_ADEV, MS_PER_S
-from gyroakf.experiments import plotting
+from gyroakf.experiments import characterize, plotting
 from gyroakf.io import manifest
 from gyroakf.io.results import read_json, save_figure, write_csv, write_text
 from gyroakf.noise import variance
@@ -128,6 +128,10 @@ def main(smk):
         n_scales = pd.read_csv(inp.wavelet_variance).groupby("axis").size().to_dict()
         extra += sections.noise_model_section(records["noise_model_comparison"], records["gmwm_terms"],
                                                   records["gmwm_selection"], n_scales, smk.params.imu_log)
+        agreement = pd.read_csv(inp.records_agreement)
+        if len(agreement):  # several records of one sensor pooled: how many, and whether they agree
+            extra += ["", f"{characterize.records_summary(agreement, len(smk.params.imu_log['records']))} "
+                      "(tables/imu_records_agreement.csv; each record's own fit in imu_gmwm_records.csv)."]
     if has("monte_carlo"):
         extra += sections.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     elif has("simulation"):

@@ -163,3 +163,61 @@ def test_characterize_several_inputs(tmp_path, capsys):
     assert np.isfinite(rec[rec.record != "pooled"][["lo", "hi"]].to_numpy()).all()
     assert main([*args, "--input", paths[0], "--input", paths[0], "--output-dir", str(tmp_path / "y")]) == 1
     assert f"{paths[0]}, {paths[0]}: a record is listed twice in --input" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- the pipeline's IMU stage
+def nights(tmp_path, name, ys, hold=()):
+    """A manifest of static long logs (nights of one sensor), one CSV each; the logs in
+    ``hold`` held 3 samples (a sensor at a third of the logging rate)."""
+    data = tmp_path / name
+    data.mkdir()
+    for k, y in enumerate(ys):
+        y = np.repeat(y[: y.size // 3], 3) if k in hold else y
+        table = pd.DataFrame({"t_s": np.arange(y.size) / FS, "rate_dps": y})
+        table.to_csv(data / f"night{k}.csv", index=False)
+    return {"name": name, "sensor": "simulated static gyro", "sample_rate_hz": FS, "gyro_unit": "dps",
+            "data_dir": str(data), "reader": {"gyro_column": "rate_dps", "time_column": "t_s"},
+            "long_logs": [{"rate_dps": 0, "file": f"night{k}.csv"} for k in range(len(ys))]}
+
+
+def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(tmp_path):
+    """Three nights of one WN+RW gyro: one model, the records agree (p > 0.05); the same with
+    the second night's white noise doubled: flagged at the short scales; a held night beside
+    unheld ones (modelled at a third of the rate): one line naming the manifest and the logs."""
+    from test_workflow import smk, workdir
+
+    rng = np.random.default_rng(40)
+    same = [sim(30_000, rng) for _ in range(3)]
+    doubled = [same[0], sim(30_000, rng, wn=2 * WN), same[2]]
+    manifests = {"same": nights(tmp_path, "same", same), "doubled": nights(tmp_path, "doubled", doubled),
+                 "held": nights(tmp_path, "held", same[:2], hold=(1,))}
+    cfg = {"datasets": [f"{m}.yaml" for m in manifests], "allan": {"bootstrap_replicas": 2},
+           "gmwm": {"bootstrap_replicas": 20, "model": "WN+RW"}}
+    d = workdir(tmp_path / "wf", manifests, cfg)
+    p = smk(d, "--keep-going", *(f"results/{m}/tables/imu_records_agreement.csv" for m in manifests),
+            check=False)
+    r = d / "results"
+    for ds, agree in (("same", True), ("doubled", False)):
+        terms = pd.read_csv(r / ds / "tables/gmwm_terms.csv")
+        assert list(terms.parameter) == ["sigma2", "gamma2"]  # one model of the three
+        fits = pd.read_csv(r / ds / "tables/imu_gmwm_records.csv")
+        assert list(fits.record.unique()) == ["pooled", "night0.csv", "night1.csv", "night2.csv"]
+        assert set(fits.sensor) == {"gyro"}
+        table = pd.read_csv(r / ds / "tables/imu_records_agreement.csv")
+        overall = table[table.scale == "overall"].iloc[0]
+        assert overall.records == 3
+        if agree:
+            assert overall.p_value > 0.05, table
+            own = fits[fits.parameter == "sigma2"].set_index("record")
+            assert ((own.lo <= WN) & (WN <= own.hi)).all(), own
+        else:
+            assert overall.p_value < 1e-6, table
+            scales = table[table.scale != "overall"]
+            assert scales.p_adjusted.iloc[0] < 0.01  # the shortest scale, where white noise dominates
+            assert scales["record_night1.csv_ratio"].iloc[0] == pytest.approx(1.5, rel=0.1)  # 2 WN / (4/3 WN)
+        log = (d / f"logs/{ds}/imu_noise.log").read_text()
+        assert ("3 records of one sensor pooled into one model; they agree" in log) == agree, log
+    assert p.returncode != 0 and not (r / "held/tables/imu_records_agreement.csv").exists()
+    data = tmp_path / "held"
+    assert (f"held.yaml: the IMU stage's records: logs modelled at different rates cannot be combined: "
+            f"{data / 'night0.csv'} 100 Hz, {data / 'night1.csv'} 33.3333 Hz") in p.stdout + p.stderr

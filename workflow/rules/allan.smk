@@ -6,10 +6,11 @@
 
 def allan_inputs(ds):
     """The filtered file of every long log and model source, named <source>__<log>, and the
-    IMU stage's result for the raw series of its log when that is a long log."""
+    IMU stage's result for the raw series of its log when that is a long log characterised
+    alone (several records pooled give the pooled ADEV, not the log's)."""
     inp = {f"{s}__{log}": filtered_path(ds, s, log) for s in model_sources(ds)
            for log in log_ids(ds, "long")}
-    if imu_log(ds) in log_ids(ds, "long"):
+    if imu_log(ds) in log_ids(ds, "long") and len(imu_logs(ds)) == 1:
         inp["imu_raw"] = output_of("imu_noise", ds, "primary")[0]
     return inp | {"code": code("scripts/allan.py")}
 
@@ -40,7 +41,7 @@ for _ds in [ds for ds in MANIFESTS if "long" in available_experiments(ds)]:
             logs=log_ids(_ds, "long"),
             sources=[raw_path(_ds, i) for i in log_ids(_ds, "long")],  # the user's files, for messages
             series={s: allan_series_source(_ds, s) for s in allan_series_names(_ds)},
-            imu_log=imu_log(_ds),
+            imu_log=imu_log(_ds) if len(imu_logs(_ds)) == 1 else None,
         threads: 1
         priority: PRIORITY["analyses"]
         resources:

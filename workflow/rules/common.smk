@@ -13,6 +13,7 @@ from gyroakf.pipeline.codedeps import code_inputs
 from gyroakf.common.errors import DataError
 from gyroakf.io.results import clear_incomplete, mark_incomplete, remove_orphaned_temporaries
 from gyroakf.io.manifest import imu_log as manifest_imu_log
+from gyroakf.io.manifest import imu_logs as manifest_imu_logs
 from gyroakf.io.manifest import log_table
 from gyroakf.io.preflight import FactCache, check_dataset
 from gyroakf.io.readers import read_log
@@ -284,6 +285,12 @@ def imu_log(ds):
     names it), None when the dataset has none."""
     log = manifest_imu_log(list(LOGS[ds].values()))
     return log["id"] if log else None
+
+
+def imu_logs(ds):
+    """The ids of the records the IMU stage characterises as one sensor's: every long log at
+    the first's rate, else imu_log's one (gyroakf.io.manifest.imu_logs)."""
+    return [log["id"] for log in manifest_imu_logs(list(LOGS[ds].values()))]
 
 
 def imu_rate(ds):

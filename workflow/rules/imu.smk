@@ -1,14 +1,25 @@
-# Stage 5a: IMU noise characterisation of the long log (else the constant-rate log nearest
-# 0 deg/s, common.smk imu_log), every axis listed (Allan, GMWM, and the dynamic Allan
+# Stage 5a: IMU noise characterisation of the long logs at the first one's rate, several of
+# them records of one sensor with one model pooled over them, their agreement tested and each
+# one's own fit written beside the pooled one (else the constant-rate log nearest 0 deg/s,
+# common.smk imu_logs), every axis listed (Allan, GMWM, and the dynamic Allan
 # deviation with the stationarity test), the accelerometer's too when the manifest's reader has
 # accel: true (its tables empty otherwise), and Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
 # ingested log, so it runs early; the Allan stage reads its result for the manifest's axis
 # (``primary``) as the raw series of that log.
 
 
+def imu_record_names(ds):
+    """The IMU stage's records as its tables name them: the files, a segment's window added
+    where one file gives several."""
+    logs = [LOGS[ds][i] for i in imu_logs(ds)]
+    files = [log["file"] for log in logs]
+    return [f if files.count(f) == 1 else f"{f}[{log['t_start_s'] or 0:g}-{log['t_end_s'] or 'end'}s]"
+            for f, log in zip(files, logs)]
+
+
 rule imu_noise:
     input:
-        log=lambda wc: f"results/{wc.ds}/ingest/{imu_log(wc.ds)}.npz",
+        logs=lambda wc: [f"results/{wc.ds}/ingest/{i}.npz" for i in imu_logs(wc.ds)],
         code=code("scripts/imu_noise.py"),
     output:
         terms=report("results/{ds}/tables/imu_noise_terms.csv", caption="../report/imu_terms.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "noise terms per axis"}),
@@ -28,6 +39,8 @@ rule imu_noise:
         wv_fig=report("results/{ds}/figures/imu_wavelet_variance.png", caption="../report/gmwm_fig.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "wavelet variance and GMWM"}),
         dynamic_allan="results/{ds}/tables/imu_dynamic_allan.csv",
         stationarity=report("results/{ds}/tables/imu_stationarity.csv", caption="../report/imu_stationarity.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "stationarity of the noise"}),
+        records_agreement=report("results/{ds}/tables/imu_records_agreement.csv", caption="../report/imu_records.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "agreement of the records"}),
+        gmwm_records="results/{ds}/tables/imu_gmwm_records.csv",
         dynamic_fig=report("results/{ds}/figures/imu_dynamic_allan.png", caption="../report/imu_dynamic_allan.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "dynamic Allan deviation"}),
     params:
         allan=config["allan"],
@@ -37,7 +50,9 @@ rule imu_noise:
         axis=lambda wc: MANIFESTS[wc.ds]["axis"],
         sensor=lambda wc: MANIFESTS[wc.ds]["sensor"],
         rostopic=lambda wc: MANIFESTS[wc.ds]["reader"].get("topic"),
-        source=lambda wc: raw_path(wc.ds, imu_log(wc.ds)),  # the user's file, for messages
+        sources=lambda wc: [raw_path(wc.ds, i) for i in imu_logs(wc.ds)],  # the user's files, for messages
+        records=lambda wc: imu_record_names(wc.ds),
+        manifest=lambda wc: MANIFESTS[wc.ds]["manifest_path"],
     threads: 1
     priority: PRIORITY["analyses"]
     resources:

@@ -28,7 +28,7 @@ def reproduction_inputs(wc):
     if imu_log(ds):  # the noise models side by side, the noise terms and imu.yaml
         inp |= {k: output_of("imu_noise", ds, k)
                 for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection", "wavelet_variance",
-                          "terms", "yaml")}
+                          "terms", "yaml", "records_agreement")}
     if ds in SIMULATED:
         inp["simulation"] = f"results/{ds}/raw/simulation.json"
         if monte_carlo_on(ds):
@@ -71,7 +71,8 @@ rule reproduction:
         tradeoff_level=config["tradeoff"]["level"],
         tolerance=config["hypotheses"]["tolerance"],
         imu_log=lambda wc: ({"id": imu_log(wc.ds), "kind": LOGS[wc.ds][imu_log(wc.ds)]["kind"],
-                             "rate_dps": LOGS[wc.ds][imu_log(wc.ds)]["rate_dps"]} if imu_log(wc.ds) else {}),
+                             "rate_dps": LOGS[wc.ds][imu_log(wc.ds)]["rate_dps"], "records": imu_logs(wc.ds)}
+                            if imu_log(wc.ds) else {}),
         monte_carlo_off=lambda wc: ("manifest simulate.monte_carlo: false"
                                     if wc.ds in SIMULATED and not MANIFESTS[wc.ds]["simulate"]["monte_carlo"]
                                     else f"config monte_carlo.replicates: {config['monte_carlo']['replicates']}"),

@@ -139,7 +139,7 @@ properties:
             angle_deg: {type: number, description: "the total angle turned"}
   long_logs:
     type: array
-    description: "long constant-rate logs (the long-term experiment, Fig. 8, and the Allan analysis, Fig. 9)"
+    description: "long constant-rate logs (the long-term experiment, Fig. 8, and the Allan analysis, Fig. 9); the IMU stage characterises every long log at the first one's rate_dps as records of one sensor (nights of static logs at rate_dps 0): one noise model pooled over them, their agreement tested and each one's own fit beside (tables/imu_records_agreement.csv, imu_gmwm_records.csv)"
     default: []
     items:
       type: object

@@ -36,7 +36,7 @@ from gyroakf.experiments import characterize, dynamic_allan, planning, thermal
 from gyroakf.io import checks, ingest, quality
 from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
-from gyroakf.noise import gmwm, kalibr, sensors, temperature
+from gyroakf.noise import gmwm, kalibr, records, sensors, temperature
 
 from . import progress
 
@@ -52,7 +52,7 @@ def add_parser(sub, formatter_class):
     c.add_argument("--input", required=True, action="append",
                    help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy; given "
                    "several times, records of one sensor fitted as one (pooled wavelet and Allan "
-                   "variance; the gyro records' agreement in records_agreement.csv)")
+                   "variance; the records' agreement, gyro and accelerometer axes, in records_agreement.csv)")
     c.add_argument("--output-dir", required=True, help="folder for the figure, tables and imu.yaml")
     c.add_argument("--axes", default=None,
                    help="comma-separated axes; EuRoC and bags: x,y,z unless --axis names one; "
@@ -355,8 +355,7 @@ def run(a) -> None:
         raise DataError(f"--plan-precision: a relative half-width between 0 and 1, not {a.plan_precision:g}")
     out = Path(a.output_dir)
     check_output_dir(out)  # before the work, which can take minutes
-    first = next(iter(rates.values()))
-    n = sum(r.size for r in first) if isinstance(first, list) else first.size
+    n = sum(r.size for r in records.as_records(next(iter(rates.values()))))
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
     thermal_steps = (1 + (len(rates) + len(accels)) * a.temperature_compensate) * (temp_degc is not None)
@@ -389,7 +388,8 @@ def run(a) -> None:
         if before:
             files["temperature_compensation.csv"] = thermal.compensation_table(before, by_sensor, fs, band_s)
         if len(a.input) > 1:  # the records' own fits and their agreement, beside the pooled one
-            files |= characterize.records_tables(gm, fs, a.input, gm_cfg)
+            files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm)
+            print(f"{source}: {characterize.records_summary(files['records_agreement.csv'], len(a.input))}")
             for note in characterize.records_notes(files["records_agreement.csv"]):
                 print(f"warning: {source}: {note}", file=sys.stderr)
         files |= dynamic_allan.outputs(dyn, a.sensor)

@@ -39,7 +39,7 @@ def series_noise(y_dps: np.ndarray | list, fs_hz: float, cfg: dict | None = None
     draws then take the pooled EDFs and the records' total length. Raises ValueError when the
     record gives fewer than 3 taus."""
     cfg = {**ALLAN_DEFAULTS, **(cfg or {})}
-    ys = [np.asarray(r, float) for r in y_dps] if isinstance(y_dps, list) else [np.asarray(y_dps, float)]
+    ys = records.as_records(y_dps)
     n_max = max(r.size for r in ys)
     taus = allan.log_taus(n_max, fs_hz, cfg["taus_per_decade"], cfg["max_tau_fraction"])
     if taus.size < 3:
@@ -75,7 +75,7 @@ def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | Non
     (0.6, 'deg/sqrt(h)')
     """
     for axis, ys in rates_dps.items():
-        for y in ys if isinstance(ys, list) else [ys]:  # each record of one sensor
+        for y in records.as_records(ys):  # each record of one sensor
             if not np.ptp(y) > 0:
                 raise ValueError(f"axis {axis} is constant ({y[0]:g} deg/s in all {y.size} samples): "
                              "no noise to characterise; is the gyro column right?")
@@ -87,12 +87,12 @@ def accel_noise(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dic
     the accelerometer's units (:func:`sensors.relabel`: VRW in m/s/sqrt(h) with its density in
     m/s^2/sqrt(Hz), B in m/s^2 and micro-g, K in m/s^3/sqrt(Hz)). Gravity on the axis is a
     constant and changes nothing. ValueError for a constant axis."""
-    ys = [np.asarray(r, float) for r in y_ms2] if isinstance(y_ms2, list) else [np.asarray(y_ms2, float)]
+    ys = records.as_records(y_ms2)
     for y in ys:
         if not np.ptp(y) > 0:
             raise ValueError(f"accelerometer axis constant ({y[0]:g} m/s^2 in all {y.size} samples): "
                              "no noise to characterise; is the accelerometer column right?")
-    r = sensors.rename_arrays(series_noise(ys if isinstance(y_ms2, list) else ys[0], fs_hz, cfg), "accel")
+    r = sensors.rename_arrays(series_noise(ys, fs_hz, cfg), "accel")
     return {**r, "ieee952": sensors.relabel(r["ieee952"], "accel"),
             "fit": sensors.relabel(r["fit"], "accel"), "sensor": "accel"}
 
@@ -134,8 +134,7 @@ def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray
     from concurrent.futures import ThreadPoolExecutor
 
     step = step or (lambda name: None)
-    first = next(iter(rates_dps.values()))
-    n = sum(r.size for r in first) if isinstance(first, list) else first.size
+    n = sum(r.size for r in records.as_records(next(iter(rates_dps.values()))))
 
     def gyro(axis, y):
         step(f"axis {axis}, Allan deviation, noise terms and GMWM ({n} samples)")
@@ -220,8 +219,8 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, cfg: dict | None = None, ieee: 
     (:func:`resolved_processes`) are kept among near ties and reported when absent
     (:func:`gmwm_notes`). Raises ValueError for a bad model name or too short a record."""
     cfg = {**GMWM_DEFAULTS, **(cfg or {})}
-    y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
-    n = max(r.size for r in y) if isinstance(y, list) else y.size
+    y = records.as_input(y_dps)
+    n = max(r.size for r in records.as_records(y))
     if n < 64:
         raise ValueError(f"{n} samples give too few wavelet scales for a GMWM fit (64 samples needed)")
     return gmwm.series_gmwm(y, fs_hz, cfg["model"], cfg["max_gm"], cfg["starts"], cfg["bootstrap_replicas"],
@@ -239,8 +238,7 @@ def robust_comparison(y_dps: np.ndarray, fs_hz: float, gm: dict, cfg: dict | Non
     inside [lo, hi]), other_wv ('robust' or 'classical')."""
     cfg = {**GMWM_DEFAULTS, **(cfg or {})}
     robust = gm.get("robust_efficiency") is None
-    y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
-    wv = gmwm.wv_of(y, int(gm["wv"]["level"][-1]),
+    wv = gmwm.wv_of(records.as_input(y_dps), int(gm["wv"]["level"][-1]),
                     cfg["robust_efficiency"] if robust else None)
     other = gmwm.fit(wv, gm["fit"]["model"], cfg["starts"], cfg["seed"], x0=gm["fit"]["x"])
     rows = []
@@ -282,40 +280,72 @@ def records_fits(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = No
     return {"fits": rows, "agreement": records.agreement(pooled, edf, names, level)}
 
 
-def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = None) -> dict:
+RECORDS_COLUMNS = {"gmwm_records.csv": ["sensor", "axis", "record", "process", "parameter", "value", "lo",
+                                        "hi", "unit"],
+                   "records_agreement.csv": ["sensor", "axis", "scale", "tau_s", "records", "statistic",
+                                             "dof", "p_value", "p_adjusted"]}
+
+
+def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = None,
+                   accel_gm: dict | None = None) -> dict:
     """The records' files of a characterisation of several records, {axis: :func:`series_gmwm`
-    of a list}: ``gmwm_records.csv`` (axis, record, process, parameter, value, lo, hi, unit;
-    record 'pooled' the one model) and ``records_agreement.csv`` (axis, scale, tau_s, records,
+    of a list} of the gyro (``gm``) and of the accelerometer (``accel_gm``, :func:`accel_gmwm`):
+    ``gmwm_records.csv`` (sensor, axis, record, process, parameter, value, lo, hi, unit; record
+    'pooled' the one model) and ``records_agreement.csv`` (sensor, axis, scale, tau_s, records,
     statistic, dof, p_value, p_adjusted, the records' WV, ratio to the pooled one and interval,
-    and a row scale 'overall' with the Holm-Bonferroni p-value; :func:`records_fits`)."""
+    and a row scale 'overall' with the Holm-Bonferroni p-value; :func:`records_fits`). Without
+    several records (no ``names``) the two tables have their columns and no rows."""
     import pandas as pd
 
     fits, agree = [], []
-    for axis, g in gm.items():
-        r = records_fits(g, fs_hz, [str(x) for x in names], cfg)
-        fits += [{"axis": axis, **row} for row in r["fits"]]
-        ov = r["agreement"]["overall"]
-        agree += [{"axis": axis, **row, "tau_s": row["tau"] / fs_hz} for row in r["agreement"]["scales"]]
-        agree.append({"axis": axis, "scale": "overall", "records": len(names), "p_value": ov["p_value"],
-                      "p_adjusted": ov["p_value"], "statistic": np.nan,
-                      "dof": ov["scales_tested"]})
-    return {"gmwm_records.csv": pd.DataFrame(fits), "records_agreement.csv": pd.DataFrame(agree).drop(
-        columns="tau")}
+    for sensor, fitted in (("gyro", gm), ("accel", accel_gm or {})):
+        for axis, g in fitted.items() if len(names) > 1 else ():
+            r = records_fits(g, fs_hz, [str(x) for x in names], cfg)
+            fits += [{"sensor": sensor, "axis": axis, **row} for row in r["fits"]]
+            ov = r["agreement"]["overall"]
+            agree += [{"sensor": sensor, "axis": axis, **{k: v for k, v in row.items() if k != "tau"},
+                       "tau_s": row["tau"] / fs_hz} for row in r["agreement"]["scales"]]
+            agree.append({"sensor": sensor, "axis": axis, "scale": "overall", "records": len(names),
+                          "p_value": ov["p_value"], "p_adjusted": ov["p_value"], "statistic": np.nan,
+                          "dof": ov["scales_tested"]})
+    cols = RECORDS_COLUMNS["records_agreement.csv"]
+    per_record = [k for k in (agree[0] if agree else {}) if k not in cols]  # record_<name>_wv ...
+    agree_table = pd.DataFrame(agree, columns=[*cols, *per_record])
+    return {"gmwm_records.csv": pd.DataFrame(fits, columns=RECORDS_COLUMNS["gmwm_records.csv"]),
+            "records_agreement.csv": agree_table}
 
 
 def records_notes(table: pd.DataFrame, level: float = 0.01) -> list[str]:
-    """A sentence per axis whose records disagree (:func:`records_tables`' agreement table):
-    the scales (tau) where they do, after the Holm-Bonferroni adjustment at ``level``."""
+    """A sentence per sensor axis whose records disagree (:func:`records_tables`' agreement
+    table): the scales (tau) where they do, after the Holm-Bonferroni adjustment at ``level``."""
     out = []
-    for axis, t in table.groupby("axis", sort=False):
+    for (sensor, axis), t in table.groupby(["sensor", "axis"], sort=False):
         rows = t[t.scale != "overall"]
         bad = rows[rows.p_adjusted < level]
         if len(bad):
             p = t[t.scale == "overall"].p_value.iloc[0]
-            out.append(f"axis {axis}: the records disagree (p = {p:.2g}, Holm-Bonferroni over {len(rows)} "
+            name = "axis" if sensor == "gyro" else "accelerometer axis"
+            out.append(f"{name} {axis}: the records disagree (p = {p:.2g}, Holm-Bonferroni over {len(rows)} "
                        f"scales) at tau {', '.join(f'{v:.3g}' for v in bad.tau_s)} s: the pooled model "
                        "averages different noise (records_agreement.csv)")
     return out
+
+
+def records_summary(table: pd.DataFrame, n_records: int, level: float = 0.01) -> str:
+    """One sentence of how many records were pooled and whether they agree, from
+    :func:`records_tables`' agreement table (the overall Holm-Bonferroni p-value per sensor
+    axis against ``level``)."""
+    if n_records < 2:
+        return "one record: no pooling, no agreement test"
+    ov = table[table.scale == "overall"]
+    bad = ov[ov.p_value < level]
+    names = [f"{'' if s == 'gyro' else 'accelerometer '}{a} (p = {p:.2g})"
+             for s, a, p in zip(bad.sensor, bad.axis, bad.p_value)]
+    verdict = (f"they agree on every axis (overall p >= {ov.p_value.min():.2g} on its {len(ov)} sensor "
+               f"axes, Holm-Bonferroni over the scales, level {level:g})" if not names else
+               f"they disagree on {', '.join(names)} (Holm-Bonferroni over the scales, level {level:g}): "
+               "the pooled model averages different noise there")
+    return f"{n_records} records of one sensor pooled into one model; {verdict}"
 
 
 def gmwm_notes(gm: dict) -> list[str]:

@@ -14,7 +14,7 @@ import numpy as np
 
 from gyroakf.common import schemas
 from gyroakf.common.units import DPH_PER_DPS
-from gyroakf.noise import dynamic_allan
+from gyroakf.noise import dynamic_allan, records
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -37,12 +37,11 @@ def series_dynamic(y_dps: np.ndarray | list, fs_hz: float, cfg: dict | None = No
     'stationary'
     """
     cfg = {**DEFAULTS, **(cfg or {})}
-    if isinstance(y_dps, list):  # records of one sensor: one record is a record; several are not one
-        if len(y_dps) > 1:
-            return {"skipped": f"no dynamic Allan deviation or stationarity test of {len(y_dps)} records "
-                    "pooled (it is of one record in time: characterise each record alone for it)"}
-        y_dps = y_dps[0]
-    y = np.asarray(y_dps, dtype=float)
+    ys = records.as_records(y_dps)
+    if len(ys) > 1:  # records of one sensor: one record is a record; several are not one
+        return {"skipped": f"no dynamic Allan deviation or stationarity test of {len(ys)} records "
+                "pooled (it is of one record in time: characterise each record alone for it)"}
+    y = ys[0]
     try:
         d = dynamic_allan.dynamic_adev(y, fs_hz, cfg["windows"], cfg["overlap"])
         s = dynamic_allan.stationarity(d, cfg["level"], cfg["min_edf"], cfg["min_change"])

@@ -30,7 +30,7 @@ ingest
     Public: despike, decimate_hold, decimate_sensors, modelled_rate_hz, trapezoid_reference
 manifest
     What a dataset manifest lists (its logs) and the checks its JSON schema cannot express.
-    Public: check_manifest, list_files, check_one_place, log_table, imu_log,
+    Public: check_manifest, list_files, check_one_place, log_table, imu_log, imu_logs,
     check_commanded_rate, noise_level_warning, table2_rate
 preflight
     The up-front check of a measured dataset, run while Snakemake builds its DAG: everything

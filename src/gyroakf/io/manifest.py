@@ -147,6 +147,17 @@ def imu_log(logs: list[dict]) -> dict | None:
     return min(const, key=lambda log: abs(log["rate_dps"])) if const else None
 
 
+def imu_logs(logs: list[dict]) -> list[dict]:
+    """The records the IMU stage characterises as one sensor's, among :func:`log_table`'s:
+    every long log at the commanded rate of the first (nights of static logs of one IMU,
+    one model pooled over them; a long log at another rate is another condition), else
+    :func:`imu_log`'s one log; empty for a rig with motion runs only."""
+    first = imu_log(logs)
+    if first is None or first["kind"] != "long":
+        return [first] if first else []
+    return [log for log in logs if log["kind"] == "long" and log["rate_dps"] == first["rate_dps"]]
+
+
 def _window(entry: dict) -> dict:
     return {"t_start_s": entry.get("t_start_s"), "t_end_s": entry.get("t_end_s")}
 

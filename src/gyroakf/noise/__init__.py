@@ -68,7 +68,7 @@ robust_wv
 records
     Several records of one sensor: one wavelet variance and one Allan variance pooled over
     them, and whether the records agree.
-    Public: pool_wv, record_wv, pool_adev, replica_edf, agreement
+    Public: as_records, as_input, pool_wv, record_wv, pool_adev, replica_edf, agreement
 sensors
     The sensors of an IMU (gyroscope, accelerometer) and the units their IEEE 952 terms are
     reported in.

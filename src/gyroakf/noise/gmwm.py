@@ -401,12 +401,12 @@ def wv_of(y: np.ndarray | list, levels: int | None = None, efficiency: float | N
     """The classical Haar WV, or with an ``efficiency`` the robust one (:mod:`robust_wv`); of
     a list of records (several records of one sensor) their WVs pooled
     (:func:`records.pool_wv`) at the levels of the longest (``levels`` default)."""
-    if isinstance(y, list):
-        levels = wavelet.default_levels(max(r.size for r in y)) if levels is None else levels
-        return records.pool_wv([wv_of(r, levels, efficiency) for r in y])
+    if len(ys := records.as_records(y)) > 1:
+        levels = wavelet.default_levels(max(r.size for r in ys)) if levels is None else levels
+        return records.pool_wv([wv_of(r, levels, efficiency) for r in ys])
     if efficiency is None:
-        return wavelet.haar_wv(y, levels)
-    return robust_wv.robust_haar_wv(y, levels, efficiency=efficiency)
+        return wavelet.haar_wv(ys[0], levels)
+    return robust_wv.robust_haar_wv(ys[0], levels, efficiency=efficiency)
 
 
 def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int,
@@ -541,8 +541,8 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
     ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
     the scales), replicas (the resimulated WVs of the weights, and of several records' own
     intervals; None when there are neither)."""
-    y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
-    n = tuple(r.size for r in y) if isinstance(y, list) else y.size
+    ys = records.as_records(y_dps)
+    y, n = records.as_input(ys), tuple(r.size for r in ys) if len(ys) > 1 else ys[0].size
     wv = wv_of(y, levels, robust_efficiency)
     levels = int(wv["level"][-1])
     models = candidates(max_gm) if model == "auto" else [parse_model(model)]

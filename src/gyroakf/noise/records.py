@@ -39,6 +39,33 @@ import numpy as np
 from gyroakf.common import chisquare
 
 
+def as_records(y) -> list[np.ndarray]:
+    """One sensor's samples as its list of records, each a float array: a list of records as
+    given, one array as a list of one.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> [r.size for r in as_records([np.zeros(3), [1, 2]])], len(as_records(np.zeros(4)))
+    ([3, 2], 1)
+    """
+    return [np.asarray(r, dtype=float) for r in y] if isinstance(y, list) else [np.asarray(y, dtype=float)]
+
+
+def as_input(y) -> np.ndarray | list[np.ndarray]:
+    """One sensor's samples as the functions of one axis take them: several records as a list
+    of float arrays, one record (an array, or a list of one) as its array.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> type(as_input([np.zeros(3)])).__name__, len(as_input([np.zeros(3), np.zeros(2)]))
+    ('ndarray', 2)
+    """
+    ys = as_records(y)
+    return ys if len(ys) > 1 else ys[0]
+
+
 def pool_wv(wvs: list[dict]) -> dict:
     """Pooled Haar WV of several records (each :func:`gyroakf.noise.wavelet.haar_wv` or its
     robust version, one alpha): at each scale any record has, nu_j = sum_i M_ij nu_ij / sum_i M_ij

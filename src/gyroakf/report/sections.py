@@ -341,11 +341,15 @@ def noise_model_section(comparison: list[dict], terms: list[dict], selection: li
     their intervals do not overlap, the GMWM model selected with its parameters
     (gmwm_terms.csv) and its margin (gmwm_selection.csv), and whether any candidate fits the
     WV within its intervals (objective against ``n_scales`` {axis: scales}). ``log``: the
-    IMU stage's {id, kind, rate_dps}, named in the text."""
+    IMU stage's {id, kind, rate_dps, records: the ids of the logs it pooled}, named in the text."""
     log = log or {}
+    pooled = log.get("records", [])[1:]
     which = (f" (`{log['id']}`, {log['rate_dps']:g} deg/s"
              + ("; the constant-rate log nearest 0 deg/s, as the dataset has no long log)"
                 if log.get("kind") == "constant" else ")") if log.get("id") else "")
+    if pooled:
+        which = (f"s (the {len(pooled) + 1} long logs at {log['rate_dps']:g} deg/s, "
+                 + ", ".join(f"`{i}`" for i in log["records"]) + ", pooled as records of one sensor)")
     out = ["", "## Noise model: IEEE 952 reading, Allan joint fit and GMWM side by side", "",
            f"The IMU stage's log{which}, every axis. N, Q, K, R as each estimator gives them (GMWM: from its "
            "WN, QN, RW and DR processes), with intervals; a blank where an estimator has no such term. "
