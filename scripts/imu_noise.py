@@ -66,7 +66,7 @@ def main(smk):
     results, gm, dyn = done["gyro"], done["gyro_gmwm"], done["gyro_dynamic"]
     for name, res, fits in (("axis", results, gm), ("accelerometer axis", done["accel"], done["accel_gmwm"])):
         for axis, r in res.items():
-            notes = (dynamic_allan.notes(dyn[axis]) if name == "axis" else []) + (
+            notes = (dynamic_allan.notes(dyn[axis], p.records) if name == "axis" else []) + (
                 characterize.short_record_notes(r, fs_hz, p.allan) + characterize.gmwm_notes(fits[axis]))
             for note in notes:
                 logging.warning("%s: %s %s: %s", source, name, axis, note)
@@ -91,7 +91,7 @@ def main(smk):
         table = files.get(name, pd.DataFrame(columns=columns))
         write_csv(getattr(smk.output, name.removesuffix(".csv")), table)
     save_figure(files["wavelet_variance.png"], smk.output.wv_fig)
-    dyn_files = dynamic_allan.outputs(dict(sorted(dyn.items())), p.sensor)
+    dyn_files = dynamic_allan.outputs(dict(sorted(dyn.items())), p.sensor, p.records)
     write_csv(smk.output.dynamic_allan, dyn_files["dynamic_allan.csv"])
     write_csv(smk.output.stationarity, dyn_files["stationarity.csv"])
     save_figure(dyn_files["dynamic_allan.png"], smk.output.dynamic_fig)

@@ -89,14 +89,35 @@ def test_a_stationary_coloured_record_and_one_too_short():
     assert r["stationarity"]["stationary_from_s"] == 0.0
     short = dyn_exp.series_dynamic(coloured(1_000, np.random.default_rng(3)), FS)
     assert "skipped" in short and "every window of 62 samples" in dyn_exp.notes(short)[0]
-    several = dyn_exp.series_dynamic([np.zeros(60_000), np.zeros(60_000)], FS)
-    assert "of 2 records pooled" in dyn_exp.notes(several)[0]
     one = dyn_exp.series_dynamic([coloured(60_000, np.random.default_rng(3))], FS)["stationarity"]
     keys = ("statistic", "change_s")
     assert [one[k] for k in keys] == [r["stationarity"][k] for k in keys]
     files = dyn_exp.outputs({"x": r, "y": short})
     assert files["stationarity.csv"]["axis"].tolist() == ["x"]
     assert list(files["dynamic_allan.csv"].columns) == list(dyn_exp.TABLE_COLUMNS)
+
+
+def test_several_records_of_one_sensor_get_each_its_own_verdict():
+    """A calm night and a night with a warm-up: each record tested alone (as it would be
+    characterised alone), the tables with a record column, the warning naming the record."""
+    calm = coloured(60_000, np.random.default_rng(3))
+    warm, end_s = warm_up(60_000, np.random.default_rng(0))
+    r = dyn_exp.series_dynamic([calm, warm], FS)
+    names = ["calm.csv", "warm.csv"]
+    files = dyn_exp.outputs({"z": r}, names=names)
+    st = files["stationarity.csv"]
+    assert list(st.columns[:2]) == ["axis", "record"] and st.record.tolist() == names
+    assert st.verdict.tolist() == ["stationary", "non-stationary"]
+    assert abs(st.change_s[1] - end_s) <= 0.2 * end_s
+    alone = dyn_exp.series_dynamic(warm, FS)["stationarity"]
+    assert st.statistic[1] == alone["statistic"] and st.p_value[1] == alone["p_value"]
+    (note,) = dyn_exp.notes(r, names)
+    assert note.startswith("record warm.csv: the noise terms are read from a non-stationary record")
+    dyn = files["dynamic_allan.csv"]
+    assert list(dyn.columns) == ["axis", "record", *dyn_exp.TABLE_COLUMNS[1:]]
+    assert set(dyn.record) == set(names)
+    fig = files["dynamic_allan.png"]
+    assert len([a for a in fig.axes if a.get_title()]) == 2  # a panel per record
 
 
 def test_twenty_stationary_coloured_records_give_at_most_one_false_alarm():

@@ -181,9 +181,10 @@ def nights(tmp_path, name, ys, hold=()):
 
 
 def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(tmp_path):
-    """Three nights of one WN+RW gyro: one model, the records agree (p > 0.05); the same with
-    the second night's white noise doubled: flagged at the short scales; a held night beside
-    unheld ones (modelled at a third of the rate): one line naming the manifest and the logs."""
+    """Three nights of one WN+RW gyro: one model, the records agree (p > 0.05), each night's
+    stationarity its own; the same with the second night's white noise doubled: flagged at the
+    short scales; a held night beside unheld ones (modelled at a third of the rate): one line
+    naming the manifest and the logs."""
     from test_workflow import smk, workdir
 
     rng = np.random.default_rng(40)
@@ -215,9 +216,39 @@ def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(t
             scales = table[table.scale != "overall"]
             assert scales.p_adjusted.iloc[0] < 0.01  # the shortest scale, where white noise dominates
             assert scales["record_night1.csv_ratio"].iloc[0] == pytest.approx(1.5, rel=0.1)  # 2 WN / (4/3 WN)
+        st = pd.read_csv(r / ds / "tables/imu_stationarity.csv")  # each night its own time line
+        assert st.record.tolist() == ["night0.csv", "night1.csv", "night2.csv"] and set(st.axis) == {"z"}
+        assert (st.verdict == "stationary").all() and (st.stationary_to_s > 290).all()
         log = (d / f"logs/{ds}/imu_noise.log").read_text()
         assert ("3 records of one sensor pooled into one model; they agree" in log) == agree, log
     assert p.returncode != 0 and not (r / "held/tables/imu_records_agreement.csv").exists()
     data = tmp_path / "held"
     assert (f"held.yaml: the IMU stage's records: logs modelled at different rates cannot be combined: "
             f"{data / 'night0.csv'} 100 Hz, {data / 'night1.csv'} 33.3333 Hz") in p.stdout + p.stderr
+
+
+def test_characterize_several_inputs_tests_the_accelerometer_records_too(tmp_path, capsys):
+    """Two records, one gyro axis and one accelerometer axis (white noise on gravity): the gyros
+    are one process, the second accelerometer has twice the first's noise variance: the
+    agreement table has both sensors, the gyro's agreeing, the accelerometer's flagged."""
+    rng = np.random.default_rng(8)
+    paths = []
+    for k, acc_sd in enumerate((2e-3, 2e-3 * np.sqrt(2))):
+        p = tmp_path / f"r{k}.csv"
+        pd.DataFrame({"gz": sim(20_000, rng), "az": 9.81 + acc_sd * rng.standard_normal(20_000)}).to_csv(
+            p, index=False)
+        paths.append(str(p))
+    out = tmp_path / "out"
+    assert main(["characterize", "--gyro-column", "gz", "--accel-column", "az", "--fs", "100", "--quiet",
+                 "--gmwm-replicas", "0", "--bootstrap-replicas", "0", "--noise-model", "WN",
+                 "--input", paths[0], "--input", paths[1], "--output-dir", str(out)]) == 0
+    io = capsys.readouterr()
+    agree = pd.read_csv(out / "records_agreement.csv")
+    overall = agree[agree.scale == "overall"].set_index("sensor")
+    assert set(agree.sensor) == {"gyro", "accel"} and list(overall.axis) == ["z", "z"]
+    assert overall.loc["gyro", "p_value"] > 0.05 and overall.loc["accel", "p_value"] < 1e-6
+    assert "2 records of one sensor pooled into one model; they disagree on accelerometer z" in io.out
+    assert "accelerometer axis z: the records disagree" in io.err and "warning" in io.err
+    fits = pd.read_csv(out / "gmwm_records.csv").set_index(["sensor", "record"])
+    wn = fits.loc[("accel", paths[1]), "value"] / fits.loc[("accel", paths[0]), "value"]
+    assert wn == pytest.approx(2.0, rel=0.1) and fits.loc[("accel", "pooled"), "unit"] == "(m/s^2)^2"

@@ -15,7 +15,7 @@ noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, im
 noise_model_comparison.csv, gmwm_robust_comparison.csv (the classical and robust WV's fits
 side by side); and per gyro axis the dynamic Allan deviation (a sliding-window ADEV) and the
 test of whether the noise is stationary: dynamic_allan.csv/.png, stationarity.csv, with a
-warning naming the stationary part when it is not. The log is read with the manifest readers, so a bad log
+warning naming the stationary part when it is not (of several records, each record's). The log is read with the manifest readers, so a bad log
 stops with the same one-line error; nothing is written then. Each axis gets the pipeline's
 data checks (:func:`gyroakf.io.checks.check_log`; units, spikes, bursts, stuck values, bias
 steps, a changing noise level), their warnings printed as the ingest job logs them.
@@ -392,7 +392,7 @@ def run(a) -> None:
             print(f"{source}: {characterize.records_summary(files['records_agreement.csv'], len(a.input))}")
             for note in characterize.records_notes(files["records_agreement.csv"]):
                 print(f"warning: {source}: {note}", file=sys.stderr)
-        files |= dynamic_allan.outputs(dyn, a.sensor)
+        files |= dynamic_allan.outputs(dyn, a.sensor, a.input)
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)
@@ -408,7 +408,7 @@ def run(a) -> None:
     for name, res, fits in (("axis", results, gm), ("accelerometer axis", acc, {})):
         for axis, r in res.items():
             gm_notes = characterize.gmwm_notes(fits[axis]) if axis in fits else []
-            dyn_notes = dynamic_allan.notes(dyn[axis]) if name == "axis" else []
+            dyn_notes = dynamic_allan.notes(dyn[axis], a.input) if name == "axis" else []
             for note in dyn_notes + characterize.short_record_notes(r, fs) + gm_notes:
                 print(f"warning: {source}: {name} {axis}: {note}", file=sys.stderr)
     for line in planning.plan_lines(plan, a.plan):

@@ -25,14 +25,14 @@ characterize
     them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.noise.gmwm`).
     Public: series_noise, characterize, accel_noise, accel_gmwm, warm_up, imu_noise, short_record_notes,
     resolved_processes, series_gmwm, robust_comparison, records_fits, records_tables,
-    records_notes, gmwm_notes, robust_table, terms_table,
+    records_notes, records_summary, gmwm_notes, robust_table, terms_table,
     adev_table, wavelet_table, gmwm_terms_table, gmwm_selection_table, comparison_table,
     slope_line, outputs
 dynamic_allan
     The dynamic Allan deviation of each axis of a static log and its stationarity verdict
     (:mod:`gyroakf.noise.dynamic_allan`), as ``gyroakf characterize`` and the IMU stage write
     them.
-    Public: series_dynamic, tested, dynamic_table, stationarity_table, stationary_part, notes,
+    Public: series_dynamic, by_record, tested, dynamic_table, stationarity_table, stationary_part, notes,
     outputs
 metrics
     Metrics shared by raw and filtered series, so both are measured the same way.

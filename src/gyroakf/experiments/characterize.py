@@ -55,7 +55,7 @@ def series_noise(y_dps: np.ndarray | list, fs_hz: float, cfg: dict | None = None
     fit = allan_fit.fit_noise_terms(a, n, fs_hz, ieee952.fit_terms_for(ieee),
                                 cfg["bootstrap_replicas"], cfg["seed"], cfg["min_edf"],
                                 domain=cfg["bootstrap_domain"])
-    return {**a, "n": n, "ieee952": ieee, "fit": fit}
+    return {**a, "n": n, "n_longest": n_max, "ieee952": ieee, "fit": fit}
 
 
 def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | None = None) -> dict:
@@ -175,9 +175,12 @@ def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> l
     result does not resolve, with the record each would need: a term is read from
     ``min_points`` taus of its slope, taus run up to ``max_tau_fraction`` of the record, so
     seeing the ADEV floor past the longest tau read, or K's rise past the minimum, takes a
-    record of (that tau) x 10^(min_points / taus_per_decade) / max_tau_fraction."""
+    record of (that tau) x 10^(min_points / taus_per_decade) / max_tau_fraction. Of several
+    records pooled, the taus are the longest record's: its length is the one compared."""
     cfg = {**ALLAN_DEFAULTS, **(cfg or {})}
-    frac, t_s = cfg["max_tau_fraction"], result["n"] / fs_hz
+    n = result.get("n_longest", result["n"])
+    frac, t_s = cfg["max_tau_fraction"], n / fs_hz
+    rec = "the record is" if n == result["n"] else "the longest record is"
     span = 10 ** (cfg["min_points"] / cfg["taus_per_decade"])  # min_points taus on the log grid
     tau = np.asarray(result["tau_s"])
     i_min = int(np.argmin(result[f"adev_{sensors.SUFFIX[result.get('sensor', 'gyro')]}"]))
@@ -189,14 +192,14 @@ def short_record_notes(result: dict, fs_hz: float, cfg: dict | None = None) -> l
                    f"record of at least {tau[-1] * span / frac:.3g} s")
         else:
             why = "the record shows no flat region of the ADEV that holds its minimum"
-        out.append(f"B <= {b['value']:.3g} {b['unit']} is an upper bound ({why}; the record is {t_s:.4g} s)")
+        out.append(f"B <= {b['value']:.3g} {b['unit']} is an upper bound ({why}; {rec} {t_s:.4g} s)")
     if result["ieee952"]["N"]["status"] == "not resolved":
         out.append(f"N not resolved ({result['ieee952']['N']['points']} tau(s) of slope -1/2: other "
                    "noise dominates the short taus; imu.yaml takes N from the joint fit)")
     if result["ieee952"]["K"]["status"] == "not resolved":
         out.append(f"K not resolved ({result['ieee952']['K']['points']} tau(s) of slope +1/2 past the "
                    f"ADEV minimum at {tau[i_min]:.3g} s): reading it needs a record of at least "
-                   f"{tau[i_min] * span / frac:.3g} s (the record is {t_s:.4g} s); imu.yaml takes K "
+                   f"{tau[i_min] * span / frac:.3g} s ({rec} {t_s:.4g} s); imu.yaml takes K "
                    "from the joint fit or its upper bound")
     return out
 

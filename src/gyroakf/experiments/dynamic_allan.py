@@ -26,8 +26,9 @@ def series_dynamic(y_dps: np.ndarray | list, fs_hz: float, cfg: dict | None = No
     """Dynamic ADEV (:func:`dynamic_allan.dynamic_adev`) and stationarity verdict
     (:func:`dynamic_allan.stationarity`) of rate samples, with the config's ``dynamic_allan``
     keys: {"dynamic": ..., "stationarity": ..., "duration_s": ...}; {"skipped": why} when the
-    record is too short for its windows, or ``y_dps`` is a list of several records of one
-    sensor (a list of one is that record): the axis then gets no rows and a warning.
+    record is too short for its windows (the axis then gets no rows and a warning). Of a list
+    of several records of one sensor, each record's own: {"records": [result of each]} (the
+    noise of one record in time; a list of one is that record).
 
     Examples
     --------
@@ -38,9 +39,8 @@ def series_dynamic(y_dps: np.ndarray | list, fs_hz: float, cfg: dict | None = No
     """
     cfg = {**DEFAULTS, **(cfg or {})}
     ys = records.as_records(y_dps)
-    if len(ys) > 1:  # records of one sensor: one record is a record; several are not one
-        return {"skipped": f"no dynamic Allan deviation or stationarity test of {len(ys)} records "
-                "pooled (it is of one record in time: characterise each record alone for it)"}
+    if len(ys) > 1:  # records of one sensor: each its own time line
+        return {"records": [series_dynamic(r, fs_hz, cfg) for r in ys]}
     y = ys[0]
     try:
         d = dynamic_allan.dynamic_adev(y, fs_hz, cfg["windows"], cfg["overlap"])
@@ -50,25 +50,49 @@ def series_dynamic(y_dps: np.ndarray | list, fs_hz: float, cfg: dict | None = No
     return {"dynamic": d, "stationarity": s, "duration_s": y.size / fs_hz}
 
 
+def by_record(dyn: dict, names: list[str] | None = None) -> dict:
+    """{axis: :func:`series_dynamic`} with several records' axes ({"records": [...]}) spread to
+    {(axis, record name): result}, ``names`` the records' (default 1, 2, ...); without
+    several records as given."""
+    if not any("records" in r for r in dyn.values()):
+        return dyn
+    out = {}
+    for axis, r in dyn.items():
+        rs = r.get("records", [r])
+        out |= {(axis, str(name)): x for name, x in zip(names or range(1, len(rs) + 1), rs, strict=True)}
+    return out
+
+
 def tested(dyn: dict) -> dict:
-    """The axes of {axis: :func:`series_dynamic`} that were long enough to be tested."""
-    return {axis: r for axis, r in dyn.items() if "skipped" not in r}
+    """The axes of {axis: :func:`series_dynamic`} (or {(axis, record): ...}, :func:`by_record`)
+    that were long enough to be tested."""
+    return {key: r for key, r in dyn.items() if "skipped" not in r}
 
 
 TABLE_COLUMNS = ("axis", "window_start_s", "window_end_s", "tau_s", "adev", "lo", "hi")
 
 
+def _labels(key) -> dict:
+    """The label columns of a key of :func:`by_record`: axis, and record when there are several."""
+    return {"axis": key[0], "record": key[1]} if isinstance(key, tuple) else {"axis": key}
+
+
+def _label_columns(dyn: dict) -> list[str]:
+    return ["axis", "record"] if any(isinstance(k, tuple) for k in dyn) else ["axis"]
+
+
 def dynamic_table(dyn: dict) -> pd.DataFrame:
-    """Per axis, window and tau: axis, window_start_s, window_end_s, tau_s, adev, lo, hi (the
-    window's ADEV and its EDF interval, deg/h)."""
+    """Per axis (and record, :func:`by_record`), window and tau: axis, [record,]
+    window_start_s, window_end_s, tau_s, adev, lo, hi (the window's ADEV and its EDF interval,
+    deg/h)."""
     import pandas as pd
 
-    frames = [pd.DataFrame(columns=list(TABLE_COLUMNS))]
-    for axis, r in tested(dyn).items():
+    frames = [pd.DataFrame(columns=[*_label_columns(dyn), *TABLE_COLUMNS[1:]])]
+    for key, r in tested(dyn).items():
         d = r["dynamic"]
         n_win, n_tau = d["adev_dps"].shape
         frames.append(pd.DataFrame({
-            "axis": axis, "window_start_s": np.repeat(d["window_start_s"], n_tau),
+            **_labels(key), "window_start_s": np.repeat(d["window_start_s"], n_tau),
             "window_end_s": np.repeat(d["window_end_s"], n_tau), "tau_s": np.tile(d["tau_s"], n_win),
             **{k: d[f"{k}_dps"].ravel() * DPH_PER_DPS for k in ("adev", "lo", "hi")}}))
     return pd.concat(frames, ignore_index=True) if len(frames) > 1 else frames[0]
@@ -79,13 +103,14 @@ STATIONARITY_COLUMNS = ("verdict", "change_s", "statistic", "p_value", "level", 
 
 
 def stationarity_table(dyn: dict) -> pd.DataFrame:
-    """One row per axis: axis, verdict, change_s, statistic (the CUSUM), p_value, level, tau_s
-    (the tau of the statistic), avar_ratio (Allan variance after / before change_s),
-    stationary_from_s, stationary_to_s."""
+    """One row per axis (and record, :func:`by_record`): axis, [record,] verdict, change_s,
+    statistic (the CUSUM), p_value, level, tau_s (the tau of the statistic), avar_ratio (Allan
+    variance after / before change_s), stationary_from_s, stationary_to_s."""
     import pandas as pd
 
-    return pd.DataFrame([{"axis": axis, **{k: r["stationarity"][k] for k in STATIONARITY_COLUMNS}}
-                         for axis, r in tested(dyn).items()], columns=["axis", *STATIONARITY_COLUMNS])
+    return pd.DataFrame([{**_labels(key), **{k: r["stationarity"][k] for k in STATIONARITY_COLUMNS}}
+                         for key, r in tested(dyn).items()],
+                        columns=[*_label_columns(dyn), *STATIONARITY_COLUMNS])
 
 
 def stationary_part(r: dict) -> str:
@@ -101,10 +126,14 @@ def stationary_part(r: dict) -> str:
     return f"the part from {start} to {end} is stationary"
 
 
-def notes(r: dict) -> list[str]:
+def notes(r: dict, names: list[str] | None = None) -> list[str]:
     """The warning of a non-stationary :func:`series_dynamic` result: the noise terms describe no
     part of the record, where its noise changes and by how much, and which part is stationary;
-    or why an axis was not tested; else none."""
+    or why an axis was not tested; else none. Of several records, each one's, named by
+    ``names`` (default 1, 2, ...)."""
+    if "records" in r:
+        return [f"record {name}: {note}" for (_, name), x in by_record({"": r}, names).items()
+                for note in notes(x)]
     if "skipped" in r:
         return [r["skipped"]]
     s = r["stationarity"]
@@ -116,11 +145,13 @@ def notes(r: dict) -> list[str]:
             f"{stationary_part(r)}: characterise that part alone"]
 
 
-def outputs(dyn: dict, sensor: str = "") -> dict:
+def outputs(dyn: dict, sensor: str = "", names: list[str] | None = None) -> dict:
     """The files of the dynamic Allan step, by name: dynamic_allan.csv, stationarity.csv and
-    the heat map dynamic_allan.png (:func:`plotting.dynamic_allan`)."""
+    the heat map dynamic_allan.png (:func:`plotting.dynamic_allan`); several records' each
+    record's (:func:`by_record`, ``names`` theirs), with a record column."""
     from . import plotting
 
+    dyn = by_record(dyn, names)
     title = f"Dynamic Allan deviation{f', {sensor}' if sensor else ''}: each window's ADEV over the record's"
     return {"dynamic_allan.csv": dynamic_table(dyn), "stationarity.csv": stationarity_table(dyn),
             "dynamic_allan.png": plotting.dynamic_allan(dyn, title)}

@@ -434,31 +434,37 @@ def dynamic_allan(dyn: dict, title: str):
     """Per axis, a heat map of the dynamic ADEV over the whole record's at each tau (time of
     the window's centre across, tau up; colour log2 of the ratio, white where the window
     matches the record), the split of the stationarity test dashed and its stationary part
-    bracketed below. ``dyn``: {axis: :func:`gyroakf.experiments.dynamic_allan.series_dynamic`};
-    an axis too short for the windows gets its reason instead."""
+    bracketed below. ``dyn``: {axis: :func:`gyroakf.experiments.dynamic_allan.series_dynamic`},
+    or {(axis, record): ...} (:func:`gyroakf.experiments.dynamic_allan.by_record`: a row per
+    record); an axis too short for the windows gets its reason instead."""
     import textwrap
 
     from matplotlib.colors import TwoSlopeNorm
 
-    width_in = 4.6 * len(dyn) + 1.2
-    fig, axes = figure(1, len(dyn), figsize=(width_in, 3.9), squeeze=False)
-    # fixed margins (inches: 0.8 left, 1.2 right for the colour bar): a layout engine takes longer
-    # than the dynamic ADEV itself
-    fig.subplots_adjust(left=0.8 / width_in, right=1 - 1.0 / width_in, bottom=0.13, top=0.85, wspace=0.3)
-    ratios = {axis: np.log2(r["dynamic"]["adev_dps"] / r["dynamic"]["whole_adev_dps"])
-              for axis, r in dyn.items() if "dynamic" in r}
+    keys = [k if isinstance(k, tuple) else (k, None) for k in dyn]
+    cols, rows = list(dict.fromkeys(k[0] for k in keys)), list(dict.fromkeys(k[1] for k in keys))
+    width_in, height_in = 4.6 * len(cols) + 1.2, 3.9 * len(rows)
+    fig, axes = figure(len(rows), len(cols), figsize=(width_in, height_in), squeeze=False)
+    # fixed margins (inches: 0.8 left, 1.2 right for the colour bar, 0.5 below, 0.6 above): a
+    # layout engine takes longer than the dynamic ADEV itself
+    fig.subplots_adjust(left=0.8 / width_in, right=1 - 1.0 / width_in, bottom=0.5 / height_in,
+                        top=1 - 0.6 / height_in, wspace=0.3, hspace=0.45)
+    ratios = {key: np.log2(r["dynamic"]["adev_dps"] / r["dynamic"]["whole_adev_dps"])
+              for key, r in zip(keys, dyn.values()) if "dynamic" in r}
     top = max([0.1] + [float(np.nanmax(np.abs(v))) for v in ratios.values()])
     norm = TwoSlopeNorm(0.0, -top, top)
     mesh = None
-    for ax, (axis, r) in zip(axes[0], dyn.items()):
-        if axis not in ratios:
+    for key, r in zip(keys, dyn.values()):
+        ax = axes[rows.index(key[1]), cols.index(key[0])]
+        name = f"axis {key[0]}" + (f", record {key[1]}" if key[1] is not None else "")
+        if key not in ratios:
             ax.set_axis_off()
-            ax.text(0.5, 0.5, textwrap.fill(f"axis {axis}: {r['skipped']}", 50), ha="center", va="center",
+            ax.text(0.5, 0.5, textwrap.fill(f"{name}: {r['skipped']}", 50), ha="center", va="center",
                     transform=ax.transAxes, fontsize=8)
             continue
         d, s = r["dynamic"], r["stationarity"]
         centre = 0.5 * (d["window_start_s"] + d["window_end_s"])
-        mesh = ax.pcolormesh(centre, d["tau_s"], ratios[axis].T, shading="nearest", cmap="RdBu_r", norm=norm)
+        mesh = ax.pcolormesh(centre, d["tau_s"], ratios[key].T, shading="nearest", cmap="RdBu_r", norm=norm)
         ax.set_yscale("log")
         ax.grid(False)
         ax.set_xlim(0, r["duration_s"])
@@ -469,12 +475,12 @@ def dynamic_allan(dyn: dict, title: str):
         if np.isfinite(s["stationary_from_s"]):
             ax.annotate("", (s["stationary_from_s"], d["tau_s"][0]), (s["stationary_to_s"], d["tau_s"][0]),
                         arrowprops={"arrowstyle": "|-|", "color": "k"}, annotation_clip=False)
-        ax.set_title(f"axis {axis}: {s['verdict']} (p = {s['p_value']:.2g}, level {s['level']:g})",
+        ax.set_title(f"{name}: {s['verdict']} (p = {s['p_value']:.2g}, level {s['level']:g})",
                      fontsize=9)
         if s["verdict"] == "non-stationary":
             ax.legend(loc="upper right")
     if mesh is not None:
-        fig.colorbar(mesh, ax=axes[0].tolist(), label="log2 ADEV(window) / ADEV(record)", fraction=0.04,
+        fig.colorbar(mesh, ax=axes.ravel().tolist(), label="log2 ADEV(window) / ADEV(record)", fraction=0.04,
                      pad=0.02)
     fig.suptitle(title + "; |-| the stationary part", fontsize=9)
     return fig
