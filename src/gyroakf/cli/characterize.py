@@ -15,10 +15,11 @@ noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, im
 noise_model_comparison.csv, gmwm_robust_comparison.csv (the classical and robust WV's fits
 side by side); and per gyro axis the dynamic Allan deviation (a sliding-window ADEV) and the
 test of whether the noise is stationary: dynamic_allan.csv/.png, stationarity.csv, with a
-warning naming the stationary part when it is not (of several records, each record's). The log is read with the manifest readers, so a bad log
-stops with the same one-line error; nothing is written then. Each axis gets the pipeline's
-data checks (:func:`gyroakf.io.checks.check_log`; units, spikes, bursts, stuck values, bias
-steps, a changing noise level), their warnings printed as the ingest job logs them.
+warning naming the stationary part when it is not (of several records, each record's). The
+log is read with the manifest readers, so a bad log stops with the same one-line error;
+nothing is written then. Each axis gets the pipeline's data checks
+(:func:`gyroakf.io.checks.check_log`; units, spikes, bursts, stuck values, bias steps, a
+changing noise level), their warnings printed as the ingest job logs them.
 """
 
 from __future__ import annotations

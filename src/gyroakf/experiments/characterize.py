@@ -128,9 +128,10 @@ def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray
     The axes are analysed in numba's number of threads at once (each axis' random draws its
     own: the results do not depend on it; the generator and the compiled kernels release the
     GIL). ``step(name)``, when given, is called as each axis' analysis starts (a progress
-    bar). A gyro axis may be a list of records of one sensor (pooled). Returns {"gyro",
-    "gyro_gmwm", "gyro_dynamic", "accel", "accel_gmwm"}, each {axis: result}, in the
-    order of the axes given; a ValueError names the axis (the first failing, in that order)."""
+    bar). An axis, gyro or accelerometer, may be a list of records of one sensor (pooled; the
+    dynamic Allan deviation each record's). Returns {"gyro", "gyro_gmwm", "gyro_dynamic",
+    "accel", "accel_gmwm"}, each {axis: result}, in the order of the axes given; a ValueError
+    names the axis (the first failing, in that order)."""
     from concurrent.futures import ThreadPoolExecutor
 
     step = step or (lambda name: None)
