@@ -130,8 +130,9 @@ def main(smk):
                                                   records["gmwm_selection"], n_scales, smk.params.imu_log)
         agreement = pd.read_csv(inp.records_agreement)
         if len(agreement):  # several records of one sensor pooled: how many, and whether they agree
-            extra += ["", f"{characterize.records_summary(agreement, len(smk.params.imu_log['records']))} "
-                      "(tables/imu_records_agreement.csv; each record's own fit in imu_gmwm_records.csv)."]
+            extra += ["", f"{characterize.records_summary(agreement, len(smk.params.imu_log['records']))}. "
+                      "Tables: tables/imu_records_agreement.csv, imu_gmwm_records.csv (each record's own fit "
+                      "beside the pooled one)."]
     if has("monte_carlo"):
         extra += sections.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))
     elif has("simulation"):

@@ -252,3 +252,20 @@ def test_characterize_several_inputs_tests_the_accelerometer_records_too(tmp_pat
     fits = pd.read_csv(out / "gmwm_records.csv").set_index(["sensor", "record"])
     wn = fits.loc[("accel", paths[1]), "value"] / fits.loc[("accel", paths[0]), "value"]
     assert wn == pytest.approx(2.0, rel=0.1) and fits.loc[("accel", "pooled"), "unit"] == "(m/s^2)^2"
+
+
+def test_records_summary_and_report_say_how_many_were_pooled_and_whether_they_agree():
+    from gyroakf.report import sections
+
+    table = pd.DataFrame({"sensor": ["gyro", "gyro", "accel"], "axis": ["z", "z", "x"],
+                          "scale": [1, "overall", "overall"], "p_value": [0.3, 0.6, 1e-4]})
+    assert C.records_summary(table, 3) == (
+        "3 records of one sensor pooled into one model; they disagree on accelerometer x (p = 0.0001) "
+        "(Holm-Bonferroni over the scales, level 0.01): the pooled model averages different noise there")
+    assert C.records_summary(table[table.sensor == "gyro"], 2) == (
+        "2 records of one sensor pooled into one model; they agree (overall p = 0.6, Holm-Bonferroni over "
+        "the scales, level 0.01)")
+    assert C.records_summary(table.iloc[:0], 1) == "one record: no pooling, no agreement test"
+    log = {"id": "long_0", "kind": "long", "rate_dps": 0.0, "records": ["long_0", "long_1"]}
+    text = sections.noise_model_section([], [], [], {}, log)[3]
+    assert text.startswith("The IMU stage's logs (the 2 long logs at 0 deg/s, `long_0`, `long_1`, pooled")

@@ -345,8 +345,9 @@ def records_summary(table: pd.DataFrame, n_records: int, level: float = 0.01) ->
     bad = ov[ov.p_value < level]
     names = [f"{'' if s == 'gyro' else 'accelerometer '}{a} (p = {p:.2g})"
              for s, a, p in zip(bad.sensor, bad.axis, bad.p_value)]
-    verdict = (f"they agree on every axis (overall p >= {ov.p_value.min():.2g} on its {len(ov)} sensor "
-               f"axes, Holm-Bonferroni over the scales, level {level:g})" if not names else
+    p = (f"overall p = {ov.p_value.min():.2g}" if len(ov) == 1 else
+         f"on all {len(ov)} sensor axes, the smallest overall p {ov.p_value.min():.2g}")
+    verdict = (f"they agree ({p}, Holm-Bonferroni over the scales, level {level:g})" if not names else
                f"they disagree on {', '.join(names)} (Holm-Bonferroni over the scales, level {level:g}): "
                "the pooled model averages different noise there")
     return f"{n_records} records of one sensor pooled into one model; {verdict}"
