@@ -27,7 +27,9 @@ ACCEL_EMPTY = {"accel_noise_terms.csv": ["axis", "method", "term", "value", "lo"
 def read_records(smk) -> tuple[dict, dict, float]:
     """({axis: rate_dps}, {axis: accel_ms2}, modelled rate) of the IMU stage's logs, each with
     its burn-in removed: one log's arrays, several records of one sensor as lists (records
-    pooled). DataError naming the manifest and the logs when their rates or axes differ."""
+    pooled). DataError naming the manifest and the logs when they are modelled at different
+    rates (a held log decimated beside logs that are not); their axes are the manifest's, one
+    set for all (ingest reads every long log alike)."""
     p = smk.params
     rates, accels, fs = [], [], {}
     for path, source in zip(smk.input.logs, p.sources, strict=True):
@@ -43,12 +45,6 @@ def read_records(smk) -> tuple[dict, dict, float]:
         fs_hz = modelled_rate_hz(fs)
     except DataError as e:
         raise DataError(f"{p.manifest}: the IMU stage's records: {e}") from None
-    for source, g, a in zip(p.sources[1:], rates[1:], accels[1:]):
-        if list(g) != list(rates[0]) or list(a) != list(accels[0]):
-            raise DataError(f"{p.manifest}: the IMU stage's records {p.sources[0]} and {source} have "
-                            f"different axes (gyro {', '.join(rates[0])}, accelerometer "
-                            f"{', '.join(accels[0]) or 'none'} against gyro {', '.join(g)}, accelerometer "
-                            f"{', '.join(a) or 'none'})")
     return ({ax: records.as_input([r[ax] for r in rates]) for ax in rates[0]},
             {ax: records.as_input([a[ax] for a in accels]) for ax in accels[0]}, fs_hz)
 
