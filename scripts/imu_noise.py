@@ -69,8 +69,7 @@ def main(smk):
             logging.info("%s %s: GMWM selected %s of %d candidates", name, axis, fits[axis]["model"],
                          len(fits[axis]["selection"]))
     # the records' own fits beside the pooled one and their agreement (no rows for one record)
-    rec = characterize.records_tables(gm, fs_hz, p.records if len(p.records) > 1 else [], p.gmwm,
-                                      done["accel_gmwm"])
+    rec = characterize.records_tables(gm, fs_hz, p.records, p.gmwm, done["accel_gmwm"])
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of a log alone
     files = characterize.outputs(dict(sorted(results.items())), fs_hz, p.sensor, p.rostopic,
                                  dict(sorted(gm.items())), done["accel"], done["accel_gmwm"],

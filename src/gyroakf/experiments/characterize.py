@@ -297,8 +297,8 @@ def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = 
     ``gmwm_records.csv`` (sensor, axis, record, process, parameter, value, lo, hi, unit; record
     'pooled' the one model) and ``records_agreement.csv`` (sensor, axis, scale, tau_s, records,
     statistic, dof, p_value, p_adjusted, the records' WV, ratio to the pooled one and interval,
-    and a row scale 'overall' with the Holm-Bonferroni p-value; :func:`records_fits`). Without
-    several records (no ``names``) the two tables have their columns and no rows."""
+    and a row scale 'overall' with the Holm-Bonferroni p-value; :func:`records_fits`). Of one
+    record (``names`` of fewer than two) the two tables have their columns and no rows."""
     import pandas as pd
 
     fits, agree = [], []
