@@ -166,17 +166,22 @@ def test_characterize_several_inputs(tmp_path, capsys):
 
 
 # ---------------------------------------------------------------- the pipeline's IMU stage
-def nights(tmp_path, name, ys, hold=()):
+def nights(tmp_path, name, ys, hold=(), accel=None):
     """A manifest of static long logs (nights of one sensor), one CSV each; the logs in
-    ``hold`` held 3 samples (a sensor at a third of the logging rate)."""
+    ``hold`` held 3 samples (a sensor at a third of the logging rate); with ``accel`` (one
+    series per log, m/s^2) an accelerometer column read too."""
     data = tmp_path / name
     data.mkdir()
     for k, y in enumerate(ys):
         y = np.repeat(y[: y.size // 3], 3) if k in hold else y
         table = pd.DataFrame({"t_s": np.arange(y.size) / FS, "rate_dps": y})
+        if accel is not None:
+            table["acc_ms2"] = accel[k]
         table.to_csv(data / f"night{k}.csv", index=False)
+    reader = {"gyro_column": "rate_dps", "time_column": "t_s"}
+    reader |= {"accel": True, "accel_column": ["acc_ms2"], "accel_unit": "ms2"} if accel is not None else {}
     return {"name": name, "sensor": "simulated static gyro", "sample_rate_hz": FS, "gyro_unit": "dps",
-            "data_dir": str(data), "reader": {"gyro_column": "rate_dps", "time_column": "t_s"},
+            "data_dir": str(data), "reader": reader,
             "long_logs": [{"rate_dps": 0, "file": f"night{k}.csv"} for k in range(len(ys))]}
 
 
@@ -190,7 +195,9 @@ def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(t
     rng = np.random.default_rng(40)
     same = [sim(30_000, rng) for _ in range(3)]
     doubled = [same[0], sim(30_000, rng, wn=2 * WN), same[2]]
-    manifests = {"same": nights(tmp_path, "same", same), "doubled": nights(tmp_path, "doubled", doubled),
+    acc = [9.81 + 0.1 * sim(30_000, rng) for _ in range(3)]  # one accelerometer process, m/s^2
+    manifests = {"same": nights(tmp_path, "same", same),
+                 "doubled": nights(tmp_path, "doubled", doubled, accel=acc),
                  "held": nights(tmp_path, "held", same[:2], hold=(1,))}
     cfg = {"datasets": [f"{m}.yaml" for m in manifests], "allan": {"bootstrap_replicas": 2},
            "gmwm": {"bootstrap_replicas": 20, "model": "WN+RW"}}
@@ -203,10 +210,10 @@ def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(t
         assert list(terms.parameter) == ["sigma2", "gamma2"]  # one model of the three
         fits = pd.read_csv(r / ds / "tables/imu_gmwm_records.csv")
         assert list(fits.record.unique()) == ["pooled", "night0.csv", "night1.csv", "night2.csv"]
-        assert set(fits.sensor) == {"gyro"}
+        assert set(fits.sensor) == ({"gyro"} if agree else {"gyro", "accel"})
         table = pd.read_csv(r / ds / "tables/imu_records_agreement.csv")
-        overall = table[table.scale == "overall"].iloc[0]
-        assert overall.records == 3
+        overall, *acc_overall = table[table.scale == "overall"].itertuples()
+        assert overall.records == 3 and overall.sensor == "gyro"
         if agree:
             assert overall.p_value > 0.05, table
             own = fits[fits.parameter == "sigma2"].set_index("record")
@@ -216,11 +223,15 @@ def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(t
             scales = table[table.scale != "overall"]
             assert scales.p_adjusted.iloc[0] < 0.01  # the shortest scale, where white noise dominates
             assert scales["record_night1.csv_ratio"].iloc[0] == pytest.approx(1.5, rel=0.1)  # 2 WN / (4/3 WN)
+            # the accelerometer's nights are one process: they agree, beside the gyro's that do not
+            assert [(a.sensor, a.axis) for a in acc_overall] == [("accel", "z")]
+            assert acc_overall[0].p_value > 0.05
         st = pd.read_csv(r / ds / "tables/imu_stationarity.csv")  # each night its own time line
         assert st.record.tolist() == ["night0.csv", "night1.csv", "night2.csv"] and set(st.axis) == {"z"}
         assert (st.verdict == "stationary").all() and (st.stationary_to_s > 290).all()
         log = (d / f"logs/{ds}/imu_noise.log").read_text()
         assert ("3 records of one sensor pooled into one model; they agree" in log) == agree, log
+        assert ("they disagree on gyro z (p = " in log) != agree  # the gyro named, not the accelerometer
     assert p.returncode != 0 and not (r / "held/tables/imu_records_agreement.csv").exists()
     data = tmp_path / "held"
     assert (f"held.yaml: the IMU stage's records: logs modelled at different rates cannot be combined: "

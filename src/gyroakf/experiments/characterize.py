@@ -343,7 +343,7 @@ def records_summary(table: pd.DataFrame, n_records: int, level: float = 0.01) ->
         return "one record: no pooling, no agreement test"
     ov = table[table.scale == "overall"]
     bad = ov[ov.p_value < level]
-    names = [f"{'' if s == 'gyro' else 'accelerometer '}{a} (p = {p:.2g})"
+    names = [f"{'gyro' if s == 'gyro' else 'accelerometer'} {a} (p = {p:.2g})"
              for s, a, p in zip(bad.sensor, bad.axis, bad.p_value)]
     p = (f"overall p = {ov.p_value.min():.2g}" if len(ov) == 1 else
          f"on all {len(ov)} sensor axes, the smallest overall p {ov.p_value.min():.2g}")
