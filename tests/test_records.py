@@ -163,3 +163,120 @@ def test_characterize_several_inputs(tmp_path, capsys):
     assert np.isfinite(rec[rec.record != "pooled"][["lo", "hi"]].to_numpy()).all()
     assert main([*args, "--input", paths[0], "--input", paths[0], "--output-dir", str(tmp_path / "y")]) == 1
     assert f"{paths[0]}, {paths[0]}: a record is listed twice in --input" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- the pipeline's IMU stage
+def nights(tmp_path, name, ys, hold=(), accel=None):
+    """A manifest of static long logs (nights of one sensor), one CSV each; the logs in
+    ``hold`` held 3 samples (a sensor at a third of the logging rate); with ``accel`` (one
+    series per log, m/s^2) an accelerometer column read too."""
+    data = tmp_path / name
+    data.mkdir()
+    for k, y in enumerate(ys):
+        y = np.repeat(y[: y.size // 3], 3) if k in hold else y
+        table = pd.DataFrame({"t_s": np.arange(y.size) / FS, "rate_dps": y})
+        if accel is not None:
+            table["acc_ms2"] = accel[k]
+        table.to_csv(data / f"night{k}.csv", index=False)
+    reader = {"gyro_column": "rate_dps", "time_column": "t_s"}
+    reader |= {"accel": True, "accel_column": ["acc_ms2"], "accel_unit": "ms2"} if accel is not None else {}
+    return {"name": name, "sensor": "simulated static gyro", "sample_rate_hz": FS, "gyro_unit": "dps",
+            "data_dir": str(data), "reader": reader,
+            "long_logs": [{"rate_dps": 0, "file": f"night{k}.csv"} for k in range(len(ys))]}
+
+
+def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(tmp_path):
+    """Three nights of one WN+RW gyro: one model, the records agree (p > 0.05), each night's
+    stationarity its own; the same with the second night's white noise doubled: flagged at the
+    short scales; a held night beside unheld ones (modelled at a third of the rate): one line
+    naming the manifest and the logs."""
+    from test_workflow import smk, workdir
+
+    rng = np.random.default_rng(40)
+    same = [sim(30_000, rng) for _ in range(3)]
+    doubled = [same[0], sim(30_000, rng, wn=2 * WN), same[2]]
+    acc = [9.81 + 0.1 * sim(30_000, rng) for _ in range(3)]  # one accelerometer process, m/s^2
+    manifests = {"same": nights(tmp_path, "same", same),
+                 "doubled": nights(tmp_path, "doubled", doubled, accel=acc),
+                 "held": nights(tmp_path, "held", same[:2], hold=(1,))}
+    cfg = {"datasets": [f"{m}.yaml" for m in manifests], "allan": {"bootstrap_replicas": 2},
+           "gmwm": {"bootstrap_replicas": 20, "model": "WN+RW"}}
+    d = workdir(tmp_path / "wf", manifests, cfg)
+    p = smk(d, "--keep-going", *(f"results/{m}/tables/imu_records_agreement.csv" for m in manifests),
+            check=False)
+    r = d / "results"
+    for ds, agree in (("same", True), ("doubled", False)):
+        terms = pd.read_csv(r / ds / "tables/gmwm_terms.csv")
+        assert list(terms.parameter) == ["sigma2", "gamma2"]  # one model of the three
+        fits = pd.read_csv(r / ds / "tables/imu_gmwm_records.csv")
+        assert list(fits.record.unique()) == ["pooled", "night0.csv", "night1.csv", "night2.csv"]
+        assert set(fits.sensor) == ({"gyro"} if agree else {"gyro", "accel"})
+        table = pd.read_csv(r / ds / "tables/imu_records_agreement.csv")
+        overall, *acc_overall = table[table.scale == "overall"].itertuples()
+        assert overall.records == 3 and overall.sensor == "gyro"
+        if agree:
+            assert overall.p_value > 0.05, table
+            own = fits[fits.parameter == "sigma2"].set_index("record")
+            assert ((own.lo <= WN) & (WN <= own.hi)).all(), own
+        else:
+            assert overall.p_value < 1e-6, table
+            scales = table[table.scale != "overall"]
+            assert scales.p_adjusted.iloc[0] < 0.01  # the shortest scale, where white noise dominates
+            assert scales["record_night1.csv_ratio"].iloc[0] == pytest.approx(1.5, rel=0.1)  # 2 WN / (4/3 WN)
+            # the accelerometer's nights are one process: they agree, beside the gyro's that do not
+            assert [(a.sensor, a.axis) for a in acc_overall] == [("accel", "z")]
+            assert acc_overall[0].p_value > 0.05
+        st = pd.read_csv(r / ds / "tables/imu_stationarity.csv")  # each night its own time line
+        assert st.record.tolist() == ["night0.csv", "night1.csv", "night2.csv"] and set(st.axis) == {"z"}
+        assert (st.verdict == "stationary").all() and (st.stationary_to_s > 290).all()
+        log = (d / f"logs/{ds}/imu_noise.log").read_text()
+        assert ("3 records of one sensor pooled into one model; they agree" in log) == agree, log
+        assert ("they disagree on gyro z (p = " in log) != agree  # the gyro named, not the accelerometer
+    assert p.returncode != 0 and not (r / "held/tables/imu_records_agreement.csv").exists()
+    data = tmp_path / "held"
+    assert (f"held.yaml: the IMU stage's records: logs modelled at different rates cannot be combined: "
+            f"{data / 'night0.csv'} 100 Hz, {data / 'night1.csv'} 33.3333 Hz") in p.stdout + p.stderr
+
+
+def test_characterize_several_inputs_tests_the_accelerometer_records_too(tmp_path, capsys):
+    """Two records, one gyro axis and one accelerometer axis (white noise on gravity): the gyros
+    are one process, the second accelerometer has twice the first's noise variance: the
+    agreement table has both sensors, the gyro's agreeing, the accelerometer's flagged."""
+    rng = np.random.default_rng(8)
+    paths = []
+    for k, acc_sd in enumerate((2e-3, 2e-3 * np.sqrt(2))):
+        p = tmp_path / f"r{k}.csv"
+        pd.DataFrame({"gz": sim(20_000, rng), "az": 9.81 + acc_sd * rng.standard_normal(20_000)}).to_csv(
+            p, index=False)
+        paths.append(str(p))
+    out = tmp_path / "out"
+    assert main(["characterize", "--gyro-column", "gz", "--accel-column", "az", "--fs", "100", "--quiet",
+                 "--gmwm-replicas", "0", "--bootstrap-replicas", "0", "--noise-model", "WN",
+                 "--input", paths[0], "--input", paths[1], "--output-dir", str(out)]) == 0
+    io = capsys.readouterr()
+    agree = pd.read_csv(out / "records_agreement.csv")
+    overall = agree[agree.scale == "overall"].set_index("sensor")
+    assert set(agree.sensor) == {"gyro", "accel"} and list(overall.axis) == ["z", "z"]
+    assert overall.loc["gyro", "p_value"] > 0.05 and overall.loc["accel", "p_value"] < 1e-6
+    assert "2 records of one sensor pooled into one model; they disagree on accelerometer z" in io.out
+    assert "accelerometer axis z: the records disagree" in io.err and "warning" in io.err
+    fits = pd.read_csv(out / "gmwm_records.csv").set_index(["sensor", "record"])
+    wn = fits.loc[("accel", paths[1]), "value"] / fits.loc[("accel", paths[0]), "value"]
+    assert wn == pytest.approx(2.0, rel=0.1) and fits.loc[("accel", "pooled"), "unit"] == "(m/s^2)^2"
+
+
+def test_records_summary_and_report_say_how_many_were_pooled_and_whether_they_agree():
+    from gyroakf.report import sections
+
+    table = pd.DataFrame({"sensor": ["gyro", "gyro", "accel"], "axis": ["z", "z", "x"],
+                          "scale": [1, "overall", "overall"], "p_value": [0.3, 0.6, 1e-4]})
+    assert C.records_summary(table, 3) == (
+        "3 records of one sensor pooled into one model; they disagree on accelerometer x (p = 0.0001) "
+        "(Holm-Bonferroni over the scales, level 0.01): the pooled model averages different noise there")
+    assert C.records_summary(table[table.sensor == "gyro"], 2) == (
+        "2 records of one sensor pooled into one model; they agree (overall p = 0.6, Holm-Bonferroni over "
+        "the scales, level 0.01)")
+    assert C.records_summary(table.iloc[:0], 1) == "one record: no pooling, no agreement test"
+    log = {"id": "long_0", "kind": "long", "rate_dps": 0.0, "records": ["long_0", "long_1"]}
+    text = sections.noise_model_section([], [], [], {}, log)[3]
+    assert text.startswith("The IMU stage's logs (the 2 long logs at 0 deg/s, `long_0`, `long_1`, pooled")

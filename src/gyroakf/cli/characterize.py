@@ -15,10 +15,11 @@ noise_terms.csv (reading and joint fit, with intervals), allan_deviation.csv, im
 noise_model_comparison.csv, gmwm_robust_comparison.csv (the classical and robust WV's fits
 side by side); and per gyro axis the dynamic Allan deviation (a sliding-window ADEV) and the
 test of whether the noise is stationary: dynamic_allan.csv/.png, stationarity.csv, with a
-warning naming the stationary part when it is not. The log is read with the manifest readers, so a bad log
-stops with the same one-line error; nothing is written then. Each axis gets the pipeline's
-data checks (:func:`gyroakf.io.checks.check_log`; units, spikes, bursts, stuck values, bias
-steps, a changing noise level), their warnings printed as the ingest job logs them.
+warning naming the stationary part when it is not (of several records, each record's). The
+log is read with the manifest readers, so a bad log stops with the same one-line error;
+nothing is written then. Each axis gets the pipeline's data checks
+(:func:`gyroakf.io.checks.check_log`; units, spikes, bursts, stuck values, bias steps, a
+changing noise level), their warnings printed as the ingest job logs them.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ from gyroakf.experiments import characterize, dynamic_allan, planning, thermal
 from gyroakf.io import checks, ingest, quality
 from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
-from gyroakf.noise import gmwm, kalibr, sensors, temperature
+from gyroakf.noise import gmwm, kalibr, records, sensors, temperature
 
 from . import progress
 
@@ -52,7 +53,7 @@ def add_parser(sub, formatter_class):
     c.add_argument("--input", required=True, action="append",
                    help="CSV (.gz too), EuRoC imu0/data.csv, ROS 1 bag or ROS 2 bag folder, .npy; given "
                    "several times, records of one sensor fitted as one (pooled wavelet and Allan "
-                   "variance; the gyro records' agreement in records_agreement.csv)")
+                   "variance; the records' agreement, gyro and accelerometer axes, in records_agreement.csv)")
     c.add_argument("--output-dir", required=True, help="folder for the figure, tables and imu.yaml")
     c.add_argument("--axes", default=None,
                    help="comma-separated axes; EuRoC and bags: x,y,z unless --axis names one; "
@@ -355,8 +356,7 @@ def run(a) -> None:
         raise DataError(f"--plan-precision: a relative half-width between 0 and 1, not {a.plan_precision:g}")
     out = Path(a.output_dir)
     check_output_dir(out)  # before the work, which can take minutes
-    first = next(iter(rates.values()))
-    n = sum(r.size for r in first) if isinstance(first, list) else first.size
+    n = sum(r.size for r in records.as_records(next(iter(rates.values()))))
     cfg = {"bootstrap_replicas": a.bootstrap_replicas}
     gm_cfg = {"model": a.noise_model, "bootstrap_replicas": a.gmwm_replicas, "robust": a.robust}
     thermal_steps = (1 + (len(rates) + len(accels)) * a.temperature_compensate) * (temp_degc is not None)
@@ -389,10 +389,11 @@ def run(a) -> None:
         if before:
             files["temperature_compensation.csv"] = thermal.compensation_table(before, by_sensor, fs, band_s)
         if len(a.input) > 1:  # the records' own fits and their agreement, beside the pooled one
-            files |= characterize.records_tables(gm, fs, a.input, gm_cfg)
+            files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm)
+            print(f"{source}: {characterize.records_summary(files['records_agreement.csv'], len(a.input))}")
             for note in characterize.records_notes(files["records_agreement.csv"]):
                 print(f"warning: {source}: {note}", file=sys.stderr)
-        files |= dynamic_allan.outputs(dyn, a.sensor)
+        files |= dynamic_allan.outputs(dyn, a.sensor, a.input)
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)
@@ -408,7 +409,7 @@ def run(a) -> None:
     for name, res, fits in (("axis", results, gm), ("accelerometer axis", acc, {})):
         for axis, r in res.items():
             gm_notes = characterize.gmwm_notes(fits[axis]) if axis in fits else []
-            dyn_notes = dynamic_allan.notes(dyn[axis]) if name == "axis" else []
+            dyn_notes = dynamic_allan.notes(dyn[axis], a.input) if name == "axis" else []
             for note in dyn_notes + characterize.short_record_notes(r, fs) + gm_notes:
                 print(f"warning: {source}: {name} {axis}: {note}", file=sys.stderr)
     for line in planning.plan_lines(plan, a.plan):
