@@ -59,6 +59,8 @@ def _bomb(path, gigabytes: float):
 
 
 def test_a_gzip_bomb_is_refused_within_seconds_and_little_memory(tmp_path):
+    """A few MB that expand to 2 GB, refused once the limit (100 MB here: the default 1000 MB
+    would take ten times the decompression to reach) is passed, in a chunk's memory."""
     bomb = _bomb(tmp_path / "bomb.csv.gz", 2.0)
     assert bomb.stat().st_size < 20e6
     code = textwrap.dedent(f"""
@@ -68,7 +70,7 @@ def test_a_gzip_bomb_is_refused_within_seconds_and_little_memory(tmp_path):
         base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         t = time.process_time()  # CPU, not wall: a loaded machine must not fail it
         try:
-            read_log({str(bomb)!r}, {{"gyro_column": 1, "header": False}}, 100.0, "dps", 100)
+            read_log({str(bomb)!r}, {{"gyro_column": 1, "header": False, "max_mb": 100}}, 100.0, "dps", 100)
         except DataError as e:
             print(e)
         print(time.process_time() - t, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base) / 1024)
@@ -76,7 +78,7 @@ def test_a_gzip_bomb_is_refused_within_seconds_and_little_memory(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     msg, figures = out.strip().splitlines()
     seconds, added_mb = map(float, figures.split())
-    assert msg == (f"{bomb}: more than 1000 MB of text once decompressed (reader.max_mb): raise the "
+    assert msg == (f"{bomb}: more than 100 MB of text once decompressed (reader.max_mb): raise the "
                    "limit, or store the log as a .npy array (reader format npy, memory-mapped)")
     # the memory the refusal adds to the reader's imports (numpy, pandas: ~0.5 GB here)
     assert seconds < 30 and added_mb < 100, (seconds, added_mb)
