@@ -103,3 +103,36 @@ def test_kf_and_akf_agree_when_variance_model_is_flat():
     kf, akf, r = kalman.kf_and_akf(z, kalman.model_dict(coeffs, 0.0019, [0.0267], 1e-4, 0.0267))
     np.testing.assert_allclose(kf, akf, atol=1e-12)
     assert np.all(r == 0.0267)
+
+
+@pytest.mark.parametrize("m", [1, 2, 3, 4])
+@pytest.mark.parametrize("r_kind", ["fixed", "per_sample", "rate_dependent"])
+def test_register_core_matches_reference_and_array_core(m, r_kind):
+    """The state sizes whose filter keeps the state in registers and forms the next gain
+    terms while dividing (kalman.REGISTER_MAX_M): the plain matrix form, and the array form
+    of the same recursion that larger states use, agree to rounding for every R source."""
+    assert m <= kalman.REGISTER_MAX_M
+    rng = np.random.default_rng(30 + m)
+    coeffs = random_stable_model(rng, m - 1, 1) if m > 1 else np.array([0.97])
+    t = np.arange(5000) / 100
+    z = 40 + 100 * np.sin(2 * np.pi * t / 30) + rng.normal(0, 0.16, t.size)
+    q = 10 ** rng.uniform(-3, -1)
+    kw = {"fixed": {"r": 0.0267}, "per_sample": {"r": 0.02 + 0.03 * rng.random(z.size)},
+          "rate_dependent": {"var_coef_rps": np.array([0.0267, -0.0003, 0.0005, 0.0, 0.0003]),
+                             "floor_dps2": 1e-4}}[r_kind]
+    est, r_used, P = kalman.run_filter(z, coeffs, q, 0.03, store_cov=True, **kw)
+    ref, r_ref, P_ref = kf_reference(z, ts.companion(coeffs), q, 0.03, **kw)
+    np.testing.assert_allclose(est, ref, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(P, P_ref, rtol=1e-10, atol=1e-14)
+    np.testing.assert_allclose(r_used, r_ref, rtol=1e-13)
+    if m == 4:  # the array form, compiled for the same m (the register form's fallback)
+        from gyroakf.common.jit import numba
+        from gyroakf.filters import steps
+
+        array_core = numba.njit(nogil=True)(kalman._array_core(m))
+        x0, P0 = steps.initial_state(z[0], m, 0.03)
+        r_arr = steps.r_array(kw.get("r", 0.0), z.size)
+        poly = np.asarray(kw.get("var_coef_rps", np.empty(0)), dtype=float)
+        est_a = array_core(z, coeffs, q, r_arr, x0, P0, poly, kw.get("floor_dps2", 0.0),
+                           np.empty((0, m, m)), np.empty(z.size if poly.size else 0))
+        np.testing.assert_allclose(est, est_a, rtol=1e-13, atol=0)

@@ -50,7 +50,9 @@ steps
     :mod:`gyroakf.filters.kalman`), the step at a held gain once P is at its steady state,
     and R_k (fixed, per sample, or V(w) at the previous estimate, floored).
     Public: predict_step, state_update, update_step, at_steady_state, steady_step, r_at,
-    loop_state, store_matrix, update_and_record, initial_state, prepare, r_array, p_history
+    loop_state, store_matrix, update_and_record, packed_index, gain_terms, shifted_state,
+    next_prediction, lagged_step, packed_at_steady_state, held_step, store_packed,
+    initial_state, prepare, r_array, p_history
 vb
     Variational-Bayes adaptive Kalman filter (Särkkä & Nummenmaa 2009): an inverse-gamma
     posterior of R_k updated by fixed-point iterations. Compiled like

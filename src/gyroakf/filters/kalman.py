@@ -37,8 +37,9 @@ with u, p, S of the converged P (tests compare with the full recursion and with 
 algebraic Riccati equation's solution).
 
 :func:`kf_core` is the compiled loop that uses the structure (companion Phi, scalar
-measurement of state 0), O(m^2) per step until the gain is held (below); tests compare it
-with the plain matrix form (tests/reference.py). The adaptive-R filters
+measurement of state 0), O(m^2) per step until the gain is held (below), with the state in
+registers for m <= :data:`REGISTER_MAX_M`; tests compare it with the plain matrix form
+(tests/reference.py). The adaptive-R filters
 (:mod:`gyroakf.filters.sage_husa`, :mod:`gyroakf.filters.iae`, :mod:`gyroakf.filters.vb`),
 the smoother (:mod:`gyroakf.filters.rts`) and the likelihood (:mod:`gyroakf.filters.mle`) are
 the same loop with another choice of R_k, inlining the steps of :mod:`gyroakf.filters.steps`: the adaptive-R
@@ -52,21 +53,30 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from gyroakf.common.jit import numba
 
 from .gmwm_kf import run_gmwm_filter, state_model
 from .steps import (
     at_steady_state,
+    gain_terms,
+    held_step,
     initial_state,
+    lagged_step,
     p_history,
+    packed_at_steady_state,
+    packed_index,
     predict_step,
     r_array,
     r_at,
     steady_step,
     store_matrix,
+    store_packed,
     update_step,
 )
+
+REGISTER_MAX_M = 4  # the largest state size whose loops LLVM unrolls fully (measured: not at 5)
 
 
 @functools.cache
@@ -89,7 +99,64 @@ def kf_core(m: int):
         X_k = [Phi_1 X_{k-1} + p g,  X_{k-1,0..m-2} + u_{0..m-2} g]
         P_k[0, 0] = p R_k / S,   P_k[0, j] = u_{j-1} R_k / S,
         P_k[i, j] = P_{k-1}[i-1, j-1] - u_{i-1} u_{j-1} / S      (i, j >= 1)
+
+    For m <= :data:`REGISTER_MAX_M` the state (X, P's m (m + 1) / 2 distinct elements, u, p)
+    is kept in tuples, that is in registers, and the next step's u, p are formed from
+    P_{k-1} while the division by S runs (:func:`gyroakf.filters.steps.lagged_step`); larger
+    m keep them in arrays (:func:`gyroakf.filters.steps.predict_step`,
+    :func:`~gyroakf.filters.steps.update_step`). Both are the recursion above to rounding
+    (tests compare them with each other and with the plain matrix form).
     """
+    core = _register_core(m) if m <= REGISTER_MAX_M else _array_core(m)
+    # One disk-cache entry per m: numba keys its cache by qualified name, not closure value.
+    core.__qualname__ = core.__name__ = f"kf_core_m{m}"
+    return numba.njit(cache=True, nogil=True)(core)
+
+
+def _register_core(m: int):
+    """:func:`kf_core`'s loop with the state in tuples (m <= :data:`REGISTER_MAX_M`)."""
+    size = m * (m + 1) // 2
+
+    def core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out, r_out):
+        n = z.size
+        flat = np.empty(size)
+        for i in range(m):
+            for j in range(i, m):
+                flat[packed_index(i, j, m)] = p0[i, j]
+        c, x, P = to_fixed_tuple(coeffs, m), to_fixed_tuple(x0, m), to_fixed_tuple(flat, size)
+        xp, u, p00 = gain_terms(c, q, x, P)
+        est = np.empty(n)
+        store = p_out.shape[0] == n
+        store_r = r_out.size == n
+        fixed_r = poly_rps.size == 0 and r.size != n
+        held, rk = n, 0.0  # held: the first sample at the held gain
+        for k in range(n):
+            rk = r_at(k, x[0], r, poly_rps, floor_dps2)
+            x, Pn, u, p00, xp = lagged_step(c, q, x, P, u, p00, xp, z[k], rk)
+            steady = fixed_r and packed_at_steady_state(P, Pn, m)
+            P = Pn
+            est[k] = x[0]
+            if store_r:
+                r_out[k] = rk
+            if store:
+                store_packed(p_out, k, P, m)
+            if steady:
+                held = k + 1
+                break
+        # The held gain (fixed R only), with the u, p of the converged P, in a loop of its own.
+        s_inv = 1.0 / (p00 + rk)
+        for j in range(held, n):
+            x, xp = held_step(c, x, u, p00, xp, s_inv, z[j])
+            est[j] = x[0]
+            if store:
+                store_packed(p_out, j, P, m)
+        return est
+
+    return core
+
+
+def _array_core(m: int):
+    """:func:`kf_core`'s loop with the state in arrays (m > :data:`REGISTER_MAX_M`)."""
 
     def core(z, coeffs, q, r, x0, p0, poly_rps, floor_dps2, p_out, r_out):
         n = z.size
@@ -126,9 +193,7 @@ def kf_core(m: int):
                 store_matrix(p_out, j, P)
         return est
 
-    # One disk-cache entry per m: numba keys its cache by qualified name, not closure value.
-    core.__qualname__ = core.__name__ = f"kf_core_m{m}"
-    return numba.njit(cache=True, nogil=True)(core)
+    return core
 
 
 def run_filter(z, coeffs, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0, store_cov=False,
