@@ -39,7 +39,8 @@ def main(n=720_000):
     x0, P0 = steps.initial_state(z[0], m, p0)
 
     kalman.run_filter(z[:100], coeffs, q, p0, r=r[:100])  # compile / load the cache
-    t_core, (est_core, _) = best_of(lambda: kalman.run_filter(z, coeffs, q, p0, r=r), 5)
+    # The R_k used is the given r: not asked for (a copy per run), as filterpy's loop keeps none.
+    t_core, (est_core, _) = best_of(lambda: kalman.run_filter(z, coeffs, q, p0, r=r, store_r=False), 5)
 
     def filterpy_run():
         f = FilterpyKF(dim_x=m, dim_z=1)
