@@ -48,7 +48,8 @@ steps
     The per-sample steps that every compiled filter of the package calls, and the arrays
     they start from: the predict and update of the companion-form state (the recursion of
     :mod:`gyroakf.filters.kalman`), the step at a held gain once P is at its steady state,
-    and R_k (fixed, per sample, or V(w) at the previous estimate, floored).
+    and R_k (fixed, per sample, or V(w) at the previous estimate, floored); the same on
+    tuples, held in registers, for the small state sizes.
     Public: predict_step, state_update, update_step, at_steady_state, steady_step, r_at,
     loop_state, store_matrix, update_and_record, packed_index, gain_terms, shifted_state,
     next_prediction, lagged_step, packed_at_steady_state, held_step, store_packed,

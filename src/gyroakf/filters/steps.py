@@ -10,7 +10,7 @@ into each filter before typing: the six filters of the trade-off then took 8.3 s
 compile against 4.9 s, and the KF core ran at 18 M samples/s against 32 M (the R_k of
 :func:`r_at` was no longer hoisted out of the loop), measured on the 2-core machine.
 
-The recursion again on tuples (:func:`lagged_step` and the functions after it), for the
+The recursion again on tuples (:func:`packed_index` to :func:`store_packed`), for the
 small state sizes of :func:`gyroakf.filters.kalman.kf_core`: numba keeps a tuple of a fixed
 size in registers once LLVM has unrolled the loops over it, where an array is memory, loaded
 and stored again every step because any store might alias it. Those are inlined by numba
