@@ -13,9 +13,10 @@ from multiprocessing import get_context
 
 from gyroakf.common.errors import DataError
 
-# State sizes p + d of the ARIMA(p, d, 0) models the pipeline fits with its default
-# max_ar_order (10) and d <= 1.
-DEFAULT_STATE_SIZES = "1-11"
+# The paper's ARIMA(3, 1, 0) (Eq. 10), which every pipeline run filters with: its size is known
+# before any data are. A fitted model's size is the data's (p up to max_ar_order, plus d),
+# compiled on first use, about 3 s of CPU a size; name the sizes to compile more ahead.
+DEFAULT_STATE_SIZES = "4"
 
 
 def state_sizes(text: str) -> list[int]:
@@ -41,7 +42,8 @@ def add_parser(sub, formatter) -> argparse.ArgumentParser:
     c = sub.add_parser("compile", help="compile the package's kernels into numba's cache (make does)",
                        description=__doc__.split("\n\n")[0].replace("\n", " "), formatter_class=formatter)
     c.add_argument("--state-sizes", default=DEFAULT_STATE_SIZES, type=str,
-                   help="state sizes p + d of the ARIMA(p, d, 0) filters to compile for: 4, 1-11 or 4,11")
+                   help="state sizes p + d of the ARIMA(p, d, 0) filters to compile for: 4, 1-11 or 4,11 "
+                   "(default: the paper's model's)")
     c.add_argument("--processes", type=int, default=os.cpu_count() or 1,
                    help="processes compiling at once (they share the work)")
     return c

@@ -1,7 +1,7 @@
 """Every compiled kernel of the package compiled (or loaded) into numba's cache ahead of use:
 what ``gyroakf compile`` and ``make``'s install step run, so that a first pipeline run, the
-test suite and ``gyroakf characterize`` load machine code instead of compiling it (about 40 s
-of CPU on a cold cache, measured; the benchmarks page gives the figures).
+test suite and ``gyroakf characterize`` load machine code instead of compiling it (the
+benchmarks page gives the figures).
 
 The companion-form filters have one kernel per state size, the ARIMA(p, d, 0) model's p + d;
 the stages' other kernels serve every size. Several processes given the same sizes share the
