@@ -1,4 +1,5 @@
-# Command 1: `make`      -> create .venv from pinned requirements, regenerate every result
+# Command 1: `make`      -> create .venv from pinned requirements (the kernels every run needs
+#                           compiled by `gyroakf compile`), regenerate every result
 #                           and the HTML report (results/report.html).
 # Command 2: `make test` -> create .venv if needed, run the test suite (`make test-slow`: the
 #                           slow end-to-end and reference checks).

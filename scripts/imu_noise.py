@@ -53,6 +53,9 @@ def main(smk):
     p = smk.params
     rates, accels, fs_hz = read_records(smk)
     source = ", ".join(p.sources)
+    if p.not_pooled:
+        logging.info("%s: long logs at another commanded rate, not pooled with these records: %s",
+                     p.manifest, ", ".join(p.not_pooled))
     jit.ensure_compiled([], allan.oadev, wavelet.gm_wv)
     jit.warmed("imu_noise", characterize.warm_up)  # one job compiles, the others load
     try:
