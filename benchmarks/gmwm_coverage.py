@@ -70,26 +70,66 @@ COMPOSITE = ("WN+GM+RW", (0.12**2, (0.02**2, 25.0), (4e-5) ** 2))
 
 
 def one_composite(args):
+    """The characterisation's selection on one composite record: the selected sum, whether the
+    ADEV shows the RW slope, and the true sum's row of the selection (its rank among the
+    candidates that are not a smaller one in effect, its dWVIC and sd, whether it is in a near
+    tie), with the time taken."""
     from gyroakf.experiments import characterize
 
     n, seed = args
+    t0 = time.perf_counter()
     model = gmwm.parse_model(COMPOSITE[0])
     y = gmwm.simulate(model, transformed(model, COMPOSITE[1]), n, FS_HZ, np.random.default_rng([40, n, seed]))
     r = characterize.series_noise(y, FS_HZ, {"bootstrap_replicas": 0})
     g = characterize.series_gmwm(y, FS_HZ, {"bootstrap_replicas": 0}, r["ieee952"])
-    return g["model"], "RW" in characterize.resolved_processes(r["ieee952"])
+    ranked = [row for row in g["selection"] if not row.get("nested")]
+    true = next(row for row in g["selection"] if row["model"] == COMPOSITE[0])
+    return {"model": g["model"], "rw_slope": "RW" in characterize.resolved_processes(r["ieee952"]),
+            "true_rank": next((i for i, row in enumerate(ranked, 1) if row is true), None),
+            "true_tie": bool(true["tie"]), "true_nested": true.get("nested", ""),
+            "true_dwvic": true["delta_wvic"], "true_sd": true["delta_sd"],
+            "ties": sum(bool(row["tie"]) for row in g["selection"]), "s": time.perf_counter() - t0}
 
 
-def hit_rates(records: int, pool) -> None:
-    print(f"\ncomposite {COMPOSITE[0]} of issue 40, {records} records per length; selected sums")
-    for log2n in (19, 20, 21):
+def binomial_interval(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
+    """Clopper-Pearson interval of a proportion k / n: the beta quantiles
+    B(a/2; k, n - k + 1) and B(1 - a/2; k + 1, n - k), 0 and 1 at the ends."""
+    from scipy.stats import beta
+
+    a = 1.0 - level
+    return (0.0 if k == 0 else float(beta.ppf(a / 2, k, n - k + 1)),
+            1.0 if k == n else float(beta.ppf(1 - a / 2, k + 1, n - k)))
+
+
+def hit_rates(records: int, pool, lengths=(19, 20, 21)) -> None:
+    from collections import Counter
+
+    print(f"\ncomposite {COMPOSITE[0]} (WN 0.12 deg/s, GM 0.02 deg/s of 25 s, RW 4e-5 deg/s per sample, "
+          f"{FS_HZ:g} Hz), {records} records per length; 95 % Clopper-Pearson intervals")
+    for log2n in lengths:
+        t0 = time.perf_counter()
         res = pool.map(one_composite, [(2**log2n, s) for s in range(records)])
-        picked = sorted({m for m, _ in res})
-        hits = sum(m == COMPOSITE[0] for m, _ in res)
-        print(f"  2^{log2n} samples ({2**log2n / FS_HZ / 3600:.2f} h): true sum {hits} / {records}, "
-              f"RW in the sum {sum('RW' in m for m, _ in res)}, ADEV shows the RW slope "
-              f"{sum(k for _, k in res)} (RW kept there: {sum(k and 'RW' in m for m, k in res)}); "
-              f"picked: {', '.join(picked)}")
+        hits = sum(r["model"] == COMPOSITE[0] for r in res)
+        lo, hi = binomial_interval(hits, records)
+        rw = sum("RW" in r["model"] for r in res)
+        slope = [r for r in res if r["rw_slope"]]
+        print(f"  2^{log2n} samples ({2**log2n / FS_HZ / 3600:.2f} h): true sum {hits} / {records} "
+              f"= {hits / records:.2f} [{lo:.2f}, {hi:.2f}]; RW in the sum {rw} / {records}; ADEV shows the "
+              f"RW slope on {len(slope)} (RW kept on {sum('RW' in r['model'] for r in slope)} of them); "
+              f"{np.median([r['s'] for r in res]):.1f} s a record ({time.perf_counter() - t0:.0f} s)")
+        missed = [r for r in res if r["model"] != COMPOSITE[0]]
+        if missed:
+            won = Counter(r["model"] for r in missed).most_common()
+            print(f"    where the true sum is not selected ({len(missed)}): selected "
+                  + ", ".join(f"{m} {k}" for m, k in won))
+            tied = sum(r["true_tie"] for r in missed)
+            ranks = Counter(r["true_rank"] for r in missed)
+            print(f"    the true sum among the near ties (within the noise of the least WVIC) on {tied} "
+                  f"of {len(missed)}; its rank by WVIC "
+                  + ", ".join(f"{k}: {v}" for k, v in sorted(ranks.items(), key=lambda kv: kv[0] or 99))
+                  + f"; in effect a smaller model on {sum(bool(r['true_nested']) for r in missed)}; "
+                  f"median dWVIC {np.median([r['true_dwvic'] for r in missed]):.2f} "
+                  f"(sd of the difference {np.median([r['true_sd'] for r in missed]):.2f})")
 
 
 def main() -> None:
@@ -100,14 +140,17 @@ def main() -> None:
     ap.add_argument("--case", choices=list(CASES), action="append")
     ap.add_argument("--hit-rates", type=int, default=0, metavar="RECORDS",
                     help="only the composite's selection hit rates, RECORDS per record length")
+    ap.add_argument("--lengths", type=int, nargs="+", default=[19, 20, 21], metavar="LOG2N",
+                    help="record lengths of --hit-rates, as log2 of the samples")
+    ap.add_argument("--processes", type=int, default=2, help="worker processes (default 2)")
     args = ap.parse_args()
     if args.hit_rates:
-        with Pool(2) as pool:
-            hit_rates(args.hit_rates, pool)
+        with Pool(args.processes) as pool:
+            hit_rates(args.hit_rates, pool, args.lengths)
         return
     print(f"{args.records} records of {N_SAMPLES} samples at {FS_HZ:g} Hz per case; "
           f"{args.replicas} bootstrap replicas; 95 % intervals")
-    with Pool(2) as pool:
+    with Pool(args.processes) as pool:
         for name in args.case or CASES:
             t0 = time.perf_counter()
             res = pool.map(one_record, [(name, s, args.replicas, args.select) for s in range(args.records)])

@@ -164,3 +164,30 @@ def test_composite_of_the_issue_keeps_its_random_walk():
     assert g["model"] == "WN+GM+RW"
     for (p, k, true), row in zip(gmwm.natural(model, x, FS), g["terms"]):
         assert row["lo"] <= true <= row["hi"], (p, k, true, row)
+
+
+def test_a_fit_whose_process_vanished_is_ranked_as_the_smaller_model():
+    """A WN+RW record (2^18 samples) on which the WN+QN+RW fit drives its QN to the search's
+    bound: that candidate is the WN+RW model with an objective lower by a numerical accident,
+    and it won the ranking before the vanished process was read (the asymptotic optimism)."""
+    from gyroakf.noise import gmwm_nested
+
+    model, n = ("WN", "RW"), 2**18
+    y = gmwm.simulate(model, np.log([1.44e-2, 1.6e-9]), n, FS, np.random.default_rng([7, n, 3]))
+    wv = wavelet.haar_wv(y)
+    fits = {m: gmwm.fit(wv, m, 4, 3) for m in [("WN",), ("WN", "RW"), ("WN", "QN", "RW"), ("WN", "QN")]}
+    qn = gmwm.components(("WN", "QN", "RW"), fits["WN", "QN", "RW"]["x"], wv["tau"])[1]
+    assert np.all(qn < 1e-3 * gmwm.fast_weights(wv))  # the QN vanished at every scale
+    ignored = {m: gmwm.optimism(f, wv) + f["objective"] for m, f in fits.items()}
+    assert ignored["WN", "QN", "RW"] <= ignored["WN", "RW"]  # so it would have won
+    sel = gmwm.rank(fits, wv)
+    row = {r["model"]: r for r in sel["table"]}
+    assert row["WN+QN+RW"]["nested"] == "WN+RW" and not row["WN+QN+RW"]["tie"]
+    assert gmwm.model_name(sel["best"]["model"]) == "WN+RW" and row["WN+RW"]["nested"] == ""
+    # the smaller model's own search stuck in a worse minimum gets the restriction
+    bad = {**fits, ("WN", "RW"): {**fits["WN", "RW"], "x": fits["WN", "RW"]["x"] + [0.0, 3.0],
+                                  "objective": np.inf}}
+    got, nested = gmwm_nested.nested_fits(bad, wv["tau"], wv["wv"], gmwm.fast_weights(wv))
+    assert nested[("WN", "QN", "RW")] == ("WN", "RW")
+    assert got["WN", "RW"]["objective"] == pytest.approx(fits["WN", "QN", "RW"]["objective"], abs=0.05)
+    assert got["WN", "RW"]["x"] == pytest.approx(fits["WN", "QN", "RW"]["x"][[0, 2]])

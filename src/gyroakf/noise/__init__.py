@@ -43,6 +43,11 @@ gmwm
     fast_weights, fit, jacobian, optimism, delta_sd, describe, rank, select,
     missing_processes, simulate, wv_of, replicate_wv, wv_covariance, bootstrap,
     ieee952_equivalents, interval, terms_rows, series_gmwm
+gmwm_nested
+    Candidates of the GMWM selection whose fit has a vanished process: such a fit is, to the
+    data, the nested smaller model (the sum without that process), and is ranked as that
+    model, not as a rival of it.
+    Public: vanished, nested_fits
 gmwm_search
     The GMWM's search, compiled: the processes' Haar WV and its Jacobian in the transformed
     parameters (:mod:`gyroakf.noise.gmwm`) in one pass, and a bounded Levenberg-Marquardt

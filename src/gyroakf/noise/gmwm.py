@@ -33,7 +33,7 @@ import numpy as np
 
 from gyroakf.common.jit import numba
 
-from . import gmwm_search, records, robust_wv, wavelet
+from . import gmwm_nested, gmwm_search, records, robust_wv, wavelet
 
 BASIC = ("WN", "QN", "RW", "DR")
 ORDER = ("WN", "QN", "GM", "RW", "DR")  # how a model's name lists its processes
@@ -286,22 +286,26 @@ def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4,
     apart. Of those, the ones with the most processes of
     ``prefer`` (what another reading of the record resolves, e.g. the IEEE 952 slopes) are kept;
     of these the least WVIC is selected, and of fits within ``tie`` (relative) of it (a process
-    collapsed to nothing) the one with fewest parameters. Returns ``best`` (the fit) and
+    collapsed to nothing) the one with fewest parameters. A fit with a vanished process whose
+    nested model is a candidate (:func:`gmwm_nested.nested_fits`, which may hand that model a
+    better fit) is ranked as that model: no tie, never selected. Returns ``best`` (the fit) and
     ``table`` rows (model, n_params, objective, optimism, wvic, delta_wvic, delta_sd, tie,
-    values (:func:`describe` at ``fs_hz``), selected), sorted by WVIC, and ``fits``."""
+    values (:func:`describe` at ``fs_hz``), selected, nested (that model, or '')), sorted by
+    WVIC, and ``fits``."""
+    from scipy.special import ndtri
+    fits, nested = gmwm_nested.nested_fits(fits, wv["tau"], wv["wv"], fast_weights(wv))
     rows = []
     for m, f in fits.items():
         pen = optimism(f, wv, cov)
         rows.append({"model": model_name(m), "n_params": int(f["x"].size), "objective": f["objective"],
-                     "optimism": pen, "wvic": f["objective"] + pen, "fit": f})
-    from scipy.special import ndtri
-
+                     "optimism": pen, "wvic": f["objective"] + pen, "fit": f,
+                     "nested": model_name(nested[m]) if m in nested else ""})
     rows.sort(key=lambda r: r["wvic"])
-    first, z = rows[0], float(ndtri(1.0 - tie_level))
+    first, z = next(r for r in rows if not r["nested"]), float(ndtri(1.0 - tie_level))
     for r in rows:
         r["delta_wvic"] = r["wvic"] - first["wvic"]
         r["delta_sd"] = delta_sd(first["fit"], r["fit"], wv, cov) if r is not first else 0.0
-        r["tie"] = r["delta_wvic"] <= z * r["delta_sd"]
+        r["tie"] = r["delta_wvic"] <= z * r["delta_sd"] and not r["nested"]
     near = [r for r in rows if r["tie"]]
     most = max(sum(p in r["fit"]["model"] for p in set(prefer)) for r in near)
     near = [r for r in near if sum(p in r["fit"]["model"] for p in set(prefer)) == most]
@@ -338,7 +342,7 @@ def missing_processes(sel: dict, wanted) -> list[dict]:
     for p in dict.fromkeys(wanted):
         if p in best:
             continue
-        row = next((r for r in sel["table"] if p in parse_model(r["model"])), None)
+        row = next((r for r in sel["table"] if p in parse_model(r["model"]) and not r["nested"]), None)
         out.append({"process": p, "model": row and row["model"],
                     "delta_wvic": row and row["delta_wvic"], "delta_sd": row and row["delta_sd"],
                     "values": row and row["values"]})
@@ -411,11 +415,11 @@ def wv_of(y: np.ndarray | list, levels: int | None = None, efficiency: float | N
 
 def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int,
                  efficiency: float | None = None):
-    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV
-    dicts. ``n`` a tuple of record lengths: each replica is that many independent records,
-    their WVs pooled (:func:`records.pool_wv`). The records are drawn in order from one stream;
-    with one record a replica, each one's WV is computed in a second thread while the next is
-    drawn (numpy's generator and the compiled WV release the GIL), into two buffers in turn."""
+    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV dicts. ``n``
+    a tuple of record lengths: each replica is that many independent records, their WVs pooled
+    (:func:`records.pool_wv`). The records are drawn in order from one stream; with one record a replica,
+    each one's WV is computed in a second thread while the next is drawn (numpy's generator and the
+    compiled WV release the GIL), into two buffers in turn."""
     from concurrent.futures import ThreadPoolExecutor
 
     rng = np.random.default_rng(seed)
@@ -446,16 +450,15 @@ def wv_covariance(replicated: list[dict]) -> np.ndarray:
 def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 100, seed: int = 0,
               level: float = 0.95, cov: np.ndarray | None = None, starts: int = 6,
               kind: str = "basic", efficiency: float | None = None, replicated: list | None = None) -> dict:
-    """Parametric bootstrap of a fit: ``replicas`` records of n samples from the fitted model,
-    each refitted as the data were (the same weights and ``starts``, and the estimate as one
-    more start). Intervals at ``level`` from the estimates' (1 -+ level) / 2 quantiles q_lo,
-    q_hi: ``kind="percentile"`` [q_lo, q_hi]; ``"basic"`` reflected about the estimate on a
-    log scale, [v^2 / q_hi, v^2 / q_lo] (every parameter is positive), which corrects the
-    estimator's bias where the percentile interval inherits it. Returns ``intervals``
-    {(process, parameter): (lo, hi)}, ``estimates`` (replicas x parameters) and ``replicas``
-    (the replicated WVs; robust ones with an ``efficiency``, :func:`wv_of`). ``replicated``:
-    the WVs of at least ``replicas`` records already resimulated from this fit, to refit
-    instead of simulating new ones."""
+    """Parametric bootstrap of a fit: ``replicas`` records of n samples from the fitted model, each
+    refitted as the data were (the same weights and ``starts``, and the estimate as one more start).
+    Intervals at ``level`` from the estimates' (1 -+ level) / 2 quantiles q_lo, q_hi:
+    ``kind="percentile"`` [q_lo, q_hi]; ``"basic"`` reflected about the estimate on a log scale, [v^2 /
+    q_hi, v^2 / q_lo] (every parameter is positive), which corrects the estimator's bias where the
+    percentile interval inherits it. Returns ``intervals`` {(process, parameter): (lo, hi)}, ``estimates``
+    (replicas x parameters) and ``replicas`` (the replicated WVs; robust ones with an ``efficiency``,
+    :func:`wv_of`). ``replicated``: the WVs of at least ``replicas`` records already resimulated from this
+    fit, to refit instead of simulating new ones."""
     if kind not in ("basic", "percentile"):
         raise ValueError(f"interval kind must be 'basic' or 'percentile', not '{kind}'")
     model, x = fitted["model"], fitted["x"]
@@ -517,30 +520,26 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
                 replicas: int = 100, weights: str = "fast", seed: int = 0, levels: int | None = None,
                 interval_kind: str = "basic", resolved=(), tie_level: float = 0.05,
                 robust_efficiency: float | None = None) -> dict:
-    """Wavelet variance and GMWM of one axis' rate samples (or of a list of records of one
-    sensor: their WVs pooled, :func:`records.pool_wv`, and every replica as many records of
-    the same lengths): ``model`` a sum such as
-    'WN+GM+RW', or 'auto' (:func:`select` over :func:`candidates` with up to ``max_gm``
-    GMs); ``weights`` 'fast' or 'bootstrap'. Selection: the candidates are fitted with the
-    fast weights, V is the WV's covariance over max(``replicas``, 2 J) records resimulated
-    from the model so selected (``simts``' bootstrapped optimism: with the fast weights the
-    asymptotic 2 x rank(A) assumes V = Omega^-1, while the chi-square intervals behind them are
-    2-3 times wider than the WV's scatter, which overcharges every process), and they are
-    ranked again under it (:func:`rank` at ``tie_level``; ``prefer`` = ``resolved``, the processes another
-    reading of the record resolves); with 'bootstrap' weights refitted and reselected with
-    Omega = V^-1. Intervals from ``replicas`` parametric-bootstrap records (none when 0), of
-    ``interval_kind`` (:func:`bootstrap`), for the parameters and for the IEEE 952 terms they
-    imply (from each replica's estimates). With ``robust_efficiency`` every WV, the record's
-    and the replicas', is the robust one of that efficiency (:func:`wv_of`): the robust GMWM.
+    """Wavelet variance and GMWM of one axis' rate samples (or of a list of records of one sensor: their
+    WVs pooled, :func:`records.pool_wv`, and every replica as many records of the same lengths): ``model``
+    a sum such as 'WN+GM+RW', or 'auto' (:func:`select` over :func:`candidates` with up to ``max_gm``
+    GMs); ``weights`` 'fast' or 'bootstrap'. Selection: the candidates are fitted with the fast weights, V
+    is the WV's covariance over max(``replicas``, 2 J) records resimulated from the model so selected
+    (``simts``' bootstrapped optimism: with the fast weights the asymptotic 2 x rank(A) assumes V =
+    Omega^-1, while the chi-square intervals behind them are 2-3 times wider than the WV's scatter, which
+    overcharges every process), and they are ranked again under it (:func:`rank` at ``tie_level``;
+    ``prefer`` = ``resolved``, the processes another reading of the record resolves); with 'bootstrap'
+    weights refitted and reselected with Omega = V^-1. Intervals from ``replicas`` parametric-bootstrap
+    records (none when 0), of ``interval_kind`` (:func:`bootstrap`), for the parameters and for the IEEE
+    952 terms they imply (from each replica's estimates). With ``robust_efficiency`` every WV, the
+    record's and the replicas', is the robust one of that efficiency (:func:`wv_of`): the robust GMWM.
 
-    Returns wv (:func:`wavelet.haar_wv`), fit, model (its name), selection (rows of
-    :func:`rank`; the one model when given), missing (:func:`missing_processes` of
-    ``resolved``), terms (:func:`terms_rows` with max_share, the
-    largest share of the model's WV the process has at any scale: near 0, the data hold no
-    such process beside the others), ieee952
-    ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
-    the scales), replicas (the resimulated WVs of the weights, and of several records' own
-    intervals; None when there are neither)."""
+    Returns wv (:func:`wavelet.haar_wv`), fit, model (its name), selection (rows of :func:`rank`; the one
+    model when given), missing (:func:`missing_processes` of ``resolved``), terms (:func:`terms_rows` with
+    max_share, the largest share of the model's WV the process has at any scale: near 0, the data hold no
+    such process beside the others), ieee952 ({term: {value, lo, hi}}, :func:`ieee952_equivalents`),
+    components (each process' WV at the scales), replicas (the resimulated WVs of the weights, and of
+    several records' own intervals; None when there are neither)."""
     y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
     n = tuple(r.size for r in y) if isinstance(y, list) else y.size
     wv = wv_of(y, levels, robust_efficiency)
@@ -554,7 +553,8 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
         # V under the best candidate holding what the record shows to either reading: the
         # optimism and the ties' noise are then those of a model that has the resolved
         # processes (a drift, deterministic, would give a random walk's scales no scatter)
-        name = next((r["model"] for r in sel["table"] if set(resolved) <= set(parse_model(r["model"]))),
+        name = next((r["model"] for r in sel["table"]
+                     if set(resolved) <= set(parse_model(r["model"])) and not r["nested"]),
                     model_name(sel["best"]["model"]))
         first = sel["fits"][parse_model(name)]
         v_reps = replicate_wv(first["model"], first["x"], n, levels, fs_hz,
