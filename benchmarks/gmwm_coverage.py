@@ -1,20 +1,26 @@
 """Coverage of the GMWM parameter intervals on records with known processes, and the model
 selection's hit rate.
 
-    python benchmarks/gmwm_coverage.py                 # the three cases below, 20 records each
+    python benchmarks/gmwm_coverage.py                 # the four cases below, 20 records each
     python benchmarks/gmwm_coverage.py --records 40 --replicas 100 --select
+    python benchmarks/gmwm_coverage.py --case WN --records 40 --replicas 30 --samples 12000
+    python benchmarks/gmwm_coverage.py --hit-rates 100 --processes 1
 
-Each record is simulated from the given sum (``gmwm.simulate``, 2 h at 100 Hz as the
-default dataset's long log) and fitted with its true model by ``gmwm.fit`` on its Haar WV;
-the parametric bootstrap (``gmwm.bootstrap``) gives both interval kinds from the same
+Each record is simulated from the given sum (``gmwm.simulate``, 2 h at 100 Hz as the default
+dataset's long log, or ``--samples``) and fitted with its true model by ``gmwm.fit`` on its
+Haar WV; the parametric bootstrap (``gmwm.bootstrap``) gives both interval kinds from the same
 replicas. Printed per parameter: how many records' 95 % intervals hold the true value (basic
-and percentile), the median estimate over the truth and the estimates' scatter (sd of log).
+and percentile), the median estimate over the truth, the estimates' scatter over the records
+(sd of log) beside the replicas' (mean over the records) and the basic interval's mean width
+relative to the estimate (about 2 x 1.96 x the scatter when the intervals are right).
 ``--select`` also runs the model selection (every candidate) on each record and counts how
 often it picks the true sum. ``--hit-rates`` runs the characterisation's selection (the
-IEEE 952 reading, the bootstrapped optimism, near ties) on the composite of issue 40 (WN 0.12
-deg/s, GM 0.02 deg/s of 25 s, RW 4e-5 deg/s per sample, at 100 Hz) per record length, and
-counts the true sum, the records whose sum holds the RW, and those whose ADEV shows the RW's
-slope. Figures only; nothing is asserted.
+IEEE 952 reading, the bootstrapped optimism, near ties) on the composite of a bias with a slow
+random walk (WN 0.12 deg/s, GM 0.02 deg/s of 25 s, RW 4e-5 deg/s per sample, at 100 Hz) per
+record length, and counts the true sum (with its 95 % Clopper-Pearson interval), the records
+whose sum holds the RW and those whose ADEV shows the RW's slope, and, where the true sum is
+not selected, what is, whether the true sum was among the near ties and its rank. Figures
+only; nothing is asserted.
 """
 from __future__ import annotations
 
@@ -30,9 +36,10 @@ from gyroakf.noise import gmwm, wavelet  # noqa: E402
 
 FS_HZ, N_SAMPLES = 100.0, 720_000
 CASES = {  # model: natural parameters in its order, GM as (sigma2 (deg/s)^2, tau_s)
-    "WN+GM+RW": (2.5e-3, (1e-4, 30.0), 1e-9),    # the issue's log: GM of tens of seconds, slow RW
+    "WN+GM+RW": (2.5e-3, (1e-4, 30.0), 1e-9),    # a GM of tens of seconds, a slow RW
     "WN+QN+DR": (2.5e-3, 2e-3, 2e-7),
     "WN+GM+GM": (2.5e-3, (4e-4, 0.5), (1e-4, 50.0)),
+    "WN": (2.5e-3,),  # white noise alone: the interval's width has a closed form (below)
 }
 
 
@@ -47,17 +54,18 @@ def transformed(model, params) -> np.ndarray:
 
 
 def one_record(args):
-    name, seed, replicas, with_selection = args
+    name, seed, replicas, with_selection, n = args
     model = gmwm.parse_model(name)
     x = transformed(model, CASES[name])
-    y = gmwm.simulate(model, x, N_SAMPLES, FS_HZ, np.random.default_rng([20261222, seed]))
+    y = gmwm.simulate(model, x, n, FS_HZ, np.random.default_rng([20261222, seed]))
     wv = wavelet.haar_wv(y)
     f = gmwm.fit(wv, model, seed=seed)
     boot = gmwm.bootstrap(f, y.size, FS_HZ, int(wv["level"][-1]), replicas, seed)
     value = np.array([v for _, _, v in gmwm.natural(model, f["x"], FS_HZ)])
     est = boot["estimates"]
     q_lo, q_hi = np.percentile(est, [2.5, 97.5], axis=0)
-    out = {"value": value, "basic": (value**2 / q_hi, value**2 / q_lo), "percentile": (q_lo, q_hi)}
+    out = {"value": value, "basic": (value**2 / q_hi, value**2 / q_lo), "percentile": (q_lo, q_hi),
+           "sd_log": np.std(np.log(est), axis=0, ddof=1)}
     if with_selection:
         t0 = time.perf_counter()
         sel = gmwm.select(wv, seed=seed)
@@ -136,6 +144,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--records", type=int, default=20)
     ap.add_argument("--replicas", type=int, default=50)
+    ap.add_argument("--samples", type=int, default=N_SAMPLES, help="samples a record (default 2 h)")
     ap.add_argument("--select", action="store_true", help="also run the model selection")
     ap.add_argument("--case", choices=list(CASES), action="append")
     ap.add_argument("--hit-rates", type=int, default=0, metavar="RECORDS",
@@ -148,24 +157,28 @@ def main() -> None:
         with Pool(args.processes) as pool:
             hit_rates(args.hit_rates, pool, args.lengths)
         return
-    print(f"{args.records} records of {N_SAMPLES} samples at {FS_HZ:g} Hz per case; "
+    print(f"{args.records} records of {args.samples} samples at {FS_HZ:g} Hz per case; "
           f"{args.replicas} bootstrap replicas; 95 % intervals")
     with Pool(args.processes) as pool:
         for name in args.case or CASES:
             t0 = time.perf_counter()
-            res = pool.map(one_record, [(name, s, args.replicas, args.select) for s in range(args.records)])
+            res = pool.map(one_record, [(name, s, args.replicas, args.select, args.samples)
+                                        for s in range(args.records)])
             model = gmwm.parse_model(name)
             truth = gmwm.natural(model, transformed(model, CASES[name]), FS_HZ)
             print(f"\n{name}")
             print(f"  {'parameter':14s} {'truth':>10s} {'basic':>8s} {'percentile':>10s} "
-                  f"{'median est/truth':>17s} {'sd log est':>11s}")
+                  f"{'median est/truth':>17s} {'sd log est':>11s} {'replicas sd log':>16s} "
+                  f"{'basic width / est':>18s}")
             for i, (p, k, true) in enumerate(truth):
                 cov = {kind: sum(r[kind][0][i] <= true <= r[kind][1][i] for r in res)
                        for kind in ("basic", "percentile")}
                 v = np.array([r["value"][i] for r in res])
                 print(f"  {p + ' ' + k:14s} {true:10.3g} {cov['basic']:4d}/{len(res):<3d} "
                       f"{cov['percentile']:6d}/{len(res):<3d} {np.median(v) / true:17.3f} "
-                      f"{np.std(np.log(v), ddof=1):11.3f}")
+                      f"{np.std(np.log(v), ddof=1):11.3f} {np.mean([r['sd_log'][i] for r in res]):16.3f} "
+                      f"{np.mean([(r['basic'][1][i] - r['basic'][0][i]) / r['value'][i] for r in res]):18.3f}"
+                      )
             if args.select:
                 hits = sum(r["selected"] == name for r in res)
                 picked = sorted({r["selected"] for r in res})

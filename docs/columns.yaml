@@ -26,7 +26,7 @@ forensic.csv: [number, label, experiment, filter, printed, target, kind, candida
   reach_lo, reach_hi]
 gmwm_robust_comparison.csv: [axis, process, parameter, value, lo, hi, other, ratio, within, other_wv]
 gmwm_selection.csv: [axis, model, n_params, objective, optimism, wvic, delta_wvic, delta_sd, tie, values,
-  selected]
+  selected, nested]
 gmwm_terms.csv: [axis, process, parameter, value, lo, hi, unit, max_share]
 hypotheses.csv: [dataset, hypothesis, number, label, experiment, filter, printed, target, kind,
   candidate, value, value_over_target, matches, theta, r_mean_dps2, r_method_dps2, r_factor,

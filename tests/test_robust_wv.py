@@ -49,3 +49,17 @@ def test_robust_gmwm_white_noise_survives_outlier_bursts():
     assert any("outlier bursts" in n for n in characterize.gmwm_notes(g))
     rob = characterize.series_gmwm(dirty, FS, {**cfg, "robust": True})
     assert abs(rob["terms"][0]["value"] / clean["terms"][0]["value"] - 1) < 0.05
+
+
+def test_each_scale_solves_its_estimating_equation():
+    """mean min((W_t / s)^2, c^2) = b_c at every scale, W_t the Haar coefficients computed here
+    from the angle (Newton's solve in the module, to 1e-9), on a record with outlier bursts."""
+    rng = np.random.default_rng(4)
+    y = _bursts(np.sqrt(SIGMA2) * rng.standard_normal(2**16), rng)
+    r = robust_wv.robust_haar_wv(y, 10, efficiency=0.6)
+    b = robust_wv._moments(r["c"])[0]
+    x = np.concatenate([[0.0], np.cumsum(y - y.mean())])
+    for tau, s2 in zip(r["tau"], r["wv"]):
+        m = int(tau) // 2
+        w = (x[2 * m:] - 2 * x[m:-m] + x[:-2 * m]) / (2 * m)
+        assert np.mean(np.minimum(w**2 / s2, r["c"] ** 2)) == pytest.approx(b, rel=1e-8)

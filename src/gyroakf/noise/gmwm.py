@@ -266,7 +266,7 @@ def delta_sd(first: dict, other: dict, wv: dict, cov: np.ndarray | None = None) 
 
     The same weights are assumed for both (those of ``first``)."""
     d = (_hat(first, wv) - _hat({**other, "white": first["white"]}, wv)) @ _whitened_cov(first, wv, cov)
-    return float(np.sqrt(2.0 * np.trace(d @ d)))
+    return float(np.sqrt(max(2.0 * np.trace(d @ d), 0.0)))  # >= 0 but for rounding, near P_first = P_other
 
 
 def describe(fitted: dict, fs_hz: float) -> str:
@@ -298,14 +298,13 @@ def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4,
     for m, f in fits.items():
         pen = optimism(f, wv, cov)
         rows.append({"model": model_name(m), "n_params": int(f["x"].size), "objective": f["objective"],
-                     "optimism": pen, "wvic": f["objective"] + pen, "fit": f,
-                     "nested": model_name(nested[m]) if m in nested else ""})
+                     "optimism": pen, "wvic": f["objective"] + pen, "fit": f})
     rows.sort(key=lambda r: r["wvic"])
-    first, z = next(r for r in rows if not r["nested"]), float(ndtri(1.0 - tie_level))
+    first, z = next(r for r in rows if r["fit"]["model"] not in nested), float(ndtri(1.0 - tie_level))
     for r in rows:
         r["delta_wvic"] = r["wvic"] - first["wvic"]
         r["delta_sd"] = delta_sd(first["fit"], r["fit"], wv, cov) if r is not first else 0.0
-        r["tie"] = r["delta_wvic"] <= z * r["delta_sd"] and not r["nested"]
+        r["tie"] = r["delta_wvic"] <= z * r["delta_sd"] and r["fit"]["model"] not in nested
     near = [r for r in rows if r["tie"]]
     most = max(sum(p in r["fit"]["model"] for p in set(prefer)) for r in near)
     near = [r for r in near if sum(p in r["fit"]["model"] for p in set(prefer)) == most]
@@ -321,7 +320,8 @@ def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4,
     table = []
     for r in rows:
         f = r.pop("fit")
-        table.append({**r, "values": describe(f, fs_hz), "selected": r is chosen})
+        table.append({**r, "values": describe(f, fs_hz), "selected": r is chosen,
+                      "nested": model_name(nested[f["model"]]) if f["model"] in nested else ""})
     return {"best": fits[parse_model(chosen["model"])], "table": table, "fits": fits}
 
 

@@ -58,25 +58,54 @@ def tuning_constant(efficiency: float) -> float:
 
 
 @numba.njit(cache=True, nogil=True)
-def _rho_mean(x, m, inv_s2, c2):
-    # mean of min(W^2 / s^2, c^2) over the coefficients W = (x[t+2m] - 2 x[t+m] + x[t]) / (2m)
+def _rho_sums(x, m, u, c2):
+    # h(u) = mean min(u W^2, c^2) and h'(u) = mean W^2 1(u W^2 < c^2) over the coefficients
+    # W = (x[t+2m] - 2 x[t+m] + x[t]) / (2m), in one pass
     n = x.size - 2 * m
-    tot = 0.0
-    scale = inv_s2 / (4.0 * m * m)
-    for t in range(n):
+    k = 1.0 / (4.0 * m * m)
+    cut = c2 / (u * k)  # u W^2 < c^2 where the second difference d^2 < cut
+    tot, inside = 0.0, 0.0
+    for t in range(n):  # no branch: the loop vectorises
         d = x[t + 2 * m] - 2.0 * x[t + m] + x[t]
-        tot += min(d * d * scale, c2)
-    return tot / n
+        d2 = d * d
+        tot += min(d2, cut)
+        inside += d2 * (d2 < cut)
+    return u * k * tot / n, k * inside / n
+
+
+def _solve_scale(x: np.ndarray, m: int, s2: float, c2: float, b: float, rtol: float) -> float:
+    """The scale's M-estimate s^2 = 1 / u, u the root of h(u) = mean min(u W^2, c^2) = b, by
+    Newton's steps u <- u - (h(u) - b) / h'(u) from u = 1 / ``s2``. h is increasing and
+    concave (a mean of minima of lines), so every step after the first lands at or below the
+    root and the steps then rise to it, each error about the square of the one before (the
+    slope changes by the share of coefficients whose clipping changes between u and the
+    root); the solve stops after a step under sqrt(``rtol``) of u, the error left then about
+    ``rtol``."""
+    if not s2 > 0:
+        return s2
+    u = 1.0 / s2
+    for _ in range(100):
+        h, slope = _rho_sums(x, m, u, c2)
+        # every coefficient clipped (h = c^2 > b): the root is below u * b / c^2
+        new = u - (h - b) / slope if slope > 0 else u * b / c2
+        if not new > 0:  # a first step from far above the root: halve instead
+            new = 0.5 * u
+        done = abs(new - u) <= np.sqrt(rtol) * u
+        u = new
+        if done:
+            break
+    return 1.0 / u
 
 
 def robust_haar_wv(y: np.ndarray, levels: int | None = None, alpha: float = 0.05,
-                   efficiency: float = 0.6, rtol: float = 1e-7) -> dict:
+                   efficiency: float = 0.6, rtol: float = 1e-9) -> dict:
     """Robust Haar WV of rate samples (the M-estimate of the module docstring) at the scales of
     :func:`wavelet.haar_wv`, with (1 - alpha) chi-square intervals of efficiency x eta_j
-    degrees of freedom. Solved per scale by the fixed point s^2 <- s^2 mean(rho_c(W / s)) / b_c
-    from the classical WV (it decreases to the solution: mean rho_c(W / s) falls in s) to a
-    relative ``rtol``. Returns the keys of :func:`wavelet.haar_wv` plus efficiency, c and
-    breakdown (b_c / c^2: the share of coefficients that can carry the estimate away)."""
+    degrees of freedom. Solved per scale by Newton's method on 1 / s^2 (:func:`_solve_scale`),
+    to a relative ``rtol``, from the classical WV times the ratio of the robust to the
+    classical at the scale before (near at neighbouring scales: fewer steps). Returns the keys
+    of :func:`wavelet.haar_wv` plus efficiency, c and breakdown (b_c / c^2: the share of
+    coefficients that can carry the estimate away)."""
     classical = wavelet.haar_wv(y, levels, alpha)
     c = tuning_constant(efficiency)
     b = _moments(c)[0]
@@ -85,16 +114,10 @@ def robust_haar_wv(y: np.ndarray, levels: int | None = None, alpha: float = 0.05
     x[0] = 0.0
     np.cumsum(y - y.mean(), out=x[1:])
     wv = np.array(classical["wv"], dtype=float)
+    ratio = 1.0
     for j, tau in enumerate(classical["tau"]):
-        s2 = wv[j]
-        for _ in range(1000):
-            if not s2 > 0:
-                break
-            new = s2 * _rho_mean(x, int(tau // 2), 1.0 / s2, c * c) / b
-            done = abs(new - s2) <= rtol * s2
-            s2 = new
-            if done:
-                break
+        s2 = _solve_scale(x, int(tau // 2), wv[j] * ratio, c * c, b, rtol)
+        ratio = s2 / wv[j] if wv[j] > 0 and s2 > 0 else 1.0
         wv[j] = s2
     eta = efficiency * classical["eta"]
     lo = eta * wv / chisquare.quantile(1.0 - alpha / 2.0, eta)
