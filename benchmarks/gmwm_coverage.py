@@ -176,7 +176,7 @@ def main() -> None:
                 v = np.array([r["value"][i] for r in res])
                 print(f"  {p + ' ' + k:14s} {true:10.3g} {cov['basic']:4d}/{len(res):<3d} "
                       f"{cov['percentile']:6d}/{len(res):<3d} {np.median(v) / true:17.3f} "
-                      f"{np.std(np.log(v), ddof=1):11.3f} {np.mean([r['sd_log'][i] for r in res]):16.3f} "
+                      f"{np.std(np.log(v), ddof=1):11.4f} {np.mean([r['sd_log'][i] for r in res]):16.4f} "
                       f"{np.mean([(r['basic'][1][i] - r['basic'][0][i]) / r['value'][i] for r in res]):18.3f}"
                       )
             if args.select:

@@ -12,15 +12,17 @@ then analysed one after the other in this thread, so each step's wall time is it
 - one record at 100 Hz with ``--robust`` (the GMWM, its selection and replicas on the robust WV);
 - three records of that length at 100 Hz (``--input`` three times).
 
-Each step's own time is the wall time of its functions (outermost calls only, so that no time
-is counted twice), against the whole command's (``cli.main.main``):
+Each step's own time is the wall time of its functions (outermost calls in each thread, so that
+no time is counted twice), against the whole command's wall time (``cli.main.main``; its CPU
+time beside it):
 
 - dynamic Allan: the dynamic ADEV and stationarity test of every axis
   (``experiments.dynamic_allan.series_dynamic``), its tables and heat map (``outputs``) and
   its warnings (``notes``);
 - robust: the other WV's fit beside the GMWM (``characterize.robust_comparison``, robust WV and
   one fit) and its table; with ``--robust`` also every robust WV of the record and of the
-  replicas (``robust_wv.robust_haar_wv``), the classical WV being what it replaces;
+  replicas (``robust_wv.robust_haar_wv``), and apart the part of it beyond the classical WV
+  pass each robust WV makes (the classical WV being what a --robust run does not compute);
 - several records: the WV and ADEV pooling (``records.pool_wv``, ``records.pool_adev``) and
   the records' own fits and agreement (``characterize.records_tables``).
 
@@ -31,6 +33,7 @@ from __future__ import annotations
 import argparse
 import os
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -50,27 +53,41 @@ STEPS = {
     "several records": [(records, "pool_wv"), (records, "pool_adev"), (characterize, "records_tables")],
 }
 spent = dict.fromkeys(STEPS, 0.0)
-_active = []  # the step being timed: calls inside it count once
+inner = {"classical WV in robust": 0.0}
+_local = threading.local()  # per thread: inside a timed call already (its inner calls count once)
 
 
 def _timed(step: str, f):
     def wrapper(*args, **kwargs):
-        if _active:
+        if getattr(_local, "busy", False):
             return f(*args, **kwargs)
-        _active.append(step)
+        _local.busy = True
         t0 = time.perf_counter()
         try:
             return f(*args, **kwargs)
         finally:
             spent[step] += time.perf_counter() - t0
-            _active.pop()
+            _local.busy = False
     return wrapper
 
 
 def install() -> None:
+    """The steps' functions timed; and the classical WV pass inside each robust WV (its
+    starting point and intervals), which a --robust run does instead of the classical WV."""
+    import types
+
     for step, targets in STEPS.items():
         for module, name in targets:
             setattr(module, name, _timed(step, getattr(module, name)))
+    classical = robust_wv.wavelet.haar_wv
+
+    def timed_classical(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return classical(*args, **kwargs)
+        finally:
+            inner["classical WV in robust"] += time.perf_counter() - t0
+    robust_wv.wavelet = types.SimpleNamespace(**{**vars(robust_wv.wavelet), "haar_wv": timed_classical})
 
 
 def write_log(path: Path, hours: float, fs_hz: float, seed: int) -> Path:
@@ -83,17 +100,18 @@ def write_log(path: Path, hours: float, fs_hz: float, seed: int) -> Path:
     return path
 
 
-def run(files: list[Path], fs_hz: float, out: Path, extra=()) -> float:
+def run(files: list[Path], fs_hz: float, out: Path, extra=()) -> tuple[float, float]:
     for k in spent:
         spent[k] = 0.0
+    inner["classical WV in robust"] = 0.0
     args = ["characterize", *[a for f in files for a in ("--input", str(f))], "--format", "npy",
             "--gyro-column", "0,1,2", "--fs", str(fs_hz), "--output-dir", str(out), "--quiet", *extra]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     status = cli.main(args)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     if status:
         raise SystemExit(f"characterize failed on {files}")
-    return wall
+    return wall, cpu
 
 
 def main() -> None:
@@ -117,15 +135,26 @@ def main() -> None:
                 d / "warm")  # loads numba's cache
         print(f"gyroakf characterize, three gyro axes of {a.hours:g} h (WN+GM+RW), numba on one thread; "
               "each step's own wall time and its share of the whole command's")
-        print(f"  {'case':28s} {'whole s':>8s} " + " ".join(f"{k:>20s}" for k in STEPS)
+        print(f"  {'case':28s} {'wall s':>6s} {'CPU s':>6s} " + " ".join(f"{k:>20s}" for k in STEPS)
               + f" {'all three':>18s}")
+        walls = {}
         for name, files, fs_hz, extra in cases:
             for i in range(a.repeats):
                 with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
-                    wall = run(files, fs_hz, d / f"out{len(files)}_{fs_hz:g}_{len(extra)}_{i}", extra)
+                    wall, cpu = run(files, fs_hz, d / f"out{len(files)}_{fs_hz:g}_{len(extra)}_{i}", extra)
+                walls.setdefault(name, []).append(wall)
                 cells = " ".join(f"{spent[k]:8.2f} s ({spent[k] / wall:6.1%})" for k in STEPS)
                 total = sum(spent.values())
-                print(f"  {name:28s} {wall:8.1f} {cells} {total:6.2f} s ({total / wall:5.1%})", flush=True)
+                own = spent["robust"] - inner["classical WV in robust"]
+                print(f"  {name:28s} {wall:6.1f} {cpu:6.1f} {cells} {total:6.2f} s ({total / wall:5.1%})"
+                      + (f"; robust beyond its classical pass {own:.2f} s ({own / wall:.1%})" if extra
+                         else ""),
+                      flush=True)
+        plain, rob = np.median(walls[cases[0][0]]), np.median(walls[cases[2][0]])
+        print(f"  --robust adds {rob - plain:.1f} s to the 100 Hz record's median wall time ({plain:.1f} -> "
+              f"{rob:.1f} s: {(rob - plain) / rob:.1%} of the --robust run). The replicas' WVs are computed "
+              "in a second thread while the next replica is drawn, so the robust WV's own time overlaps "
+              "the drawing and exceeds what it adds to the wall time")
 
 
 if __name__ == "__main__":

@@ -57,16 +57,19 @@ def tuning_constant(efficiency: float) -> float:
     return float(brentq(lambda c: efficiency_of(c) - efficiency, 1e-3, 40.0, xtol=1e-12))
 
 
-@numba.njit(cache=True, nogil=True)
+# reassoc and views from 0, m and 2m: the loop vectorises, as allan._oavar_sums' (whose comment
+# says why); the sums' last bits then depend on the CPU's vector width
+@numba.njit(cache=True, nogil=True, fastmath={"reassoc"})
 def _rho_sums(x, m, u, c2):
     # h(u) = mean min(u W^2, c^2) and h'(u) = mean W^2 1(u W^2 < c^2) over the coefficients
     # W = (x[t+2m] - 2 x[t+m] + x[t]) / (2m), in one pass
     n = x.size - 2 * m
     k = 1.0 / (4.0 * m * m)
     cut = c2 / (u * k)  # u W^2 < c^2 where the second difference d^2 < cut
+    a, b = x[2 * m:], x[m:]
     tot, inside = 0.0, 0.0
-    for t in range(n):  # no branch: the loop vectorises
-        d = x[t + 2 * m] - 2.0 * x[t + m] + x[t]
+    for t in range(n):
+        d = a[t] - 2.0 * b[t] + x[t]
         d2 = d * d
         tot += min(d2, cut)
         inside += d2 * (d2 < cut)
