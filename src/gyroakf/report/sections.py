@@ -385,7 +385,9 @@ def noise_model_section(comparison: list[dict], terms: list[dict], selection: li
         sel = [s for s in selection if s["axis"] == axis]
         chosen = next(s for s in sel if s["selected"])
         tol = 1e-4 * max(1.0, abs(chosen["wvic"]))  # select()'s tie: the same fit, a process more at 0
-        distinct = [s for s in sel if s["wvic"] - chosen["wvic"] > tol]
+        # a fit ranked as a smaller model (its nested model named; NaN or '' when none) is no rival
+        distinct = [s for s in sel if s["wvic"] - chosen["wvic"] > tol
+                    and not (isinstance(s.get("nested"), str) and s["nested"])]
         nxt = min(distinct, key=lambda s: s["wvic"]) if distinct else None
         margin = (f"next distinct fit {nxt['model']} by {nxt['wvic'] - chosen['wvic']:+.3g}" if nxt
                   else "no other distinct fit")
