@@ -7,7 +7,8 @@ import pytest
 
 MODULES = ["gyroakf.common.paper", "gyroakf.common.schemas", "gyroakf.io.readers",
            "gyroakf.io.calibration", "gyroakf.noise.variance", "gyroakf.noise.timeseries",
-           "gyroakf.noise.allan", "gyroakf.noise.gmwm", "gyroakf.noise.ieee952", "gyroakf.noise.wavelet",
+           "gyroakf.noise.allan", "gyroakf.noise.gmwm", "gyroakf.noise.gmwm_nested", "gyroakf.noise.ieee952",
+           "gyroakf.noise.wavelet",
            "gyroakf.noise.temperature", "gyroakf.noise.record_plan", "gyroakf.noise.records",
            "gyroakf.io.ingest", "gyroakf.io.quality",
            "gyroakf.filters.kalman", "gyroakf.filters.sage_husa", "gyroakf.filters.lowpass",
