@@ -200,12 +200,11 @@ def _whitener(wv: dict, cov: np.ndarray | None) -> np.ndarray:
 
 def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None = None,
         x0: np.ndarray | None = None) -> dict:
-    """GMWM fit of ``model`` (processes, :func:`parse_model`) to a WV (:func:`wavelet.haar_wv`).
-    ``cov`` the WV's covariance for Omega = V^-1 (None: the fast diagonal weights).
-    ``starts`` points: the guess and perturbed copies of it (normal, sd 1.5 in the transformed
-    parameters), and ``x0`` when given; from each a compiled bounded Levenberg-Marquardt
-    search with the analytic Jacobian, the least objective kept. Returns x (transformed),
-    objective, model, whitening."""
+    """GMWM fit of ``model`` (processes, :func:`parse_model`) to a WV (:func:`wavelet.haar_wv`). ``cov``
+    the WV's covariance for Omega = V^-1 (None: the fast diagonal weights). ``starts`` points: the guess
+    and perturbed copies of it (normal, sd 1.5 in the transformed parameters), and ``x0`` when given; from
+    each a compiled bounded Levenberg-Marquardt search with the analytic Jacobian, the least objective
+    kept. Returns x (transformed), objective, model, whitening."""
     model = tuple(sorted(model, key=ORDER.index))
     tau, nu = np.asarray(wv["tau"], float), np.asarray(wv["wv"], float)
     white = _whitener(wv, cov)
@@ -279,19 +278,17 @@ def describe(fitted: dict, fs_hz: float) -> str:
 
 def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4, prefer=(),
          fs_hz: float = 1.0, tie_level: float = 0.05) -> dict:
-    """Rank fits ({model: :func:`fit`}) by WVIC = objective + :func:`optimism` under V = ``cov``
-    (None: the fast weights' diagonal). Near ties, candidates whose WVIC exceeds the least by at
-    most z_(1 - tie_level) standard deviations of the difference (:func:`delta_sd`; a one-sided
-    test of the difference at ``tie_level``), are marked ``tie``: the record cannot tell them
-    apart. Of those, the ones with the most processes of
-    ``prefer`` (what another reading of the record resolves, e.g. the IEEE 952 slopes) are kept;
-    of these the least WVIC is selected, and of fits within ``tie`` (relative) of it (a process
-    collapsed to nothing) the one with fewest parameters. A fit with a vanished process whose
-    nested model is a candidate (:func:`gmwm_nested.nested_fits`, which may hand that model a
-    better fit) is ranked as that model: no tie, never selected. Returns ``best`` (the fit) and
-    ``table`` rows (model, n_params, objective, optimism, wvic, delta_wvic, delta_sd, tie,
-    values (:func:`describe` at ``fs_hz``), selected, nested (that model, or '')), sorted by
-    WVIC, and ``fits``."""
+    """Rank fits ({model: :func:`fit`}) by WVIC = objective + :func:`optimism` under V = ``cov`` (None:
+    the fast weights' diagonal). Near ties, candidates whose WVIC exceeds the least by at most z_(1 -
+    tie_level) standard deviations of the difference (:func:`delta_sd`; a one-sided test of the difference
+    at ``tie_level``), are marked ``tie``: the record cannot tell them apart. Of those, the ones with the
+    most processes of ``prefer`` (what another reading of the record resolves, e.g. the IEEE 952 slopes)
+    are kept; of these the least WVIC is selected, and of fits within ``tie`` (relative) of it (a process
+    collapsed to nothing) the one with fewest parameters. A fit with a vanished process whose nested model
+    is a candidate (:func:`gmwm_nested.nested_fits`, which may hand that model a better fit) is ranked as
+    that model: no tie, never selected. Returns ``best`` (the fit) and ``table`` rows (model, n_params,
+    objective, optimism, wvic, delta_wvic, delta_sd, tie, values (:func:`describe` at ``fs_hz``),
+    selected, nested (that model, or '')), sorted by WVIC, and ``fits``."""
     from scipy.special import ndtri
     fits, nested = gmwm_nested.nested_fits(fits, wv["tau"], wv["wv"], fast_weights(wv))
     rows = []
@@ -472,13 +469,12 @@ def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 1
 
 
 def ieee952_equivalents(rows: list[tuple[str, str, float]], fs_hz: float) -> dict:
-    """The IEEE 952 terms a fit implies (units of :data:`gyroakf.noise.ieee952.UNITS`): N from the
-    white noise (N^2 = sigma2 / fs), Q from QN (Q = sqrt(q2) / fs), K from RW (K^2 = gamma2
-    fs), R from DR (R = omega fs). A GM faster than the sampling (tau_s < 1 / fs, phi < 1/e)
-    is white at every scale the WV has: its long-run variance sigma2 (1 + phi) / (1 - phi)
-    counts as white noise in N (measured sensors' internal filters correlate neighbouring
-    samples so; the WN itself may then vanish). Other GMs have no IEEE 952 term (the Allan
-    model's B is not a GM)."""
+    """The IEEE 952 terms a fit implies (units of :data:`gyroakf.noise.ieee952.UNITS`): N from the white
+    noise (N^2 = sigma2 / fs), Q from QN (Q = sqrt(q2) / fs), K from RW (K^2 = gamma2 fs), R from DR (R =
+    omega fs). A GM faster than the sampling (tau_s < 1 / fs, phi < 1/e) is white at every scale the WV
+    has: its long-run variance sigma2 (1 + phi) / (1 - phi) counts as white noise in N (measured sensors'
+    internal filters correlate neighbouring samples so; the WN itself may then vanish). Other GMs have no
+    IEEE 952 term (the Allan model's B is not a GM)."""
     from .ieee952 import FACTOR
 
     v = {(p, k): val for p, k, val in rows}
@@ -520,26 +516,30 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
                 replicas: int = 100, weights: str = "fast", seed: int = 0, levels: int | None = None,
                 interval_kind: str = "basic", resolved=(), tie_level: float = 0.05,
                 robust_efficiency: float | None = None) -> dict:
-    """Wavelet variance and GMWM of one axis' rate samples (or of a list of records of one sensor: their
-    WVs pooled, :func:`records.pool_wv`, and every replica as many records of the same lengths): ``model``
-    a sum such as 'WN+GM+RW', or 'auto' (:func:`select` over :func:`candidates` with up to ``max_gm``
-    GMs); ``weights`` 'fast' or 'bootstrap'. Selection: the candidates are fitted with the fast weights, V
-    is the WV's covariance over max(``replicas``, 2 J) records resimulated from the model so selected
-    (``simts``' bootstrapped optimism: with the fast weights the asymptotic 2 x rank(A) assumes V =
-    Omega^-1, while the chi-square intervals behind them are 2-3 times wider than the WV's scatter, which
-    overcharges every process), and they are ranked again under it (:func:`rank` at ``tie_level``;
-    ``prefer`` = ``resolved``, the processes another reading of the record resolves); with 'bootstrap'
-    weights refitted and reselected with Omega = V^-1. Intervals from ``replicas`` parametric-bootstrap
-    records (none when 0), of ``interval_kind`` (:func:`bootstrap`), for the parameters and for the IEEE
-    952 terms they imply (from each replica's estimates). With ``robust_efficiency`` every WV, the
-    record's and the replicas', is the robust one of that efficiency (:func:`wv_of`): the robust GMWM.
+    """Wavelet variance and GMWM of one axis' rate samples (or of a list of records of one
+    sensor: their WVs pooled, :func:`records.pool_wv`, and every replica as many records of
+    the same lengths): ``model`` a sum such as
+    'WN+GM+RW', or 'auto' (:func:`select` over :func:`candidates` with up to ``max_gm``
+    GMs); ``weights`` 'fast' or 'bootstrap'. Selection: the candidates are fitted with the
+    fast weights, V is the WV's covariance over max(``replicas``, 2 J) records resimulated
+    from the model so selected (``simts``' bootstrapped optimism: with the fast weights the
+    asymptotic 2 x rank(A) assumes V = Omega^-1, while the chi-square intervals behind them are
+    2-3 times wider than the WV's scatter, which overcharges every process), and they are
+    ranked again under it (:func:`rank` at ``tie_level``; ``prefer`` = ``resolved``, the processes another
+    reading of the record resolves); with 'bootstrap' weights refitted and reselected with
+    Omega = V^-1. Intervals from ``replicas`` parametric-bootstrap records (none when 0), of
+    ``interval_kind`` (:func:`bootstrap`), for the parameters and for the IEEE 952 terms they
+    imply (from each replica's estimates). With ``robust_efficiency`` every WV, the record's
+    and the replicas', is the robust one of that efficiency (:func:`wv_of`): the robust GMWM.
 
-    Returns wv (:func:`wavelet.haar_wv`), fit, model (its name), selection (rows of :func:`rank`; the one
-    model when given), missing (:func:`missing_processes` of ``resolved``), terms (:func:`terms_rows` with
-    max_share, the largest share of the model's WV the process has at any scale: near 0, the data hold no
-    such process beside the others), ieee952 ({term: {value, lo, hi}}, :func:`ieee952_equivalents`),
-    components (each process' WV at the scales), replicas (the resimulated WVs of the weights, and of
-    several records' own intervals; None when there are neither)."""
+    Returns wv (:func:`wavelet.haar_wv`), fit, model (its name), selection (rows of
+    :func:`rank`; the one model when given), missing (:func:`missing_processes` of
+    ``resolved``), terms (:func:`terms_rows` with max_share, the
+    largest share of the model's WV the process has at any scale: near 0, the data hold no
+    such process beside the others), ieee952
+    ({term: {value, lo, hi}}, :func:`ieee952_equivalents`), components (each process' WV at
+    the scales), replicas (the resimulated WVs of the weights, and of several records' own
+    intervals; None when there are neither)."""
     y = [np.asarray(r, dtype=float) for r in y_dps] if isinstance(y_dps, list) else np.asarray(y_dps, float)
     n = tuple(r.size for r in y) if isinstance(y, list) else y.size
     wv = wv_of(y, levels, robust_efficiency)
