@@ -33,7 +33,7 @@ import numpy as np
 
 from gyroakf.common.jit import numba
 
-from . import gmwm_search, records, robust_wv, wavelet
+from . import gmwm_nested, gmwm_search, records, robust_wv, wavelet
 
 BASIC = ("WN", "QN", "RW", "DR")
 ORDER = ("WN", "QN", "GM", "RW", "DR")  # how a model's name lists its processes
@@ -200,12 +200,11 @@ def _whitener(wv: dict, cov: np.ndarray | None) -> np.ndarray:
 
 def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None = None,
         x0: np.ndarray | None = None) -> dict:
-    """GMWM fit of ``model`` (processes, :func:`parse_model`) to a WV (:func:`wavelet.haar_wv`).
-    ``cov`` the WV's covariance for Omega = V^-1 (None: the fast diagonal weights).
-    ``starts`` points: the guess and perturbed copies of it (normal, sd 1.5 in the transformed
-    parameters), and ``x0`` when given; from each a compiled bounded Levenberg-Marquardt
-    search with the analytic Jacobian, the least objective kept. Returns x (transformed),
-    objective, model, whitening."""
+    """GMWM fit of ``model`` (processes, :func:`parse_model`) to a WV (:func:`wavelet.haar_wv`). ``cov``
+    the WV's covariance for Omega = V^-1 (None: the fast diagonal weights). ``starts`` points: the guess
+    and perturbed copies of it (normal, sd 1.5 in the transformed parameters), and ``x0`` when given; from
+    each a compiled bounded Levenberg-Marquardt search with the analytic Jacobian, the least objective
+    kept. Returns x (transformed), objective, model, whitening."""
     model = tuple(sorted(model, key=ORDER.index))
     tau, nu = np.asarray(wv["tau"], float), np.asarray(wv["wv"], float)
     white = _whitener(wv, cov)
@@ -266,7 +265,7 @@ def delta_sd(first: dict, other: dict, wv: dict, cov: np.ndarray | None = None) 
 
     The same weights are assumed for both (those of ``first``)."""
     d = (_hat(first, wv) - _hat({**other, "white": first["white"]}, wv)) @ _whitened_cov(first, wv, cov)
-    return float(np.sqrt(2.0 * np.trace(d @ d)))
+    return float(np.sqrt(max(2.0 * np.trace(d @ d), 0.0)))  # >= 0 but for rounding, near P_first = P_other
 
 
 def describe(fitted: dict, fs_hz: float) -> str:
@@ -279,29 +278,30 @@ def describe(fitted: dict, fs_hz: float) -> str:
 
 def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4, prefer=(),
          fs_hz: float = 1.0, tie_level: float = 0.05) -> dict:
-    """Rank fits ({model: :func:`fit`}) by WVIC = objective + :func:`optimism` under V = ``cov``
-    (None: the fast weights' diagonal). Near ties, candidates whose WVIC exceeds the least by at
-    most z_(1 - tie_level) standard deviations of the difference (:func:`delta_sd`; a one-sided
-    test of the difference at ``tie_level``), are marked ``tie``: the record cannot tell them
-    apart. Of those, the ones with the most processes of
-    ``prefer`` (what another reading of the record resolves, e.g. the IEEE 952 slopes) are kept;
-    of these the least WVIC is selected, and of fits within ``tie`` (relative) of it (a process
-    collapsed to nothing) the one with fewest parameters. Returns ``best`` (the fit) and
-    ``table`` rows (model, n_params, objective, optimism, wvic, delta_wvic, delta_sd, tie,
-    values (:func:`describe` at ``fs_hz``), selected), sorted by WVIC, and ``fits``."""
+    """Rank fits ({model: :func:`fit`}) by WVIC = objective + :func:`optimism` under V = ``cov`` (None:
+    the fast weights' diagonal). Near ties, candidates whose WVIC exceeds the least by at most z_(1 -
+    tie_level) standard deviations of the difference (:func:`delta_sd`; a one-sided test of the difference
+    at ``tie_level``), are marked ``tie``: the record cannot tell them apart. Of those, the ones with the
+    most processes of ``prefer`` (what another reading of the record resolves, e.g. the IEEE 952 slopes)
+    are kept; of these the least WVIC is selected, and of fits within ``tie`` (relative) of it (a process
+    collapsed to nothing) the one with fewest parameters. A fit with a vanished process whose nested model
+    is a candidate (:func:`gmwm_nested.nested_fits`, which may hand that model a better fit) is ranked as
+    that model: no tie, never selected. Returns ``best`` (the fit) and ``table`` rows (model, n_params,
+    objective, optimism, wvic, delta_wvic, delta_sd, tie, values (:func:`describe` at ``fs_hz``),
+    selected, nested (that model, or '')), sorted by WVIC, and ``fits``."""
+    from scipy.special import ndtri
+    fits, nested = gmwm_nested.nested_fits(fits, wv["tau"], wv["wv"], fast_weights(wv))
     rows = []
     for m, f in fits.items():
         pen = optimism(f, wv, cov)
         rows.append({"model": model_name(m), "n_params": int(f["x"].size), "objective": f["objective"],
                      "optimism": pen, "wvic": f["objective"] + pen, "fit": f})
-    from scipy.special import ndtri
-
     rows.sort(key=lambda r: r["wvic"])
-    first, z = rows[0], float(ndtri(1.0 - tie_level))
+    first, z = next(r for r in rows if r["fit"]["model"] not in nested), float(ndtri(1.0 - tie_level))
     for r in rows:
         r["delta_wvic"] = r["wvic"] - first["wvic"]
         r["delta_sd"] = delta_sd(first["fit"], r["fit"], wv, cov) if r is not first else 0.0
-        r["tie"] = r["delta_wvic"] <= z * r["delta_sd"]
+        r["tie"] = r["delta_wvic"] <= z * r["delta_sd"] and r["fit"]["model"] not in nested
     near = [r for r in rows if r["tie"]]
     most = max(sum(p in r["fit"]["model"] for p in set(prefer)) for r in near)
     near = [r for r in near if sum(p in r["fit"]["model"] for p in set(prefer)) == most]
@@ -317,7 +317,8 @@ def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4,
     table = []
     for r in rows:
         f = r.pop("fit")
-        table.append({**r, "values": describe(f, fs_hz), "selected": r is chosen})
+        table.append({**r, "values": describe(f, fs_hz), "selected": r is chosen,
+                      "nested": model_name(nested[f["model"]]) if f["model"] in nested else ""})
     return {"best": fits[parse_model(chosen["model"])], "table": table, "fits": fits}
 
 
@@ -338,7 +339,7 @@ def missing_processes(sel: dict, wanted) -> list[dict]:
     for p in dict.fromkeys(wanted):
         if p in best:
             continue
-        row = next((r for r in sel["table"] if p in parse_model(r["model"])), None)
+        row = next((r for r in sel["table"] if p in parse_model(r["model"]) and not r["nested"]), None)
         out.append({"process": p, "model": row and row["model"],
                     "delta_wvic": row and row["delta_wvic"], "delta_sd": row and row["delta_sd"],
                     "values": row and row["values"]})
@@ -411,11 +412,11 @@ def wv_of(y: np.ndarray | list, levels: int | None = None, efficiency: float | N
 
 def replicate_wv(model, x, n: int, levels: int, fs_hz: float, replicas: int, seed: int,
                  efficiency: float | None = None):
-    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV
-    dicts. ``n`` a tuple of record lengths: each replica is that many independent records,
-    their WVs pooled (:func:`records.pool_wv`). The records are drawn in order from one stream;
-    with one record a replica, each one's WV is computed in a second thread while the next is
-    drawn (numpy's generator and the compiled WV release the GIL), into two buffers in turn."""
+    """The WV (:func:`wv_of`) of ``replicas`` records resimulated from the model: list of WV dicts. ``n``
+    a tuple of record lengths: each replica is that many independent records, their WVs pooled
+    (:func:`records.pool_wv`). The records are drawn in order from one stream; with one record a replica,
+    each one's WV is computed in a second thread while the next is drawn (numpy's generator and the
+    compiled WV release the GIL), into two buffers in turn."""
     from concurrent.futures import ThreadPoolExecutor
 
     rng = np.random.default_rng(seed)
@@ -446,16 +447,15 @@ def wv_covariance(replicated: list[dict]) -> np.ndarray:
 def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 100, seed: int = 0,
               level: float = 0.95, cov: np.ndarray | None = None, starts: int = 6,
               kind: str = "basic", efficiency: float | None = None, replicated: list | None = None) -> dict:
-    """Parametric bootstrap of a fit: ``replicas`` records of n samples from the fitted model,
-    each refitted as the data were (the same weights and ``starts``, and the estimate as one
-    more start). Intervals at ``level`` from the estimates' (1 -+ level) / 2 quantiles q_lo,
-    q_hi: ``kind="percentile"`` [q_lo, q_hi]; ``"basic"`` reflected about the estimate on a
-    log scale, [v^2 / q_hi, v^2 / q_lo] (every parameter is positive), which corrects the
-    estimator's bias where the percentile interval inherits it. Returns ``intervals``
-    {(process, parameter): (lo, hi)}, ``estimates`` (replicas x parameters) and ``replicas``
-    (the replicated WVs; robust ones with an ``efficiency``, :func:`wv_of`). ``replicated``:
-    the WVs of at least ``replicas`` records already resimulated from this fit, to refit
-    instead of simulating new ones."""
+    """Parametric bootstrap of a fit: ``replicas`` records of n samples from the fitted model, each
+    refitted as the data were (the same weights and ``starts``, and the estimate as one more start).
+    Intervals at ``level`` from the estimates' (1 -+ level) / 2 quantiles q_lo, q_hi:
+    ``kind="percentile"`` [q_lo, q_hi]; ``"basic"`` reflected about the estimate on a log scale, [v^2 /
+    q_hi, v^2 / q_lo] (every parameter is positive), which corrects the estimator's bias where the
+    percentile interval inherits it. Returns ``intervals`` {(process, parameter): (lo, hi)}, ``estimates``
+    (replicas x parameters) and ``replicas`` (the replicated WVs; robust ones with an ``efficiency``,
+    :func:`wv_of`). ``replicated``: the WVs of at least ``replicas`` records already resimulated from this
+    fit, to refit instead of simulating new ones."""
     if kind not in ("basic", "percentile"):
         raise ValueError(f"interval kind must be 'basic' or 'percentile', not '{kind}'")
     model, x = fitted["model"], fitted["x"]
@@ -469,13 +469,12 @@ def bootstrap(fitted: dict, n: int, fs_hz: float, levels: int, replicas: int = 1
 
 
 def ieee952_equivalents(rows: list[tuple[str, str, float]], fs_hz: float) -> dict:
-    """The IEEE 952 terms a fit implies (units of :data:`gyroakf.noise.ieee952.UNITS`): N from the
-    white noise (N^2 = sigma2 / fs), Q from QN (Q = sqrt(q2) / fs), K from RW (K^2 = gamma2
-    fs), R from DR (R = omega fs). A GM faster than the sampling (tau_s < 1 / fs, phi < 1/e)
-    is white at every scale the WV has: its long-run variance sigma2 (1 + phi) / (1 - phi)
-    counts as white noise in N (measured sensors' internal filters correlate neighbouring
-    samples so; the WN itself may then vanish). Other GMs have no IEEE 952 term (the Allan
-    model's B is not a GM)."""
+    """The IEEE 952 terms a fit implies (units of :data:`gyroakf.noise.ieee952.UNITS`): N from the white
+    noise (N^2 = sigma2 / fs), Q from QN (Q = sqrt(q2) / fs), K from RW (K^2 = gamma2 fs), R from DR (R =
+    omega fs). A GM faster than the sampling (tau_s < 1 / fs, phi < 1/e) is white at every scale the WV
+    has: its long-run variance sigma2 (1 + phi) / (1 - phi) counts as white noise in N (measured sensors'
+    internal filters correlate neighbouring samples so; the WN itself may then vanish). Other GMs have no
+    IEEE 952 term (the Allan model's B is not a GM)."""
     from .ieee952 import FACTOR
 
     v = {(p, k): val for p, k, val in rows}
@@ -554,7 +553,8 @@ def series_gmwm(y_dps: np.ndarray, fs_hz: float, model: str = "auto", max_gm: in
         # V under the best candidate holding what the record shows to either reading: the
         # optimism and the ties' noise are then those of a model that has the resolved
         # processes (a drift, deterministic, would give a random walk's scales no scatter)
-        name = next((r["model"] for r in sel["table"] if set(resolved) <= set(parse_model(r["model"]))),
+        name = next((r["model"] for r in sel["table"]
+                     if set(resolved) <= set(parse_model(r["model"])) and not r["nested"]),
                     model_name(sel["best"]["model"]))
         first = sel["fits"][parse_model(name)]
         v_reps = replicate_wv(first["model"], first["x"], n, levels, fs_hz,
