@@ -97,15 +97,17 @@ def install_compile(tree: Path, env: dict, cores: int) -> tuple[float, float] | 
     if not (tree / "src/gyroakf/cli/compile.py").exists():
         return None
     t0, c0 = time.perf_counter(), cpu_children()
-    subprocess.run([sys.executable, "-m", "gyroakf", "compile", "--processes", str(cores)],
-                   cwd=tree, env=env, capture_output=True, text=True, check=True)
+    p = subprocess.run([sys.executable, "-m", "gyroakf", "compile", "--processes", str(cores)],
+                       cwd=tree, env=env, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"gyroakf compile failed in {tree}:\n{p.stderr[-3000:]}")
     return time.perf_counter() - t0, cpu_children() - c0
 
 
 def cached_kernels(env: dict) -> int:
-    """How many compiled kernels numba's cache holds (index files), to tell whether a run
-    compiled any."""
-    return sum(1 for _ in Path(env["NUMBA_CACHE_DIR"]).rglob("*.nbi"))
+    """How many compiled kernels numba's cache holds (a file each signature's machine code:
+    a function's index file lists all of them), to tell whether a run compiled any."""
+    return sum(1 for _ in Path(env["NUMBA_CACHE_DIR"]).rglob("*.nbc"))
 
 
 def paired_runs(copies: dict[str, Path], extra: list[str]) -> dict[str, tuple[float, float]]:

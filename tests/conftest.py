@@ -63,7 +63,7 @@ def pytest_configure(config):
     wf = shared / "wf" if getattr(config.option, "numprocesses", None) else base / "tiny-wf"
     shared.mkdir()
     code = f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); import conftest; " \
-           f"conftest.run_tiny({str(wf)!r}, {str(shared)!r})"
+           f"conftest.watch_tiny({str(wf)!r}, {str(shared)!r})"
     log = open(shared / "run.log", "w")
     config._tiny_run = subprocess.Popen([sys.executable, "-c", code], stdout=log, stderr=subprocess.STDOUT,
                                         start_new_session=True)
@@ -77,6 +77,18 @@ def pytest_unconfigure(config):
     if p is not None and p.poll() is None:
         os.killpg(p.pid, 15)
         p.wait()
+
+
+def watch_tiny(wf: str, shared: str) -> None:
+    """:func:`run_tiny` in a child process of its own; when it ends without a marker (killed,
+    out of memory, a crash of the interpreter) wf.failed says how, so that no test waits
+    for a run that is gone."""
+    code = f"import sys; sys.path.insert(0, {str(Path(__file__).parent)!r}); import conftest; " \
+           f"conftest.run_tiny({wf!r}, {shared!r})"
+    rc = subprocess.run([sys.executable, "-c", code]).returncode
+    done, failed = Path(shared, "wf.done"), Path(shared, "wf.failed")
+    if not (done.exists() or failed.exists()):
+        failed.write_text(f"the run's process ended with status {rc} and no result: {shared}/run.log")
 
 
 def run_tiny(wf: str, shared: str) -> None:

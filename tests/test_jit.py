@@ -123,6 +123,6 @@ def test_after_compile_a_stage_loads_every_kernel(tmp_path):
     out = subprocess.run([sys.executable, "-m", "gyroakf", "compile", "--state-sizes", "3",
                           "--processes", "2"], env=env, capture_output=True, text=True, timeout=900)
     assert out.returncode == 0, out.stderr
-    assert "compiled or loaded 11 kernels" in out.stdout, out.stdout
+    assert "compiled or loaded the kernels of 11 entry points" in out.stdout, out.stdout
     job = subprocess.run([sys.executable, "-c", JOB], env=env, capture_output=True, text=True, check=True)
     assert tuple(map(int, job.stdout.split())) == (0, KERNELS)

@@ -13,7 +13,7 @@ def imu_record_names(ds):
     where one file gives several."""
     logs = [LOGS[ds][i] for i in imu_logs(ds)]
     files = [log["file"] for log in logs]
-    return [f if files.count(f) == 1 else f"{f}[{log['t_start_s'] or 0:g}-{log['t_end_s'] or 'end'}s]"
+    return [f if files.count(f) == 1 else f"{f}[{log['t_start_s'] or 0:g}-{'end' if log['t_end_s'] is None else format(log['t_end_s'], 'g')}s]"
             for f, log in zip(files, logs)]
 
 

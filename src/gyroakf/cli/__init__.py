@@ -15,8 +15,8 @@ characterize
     temperature_reader, read_temperature, thermal_stage, print_compensation, read_records,
     check_output_dir, run
 compile
-    ``gyroakf compile``: every compiled kernel into numba's cache before first use, in
-    parallel processes.
+    ``gyroakf compile``: the compiled kernels every run needs into numba's cache before
+    first use, in parallel processes.
     Public: state_sizes, add_parser, run
 filter
     ``gyroakf filter``: the KF and A-KF of a pipeline run's calibrated models applied to a

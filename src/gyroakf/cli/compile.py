@@ -1,7 +1,8 @@
-"""``gyroakf compile``: every compiled kernel into numba's cache before first use, in parallel
-processes (:func:`gyroakf.experiments.kernels.compile_kernels`). ``make`` runs it when it
-installs; after an edit of the package's numerical code the cache of the new source is
-empty again, and each kernel compiles on first use (or run this again)."""
+"""``gyroakf compile``: the compiled kernels every run needs into numba's cache before first
+use, in parallel processes (:func:`gyroakf.experiments.kernels.compile_kernels`); the
+companion filters of other state sizes than those named compile on first use. ``make``
+runs it when it installs; after an edit of the package's numerical code the cache of the
+new source is empty again, and each kernel compiles on first use (or run this again)."""
 
 from __future__ import annotations
 
@@ -45,7 +46,8 @@ def add_parser(sub, formatter) -> argparse.ArgumentParser:
                    help="state sizes p + d of the ARIMA(p, d, 0) filters to compile for: 4, 1-11 or 4,11 "
                    "(default: the paper's model's)")
     c.add_argument("--processes", type=int, default=os.cpu_count() or 1,
-                   help="processes compiling at once (they share the work)")
+                   help="processes compiling at once (they share the work; no more are started "
+                   "than there are kernels to compile)")
     return c
 
 
@@ -53,13 +55,17 @@ def run(a) -> None:
     sizes = state_sizes(a.state_sizes)
     if a.processes < 1:
         raise DataError(f"--processes {a.processes}: at least 1")
+    from gyroakf.common import jit
+    from gyroakf.experiments import kernels
+
+    units = 1 + sum(1 if f.__name__ in jit._ANY_SIZE else len(sizes) for f in kernels.ENTRY_POINTS)
+    processes = min(a.processes, units)  # a unit compiles under one lock: more would only wait
     t0 = time.perf_counter()
     # spawn: each worker a fresh interpreter (numba's compiler state is not shared by fork)
-    with ProcessPoolExecutor(a.processes, mp_context=get_context("spawn")) as pool:
-        names = list(pool.map(_compile, [(sizes, w) for w in range(a.processes)]))[0]
-    print(f"compiled or loaded {len(names)} kernels (state sizes {a.state_sizes}) in "
-          f"{time.perf_counter() - t0:.1f} s with {a.processes} processes: "
-          f"{os.environ['NUMBA_CACHE_DIR']}")
+    with ProcessPoolExecutor(processes, mp_context=get_context("spawn")) as pool:
+        names = list(pool.map(_compile, [(sizes, w) for w in range(processes)]))[0]
+    print(f"compiled or loaded the kernels of {len(names)} entry points (state sizes {a.state_sizes}) "
+          f"in {time.perf_counter() - t0:.1f} s with {processes} processes: {os.environ['NUMBA_CACHE_DIR']}")
 
 
 def _compile(job) -> list[str]:

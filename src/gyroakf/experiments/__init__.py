@@ -35,7 +35,7 @@ dynamic_allan
     Public: series_dynamic, by_record, tested, dynamic_table, stationarity_table, stationary_part, notes,
     outputs
 kernels
-    Every compiled kernel of the package compiled (or loaded) into numba's cache ahead of
+    The compiled kernels every run needs compiled (or loaded) into numba's cache ahead of
     use, as ``gyroakf compile`` and ``make``'s install step run it.
     Public: compile_kernels
 metrics

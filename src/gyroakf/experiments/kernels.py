@@ -1,7 +1,7 @@
-"""Every compiled kernel of the package compiled (or loaded) into numba's cache ahead of use:
+"""The compiled kernels every run needs compiled (or loaded) into numba's cache ahead of use:
 what ``gyroakf compile`` and ``make``'s install step run, so that a first pipeline run, the
-test suite and ``gyroakf characterize`` load machine code instead of compiling it (the
-benchmarks page gives the figures).
+test suite and ``gyroakf characterize`` load machine code instead of compiling it, but for the
+companion filters of state sizes not named (the benchmarks page gives the figures).
 
 The companion-form filters have one kernel per state size, the ARIMA(p, d, 0) model's p + d;
 the stages' other kernels serve every size. Several processes given the same sizes share the
@@ -27,8 +27,9 @@ ENTRY_POINTS = (allan.oadev, wavelet.gm_wv, lowpass.first_order_lowpass, sage_hu
 def compile_kernels(state_sizes, worker: int = 0) -> list[str]:
     """Compile (or load) every entry point for ``state_sizes`` and the IMU stage's own
     kernels (:func:`gyroakf.experiments.characterize.warm_up`). Worker 0 starts with the IMU
-    stage's, the largest single part; other workers take the entry points in reverse order,
-    so that workers started together begin on different kernels. Returns the names of what
+    stage's, the largest single part; odd-numbered workers take the entry points in reverse
+    order, so that workers started together begin on different kernels, and every worker
+    but 0 ends with the IMU stage's (loading what worker 0 compiled). Returns the names of what
     was compiled or loaded, in the order of ``ENTRY_POINTS`` (``kf_and_akf-m4`` for a kernel
     per state size), then ``imu_noise``."""
     order = ENTRY_POINTS if worker % 2 == 0 else ENTRY_POINTS[::-1]

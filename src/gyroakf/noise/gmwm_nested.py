@@ -7,11 +7,17 @@ standard error s_j at every scale j::
 
     nu_k,j(theta_hat) < factor s_j   for every j
 
-Removing it then moves every whitened residual (nu_hat_j - nu_j(theta)) / s_j by less than
-``factor``, so the objective by less than 2 factor sqrt(J Q) + factor^2 J (Q the objective,
-J the scales): 0.02 for Q = 5 on 19 scales, against criterion differences whose noise
-(:func:`gyroakf.noise.gmwm.delta_sd`) is of order one; and no record can tell a process of a
-thousandth of the WV's standard error from none. A search drives a process the data do not
+and the fit without it is as close to the WV, under the fit's own weights W = L L', as the
+fit itself, to :data:`OBJECTIVE_TOL`::
+
+    |L' (nu_hat - nu(theta_hat without k))|^2 - Q  <=  0.05      (Q the fit's objective)
+
+With the diagonal weights (L' = diag(1/s)) the first implies the second: every whitened
+residual moves by less than ``factor``, so the objective by less than 2 factor sqrt(J Q) +
+factor^2 J (J the scales), 0.02 for Q = 5 on 19 scales. A full weighting (the bootstrapped
+V) mixes the scales and can move it more, so the objective is tested itself. Criterion
+differences' noise (:func:`gyroakf.noise.gmwm.delta_sd`) is of order one, and no record can
+tell such a process from none. A search drives a process the data do not
 hold to its bound, 40 e-folds under its start (4e-18 of it), far below that line; which of
 a vanished fit and the smaller model's own fit then wins the ranking is a numerical accident
 (their objectives equal to 1e-15, or the smaller model's search stuck in a worse minimum).
@@ -24,6 +30,10 @@ import numpy as np
 from . import gmwm_search
 
 VANISHED = 1e-3  # a process' WV below this many standard errors of the WV at every scale
+# ... and the fit without it as close to the WV under the fit's own weights (any weighting,
+# the bootstrapped V too): its objective larger by at most this (criterion differences'
+# noise is of order one)
+OBJECTIVE_TOL = 0.05
 
 
 def vanished(comps: np.ndarray, se: np.ndarray, factor: float = VANISHED) -> np.ndarray:
@@ -60,7 +70,8 @@ def nested_fits(fits: dict, tau, nu, se, factor: float = VANISHED) -> tuple[dict
     the vanished processes) when the restriction's objective is lower than the model's own
     fit's (the smaller model's search stopped in a worse minimum); repeated until no fit
     improves. Returns (fits, nested): the fits so replaced, and {model: nested model} for each
-    candidate that is in effect a smaller candidate (it is then no rival in the ranking). A
+    candidate that is in effect a smaller candidate (its restriction's objective within
+    :data:`OBJECTIVE_TOL` of its own: it is then no rival in the ranking). A
     fit whose nested model is not a candidate (e.g. white noise vanished where every
     candidate has it) is kept as it is."""
     tau, nu, se = (np.asarray(v, float) for v in (tau, nu, se))
@@ -76,6 +87,6 @@ def nested_fits(fits: dict, tau, nu, se, factor: float = VANISHED) -> tuple[dict
     nested = {}
     for m, f in out.items():
         got = _restriction(f, tau, nu, se, factor)
-        if got and got[0] in out:
+        if got and got[0] in out and got[2] - f["objective"] <= OBJECTIVE_TOL:
             nested[m] = got[0]
     return out, nested
