@@ -280,3 +280,13 @@ def test_records_summary_and_report_say_how_many_were_pooled_and_whether_they_ag
     log = {"id": "long_0", "kind": "long", "rate_dps": 0.0, "records": ["long_0", "long_1"]}
     text = sections.noise_model_section([], [], [], {}, log)[3]
     assert text.startswith("The IMU stage's logs (the 2 long logs at 0 deg/s, `long_0`, `long_1`, pooled")
+
+
+def test_a_constant_record_among_several_is_named_by_its_place():
+    from gyroakf.experiments import characterize
+
+    live = 0.1 * np.random.default_rng(3).standard_normal(5000)
+    with pytest.raises(ValueError, match=r"^record 2 of 2: axis z is constant \(0\.5 deg/s in all 5000"):
+        characterize.characterize({"z": [live, np.full(5000, 0.5)]}, 100.0, {"bootstrap_replicas": 0})
+    with pytest.raises(ValueError, match=r"^record 1 of 2: accelerometer axis constant"):
+        characterize.accel_noise([np.full(5000, 9.8), 9.8 + live], 100.0, {"bootstrap_replicas": 0})

@@ -75,10 +75,12 @@ def characterize(rates_dps: dict[str, np.ndarray], fs_hz: float, cfg: dict | Non
     (0.6, 'deg/sqrt(h)')
     """
     for axis, ys in rates_dps.items():
-        for y in records.as_records(ys):  # each record of one sensor
+        recs = records.as_records(ys)
+        for k, y in enumerate(recs):  # each record of one sensor
             if not np.ptp(y) > 0:
-                raise ValueError(f"axis {axis} is constant ({y[0]:g} deg/s in all {y.size} samples): "
-                             "no noise to characterise; is the gyro column right?")
+                which = f"record {k + 1} of {len(recs)}: " if len(recs) > 1 else ""
+                raise ValueError(f"{which}axis {axis} is constant ({y[0]:g} deg/s in all {y.size} samples): "
+                                 "no noise to characterise; is the gyro column right?")
     return {axis: series_noise(y, fs_hz, cfg) for axis, y in rates_dps.items()}
 
 
@@ -88,9 +90,10 @@ def accel_noise(y_ms2: np.ndarray, fs_hz: float, cfg: dict | None = None) -> dic
     m/s^2/sqrt(Hz), B in m/s^2 and micro-g, K in m/s^3/sqrt(Hz)). Gravity on the axis is a
     constant and changes nothing. ValueError for a constant axis."""
     ys = records.as_records(y_ms2)
-    for y in ys:
+    for k, y in enumerate(ys):
         if not np.ptp(y) > 0:
-            raise ValueError(f"accelerometer axis constant ({y[0]:g} m/s^2 in all {y.size} samples): "
+            which = f"record {k + 1} of {len(ys)}: " if len(ys) > 1 else ""
+            raise ValueError(f"{which}accelerometer axis constant ({y[0]:g} m/s^2 in all {y.size} samples): "
                              "no noise to characterise; is the accelerometer column right?")
     r = sensors.rename_arrays(series_noise(ys, fs_hz, cfg), "accel")
     return {**r, "ieee952": sensors.relabel(r["ieee952"], "accel"),
