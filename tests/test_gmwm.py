@@ -191,3 +191,8 @@ def test_a_fit_whose_process_vanished_is_ranked_as_the_smaller_model():
     assert nested[("WN", "QN", "RW")] == ("WN", "RW")
     assert got["WN", "RW"]["objective"] == pytest.approx(fits["WN", "QN", "RW"]["objective"], abs=0.05)
     assert got["WN", "RW"]["x"] == pytest.approx(fits["WN", "QN", "RW"]["x"][[0, 2]])
+    # ... and with a refit, the search goes on from the restriction: never a worse objective
+    searched, _ = gmwm_nested.nested_fits(bad, wv["tau"], wv["wv"], gmwm.fast_weights(wv),
+                                          refit=lambda m, x: gmwm.fit(wv, m, 1, 0, x0=x))
+    assert searched["WN", "RW"]["objective"] <= got["WN", "RW"]["objective"] + 1e-9
+    assert searched["WN", "RW"]["objective"] == pytest.approx(fits["WN", "RW"]["objective"], abs=1e-6)

@@ -285,12 +285,13 @@ def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4,
     most processes of ``prefer`` (what another reading of the record resolves, e.g. the IEEE 952 slopes)
     are kept; of these the least WVIC is selected, and of fits within ``tie`` (relative) of it (a process
     collapsed to nothing) the one with fewest parameters. A fit with a vanished process whose nested model
-    is a candidate (:func:`gmwm_nested.nested_fits`, which may hand that model a better fit) is ranked as
-    that model: no tie, never selected. Returns ``best`` (the fit) and ``table`` rows (model, n_params,
-    objective, optimism, wvic, delta_wvic, delta_sd, tie, values (:func:`describe` at ``fs_hz``),
-    selected, nested (that model, or '')), sorted by WVIC, and ``fits``."""
+    is a candidate (:func:`gmwm_nested.nested_fits`: it may hand that model a better fit, searched on from
+    the restriction) is ranked as that model: no tie, never selected. Returns ``best`` (the fit), ``table``
+    rows (model, n_params, objective, optimism, wvic, delta_wvic, delta_sd, tie, values (:func:`describe`
+    at ``fs_hz``), selected, nested (that model, or '')) by WVIC, and ``fits``."""
     from scipy.special import ndtri
-    fits, nested = gmwm_nested.nested_fits(fits, wv["tau"], wv["wv"], fast_weights(wv))
+    fits, nested = gmwm_nested.nested_fits(fits, wv["tau"], wv["wv"], fast_weights(wv),
+                                           refit=lambda m, x: fit(wv, m, 1, 0, cov, x0=x))
     rows = []
     for m, f in fits.items():
         pen = optimism(f, wv, cov)
@@ -331,9 +332,8 @@ def select(wv: dict, models=None, starts: int = 6, seed: int = 0, cov: np.ndarra
 
 
 def missing_processes(sel: dict, wanted) -> list[dict]:
-    """For each process of ``wanted`` the selected model lacks: the best-ranked candidate that
-    has it (process, model, delta_wvic, delta_sd, values) -- or None as model when no
-    candidate has it."""
+    """For each process of ``wanted`` the selected model lacks: the best-ranked candidate that has it
+    (process, model, delta_wvic, delta_sd, values) -- or None as model when no candidate has it."""
     best = sel["best"]["model"]
     out = []
     for p in dict.fromkeys(wanted):
