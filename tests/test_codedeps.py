@@ -184,8 +184,11 @@ def test_compiled_code_follows_an_edit_of_an_inlined_function(tmp_path):
     ll_q, ll_2q = run_loglik(tmp_path / "src")
     steps = tmp_path / "src/gyroakf/filters/steps.py"
     text = steps.read_text()
-    assert text.count("    p00 = q\n") == 1
-    steps.write_text(text.replace("    p00 = q\n", "    p00 = 2.0 * q\n"))
+    head, body = text.split("\ndef predict_step(", 1)
+    body, rest = body.split("\ndef ", 1)  # predict_step alone (the register steps have a p00 = q too)
+    assert body.count("    p00 = q\n") == 1
+    steps.write_text(head + "\ndef predict_step(" + body.replace("    p00 = q\n", "    p00 = 2.0 * q\n")
+                     + "\ndef " + rest)
     assert run_loglik(tmp_path / "src")[0] == ll_2q != ll_q
 
 
