@@ -1,6 +1,7 @@
 import fcntl
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -75,7 +76,7 @@ def pytest_unconfigure(config):
     """A session that ends before the tiny run does (-x, Ctrl-C) stops it."""
     p = getattr(config, "_tiny_run", None)
     if p is not None and p.poll() is None:
-        os.killpg(p.pid, 15)
+        os.killpg(p.pid, signal.SIGTERM)
         p.wait()
 
 

@@ -184,15 +184,14 @@ def test_a_fit_whose_process_vanished_is_ranked_as_the_smaller_model():
     row = {r["model"]: r for r in sel["table"]}
     assert row["WN+QN+RW"]["nested"] == "WN+RW" and not row["WN+QN+RW"]["tie"]
     assert gmwm.model_name(sel["best"]["model"]) == "WN+RW" and row["WN+RW"]["nested"] == ""
-    # the smaller model's own search stuck in a worse minimum gets the restriction
+    # the smaller model's own search stuck in a worse minimum gets the restriction, searched on
+    # from: the WN and RW of the larger fit, never a worse objective, and that model's own optimum
     bad = {**fits, ("WN", "RW"): {**fits["WN", "RW"], "x": fits["WN", "RW"]["x"] + [0.0, 3.0],
                                   "objective": np.inf}}
-    got, nested = gmwm_nested.nested_fits(bad, wv["tau"], wv["wv"], gmwm.fast_weights(wv))
+    starts = []
+    got, nested = gmwm_nested.nested_fits(bad, wv["tau"], wv["wv"], gmwm.fast_weights(wv),
+                                          lambda m, x: starts.append(x) or gmwm.fit(wv, m, 1, 0, x0=x))
     assert nested[("WN", "QN", "RW")] == ("WN", "RW")
-    assert got["WN", "RW"]["objective"] == pytest.approx(fits["WN", "QN", "RW"]["objective"], abs=0.05)
-    assert got["WN", "RW"]["x"] == pytest.approx(fits["WN", "QN", "RW"]["x"][[0, 2]])
-    # ... and with a refit, the search goes on from the restriction: never a worse objective
-    searched, _ = gmwm_nested.nested_fits(bad, wv["tau"], wv["wv"], gmwm.fast_weights(wv),
-                                          refit=lambda m, x: gmwm.fit(wv, m, 1, 0, x0=x))
-    assert searched["WN", "RW"]["objective"] <= got["WN", "RW"]["objective"] + 1e-9
-    assert searched["WN", "RW"]["objective"] == pytest.approx(fits["WN", "RW"]["objective"], abs=1e-6)
+    assert starts[0] == pytest.approx(fits["WN", "QN", "RW"]["x"][[0, 2]])
+    assert got["WN", "RW"]["objective"] <= fits["WN", "QN", "RW"]["objective"] + 0.05
+    assert got["WN", "RW"]["objective"] == pytest.approx(fits["WN", "RW"]["objective"], abs=1e-6)

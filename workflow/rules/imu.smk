@@ -53,7 +53,7 @@ rule imu_noise:
         sources=lambda wc: [raw_path(wc.ds, i) for i in imu_logs(wc.ds)],  # the user's files, for messages
         records=lambda wc: imu_record_names(wc.ds),
         # long logs at another commanded rate: another condition, not pooled (said in the log)
-        not_pooled=lambda wc: [raw_path(wc.ds, i) for i in log_ids(wc.ds, "long") if i not in imu_logs(wc.ds)],
+        not_pooled=lambda wc: [raw_path(wc.ds, i) for i in sorted(set(log_ids(wc.ds, "long")) - set(imu_logs(wc.ds)))],
         manifest=lambda wc: MANIFESTS[wc.ds]["manifest_path"],
     threads: 1
     priority: PRIORITY["analyses"]

@@ -12,12 +12,13 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 
+from gyroakf.common import paper
 from gyroakf.common.errors import DataError
 
-# The paper's ARIMA(3, 1, 0) (Eq. 10), which every pipeline run filters with: its size is known
+# The paper's ARIMA(3, 1, 0) (Eq. 10, p + d = 4), which every pipeline run filters with: its size is known
 # before any data are. A fitted model's size is the data's (p up to max_ar_order, plus d),
 # compiled on first use, about 3 s of CPU a size; name the sizes to compile more ahead.
-DEFAULT_STATE_SIZES = "4"
+DEFAULT_STATE_SIZES = str(paper.AR.size + paper.D)
 
 
 def state_sizes(text: str) -> list[int]:

@@ -291,7 +291,7 @@ def rank(fits: dict, wv: dict, cov: np.ndarray | None = None, tie: float = 1e-4,
     at ``fs_hz``), selected, nested (that model, or '')) by WVIC, and ``fits``."""
     from scipy.special import ndtri
     fits, nested = gmwm_nested.nested_fits(fits, wv["tau"], wv["wv"], fast_weights(wv),
-                                           refit=lambda m, x: fit(wv, m, 1, 0, cov, x0=x))
+                                           lambda m, x: fit(wv, m, 1, 0, cov, x0=x))
     rows = []
     for m, f in fits.items():
         pen = optimism(f, wv, cov)

@@ -63,14 +63,14 @@ def _restriction(fitted: dict, tau: np.ndarray, nu: np.ndarray, se: np.ndarray, 
     return tuple(p for p, g in zip(model, gone) if not g), fitted["x"][keep], float(r @ r)
 
 
-def nested_fits(fits: dict, tau, nu, se, factor: float = VANISHED, refit=None) -> tuple[dict, dict]:
+def nested_fits(fits: dict, tau, nu, se, refit, factor: float = VANISHED) -> tuple[dict, dict]:
     """The fits of a selection ({model: fit}, one weighting) with vanished processes
     (:func:`vanished`, ``se`` the WV's standard errors) read as their nested models. A fit
-    whose nested model is a candidate too hands that model its restriction (the fit without
-    the vanished processes) when the restriction's objective is lower than the model's own
-    fit's (the smaller model's search stopped in a worse minimum), or with ``refit(model, x0)``
-    (a fit of that model searched on from x0) the fit from there, which is that model's own
-    optimum near it; repeated until no fit improves. Returns (fits, nested): the fits so
+    whose nested model is a candidate too hands that model ``refit(model, x0)`` (its fit
+    searched on from x0) from its restriction (the fit without the vanished processes) when
+    the restriction's objective is lower than the model's own fit's (the smaller model's
+    search stopped in a worse minimum): that model's own optimum near it, never worse than the
+    restriction; repeated until no fit improves. Returns (fits, nested): the fits so
     replaced, and {model: nested model} for each candidate that is in effect a smaller
     candidate (its restriction's objective within :data:`OBJECTIVE_TOL` of its own: it is then
     no rival in the ranking). A fit whose nested model is not a candidate (e.g. white noise
@@ -83,8 +83,7 @@ def nested_fits(fits: dict, tau, nu, se, factor: float = VANISHED, refit=None) -
         for m in list(out):
             got = _restriction(out[m], tau, nu, se, factor)
             if got and got[0] in out and got[2] < out[got[0]]["objective"]:
-                out[got[0]] = (refit(got[0], got[1]) if refit else
-                               {**out[got[0]], "x": got[1], "objective": got[2]})
+                out[got[0]] = refit(got[0], got[1])
                 changed = True
     nested = {}
     for m, f in out.items():
