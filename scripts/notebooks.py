@@ -9,9 +9,9 @@ import logging
 import time
 from pathlib import Path
 
-from gyroakf.io.validation import without_iri_grammars
+from gyroakf.io.validation import without_slow_format_checkers
 
-without_iri_grammars()  # before nbformat imports jsonschema
+without_slow_format_checkers()  # before nbformat imports jsonschema
 import nbformat  # noqa: E402
 from jupyter_client.manager import KernelManager  # noqa: E402
 from nbclient import NotebookClient  # noqa: E402

@@ -3,12 +3,14 @@
 A test that runs the workflow pays Snakemake's start before its own work: the import of
 Snakemake and of every installed plugin (the slurm executor's loads pandas), about 1.8 s of
 CPU, the same in each of the suite's runs. :func:`run` takes the child from a
-``forkserver`` that imported them once, sets the child's working directory, environment and
+``forkserver`` that imported them once and built the plugin registries
+(:mod:`snakemake_plugins`), sets the child's working directory, environment and
 ``sys.argv``, and calls ``snakemake.cli.main`` with the arguments, its output sent to files:
 Snakemake's own start, what it reads and its exit status are those of ``python -m snakemake``,
-only the import is shared. The package under test is not imported ahead: each run imports it
-as a fresh process would, from the PYTHONPATH of the run's environment (the child's module
-search path is rebuilt with it, as a fresh interpreter builds it).
+only the imports and the plugins' collection are shared. The package under test is not
+imported ahead: each run imports it as a fresh process would, from the PYTHONPATH of the
+run's environment (the child's module search path is rebuilt with it, as a fresh
+interpreter builds it).
 """
 import importlib
 import multiprocessing
@@ -19,7 +21,7 @@ import tempfile
 from pathlib import Path
 
 PRELOAD = ["snakemake.cli", "snakemake.api", "snakemake.workflow", "snakemake.persistence",
-           "snakemake.scheduling.job_scheduler"]
+           "snakemake.scheduling.job_scheduler", "snakemake_plugins"]
 _context = None
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gyroakf.experiments import characterize
-from gyroakf.noise import gmwm, wavelet
+from gyroakf.noise import gmwm, gmwm_search, wavelet
 
 FS, N = 100.0, 200_000
 N_LONG = 720_000  # 2 h, the default dataset's long log: a 50 s GM needs it
@@ -132,6 +132,18 @@ def test_bootstrapped_optimism_is_below_the_asymptotic_two_per_parameter():
     assert gmwm.optimism(f, wv) == pytest.approx(2 * x.size, rel=1e-6)
     assert 0 < gmwm.optimism(f, wv, v) < 2 * x.size
     assert gmwm.delta_sd(f, f, wv, v) == 0.0
+
+
+def test_a_fit_under_the_bootstrap_weights_runs_the_diagonal_weights_compiled_search():
+    # a full V's whitener is a transposed Cholesky factor: in that (Fortran) order the search
+    # would compile once more, seconds in each process that fits so
+    model, x, y = _record("WN+GM+RW", 3)
+    wv = wavelet.haar_wv(y)
+    f = gmwm.fit(wv, model, starts=1)
+    v = gmwm.wv_covariance(gmwm.replicate_wv(model, f["x"], y.size, int(wv["level"][-1]), FS, 20, 1))
+    g = gmwm.fit(wv, model, starts=1, cov=v)
+    assert g["white"].flags.c_contiguous and np.isfinite(g["objective"])
+    assert len(gmwm_search.levenberg_marquardt.signatures) == 1
 
 
 def test_near_ties_are_reported_and_a_resolved_process_is_kept_or_named():

@@ -338,6 +338,29 @@ def test_light_jobs_import_neither_pandas_nor_statsmodels():
     assert out.stdout.strip() == "[]", out.stdout
 
 
+def test_a_schema_check_imports_jsonschema_without_the_slow_format_libraries(tmp_path):
+    """Each Snakemake start checks the config by jsonschema, which would import a library per
+    string format it can check (rfc3987_syntax alone builds 38 parsers, 3 s); none of our
+    schemas uses those formats, and the check still refuses what it should."""
+    import subprocess
+    import sys
+
+    schema = tmp_path / "s.yaml"
+    schema.write_text("type: object\nproperties: {n: {type: integer}}\n")
+    code = ("import sys\n"
+            "from gyroakf.common.errors import DataError\n"
+            "from gyroakf.io.validation import check_schema\n"
+            f"schema = {str(schema)!r}\n"
+            "check_schema({'n': 1}, schema, 'ok.yaml')\n"
+            "try:\n    check_schema({'n': 'x'}, schema, 'bad.yaml')\n"
+            "except DataError as e:\n    print(e)\n"
+            "print(sorted(m for m in ('rfc3987_syntax', 'rfc3986_validator', 'isoduration', 'arrow')"
+            " if sys.modules.get(m) is not None))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    refused = "bad.yaml: n: 'x' is not an integer (allowed: an integer)"
+    assert out.stdout.splitlines() == [refused, "[]"], out.stdout
+
+
 RUN_JOB = """
 import atexit, logging, os, sys, threading, time
 from types import SimpleNamespace

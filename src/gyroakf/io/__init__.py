@@ -64,7 +64,7 @@ simulate
     expected_slow_variance, simulate_log, calibration
 validation
     Config and manifest files: safe YAML loading and schema errors that say where and what.
-    Public: load_manifest, check_no_shared_values, without_iri_grammars, check_schema,
+    Public: load_manifest, check_no_shared_values, without_slow_format_checkers, check_schema,
     check_finite, load_dataset_manifest, key_path, describe_error, allowed,
     why_missing, resolve_data_dir, expand_roots
 """

@@ -104,21 +104,24 @@ def check_no_shared_values(obj, source: str, path: str = "") -> None:
         stack.extend((v, key_path(where, k)) for k, v in items)
 
 
-def without_iri_grammars() -> None:
-    """Refuse the import of rfc3987_syntax, before jsonschema is first imported.
+def without_slow_format_checkers() -> None:
+    """Refuse the import of the string-format libraries whose import is slow, before
+    jsonschema is first imported.
 
-    jsonschema imports it when it is installed (it is, as an extra of jupyter's
-    dependencies) to check the "iri" string format, and that module builds 38 parsers on
-    import: about 3 s of every Snakemake start-up and of every nbformat import. Neither
-    our schemas nor nbformat's use "format": "iri", so jsonschema then only leaves that
-    format unchecked."""
-    sys.modules.setdefault("rfc3987_syntax", None)
+    jsonschema imports, when they are installed (they are, as extras of jupyter's
+    dependencies), a library per string format it can check: rfc3987_syntax for "iri" builds
+    38 parsers on import (about 3 s of every Snakemake start-up and of every nbformat
+    import); rfc3986_validator ("uri") and isoduration ("duration", which imports arrow)
+    take 0.08 s more. Neither our schemas nor nbformat's use these formats (nor does
+    jsonschema check a format unless asked), so jsonschema then only leaves them unchecked."""
+    for name in ("rfc3987_syntax", "rfc3986_validator", "isoduration"):
+        sys.modules.setdefault(name, None)
 
 
 def check_schema(obj, schema_path, source: str, set_default: bool = True) -> None:
     """Raise DataError naming the key path and the allowed values for the most relevant
     schema violation of ``obj``; then fill in the schema's defaults."""
-    without_iri_grammars()
+    without_slow_format_checkers()
     from jsonschema import validators
     from jsonschema.exceptions import relevance
 

@@ -101,7 +101,9 @@ def oadev(y: np.ndarray, fs_hz: float, taus: np.ndarray,
     samples are exact. Taus are rounded to whole samples and kept where N - 2m >= 1.
     Returns (taus, adev).
     """
-    y = np.asarray(y, dtype=float)
+    y = np.ascontiguousarray(y, dtype=float).view()
+    # read-only, as simulated and memory-mapped records are: one compiled signature for all
+    y.flags.writeable = False
     x = _angle(y, y.mean(), 1.0 / fs_hz)
     ms = np.unique(np.round(np.asarray(taus) * fs_hz).astype(np.int64))
     ms = ms[(ms >= 1) & (x.size - 2 * ms >= 1)]

@@ -195,7 +195,7 @@ def _whitener(wv: dict, cov: np.ndarray | None) -> np.ndarray:
     scale = np.sqrt(np.diag(cov))
     corr = cov / np.outer(scale, scale) + 1e-9 * np.eye(scale.size)  # a ridge: V is estimated
     chol = np.linalg.cholesky(np.linalg.inv(corr))
-    return (chol / scale[:, None]).T
+    return np.ascontiguousarray((chol / scale[:, None]).T)  # C, as the diagonal: one compile per layout
 
 
 def fit(wv: dict, model, starts: int = 6, seed: int = 0, cov: np.ndarray | None = None,
