@@ -73,9 +73,13 @@ def pytest_configure(config):
 
 
 def pytest_unconfigure(config):
-    """A session that ends before the tiny run does (-x, Ctrl-C) stops it."""
+    """A session that ends before the tiny run does (-x, Ctrl-C) stops it; the next session
+    of this process (``pytest.main`` called again) starts its own."""
     p = getattr(config, "_tiny_run", None)
-    if p is not None and p.poll() is None:
+    if p is None:
+        return
+    os.environ.pop(TINY_RUN, None)
+    if p.poll() is None:
         os.killpg(p.pid, signal.SIGTERM)
         p.wait()
 
