@@ -4,6 +4,7 @@
     python benchmarks/pipeline_bench.py --baseline HEAD~3  # any commit
     python benchmarks/pipeline_bench.py --real             # also the measured datasets (make real)
     python benchmarks/pipeline_bench.py --baseline HEAD~3 --paired   # and both at once, a core each
+    python benchmarks/pipeline_bench.py --suite            # and `make test` against the baseline's run
 
 Each tree (the working tree's files as they are now, and ``git archive`` of the baseline)
 is unpacked into its own temporary directory and run there with an empty numba cache: a tree
@@ -18,8 +19,12 @@ tables (``reproduction.csv``) that differs between the two runs, with the Monte 
 bootstrap intervals that bear on it. With ``--paired``, two more fresh copies then run at
 the same time with one core each, so that both see the same machine: on a shared machine
 whose speed drifts during a run, their CPU times compare where consecutive runs do not
-(for two trees of similar cost; once the faster one ends, the other runs alone). Figures
-only; nothing is asserted.
+(for two trees of similar cost; once the faster one ends, the other runs alone). With
+``--suite``, right after the baseline's runs, the test suite as ``make test`` runs it on a
+fresh machine: in another unpacked copy of this checkout with an empty numba cache,
+``gyroakf compile`` then ``pytest -q -n N`` (the measured datasets beside it, as in CI),
+its wall printed as a fraction of the baseline's fresh default run. Figures only; nothing
+is asserted.
 """
 from __future__ import annotations
 
@@ -102,6 +107,21 @@ def install_compile(tree: Path, env: dict, cores: int) -> tuple[float, float] | 
     if p.returncode != 0:
         sys.exit(f"gyroakf compile failed in {tree}:\n{p.stderr[-3000:]}")
     return time.perf_counter() - t0, cpu_children() - c0
+
+
+def suite(copy: Path, cores: int) -> tuple[tuple[float, float], float, float, str]:
+    """``make test`` after a fresh install in ``copy`` (an unpacked tree, empty numba cache):
+    (the compile's wall and CPU, the suite's wall, its CPU, pytest's last line)."""
+    (copy.parent / "shared").symlink_to(REAL.parent)  # ../shared, where CI has it
+    env = environment(copy)
+    compiled = install_compile(copy, env, cores)
+    t0, c0 = time.perf_counter(), cpu_children()
+    p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-n", str(cores), "-p", "no:cacheprovider"],
+                       cwd=copy, env=env, capture_output=True, text=True)
+    wall, cpu = time.perf_counter() - t0, cpu_children() - c0
+    if p.returncode != 0:
+        sys.exit(f"the suite failed in {copy}:\n{p.stdout[-3000:]}")
+    return compiled, wall, cpu, p.stdout.strip().splitlines()[-1]
 
 
 def cached_kernels(env: dict) -> int:
@@ -240,6 +260,8 @@ def main() -> None:
     ap.add_argument("--keep", action="store_true", help="keep the temporary directories")
     ap.add_argument("--paired", action="store_true",
                     help="also run both trees at the same time, one core each (their CPU compares)")
+    ap.add_argument("--suite", action="store_true",
+                    help="also time `make test` in a fresh copy, against the baseline's fresh run")
     args = ap.parse_args()
     base = tempfile.mkdtemp(prefix="pipeline-bench-")
     trees = {"this checkout": Path(base) / "current", f"baseline {args.baseline}": Path(base) / "baseline"}
@@ -271,6 +293,18 @@ def main() -> None:
                   f"{before[0]:.2f} s CPU ({before[1]:.2f} s wall) before, {after[0]:.2f} s "
                   f"({after[1]:.2f} s) after (smaller is faster)", flush=True)
     (cur, cur_tree), (bl, bl_tree) = trees.items()
+    if args.suite:
+        copy = Path(base) / "suite" / "main"
+        copy.mkdir(parents=True)
+        unpack_worktree(copy)
+        before = speed_reference()
+        (c_wall, c_cpu), wall, cpu, last = suite(copy, args.cores)
+        after = speed_reference()
+        ref = walls[bl, "default config"][0][0]
+        print(f"\nmake test in a fresh copy: gyroakf compile {c_wall:.1f} s wall ({c_cpu:.1f} s CPU), then "
+              f"pytest {wall:.1f} s wall ({cpu:.1f} s CPU): {last}; {wall / ref:.2f} of {bl}'s fresh default "
+              f"run ({(wall + c_wall) / ref:.2f} with the compile); speed reference {before[0]:.2f} s CPU "
+              f"before, {after[0]:.2f} s after", flush=True)
     print(f"\n{'run':30s} {'this checkout':>14s} {'baseline':>10s} {'speed-up':>9s}")
     for label, _ in runs:
         for i, kind in enumerate(("fresh", "no-op")):
