@@ -112,7 +112,7 @@ def install_compile(tree: Path, env: dict, cores: int) -> tuple[float, float] | 
 def suite(copy: Path, cores: int) -> tuple[tuple[float, float], float, float, str]:
     """``make test`` after a fresh install in ``copy`` (an unpacked tree, empty numba cache):
     (the compile's wall and CPU, the suite's wall, its CPU, pytest's last line)."""
-    (copy.parent / "shared").symlink_to(REAL.parent)  # ../shared, where CI has it
+    (copy.parent / "shared").symlink_to(REAL.parents[1])  # ../shared, where CI has it
     env = environment(copy)
     compiled = install_compile(copy, env, cores)
     t0, c0 = time.perf_counter(), cpu_children()
