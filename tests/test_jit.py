@@ -104,6 +104,19 @@ def test_compile_covers_every_entry_point_the_stages_call():
     assert {f.__name__ for f in kernels.ENTRY_POINTS} == set(jit._CALLS)
 
 
+def test_prune_caches_removes_the_other_versions_only(tmp_path):
+    from gyroakf.common import jit
+
+    for name in ("numba-aaaa", "numba-bbbb", "numba-keep"):
+        (tmp_path / name / "filters").mkdir(parents=True)
+        (tmp_path / name / "filters" / "k.nbc").write_bytes(b"x" * 100)
+    (tmp_path / "codedeps-1.json").write_text("{}")  # not a numba cache: kept
+    (tmp_path / "numba-link").symlink_to(tmp_path / "numba-keep")  # a link, followed nowhere
+    assert jit.prune_caches(tmp_path, tmp_path / "numba-keep") == (2, 200)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["codedeps-1.json", "numba-keep", "numba-link"]
+    assert (tmp_path / "numba-keep/filters/k.nbc").exists()
+
+
 def test_compile_state_sizes_are_read_or_refused_in_one_line():
     from gyroakf.cli import compile as compile_cmd
     from gyroakf.common.errors import DataError

@@ -2,7 +2,9 @@
 use, in parallel processes (:func:`gyroakf.experiments.kernels.compile_kernels`); the
 companion filters of other state sizes than those named compile on first use. ``make``
 runs it when it installs; after an edit of the package's numerical code the cache of the
-new source is empty again, and each kernel compiles on first use (or run this again)."""
+new source is empty again, and each kernel compiles on first use (or run this again). It
+then removes, from the package's own cache folder, the caches of the other versions of the
+source (:func:`gyroakf.common.jit.prune_caches`)."""
 
 from __future__ import annotations
 
@@ -11,7 +13,9 @@ import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
+from pathlib import Path
 
+import gyroakf
 from gyroakf.common import paper
 from gyroakf.common.errors import DataError
 
@@ -67,6 +71,13 @@ def run(a) -> None:
         names = list(pool.map(_compile, [(sizes, w) for w in range(processes)]))[0]
     print(f"compiled or loaded the kernels of {len(names)} entry points (state sizes {a.state_sizes}) "
           f"in {time.perf_counter() - t0:.1f} s with {processes} processes: {os.environ['NUMBA_CACHE_DIR']}")
+    base = Path(os.environ["GYROAKF_NUMBA_CACHE_BASE"])
+    # Only the package's own cache folder: a NUMBA_CACHE_DIR set by the user may be shared
+    # with other checkouts, whose versions are not ours to remove.
+    if base.resolve() == (Path(gyroakf.__file__).resolve().parent / "__pycache__").resolve():
+        removed, freed = jit.prune_caches(base, Path(os.environ["NUMBA_CACHE_DIR"]))
+        if removed:
+            print(f"removed {removed} caches of other versions of the source ({freed / 1e6:.0f} MB): {base}")
 
 
 def _compile(job) -> list[str]:

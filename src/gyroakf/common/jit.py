@@ -98,6 +98,22 @@ def ensure_compiled(state_sizes, *functions) -> list[str]:
     return [name for name, _, _ in calls]
 
 
+def prune_caches(base: Path, keep: Path) -> tuple[int, int]:
+    """Remove the numba caches under ``base`` other than ``keep``: one ``numba-<hash>``
+    directory is written per version of the compiled source (:mod:`gyroakf`), so every edit
+    left one behind, some 0.6 MB each, never read again unless the source returns to that
+    version (which then compiles once more). Returns (directories removed, bytes freed)."""
+    import shutil
+
+    removed, freed = 0, 0
+    for d in sorted(base.glob("numba-*")):
+        if d.is_dir() and not d.is_symlink() and d.resolve() != keep.resolve():
+            freed += sum(f.stat().st_size for f in d.rglob("*") if f.is_file())
+            shutil.rmtree(d, ignore_errors=True)
+            removed += 1
+    return removed, freed
+
+
 def warmed(name: str, warm) -> None:
     """Call ``warm()``, a stage's own kernels run on a small input (those the table above
     does not list: the GMWM search, the AVAR correlations, the resimulated records), under one
