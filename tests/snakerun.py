@@ -14,6 +14,7 @@ interpreter builds it).
 """
 import importlib
 import multiprocessing
+import multiprocessing.forkserver
 import os
 import subprocess
 import sys
@@ -30,6 +31,19 @@ def _forkserver():
     if _context is None:
         _context = multiprocessing.get_context("forkserver")
         _context.set_forkserver_preload(PRELOAD)
+        # The server imports PRELOAD from a module search path built from the environment
+        # alone (Python 3.11 drops the sys.path it is handed, and a module it cannot import is
+        # skipped without a word): tests/ goes on its PYTHONPATH while it starts, and each
+        # child's search path is rebuilt without it (_child).
+        old = os.environ.get("PYTHONPATH")
+        os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(Path(__file__).parent), old]))
+        try:
+            multiprocessing.forkserver.ensure_running()
+        finally:
+            if old is None:
+                del os.environ["PYTHONPATH"]
+            else:
+                os.environ["PYTHONPATH"] = old
     return _context
 
 

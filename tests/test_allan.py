@@ -49,10 +49,9 @@ def test_compiled_oadev_matches_allantools(n, fs):
     np.testing.assert_allclose(d, d_ref, rtol=1e-9)
 
 
-def test_oadev_of_a_read_only_or_strided_record_is_the_same_and_compiles_nothing_more():
-    # a memory-mapped .npy and a simulated record are read-only, a column of a table strided:
-    # each would otherwise compile the angle kernel once more (about 0.3 s, in a fresh process
-    # numba's compiler start on top)
+def test_oadev_of_a_read_only_or_strided_record_is_the_same():
+    # a memory-mapped .npy is read-only, a column of a table strided (test_jit: neither
+    # compiles the kernel again)
     y = 40 + np.random.default_rng(8).normal(0, 0.16, (3000, 2))
     taus = allan.log_taus(3000, 100.0, 10, 0.45)
     ref = allan.oadev(np.ascontiguousarray(y[:, 0]), 100.0, taus)
@@ -60,7 +59,6 @@ def test_oadev_of_a_read_only_or_strided_record_is_the_same_and_compiles_nothing
     frozen.flags.writeable = False
     for rec in (frozen, y[:, 0], list(y[:, 0])):
         np.testing.assert_array_equal(allan.oadev(rec, 100.0, taus)[1], ref[1])
-    assert len(allan._angle.signatures) == 1, allan._angle.signatures
 
 
 def test_adev_matches_allantools_and_white_noise_theory():

@@ -246,3 +246,21 @@ def test_a_snakemake_run_of_a_copy_imports_the_copys_package(tmp_path):
     (proj / "Snakefile").write_text("import gyroakf\nprint('package at', gyroakf.__file__)\n"
                                     "rule all:\n    input: []\n")
     assert f"package at {proj / 'src/gyroakf/__init__.py'}" in snakemake(proj)
+
+
+def test_a_forked_run_has_the_plugins_built_and_a_fresh_runs_search_path(tmp_path):
+    """The forked Snakemake's server imported tests/snakemake_plugins.py (a module it cannot
+    import it skips without a word), and the run searches modules where a fresh
+    ``python -m snakemake`` would, without tests/ on its path."""
+    (tmp_path / "Snakefile").write_text(
+        "import json, sys\n"
+        "seen = {'plugins': 'snakemake_plugins' in sys.modules, 'path': sys.path}\n"
+        "json.dump(seen, open('seen.json', 'w'))\n"
+        "rule all:\n    input: []\n")
+    p = snakerun.run(["--cores", "1"], tmp_path, dict(os.environ))
+    assert p.returncode == 0, p.stderr[-2000:]
+    import json
+
+    seen = json.loads((tmp_path / "seen.json").read_text())
+    assert seen["plugins"] is True
+    assert str(Path(snakerun.__file__).resolve().parent) not in map(os.path.abspath, seen["path"])

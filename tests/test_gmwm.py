@@ -140,10 +140,11 @@ def test_a_fit_under_the_bootstrap_weights_runs_the_diagonal_weights_compiled_se
     model, x, y = _record("WN+GM+RW", 3)
     wv = wavelet.haar_wv(y)
     f = gmwm.fit(wv, model, starts=1)
+    compiled = set(gmwm_search.levenberg_marquardt.signatures)  # whatever this worker ran before
     v = gmwm.wv_covariance(gmwm.replicate_wv(model, f["x"], y.size, int(wv["level"][-1]), FS, 20, 1))
     g = gmwm.fit(wv, model, starts=1, cov=v)
     assert g["white"].flags.c_contiguous and np.isfinite(g["objective"])
-    assert len(gmwm_search.levenberg_marquardt.signatures) == 1
+    assert set(gmwm_search.levenberg_marquardt.signatures) == compiled
 
 
 def test_near_ties_are_reported_and_a_resolved_process_is_kept_or_named():

@@ -4,6 +4,7 @@ compiled; a kernel that takes the state size at run time is compiled once for al
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -95,6 +96,37 @@ def test_the_cache_follows_the_compiled_layers_only(tmp_path):
         before = gyroakf.compiled_source_hash(pkg)
 
 
+INPUTS_JOB = """
+import numpy as np
+from gyroakf.filters import kalman, lowpass, mle, rts
+from gyroakf.noise import allan
+c = np.array([1.242, -0.022, -0.682, 0.462])
+y = 40 + np.random.default_rng(1).normal(0, 0.2, (400, 2))
+frozen = np.ascontiguousarray(y[:, 0])
+frozen.flags.writeable = False
+outs = []
+for z in (np.ascontiguousarray(y[:, 0]), frozen, y[:, 0]):  # writable, read-only, strided
+    outs.append(np.concatenate([
+        allan.oadev(z, 100.0, np.array([0.01, 0.1]))[1],
+        kalman.run_filter(z, c, 0.002, 1.0, r=0.04)[0],
+        kalman.run_filter(z, c, 0.002, 1.0, var_coef_rps=np.array([0.04, 0.0, 0.01]), floor_dps2=1e-4)[0],
+        lowpass.first_order_lowpass(z, 0.3),
+        [mle.kf_loglik(z, c, 0.002, 0.04)],
+        rts.rts_smoother(z, c, 0.002, 0.04, 1.0)]))
+same = all(np.array_equal(o, outs[0]) for o in outs)
+kernels = (allan._angle, kalman.kf_core(4), lowpass._smooth, mle.loglik_core(4), rts.rts_core(4))
+print(same, *[len(k.signatures) for k in kernels])
+"""
+
+
+def test_a_read_only_or_strided_record_compiles_no_kernel_again():
+    """A memory-mapped .npy is read-only and a table's column strided: numba would compile each
+    kernel once more for each (seconds in a fresh process); the entry points hand their
+    kernels a read-only C view (jit.read_only), the same results and one compiled signature."""
+    out = subprocess.run([sys.executable, "-c", INPUTS_JOB], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["True", "1", "1", "1", "1", "1"], out.stdout
+
+
 def test_compile_covers_every_entry_point_the_stages_call():
     """``gyroakf compile`` (make's install step) takes every entry point the stages pass to
     ensure_compiled: one added there and not here would compile during a first run again."""
@@ -107,14 +139,31 @@ def test_compile_covers_every_entry_point_the_stages_call():
 def test_prune_caches_removes_the_other_versions_only(tmp_path):
     from gyroakf.common import jit
 
-    for name in ("numba-aaaa", "numba-bbbb", "numba-keep"):
+    for name in ("numba-aaaa", "numba-bbbb", "numba-keep", "numba-busy"):
         (tmp_path / name / "filters").mkdir(parents=True)
         (tmp_path / name / "filters" / "k.nbc").write_bytes(b"x" * 100)
+        if name != "numba-busy":  # written to a minute ago: a run may be using it
+            for p in (tmp_path / name, tmp_path / name / "filters", tmp_path / name / "filters/k.nbc"):
+                os.utime(p, (time.time() - 7200, time.time() - 7200))
     (tmp_path / "codedeps-1.json").write_text("{}")  # not a numba cache: kept
     (tmp_path / "numba-link").symlink_to(tmp_path / "numba-keep")  # a link, followed nowhere
-    assert jit.prune_caches(tmp_path, tmp_path / "numba-keep") == (2, 200)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["codedeps-1.json", "numba-keep", "numba-link"]
+    assert jit.prune_caches(tmp_path, tmp_path / "numba-keep", idle_s=600) == (2, 200)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["codedeps-1.json", "numba-busy", "numba-keep",
+                                                          "numba-link"]
     assert (tmp_path / "numba-keep/filters/k.nbc").exists()
+
+
+def test_only_the_packages_own_cache_folder_is_pruned(tmp_path, monkeypatch):
+    from pathlib import Path
+
+    import gyroakf
+    from gyroakf.common import jit
+
+    own = Path(gyroakf.__file__).resolve().parent / "__pycache__"
+    monkeypatch.setenv("GYROAKF_NUMBA_CACHE_BASE", str(own))
+    assert jit.own_cache_base() == own
+    monkeypatch.setenv("GYROAKF_NUMBA_CACHE_BASE", str(tmp_path))  # a NUMBA_CACHE_DIR of the user's
+    assert jit.own_cache_base() is None
 
 
 def test_compile_state_sizes_are_read_or_refused_in_one_line():

@@ -15,9 +15,9 @@ from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
 
-import gyroakf
 from gyroakf.common import paper
 from gyroakf.common.errors import DataError
+from gyroakf.common.units import S_PER_H
 
 # The paper's ARIMA(3, 1, 0) (Eq. 10, p + d = 4), which every pipeline run filters with: its size is known
 # before any data are. A fitted model's size is the data's (p up to max_ar_order, plus d),
@@ -71,11 +71,9 @@ def run(a) -> None:
         names = list(pool.map(_compile, [(sizes, w) for w in range(processes)]))[0]
     print(f"compiled or loaded the kernels of {len(names)} entry points (state sizes {a.state_sizes}) "
           f"in {time.perf_counter() - t0:.1f} s with {processes} processes: {os.environ['NUMBA_CACHE_DIR']}")
-    base = Path(os.environ["GYROAKF_NUMBA_CACHE_BASE"])
-    # Only the package's own cache folder: a NUMBA_CACHE_DIR set by the user may be shared
-    # with other checkouts, whose versions are not ours to remove.
-    if base.resolve() == (Path(gyroakf.__file__).resolve().parent / "__pycache__").resolve():
-        removed, freed = jit.prune_caches(base, Path(os.environ["NUMBA_CACHE_DIR"]))
+    if (base := jit.own_cache_base()) is not None:
+        # one written to in the last hour is kept: a run of that version may still use it
+        removed, freed = jit.prune_caches(base, Path(os.environ["NUMBA_CACHE_DIR"]), idle_s=S_PER_H)
         if removed:
             print(f"removed {removed} caches of other versions of the source ({freed / 1e6:.0f} MB): {base}")
 

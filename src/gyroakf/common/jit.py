@@ -45,7 +45,18 @@ def _without_blas_probe():
 
 _without_blas_probe()
 
-_Z = np.linspace(-1.0, 1.0, 32)
+
+def read_only(a) -> np.ndarray:
+    """``a`` as the compiled kernels take a record: float64, C-contiguous and read-only (a
+    view; a copy only of a strided or non-float record). numba compiles a kernel once per
+    array layout and writability: a memory-mapped .npy is read-only and a table's column
+    strided, and each would compile the kernel again, seconds in a fresh process."""
+    out = np.ascontiguousarray(a, dtype=float).view()
+    out.flags.writeable = False
+    return out
+
+
+_Z = read_only(np.linspace(-1.0, 1.0, 32))
 _Q, _R = 0.01, 0.1
 
 # How each compiled entry point is called: the argument types of the stages' calls. Those
@@ -98,19 +109,34 @@ def ensure_compiled(state_sizes, *functions) -> list[str]:
     return [name for name, _, _ in calls]
 
 
-def prune_caches(base: Path, keep: Path) -> tuple[int, int]:
+def own_cache_base() -> Path | None:
+    """The numba cache's base folder when it is the package's own (``gyroakf/__pycache__``),
+    else None: a NUMBA_CACHE_DIR the user set may be shared with other checkouts, whose
+    versions are not this one's to remove (:func:`prune_caches`)."""
+    base = Path(os.environ["GYROAKF_NUMBA_CACHE_BASE"])  # set on import of gyroakf
+    return base if base.resolve() == (Path(__file__).resolve().parents[1] / "__pycache__").resolve() else None
+
+
+def prune_caches(base: Path, keep: Path, idle_s: float) -> tuple[int, int]:
     """Remove the numba caches under ``base`` other than ``keep``: one ``numba-<hash>``
     directory is written per version of the compiled source (:mod:`gyroakf`), so every edit
-    left one behind, some 0.6 MB each, never read again unless the source returns to that
-    version (which then compiles once more). Returns (directories removed, bytes freed)."""
+    left one behind, never read again unless the source returns to that version (which then
+    compiles once more). One written to within ``idle_s`` is kept: a run of that version may
+    still be using it. Returns (directories removed, bytes freed)."""
     import shutil
+    import time
 
     removed, freed = 0, 0
     for d in sorted(base.glob("numba-*")):
-        if d.is_dir() and not d.is_symlink() and d.resolve() != keep.resolve():
-            freed += sum(f.stat().st_size for f in d.rglob("*") if f.is_file())
-            shutil.rmtree(d, ignore_errors=True)
-            removed += 1
+        if not d.is_dir() or d.is_symlink() or d.resolve() == keep.resolve():
+            continue
+        files = [f for f in d.rglob("*") if f.is_file()]
+        if time.time() - max([d.stat().st_mtime] + [f.stat().st_mtime for f in files]) < idle_s:
+            continue
+        size = sum(f.stat().st_size for f in files)
+        shutil.rmtree(d, ignore_errors=True)
+        if not d.exists():
+            removed, freed = removed + 1, freed + size
     return removed, freed
 
 

@@ -43,7 +43,7 @@ import re
 
 import numpy as np
 
-from gyroakf.common.jit import numba
+from gyroakf.common.jit import numba, read_only
 from gyroakf.noise.gmwm import PARAMETERS
 from gyroakf.noise.wavelet import UNITS
 
@@ -172,7 +172,7 @@ def run_gmwm_filter(z, model: dict, p0_rate: float, r=None, var_coef_rps=None, f
     dict) and P_{-1} = diag(p0_rate, the model's p0). Give ``r`` (scalar or per sample) or
     ``var_coef_rps`` (R(w) ascending, w in rad/s, at the previous estimate). Returns
     (estimate, R_k used or None if not ``store_r``)."""
-    z = np.ascontiguousarray(z, dtype=float)
+    z = read_only(z)
     if z.ndim != 1 or z.size == 0:
         raise ValueError("z must be a non-empty 1-d array")
     m = model["H"].size

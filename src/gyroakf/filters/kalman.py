@@ -55,7 +55,7 @@ import functools
 import numpy as np
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
-from gyroakf.common.jit import numba
+from gyroakf.common.jit import numba, read_only
 
 from .gmwm_kf import run_gmwm_filter, state_model
 from .steps import (
@@ -205,7 +205,7 @@ def run_filter(z, coeffs, q, p0, r=None, var_coef_rps=None, floor_dps2=0.0, stor
     Returns (estimate, R_k used or None if not ``store_r``), and the P history
     third with ``store_cov``.
     """
-    z = np.ascontiguousarray(z, dtype=float)
+    z = read_only(z)
     coeffs = np.ascontiguousarray(coeffs, dtype=float)
     m = coeffs.size
     x0, P0 = initial_state(z[0], m, p0)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gyroakf.common.jit import numba
+from gyroakf.common.jit import numba, read_only
 
 
 def first_order_lowpass(z, alpha):
@@ -27,7 +27,7 @@ def first_order_lowpass(z, alpha):
     """
     if not 0.0 < alpha <= 1.0:
         raise ValueError("alpha must be in (0, 1]")
-    z = np.ascontiguousarray(z, dtype=float)
+    z = read_only(z)
     return _smooth(z, float(alpha)) if z.size else z.copy()
 
 

@@ -12,7 +12,7 @@ import functools
 import numpy as np
 from scipy.optimize import minimize
 
-from gyroakf.common.jit import numba
+from gyroakf.common.jit import numba, read_only
 from gyroakf.common.units import RPS_PER_DPS
 from gyroakf.noise import timeseries as ts
 
@@ -129,7 +129,7 @@ def mle_noise(z_list, rate_dps_list, coeffs, order=2, p0=None, burn_in=100):
     nobs, converged (optimiser success and a positive-definite Hessian), message, plus
     anchor_rate_dps, anchor_r_dps2, cov_theta.
     """
-    zs = [np.ascontiguousarray(z, dtype=float) for z in z_list]
+    zs = [read_only(z) for z in z_list]
     rates_dps = np.asarray(rate_dps_list, dtype=float).ravel()
     if len(zs) != rates_dps.size or not zs:
         raise ValueError("need one known rate per log")

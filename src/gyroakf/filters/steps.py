@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 from numba.cpython.unsafe.tuple import tuple_setitem
 
-from gyroakf.common.jit import numba
+from gyroakf.common.jit import numba, read_only
 from gyroakf.common.units import RPS_PER_DPS
 
 
@@ -291,7 +291,7 @@ def initial_state(z0: float, m: int, p0: float) -> tuple[np.ndarray, np.ndarray]
 
 def prepare(z, coeffs, p0):
     """Contiguous float z (non-empty, 1-d) and coeffs, and X_{-1}, P_{-1} = p0 I."""
-    z = np.ascontiguousarray(z, dtype=float)
+    z = read_only(z)
     if z.ndim != 1 or z.size == 0:
         raise ValueError("z must be a non-empty 1-d array")
     coeffs = np.ascontiguousarray(coeffs, dtype=float)

@@ -17,7 +17,7 @@ from functools import lru_cache
 import numpy as np
 
 from gyroakf.common import chisquare
-from gyroakf.common.jit import numba
+from gyroakf.common.jit import numba, read_only
 
 
 def log_taus(n: int, fs_hz: float, per_decade: int = 15, max_fraction: float = 0.1) -> np.ndarray:
@@ -101,9 +101,7 @@ def oadev(y: np.ndarray, fs_hz: float, taus: np.ndarray,
     samples are exact. Taus are rounded to whole samples and kept where N - 2m >= 1.
     Returns (taus, adev).
     """
-    y = np.ascontiguousarray(y, dtype=float).view()
-    # read-only, as simulated and memory-mapped records are: one compiled signature for all
-    y.flags.writeable = False
+    y = read_only(y)
     x = _angle(y, y.mean(), 1.0 / fs_hz)
     ms = np.unique(np.round(np.asarray(taus) * fs_hz).astype(np.int64))
     ms = ms[(ms >= 1) & (x.size - 2 * ms >= 1)]
