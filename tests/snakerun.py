@@ -19,32 +19,40 @@ import os
 import subprocess
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 PRELOAD = ["snakemake.cli", "snakemake.api", "snakemake.workflow", "snakemake.persistence",
            "snakemake.scheduling.job_scheduler", "snakemake_plugins"]
 _context = None
+_starting = threading.Lock()  # first runs from two threads (test_badinput_workflow) start one server
 
 
 def _forkserver():
     global _context
-    if _context is None:
-        _context = multiprocessing.get_context("forkserver")
-        _context.set_forkserver_preload(PRELOAD)
-        # The server imports PRELOAD from a module search path built from the environment
-        # alone (Python 3.11 drops the sys.path it is handed, and a module it cannot import is
-        # skipped without a word): tests/ goes on its PYTHONPATH while it starts, and each
-        # child's search path is rebuilt without it (_child).
-        old = os.environ.get("PYTHONPATH")
-        os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(Path(__file__).parent), old]))
-        try:
-            multiprocessing.forkserver.ensure_running()
-        finally:
-            if old is None:
-                del os.environ["PYTHONPATH"]
-            else:
-                os.environ["PYTHONPATH"] = old
+    with _starting:  # and neither reads the other's PYTHONPATH below as the one to restore
+        if _context is None:
+            _context = _start_server()
     return _context
+
+
+def _start_server():
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(PRELOAD)
+    # The server imports PRELOAD from a module search path built from the environment
+    # alone (Python 3.11 drops the sys.path it is handed, and a module it cannot import is
+    # skipped without a word): tests/ goes on its PYTHONPATH while it starts, and each
+    # child's search path is rebuilt without it (_child).
+    old = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(Path(__file__).parent), old]))
+    try:
+        multiprocessing.forkserver.ensure_running()
+    finally:
+        if old is None:
+            del os.environ["PYTHONPATH"]
+        else:
+            os.environ["PYTHONPATH"] = old
+    return context
 
 
 def _search_path(old: str | None, new: str | None) -> list[str]:

@@ -208,3 +208,9 @@ def test_a_fit_whose_process_vanished_is_ranked_as_the_smaller_model():
     assert starts[0] == pytest.approx(fits["WN", "QN", "RW"]["x"][[0, 2]])
     assert got["WN", "RW"]["objective"] <= fits["WN", "QN", "RW"]["objective"] + 0.05
     assert got["WN", "RW"]["objective"] == pytest.approx(fits["WN", "RW"]["objective"], abs=1e-6)
+    # a refit that ends above the restriction (here: one that keeps the bad fit) is asked once,
+    # not again without end
+    calls = []
+    gmwm_nested.nested_fits(bad, wv["tau"], wv["wv"], gmwm.fast_weights(wv),
+                            lambda m, x: calls.append(m) or bad[m])
+    assert calls.count(("WN", "RW")) == 1 and len(calls) == len(set(calls)), calls

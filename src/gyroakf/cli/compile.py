@@ -68,8 +68,9 @@ def run(a) -> None:
     t0 = time.perf_counter()
     # spawn: each worker a fresh interpreter (numba's compiler state is not shared by fork)
     with ProcessPoolExecutor(processes, mp_context=get_context("spawn")) as pool:
-        names = list(pool.map(_compile, [(sizes, w) for w in range(processes)]))[0]
-    print(f"compiled or loaded the kernels of {len(names)} entry points (state sizes {a.state_sizes}) "
+        list(pool.map(_compile, [(sizes, w) for w in range(processes)]))  # raises a worker's error
+    print(f"compiled or loaded the kernels of {len(kernels.ENTRY_POINTS) + 1} entry points (the stages' "
+          f"and the IMU stage's; state sizes {a.state_sizes}) "
           f"in {time.perf_counter() - t0:.1f} s with {processes} processes: {os.environ['NUMBA_CACHE_DIR']}")
     if (base := jit.own_cache_base()) is not None:
         # one written to in the last hour is kept: a run of that version may still use it

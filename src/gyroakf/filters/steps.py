@@ -290,7 +290,8 @@ def initial_state(z0: float, m: int, p0: float) -> tuple[np.ndarray, np.ndarray]
 
 
 def prepare(z, coeffs, p0):
-    """Contiguous float z (non-empty, 1-d) and coeffs, and X_{-1}, P_{-1} = p0 I."""
+    """z as the kernels take it (:func:`gyroakf.common.jit.read_only`; non-empty, 1-d), contiguous
+    float coeffs, and X_{-1}, P_{-1} = p0 I."""
     z = read_only(z)
     if z.ndim != 1 or z.size == 0:
         raise ValueError("z must be a non-empty 1-d array")

@@ -70,19 +70,22 @@ def nested_fits(fits: dict, tau, nu, se, refit, factor: float = VANISHED) -> tup
     searched on from x0) from its restriction (the fit without the vanished processes) when
     the restriction's objective is lower than the model's own fit's (the smaller model's
     search stopped in a worse minimum): that model's own optimum near it, never worse than the
-    restriction; repeated until no fit improves. Returns (fits, nested): the fits so
+    restriction; repeated until no fit improves, each candidate's restriction handed on once
+    (a refit that ends above it, its start clipped to the smaller model's bounds or by a
+    rounding, would be handed it again without end). Returns (fits, nested): the fits so
     replaced, and {model: nested model} for each candidate that is in effect a smaller
     candidate (its restriction's objective within :data:`OBJECTIVE_TOL` of its own: it is then
     no rival in the ranking). A fit whose nested model is not a candidate (e.g. white noise
     vanished where every candidate has it) is kept as it is."""
     tau, nu, se = (np.asarray(v, float) for v in (tau, nu, se))
-    out = dict(fits)
+    out, handed = dict(fits), set()
     changed = True
     while changed:
         changed = False
         for m in list(out):
             got = _restriction(out[m], tau, nu, se, factor)
-            if got and got[0] in out and got[2] < out[got[0]]["objective"]:
+            if got and got[0] in out and (m, got[0]) not in handed and got[2] < out[got[0]]["objective"]:
+                handed.add((m, got[0]))
                 out[got[0]] = refit(got[0], got[1])
                 changed = True
     nested = {}
