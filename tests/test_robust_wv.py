@@ -63,3 +63,23 @@ def test_each_scale_solves_its_estimating_equation():
         m = int(tau) // 2
         w = (x[2 * m:] - 2 * x[m:-m] + x[:-2 * m]) / (2 * m)
         assert np.mean(np.minimum(w**2 / s2, r["c"] ** 2)) == pytest.approx(b, rel=1e-8)
+
+
+
+def test_a_held_record_has_no_robust_wv_and_the_imu_stage_says_so():
+    """Each value held for 4 samples: three quarters of the shortest scale's coefficients are
+    exactly 0, more than the 57 % the estimate tolerates at efficiency 0.6, so h(u) = b has no
+    root (the solve used to step up and down for 100 steps and return where it stopped). Held
+    for 2 (half of them 0) it is defined. The IMU stage keeps the classical fit and says why
+    it has no robust one beside it."""
+    rng = np.random.default_rng(5)
+    y = np.sqrt(SIGMA2) * rng.standard_normal(2**14)
+    assert np.isfinite(robust_wv.robust_haar_wv(np.repeat(y[::2], 2), 8)["wv"]).all()
+    held = np.repeat(y[::4], 4)
+    with pytest.raises(robust_wv.UndefinedScale, match=r"scale of 2 samples: 7\d% of its Haar coefficients"):
+        robust_wv.robust_haar_wv(held, 8)
+    out = characterize.imu_noise({"x": held}, {}, FS, gmwm_cfg={"model": "WN", "bootstrap_replicas": 2})
+    g = out["gyro_gmwm"]["x"]
+    assert g["comparison"] == [] and g["terms"][0]["value"] > 0
+    assert any(n.startswith("no robust WV's fit beside this one: the robust WV has no solution")
+               for n in characterize.gmwm_notes(g))

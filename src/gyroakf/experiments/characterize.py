@@ -19,7 +19,7 @@ import numpy as np
 from gyroakf.common import schemas
 from gyroakf.common.jit import numba
 from gyroakf.common.units import DPH_PER_DPS, FLICKER_ADEV
-from gyroakf.noise import allan, allan_fit, gmwm, ieee952, records, sensors
+from gyroakf.noise import allan, allan_fit, gmwm, ieee952, records, robust_wv, sensors
 
 from . import dynamic_allan
 
@@ -145,7 +145,10 @@ def imu_noise(rates_dps: dict[str, np.ndarray], accels_ms2: dict[str, np.ndarray
         try:
             r = characterize({axis: y}, fs_hz, allan_cfg)[axis]
             g = series_gmwm(y, fs_hz, gmwm_cfg, r["ieee952"])
-            g["comparison"] = robust_comparison(y, fs_hz, g, gmwm_cfg)
+            try:
+                g["comparison"] = robust_comparison(y, fs_hz, g, gmwm_cfg)
+            except robust_wv.UndefinedScale as e:  # a diagnostic: the classical fit stands (gmwm_notes)
+                g["comparison"], g["robust_undefined"] = [], str(e)
             d = dynamic_allan.series_dynamic(y, fs_hz, dynamic_cfg)
         except ValueError as e:  # named once (characterize's constant-axis error names it)
             raise ValueError(str(e) if str(e).startswith(f"axis {axis} ") else f"axis {axis}: {e}") from None
@@ -242,7 +245,8 @@ def robust_comparison(y_dps: np.ndarray, fs_hz: float, gm: dict, cfg: dict | Non
     is classical, to the classical one when it is robust (started from its estimate; one fit,
     no selection or bootstrap, so it costs a fraction of the GMWM). Rows: process, parameter,
     value (the result's), lo, hi, other (the other fit's), ratio (other / value), within (other
-    inside [lo, hi]), other_wv ('robust' or 'classical')."""
+    inside [lo, hi]), other_wv ('robust' or 'classical'). Raises
+    :class:`~gyroakf.noise.robust_wv.UndefinedScale` where the robust WV is not defined."""
     cfg = {**GMWM_DEFAULTS, **(cfg or {})}
     robust = gm.get("robust_efficiency") is None
     wv = gmwm.wv_of(records.as_input(y_dps), int(gm["wv"]["level"][-1]),
@@ -373,6 +377,8 @@ def gmwm_notes(gm: dict) -> list[str]:
                f"{m['delta_sd']:.2g}): {m['values']}" if m["model"] else "no candidate has it")
         out.append(f"the ADEV shows the {term} slope but the selected GMWM model {gm['model']} has no "
                    f"{m['process']}; {has}")
+    if "robust_undefined" in gm:
+        out.append(f"no robust WV's fit beside this one: {gm['robust_undefined']}")
     rows = gm.get("comparison", [])
     apart = [r for r in rows if not r["within"] and np.isfinite(r["lo"])]
     if apart:

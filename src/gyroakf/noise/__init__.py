@@ -69,7 +69,7 @@ robust_wv
     Robust Haar wavelet variance: a Huber-type M-estimator of each scale's variance from the
     wavelet coefficients (the robust GMWM of Guerrier, Molinari, Victoria-Feser and
     co-authors; the ``gmwm`` package's ``robust = TRUE``, efficiency 0.6 by default).
-    Public: efficiency_of, tuning_constant, robust_haar_wv
+    Public: efficiency_of, tuning_constant, UndefinedScale, robust_haar_wv
 records
     Several records of one sensor: one wavelet variance and one Allan variance pooled over
     them, and whether the records agree.

@@ -76,6 +76,11 @@ def _rho_sums(x, m, u, c2):
     return u * k * tot / n, k * inside / n
 
 
+class UndefinedScale(ValueError):
+    """The M-estimate of a scale does not exist: more of its wavelet coefficients are exactly
+    zero than the estimate's breakdown point allows, so h(u) < b for every u."""
+
+
 def _solve_scale(x: np.ndarray, m: int, s2: float, c2: float, b: float, rtol: float) -> float:
     """The scale's M-estimate s^2 = 1 / u, u the root of h(u) = mean min(u W^2, c^2) = b, by
     Newton's steps u <- u - (h(u) - b) / h'(u) from u = 1 / ``s2``. h is increasing and
@@ -89,15 +94,23 @@ def _solve_scale(x: np.ndarray, m: int, s2: float, c2: float, b: float, rtol: fl
     u = 1.0 / s2
     for _ in range(100):
         h, slope = _rho_sums(x, m, u, c2)
+        if not slope > 0 and h <= b:
+            # every non-zero coefficient clipped, so h = c^2 x (their share) for all larger u
+            raise UndefinedScale(f"the robust WV has no solution at the scale of {2 * m} samples: "
+                                 f"{1.0 - h / c2:.0%} of its Haar coefficients are exactly 0, more than "
+                                 f"the {1.0 - b / c2:.0%} it tolerates (a held or coarsely quantised record)")
         # every coefficient clipped (h = c^2 > b): the root is below u * b / c^2
         new = u - (h - b) / slope if slope > 0 else u * b / c2
         if not new > 0:  # a first step from far above the root: halve instead
             new = 0.5 * u
-        done = abs(new - u) <= np.sqrt(rtol) * u
-        u = new
+        step = abs(new - u)
+        done, u = step <= np.sqrt(rtol) * u, new
         if done:
-            break
-    return 1.0 / u
+            return 1.0 / u
+    # h is piecewise linear, so Newton ends on the root's segment in a few steps (under 10 on
+    # every record tested): a scale still moving is a bug, not an answer.
+    raise ArithmeticError(f"robust WV: the scale of {2 * m} samples did not converge in 100 Newton steps "
+                          f"(last u = {u:.6g}, step {step:.3g})")
 
 
 def robust_haar_wv(y: np.ndarray, levels: int | None = None, alpha: float = 0.05,
