@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ["gyroakf.common.paper", "gyroakf.common.schemas", "gyroakf.io.readers",
+MODULES = ["gyroakf.common.paper", "gyroakf.cli.compile", "gyroakf.common.schemas", "gyroakf.io.readers",
            "gyroakf.io.calibration", "gyroakf.noise.variance", "gyroakf.noise.timeseries",
            "gyroakf.noise.allan", "gyroakf.noise.gmwm", "gyroakf.noise.gmwm_nested", "gyroakf.noise.ieee952",
            "gyroakf.noise.wavelet",

@@ -127,6 +127,23 @@ def test_a_read_only_or_strided_record_compiles_no_kernel_again():
     assert out.stdout.split() == ["True", "1", "1", "1", "1", "1"], out.stdout
 
 
+def test_compile_units_are_one_per_kernel_and_the_default_sizes_follow_the_config():
+    """gyroakf compile counts, and ensure_compiled locks, one unit per size of each companion
+    filter and one of a kernel that serves every size; the install compiles the paper's size and
+    the default config's largest (max_ar_order + d), which every dataset here fits."""
+    from gyroakf.cli import compile as compile_cmd
+    from gyroakf.common import jit, schemas
+    from gyroakf.filters import kalman, lowpass, mle
+
+    units = jit.compile_units([11, 4, 4], [kalman.kf_and_akf, mle.kf_loglik, lowpass.first_order_lowpass])
+    assert [n for n, _, _ in units] == ["kf_and_akf-m4", "kf_and_akf-m11", "kf_loglik-m4", "kf_loglik-m11",
+                                        "first_order_lowpass"]
+    with pytest.raises(ValueError, match="state sizes must be >= 1, not 0"):
+        jit.compile_units([0, 4], [kalman.kf_and_akf])
+    ts = schemas.defaults("timeseries")
+    assert compile_cmd.state_sizes(compile_cmd.default_state_sizes()) == [4, ts["max_ar_order"] + ts["d"]]
+
+
 def test_compile_covers_every_entry_point_the_stages_call():
     """``gyroakf compile`` (make's install step) takes every entry point the stages pass to
     ensure_compiled: one added there and not here would compile during a first run again."""

@@ -17,7 +17,7 @@ characterize
 compile
     ``gyroakf compile``: the compiled kernels every run needs into numba's cache before
     first use, in parallel processes.
-    Public: state_sizes, add_parser, run
+    Public: default_state_sizes, state_sizes, add_parser, run
 filter
     ``gyroakf filter``: the KF and A-KF of a pipeline run's calibrated models applied to a
     new log, without the pipeline.

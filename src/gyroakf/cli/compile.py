@@ -15,14 +15,23 @@ from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
 
-from gyroakf.common import paper
+from gyroakf.common import paper, schemas
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import S_PER_H
 
-# The paper's ARIMA(3, 1, 0) (Eq. 10, p + d = 4), which every pipeline run filters with: its size is known
-# before any data are. A fitted model's size is the data's (p up to max_ar_order, plus d),
-# compiled on first use, about 3 s of CPU a size; name the sizes to compile more ahead.
-DEFAULT_STATE_SIZES = str(paper.AR.size + paper.D)
+
+def default_state_sizes() -> str:
+    """The paper's ARIMA(3, 1, 0) (Eq. 10, p + d = 4), which every pipeline run filters with,
+    and the default config's largest fitted model, ``max_ar_order`` + ``d`` (11): a fitted
+    model's size is the data's, and the AR order selection reaches its cap on the two
+    simulated and the two measured datasets here. Other sizes compile on first use, about
+    3 s of CPU a size; name them to compile them ahead.
+
+    >>> default_state_sizes()
+    '4,11'
+    """
+    ts = schemas.defaults("timeseries")
+    return f"{paper.AR.size + paper.D},{ts['max_ar_order'] + ts['d']}"
 
 
 def state_sizes(text: str) -> list[int]:
@@ -47,9 +56,9 @@ def state_sizes(text: str) -> list[int]:
 def add_parser(sub, formatter) -> argparse.ArgumentParser:
     c = sub.add_parser("compile", help="compile the package's kernels into numba's cache (make does)",
                        description=__doc__.split("\n\n")[0].replace("\n", " "), formatter_class=formatter)
-    c.add_argument("--state-sizes", default=DEFAULT_STATE_SIZES, type=str,
+    c.add_argument("--state-sizes", default=default_state_sizes(), type=str,
                    help="state sizes p + d of the ARIMA(p, d, 0) filters to compile for: 4, 1-11 or 4,11 "
-                   "(default: the paper's model's)")
+                   "(default: the paper's model's and the default config's largest)")
     c.add_argument("--processes", type=int, default=os.cpu_count() or 1,
                    help="processes compiling at once (they share the work; no more are started "
                    "than there are kernels to compile)")
@@ -63,7 +72,7 @@ def run(a) -> None:
     from gyroakf.common import jit
     from gyroakf.experiments import kernels
 
-    units = 1 + sum(1 if f.__name__ in jit._ANY_SIZE else len(sizes) for f in kernels.ENTRY_POINTS)
+    units = 1 + len(jit.compile_units(sizes, kernels.ENTRY_POINTS))
     processes = min(a.processes, units)  # a unit compiles under one lock: more would only wait
     t0 = time.perf_counter()
     # spawn: each worker a fresh interpreter (numba's compiler state is not shared by fork)

@@ -24,7 +24,7 @@ errors
 jit
     Compile the package's compiled functions once per version of the source, not once per
     job.
-    Public: read_only, ensure_compiled, own_cache_base, prune_caches, warmed
+    Public: read_only, compile_units, ensure_compiled, own_cache_base, prune_caches, warmed
 names
     How tables, figures and the report name every filter the pipeline compares.
     Public: paper_point_name

@@ -81,19 +81,26 @@ _CALLS = {
 }
 
 
-def ensure_compiled(state_sizes, *functions) -> list[str]:
-    """Call each of ``functions`` (entry points named in ``_CALLS``) once for each state size
-    (once for those in ``_ANY_SIZE``), each under its own exclusive lock in the numba cache
-    directory, so a job waits only for the kernels it needs. Kernels whose lock is free go
-    first: of two jobs that start together, each compiles what the other is not compiling,
-    and then loads the rest. Returns what was called."""
-    cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
-    cache.mkdir(parents=True, exist_ok=True)
+def compile_units(state_sizes, functions) -> list[tuple[str, int | None, object]]:
+    """(lock name, size to call with or None, function): one per kernel that ``functions``
+    (entry points named in ``_CALLS``) run on for ``state_sizes``: once for those in
+    ``_ANY_SIZE``, else once per size."""
     sizes = sorted({int(s) for s in state_sizes})
     if sizes and sizes[0] < 1:
         raise ValueError(f"state sizes must be >= 1, not {sizes[0]}")
-    calls = [(f.__name__ if m is None else f"{f.__name__}-m{m}", m, f) for f in functions
-             for m in ([None] if f.__name__ in _ANY_SIZE else sizes)]
+    return [(f.__name__ if m is None else f"{f.__name__}-m{m}", m, f) for f in functions
+            for m in ([None] if f.__name__ in _ANY_SIZE else sizes)]
+
+
+def ensure_compiled(state_sizes, *functions) -> list[str]:
+    """Call each of ``functions`` (entry points named in ``_CALLS``) once for each kernel the
+    state sizes run on (:func:`compile_units`), each under its own exclusive lock in the numba
+    cache directory, so a job waits only for the kernels it needs. Kernels whose lock is free
+    go first: of two jobs that start together, each compiles what the other is not
+    compiling, and then loads the rest. Returns what was called."""
+    cache = Path(os.environ["NUMBA_CACHE_DIR"])  # set on import of gyroakf
+    cache.mkdir(parents=True, exist_ok=True)
+    calls = compile_units(state_sizes, functions)
     pending = calls
     for blocking in (False, True):
         deferred = []
