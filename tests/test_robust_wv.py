@@ -81,5 +81,6 @@ def test_a_held_record_has_no_robust_wv_and_the_imu_stage_says_so():
     out = characterize.imu_noise({"x": held}, {}, FS, gmwm_cfg={"model": "WN", "bootstrap_replicas": 2})
     g = out["gyro_gmwm"]["x"]
     assert g["comparison"] == [] and g["terms"][0]["value"] > 0
+    assert list(characterize.robust_table({"x": g}).columns)[:3] == ["axis", "process", "parameter"]
     assert any(n.startswith("no robust WV's fit beside this one: the robust WV has no solution")
                for n in characterize.gmwm_notes(g))

@@ -397,7 +397,9 @@ def robust_table(gm: dict) -> pd.DataFrame:
     process, parameter, value, lo, hi, other, ratio, within, other_wv."""
     import pandas as pd
 
-    return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r.get("comparison", [])])
+    return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r.get("comparison", [])],
+                        columns=["axis", "process", "parameter", "value", "lo", "hi", "other", "ratio",
+                                 "within", "other_wv"])  # a header even where no axis has a robust WV
 
 
 def _labels(key, by: tuple[str, ...]) -> dict:
