@@ -65,7 +65,6 @@ def test_each_scale_solves_its_estimating_equation():
         assert np.mean(np.minimum(w**2 / s2, r["c"] ** 2)) == pytest.approx(b, rel=1e-8)
 
 
-
 def test_a_held_record_has_no_robust_wv_and_the_imu_stage_says_so():
     """Each value held for 4 samples: three quarters of the shortest scale's coefficients are
     exactly 0, more than the 57 % the estimate tolerates at efficiency 0.6, so h(u) = b has no
