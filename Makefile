@@ -21,11 +21,9 @@ real: $(VENV)/.installed
 	snakemake --cores $(CORES) --configfile config/real.yaml --report results/report_real.html
 
 # One pytest-xdist worker per core: most tests are single-threaded; the end-to-end tests
-# share one tiny workflow run (tests/conftest.py). worksteal: a worker that runs out takes
-# tests queued for the other (the machine's idle core time over a run: 19.2-19.6 s with
-# xdist's default scheduling, 4.6-5.7 s with it, two runs each).
+# share one tiny workflow run (tests/conftest.py).
 test: $(VENV)/.installed
-	pytest -q -n $(CORES) --dist worksteal
+	pytest -q -n $(CORES)
 
 # Checks kept out of `make test` for time (marked slow): both measured datasets end to end,
 # the AVAR-domain bootstrap against resimulated records, code dependencies in a copy of the

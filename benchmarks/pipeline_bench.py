@@ -22,7 +22,7 @@ whose speed drifts during a run, their CPU times compare where consecutive runs 
 (for two trees of similar cost; once the faster one ends, the other runs alone). With
 ``--suite``, right after the baseline's runs, the test suite as ``make test`` runs it on a
 fresh machine: in another unpacked copy of this checkout with an empty numba cache,
-``gyroakf compile`` then ``pytest -q -n N --dist worksteal`` (the measured datasets beside it, as in CI),
+``gyroakf compile`` then ``pytest -q -n N`` (the measured datasets beside it, as in CI),
 its wall printed as a fraction of the baseline's fresh default run. Figures only; nothing
 is asserted.
 """
@@ -116,8 +116,7 @@ def suite(copy: Path, cores: int) -> tuple[tuple[float, float], float, float, st
     env = environment(copy)
     compiled = install_compile(copy, env, cores)
     t0, c0 = time.perf_counter(), cpu_children()
-    p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-n", str(cores), "--dist", "worksteal",
-                        "-p", "no:cacheprovider"],
+    p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-n", str(cores), "-p", "no:cacheprovider"],
                        cwd=copy, env=env, capture_output=True, text=True)
     wall, cpu = time.perf_counter() - t0, cpu_children() - c0
     if p.returncode != 0:
