@@ -41,6 +41,9 @@ def test_robust_gmwm_white_noise_survives_outlier_bursts():
     clean = characterize.series_gmwm(y, FS, cfg)
     clean_rows = characterize.robust_comparison(y, FS, clean, cfg)[0]
     assert clean_rows["within"]  # clean: the two fits agree within the interval
+    # the header an axis-less table writes is the one rows give
+    table = characterize.robust_table({"z": clean | {"comparison": [clean_rows]}})
+    assert list(table.columns) == characterize.ROBUST_TABLE_COLUMNS
     g = characterize.series_gmwm(dirty, FS, cfg)
     g["comparison"] = characterize.robust_comparison(dirty, FS, g, cfg)
     row = g["comparison"][0]
@@ -80,6 +83,7 @@ def test_a_held_record_has_no_robust_wv_and_the_imu_stage_says_so():
     out = characterize.imu_noise({"x": held}, {}, FS, gmwm_cfg={"model": "WN", "bootstrap_replicas": 2})
     g = out["gyro_gmwm"]["x"]
     assert g["comparison"] == [] and g["terms"][0]["value"] > 0
-    assert list(characterize.robust_table({"x": g}).columns)[:3] == ["axis", "process", "parameter"]
+    empty = characterize.robust_table({"x": g})
+    assert empty.empty and list(empty.columns) == characterize.ROBUST_TABLE_COLUMNS
     assert any(n.startswith("no robust WV's fit beside this one: the robust WV has no solution")
                for n in characterize.gmwm_notes(g))

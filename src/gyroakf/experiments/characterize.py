@@ -392,14 +392,18 @@ def gmwm_notes(gm: dict) -> list[str]:
     return out
 
 
+ROBUST_TABLE_COLUMNS = ["axis", "process", "parameter", "value", "lo", "hi", "other", "ratio", "within",
+                        "other_wv"]
+
+
 def robust_table(gm: dict) -> pd.DataFrame:
     """The classical and robust fits side by side per axis (:func:`robust_comparison`): axis,
     process, parameter, value, lo, hi, other, ratio, within, other_wv."""
     import pandas as pd
 
-    return pd.DataFrame([{"axis": axis, **row} for axis, r in gm.items() for row in r.get("comparison", [])],
-                        columns=["axis", "process", "parameter", "value", "lo", "hi", "other", "ratio",
-                                 "within", "other_wv"])  # a header even where no axis has a robust WV
+    rows = [{"axis": axis, **row} for axis, r in gm.items() for row in r.get("comparison", [])]
+    # rows name their own columns; with none (no axis has a robust WV) the header still says them
+    return pd.DataFrame(rows) if rows else pd.DataFrame(columns=ROBUST_TABLE_COLUMNS)
 
 
 def _labels(key, by: tuple[str, ...]) -> dict:
