@@ -23,12 +23,17 @@ from gyroakf.pipeline.rulekit import run  # noqa: E402
 
 # nbclient numbers each notebook's cells from 1 (this cell) while the kernel numbers their
 # outputs: its counter, counted up before a cell runs, is set as a fresh kernel has it here.
+# What outlives the reset (the modules the notebooks imported) is frozen: the next reset's
+# collection and the full ones in the cells skip it (the kernel's collections took 1.7 s of
+# a default dataset's four notebooks, 0.9 s so; measured with gc.callbacks).
 SETUP = """%reset -f
+import gc as _gc
+_gc.freeze()
 get_ipython().execution_count = 2
 import json as _json
 from types import SimpleNamespace as _NS
 snakemake = _NS(wildcards=_NS(ds={ds!r}), config=_json.loads({config!r}))
-del _json, _NS"""
+del _json, _NS, _gc"""
 
 
 def main(smk):

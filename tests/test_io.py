@@ -386,6 +386,37 @@ print("after run")
 """
 
 
+FROZEN_JOB = """
+import gc, sys, weakref
+from types import SimpleNamespace
+import numpy  # what a job's script imports before run()
+from gyroakf.pipeline.rulekit import run
+class Node:
+    pass
+def main(smk):
+    a, b = Node(), Node()
+    a.other, b.other = b, a  # a cycle made by the job: garbage once main drops it
+    ref = weakref.ref(a)
+    del a, b
+    gc.collect()
+    print("frozen", gc.get_freeze_count(), "cycle collected", ref() is None, flush=True)
+run(main, SimpleNamespace(log=[sys.argv[1]]))
+"""
+
+
+def test_a_jobs_imports_are_frozen_and_its_own_garbage_collected(tmp_path):
+    """rulekit.run freezes what the script imported (the collector's full passes skip it);
+    a reference cycle the job makes afterwards is still collected."""
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-c", FROZEN_JOB, str(tmp_path / "job.log")], capture_output=True,
+                       text=True, check=True)
+    words = p.stdout.split()
+    assert words[0] == "frozen" and int(words[1]) > 10_000, p.stdout  # numpy's objects among them
+    assert words[2:] == ["cycle", "collected", "True"], p.stdout
+
+
 @pytest.mark.parametrize("case", ["ok", "thread", "bad input", "bug"])
 def test_rule_script_exit(tmp_path, case):
     """A job ends in rulekit.run: on success by os._exit(0) after the exit handlers, with its
