@@ -4,7 +4,15 @@
 # axis, Kalibr imu.yaml, GMWM: the gmwm model source's state model) -> filtering;
 # filtering + imu -> allan (Fig. 9, IEEE 952) -> notebooks;
 # hypotheses: the paper's filtered numbers under each simulated sensor hypothesis.
+import gc
+
 from snakemake.utils import min_version
+
+# What Snakemake imported before reading this file (about 160 thousand objects) lives for
+# the whole run: frozen, the collector's full passes during the DAG build skip it (its
+# collections took 0.20 s of a dry run instead of 0.38 s; a no-op run 2.5 s instead of 3.3 s,
+# medians of 8 alternated runs).
+gc.freeze()
 
 min_version("9.0")
 
