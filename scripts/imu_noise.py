@@ -72,7 +72,8 @@ def main(smk):
             logging.info("%s %s: GMWM selected %s of %d candidates", name, axis, fits[axis]["model"],
                          len(fits[axis]["selection"]))
     # the records' own fits beside the pooled one and their agreement (no rows for one record)
-    rec = characterize.records_tables(gm, fs_hz, p.records, p.gmwm, done["accel_gmwm"])
+    rec = characterize.records_tables(gm, fs_hz, p.records, p.gmwm, done["accel_gmwm"],
+                                      {"gyro": rates, "accel": accels})
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of a log alone
     files = characterize.outputs(dict(sorted(results.items())), fs_hz, p.sensor, p.rostopic,
                                  dict(sorted(gm.items())), done["accel"], done["accel_gmwm"],
@@ -95,9 +96,12 @@ def main(smk):
     save_figure(dyn_files["dynamic_allan.png"], smk.output.dynamic_fig)
     write_csv(smk.output.records_agreement, rec["records_agreement.csv"])
     write_csv(smk.output.gmwm_records, rec["gmwm_records.csv"])
+    write_csv(smk.output.bias_repeatability, rec["bias_repeatability.csv"])
     logging.info("%s: %s", source, characterize.records_summary(rec["records_agreement.csv"], len(p.records)))
     for note in characterize.records_notes(rec["records_agreement.csv"]):
         logging.warning("%s: %s", source, note)
+    for note in characterize.bias_notes(rec["bias_repeatability.csv"]):
+        logging.info("%s: %s", source, note)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)
 

@@ -156,6 +156,9 @@ def test_characterize_several_inputs(tmp_path, capsys):
     assert set(rec.record) == {"pooled", *paths[:2]}
     agree = pd.read_csv(out / "records_agreement.csv")
     assert agree.scale.iloc[-1] == "overall" and 0 <= agree.p_value.iloc[-1] <= 1
+    bias = pd.read_csv(out / "bias_repeatability.csv")
+    assert bias.record.tolist() == [*paths[:2], "all"] and (bias.unit == "deg/h").all()
+    assert "axis z: turn-on bias repeatability" in capsys.readouterr().out
     # a fixed model has no selection's replicas: the records' own intervals get their own
     with_reps = [a if a != "0" or args[i - 1] != "--gmwm-replicas" else "4" for i, a in enumerate(args)]
     assert main([*with_reps, "--input", paths[0], "--input", paths[1], "--output-dir", str(out)]) == 0
@@ -163,6 +166,58 @@ def test_characterize_several_inputs(tmp_path, capsys):
     assert np.isfinite(rec[rec.record != "pooled"][["lo", "hi"]].to_numpy()).all()
     assert main([*args, "--input", paths[0], "--input", paths[0], "--output-dir", str(tmp_path / "y")]) == 1
     assert f"{paths[0]}, {paths[0]}: a record is listed twice in --input" in capsys.readouterr().err
+
+
+def test_bias_repeatability_is_dersimonian_laird_against_statsmodels_with_q_profile_bounds():
+    """Cochran's Q and the DerSimonian-Laird between-record variance as statsmodels' meta-analysis
+    gives them; the interval's bounds are where Q(tau^2) meets the chi-square quantiles."""
+    from statsmodels.stats.meta_analysis import combine_effects
+
+    from gyroakf.common import chisquare
+
+    rng = np.random.default_rng(3)
+    v = np.array([1.0, 4.0, 0.25, 1.0, 2.25])
+    m = rng.normal(0.0, 2.0, 5) + rng.normal(0.0, 1.0, 5) * np.sqrt(v)
+    r = records.bias_repeatability(m, v)
+    ref = combine_effects(m, v, method_re="dl")
+    assert r["statistic"] == pytest.approx(ref.q, rel=1e-12) and r["dof"] == 4
+    assert r["repeatability"] ** 2 == pytest.approx(ref.tau2, rel=1e-12)
+    assert r["mean"] == pytest.approx(np.sum(m / v) / np.sum(1 / v))
+
+    def q(tau2):
+        w = 1 / (v + tau2)
+        return np.sum(w * (m - np.sum(w * m) / np.sum(w)) ** 2)
+
+    assert 0 < r["lo"] < r["repeatability"] < r["hi"]
+    assert q(r["lo"] ** 2) == pytest.approx(chisquare.quantile(0.975, 4), rel=1e-9)
+    assert q(r["hi"] ** 2) == pytest.approx(chisquare.quantile(0.025, 4), rel=1e-9)
+    with pytest.raises(ValueError, match="two or more finite means"):
+        records.bias_repeatability([1.0], [1.0])
+    with pytest.raises(ValueError, match="positive in-run variance"):
+        records.bias_repeatability([1.0, 2.0], [1.0, 0.0])
+
+
+def test_record_means_of_one_process_are_told_from_turn_on_offsets():
+    """Four WN+RW nights of 5000 samples, the RW restarted each night: the in-run prediction
+    (the true model's AVAR at the record's length) makes Cochran's test reject at about its
+    level; with turn-on offsets of SD 0.05 deg/s (180 deg/h) added, the Q-profile interval
+    covers that SD at about its level."""
+    rng = np.random.default_rng(12)
+    g = {"fit": {"model": MODEL, "x": X}}
+    names = ["a", "b", "c", "d"]
+    rejected, covered, sets = 0, 0, 300
+    for _ in range(sets):
+        ys = [sim(5000, rng) for _ in names]
+        null = C.bias_rows(ys, g, FS, names, "gyro")[-1]
+        rejected += null["p_value"] < 0.05
+        shifted = C.bias_rows([y + rng.normal(0.0, 0.05) for y in ys], g, FS, names, "gyro")[-1]
+        covered += shifted["lo"] <= 180.0 <= shifted["hi"]
+    assert 0.02 < rejected / sets < 0.09, rejected
+    assert 0.9 < covered / sets < 0.99, covered
+    rows = C.bias_rows(ys, g, FS, names, "gyro")
+    assert [r["record"] for r in rows] == [*names, "all"] and {r["unit"] for r in rows} == {"deg/h"}
+    # the in-run SD of a 50 s night's mean: white noise's sigma^2 / n and the RW's about gamma^2 n / 3
+    assert rows[0]["in_run_sd"] == pytest.approx(np.sqrt(WN / 5000 + RW * 5000 / 3) * 3600, rel=0.01)
 
 
 # ---------------------------------------------------------------- the pipeline's IMU stage
@@ -194,7 +249,8 @@ def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(t
 
     rng = np.random.default_rng(40)
     same = [sim(30_000, rng) for _ in range(3)]
-    doubled = [same[0], sim(30_000, rng, wn=2 * WN), same[2]]
+    # and turn-on offsets of 0.2 deg/s between its nights, which neither WV nor ADEV sees
+    doubled = [same[0] + 0.2, sim(30_000, rng, wn=2 * WN), same[2] - 0.2]
     acc = [9.81 + 0.1 * sim(30_000, rng) for _ in range(3)]  # one accelerometer process, m/s^2
     manifests = {"same": nights(tmp_path, "same", same),
                  "doubled": nights(tmp_path, "doubled", doubled, accel=acc),
@@ -229,8 +285,17 @@ def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(t
         st = pd.read_csv(r / ds / "tables/imu_stationarity.csv")  # each night its own time line
         assert st.record.tolist() == ["night0.csv", "night1.csv", "night2.csv"] and set(st.axis) == {"z"}
         assert (st.verdict == "stationary").all() and (st.stationary_to_s > 290).all()
+        bias = pd.read_csv(r / ds / "tables/imu_bias_repeatability.csv")
+        gyro = bias[bias.sensor == "gyro"]
+        assert gyro.record.tolist() == ["night0.csv", "night1.csv", "night2.csv", "all"]
+        if agree:  # the RW's in-run wander explains the nights' means
+            assert gyro.p_value.iloc[-1] > 0.05 and gyro.lo.iloc[-1] == 0, gyro
+        else:
+            assert gyro.p_value.iloc[-1] < 1e-6 and gyro.lo.iloc[-1] > 0, gyro
+            assert gyro["mean"].iloc[0] - gyro["mean"].iloc[2] == pytest.approx(0.4 * 3600, rel=0.3)
         log = (d / f"logs/{ds}/imu_noise.log").read_text()
         assert ("3 records of one sensor pooled into one model; they agree" in log) == agree, log
+        assert "axis z: turn-on bias repeatability" in log
         assert ("they disagree on gyro z (p = " in log) != agree  # the gyro named, not the accelerometer
     assert p.returncode != 0 and not (r / "held/tables/imu_records_agreement.csv").exists()
     data = tmp_path / "held"

@@ -1,6 +1,7 @@
 # Stage 5a: IMU noise characterisation of the long logs at the first one's rate, several of
-# them records of one sensor with one model pooled over them, their agreement tested and each
-# one's own fit written beside the pooled one (else the constant-rate log nearest 0 deg/s,
+# them records of one sensor with one model pooled over them, their agreement tested, each
+# one's own fit written beside the pooled one and their means' spread against the in-run
+# noise (the turn-on bias repeatability) (else the constant-rate log nearest 0 deg/s,
 # common.smk imu_logs), every axis listed (Allan, GMWM, and the dynamic Allan
 # deviation with the stationarity test), the accelerometer's too when the manifest's reader has
 # accel: true (its tables empty otherwise), and Kalibr's imu.yaml (what allan_variance_ros / imu_utils give a ROS user). It needs only the
@@ -41,6 +42,7 @@ rule imu_noise:
         stationarity=report("results/{ds}/tables/imu_stationarity.csv", caption="../report/imu_stationarity.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "stationarity of the noise"}),
         records_agreement=report("results/{ds}/tables/imu_records_agreement.csv", caption="../report/imu_records.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "agreement of the records"}),
         gmwm_records="results/{ds}/tables/imu_gmwm_records.csv",
+        bias_repeatability=report("results/{ds}/tables/imu_bias_repeatability.csv", caption="../report/imu_bias_repeatability.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "turn-on bias repeatability"}),
         dynamic_fig=report("results/{ds}/figures/imu_dynamic_allan.png", caption="../report/imu_dynamic_allan.rst", category="5. IMU noise (Kalibr)", subcategory="{ds}", labels={"dataset": "{ds}", "item": "dynamic Allan deviation"}),
     params:
         allan=config["allan"],

@@ -389,10 +389,13 @@ def run(a) -> None:
         if before:
             files["temperature_compensation.csv"] = thermal.compensation_table(before, by_sensor, fs, band_s)
         if len(a.input) > 1:  # the records' own fits and their agreement, beside the pooled one
-            files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm)
+            files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm,
+                                                 {"gyro": rates, "accel": accels})
             print(f"{source}: {characterize.records_summary(files['records_agreement.csv'], len(a.input))}")
             for note in characterize.records_notes(files["records_agreement.csv"]):
                 print(f"warning: {source}: {note}", file=sys.stderr)
+            for note in characterize.bias_notes(files["bias_repeatability.csv"]):
+                print(f"{source}: {note}")
         files |= dynamic_allan.outputs(dyn, a.sensor, a.input)
         stages.step(f"characterize: writing {out}")
         try:

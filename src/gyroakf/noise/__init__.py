@@ -72,8 +72,9 @@ robust_wv
     Public: efficiency_of, tuning_constant, UndefinedScale, robust_haar_wv
 records
     Several records of one sensor: one wavelet variance and one Allan variance pooled over
-    them, and whether the records agree.
-    Public: as_records, as_input, pool_wv, record_wv, pool_adev, replica_edf, agreement
+    them, whether the records agree, and the turn-on bias repeatability.
+    Public: as_records, as_input, pool_wv, record_wv, pool_adev, replica_edf, agreement,
+    bias_repeatability
 sensors
     The sensors of an IMU (gyroscope, accelerometer) and the units their IEEE 952 terms are
     reported in.

@@ -1,5 +1,6 @@
 """Several records of one sensor (nights of static logs of one IMU): one wavelet variance and
-one Allan variance pooled over them, and whether the records agree.
+one Allan variance pooled over them, whether the records agree, and how far their means
+spread beyond the in-run noise (the turn-on bias repeatability, :func:`bias_repeatability`).
 
 Concatenating the records would put a step at every seam into the coefficients that straddle
 it; pooling averages each record's own estimate, weighted by how many terms it has. At scale
@@ -201,3 +202,69 @@ def agreement(pooled: dict, edf: np.ndarray | None = None, names=None, level: fl
     overall = float(adjusted.min()) if adjusted.size else np.nan
     return {"scales": rows, "overall": {"p_value": overall, "scales_tested": len(tested),
                                         "disagreeing_scales": bad, "agree": not bad, "level": level}}
+
+
+def bias_repeatability(means, in_run_var, level: float = 0.95) -> dict:
+    """Turn-on bias repeatability of records of one sensor: how far their means m_i spread
+    beyond what the in-run noise alone gives a mean over each record.
+
+    ``in_run_var`` v_i is that noise's share: the Allan variance of the in-run model at the
+    record's length, AVAR(T_i), which is how far T-averages of one run wander (white noise
+    sigma^2 / n_i, a random walk about gamma^2 n_i / 3). With w_i = 1 / v_i, Cochran's::
+
+        Q = sum_i w_i (m_i - m_w)^2,   m_w = sum_i w_i m_i / sum_i w_i
+
+    is chi-square on k - 1 degrees of freedom when the records differ by in-run noise only
+    (``p_value``). The variance between turn-ons, tau^2, is DerSimonian and Laird's moment
+    estimate::
+
+        tau^2 = max(0, (Q - (k - 1)) / (S1 - S2 / S1)),   S1 = sum w_i, S2 = sum w_i^2
+
+    and its ``level`` interval the Q-profile (Viechtbauer 2007): the tau^2 at which
+    Q(tau^2) = sum_i (m_i - m(tau^2))^2 / (v_i + tau^2), which falls as tau^2 grows, meets
+    the chi-square quantiles (a bound is 0 where Q(0) is already below its quantile).
+    Returns records, mean (m_w), sd (the means' sample standard deviation), statistic (Q),
+    dof, p_value, repeatability (tau), lo, hi (tau's interval), in the means' unit.
+
+    Examples
+    --------
+    Means that spread less than the in-run noise predicts leave no turn-on term:
+
+    >>> r = bias_repeatability([0.5, -0.5, 0.5, -0.5], [1.0, 1.0, 1.0, 1.0])
+    >>> r["statistic"], r["dof"], r["repeatability"], r["lo"]
+    (1.0, 3, 0.0, 0.0)
+    """
+    from scipy.special import chdtrc as chi2_sf  # chdtrc(dof, t) = P(chi2_dof > t)
+
+    m, v = np.asarray(means, dtype=float), np.asarray(in_run_var, dtype=float)
+    k = m.size
+    if k < 2 or m.shape != v.shape or not (np.isfinite(m).all() and np.isfinite(v).all() and (v > 0).all()):
+        raise ValueError(f"the bias repeatability needs two or more finite means, each with a positive "
+                         f"in-run variance (means {m.tolist()}, variances {v.tolist()})")
+
+    def q_of(tau2):
+        w = 1.0 / (v + tau2)
+        return float(np.sum(w * (m - np.sum(w * m) / np.sum(w)) ** 2))
+
+    q, w = q_of(0.0), 1.0 / v
+    s1, s2 = w.sum(), (w**2).sum()
+    tau2 = max(0.0, (q - (k - 1)) / (s1 - s2 / s1))
+
+    def solve(target):
+        if q <= target:
+            return 0.0
+        lo, hi = 0.0, max(tau2, float(v.max()), float(np.var(m)))
+        while q_of(hi) > target:
+            hi *= 4.0
+        for _ in range(200):  # bisection: Q is monotone in tau^2
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if q_of(mid) > target else (lo, mid)
+            if hi - lo <= 1e-12 * hi:
+                break
+        return 0.5 * (lo + hi)
+
+    a = 1.0 - level
+    lo2, hi2 = (solve(float(chisquare.quantile(p, k - 1))) for p in (1.0 - a / 2.0, a / 2.0))
+    return {"records": k, "mean": float(np.sum(w * m) / s1), "sd": float(np.std(m, ddof=1)), "statistic": q,
+            "dof": k - 1, "p_value": float(chi2_sf(k - 1, q)), "repeatability": float(np.sqrt(tau2)),
+            "lo": float(np.sqrt(lo2)), "hi": float(np.sqrt(hi2))}
