@@ -9,7 +9,7 @@ import pandas as pd
 from gyroakf.common import jit
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import samples
-from gyroakf.experiments import characterize, dynamic_allan
+from gyroakf.experiments import characterize, dynamic_allan, repeatability
 from gyroakf.io.ingest import modelled_rate_hz
 from gyroakf.io.results import read_npz, save_figure, write_csv, write_json, write_text
 from gyroakf.noise import allan, kalibr, records, wavelet
@@ -72,8 +72,11 @@ def main(smk):
             logging.info("%s %s: GMWM selected %s of %d candidates", name, axis, fits[axis]["model"],
                          len(fits[axis]["selection"]))
     # the records' own fits beside the pooled one and their agreement (no rows for one record)
-    rec = characterize.records_tables(gm, fs_hz, p.records, p.gmwm, done["accel_gmwm"],
-                                      {"gyro": rates, "accel": accels})
+    try:
+        rec = characterize.records_tables(gm, fs_hz, p.records, p.gmwm, done["accel_gmwm"],
+                                          {"gyro": rates, "accel": accels})
+    except ValueError as e:
+        raise DataError(f"{source}: {e}") from None
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of a log alone
     files = characterize.outputs(dict(sorted(results.items())), fs_hz, p.sensor, p.rostopic,
                                  dict(sorted(gm.items())), done["accel"], done["accel_gmwm"],
@@ -100,7 +103,7 @@ def main(smk):
     logging.info("%s: %s", source, characterize.records_summary(rec["records_agreement.csv"], len(p.records)))
     for note in characterize.records_notes(rec["records_agreement.csv"]):
         logging.warning("%s: %s", source, note)
-    for note in characterize.bias_notes(rec["bias_repeatability.csv"]):
+    for note in repeatability.bias_notes(rec["bias_repeatability.csv"]):
         logging.info("%s: %s", source, note)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)

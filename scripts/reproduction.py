@@ -7,7 +7,7 @@ import pandas as pd
 
 from gyroakf.common import paper
 from gyroakf.common.units import FLICKER_ADEV, MS_PER_S
-from gyroakf.experiments import characterize, plotting
+from gyroakf.experiments import characterize, plotting, repeatability
 from gyroakf.io import manifest
 from gyroakf.io.results import read_json, save_figure, write_csv, write_text
 from gyroakf.noise import variance
@@ -133,7 +133,7 @@ def main(smk):
             extra += ["", f"{characterize.records_summary(agreement, len(smk.params.imu_log['records']))}. "
                       "Tables: tables/imu_records_agreement.csv, imu_gmwm_records.csv (each record's own fit "
                       "beside the pooled one)."]
-            bias = characterize.bias_notes(pd.read_csv(inp.bias_repeatability))  # a sentence per axis
+            bias = repeatability.bias_notes(pd.read_csv(inp.bias_repeatability))  # a sentence per axis
             extra += ["", *(f"- {note}" for note in bias)]
     if has("monte_carlo"):
         extra += sections.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))

@@ -8,6 +8,7 @@ from scipy.signal import lfilter
 from gyroakf.cli.main import main
 from gyroakf.common.errors import DataError
 from gyroakf.experiments import characterize as C
+from gyroakf.experiments import repeatability as R
 from gyroakf.io import ingest
 from gyroakf.noise import allan, gmwm, records, wavelet
 from gyroakf.noise import timeseries as ts
@@ -157,7 +158,7 @@ def test_characterize_several_inputs(tmp_path, capsys):
     agree = pd.read_csv(out / "records_agreement.csv")
     assert agree.scale.iloc[-1] == "overall" and 0 <= agree.p_value.iloc[-1] <= 1
     bias = pd.read_csv(out / "bias_repeatability.csv")
-    assert bias.record.tolist() == [*paths[:2], "all"] and (bias.unit == "deg/h").all()
+    assert bias.record.tolist() == [*paths[:2], R.ALL] and (bias.unit == "deg/h").all()
     assert "axis z: turn-on bias repeatability" in capsys.readouterr().out
     # a fixed model has no selection's replicas: the records' own intervals get their own
     with_reps = [a if a != "0" or args[i - 1] != "--gmwm-replicas" else "4" for i, a in enumerate(args)]
@@ -197,27 +198,53 @@ def test_bias_repeatability_is_dersimonian_laird_against_statsmodels_with_q_prof
         records.bias_repeatability([1.0, 2.0], [1.0, 0.0])
 
 
+def test_mean_variance_is_what_the_simulator_gives_a_records_mean():
+    """The variance of a record's mean under WN+QN+GM+RW+DR as 6000 records simulated by
+    gmwm.simulate (each process started as it starts them) give it, within 3 sampling SEs;
+    the drift's ramp adds none; a long GM holds nearly its whole variance through a record."""
+    model = gmwm.parse_model("WN+QN+GM+RW+DR")
+    x = np.log([WN, 1e-3, 2e-3, 0.995 / 0.005, RW, 1e-12])  # GM: phi 0.995, tau 2 s at 100 Hz
+    rng = np.random.default_rng(1)
+    means = np.array([gmwm.simulate(model, x, 2000, FS, rng).mean() for _ in range(6000)])
+    v = records.mean_variance(gmwm.natural(model, x, FS), 2000, FS)
+    assert means.var(ddof=1) / v == pytest.approx(1.0, abs=3 * np.sqrt(2 / 6000))
+    no_drift = records.mean_variance(gmwm.natural(model[:-1], x[:-1], FS), 2000, FS)
+    assert v == pytest.approx(no_drift, rel=1e-15)
+    long_gm = records.mean_variance([("GM1", "sigma2", 1.0), ("GM1", "tau_s", 1e6)], 2000, FS)
+    assert 0.999 < long_gm < 1.0  # a level held through the record: in-run noise, not a turn-on bias
+    with pytest.raises(ValueError, match="no mean variance for process 'FN'"):
+        records.mean_variance([("FN", "b", 1.0)], 10, FS)
+
+
 def test_record_means_of_one_process_are_told_from_turn_on_offsets():
-    """Four WN+RW nights of 5000 samples, the RW restarted each night: the in-run prediction
-    (the true model's AVAR at the record's length) makes Cochran's test reject at about its
-    level; with turn-on offsets of SD 0.05 deg/s (180 deg/h) added, the Q-profile interval
-    covers that SD at about its level."""
+    """Four WN+RW nights of unequal lengths (2000 to 12000 samples), the RW restarted each
+    night, over 300 sets: with the true model, Cochran's test rejects at about its level;
+    with turn-on offsets of SD 0.015 deg/s (54 deg/h, about the nights' in-run SDs) added,
+    the Q-profile interval covers that SD at about its level. Two records, and means closer
+    than the in-run noise gives, have no interval."""
     rng = np.random.default_rng(12)
     g = {"fit": {"model": MODEL, "x": X}}
-    names = ["a", "b", "c", "d"]
+    names, sizes = ["a", "b", "c", "d"], [2000, 5000, 8000, 12000]
     rejected, covered, sets = 0, 0, 300
     for _ in range(sets):
-        ys = [sim(5000, rng) for _ in names]
-        null = C.bias_rows(ys, g, FS, names, "gyro")[-1]
-        rejected += null["p_value"] < 0.05
-        shifted = C.bias_rows([y + rng.normal(0.0, 0.05) for y in ys], g, FS, names, "gyro")[-1]
-        covered += shifted["lo"] <= 180.0 <= shifted["hi"]
+        ys = [sim(n, rng) for n in sizes]
+        rejected += R.bias_rows(ys, g, FS, names, "gyro")[-1]["p_value"] < 0.05
+        shifted = R.bias_rows([y + rng.normal(0.0, 0.015) for y in ys], g, FS, names, "gyro")[-1]
+        covered += shifted["lo"] <= 54.0 <= shifted["hi"]
     assert 0.02 < rejected / sets < 0.09, rejected
     assert 0.9 < covered / sets < 0.99, covered
-    rows = C.bias_rows(ys, g, FS, names, "gyro")
-    assert [r["record"] for r in rows] == [*names, "all"] and {r["unit"] for r in rows} == {"deg/h"}
-    # the in-run SD of a 50 s night's mean: white noise's sigma^2 / n and the RW's about gamma^2 n / 3
-    assert rows[0]["in_run_sd"] == pytest.approx(np.sqrt(WN / 5000 + RW * 5000 / 3) * 3600, rel=0.01)
+    rows = R.bias_rows(ys, g, FS, names, "gyro")
+    assert [r["record"] for r in rows] == [*names, R.ALL] and {r["unit"] for r in rows} == {"deg/h"}
+    # the in-run SD of a 20 s night's mean: white noise's sigma^2 / n and the RW's about gamma^2 n / 3
+    assert rows[0]["in_run_sd"] == pytest.approx(np.sqrt(WN / 2000 + RW * 2001 * 4001 / 12000) * 3600)
+    close = R.bias_rows([np.full(2000, 1.0), np.full(3000, 1.0 + 1e-9)], g, FS, ["a", "b"], "accel")
+    assert close[-1]["dof"] == 1 and np.isnan(close[-1]["hi"]) and close[-1]["unit"] == "m/s^2"
+    assert close[0]["mean"] == pytest.approx(1.0)  # an accelerometer's mean in its own unit
+    table = pd.DataFrame([{"sensor": "accel", "axis": "z", **r} for r in close])
+    (note,) = R.bias_notes(table)
+    assert note.startswith("accelerometer axis z: turn-on bias repeatability 0 m/s^2, no interval: the "
+                           "means lie closer together than the in-run noise predicts, over 2 records; no "
+                           "spread beyond the in-run noise is detected at 0.01"), note
 
 
 # ---------------------------------------------------------------- the pipeline's IMU stage
@@ -287,7 +314,7 @@ def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(t
         assert (st.verdict == "stationary").all() and (st.stationary_to_s > 290).all()
         bias = pd.read_csv(r / ds / "tables/imu_bias_repeatability.csv")
         gyro = bias[bias.sensor == "gyro"]
-        assert gyro.record.tolist() == ["night0.csv", "night1.csv", "night2.csv", "all"]
+        assert gyro.record.tolist() == ["night0.csv", "night1.csv", "night2.csv", R.ALL]
         if agree:  # the RW's in-run wander explains the nights' means
             assert gyro.p_value.iloc[-1] > 0.05 and gyro.lo.iloc[-1] == 0, gyro
         else:

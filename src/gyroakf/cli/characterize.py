@@ -33,7 +33,7 @@ import numpy as np
 
 from gyroakf.common.errors import DataError
 from gyroakf.common.units import MS_PER_S, S_PER_H, US_PER_S
-from gyroakf.experiments import characterize, dynamic_allan, planning, thermal
+from gyroakf.experiments import characterize, dynamic_allan, planning, repeatability, thermal
 from gyroakf.io import checks, ingest, quality
 from gyroakf.io.readers import column_spec, read_log, sample_place
 from gyroakf.io.results import save_figure, write_csv, write_text
@@ -389,12 +389,15 @@ def run(a) -> None:
         if before:
             files["temperature_compensation.csv"] = thermal.compensation_table(before, by_sensor, fs, band_s)
         if len(a.input) > 1:  # the records' own fits and their agreement, beside the pooled one
-            files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm,
-                                                 {"gyro": rates, "accel": accels})
+            try:
+                files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm,
+                                                     {"gyro": rates, "accel": accels})
+            except ValueError as e:
+                raise DataError(f"{source}: {e}") from None
             print(f"{source}: {characterize.records_summary(files['records_agreement.csv'], len(a.input))}")
             for note in characterize.records_notes(files["records_agreement.csv"]):
                 print(f"warning: {source}: {note}", file=sys.stderr)
-            for note in characterize.bias_notes(files["bias_repeatability.csv"]):
+            for note in repeatability.bias_notes(files["bias_repeatability.csv"]):
                 print(f"{source}: {note}")
         files |= dynamic_allan.outputs(dyn, a.sensor, a.input)
         stages.step(f"characterize: writing {out}")

@@ -24,8 +24,8 @@ characterize
     graphical reading, the joint fit with bootstrap intervals, and Kalibr's numbers; beside
     them the Haar wavelet variance and the GMWM noise model (:mod:`gyroakf.noise.gmwm`).
     Public: series_noise, characterize, accel_noise, accel_gmwm, warm_up, imu_noise, short_record_notes,
-    resolved_processes, series_gmwm, robust_comparison, records_fits, bias_rows, records_tables,
-    bias_notes, records_notes, records_summary, gmwm_notes, robust_table, terms_table,
+    resolved_processes, series_gmwm, robust_comparison, records_fits, records_tables,
+    records_notes, records_summary, gmwm_notes, robust_table, terms_table,
     adev_table, wavelet_table, gmwm_terms_table, gmwm_selection_table, comparison_table,
     slope_line, outputs
 dynamic_allan
@@ -63,6 +63,11 @@ plotting
     changing_rate, changing_rate_error, per_log, sensitivity, fig9_allan, baselines,
     tradeoff, monte_carlo, paper_against_ours, allan_slopes, wavelet_variance,
     dynamic_allan
+repeatability
+    The turn-on bias repeatability of several records of one sensor (nights of static logs):
+    each record's mean against what the in-run noise alone gives it, as a table and a
+    sentence.
+    Public: bias_rows, bias_notes
 thermal
     The thermal bias of a static log: each axis's bias against the sensor's temperature
     (:mod:`gyroakf.noise.temperature`), its table and figure, and how removing it changes

@@ -21,7 +21,7 @@ from gyroakf.common.jit import numba
 from gyroakf.common.units import DPH_PER_DPS, FLICKER_ADEV
 from gyroakf.noise import allan, allan_fit, gmwm, ieee952, records, robust_wv, sensors
 
-from . import dynamic_allan
+from . import dynamic_allan, repeatability
 
 if TYPE_CHECKING:  # imported by the tables only: the Monte Carlo jobs write none
     import pandas as pd
@@ -295,20 +295,7 @@ RECORDS_COLUMNS = {"gmwm_records.csv": ["sensor", "axis", "record", "process", "
                                         "hi", "unit"],
                    "records_agreement.csv": ["sensor", "axis", "scale", "tau_s", "records", "statistic",
                                              "dof", "p_value", "p_adjusted"],
-                   "bias_repeatability.csv": ("sensor axis record records mean in_run_sd sd statistic dof "
-                                              "p_value repeatability lo hi unit").split()}
-
-
-def bias_rows(records_y: list, g: dict, fs_hz: float, names: list[str], sensor: str) -> list[dict]:
-    """``bias_repeatability.csv``'s rows of one sensor axis: each record's mean and the in-run
-    noise's share of it, sqrt(AVAR(T_i)) of the pooled model ``g`` (:func:`series_gmwm`) at the
-    record's length T_i; a row 'all', :func:`gyroakf.noise.records.bias_repeatability`."""
-    scale, unit = (DPH_PER_DPS, "deg/h") if sensor == "gyro" else (1.0, "m/s^2")
-    ys = records.as_records(records_y)
-    means, t_s = np.array([np.mean(y) for y in ys]) * scale, np.array([y.size for y in ys]) / fs_hz
-    sd = scale * gmwm.model_adev(g["fit"]["model"], g["fit"]["x"], t_s, fs_hz)
-    rows = [{"record": str(n), "mean": m, "in_run_sd": s, "unit": unit} for n, m, s in zip(names, means, sd)]
-    return rows + [{"record": "all", **records.bias_repeatability(means, sd**2), "unit": unit}]
+                   "bias_repeatability.csv": repeatability.COLUMNS}
 
 
 def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = None,
@@ -320,17 +307,22 @@ def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = 
     statistic, dof, p_value, p_adjusted, the records' WV, ratio to the pooled one and interval,
     and a row scale 'overall' with the Holm-Bonferroni p-value; :func:`records_fits`); with
     ``data`` ({"gyro": {axis: records}, "accel": ...}, the samples fitted) also
-    ``bias_repeatability.csv`` (:func:`bias_rows`). Of one record (``names`` of fewer than
-    two) the tables have their columns and no rows."""
+    ``bias_repeatability.csv`` (:func:`gyroakf.experiments.repeatability.bias_rows`). Of one
+    record (``names`` of fewer than two) the tables have their columns and no rows. A
+    ValueError names the axis whose records give no bias table."""
     import pandas as pd
 
-    fits, agree, bias = [], [], []
+    fits, agree, bias, names = [], [], [], [str(x) for x in names]
     for sensor, fitted in (("gyro", gm), ("accel", accel_gm or {})):
         for axis, g in fitted.items() if len(names) > 1 else ():
             if data is not None:
-                bias += [{"sensor": sensor, "axis": axis, **row}
-                         for row in bias_rows(data[sensor][axis], g, fs_hz, [str(x) for x in names], sensor)]
-            r = records_fits(g, fs_hz, [str(x) for x in names], cfg)
+                try:
+                    rows = repeatability.bias_rows(data[sensor][axis], g, fs_hz, names, sensor)
+                except ValueError as e:
+                    kind = "axis" if sensor == "gyro" else "accelerometer axis"
+                    raise ValueError(f"{kind} {axis}: {e}") from None
+                bias += [{"sensor": sensor, "axis": axis, **row} for row in rows]
+            r = records_fits(g, fs_hz, names, cfg)
             fits += [{"sensor": sensor, "axis": axis, **row} for row in r["fits"]]
             ov = r["agreement"]["overall"]
             agree += [{"sensor": sensor, "axis": axis, **{k: v for k, v in row.items() if k != "tau"},
@@ -345,25 +337,6 @@ def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = 
            "records_agreement.csv": agree_table}
     if data is not None:
         out["bias_repeatability.csv"] = pd.DataFrame(bias, columns=RECORDS_COLUMNS["bias_repeatability.csv"])
-    return out
-
-
-def bias_notes(table: pd.DataFrame) -> list[str]:
-    """A sentence per sensor axis of :func:`records_tables`' bias table: the turn-on bias
-    repeatability with its interval, the means' spread and the in-run noise's at the records'
-    length, and Cochran's test of the spread against that noise."""
-    out = []
-    for r in table[table.record == "all"].itertuples():
-        own = table[(table.sensor == r.sensor) & (table.axis == r.axis) & (table.record != "all")]
-        name = "axis" if r.sensor == "gyro" else "accelerometer axis"
-        verdict = ("the means spread beyond the in-run noise" if r.p_value < 0.05 else
-                   "the means spread no more than the in-run noise gives")
-        lo, hi = (f"{v:.3g}" for v in (own.in_run_sd.min(), own.in_run_sd.max()))
-        out.append(f"{name} {r.axis}: turn-on bias repeatability {r.repeatability:.3g} {r.unit} "
-                   f"[{r.lo:.3g}, {r.hi:.3g}] over {int(r.records)} records ({verdict}: Cochran's Q = "
-                   f"{r.statistic:.3g} on {int(r.dof)} dof, p = {r.p_value:.2g}; the means' SD {r.sd:.3g} "
-                   f"{r.unit}, the in-run noise's {lo if lo == hi else f'{lo} to {hi}'} {r.unit} at the "
-                   "records' lengths; bias_repeatability.csv)")
     return out
 
 

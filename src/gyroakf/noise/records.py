@@ -204,13 +204,50 @@ def agreement(pooled: dict, edf: np.ndarray | None = None, names=None, level: fl
                                         "disagreeing_scales": bad, "agree": not bad, "level": level}}
 
 
+def mean_variance(processes, n: int, fs_hz: float) -> float:
+    """Variance of the mean of n samples of a sum of independent processes, each as
+    :func:`gyroakf.noise.gmwm.natural` gives it (process, parameter, value), each started as
+    :func:`gyroakf.noise.gmwm.simulate` starts it: what the in-run noise alone gives a record's
+    mean, its turn-on state included::
+
+        WN sigma2:        sigma2 / n
+        QN q2:            2 q2 / n^2                     (the sum of e_t - e_{t-1} telescopes)
+        RW gamma2:        gamma2 (n + 1)(2n + 1) / (6n)  (from 0: sum_k (n - k) e_k / n)
+        GM sigma2, tau:   sigma2 [n + 2 sum_{k=1}^{n-1} (n - k) phi^k] / n^2,
+                          phi = exp(-1 / (fs tau)), stationary at turn-on (the level a GM
+                          of tau >> T holds through a record is in-run noise)
+        DR omega:         0                              (a ramp from turn-on: a fixed mean)
+
+    Examples
+    --------
+    >>> mean_variance([("WN", "sigma2", 4.0), ("RW", "gamma2", 0.0)], 100, 100.0)
+    0.04
+    """
+    by_process: dict[str, dict] = {}
+    for process, parameter, value in processes:
+        by_process.setdefault(process, {})[parameter] = float(value)
+    var = 0.0
+    for process, v in by_process.items():
+        if process == "WN":
+            var += v["sigma2"] / n
+        elif process == "QN":
+            var += 2.0 * v["q2"] / n**2
+        elif process == "RW":
+            var += v["gamma2"] * (n + 1) * (2 * n + 1) / (6.0 * n)
+        elif process.startswith("GM"):
+            k = np.arange(1, n, dtype=float)
+            var += v["sigma2"] * (n + 2.0 * np.sum((n - k) * np.exp(-k / (fs_hz * v["tau_s"])))) / n**2
+        elif process != "DR":
+            raise ValueError(f"no mean variance for process {process!r}")
+    return var
+
+
 def bias_repeatability(means, in_run_var, level: float = 0.95) -> dict:
     """Turn-on bias repeatability of records of one sensor: how far their means m_i spread
     beyond what the in-run noise alone gives a mean over each record.
 
-    ``in_run_var`` v_i is that noise's share: the Allan variance of the in-run model at the
-    record's length, AVAR(T_i), which is how far T-averages of one run wander (white noise
-    sigma^2 / n_i, a random walk about gamma^2 n_i / 3). With w_i = 1 / v_i, Cochran's::
+    ``in_run_var`` v_i is that noise's share, the variance of a record's mean under the in-run
+    model (:func:`mean_variance`). With w_i = 1 / v_i, Cochran's::
 
         Q = sum_i w_i (m_i - m_w)^2,   m_w = sum_i w_i m_i / sum_i w_i
 
@@ -222,9 +259,12 @@ def bias_repeatability(means, in_run_var, level: float = 0.95) -> dict:
 
     and its ``level`` interval the Q-profile (Viechtbauer 2007): the tau^2 at which
     Q(tau^2) = sum_i (m_i - m(tau^2))^2 / (v_i + tau^2), which falls as tau^2 grows, meets
-    the chi-square quantiles (a bound is 0 where Q(0) is already below its quantile).
-    Returns records, mean (m_w), sd (the means' sample standard deviation), statistic (Q),
-    dof, p_value, repeatability (tau), lo, hi (tau's interval), in the means' unit.
+    the chi-square quantiles: the lower bound is 0 where Q(0) is already below its quantile,
+    and where Q(0) is below the upper one too the interval is empty (the means lie closer
+    than the in-run noise predicts; lo and hi NaN). Returns records, mean (m_w), sd (the
+    means' sample standard deviation), statistic (Q), dof, p_value, repeatability (tau), lo,
+    hi (tau's interval), in the means' unit. The v_i are taken as known: they come from a
+    fitted model, so the p-value is somewhat small and the interval narrow.
 
     Examples
     --------
@@ -265,6 +305,8 @@ def bias_repeatability(means, in_run_var, level: float = 0.95) -> dict:
 
     a = 1.0 - level
     lo2, hi2 = (solve(float(chisquare.quantile(p, k - 1))) for p in (1.0 - a / 2.0, a / 2.0))
+    if hi2 == 0.0:  # Q(0) below both quantiles: no tau^2 >= 0 fits (Viechtbauer's null set)
+        lo2 = hi2 = np.nan
     return {"records": k, "mean": float(np.sum(w * m) / s1), "sd": float(np.std(m, ddof=1)), "statistic": q,
             "dof": k - 1, "p_value": float(chi2_sf(k - 1, q)), "repeatability": float(np.sqrt(tau2)),
             "lo": float(np.sqrt(lo2)), "hi": float(np.sqrt(hi2))}
