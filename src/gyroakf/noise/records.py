@@ -216,7 +216,8 @@ def mean_variance(processes, n: int, fs_hz: float) -> float:
         GM sigma2, tau:   sigma2 [n + 2 sum_{k=1}^{n-1} (n - k) phi^k] / n^2,
                           phi = exp(-1 / (fs tau)), stationary at turn-on (the level a GM
                           of tau >> T holds through a record is in-run noise)
-        DR omega:         0                              (a ramp from turn-on: a fixed mean)
+        DR omega:         0                              (a ramp from turn-on: its mean
+                                                          omega (n - 1) / 2 is fixed by n)
 
     Examples
     --------
