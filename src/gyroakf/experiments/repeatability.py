@@ -16,8 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from gyroakf.common.units import DPH_PER_DPS
-from gyroakf.noise import gmwm, records
+from gyroakf.noise import gmwm, records, sensors
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -34,7 +33,7 @@ def bias_rows(records_y: list, g: dict, fs_hz: float, names: list[str], sensor: 
     model ``g`` (:func:`gyroakf.noise.records.mean_variance`); then a row :data:`ALL` with
     :func:`gyroakf.noise.records.bias_repeatability` of (m_i, v_i). Gyro in deg/h,
     accelerometer in m/s^2."""
-    to_unit, unit = (DPH_PER_DPS, "deg/h") if sensor == "gyro" else (1.0, "m/s^2")
+    to_unit, unit = sensors.FACTOR[sensor]["B"], sensors.UNITS[sensor]["B"]  # a bias's, as B's
     ys = records.as_records(records_y)
     processes = gmwm.natural(g["fit"]["model"], g["fit"]["x"], fs_hz)
     means_u = np.array([np.mean(y) for y in ys]) * to_unit
