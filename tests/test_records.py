@@ -169,6 +169,31 @@ def test_characterize_several_inputs(tmp_path, capsys):
     assert f"{paths[0]}, {paths[0]}: a record is listed twice in --input" in capsys.readouterr().err
 
 
+def test_the_records_verdict_is_adjusted_over_the_sensor_axes():
+    """An axis whose records disagree at 0.008 alone agrees beside a second axis tested (Holm
+    over the two: 0.016 > 0.01), and no warning names it; at 0.001 (0.002 adjusted) both the
+    summary and a warning name it. Holm's adjustment is statsmodels'."""
+    from statsmodels.stats.multitest import multipletests
+
+    p = [0.01, 0.04, 0.03, 0.2, 0.001, 0.03]
+    np.testing.assert_allclose(records.holm(p), multipletests(p, method="holm")[1], rtol=1e-15)
+
+    def table(p_x):
+        rows = []
+        for axis, pv in (("x", p_x), ("y", 0.5)):
+            common = {"sensor": "gyro", "axis": axis, "p_value": pv, "p_adjusted": pv}
+            rows += [{**common, "scale": 1, "tau_s": 0.02}, {**common, "scale": "overall"}]
+        return pd.DataFrame(rows)
+
+    assert "; they agree (on all 2 sensor axes, the smallest overall p 0.016, Holm-Bonferroni over the " \
+           "scales and the 2 sensor axes" in C.records_summary(table(0.008), 3)
+    assert C.records_notes(table(0.008)) == []
+    assert "they disagree on gyro x (p = 0.002)" in C.records_summary(table(0.001), 3)
+    (note,) = C.records_notes(table(0.001))
+    assert note.startswith("axis x: the records disagree (p = 0.002, Holm-Bonferroni over 1 scales and 2 "
+                           "sensor axes) at tau 0.02 s"), note
+
+
 def test_bias_repeatability_is_dersimonian_laird_against_statsmodels_with_q_profile_bounds():
     """Cochran's Q and the DerSimonian-Laird between-record variance as statsmodels' meta-analysis
     gives them; the interval's bounds are where Q(tau^2) meets the chi-square quantiles."""
@@ -363,8 +388,9 @@ def test_records_summary_and_report_say_how_many_were_pooled_and_whether_they_ag
     table = pd.DataFrame({"sensor": ["gyro", "gyro", "accel"], "axis": ["z", "z", "x"],
                           "scale": [1, "overall", "overall"], "p_value": [0.3, 0.6, 1e-4]})
     assert C.records_summary(table, 3) == (
-        "3 records of one sensor pooled into one model; they disagree on accelerometer x (p = 0.0001) "
-        "(Holm-Bonferroni over the scales, level 0.01): the pooled model averages different noise there")
+        "3 records of one sensor pooled into one model; they disagree on accelerometer x (p = 0.0002) "
+        "(Holm-Bonferroni over the scales and the 2 sensor axes, level 0.01): the pooled model averages "
+        "different noise there")
     assert C.records_summary(table[table.sensor == "gyro"], 2) == (
         "2 records of one sensor pooled into one model; they agree (overall p = 0.6, Holm-Bonferroni over "
         "the scales, level 0.01)")

@@ -340,36 +340,48 @@ def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = 
     return out
 
 
+def _overall(table: pd.DataFrame) -> pd.DataFrame:
+    """The agreement table's overall row of each sensor axis, with p_axes: its p-value after
+    Holm-Bonferroni's adjustment over the sensor axes tested (a verdict on every axis at a
+    level holds at that level for all of them together)."""
+    ov = table[table.scale == "overall"].copy()
+    ov["p_axes"] = records.holm(ov.p_value.to_numpy()) if len(ov) else []
+    return ov
+
+
 def records_notes(table: pd.DataFrame, level: float = 0.01) -> list[str]:
     """A sentence per sensor axis whose records disagree (:func:`records_tables`' agreement
-    table): the scales (tau) where they do, after the Holm-Bonferroni adjustment at ``level``."""
-    out = []
+    table; its overall p-value adjusted over the sensor axes below ``level``, :func:`_overall`):
+    the scales (tau) where they do, after the Holm-Bonferroni adjustment over the scales."""
+    out, ov = [], _overall(table)
     for (sensor, axis), t in table.groupby(["sensor", "axis"], sort=False):
+        p = ov[(ov.sensor == sensor) & (ov.axis == axis)].p_axes.iloc[0]
         rows = t[t.scale != "overall"]
         bad = rows[rows.p_adjusted < level]
-        if len(bad):
-            p = t[t.scale == "overall"].p_value.iloc[0]
+        if p < level and len(bad):
             name = "axis" if sensor == "gyro" else "accelerometer axis"
-            out.append(f"{name} {axis}: the records disagree (p = {p:.2g}, Holm-Bonferroni over {len(rows)} "
-                       f"scales) at tau {', '.join(f'{v:.3g}' for v in bad.tau_s)} s: the pooled model "
+            over = f"{len(rows)} scales" + (f" and {len(ov)} sensor axes" if len(ov) > 1 else "")
+            out.append(f"{name} {axis}: the records disagree (p = {p:.2g}, Holm-Bonferroni over {over}) "
+                       f"at tau {', '.join(f'{v:.3g}' for v in bad.tau_s)} s: the pooled model "
                        "averages different noise (records_agreement.csv)")
     return out
 
 
 def records_summary(table: pd.DataFrame, n_records: int, level: float = 0.01) -> str:
     """One sentence of how many records were pooled and whether they agree, from
-    :func:`records_tables`' agreement table (the overall Holm-Bonferroni p-value per sensor
-    axis against ``level``)."""
+    :func:`records_tables`' agreement table: each sensor axis' overall Holm-Bonferroni p-value,
+    adjusted over the sensor axes (:func:`_overall`), against ``level``."""
     if n_records < 2:
         return "one record: no pooling, no agreement test"
-    ov = table[table.scale == "overall"]
-    bad = ov[ov.p_value < level]
+    ov = _overall(table)
+    bad = ov[ov.p_axes < level]
     names = [f"{'gyro' if s == 'gyro' else 'accelerometer'} {a} (p = {p:.2g})"
-             for s, a, p in zip(bad.sensor, bad.axis, bad.p_value)]
+             for s, a, p in zip(bad.sensor, bad.axis, bad.p_axes)]
     p = (f"overall p = {ov.p_value.min():.2g}" if len(ov) == 1 else
-         f"on all {len(ov)} sensor axes, the smallest overall p {ov.p_value.min():.2g}")
-    verdict = (f"they agree ({p}, Holm-Bonferroni over the scales, level {level:g})" if not names else
-               f"they disagree on {', '.join(names)} (Holm-Bonferroni over the scales, level {level:g}): "
+         f"on all {len(ov)} sensor axes, the smallest overall p {ov.p_axes.min():.2g}")
+    over = "the scales" + (f" and the {len(ov)} sensor axes" if len(ov) > 1 else "")
+    verdict = (f"they agree ({p}, Holm-Bonferroni over {over}, level {level:g})" if not names else
+               f"they disagree on {', '.join(names)} (Holm-Bonferroni over {over}, level {level:g}): "
                "the pooled model averages different noise there")
     return f"{n_records} records of one sensor pooled into one model; {verdict}"
 

@@ -74,7 +74,7 @@ records
     Several records of one sensor: one wavelet variance and one Allan variance pooled over
     them, whether the records agree, and the turn-on bias repeatability.
     Public: as_records, as_input, pool_wv, record_wv, pool_adev, replica_edf, agreement,
-    mean_variance, bias_repeatability
+    holm, mean_variance, bias_repeatability
 sensors
     The sensors of an IMU (gyroscope, accelerometer) and the units their IEEE 952 terms are
     reported in.

@@ -187,12 +187,7 @@ def agreement(pooled: dict, edf: np.ndarray | None = None, names=None, level: fl
             row |= {f"record_{name}_wv": v, f"record_{name}_ratio": v / pooled["wv"][s],
                     f"record_{name}_lo": lo, f"record_{name}_hi": hi}
         rows.append(row)
-    p = np.array(pvals)
-    # Holm's step-down adjusted p-values: max over the first r of (J - i) p_(i), capped at 1
-    order = np.argsort(p)
-    adj = np.minimum(1.0, np.maximum.accumulate((p.size - np.arange(p.size)) * p[order]))
-    adjusted = np.empty_like(p)
-    adjusted[order] = adj
+    adjusted = holm(pvals)
     tested = [r for r in rows if np.isfinite(r["p_value"])]
     for r, q in zip(tested, adjusted, strict=True):
         r["p_adjusted"] = float(q)
@@ -202,6 +197,22 @@ def agreement(pooled: dict, edf: np.ndarray | None = None, names=None, level: fl
     overall = float(adjusted.min()) if adjusted.size else np.nan
     return {"scales": rows, "overall": {"p_value": overall, "scales_tested": len(tested),
                                         "disagreeing_scales": bad, "agree": not bad, "level": level}}
+
+
+def holm(p) -> np.ndarray:
+    """Holm's step-down adjusted p-values, valid under any dependence between the tests: the
+    i-th smallest of J becomes max_{j <= i} min(1, (J - j + 1) p_(j)), in the given order.
+
+    Examples
+    --------
+    >>> holm([0.01, 0.04, 0.03]).tolist()
+    [0.03, 0.06, 0.06]
+    """
+    p = np.asarray(p, dtype=float)
+    order = np.argsort(p)
+    adjusted = np.empty_like(p)
+    adjusted[order] = np.minimum(1.0, np.maximum.accumulate((p.size - np.arange(p.size)) * p[order]))
+    return adjusted
 
 
 def mean_variance(processes, n: int, fs_hz: float) -> float:
