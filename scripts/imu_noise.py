@@ -103,7 +103,8 @@ def main(smk):
     logging.info("%s: %s", source, characterize.records_summary(rec["records_agreement.csv"], len(p.records)))
     for note in characterize.records_notes(rec["records_agreement.csv"]):
         logging.warning("%s: %s", source, note)
-    for note in repeatability.bias_notes(rec["bias_repeatability.csv"]):
+    for note in repeatability.bias_notes(rec["bias_repeatability.csv"],
+                                         stationarity=dyn_files["stationarity.csv"]):
         logging.info("%s: %s", source, note)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():
         logging.info("%s = %.4g %s (axis %s)", row.key, row.value, row.unit, row.axis)

@@ -270,6 +270,13 @@ def test_record_means_of_one_process_are_told_from_turn_on_offsets():
     assert note.startswith("accelerometer axis z: turn-on bias repeatability 0 m/s^2, no interval: the "
                            "means lie closer together than the in-run noise predicts, over 2 records; no "
                            "spread beyond the in-run noise is detected at 0.01"), note
+    # the gyro records the dynamic Allan deviation found non-stationary are named beside
+    gyro = pd.DataFrame([{"sensor": "gyro", "axis": "z", **r} for r in rows])
+    st = pd.DataFrame({"axis": ["z"] * 4, "record": names, "change_s": [np.nan, 81.2, np.nan, np.nan],
+                       "verdict": ["stationary", "non-stationary", "stationary", "stationary"]})
+    assert R.bias_notes(gyro, stationarity=st)[0].endswith(
+        "; not stationary, so their means hold the change: b (changes at 81.2 s)")
+    assert "not stationary" not in R.bias_notes(gyro, stationarity=st.assign(verdict="stationary"))[0]
 
 
 # ---------------------------------------------------------------- the pipeline's IMU stage

@@ -28,7 +28,8 @@ def reproduction_inputs(wc):
     if imu_log(ds):  # the noise models side by side, the noise terms and imu.yaml
         inp |= {k: output_of("imu_noise", ds, k)
                 for k in ("noise_model_comparison", "gmwm_terms", "gmwm_selection", "wavelet_variance",
-                          "terms", "yaml", "records_agreement", "bias_repeatability")}
+                          "terms", "yaml", "records_agreement", "bias_repeatability",
+                          "stationarity")}
     if ds in SIMULATED:
         inp["simulation"] = f"results/{ds}/raw/simulation.json"
         if monte_carlo_on(ds):

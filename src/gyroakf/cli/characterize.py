@@ -388,6 +388,7 @@ def run(a) -> None:
         files |= thermal_files | {"record_plan.csv": plan}
         if before:
             files["temperature_compensation.csv"] = thermal.compensation_table(before, by_sensor, fs, band_s)
+        files |= dynamic_allan.outputs(dyn, a.sensor, a.input)
         if len(a.input) > 1:  # the records' own fits and their agreement, beside the pooled one
             try:
                 files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm,
@@ -397,9 +398,9 @@ def run(a) -> None:
             print(f"{source}: {characterize.records_summary(files['records_agreement.csv'], len(a.input))}")
             for note in characterize.records_notes(files["records_agreement.csv"]):
                 print(f"warning: {source}: {note}", file=sys.stderr)
-            for note in repeatability.bias_notes(files["bias_repeatability.csv"]):
+            for note in repeatability.bias_notes(files["bias_repeatability.csv"],
+                                                 stationarity=files["stationarity.csv"]):
                 print(f"{source}: {note}")
-        files |= dynamic_allan.outputs(dyn, a.sensor, a.input)
         stages.step(f"characterize: writing {out}")
         try:
             out.mkdir(parents=True, exist_ok=True)

@@ -43,11 +43,18 @@ def bias_rows(records_y: list, g: dict, fs_hz: float, names: list[str], sensor: 
     return rows + [{"record": ALL, **records.bias_repeatability(means_u, var_u2), "unit": unit}]
 
 
-def bias_notes(table: pd.DataFrame, level: float = LEVEL) -> list[str]:
+def bias_notes(table: pd.DataFrame, level: float = LEVEL,
+               stationarity: pd.DataFrame | None = None) -> list[str]:
     """A sentence per sensor axis of the bias table (:func:`bias_rows`' rows of every axis):
     the repeatability with its 95 % interval, Cochran's test at ``level`` of the means' spread
-    against the in-run noise's, and both spreads."""
+    against the in-run noise's, and both spreads; with the records' ``stationarity`` table
+    (the dynamic Allan deviation's, a record column), the gyro records found non-stationary,
+    whose means hold the warm-up or change that made them so."""
     out = []
+    moved = {}
+    if stationarity is not None and "record" in stationarity:
+        for row in stationarity[stationarity.verdict == "non-stationary"].itertuples():
+            moved.setdefault(("gyro", row.axis), []).append(f"{row.record} (changes at {row.change_s:.6g} s)")
     for r in table[table.record == ALL].itertuples():
         own = table[(table.sensor == r.sensor) & (table.axis == r.axis) & (table.record != ALL)]
         name = "axis" if r.sensor == "gyro" else "accelerometer axis"
@@ -59,5 +66,7 @@ def bias_notes(table: pd.DataFrame, level: float = LEVEL) -> list[str]:
         lo, hi = (f"{v:.3g}" for v in (own.in_run_sd.min(), own.in_run_sd.max()))
         out.append(f"{name} {r.axis}: turn-on bias repeatability {r.repeatability:.3g} {r.unit}, {interval}, "
                    f"over {int(r.records)} records; {verdict}; the means' SD {r.sd:.3g} {r.unit}, the "
-                   f"in-run noise's {lo if lo == hi else f'{lo} to {hi}'} {r.unit} (bias_repeatability.csv)")
+                   f"in-run noise's {lo if lo == hi else f'{lo} to {hi}'} {r.unit} (bias_repeatability.csv)"
+                   + (f"; not stationary, so their means hold the change: {', '.join(moved[key])}"
+                      if (key := (r.sensor, r.axis)) in moved else ""))
     return out
