@@ -36,8 +36,8 @@ imu_accel_allan_deviation.csv: [axis, tau_s, adev_ms2, lo_ms2, hi_ms2, edf]
 imu_accel_gmwm_terms.csv: [axis, process, parameter, value, lo, hi, unit, max_share]
 imu_accel_noise_terms.csv: [axis, method, term, value, lo, hi, points, unit, tau_lo_s, tau_hi_s, status,
   alt_value, alt_lo, alt_hi, alt_unit, fitted]
-imu_bias_repeatability.csv: [sensor, axis, record, records, mean, in_run_sd, sd, statistic, dof, p_value,
-  repeatability, lo, hi, unit]
+imu_bias_repeatability.csv: [sensor, axis, record, records, mean, in_run_sd, drift_in_mean, sd, statistic,
+  dof, p_value, repeatability, lo, hi, unit]
 imu_dynamic_allan.csv: [axis, window_start_s, window_end_s, tau_s, adev, lo, hi]
 imu_noise_terms.csv: [axis, method, term, value, lo, hi, points, unit, tau_lo_s, tau_hi_s, status,
   fitted]

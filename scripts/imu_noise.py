@@ -72,11 +72,8 @@ def main(smk):
             logging.info("%s %s: GMWM selected %s of %d candidates", name, axis, fits[axis]["model"],
                          len(fits[axis]["selection"]))
     # the records' own fits beside the pooled one and their agreement (no rows for one record)
-    try:
-        rec = characterize.records_tables(gm, fs_hz, p.records, p.gmwm, done["accel_gmwm"],
-                                          {"gyro": rates, "accel": accels})
-    except ValueError as e:
-        raise DataError(f"{source}: {e}") from None
+    rec = characterize.records_tables(gm, fs_hz, p.records, p.gmwm, done["accel_gmwm"],
+                                      {"gyro": rates, "accel": accels})
     write_json(smk.output.primary, results[p.axis])  # the Allan stage's raw series of a log alone
     files = characterize.outputs(dict(sorted(results.items())), fs_hz, p.sensor, p.rostopic,
                                  dict(sorted(gm.items())), done["accel"], done["accel_gmwm"],

@@ -277,6 +277,15 @@ def test_record_means_of_one_process_are_told_from_turn_on_offsets():
     assert R.bias_notes(gyro, stationarity=st)[0].endswith(
         "; not stationary, so their means hold the change: b (changes at 81.2 s)")
     assert "not stationary" not in R.bias_notes(gyro, stationarity=st.assign(verdict="stationary"))[0]
+    assert "drift" not in R.bias_notes(gyro)[0] and np.isnan(rows[0]["drift_in_mean"])
+    # a drift omega (deg/s per sample) is one ramp in every record: no variance, omega (n - 1) / 2 of a mean
+    with_dr = {"fit": {"model": (*MODEL, "DR"), "x": np.r_[X, np.log(1e-8 ** 2)]}}
+    dr = R.bias_rows(ys, with_dr, FS, names, "gyro")
+    assert [r["in_run_sd"] for r in dr[:-1]] == pytest.approx([r["in_run_sd"] for r in rows[:-1]], rel=1e-12)
+    assert dr[3]["drift_in_mean"] == pytest.approx(1e-8 * 11999 / 2 * 3600)
+    table = pd.DataFrame([{"sensor": "gyro", "axis": "z", **r} for r in dr])
+    assert R.bias_notes(table)[0].endswith(f"the model's drift, taken as one ramp in every record, is up to "
+                                           f"{1e-8 * 11999 / 2 * 3600:.3g} deg/h of a mean")
 
 
 # ---------------------------------------------------------------- the pipeline's IMU stage

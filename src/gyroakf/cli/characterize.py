@@ -390,11 +390,8 @@ def run(a) -> None:
             files["temperature_compensation.csv"] = thermal.compensation_table(before, by_sensor, fs, band_s)
         files |= dynamic_allan.outputs(dyn, a.sensor, a.input)
         if len(a.input) > 1:  # the records' own fits and their agreement, beside the pooled one
-            try:
-                files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm,
-                                                     {"gyro": rates, "accel": accels})
-            except ValueError as e:
-                raise DataError(f"{source}: {e}") from None
+            files |= characterize.records_tables(gm, fs, a.input, gm_cfg, acc_gm,
+                                                 {"gyro": rates, "accel": accels})
             print(f"{source}: {characterize.records_summary(files['records_agreement.csv'], len(a.input))}")
             for note in characterize.records_notes(files["records_agreement.csv"]):
                 print(f"warning: {source}: {note}", file=sys.stderr)

@@ -309,7 +309,8 @@ def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = 
     ``data`` ({"gyro": {axis: records}, "accel": ...}, the samples fitted) also
     ``bias_repeatability.csv`` (:func:`gyroakf.experiments.repeatability.bias_rows`). Of one
     record (``names`` of fewer than two) the tables have their columns and no rows. A
-    ValueError names the axis whose records give no bias table."""
+    ValueError names the axis whose records give no bias table (the readers' checks leave no
+    such record: a bug)."""
     import pandas as pd
 
     fits, agree, bias, names = [], [], [], [str(x) for x in names]
@@ -354,13 +355,14 @@ def records_notes(table: pd.DataFrame, level: float = 0.01) -> list[str]:
     table; its overall p-value adjusted over the sensor axes below ``level``, :func:`_overall`):
     the scales (tau) where they do, after the Holm-Bonferroni adjustment over the scales."""
     out, ov = [], _overall(table)
+    tested = int(np.isfinite(ov.p_axes).sum())
     for (sensor, axis), t in table.groupby(["sensor", "axis"], sort=False):
         p = ov[(ov.sensor == sensor) & (ov.axis == axis)].p_axes.iloc[0]
         rows = t[t.scale != "overall"]
         bad = rows[rows.p_adjusted < level]
         if p < level and len(bad):
             name = "axis" if sensor == "gyro" else "accelerometer axis"
-            over = f"{len(rows)} scales" + (f" and {len(ov)} sensor axes" if len(ov) > 1 else "")
+            over = f"{len(rows)} scales" + (f" and {tested} sensor axes" if tested > 1 else "")
             out.append(f"{name} {axis}: the records disagree (p = {p:.2g}, Holm-Bonferroni over {over}) "
                        f"at tau {', '.join(f'{v:.3g}' for v in bad.tau_s)} s: the pooled model "
                        "averages different noise (records_agreement.csv)")
@@ -374,6 +376,9 @@ def records_summary(table: pd.DataFrame, n_records: int, level: float = 0.01) ->
     if n_records < 2:
         return "one record: no pooling, no agreement test"
     ov = _overall(table)
+    ov = ov[np.isfinite(ov.p_axes)]  # an axis with no scale to test is no test
+    if not len(ov):
+        return f"{n_records} records of one sensor pooled into one model; no sensor axis had a scale to test"
     bad = ov[ov.p_axes < level]
     names = [f"{'gyro' if s == 'gyro' else 'accelerometer'} {a} (p = {p:.2g})"
              for s, a, p in zip(bad.sensor, bad.axis, bad.p_axes)]

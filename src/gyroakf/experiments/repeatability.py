@@ -21,8 +21,8 @@ from gyroakf.noise import gmwm, records, sensors
 if TYPE_CHECKING:
     import pandas as pd
 
-COLUMNS = ["sensor", "axis", "record", "records", "mean", "in_run_sd", "sd", "statistic", "dof", "p_value",
-           "repeatability", "lo", "hi", "unit"]
+COLUMNS = ["sensor", "axis", "record", "records", "mean", "in_run_sd", "drift_in_mean", "sd", "statistic",
+           "dof", "p_value", "repeatability", "lo", "hi", "unit"]
 ALL = "all records"  # the summary row's record: not a file name
 LEVEL = 0.01  # Cochran's test's, as the records' agreement test's (characterize.records_notes)
 
@@ -30,7 +30,10 @@ LEVEL = 0.01  # Cochran's test's, as the records' agreement test's (characterize
 def bias_rows(records_y: list, g: dict, fs_hz: float, names: list[str], sensor: str) -> list[dict]:
     """``bias_repeatability.csv``'s rows of one sensor axis: each record's mean m_i and
     in_run_sd = sqrt(v_i), v_i the variance of a mean of its n_i samples under the pooled
-    model ``g`` (:func:`gyroakf.noise.records.mean_variance`); then a row :data:`ALL` with
+    model ``g`` (:func:`gyroakf.noise.records.mean_variance`), and drift_in_mean = omega (n_i - 1)
+    / 2 where the model has a drift (DR): mean_variance takes that ramp as the same in every
+    record, and were its slope to differ between turn-ons, up to that much of the mean would
+    be it (the fit gives omega no sign). Then a row :data:`ALL` with
     :func:`gyroakf.noise.records.bias_repeatability` of (m_i, v_i). Gyro in deg/h,
     accelerometer in m/s^2."""
     to_unit, unit = sensors.FACTOR[sensor]["B"], sensors.UNITS[sensor]["B"]  # a bias's, as B's
@@ -38,8 +41,10 @@ def bias_rows(records_y: list, g: dict, fs_hz: float, names: list[str], sensor: 
     processes = gmwm.natural(g["fit"]["model"], g["fit"]["x"], fs_hz)
     means_u = np.array([np.mean(y) for y in ys]) * to_unit
     var_u2 = np.array([records.mean_variance(processes, y.size, fs_hz) for y in ys]) * to_unit**2
-    rows = [{"record": str(name), "mean": m, "in_run_sd": float(np.sqrt(v)), "unit": unit}
-            for name, m, v in zip(names, means_u, var_u2, strict=True)]
+    omega = next((v for p, _, v in processes if p == "DR"), np.nan)
+    rows = [{"record": str(name), "mean": m, "in_run_sd": float(np.sqrt(v)),
+             "drift_in_mean": omega * (y.size - 1) / 2.0 * to_unit, "unit": unit}
+            for name, m, v, y in zip(names, means_u, var_u2, ys, strict=True)]
     return rows + [{"record": ALL, **records.bias_repeatability(means_u, var_u2), "unit": unit}]
 
 
@@ -50,11 +55,11 @@ def bias_notes(table: pd.DataFrame, level: float = LEVEL,
     against the in-run noise's, and both spreads; with the records' ``stationarity`` table
     (the dynamic Allan deviation's, a record column), the gyro records found non-stationary,
     whose means hold the warm-up or change that made them so."""
-    out = []
     moved = {}
     if stationarity is not None and "record" in stationarity:
         for row in stationarity[stationarity.verdict == "non-stationary"].itertuples():
             moved.setdefault(("gyro", row.axis), []).append(f"{row.record} (changes at {row.change_s:.6g} s)")
+    out = []
     for r in table[table.record == ALL].itertuples():
         own = table[(table.sensor == r.sensor) & (table.axis == r.axis) & (table.record != ALL)]
         name = "axis" if r.sensor == "gyro" else "accelerometer axis"
@@ -64,9 +69,15 @@ def bias_notes(table: pd.DataFrame, level: float = LEVEL,
         interval = (f"95 % interval [{r.lo:.3g}, {r.hi:.3g}]" if np.isfinite(r.hi) else
                     "no interval: the means lie closer together than the in-run noise predicts")
         lo, hi = (f"{v:.3g}" for v in (own.in_run_sd.min(), own.in_run_sd.max()))
-        out.append(f"{name} {r.axis}: turn-on bias repeatability {r.repeatability:.3g} {r.unit}, {interval}, "
-                   f"over {int(r.records)} records; {verdict}; the means' SD {r.sd:.3g} {r.unit}, the "
-                   f"in-run noise's {lo if lo == hi else f'{lo} to {hi}'} {r.unit} (bias_repeatability.csv)"
-                   + (f"; not stationary, so their means hold the change: {', '.join(moved[key])}"
-                      if (key := (r.sensor, r.axis)) in moved else ""))
+        in_run = lo if lo == hi else f"{lo} to {hi}"
+        clauses = [f"{name} {r.axis}: turn-on bias repeatability {r.repeatability:.3g} {r.unit}, {interval}, "
+                   f"over {int(r.records)} records", verdict,
+                   f"the means' SD {r.sd:.3g} {r.unit}, the in-run noise's {in_run} {r.unit} "
+                   "(bias_repeatability.csv)"]
+        if (key := (r.sensor, r.axis)) in moved:
+            clauses.append(f"not stationary, so their means hold the change: {', '.join(moved[key])}")
+        if own.drift_in_mean.notna().any():
+            clauses.append(f"the model's drift, taken as one ramp in every record, is up to "
+                           f"{own.drift_in_mean.max():.3g} {r.unit} of a mean")
+        out.append("; ".join(clauses))
     return out

@@ -201,17 +201,19 @@ def agreement(pooled: dict, edf: np.ndarray | None = None, names=None, level: fl
 
 def holm(p) -> np.ndarray:
     """Holm's step-down adjusted p-values, valid under any dependence between the tests: the
-    i-th smallest of J becomes max_{j <= i} min(1, (J - j + 1) p_(j)), in the given order.
+    i-th smallest of the J finite ones becomes max_{j <= i} min(1, (J - j + 1) p_(j)), in the
+    given order; a NaN (no test) stays NaN and is not counted in J.
 
     Examples
     --------
-    >>> holm([0.01, 0.04, 0.03]).tolist()
-    [0.03, 0.06, 0.06]
+    >>> holm([0.01, 0.04, float("nan"), 0.03]).tolist()
+    [0.03, 0.06, nan, 0.06]
     """
     p = np.asarray(p, dtype=float)
-    order = np.argsort(p)
-    adjusted = np.empty_like(p)
-    adjusted[order] = np.minimum(1.0, np.maximum.accumulate((p.size - np.arange(p.size)) * p[order]))
+    adjusted = np.full(p.shape, np.nan)
+    tested = np.flatnonzero(np.isfinite(p))
+    order = tested[np.argsort(p[tested])]
+    adjusted[order] = np.minimum(1.0, np.maximum.accumulate((order.size - np.arange(order.size)) * p[order]))
     return adjusted
 
 
@@ -247,8 +249,11 @@ def mean_variance(processes, n: int, fs_hz: float) -> float:
         elif process == "RW":
             var += v["gamma2"] * (n + 1) * (2 * n + 1) / (6.0 * n)
         elif process.startswith("GM"):
-            k = np.arange(1, n, dtype=float)
-            var += v["sigma2"] * (n + 2.0 * np.sum((n - k) * np.exp(-k / (fs_hz * v["tau_s"])))) / n**2
+            a, lag_sum = 1.0 / (fs_hz * v["tau_s"]), 0.0
+            for k0 in range(1, n, 1 << 20):  # in blocks: a kHz night is tens of millions of lags
+                k = np.arange(k0, min(n, k0 + (1 << 20)), dtype=float)
+                lag_sum += float(np.sum((n - k) * np.exp(-a * k)))
+            var += v["sigma2"] * (n + 2.0 * lag_sum) / n**2
         elif process != "DR":
             raise ValueError(f"no mean variance for process {process!r}")
     return var
