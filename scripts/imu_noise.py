@@ -98,9 +98,9 @@ def main(smk):
     write_csv(smk.output.gmwm_records, rec["gmwm_records.csv"])
     write_csv(smk.output.bias_repeatability, rec["bias_repeatability.csv"])
     logging.info("%s: %s", source, characterize.records_summary(rec["records_agreement.csv"], len(p.records)))
-    for note in characterize.records_notes(rec["records_agreement.csv"]):
+    for note in characterize.records_notes(rec["records_agreement.csv"], file=smk.output.records_agreement):
         logging.warning("%s: %s", source, note)
-    for note in repeatability.bias_notes(rec["bias_repeatability.csv"],
+    for note in repeatability.bias_notes(rec["bias_repeatability.csv"], file=smk.output.bias_repeatability,
                                          stationarity=dyn_files["stationarity.csv"]):
         logging.info("%s: %s", source, note)
     for _, row in files["imu_intervals.csv"].query("written").iterrows():

@@ -134,7 +134,8 @@ def main(smk):
                       "Tables: tables/imu_records_agreement.csv, imu_gmwm_records.csv (each record's own fit "
                       "beside the pooled one)."]
             bias = repeatability.bias_notes(pd.read_csv(inp.bias_repeatability),  # a sentence per axis
-                                            stationarity=pd.read_csv(inp.stationarity))
+                                            stationarity=pd.read_csv(inp.stationarity),
+                                            file=inp.bias_repeatability)
             extra += ["", *(f"- {note}" for note in bias)]
     if has("monte_carlo"):
         extra += sections.replication_section(pd.read_csv(inp.monte_carlo).to_dict("records"))

@@ -364,6 +364,8 @@ def test_imu_stage_pools_the_static_logs_of_a_manifest_and_flags_a_noisier_one(t
         log = (d / f"logs/{ds}/imu_noise.log").read_text()
         assert ("3 records of one sensor pooled into one model; they agree" in log) == agree, log
         assert "axis z: turn-on bias repeatability" in log
+        assert f"(results/{ds}/tables/imu_bias_repeatability.csv)" in log  # the file a user opens
+        assert (f"(results/{ds}/tables/imu_records_agreement.csv)" in log) != agree
         assert ("they disagree on gyro z (p = " in log) != agree  # the gyro named, not the accelerometer
     assert p.returncode != 0 and not (r / "held/tables/imu_records_agreement.csv").exists()
     data = tmp_path / "held"

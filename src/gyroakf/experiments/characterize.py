@@ -350,10 +350,11 @@ def _overall(table: pd.DataFrame) -> pd.DataFrame:
     return ov
 
 
-def records_notes(table: pd.DataFrame, level: float = 0.01) -> list[str]:
+def records_notes(table: pd.DataFrame, level: float = 0.01, file: str = "records_agreement.csv") -> list[str]:
     """A sentence per sensor axis whose records disagree (:func:`records_tables`' agreement
-    table; its overall p-value adjusted over the sensor axes below ``level``, :func:`_overall`):
-    the scales (tau) where they do, after the Holm-Bonferroni adjustment over the scales."""
+    table, read as ``file``; its overall p-value adjusted over the sensor axes below ``level``,
+    :func:`_overall`): the scales (tau) where they do, after the Holm-Bonferroni adjustment
+    over the scales."""
     out, ov = [], _overall(table)
     tested = int(np.isfinite(ov.p_axes).sum())
     for (sensor, axis), t in table.groupby(["sensor", "axis"], sort=False):
@@ -365,7 +366,7 @@ def records_notes(table: pd.DataFrame, level: float = 0.01) -> list[str]:
             over = f"{len(rows)} scales" + (f" and {tested} sensor axes" if tested > 1 else "")
             out.append(f"{name} {axis}: the records disagree (p = {p:.2g}, Holm-Bonferroni over {over}) "
                        f"at tau {', '.join(f'{v:.3g}' for v in bad.tau_s)} s: the pooled model "
-                       "averages different noise (records_agreement.csv)")
+                       f"averages different noise ({file})")
     return out
 
 

@@ -48,13 +48,14 @@ def bias_rows(records_y: list, g: dict, fs_hz: float, names: list[str], sensor: 
     return rows + [{"record": ALL, **records.bias_repeatability(means_u, var_u2), "unit": unit}]
 
 
-def bias_notes(table: pd.DataFrame, level: float = LEVEL,
-               stationarity: pd.DataFrame | None = None) -> list[str]:
+def bias_notes(table: pd.DataFrame, level: float = LEVEL, stationarity: pd.DataFrame | None = None,
+               file: str = "bias_repeatability.csv") -> list[str]:
     """A sentence per sensor axis of the bias table (:func:`bias_rows`' rows of every axis):
     the repeatability with its 95 % interval, Cochran's test at ``level`` of the means' spread
     against the in-run noise's, and both spreads; with the records' ``stationarity`` table
     (the dynamic Allan deviation's, a record column), the gyro records found non-stationary,
-    whose means hold the warm-up or change that made them so."""
+    whose means hold the warm-up or change that made them so. ``file``: the table's name where
+    the sentence is read."""
     moved = {}
     if stationarity is not None and "record" in stationarity:
         for row in stationarity[stationarity.verdict == "non-stationary"].itertuples():
@@ -73,7 +74,7 @@ def bias_notes(table: pd.DataFrame, level: float = LEVEL,
         clauses = [f"{name} {r.axis}: turn-on bias repeatability {r.repeatability:.3g} {r.unit}, {interval}, "
                    f"over {int(r.records)} records", verdict,
                    f"the means' SD {r.sd:.3g} {r.unit}, the in-run noise's {in_run} {r.unit} "
-                   "(bias_repeatability.csv)"]
+                   f"({file})"]
         if (key := (r.sensor, r.axis)) in moved:
             clauses.append(f"not stationary, so their means hold the change: {', '.join(moved[key])}")
         if own.drift_in_mean.notna().any():
