@@ -189,6 +189,11 @@ def test_the_records_verdict_is_adjusted_over_the_sensor_axes():
            "scales and the 2 sensor axes" in C.records_summary(table(0.008), 3)
     assert C.records_notes(table(0.008)) == []
     assert "they disagree on gyro x (p = 0.002)" in C.records_summary(table(0.001), 3)
+    # an axis with no scale to test is named, and not counted among those adjusted over
+    assert C.records_summary(table(np.nan), 3).endswith(
+        "they agree (overall p = 0.5, Holm-Bonferroni over the scales, level 0.01); gyro x: no scale to test")
+    only_x = table(np.nan)[lambda t: t.axis == "x"]
+    assert C.records_summary(only_x, 3).endswith("no sensor axis had a scale to test")
     (note,) = C.records_notes(table(0.001))
     assert note.startswith("axis x: the records disagree (p = 0.002, Holm-Bonferroni over 1 scales and 2 "
                            "sensor axes) at tau 0.02 s"), note

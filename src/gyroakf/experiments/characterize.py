@@ -377,6 +377,8 @@ def records_summary(table: pd.DataFrame, n_records: int, level: float = 0.01) ->
     if n_records < 2:
         return "one record: no pooling, no agreement test"
     ov = _overall(table)
+    untested = [f"{'gyro' if s == 'gyro' else 'accelerometer'} {a}"
+                for s, a in zip(*ov[~np.isfinite(ov.p_axes)][["sensor", "axis"]].to_numpy().T)]
     ov = ov[np.isfinite(ov.p_axes)]  # an axis with no scale to test is no test
     if not len(ov):
         return f"{n_records} records of one sensor pooled into one model; no sensor axis had a scale to test"
@@ -389,7 +391,8 @@ def records_summary(table: pd.DataFrame, n_records: int, level: float = 0.01) ->
     verdict = (f"they agree ({p}, Holm-Bonferroni over {over}, level {level:g})" if not names else
                f"they disagree on {', '.join(names)} (Holm-Bonferroni over {over}, level {level:g}): "
                "the pooled model averages different noise there")
-    return f"{n_records} records of one sensor pooled into one model; {verdict}"
+    skipped = f"; {', '.join(untested)}: no scale to test" if untested else ""
+    return f"{n_records} records of one sensor pooled into one model; {verdict}{skipped}"
 
 
 def gmwm_notes(gm: dict) -> list[str]:
