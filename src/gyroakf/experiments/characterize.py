@@ -308,21 +308,15 @@ def records_tables(gm: dict, fs_hz: float, names: list[str], cfg: dict | None = 
     and a row scale 'overall' with the Holm-Bonferroni p-value; :func:`records_fits`); with
     ``data`` ({"gyro": {axis: records}, "accel": ...}, the samples fitted) also
     ``bias_repeatability.csv`` (:func:`gyroakf.experiments.repeatability.bias_rows`). Of one
-    record (``names`` of fewer than two) the tables have their columns and no rows. A
-    ValueError names the axis whose records give no bias table (the readers' checks leave no
-    such record: a bug)."""
+    record (``names`` of fewer than two) the tables have their columns and no rows."""
     import pandas as pd
 
     fits, agree, bias, names = [], [], [], [str(x) for x in names]
     for sensor, fitted in (("gyro", gm), ("accel", accel_gm or {})):
         for axis, g in fitted.items() if len(names) > 1 else ():
             if data is not None:
-                try:
-                    rows = repeatability.bias_rows(data[sensor][axis], g, fs_hz, names, sensor)
-                except ValueError as e:
-                    kind = "axis" if sensor == "gyro" else "accelerometer axis"
-                    raise ValueError(f"{kind} {axis}: {e}") from None
-                bias += [{"sensor": sensor, "axis": axis, **row} for row in rows]
+                bias += [{"sensor": sensor, "axis": axis, **row}
+                         for row in repeatability.bias_rows(data[sensor][axis], g, fs_hz, names, sensor)]
             r = records_fits(g, fs_hz, names, cfg)
             fits += [{"sensor": sensor, "axis": axis, **row} for row in r["fits"]]
             ov = r["agreement"]["overall"]
@@ -362,7 +356,7 @@ def records_notes(table: pd.DataFrame, level: float = 0.01, file: str = "records
         rows = t[t.scale != "overall"]
         bad = rows[rows.p_adjusted < level]
         if p < level and len(bad):
-            name = "axis" if sensor == "gyro" else "accelerometer axis"
+            name = sensors.AXIS_NAME[sensor]
             over = f"{len(rows)} scales" + (f" and {tested} sensor axes" if tested > 1 else "")
             out.append(f"{name} {axis}: the records disagree (p = {p:.2g}, Holm-Bonferroni over {over}) "
                        f"at tau {', '.join(f'{v:.3g}' for v in bad.tau_s)} s: the pooled model "

@@ -63,7 +63,7 @@ def bias_notes(table: pd.DataFrame, level: float = LEVEL, stationarity: pd.DataF
     out = []
     for r in table[table.record == ALL].itertuples():
         own = table[(table.sensor == r.sensor) & (table.axis == r.axis) & (table.record != ALL)]
-        name = "axis" if r.sensor == "gyro" else "accelerometer axis"
+        name = sensors.AXIS_NAME[r.sensor]
         test = f"Cochran's Q = {r.statistic:.3g} on {int(r.dof)} dof, p = {r.p_value:.2g}"
         verdict = (f"the means spread beyond the in-run noise ({test})" if r.p_value < level else
                    f"no spread beyond the in-run noise is detected at {level:g} ({test})")

@@ -22,6 +22,7 @@ from gyroakf.common.units import DPH_PER_DPS, SQRT_S_PER_SQRT_H, UG_PER_MS2
 from . import ieee952
 
 SUFFIX = {"gyro": "dps", "accel": "ms2"}  # of the sample arrays' names: adev_dps, adev_ms2
+AXIS_NAME = {"gyro": "axis", "accel": "accelerometer axis"}  # how messages name a sensor's axis
 UNITS = {"gyro": {**ieee952.UNITS, "ADEV_min": "deg/h"},
          "accel": {"Q": "m/s", "N": "m/s/sqrt(h)", "B": "m/s^2", "K": "m/s^3/sqrt(Hz)", "R": "m/s^3",
                    "ADEV_min": "m/s^2"}}

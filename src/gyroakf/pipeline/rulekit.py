@@ -35,7 +35,7 @@ def run(main, smk) -> None:
     logging.captureWarnings(True)
     warnings.simplefilter("default")
     # What is alive now, mostly the modules the script imported (numba's, pandas',
-    # matplotlib's: 100-240 thousand objects), lives until the job ends; frozen, the
+    # matplotlib's: 55-240 thousand objects), lives until the job ends; frozen, the
     # collector's full passes no longer walk it (cyclic garbage pending now is kept until the
     # job ends, a few kilobytes). Cyclic garbage made from here on is still collected. 7.6 ->
     # 5.7 s of collection in a default run, 4.8 -> 2.8 s of it in full passes (gc.callbacks).
