@@ -500,3 +500,38 @@ def test_a_failed_run_marks_its_dataset_incomplete(tmp_path):
             "model; is gyro_column the right column?") in p.stderr
     assert "INCOMPLETE.md: written" in p.stderr
     assert "stopped with an error" in (d / "results/m/INCOMPLETE.md").read_text()
+
+
+def test_the_script_jobs_ran_in_the_job_server(tiny):
+    """The tiny run has enough script jobs for the server (gyroakf.pipeline.jobserver); its
+    jobs' benchmark files hold the CPU time the server's wait4 measured, so also for the jobs
+    shorter than Snakemake's 0.5 s sampling (which reads 0 for them)."""
+    from gyroakf.pipeline import jobserver
+
+    (log,) = (tiny / ".snakemake/log").glob("*.snakemake.log")
+    lines = [ln for ln in log.read_text().splitlines() if ln.startswith("job server: ")]
+    assert len(lines) == 1 and int(lines[0].split()[2]) >= jobserver.MIN_JOBS, lines
+    cpu = {f.stem: pd.read_csv(f, sep="\t")["cpu_time"].iloc[-1]
+           for f in (tiny / "benchmarks/results/tiny-sim").glob("*.tsv")}
+    served = [k for k, v in cpu.items() if v != "NA" and float(v) > 0]
+    assert len(served) >= jobserver.MIN_JOBS, cpu
+
+
+@pytest.mark.slow
+def test_the_job_server_changes_no_result(tiny, tmp_path):
+    """The tiny run again, each job a process of its own: every result the same to the byte
+    (the notebooks' cell timestamps and the HTML pages that embed them aside)."""
+    d = workdir(tmp_path / "own", {"tiny-sim": TINY}, CONFIG)
+    env = dict(os.environ, GYROAKF_JOB_SERVER="0")
+    p = snakerun.run(SNAKEMAKE[3:], d, dict(env, PATH=f"{Path(sys.executable).parent}:{env['PATH']}"))
+    assert p.returncode == 0, p.stderr[-3000:]
+    assert "job server: " not in p.stderr
+
+    def digests(root):
+        return {str(f.relative_to(root)): hashlib.sha256(f.read_bytes()).hexdigest()
+                for f in sorted((root / "results").rglob("*"))
+                if f.is_file() and f.suffix not in (".ipynb", ".html")}
+
+    served, own = digests(tiny), digests(d)
+    assert served.keys() == own.keys()
+    assert [k for k in served if served[k] != own[k]] == []

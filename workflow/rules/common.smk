@@ -7,8 +7,11 @@ import sys
 from datetime import datetime
 from pathlib import Path
 
+from snakemake.logging import logger
+
 from gyroakf.common import paper
 from gyroakf.io.manifest import table2_rate
+from gyroakf.pipeline import jobserver
 from gyroakf.pipeline.codedeps import code_inputs
 from gyroakf.common.errors import DataError
 from gyroakf.io.results import clear_incomplete, mark_incomplete, remove_orphaned_temporaries
@@ -65,6 +68,20 @@ onstart:
     # It paces cluster submissions, which a local run has none of.
     if workflow.local_exec and getattr(workflow.scheduler, "job_rate_limiter", None) is not None:
         workflow.scheduler.job_rate_limiter = None
+    # The script jobs forked from one process that imported their modules once
+    # (gyroakf.pipeline.jobserver; GYROAKF_JOB_SERVER=0 turns it off).
+    JOB_SERVER.append(server := jobserver.start(workflow))
+    if server is not None:
+        logger.info(f"job server: {server.jobs} script jobs start as forks of one process that imports "
+                    "their modules once (GYROAKF_JOB_SERVER=0: a process each)")
+
+
+JOB_SERVER = []
+
+
+def _stop_job_server():
+    for server in filter(None, JOB_SERVER):
+        server.stop()
 
 
 def _complete(ds):
@@ -74,10 +91,12 @@ def _complete(ds):
 # A run of some targets only says nothing of the rest: a marker goes when the dataset's every
 # result exists after a successful run, and comes where one is missing after a failed one.
 onsuccess:
+    _stop_job_server()
     clear_incomplete(f"results/{ds}" for ds in MANIFESTS if _complete(ds))
 
 
 onerror:
+    _stop_job_server()
     for marker in mark_incomplete([f"results/{ds}" for ds in MANIFESTS if not _complete(ds)], log,
                                   datetime.now().isoformat(timespec="seconds")):
         print(f"{marker}: written: this dataset's results are incomplete", file=sys.stderr)
