@@ -179,3 +179,20 @@ def test_snakemakes_script_jobs_go_to_the_server_and_the_rest_run_as_before(serv
     assert own == [ok, ok]
     server.stop()
     assert PythonScript.execute_script.__name__ == "<lambda>"  # Snakemake's (here the stand-in) back
+
+
+def test_no_server_after_an_import_that_starts_a_thread(tmp_path, monkeypatch, capfd):
+    """A fork copies only the forking thread, and with it the locks the others may hold: a
+    server whose imports started a thread says so and ends, and every job runs as before."""
+    (tmp_path / "starts_a_thread.py").write_text(
+        "import threading, time\n"
+        "threading.Thread(target=time.sleep, args=(30,), daemon=True, name='poller').start()\n")
+    path = [str(tmp_path), os.environ.get("PYTHONPATH")]
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, path)))
+    s = jobserver.Server(["gyroakf", "starts_a_thread"])
+    try:
+        assert s.process.wait(60) == 0 and not os.path.exists(s.path)
+        assert jobserver.run_job(s.path, "job.py", str(tmp_path), {}) is None
+    finally:
+        s.stop()
+    assert "job server: not started: an import started a thread (poller)" in capfd.readouterr().err

@@ -42,7 +42,7 @@ MIN_JOBS = 6
 #: Snakemake's thread variables (snakemake.shell): served jobs have one thread.
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "GOTO_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                     "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
-_PR_SET_PDEATHSIG = 1
+_PR_SET_PDEATHSIG, _PR_SET_NAME = 1, 15
 _HANDLED = {signal.SIGTERM, signal.SIGCHLD}  # the server's own handlers, not its children's
 
 
@@ -77,6 +77,16 @@ def job_environment(threads: int, resources, environ=None) -> dict[str, str]:
     return env
 
 
+def _name_process(script: str) -> None:
+    """Linux: the job's process named after its script (Snakemake's copy, tmpXXXX.allan.py:
+    'allan') where top and ps -o comm show it; its command line stays the server's."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        name = Path(script).name.split(".")[-2] if Path(script).name.count(".") > 1 else Path(script).stem
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_NAME, name.encode()[:15])
+
+
 def _die_with_parent(sig) -> None:
     """Linux: this process gets ``sig`` when the thread that started it ends (a server's
     children: its one thread)."""
@@ -102,6 +112,10 @@ def serve(path: str, modules: list[str]) -> None:
         except Exception:  # noqa: BLE001 - the job that imports it reports it, as without a server
             pass
     imported_env = {k: v for k, v in os.environ.items() if start_env.get(k) != v}  # e.g. NUMBA_CACHE_DIR
+    if threading.active_count() > 1:  # a fork would copy the other threads' locks, maybe held
+        print(f"job server: not started: an import started a thread ({threading.enumerate()[1].name}); "
+              "each job runs as a process of its own", file=sys.stderr)
+        return
     import gc
 
     gc.collect()
@@ -136,6 +150,10 @@ def serve(path: str, modules: list[str]) -> None:
             os.kill(pid, signal.SIGTERM)
         listener.close()
         os.unlink(path)
+        try:  # its folder too (Server made it for the socket): Snakemake may be gone
+            os.rmdir(os.path.dirname(path))
+        except OSError:
+            pass
 
 
 def _accept(listener, jobs: dict, unwanted: set, child_args) -> None:
@@ -214,6 +232,7 @@ def _child(request: dict, server: int, start_env: dict, imported_env: dict, wake
     _die_with_parent(signal.SIGKILL)
     if os.getppid() != server:  # the server ended before the line above
         os._exit(1)
+    _name_process(request["script"])
     code, script = 1, request["script"]
     try:
         env = request["env"]
