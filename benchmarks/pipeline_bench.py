@@ -176,7 +176,8 @@ def speed_reference() -> tuple[float, float]:
 
 def job_times(tree: Path) -> list[tuple[float, float, str]]:
     """(wall s, CPU s, job) of every job of the run, from the rules' Snakemake benchmark
-    files, slowest first. The CPU of a job under about a second reads 0: Snakemake samples it."""
+    files, slowest first. A job the job server ran has its exact CPU (wait4); one that ran as a
+    process of its own (the first jobs of a run) Snakemake samples, so under a second it reads 0."""
     rows = []
     for f in (tree / "benchmarks" / "results").rglob("*.tsv"):
         with open(f) as fh:

@@ -69,19 +69,22 @@ def _check_served(server, tmp_path, capfd):
             time.sleep(0.3)
             open({str(tmp_path / "late")!r}, "w").close()
         threading.Thread(target=late).start()  # not a daemon: waited for, as at an exit
+        import tempfile
         json.dump({{"name": __name__, "argv": sys.argv, "cwd": os.getcwd(), "path0": sys.path[0],
                    "x": os.environ.get("JOB_X"), "omp": os.environ["OMP_NUM_THREADS"],
-                   "cache": "NUMBA_CACHE_DIR" in os.environ, "pid": os.getpid()}}, open({str(out)!r}, "w"))
+                   "cache": "NUMBA_CACHE_DIR" in os.environ, "tmp": tempfile.gettempdir(),
+                   "pid": os.getpid()}}, open({str(out)!r}, "w"))
         raise SystemExit(3)
         """)
-    work = tmp_path / "work"
+    work, tmp = tmp_path / "work", tmp_path / "tmp"
     work.mkdir()
-    env = jobserver.job_environment(1, {}, environ=dict(os.environ, JOB_X="from the job"))
+    tmp.mkdir()
+    env = jobserver.job_environment(1, {"tmpdir": str(tmp)}, environ=dict(os.environ, JOB_X="from the job"))
     result = jobserver.run_job(server.path, script, str(work), env)
     assert result["status"] == 3 and result["cpu_s"] >= 0 and result["max_rss_mb"] > 0
     seen = json.loads(out.read_text())
     assert seen == {"name": "__main__", "argv": [script], "cwd": str(work), "path0": str(tmp_path),
-                    "x": "from the job", "omp": "1", "cache": True, "pid": seen["pid"]}
+                    "x": "from the job", "omp": "1", "cache": True, "tmp": str(tmp), "pid": seen["pid"]}
     assert seen["pid"] not in (os.getpid(), server.process.pid)
     assert (tmp_path / "late").exists()
 
@@ -91,6 +94,18 @@ def _check_served(server, tmp_path, capfd):
     assert err.startswith("Traceback") and f'File "{failing}", line 1' in err
     assert "ValueError: no such rate" in err
     assert "runpy" not in err and "jobserver" not in err  # the script's frames, as python shows them
+
+    # A job that closes its stdout ends as python's would (0), and its neighbour's runs on.
+    closes = _script(tmp_path, "closes.py", "import sys\nsys.stdout.close()\n")
+    assert jobserver.run_job(server.path, closes, str(work), env)["status"] == 0
+    stopped = _script(tmp_path, "stopped.py", "raise KeyboardInterrupt\n")
+    assert jobserver.run_job(server.path, stopped, str(work), env)["status"] == -int(signal.SIGINT)
+    broken = _script(tmp_path, "broken.py", "x = (\n")
+    assert jobserver.run_job(server.path, broken, str(work), env)["status"] == 1
+    err = capfd.readouterr().err
+    assert "KeyboardInterrupt" in err and f'File "{broken}", line 1' in err and "SyntaxError" in err
+    assert "runpy" not in err
+    assert jobserver.run_job(server.path, failing, str(work), env)["status"] == 1  # still serving
 
 
 def test_a_job_whose_client_is_gone_is_stopped(server, tmp_path):
@@ -131,8 +146,8 @@ def test_no_server_is_none_and_a_stopped_one_leaves_nothing(tmp_path):
 
 @pytest.mark.skipif(sys.platform != "linux", reason="the children's end with the server is Linux's prctl")
 def test_the_jobs_end_with_the_server(server, tmp_path):
-    """Killed at once, before the child may have asked for its parent's death signal: the
-    child then sees the server gone itself."""
+    """A server killed (no clean-up of its own) takes its jobs with it: the parent-death
+    signal, or the child's own check when the server ended before it asked for it."""
     conn, pid = _sleeper(server, tmp_path)
     server.process.send_signal(signal.SIGKILL)  # no clean-up of its own
     server.process.wait()
@@ -177,8 +192,55 @@ def test_snakemakes_script_jobs_go_to_the_server_and_the_rest_run_as_before(serv
     for other in ({"threads": 2}, {"conda_env": "/envs/x"}):
         PythonScript.execute_script(SimpleNamespace(**(job | other), bench_record=None), ok)
     assert own == [ok, ok]
+    server.process.terminate()  # a server that ended on its own: its socket is gone
+    server.process.wait(30)
+    PythonScript.execute_script(SimpleNamespace(**job, bench_record=None), ok)
+    assert own == [ok, ok, ok]
     server.stop()
     assert PythonScript.execute_script.__name__ == "<lambda>"  # Snakemake's (here the stand-in) back
+
+
+def _workflow(jobs, local=True, deploy=(), debug=False):
+    """A stand-in for Snakemake's workflow: the attributes served_scripts and start read."""
+    from types import SimpleNamespace as NS
+
+    base = NS(get_path_or_uri=lambda secret_free: "/wf/workflow/rules")
+    needrun = [NS(rule=NS(script=script, basedir=base), threads=threads, is_shadow=shadow)
+               for script, threads, shadow in jobs]
+    return NS(local_exec=local, deployment_settings=NS(deployment_method=set(deploy)),
+              execution_settings=NS(debug=debug), dag=NS(needrun_jobs=lambda: iter(needrun)))
+
+
+def test_the_served_jobs_of_a_run_and_when_no_server_starts(monkeypatch, capfd):
+    jobs = [("../../scripts/allan.py", 1, False), ("../../scripts/fig1.py", 2, False),
+            (None, 1, False), ("../../scripts/plot.R", 1, False), ("../../scripts/x.py", 1, True)]
+    assert jobserver.served_scripts(_workflow(jobs)) == ["/wf/scripts/allan.py"]
+    assert jobserver.served_scripts(_workflow(jobs, deploy={"conda"})) == []
+    assert jobserver.served_scripts(_workflow(jobs, debug=True)) == []
+    many = _workflow([("../../scripts/allan.py", 1, False)] * jobserver.MIN_JOBS)
+    started = []
+    monkeypatch.setattr(jobserver.Server, "__init__", lambda self, modules, jobs=0: started.append(jobs))
+    monkeypatch.setattr(jobserver.Server, "route", lambda self: None)
+    monkeypatch.setattr(jobserver, "preload_modules", lambda scripts: ["gyroakf"])  # no such files here
+    few = _workflow([("../../scripts/allan.py", 1, False)] * (jobserver.MIN_JOBS - 1))
+    assert jobserver.start(few) is None and jobserver.start(_workflow(jobs * 9, local=False)) is None
+    monkeypatch.setenv("GYROAKF_JOB_SERVER", "0")
+    assert jobserver.start(many) is None and started == []
+    monkeypatch.delenv("GYROAKF_JOB_SERVER")
+    assert isinstance(jobserver.start(many), jobserver.Server) and started == [jobserver.MIN_JOBS]
+    broken = _workflow([])
+    del broken.dag
+    assert jobserver.start(broken) is None  # Snakemake's objects not as read: the run goes on
+    assert "job server: not started (AttributeError" in capfd.readouterr().err
+
+
+def test_a_changed_file_of_the_package_is_seen():
+    files = jobserver._package_files()
+    assert any(f.endswith("jobserver.py") for f in files) and not any("__pycache__" in f for f in files)
+    assert jobserver._changed(files) is None
+    some = next(iter(files))
+    assert jobserver._changed(dict(files, **{some: files[some] + 1})) == some
+    assert jobserver._changed(dict(files, **{"/gone.py": 1})) == "/gone.py"
 
 
 def test_no_server_after_an_import_that_starts_a_thread(tmp_path, monkeypatch, capfd):
@@ -195,4 +257,4 @@ def test_no_server_after_an_import_that_starts_a_thread(tmp_path, monkeypatch, c
         assert jobserver.run_job(s.path, "job.py", str(tmp_path), {}) is None
     finally:
         s.stop()
-    assert "job server: not started: an import started a thread (poller)" in capfd.readouterr().err
+    assert "job server: not started: its imports started 1 thread(s)" in capfd.readouterr().err

@@ -506,15 +506,18 @@ def test_the_script_jobs_ran_in_the_job_server(tiny):
     """The tiny run has enough script jobs for the server (gyroakf.pipeline.jobserver); its
     jobs' benchmark files hold the CPU time the server's wait4 measured, so also for the jobs
     shorter than Snakemake's 0.5 s sampling (which reads 0 for them)."""
+    import csv
+
     from gyroakf.pipeline import jobserver
 
     (log,) = (tiny / ".snakemake/log").glob("*.snakemake.log")
     lines = [ln for ln in log.read_text().splitlines() if ln.startswith("job server: ")]
-    assert len(lines) == 1 and int(lines[0].split()[2]) >= jobserver.MIN_JOBS, lines
-    cpu = {f.stem: pd.read_csv(f, sep="\t")["cpu_time"].iloc[-1]
-           for f in (tiny / "benchmarks/results/tiny-sim").glob("*.tsv")}
-    served = [k for k, v in cpu.items() if v != "NA" and float(v) > 0]
-    assert len(served) >= jobserver.MIN_JOBS, cpu
+    assert len(lines) == 1 and int(lines[0].split()[4]) >= jobserver.MIN_JOBS, lines
+    rows = {f.stem: list(csv.DictReader(f.open(), delimiter="\t"))[-1]
+            for f in (tiny / "benchmarks/results/tiny-sim").glob("*.tsv")}
+    served = {k: r for k, r in rows.items() if r["max_vms"] == "-"}  # no sampler: wait4's figures
+    assert len(served) >= jobserver.MIN_JOBS, rows
+    assert all(float(r["cpu_time"]) > 0 and float(r["max_rss"]) > 0 for r in served.values()), served
 
 
 @pytest.mark.slow

@@ -58,6 +58,9 @@ def _preflight():
 CHECKSUMS = _preflight()
 
 
+JOB_SERVER = []  # the run's (onstart), stopped when it ends
+
+
 onstart:
     for tmp in remove_orphaned_temporaries("results"):
         print(f"removed {tmp}: temporary of a killed run", file=sys.stderr)
@@ -72,11 +75,8 @@ onstart:
     # (gyroakf.pipeline.jobserver; GYROAKF_JOB_SERVER=0 turns it off).
     JOB_SERVER.append(server := jobserver.start(workflow))
     if server is not None:
-        logger.info(f"job server: {server.jobs} script jobs start as forks of one process that imports "
-                    "their modules once (GYROAKF_JOB_SERVER=0: a process each)")
-
-
-JOB_SERVER = []
+        logger.info(f"job server: starting for {server.jobs} script jobs, forks of one process that "
+                    "imports their modules once (GYROAKF_JOB_SERVER=0: a process each)")
 
 
 def _stop_job_server():
