@@ -258,3 +258,27 @@ def test_no_server_after_an_import_that_starts_a_thread(tmp_path, monkeypatch, c
     finally:
         s.stop()
     assert "job server: not started: its imports started 1 thread(s)" in capfd.readouterr().err
+
+
+def test_after_an_edit_of_the_package_no_job_is_forked_and_those_under_way_end(server, tmp_path):
+    """A job forked after an edit would run the old code: the server takes no more jobs (they
+    run as before) and ends once the job under way has. The edit here: this module's mtime,
+    which no rule's inputs and no compiled kernel depend on, put back afterwards."""
+    import threading
+
+    done = tmp_path / "done"
+    slow = _script(tmp_path, "slow.py", f"import time\ntime.sleep(1.0)\nopen({str(done)!r}, 'w').close()\n")
+    env, results = jobserver.job_environment(1, {}), []
+    t = threading.Thread(target=lambda: results.append(jobserver.run_job(server.path, slow, "/", env)))
+    t.start()
+    time.sleep(0.3)
+    st = os.stat(jobserver.__file__)
+    os.utime(jobserver.__file__, ns=(st.st_atime_ns, st.st_mtime_ns + 1000))
+    following = _script(tmp_path, "next.py", "pass\n")
+    try:
+        assert jobserver.run_job(server.path, following, str(tmp_path), env) is None
+    finally:
+        os.utime(jobserver.__file__, ns=(st.st_atime_ns, st.st_mtime_ns))
+    t.join(30)
+    assert results[0]["status"] == 0 and done.exists()
+    assert server.process.wait(30) == 0 and not os.path.exists(server.path)

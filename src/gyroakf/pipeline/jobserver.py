@@ -13,8 +13,9 @@ which writes them to the job's benchmark file as it would for a process of its o
 A job that finds no server (not started, or still importing) runs as a process of its
 own, as do jobs with more than one thread or a conda, container or module environment,
 every job of a ``--debug`` run, and every job when ``GYROAKF_JOB_SERVER=0``. The server ends
-with the run, when Snakemake's process is gone, or when a file of the package changes (a
-job forked after an edit would run the old code); its children end with it. Two things a
+with the run or when Snakemake's process is gone, and its children with it; when a file of
+the package changes (a job forked after an edit would run the old code) it takes no more
+jobs and ends once those under way have. Two things a
 fork cannot give a job that a process of its own has: its own seed of Python's string
 hashes (the jobs share the server's) and Snakemake's standard input (the server's is
 /dev/null; a ``--debug`` run, whose jobs may read the terminal, starts no server).
@@ -86,8 +87,9 @@ def job_environment(threads: int, resources, environ=None) -> dict[str, str]:
 
 def serve(path: str, parent: int, modules: list[str]) -> None:
     """The server: import ``modules`` (:func:`_preload`), listen on the Unix socket ``path``
-    and fork a child per request (:func:`run_job`) until SIGTERM, until the process
-    ``parent`` (Snakemake's) is gone, or until a file of the package changes."""
+    and fork a child per request (:func:`run_job`) until SIGTERM or until the process
+    ``parent`` (Snakemake's) is gone; after a file of the package changed, until the jobs
+    under way have ended."""
     signal.pthread_sigmask(signal.SIG_SETMASK, ())  # none blocked, whatever the starting thread's
     interrupt = signal.getsignal(signal.SIGINT)  # the jobs': ignored when Snakemake's is (nohup)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # a ^C reaches the jobs: they report it
@@ -156,39 +158,49 @@ class _Loop:
         self.listener.bind(path + ".new")
         self.listener.listen(64)
         os.replace(path + ".new", path)  # clients see the socket only once it accepts
+        self.path = path
         try:
-            while not self.stop and os.getppid() == self.parent:
-                watched = [c for c in self.jobs if c not in self.unwanted]
-                ready, _, _ = select.select([self.listener, self.wake_r, *watched], [], [], 1.0)
+            # After a package file changed (self.listener None) the jobs under way end as usual.
+            while not self.stop and os.getppid() == self.parent and (self.listener or self.jobs):
+                watched = [self.wake_r, *(c for c in self.jobs if c not in self.unwanted)]
+                ready, _, _ = select.select(watched + ([self.listener] if self.listener else []), [], [], 1.0)
                 if self.wake_r in ready:
                     os.read(self.wake_r, 4096)
                 for conn in [c for c in ready if c in self.jobs]:  # its client is gone: so is the job
                     self.unwanted.add(conn)
                     os.kill(self.jobs[conn], signal.SIGTERM)
-                if self.listener in ready:
+                if self.listener is not None and self.listener in ready:
                     self.accept()
                 self.reap()
                 self.unwanted &= self.jobs.keys()
         finally:
             for pid in self.jobs.values():
                 os.kill(pid, signal.SIGTERM)
-            self.listener.close()
+            self.close()
             with contextlib.suppress(OSError):
-                os.unlink(path)
                 os.rmdir(os.path.dirname(path))  # Server made it for the socket; Snakemake may be gone
+
+    def close(self) -> None:
+        """Accept no more jobs: the socket closed and removed (clients run their scripts)."""
+        if self.listener is not None:
+            self.listener.close()
+            self.listener = None
+            with contextlib.suppress(OSError):
+                os.unlink(self.path)
 
     def accept(self) -> None:
         """Read a request and fork its job. A client gone before it, a fork refused or a file
         of the package changed since the imports leaves nothing started (the client then runs
-        the script itself); after a change the server ends."""
+        the script itself); after a change the server accepts no more jobs, and ends when
+        those under way have."""
         conn, _ = self.listener.accept()
         try:
             conn.settimeout(10)  # a stalled client does not hold up the others
             request = json.loads(_read_line(conn))
             if (changed := _changed(self.files)) is not None:
-                print(f"job server: stopped: {changed} changed during the run; the remaining jobs run "
-                      "as processes of their own", file=sys.stderr)
-                self.stop = True
+                print(f"job server: closed: {changed} changed during the run; the jobs under way end "
+                      "as usual, the rest run as processes of their own", file=sys.stderr)
+                self.close()
                 conn.close()
                 return
             sys.stdout.flush()
@@ -245,7 +257,7 @@ class _Loop:
         for fd in (self.wake_r, self.wake_w):
             os.close(fd)
         for c in (self.listener, conn, *self.jobs):
-            c.close()
+            c.close()  # their descriptors; the socket's path stays the server's
         for sig in _HANDLED:
             signal.signal(sig, signal.SIG_DFL)
         signal.signal(signal.SIGINT, self.interrupt)
