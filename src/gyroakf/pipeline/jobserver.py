@@ -15,10 +15,12 @@ own, as do jobs with more than one thread or a conda, container or module enviro
 every job of a ``--debug`` run, and every job when ``GYROAKF_JOB_SERVER=0``. The server ends
 with the run or when Snakemake's process is gone, and its children with it; when a file of
 the package changes (a job forked after an edit would run the old code) it takes no more
-jobs and ends once those under way have. Two things a
-fork cannot give a job that a process of its own has: its own seed of Python's string
-hashes (the jobs share the server's) and Snakemake's standard input (the server's is
-/dev/null; a ``--debug`` run, whose jobs may read the terminal, starts no server).
+jobs and ends once those under way have.
+
+Two things a fork cannot give a job that a process of its own has: its own seed of
+Python's string hashes (the jobs share the server's) and Snakemake's standard input (the
+server's is /dev/null; a ``--debug`` run, whose jobs may read the terminal, starts no
+server).
 """
 
 from __future__ import annotations
@@ -131,10 +133,15 @@ def _thread_count() -> int:
 
 
 def _package_files() -> dict[str, int]:
-    """{file: mtime in ns} of the package's source and data files."""
-    root = codedeps.PKG_DIR
-    return {str(f): f.stat().st_mtime_ns for f in root.rglob("*")
-            if f.is_file() and "__pycache__" not in f.relative_to(root).parts}
+    """{file: mtime in ns} of the package's source and data files (read at every request: the
+    caches' folders, a thousand files, are not walked)."""
+    out = {}
+    for folder, subfolders, names in os.walk(codedeps.PKG_DIR):
+        subfolders[:] = [d for d in subfolders if d != "__pycache__"]
+        for name in names:
+            path = os.path.join(folder, name)
+            out[path] = os.stat(path).st_mtime_ns
+    return out
 
 
 class _Loop:
@@ -343,22 +350,24 @@ def _read_line(conn: socket.socket) -> bytes:
 
 
 def _name_process(script: str) -> None:
-    """Linux: the job's process named after its script (Snakemake's copy, tmpXXXX.allan.py:
-    'allan') where top and ps -o comm show it; its command line stays the server's."""
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        name = Path(script).name.split(".")[-2] if Path(script).name.count(".") > 1 else Path(script).stem
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_NAME, name.encode()[:15])
+    """The job's process named after its script (Snakemake's copy, tmpXXXX.allan.py: 'allan')
+    where top and ps -o comm show it; its command line stays the server's."""
+    name = Path(script).name.split(".")[-2] if Path(script).name.count(".") > 1 else Path(script).stem
+    _prctl(_PR_SET_NAME, name.encode()[:15])
 
 
 def _die_with_parent(sig) -> None:
-    """Linux: this process gets ``sig`` when the thread that started it ends (a server's
-    children: its one thread)."""
+    """This process gets ``sig`` when the thread that started it ends (a server's children:
+    its one thread)."""
+    _prctl(_PR_SET_PDEATHSIG, int(sig))
+
+
+def _prctl(option: int, value) -> None:
+    """Linux's prctl(2); elsewhere nothing."""
     if sys.platform.startswith("linux"):
         import ctypes
 
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(sig))
+        ctypes.CDLL(None, use_errno=True).prctl(option, value)
 
 
 def run_job(path: str, script: str, cwd: str, env: dict) -> dict | None:
