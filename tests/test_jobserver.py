@@ -30,8 +30,15 @@ def test_job_environment_is_snakemakes_for_the_jobs_threads():
     assert all(env[v] == "1" for v in jobserver.THREAD_VARIABLES)
 
 
-def _listening():
-    s = jobserver.Server(["gyroakf", "numpy"])
+def _importing(tmp_path, *modules):
+    """A script that imports ``modules``: what the server is to preload."""
+    path = tmp_path / f"imports_{'_'.join(modules)}.py"
+    path.write_text("".join(f"import {m}\n" for m in modules))
+    return str(path)
+
+
+def _listening(tmp_path):
+    s = jobserver.Server([_importing(tmp_path, "numpy")])
     deadline = time.monotonic() + 60
     while not os.path.exists(s.path):
         assert s.process.poll() is None, "the server ended before it listened"
@@ -41,8 +48,8 @@ def _listening():
 
 
 @pytest.fixture
-def server():
-    s = _listening()
+def server(tmp_path_factory):
+    s = _listening(tmp_path_factory.mktemp("preload"))
     yield s
     s.stop()
 
@@ -54,7 +61,7 @@ def _script(tmp_path, name, body):
 
 
 def test_a_served_script_runs_as_its_own_process_would(capfd, tmp_path):
-    server = _listening()  # here: it writes to the stderr that capfd reads
+    server = _listening(tmp_path)  # here: it writes to the stderr that capfd reads
     try:
         _check_served(server, tmp_path, capfd)
     finally:
@@ -139,7 +146,7 @@ def _alive(pid):
 
 def test_no_server_is_none_and_a_stopped_one_leaves_nothing(tmp_path):
     assert jobserver.run_job(str(tmp_path / "socket"), "job.py", str(tmp_path), {}) is None
-    s = jobserver.Server(["gyroakf"])
+    s = jobserver.Server([_importing(tmp_path, "json")])
     s.stop()
     assert s.process.returncode is not None and not os.path.exists(s.dir)
 
@@ -219,9 +226,8 @@ def test_the_served_jobs_of_a_run_and_when_no_server_starts(monkeypatch, capfd):
     assert jobserver.served_scripts(_workflow(jobs, debug=True)) == []
     many = _workflow([("../../scripts/allan.py", 1, False)] * jobserver.MIN_JOBS)
     started = []
-    monkeypatch.setattr(jobserver.Server, "__init__", lambda self, modules, jobs=0: started.append(jobs))
+    monkeypatch.setattr(jobserver.Server, "__init__", lambda self, scripts, jobs=0: started.append(jobs))
     monkeypatch.setattr(jobserver.Server, "route", lambda self: None)
-    monkeypatch.setattr(jobserver, "preload_modules", lambda scripts: ["gyroakf"])  # no such files here
     few = _workflow([("../../scripts/allan.py", 1, False)] * (jobserver.MIN_JOBS - 1))
     assert jobserver.start(few) is None and jobserver.start(_workflow(jobs * 9, local=False)) is None
     monkeypatch.setenv("GYROAKF_JOB_SERVER", "0")
@@ -251,7 +257,7 @@ def test_no_server_after_an_import_that_starts_a_thread(tmp_path, monkeypatch, c
         "threading.Thread(target=time.sleep, args=(30,), daemon=True, name='poller').start()\n")
     path = [str(tmp_path), os.environ.get("PYTHONPATH")]
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, path)))
-    s = jobserver.Server(["gyroakf", "starts_a_thread"])
+    s = jobserver.Server([_importing(tmp_path, "starts_a_thread")])
     try:
         assert s.process.wait(60) == 0 and not os.path.exists(s.path)
         assert jobserver.run_job(s.path, "job.py", str(tmp_path), {}) is None

@@ -45,9 +45,10 @@ from pathlib import Path
 from gyroakf.pipeline import codedeps
 
 #: Script jobs a run needs for the server to pay: it imports the union of their imports in
-#: 2.1 s of CPU, what two to four jobs' own imports cost (in the tests' tiny run, served:
-#: allan 2.99 -> 1.27 s, forensic 0.98 -> 0.26 s, mle_noise 0.99 -> 0.23 s), and the jobs that
-#: start while it imports run as before.
+#: 2.1 s of CPU, what two to four jobs' own imports cost (in the tests' tiny run, each a
+#: process of its own as Snakemake samples it, then served: allan 2.99 -> 1.27 s, forensic
+#: 0.98 -> 0.26 s, mle_noise 0.99 -> 0.23 s), and the jobs that start while it imports run
+#: as before.
 MIN_JOBS = 6
 #: Snakemake's thread variables (snakemake.shell): served jobs have one thread.
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "GOTO_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
@@ -87,15 +88,17 @@ def job_environment(threads: int, resources, environ=None) -> dict[str, str]:
     return env
 
 
-def serve(path: str, parent: int, modules: list[str]) -> None:
-    """The server: import ``modules`` (:func:`_preload`), listen on the Unix socket ``path``
+def serve(path: str, parent: int, scripts: list[str]) -> None:
+    """The server: import what ``scripts`` import (:func:`preload_modules`, :func:`_preload`;
+    here, not in Snakemake's process, where it would hold up the run's first jobs: 0.38 s of
+    parsing for the pipeline's scripts), listen on the Unix socket ``path``
     and fork a child per request (:func:`run_job`) until SIGTERM or until the process
     ``parent`` (Snakemake's) is gone; after a file of the package changed, until the jobs
     under way have ended."""
     signal.pthread_sigmask(signal.SIG_SETMASK, ())  # none blocked, whatever the starting thread's
     interrupt = signal.getsignal(signal.SIGINT)  # the jobs': ignored when Snakemake's is (nohup)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # a ^C reaches the jobs: they report it
-    if (loaded := _preload(modules)) is not None:
+    if (loaded := _preload(preload_modules(scripts))) is not None:
         _Loop(parent, interrupt, *loaded).run(path)
 
 
@@ -396,16 +399,16 @@ def run_job(path: str, script: str, cwd: str, env: dict) -> dict | None:
 
 
 class Server:
-    """A job server started for a run (:func:`start`); :meth:`stop` ends it."""
+    """A job server for the Python ``scripts`` of a run (:func:`start`); :meth:`stop` ends it."""
 
-    def __init__(self, modules: list[str], jobs: int = 0):
+    def __init__(self, scripts: list[str], jobs: int = 0):
         self.jobs = jobs  # the run's jobs it can run
         self._restore = None  # Snakemake's own runner while ours is in its place (route)
         self.dir = tempfile.mkdtemp(prefix="gyroakf-jobs-")  # short: a socket path has ~100 bytes
         self.path = os.path.join(self.dir, "socket")
         env = dict(os.environ, **dict.fromkeys(THREAD_VARIABLES, "1"))
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "gyroakf.pipeline.jobserver", self.path, str(os.getpid()), *modules],
+            [sys.executable, "-m", "gyroakf.pipeline.jobserver", self.path, str(os.getpid()), *scripts],
             stdin=subprocess.DEVNULL, env=env)
 
     def route(self) -> None:
@@ -480,7 +483,7 @@ def start(workflow) -> Server | None:
         scripts = served_scripts(workflow)
         if len(scripts) < MIN_JOBS:
             return None
-        server = Server(preload_modules(sorted(set(scripts))), len(scripts))
+        server = Server(sorted(set(scripts)), len(scripts))
     except Exception as e:  # noqa: BLE001 - e.g. Snakemake's objects changed: the run goes on without
         print(f"job server: not started ({type(e).__name__}: {e}); each job runs as a process of its own",
               file=sys.stderr)
